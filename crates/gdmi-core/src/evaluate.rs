@@ -1,0 +1,166 @@
+//! Running a method on many goals: in order with one learner (`solve`), or in parallel,
+//! each from a fresh learner (`evaluate`). Results never depend on the number of threads:
+//! goal `i` draws from its own stream of the run's seed.
+
+use crate::learner::InverseModel;
+use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
+use crate::mlp::Mlp;
+use crate::plant::Plant;
+use crate::problem::Problem;
+use crate::rng::{stream, Rng};
+use crate::stats::Distribution;
+use crate::trace::Observer;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// A fresh learner for `problem`, initialised from `rng`.
+pub fn fresh_net(problem: &Problem, rng: &mut Rng) -> Box<dyn InverseModel> {
+    Box::new(Mlp::new(&problem.learner, rng))
+}
+
+/// Solves `goals` in order on one plant. With `keep_weights` one learner walks all the
+/// goals (the seed's A→B→A setting); otherwise each goal starts from a fresh learner.
+/// `observer(i)` gives the observer for goal `i`.
+pub fn solve_sequence<'o>(
+    problem: &Problem,
+    method: &dyn Method,
+    goals: &[Vec<f64>],
+    seed: u64,
+    max_calls: usize,
+    keep_weights: bool,
+    observer: &mut dyn FnMut(usize) -> Box<dyn Observer + 'o>,
+) -> Vec<GoalResult> {
+    let mut plant = match problem.plant.build() {
+        Ok(p) => p,
+        Err(e) => return goals.iter().map(|g| unbuilt(g, &e.to_string())).collect(),
+    };
+    let mut projector = problem.projector.clone();
+    let mut rng = stream(seed, 0);
+    let mut net = fresh_net(problem, &mut rng);
+    let mut results = Vec::with_capacity(goals.len());
+    for (i, goal) in goals.iter().enumerate() {
+        if !keep_weights && i > 0 {
+            rng = stream(seed, i as u64);
+            net = fresh_net(problem, &mut rng);
+        }
+        let mut obs = observer(i);
+        let mut ctx = SolveContext {
+            problem,
+            plant: plant.as_mut(),
+            net: net.as_mut(),
+            projector: &mut projector,
+            rng: &mut rng,
+            observer: obs.as_mut(),
+            max_calls,
+        };
+        results.push(method.solve(&mut ctx, goal));
+    }
+    results
+}
+
+/// Solves every goal from a fresh learner, in parallel on the current rayon pool. Each
+/// worker builds its own plant once and resets it between goals. `done` is called once
+/// per finished goal (for progress bars).
+pub fn evaluate(
+    problem: &Problem,
+    method: &dyn Method,
+    goals: &[Vec<f64>],
+    seed: u64,
+    max_calls: usize,
+    done: &(dyn Fn() + Sync),
+) -> Vec<GoalResult> {
+    goals
+        .par_iter()
+        .enumerate()
+        .map_init(
+            || (problem.plant.build(), problem.projector.clone()),
+            |(plant, projector), (i, goal)| {
+                let result = match plant {
+                    Ok(plant) => solve_fresh(problem, method, plant.as_mut(), projector, goal, seed, i, max_calls),
+                    Err(e) => unbuilt(goal, &e.to_string()),
+                };
+                done();
+                result
+            },
+        )
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn solve_fresh(
+    problem: &Problem,
+    method: &dyn Method,
+    plant: &mut dyn Plant,
+    projector: &mut crate::Projector,
+    goal: &[f64],
+    seed: u64,
+    index: usize,
+    max_calls: usize,
+) -> GoalResult {
+    plant.reset();
+    let mut rng = stream(seed, index as u64);
+    let mut net = fresh_net(problem, &mut rng);
+    let mut ctx = SolveContext {
+        problem,
+        plant,
+        net: net.as_mut(),
+        projector,
+        rng: &mut rng,
+        observer: &mut crate::trace::NoObserver,
+        max_calls,
+    };
+    method.solve(&mut ctx, goal)
+}
+
+fn unbuilt(goal: &[f64], message: &str) -> GoalResult {
+    GoalResult {
+        goal: goal.to_vec(),
+        outcome: GoalOutcome::PlantFailed {
+            message: format!("could not build the plant: {message}"),
+        },
+        plant_calls: 0,
+        error: f64::NAN,
+        action: vec![],
+        reached_outcome: vec![],
+        perturbations: 0,
+        jolts: 0,
+    }
+}
+
+/// The summary `gdmi evaluate` reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EvaluationSummary {
+    pub goals: usize,
+    pub success_rate: f64,
+    /// Over all goals, reached or not (an unreached goal costs its whole cap).
+    pub plant_calls: Distribution,
+    /// Best distance to the goal, over all goals.
+    pub error: Distribution,
+    pub perturbations_mean: f64,
+    pub jolts_mean: f64,
+    pub plant_failures: usize,
+}
+
+/// A set of results with its summary.
+pub struct Evaluation {
+    pub results: Vec<GoalResult>,
+    pub summary: EvaluationSummary,
+}
+
+impl EvaluationSummary {
+    pub fn of(results: &[GoalResult]) -> Self {
+        let n = results.len().max(1) as f64;
+        EvaluationSummary {
+            goals: results.len(),
+            success_rate: results.iter().filter(|r| r.reached()).count() as f64 / n,
+            plant_calls: Distribution::of(results.iter().map(|r| r.plant_calls as f64)),
+            error: Distribution::of(results.iter().map(|r| r.error)),
+            perturbations_mean: results.iter().map(|r| r.perturbations as f64).sum::<f64>() / n,
+            jolts_mean: results.iter().map(|r| r.jolts as f64).sum::<f64>() / n,
+            plant_failures: results
+                .iter()
+                .filter(|r| matches!(r.outcome, GoalOutcome::PlantFailed { .. }))
+                .count(),
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! gdmi-core: the Goal Directed Model Inversion algorithm and its vocabulary.
+//!
+//! A [`Plant`] maps an action to an outcome and can only be run forward. A [`Problem`]
+//! names the plant's action and goal components with their [`Encoding`]s, the learner
+//! and the feasible set. A [`Method`] (the seed's loop [`GdmiPaper`], and later the
+//! baselines) solves goals on it, counting every plant call and reporting each one to an
+//! [`Observer`]. Nothing here reads files, parses YAML or prints.
+
+pub mod codec;
+pub mod encoding;
+pub mod evaluate;
+pub mod gdmi_paper;
+pub mod learner;
+pub mod method;
+pub mod mlp;
+pub mod plant;
+pub mod problem;
+pub mod projector;
+pub mod rng;
+pub mod sampler;
+pub mod stats;
+pub mod trace;
+
+pub use codec::Codec;
+pub use encoding::{Component, Encoding};
+pub use evaluate::{evaluate, Evaluation, EvaluationSummary};
+pub use gdmi_paper::{GdmiPaper, PaperSettings, StuckThreshold};
+pub use learner::InverseModel;
+pub use method::{GoalOutcome, GoalResult, Method, SolveContext};
+pub use mlp::{Activation, Mlp, MlpConfig};
+pub use plant::{Plant, PlantError, PlantFactory};
+pub use problem::{GoalComponent, Problem};
+pub use projector::Projector;
+pub use sampler::GoalSampler;
+pub use stats::Distribution;
+pub use trace::{CallKind, CallRecord, NoObserver, Observer, Trace};

@@ -1,0 +1,67 @@
+//! A method solves one goal on a plant, counting its plant calls. GDMI and every baseline
+//! stand behind this one face, so that comparisons count identically.
+
+use crate::learner::InverseModel;
+use crate::plant::Plant;
+use crate::problem::Problem;
+use crate::projector::Projector;
+use crate::rng::Rng;
+use crate::trace::Observer;
+use serde::Serialize;
+
+/// How a goal's run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum GoalOutcome {
+    /// An outcome within tolerance of the goal in every component.
+    Reached,
+    /// The plant-call cap was spent without reaching the goal.
+    Exhausted,
+    /// The plant failed on the last call; the message says why.
+    PlantFailed { message: String },
+}
+
+/// The result of one goal's run: the best action found and what it cost.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GoalResult {
+    pub goal: Vec<f64>,
+    pub outcome: GoalOutcome,
+    /// Plant calls spent on this goal (every call, failed ones included).
+    pub plant_calls: usize,
+    /// Distance to the goal of the best outcome reached.
+    pub error: f64,
+    /// The action that gave the best outcome (physical units).
+    pub action: Vec<f64>,
+    /// The best outcome reached (physical units).
+    pub reached_outcome: Vec<f64>,
+    pub perturbations: usize,
+    pub jolts: usize,
+}
+
+impl GoalResult {
+    pub fn reached(&self) -> bool {
+        self.outcome == GoalOutcome::Reached
+    }
+}
+
+/// What a method works with for one goal: the problem, a plant, the learner it starts
+/// from (fresh, or carried over from earlier goals), a generator, and an observer.
+pub struct SolveContext<'a> {
+    pub problem: &'a Problem,
+    pub plant: &'a mut dyn Plant,
+    pub net: &'a mut dyn InverseModel,
+    /// This worker's projector (projections may keep solver state between calls).
+    pub projector: &'a mut Projector,
+    pub rng: &'a mut Rng,
+    pub observer: &'a mut dyn Observer,
+    /// The most plant calls this goal may use.
+    pub max_calls: usize,
+}
+
+/// A way of finding an action for a goal.
+pub trait Method: Send + Sync {
+    /// The name users select it by (`gdmi-paper`, `direct`, ...).
+    fn name(&self) -> &str;
+    /// Solves `goal` (physical units), spending at most `ctx.max_calls` plant calls.
+    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult;
+}

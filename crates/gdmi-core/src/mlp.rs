@@ -1,0 +1,314 @@
+//! The default learner: a small multilayer perceptron on nalgebra, trained by SGD.
+//!
+//! Written by hand because nets this small (tens of units) are dominated by framework
+//! overhead elsewhere; every buffer is allocated once, so a step allocates nothing.
+
+use crate::learner::InverseModel;
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// A layer's activation function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Activation {
+    Tanh,
+    Sigmoid,
+    Linear,
+}
+
+impl Activation {
+    #[inline]
+    fn apply(self, z: f64) -> f64 {
+        match self {
+            Activation::Tanh => z.tanh(),
+            Activation::Sigmoid => 1.0 / (1.0 + (-z).exp()),
+            Activation::Linear => z,
+        }
+    }
+
+    /// The derivative, written in terms of the activation's output `y`.
+    #[inline]
+    fn slope(self, y: f64) -> f64 {
+        match self {
+            Activation::Tanh => 1.0 - y * y,
+            Activation::Sigmoid => y * (1.0 - y),
+            Activation::Linear => 1.0,
+        }
+    }
+}
+
+/// The shape and initialisation of an [`Mlp`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MlpConfig {
+    pub inputs: usize,
+    pub outputs: usize,
+    /// Sizes of the hidden layers, input side first; may be empty (a linear model).
+    pub hidden: Vec<usize>,
+    pub hidden_activation: Activation,
+    pub output_activation: Activation,
+    /// Weights start uniform in `±init_scale·sqrt(6 / (fan_in + fan_out))` (Glorot's
+    /// range at 1.0); biases start at zero.
+    pub init_scale: f64,
+}
+
+struct Layer {
+    w: DMatrix<f64>,
+    b: DVector<f64>,
+    activation: Activation,
+}
+
+/// A multilayer perceptron with per-layer activations and preallocated buffers.
+pub struct Mlp {
+    config: MlpConfig,
+    layers: Vec<Layer>,
+    /// `acts[0]` is the input, `acts[k + 1]` the output of layer `k`.
+    acts: Vec<DVector<f64>>,
+    /// Back-propagated errors, one per layer output.
+    deltas: Vec<DVector<f64>>,
+}
+
+impl Mlp {
+    /// A freshly initialised network, reproducible from `rng`.
+    pub fn new(config: &MlpConfig, rng: &mut impl rand::Rng) -> Self {
+        let mut sizes = vec![config.inputs];
+        sizes.extend(&config.hidden);
+        sizes.push(config.outputs);
+        let mut layers = Vec::with_capacity(sizes.len() - 1);
+        for k in 0..sizes.len() - 1 {
+            let (fan_in, fan_out) = (sizes[k], sizes[k + 1]);
+            let limit = config.init_scale * (6.0 / (fan_in + fan_out) as f64).sqrt();
+            let w = DMatrix::from_fn(fan_out, fan_in, |_, _| rng.gen_range(-limit..=limit));
+            let activation = if k + 2 == sizes.len() {
+                config.output_activation
+            } else {
+                config.hidden_activation
+            };
+            layers.push(Layer {
+                w,
+                b: DVector::zeros(fan_out),
+                activation,
+            });
+        }
+        let acts = sizes.iter().map(|&n| DVector::zeros(n)).collect();
+        let deltas = sizes[1..].iter().map(|&n| DVector::zeros(n)).collect();
+        Mlp {
+            config: config.clone(),
+            layers,
+            acts,
+            deltas,
+        }
+    }
+
+    pub fn config(&self) -> &MlpConfig {
+        &self.config
+    }
+
+    /// Number of trainable parameters.
+    pub fn param_count(&self) -> usize {
+        self.layers.iter().map(|l| l.w.len() + l.b.len()).sum()
+    }
+
+    fn forward(&mut self, input: &[f64]) {
+        self.acts[0].copy_from_slice(input);
+        for (k, layer) in self.layers.iter().enumerate() {
+            let (before, after) = self.acts.split_at_mut(k + 1);
+            let (x, y) = (&before[k], &mut after[0]);
+            y.copy_from(&layer.b);
+            y.gemv(1.0, &layer.w, x, 1.0);
+            let act = layer.activation;
+            y.apply(|v| *v = act.apply(*v));
+        }
+    }
+
+    /// The gradient of `½‖net(input) − target‖²` with respect to `params()`, by backprop.
+    pub fn gradient(&mut self, input: &[f64], target: &[f64]) -> Vec<f64> {
+        self.forward(input);
+        self.backward(target);
+        let mut g = Vec::with_capacity(self.param_count());
+        for (k, layer) in self.layers.iter().enumerate() {
+            let w_grad = &self.deltas[k] * self.acts[k].transpose();
+            debug_assert_eq!(w_grad.shape(), layer.w.shape());
+            g.extend(w_grad.iter());
+            g.extend(self.deltas[k].iter());
+        }
+        g
+    }
+
+    /// Fills `deltas` from the cached forward pass; returns the squared error.
+    fn backward(&mut self, target: &[f64]) -> f64 {
+        let last = self.layers.len() - 1;
+        let out = &self.acts[last + 1];
+        let act = self.layers[last].activation;
+        let mut sq = 0.0;
+        for (i, d) in self.deltas[last].iter_mut().enumerate() {
+            let e = out[i] - target[i];
+            sq += e * e;
+            *d = e * act.slope(out[i]);
+        }
+        for k in (0..last).rev() {
+            let (lower, upper) = self.deltas.split_at_mut(k + 1);
+            let d = &mut lower[k];
+            d.gemv_tr(1.0, &self.layers[k + 1].w, &upper[0], 0.0);
+            let act = self.layers[k].activation;
+            for (v, &y) in d.iter_mut().zip(self.acts[k + 1].iter()) {
+                *v *= act.slope(y);
+            }
+        }
+        sq
+    }
+}
+
+impl InverseModel for Mlp {
+    fn input_dim(&self) -> usize {
+        self.config.inputs
+    }
+
+    fn output_dim(&self) -> usize {
+        self.config.outputs
+    }
+
+    fn predict(&mut self, input: &[f64], output: &mut [f64]) {
+        self.forward(input);
+        output.copy_from_slice(self.acts[self.layers.len()].as_slice());
+    }
+
+    fn train_last(&mut self, target: &[f64], learning_rate: f64) -> f64 {
+        let sq = self.backward(target);
+        for (k, layer) in self.layers.iter_mut().enumerate() {
+            layer.w.ger(-learning_rate, &self.deltas[k], &self.acts[k], 1.0);
+            layer.b.axpy(-learning_rate, &self.deltas[k], 1.0);
+        }
+        sq
+    }
+
+    fn params(&self) -> Vec<f64> {
+        let mut p = Vec::with_capacity(self.param_count());
+        for layer in &self.layers {
+            p.extend(layer.w.iter());
+            p.extend(layer.b.iter());
+        }
+        p
+    }
+
+    fn set_params(&mut self, params: &[f64]) {
+        assert_eq!(params.len(), self.param_count(), "parameter count");
+        let mut at = 0;
+        for layer in &mut self.layers {
+            let n = layer.w.len();
+            layer.w.as_mut_slice().copy_from_slice(&params[at..at + n]);
+            at += n;
+            let n = layer.b.len();
+            layer.b.as_mut_slice().copy_from_slice(&params[at..at + n]);
+            at += n;
+        }
+    }
+
+    fn box_clone(&self) -> Box<dyn InverseModel> {
+        Box::new(Mlp {
+            config: self.config.clone(),
+            layers: self
+                .layers
+                .iter()
+                .map(|l| Layer {
+                    w: l.w.clone(),
+                    b: l.b.clone(),
+                    activation: l.activation,
+                })
+                .collect(),
+            acts: self.acts.clone(),
+            deltas: self.deltas.clone(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn config(hidden: Vec<usize>, h: Activation, o: Activation) -> MlpConfig {
+        MlpConfig {
+            inputs: 3,
+            outputs: 2,
+            hidden,
+            hidden_activation: h,
+            output_activation: o,
+            init_scale: 1.0,
+        }
+    }
+
+    fn loss(net: &mut Mlp, x: &[f64], t: &[f64]) -> f64 {
+        let mut y = vec![0.0; t.len()];
+        net.predict(x, &mut y);
+        0.5 * y.iter().zip(t).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
+    }
+
+    #[test]
+    fn backprop_gradient_matches_finite_differences() {
+        let shapes = [
+            (vec![5], Activation::Tanh, Activation::Linear),
+            (vec![4, 6], Activation::Tanh, Activation::Tanh),
+            (vec![7], Activation::Sigmoid, Activation::Sigmoid),
+            (vec![], Activation::Tanh, Activation::Linear),
+        ];
+        let x = [0.3, -0.7, 0.9];
+        let t = [0.2, -0.4];
+        for (hidden, h, o) in shapes {
+            let mut rng = crate::rng::Rng::seed_from_u64(3);
+            let mut net = Mlp::new(&config(hidden.clone(), h, o), &mut rng);
+            let analytic = net.gradient(&x, &t);
+            let p = net.params();
+            let eps = 1e-6;
+            for i in 0..p.len() {
+                let mut q = p.clone();
+                q[i] += eps;
+                net.set_params(&q);
+                let up = loss(&mut net, &x, &t);
+                q[i] -= 2.0 * eps;
+                net.set_params(&q);
+                let down = loss(&mut net, &x, &t);
+                let numeric = (up - down) / (2.0 * eps);
+                assert!(
+                    (numeric - analytic[i]).abs() < 1e-7 * (1.0 + numeric.abs()),
+                    "{hidden:?} {h:?}/{o:?} param {i}: backprop {} vs numeric {numeric}",
+                    analytic[i]
+                );
+            }
+            net.set_params(&p);
+        }
+    }
+
+    #[test]
+    fn sgd_steps_reduce_the_error_at_the_trained_input() {
+        let mut rng = crate::rng::Rng::seed_from_u64(5);
+        let mut net = Mlp::new(&config(vec![8], Activation::Tanh, Activation::Linear), &mut rng);
+        let (x, t) = ([0.5, 0.1, -0.3], [0.7, -0.2]);
+        let before = net.train(&x, &t, 0.1);
+        for _ in 0..50 {
+            net.train(&x, &t, 0.1);
+        }
+        let after = net.train(&x, &t, 0.1);
+        assert!(after < 0.01 * before, "{before} -> {after}");
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_net() {
+        let c = config(vec![4], Activation::Tanh, Activation::Tanh);
+        let a = Mlp::new(&c, &mut crate::rng::Rng::seed_from_u64(9)).params();
+        let b = Mlp::new(&c, &mut crate::rng::Rng::seed_from_u64(9)).params();
+        let d = Mlp::new(&c, &mut crate::rng::Rng::seed_from_u64(10)).params();
+        assert_eq!(a, b);
+        assert_ne!(a, d);
+        let limit = (6.0f64 / 7.0).sqrt();
+        assert!(a.iter().all(|w| w.abs() <= limit));
+    }
+
+    #[test]
+    fn a_clone_learns_independently() {
+        let mut rng = crate::rng::Rng::seed_from_u64(1);
+        let mut net = Mlp::new(&config(vec![4], Activation::Tanh, Activation::Linear), &mut rng);
+        let copy = net.box_clone();
+        net.train(&[1.0, 0.0, 0.0], &[1.0, 1.0], 0.5);
+        assert_ne!(net.params(), copy.params());
+    }
+}

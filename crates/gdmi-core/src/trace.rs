@@ -1,0 +1,89 @@
+//! What a run reports about each plant call: observers see every call as it happens.
+
+use serde::Serialize;
+
+/// Where the executed action came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CallKind {
+    /// The learner's proposal for the goal (projected).
+    Proposed,
+    /// A* — the proposal perturbed because the learner was stuck (A ≈ A′ while G′ ≠ G).
+    Perturbed,
+    /// A larger perturbation after `patience` calls without a better error.
+    Jolt,
+    /// A call made to learn about the plant rather than to reach this goal (training
+    /// samples of the baselines, finite-difference probes).
+    Probe,
+}
+
+impl CallKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CallKind::Proposed => "proposed",
+            CallKind::Perturbed => "perturbed",
+            CallKind::Jolt => "jolt",
+            CallKind::Probe => "probe",
+        }
+    }
+}
+
+/// One plant call, as the observer sees it. Slices are in physical units.
+#[derive(Debug, Clone, Copy)]
+pub struct CallRecord<'a> {
+    /// 1-based count of plant calls for this goal, this one included.
+    pub call: usize,
+    pub kind: CallKind,
+    pub goal: &'a [f64],
+    pub action: &'a [f64],
+    /// The outcome G′; `None` when the call failed.
+    pub outcome: Option<&'a [f64]>,
+    /// Distance from the outcome to the goal (NaN when the call failed).
+    pub error: f64,
+}
+
+/// Sees a run as it goes (argmin's observer idea): traces, progress bars and plots are
+/// observers, so the loop itself never prints.
+pub trait Observer {
+    fn on_call(&mut self, _record: &CallRecord<'_>) {}
+}
+
+/// Observes nothing.
+pub struct NoObserver;
+impl Observer for NoObserver {}
+
+/// An owned copy of one call, kept by [`Trace`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TraceRow {
+    pub call: usize,
+    pub kind: CallKind,
+    pub goal: Vec<f64>,
+    pub action: Vec<f64>,
+    pub outcome: Option<Vec<f64>>,
+    pub error: f64,
+}
+
+/// Keeps every call of a run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Trace {
+    pub rows: Vec<TraceRow>,
+}
+
+impl Observer for Trace {
+    fn on_call(&mut self, r: &CallRecord<'_>) {
+        self.rows.push(TraceRow {
+            call: r.call,
+            kind: r.kind,
+            goal: r.goal.to_vec(),
+            action: r.action.to_vec(),
+            outcome: r.outcome.map(<[f64]>::to_vec),
+            error: r.error,
+        });
+    }
+}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn on_call(&mut self, r: &CallRecord<'_>) {
+        (**self).on_call(r)
+    }
+}

@@ -1,0 +1,13 @@
+//! gdmi-spec: a YAML spec becomes a validated, ready [`Spec`] in one place.
+//!
+//! Every error names the file, the line and column, the field, and what was expected
+//! ([`SpecError`]). Nothing downstream re-reads the file or re-checks what is here.
+
+pub mod error;
+mod load;
+mod num;
+mod raw;
+pub mod yaml;
+
+pub use error::SpecError;
+pub use load::{load, load_str, PlantBinding, Spec};

@@ -1,0 +1,564 @@
+//! From the spec as written to a ready problem: every check, in one pass.
+
+use crate::error::{FieldPath, SpecError};
+use crate::num::Num;
+use crate::raw::*;
+use crate::yaml::{self, Locator};
+use gdmi_arm::{ArmConfig, ArmFactory, ArmOutput, RuntimeFreeze};
+use gdmi_core::{
+    Activation, Component, Encoding, GdmiPaper, GoalComponent, GoalSampler, Method, MlpConfig,
+    PaperSettings, Problem, StuckThreshold,
+};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// What the plant of a spec is, beyond the problem's plant factory (for drawing it).
+#[derive(Debug, Clone)]
+pub enum PlantBinding {
+    Arm(ArmConfig),
+}
+
+/// A checked spec, ready to run.
+pub struct Spec {
+    pub path: PathBuf,
+    pub name: String,
+    pub description: String,
+    pub problem: Problem,
+    pub plant: PlantBinding,
+    /// The method named in the spec (`solver.method`).
+    pub method: String,
+    pub paper: PaperSettings,
+    pub max_calls: usize,
+    pub seed: u64,
+    /// The spec's own goals (may be empty when it only declares how to sample them).
+    pub goals: Vec<Vec<f64>>,
+    pub evaluation_goals: usize,
+    pub sampler: GoalSampler,
+}
+
+/// The methods a spec or a command line may name.
+pub const METHODS: [&str; 1] = ["gdmi-paper"];
+
+impl Spec {
+    /// The method called `name`, configured from this spec.
+    pub fn method_named(&self, name: &str) -> Result<Box<dyn Method>, String> {
+        match name {
+            "gdmi-paper" => Ok(Box::new(GdmiPaper {
+                settings: self.paper.clone(),
+            })),
+            other => Err(format!(
+                "unknown method `{other}`, expected one of {}",
+                METHODS.join(", ")
+            )),
+        }
+    }
+
+    /// Parses a goal given on the command line, `v1,v2,...` in the order of `goal:`.
+    pub fn parse_goal(&self, text: &str) -> Result<Vec<f64>, String> {
+        let names: Vec<&str> = self
+            .problem
+            .goal
+            .iter()
+            .map(|g| g.component.name.as_str())
+            .collect();
+        let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
+        match values {
+            Ok(v) if v.len() == names.len() && v.iter().all(|x| x.is_finite()) => Ok(v),
+            _ => Err(format!(
+                "goal `{text}`: expected {} finite numbers separated by commas ({})",
+                names.len(),
+                names.join(",")
+            )),
+        }
+    }
+}
+
+/// Reads and checks the spec at `path`.
+pub fn load(path: &Path) -> Result<Spec, SpecError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+        file: path.to_path_buf(),
+        position: None,
+        field: String::new(),
+        message: format!("cannot read the spec: {e}"),
+    })?;
+    load_str(path, &text)
+}
+
+/// Checks the spec `text`, read from `path` (relative paths inside it resolve against
+/// the spec's folder).
+pub fn load_str(path: &Path, text: &str) -> Result<Spec, SpecError> {
+    let (raw, locator): (RawSpec, Locator) = yaml::read(path, text)?;
+    Checker {
+        file: path,
+        locator: &locator,
+    }
+    .spec(raw)
+}
+
+struct Checker<'a> {
+    file: &'a Path,
+    locator: &'a Locator,
+}
+
+type R<T> = Result<T, SpecError>;
+
+impl Checker<'_> {
+    fn err(&self, at: &FieldPath, message: impl Into<String>) -> SpecError {
+        SpecError {
+            file: self.file.to_path_buf(),
+            position: self.locator.position(at),
+            field: at.to_string(),
+            message: message.into(),
+        }
+    }
+
+    fn finite(&self, at: &FieldPath, v: Num) -> R<f64> {
+        if v.0.is_finite() {
+            Ok(v.0)
+        } else {
+            Err(self.err(at, format!("expected a finite number, found {}", v.0)))
+        }
+    }
+
+    fn positive(&self, at: &FieldPath, v: Num) -> R<f64> {
+        let x = self.finite(at, v)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(at, format!("expected a number greater than 0, found {x}")))
+        }
+    }
+
+    fn non_negative(&self, at: &FieldPath, v: Num) -> R<f64> {
+        let x = self.finite(at, v)?;
+        if x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(at, format!("expected a number of at least 0, found {x}")))
+        }
+    }
+
+    fn range(&self, at: &FieldPath, r: [Num; 2]) -> R<(f64, f64)> {
+        let lo = self.finite(&at.index(0), r[0])?;
+        let hi = self.finite(&at.index(1), r[1])?;
+        if lo < hi {
+            Ok((lo, hi))
+        } else {
+            Err(self.err(at, format!("expected [lo, hi] with lo < hi, found [{lo}, {hi}]")))
+        }
+    }
+
+    fn component(
+        &self,
+        at: &FieldPath,
+        name: &str,
+        unit: &str,
+        range: [Num; 2],
+        encoding: Option<RawEncoding>,
+    ) -> R<Component> {
+        if name.trim().is_empty() {
+            return Err(self.err(&at.key("name"), "expected a non-empty name"));
+        }
+        let (lo, hi) = self.range(&at.key("range"), range)?;
+        let encoding = match encoding.unwrap_or(RawEncoding::Linear) {
+            RawEncoding::Linear => Encoding::Linear,
+            RawEncoding::Angle => Encoding::Angle,
+            RawEncoding::Sincos => Encoding::Sincos,
+            RawEncoding::Log => Encoding::Log,
+        };
+        if encoding == Encoding::Log && lo <= 0.0 {
+            return Err(self.err(
+                &at.key("range"),
+                format!("a log encoding needs a range above 0, found lower end {lo}"),
+            ));
+        }
+        Ok(Component {
+            name: name.to_string(),
+            unit: unit.to_string(),
+            lo,
+            hi,
+            encoding,
+        })
+    }
+
+    fn unique(&self, at: &FieldPath, names: &[&str]) -> R<()> {
+        for (i, n) in names.iter().enumerate() {
+            if names[..i].contains(n) {
+                return Err(self.err(
+                    &at.index(i).key("name"),
+                    format!("the name `{n}` is used twice; component names must be unique"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn spec(&self, raw: RawSpec) -> R<Spec> {
+        let root = FieldPath::root();
+        // Actions.
+        let at = root.key("actions");
+        if raw.actions.is_empty() {
+            return Err(self.err(&at, "expected at least one action component"));
+        }
+        let actions = raw
+            .actions
+            .iter()
+            .enumerate()
+            .map(|(i, c)| self.component(&at.index(i), &c.name, &c.unit, c.range, c.encoding))
+            .collect::<R<Vec<_>>>()?;
+        let action_names: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
+        self.unique(&at, &action_names)?;
+
+        // Goal components.
+        let at = root.key("goal");
+        if raw.goal.is_empty() {
+            return Err(self.err(&at, "expected at least one goal component"));
+        }
+        let mut goal = Vec::with_capacity(raw.goal.len());
+        for (i, g) in raw.goal.iter().enumerate() {
+            let c = self.component(&at.index(i), &g.name, &g.unit, g.range, g.encoding)?;
+            let tolerance = self.positive(&at.index(i).key("tolerance"), g.tolerance)?;
+            goal.push(GoalComponent {
+                component: c,
+                tolerance,
+            });
+        }
+        let goal_names: Vec<&str> = goal.iter().map(|g| g.component.name.as_str()).collect();
+        self.unique(&at, &goal_names)?;
+
+        // The plant, checked against the components.
+        let (binding, factory, state_dim) = match raw.plant.kind {
+            PlantKind::Arm => self.arm(&raw.plant, &actions, &goal_names)?,
+        };
+
+        let learner = self.learner(&raw.learner)?;
+        let (method, paper, max_calls, seed) = self.solver(&raw.solver)?;
+        let problem = Problem::new(
+            factory,
+            actions,
+            goal,
+            learner,
+            raw.learner.state_input.unwrap_or(false),
+            state_dim,
+        );
+        let goals = self.goals(&raw.goals, &problem)?;
+        let (evaluation_goals, sampler) = self.evaluation(&raw.evaluation, &binding, &problem)?;
+        Ok(Spec {
+            path: self.file.to_path_buf(),
+            name: raw.name.unwrap_or_else(|| {
+                self.file
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            }),
+            description: raw.description.unwrap_or_default(),
+            problem,
+            plant: binding,
+            method,
+            paper,
+            max_calls,
+            seed,
+            goals,
+            evaluation_goals,
+            sampler,
+        })
+    }
+
+    fn arm(
+        &self,
+        plant: &RawPlant,
+        actions: &[Component],
+        goal_names: &[&str],
+    ) -> R<(PlantBinding, Arc<dyn gdmi_core::PlantFactory>, usize)> {
+        let at = FieldPath::root().key("plant");
+        let links_at = at.key("links");
+        let Some(raw_links) = &plant.links else {
+            return Err(self.err(&at, "an arm needs `links`: the link lengths, base first"));
+        };
+        if raw_links.is_empty() {
+            return Err(self.err(&links_at, "expected at least one link length"));
+        }
+        let links = raw_links
+            .iter()
+            .enumerate()
+            .map(|(i, &l)| self.positive(&links_at.index(i), l))
+            .collect::<R<Vec<_>>>()?;
+        if actions.len() != links.len() {
+            return Err(self.err(
+                &FieldPath::root().key("actions"),
+                format!(
+                    "the arm has {} links, so it takes {} joint angles; found {} action components",
+                    links.len(),
+                    links.len(),
+                    actions.len()
+                ),
+            ));
+        }
+        let mut config = ArmConfig::planar(links);
+        config.limits = actions.iter().map(|c| (c.lo, c.hi)).collect();
+        if let Some(base) = plant.base {
+            let b = at.key("base");
+            config.base = [self.finite(&b.index(0), base[0])?, self.finite(&b.index(1), base[1])?];
+        }
+        let joint = |name: &str, at: &FieldPath| -> R<usize> {
+            actions.iter().position(|c| c.name == name).ok_or_else(|| {
+                self.err(
+                    at,
+                    format!(
+                        "no action component is called `{name}`; expected one of {}",
+                        actions.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                    ),
+                )
+            })
+        };
+        if let Some(frozen) = &plant.frozen {
+            for (name, &angle) in frozen {
+                let f = at.key("frozen").key(name);
+                let i = joint(name, &f)?;
+                config.frozen[i] = Some(self.finite(&f, angle)?);
+            }
+        }
+        if let Some(freeze) = &plant.freeze {
+            let f = at.key("freeze");
+            let i = joint(&freeze.joint, &f.key("joint"))?;
+            if freeze.after_calls == 0 {
+                return Err(self.err(&f.key("after_calls"), "expected a number of plant calls of at least 1"));
+            }
+            config.runtime_freeze = Some(RuntimeFreeze {
+                joint: i,
+                after_calls: freeze.after_calls,
+            });
+        }
+        let g = FieldPath::root().key("goal");
+        config.outputs = goal_names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                ArmOutput::from_name(n).ok_or_else(|| {
+                    self.err(
+                        &g.index(i).key("name"),
+                        format!(
+                            "an arm has no outcome `{n}`; expected one of {}",
+                            ArmOutput::NAMES.join(", ")
+                        ),
+                    )
+                })
+            })
+            .collect::<R<Vec<_>>>()?;
+        let state_dim = config.links.len();
+        Ok((
+            PlantBinding::Arm(config.clone()),
+            Arc::new(ArmFactory { config }),
+            state_dim,
+        ))
+    }
+
+    fn learner(&self, raw: &RawLearner) -> R<MlpConfig> {
+        let at = FieldPath::root().key("learner");
+        match raw.kind.unwrap_or(LearnerKind::Mlp) {
+            LearnerKind::Mlp => {}
+        }
+        let hidden = raw.hidden.clone().unwrap_or_else(|| vec![30]);
+        if let Some(i) = hidden.iter().position(|&h| h == 0) {
+            return Err(self.err(&at.key("hidden").index(i), "expected a layer size of at least 1"));
+        }
+        let act = |a: Option<RawActivation>, default| match a {
+            None => default,
+            Some(RawActivation::Tanh) => Activation::Tanh,
+            Some(RawActivation::Sigmoid) => Activation::Sigmoid,
+            Some(RawActivation::Linear) => Activation::Linear,
+        };
+        let init_scale = match raw.init_scale {
+            Some(v) => self.positive(&at.key("init_scale"), v)?,
+            None => 1.0,
+        };
+        Ok(MlpConfig {
+            inputs: 0,
+            outputs: 0,
+            hidden,
+            hidden_activation: act(raw.activation, Activation::Tanh),
+            output_activation: act(raw.output, Activation::Linear),
+            init_scale,
+        })
+    }
+
+    fn solver(&self, raw: &RawSolver) -> R<(String, PaperSettings, usize, u64)> {
+        let at = FieldPath::root().key("solver");
+        let method = raw.method.clone().unwrap_or_else(|| "gdmi-paper".to_string());
+        if !METHODS.contains(&method.as_str()) {
+            return Err(self.err(
+                &at.key("method"),
+                format!("unknown method `{method}`, expected one of {}", METHODS.join(", ")),
+            ));
+        }
+        let mut s = PaperSettings::default();
+        if let Some(v) = raw.learning_rate {
+            s.learning_rate = self.positive(&at.key("learning_rate"), v)?;
+        }
+        if let Some(st) = &raw.stuck {
+            s.stuck = StuckThreshold {
+                absolute: self.non_negative(&at.key("stuck").key("absolute"), st.absolute)?,
+                relative: self.non_negative(&at.key("stuck").key("relative"), st.relative)?,
+            };
+        }
+        if let Some(v) = raw.perturbation {
+            s.perturbation = self.positive(&at.key("perturbation"), v)?;
+        }
+        if let Some(v) = raw.patience {
+            s.patience = v;
+        }
+        if let Some(v) = raw.jolt {
+            s.jolt = self.positive(&at.key("jolt"), v)?;
+        }
+        let max_calls = raw.max_calls.unwrap_or(2000);
+        if max_calls == 0 {
+            return Err(self.err(&at.key("max_calls"), "expected a plant-call cap of at least 1"));
+        }
+        Ok((method, s, max_calls, raw.seed.unwrap_or(1)))
+    }
+
+    fn goals(
+        &self,
+        raw: &Option<Vec<std::collections::BTreeMap<String, Num>>>,
+        problem: &Problem,
+    ) -> R<Vec<Vec<f64>>> {
+        let at = FieldPath::root().key("goals");
+        let Some(list) = raw else { return Ok(vec![]) };
+        if list.is_empty() {
+            return Err(self.err(&at, "the goal list is empty; give at least one goal, or leave `goals` out"));
+        }
+        let names: Vec<&str> = problem.goal.iter().map(|g| g.component.name.as_str()).collect();
+        list.iter()
+            .enumerate()
+            .map(|(i, g)| {
+                let gi = at.index(i);
+                if let Some(extra) = g.keys().find(|k| !names.contains(&k.as_str())) {
+                    return Err(self.err(
+                        &gi.key(extra),
+                        format!("`{extra}` is not a goal component; expected {}", names.join(", ")),
+                    ));
+                }
+                names
+                    .iter()
+                    .map(|n| match g.get(*n) {
+                        Some(&v) => self.finite(&gi.key(n), v),
+                        None => Err(self.err(&gi, format!("missing goal component `{n}`"))),
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn evaluation(
+        &self,
+        raw: &RawEvaluation,
+        binding: &PlantBinding,
+        problem: &Problem,
+    ) -> R<(usize, GoalSampler)> {
+        let at = FieldPath::root().key("evaluation");
+        let n = raw.goals.unwrap_or(100);
+        if n == 0 {
+            return Err(self.err(&at.key("goals"), "expected at least 1 evaluation goal"));
+        }
+        let Some(sample) = &raw.sample else {
+            return Ok((n, GoalSampler::Actions));
+        };
+        let at = at.key("sample");
+        let sampler = match sample.kind {
+            SampleKind::Actions => GoalSampler::Actions,
+            SampleKind::Box => GoalSampler::Box,
+            SampleKind::Disk => {
+                if problem.goal_dim() != 2 {
+                    return Err(self.err(
+                        &at.key("kind"),
+                        format!("a disk needs a 2-D goal, but the goal has {} components", problem.goal_dim()),
+                    ));
+                }
+                let PlantBinding::Arm(arm) = binding;
+                let center = match sample.center {
+                    Some(c) => [
+                        self.finite(&at.key("center").index(0), c[0])?,
+                        self.finite(&at.key("center").index(1), c[1])?,
+                    ],
+                    None => arm.base,
+                };
+                let (r_min, r_max) = match sample.radius {
+                    Some(r) => {
+                        let (lo, hi) = self.range(&at.key("radius"), r)?;
+                        if lo < 0.0 {
+                            return Err(self.err(&at.key("radius").index(0), "expected a radius of at least 0"));
+                        }
+                        (lo, hi)
+                    }
+                    None => (arm.inner_radius(), arm.reach()),
+                };
+                GoalSampler::Disk {
+                    center,
+                    r_min,
+                    r_max,
+                }
+            }
+        };
+        Ok((n, sampler))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ARM2: &str = "plant: {kind: arm, links: [1.0, 0.5]}\nactions:\n  - {name: q1, unit: rad, range: [-pi, pi]}\n  - {name: q2, unit: rad, range: [-pi, pi]}\ngoal:\n  - {name: x, unit: m, range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01}\n";
+
+    fn bad(text: &str) -> SpecError {
+        match load_str(Path::new("bad.yaml"), text) {
+            Ok(_) => panic!("accepted:\n{text}"),
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn a_minimal_spec_gets_the_defaults() {
+        let spec = load_str(Path::new("dir/arm2.yaml"), ARM2).unwrap();
+        assert_eq!(spec.name, "arm2");
+        assert_eq!(spec.problem.learner.hidden, vec![30]);
+        assert_eq!(spec.problem.learner.inputs, 2);
+        assert_eq!(spec.problem.learner.outputs, 2);
+        assert_eq!(spec.method, "gdmi-paper");
+        assert_eq!(spec.paper, PaperSettings::default());
+        assert!(spec.goals.is_empty());
+        assert_eq!(spec.sampler, GoalSampler::Actions);
+        assert!((spec.problem.actions.components()[0].lo + std::f64::consts::PI).abs() < 1e-15);
+    }
+
+    #[test]
+    fn semantic_errors_point_at_the_field() {
+        let e = bad(&ARM2.replace("range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y", "range: [1.5, -1.5], tolerance: 0.01}\n  - {name: y"));
+        assert_eq!(e.field, "goal[0].range");
+        assert_eq!(e.position, Some((6, 31)));
+        assert!(e.message.contains("lo < hi"), "{e}");
+        let e = bad(&ARM2.replace("links: [1.0, 0.5]", "links: [1.0, 0.5, 0.2]"));
+        assert_eq!(e.field, "actions");
+        assert!(e.message.contains("3 links"), "{e}");
+        let e = bad(&ARM2.replace("name: y", "name: z"));
+        assert_eq!(e.field, "goal[1].name");
+        assert!(e.message.contains("expected one of x, y, orientation"), "{e}");
+    }
+
+    #[test]
+    fn goals_are_read_by_component_name() {
+        let spec = load_str(Path::new("a.yaml"), &format!("{ARM2}goals:\n  - {{y: 0.5, x: 1.0}}\n")).unwrap();
+        assert_eq!(spec.goals, vec![vec![1.0, 0.5]]);
+        let e = bad(&format!("{ARM2}goals:\n  - {{x: 1.0}}\n"));
+        assert!(e.message.contains("missing goal component `y`"), "{e}");
+        assert_eq!(e.position, Some((9, 5)));
+    }
+
+    #[test]
+    fn command_line_goals_are_checked() {
+        let spec = load_str(Path::new("a.yaml"), ARM2).unwrap();
+        assert_eq!(spec.parse_goal("1, -0.5"), Ok(vec![1.0, -0.5]));
+        assert!(spec.parse_goal("1").is_err());
+        assert!(spec.parse_goal("1,nan").is_err());
+        assert!(spec.parse_goal("a,b").is_err());
+    }
+}

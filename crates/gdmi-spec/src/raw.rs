@@ -1,0 +1,153 @@
+//! The spec as written: serde structs that mirror the YAML, every one closed to unknown
+//! fields. Nothing here is checked beyond types; `load` checks the rest.
+//!
+//! Tagged enums are avoided on purpose: serde buffers their contents and loses the line
+//! and column of errors inside them, so `kind` is a plain field beside the others.
+
+use crate::num::Num;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpec {
+    pub name: Option<String>,
+    pub description: Option<String>,
+    pub plant: RawPlant,
+    pub actions: Vec<RawComponent>,
+    pub goal: Vec<RawGoalComponent>,
+    #[serde(default)]
+    pub learner: RawLearner,
+    #[serde(default)]
+    pub solver: RawSolver,
+    pub goals: Option<Vec<BTreeMap<String, Num>>>,
+    #[serde(default)]
+    pub evaluation: RawEvaluation,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlantKind {
+    Arm,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPlant {
+    pub kind: PlantKind,
+    /// arm: link lengths, base first.
+    pub links: Option<Vec<Num>>,
+    /// arm: position of the base.
+    pub base: Option<[Num; 2]>,
+    /// arm: joints frozen from the start, by action name.
+    pub frozen: Option<BTreeMap<String, Num>>,
+    /// arm: a joint that freezes during a run.
+    pub freeze: Option<RawFreeze>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFreeze {
+    pub joint: String,
+    pub after_calls: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawEncoding {
+    Linear,
+    Angle,
+    Sincos,
+    Log,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawComponent {
+    pub name: String,
+    #[serde(default)]
+    pub unit: String,
+    pub range: [Num; 2],
+    pub encoding: Option<RawEncoding>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGoalComponent {
+    pub name: String,
+    #[serde(default)]
+    pub unit: String,
+    pub range: [Num; 2],
+    pub encoding: Option<RawEncoding>,
+    pub tolerance: Num,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawActivation {
+    Tanh,
+    Sigmoid,
+    Linear,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LearnerKind {
+    Mlp,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLearner {
+    pub kind: Option<LearnerKind>,
+    pub hidden: Option<Vec<usize>>,
+    pub activation: Option<RawActivation>,
+    pub output: Option<RawActivation>,
+    pub init_scale: Option<Num>,
+    pub state_input: Option<bool>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSolver {
+    pub method: Option<String>,
+    pub max_calls: Option<usize>,
+    pub seed: Option<u64>,
+    pub learning_rate: Option<Num>,
+    pub stuck: Option<RawStuck>,
+    pub perturbation: Option<Num>,
+    pub patience: Option<usize>,
+    pub jolt: Option<Num>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawStuck {
+    pub absolute: Num,
+    pub relative: Num,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SampleKind {
+    Actions,
+    Disk,
+    Box,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawEvaluation {
+    pub goals: Option<usize>,
+    pub sample: Option<RawSample>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSample {
+    pub kind: SampleKind,
+    /// disk: the centre (default: the arm's base, or the origin).
+    pub center: Option<[Num; 2]>,
+    /// disk: inner and outer radius (default: the arm's workspace).
+    pub radius: Option<[Num; 2]>,
+}

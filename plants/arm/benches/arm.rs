@@ -1,0 +1,91 @@
+//! One arm execution, and one `gdmi-paper` iteration on arm3 at 30 hidden units.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use gdmi_arm::{Arm, ArmConfig, ArmFactory};
+use gdmi_core::gdmi_paper::PaperRun;
+use gdmi_core::{
+    Activation, Component, Encoding, GoalComponent, MlpConfig, NoObserver, PaperSettings, Plant,
+    Problem, SolveContext,
+};
+use rand::Rng;
+use std::f64::consts::PI;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+fn arm3_problem() -> Problem {
+    let config = ArmConfig::planar(vec![1.0, 0.8, 0.6]);
+    let actions = (1..=3)
+        .map(|i| Component {
+            encoding: Encoding::Linear,
+            ..Component::linear(&format!("q{i}"), "rad", -PI, PI)
+        })
+        .collect();
+    let goal = ["x", "y"]
+        .iter()
+        .map(|n| GoalComponent {
+            component: Component::linear(n, "m", -2.4, 2.4),
+            tolerance: 0.024,
+        })
+        .collect();
+    let learner = MlpConfig {
+        inputs: 0,
+        outputs: 0,
+        hidden: vec![30],
+        hidden_activation: Activation::Tanh,
+        output_activation: Activation::Tanh,
+        init_scale: 1.0,
+    };
+    Problem::new(Arc::new(ArmFactory { config }), actions, goal, learner, false, 3)
+}
+
+fn arm_execute(c: &mut Criterion) {
+    let mut arm = Arm::new(ArmConfig::planar(vec![1.0, 0.8, 0.6]));
+    let mut out = [0.0; 2];
+    let action = [0.3, -1.2, 2.0];
+    c.bench_function("arm3_execute", |b| {
+        b.iter(|| arm.execute(black_box(&action), &mut out))
+    });
+}
+
+fn paper_iteration(c: &mut Criterion) {
+    let problem = arm3_problem();
+    let settings = PaperSettings::default();
+    let mut plant = problem.plant.build().expect("arm");
+    let mut projector = problem.projector.clone();
+    let mut rng = gdmi_core::rng::stream(1, 0);
+    let mut goal_rng = gdmi_core::rng::stream(2, 0);
+    c.bench_function("gdmi_paper_iteration_arm3_h30", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut done = 0;
+            while done < iters {
+                let r = goal_rng.gen_range(0.3..2.3);
+                let phi = goal_rng.gen_range(-PI..PI);
+                let goal = [r * phi.cos(), r * phi.sin()];
+                let mut net = gdmi_core::evaluate::fresh_net(&problem, &mut rng);
+                let mut ctx = SolveContext {
+                    problem: &problem,
+                    plant: plant.as_mut(),
+                    net: net.as_mut(),
+                    projector: &mut projector,
+                    rng: &mut rng,
+                    observer: &mut NoObserver,
+                    max_calls: usize::MAX,
+                };
+                let mut run = PaperRun::new(&mut ctx, &goal);
+                let start = Instant::now();
+                while done < iters {
+                    done += 1;
+                    if run.step(&settings, &mut ctx).is_some() {
+                        break;
+                    }
+                }
+                elapsed += start.elapsed();
+            }
+            elapsed
+        })
+    });
+}
+
+criterion_group!(benches, arm_execute, paper_iteration);
+criterion_main!(benches);
