@@ -132,8 +132,10 @@ mod tests {
                 c.encode(x, &mut u);
                 let back = c.decode(&u[..c.encoding.width()]);
                 let same = (back - x).abs() < 1e-9
-                    || (c.encoding == Encoding::Angle && ((back - x).abs() - 2.0 * PI).abs() < 1e-9)
-                    || (c.encoding == Encoding::Sincos && ((back - x).abs() - 2.0 * PI).abs() < 1e-9);
+                    || (c.encoding == Encoding::Angle
+                        && ((back - x).abs() - 2.0 * PI).abs() < 1e-9)
+                    || (c.encoding == Encoding::Sincos
+                        && ((back - x).abs() - 2.0 * PI).abs() < 1e-9);
                 assert!(same, "{:?}: {x} came back as {back}", c.encoding);
             }
         }

@@ -20,16 +20,17 @@ pub fn fresh_net(problem: &Problem, rng: &mut Rng) -> Box<dyn InverseModel> {
 
 /// Solves `goals` in order on one plant. With `keep_weights` one learner walks all the
 /// goals (the seed's A→B→A setting); otherwise each goal starts from a fresh learner.
-/// `observer(i)` gives the observer for goal `i`.
-pub fn solve_sequence<'o>(
+/// `observers[i]` sees the calls of goal `i` (one observer per goal).
+pub fn solve_sequence<O: Observer>(
     problem: &Problem,
     method: &dyn Method,
     goals: &[Vec<f64>],
     seed: u64,
     max_calls: usize,
     keep_weights: bool,
-    observer: &mut dyn FnMut(usize) -> Box<dyn Observer + 'o>,
+    observers: &mut [O],
 ) -> Vec<GoalResult> {
+    assert_eq!(observers.len(), goals.len(), "one observer per goal");
     let mut plant = match problem.plant.build() {
         Ok(p) => p,
         Err(e) => return goals.iter().map(|g| unbuilt(g, &e.to_string())).collect(),
@@ -43,14 +44,13 @@ pub fn solve_sequence<'o>(
             rng = stream(seed, i as u64);
             net = fresh_net(problem, &mut rng);
         }
-        let mut obs = observer(i);
         let mut ctx = SolveContext {
             problem,
             plant: plant.as_mut(),
             net: net.as_mut(),
             projector: &mut projector,
             rng: &mut rng,
-            observer: obs.as_mut(),
+            observer: &mut observers[i],
             max_calls,
         };
         results.push(method.solve(&mut ctx, goal));
@@ -76,7 +76,16 @@ pub fn evaluate(
             || (problem.plant.build(), problem.projector.clone()),
             |(plant, projector), (i, goal)| {
                 let result = match plant {
-                    Ok(plant) => solve_fresh(problem, method, plant.as_mut(), projector, goal, seed, i, max_calls),
+                    Ok(plant) => solve_fresh(
+                        problem,
+                        method,
+                        plant.as_mut(),
+                        projector,
+                        goal,
+                        seed,
+                        i,
+                        max_calls,
+                    ),
                     Err(e) => unbuilt(goal, &e.to_string()),
                 };
                 done();

@@ -190,8 +190,15 @@ impl<'p> PaperRun<'p> {
         }
 
         // Second pass: what the net would do for the outcome it actually reached.
-        problem.goal_codec.encode(&self.outcome, &mut self.outcome_code);
-        fill_input(&mut self.input, &self.outcome_code, ctx.plant, problem.state_input);
+        problem
+            .goal_codec
+            .encode(&self.outcome, &mut self.outcome_code);
+        fill_input(
+            &mut self.input,
+            &self.outcome_code,
+            ctx.plant,
+            problem.state_input,
+        );
         ctx.net.predict(&self.input, &mut self.second_pass);
         problem.actions.encode(&self.action, &mut self.action_code);
         let disagreement = distance(&self.action_code, &self.second_pass);
@@ -205,7 +212,8 @@ impl<'p> PaperRun<'p> {
             return None;
         }
         // A would have been right had the goal been G′.
-        ctx.net.train_last(&self.action_code, settings.learning_rate);
+        ctx.net
+            .train_last(&self.action_code, settings.learning_rate);
         if settings.patience > 0 && self.calls - self.best_call >= settings.patience {
             self.jolts += 1;
             self.best_call = self.calls;
@@ -232,7 +240,12 @@ impl<'p> PaperRun<'p> {
 
     /// A = project(net(G, S)), optionally jolted by noise of the given size.
     fn propose(&mut self, ctx: &mut SolveContext<'_>, jolt: Option<f64>) {
-        fill_input(&mut self.input, &self.goal_code, ctx.plant, self.problem.state_input);
+        fill_input(
+            &mut self.input,
+            &self.goal_code,
+            ctx.plant,
+            self.problem.state_input,
+        );
         let mut code = std::mem::take(&mut self.action_code);
         ctx.net.predict(&self.input, &mut code);
         match jolt {

@@ -175,7 +175,9 @@ impl InverseModel for Mlp {
     fn train_last(&mut self, target: &[f64], learning_rate: f64) -> f64 {
         let sq = self.backward(target);
         for (k, layer) in self.layers.iter_mut().enumerate() {
-            layer.w.ger(-learning_rate, &self.deltas[k], &self.acts[k], 1.0);
+            layer
+                .w
+                .ger(-learning_rate, &self.deltas[k], &self.acts[k], 1.0);
             layer.b.axpy(-learning_rate, &self.deltas[k], 1.0);
         }
         sq
@@ -281,7 +283,10 @@ mod tests {
     #[test]
     fn sgd_steps_reduce_the_error_at_the_trained_input() {
         let mut rng = crate::rng::Rng::seed_from_u64(5);
-        let mut net = Mlp::new(&config(vec![8], Activation::Tanh, Activation::Linear), &mut rng);
+        let mut net = Mlp::new(
+            &config(vec![8], Activation::Tanh, Activation::Linear),
+            &mut rng,
+        );
         let (x, t) = ([0.5, 0.1, -0.3], [0.7, -0.2]);
         let before = net.train(&x, &t, 0.1);
         for _ in 0..50 {
@@ -306,7 +311,10 @@ mod tests {
     #[test]
     fn a_clone_learns_independently() {
         let mut rng = crate::rng::Rng::seed_from_u64(1);
-        let mut net = Mlp::new(&config(vec![4], Activation::Tanh, Activation::Linear), &mut rng);
+        let mut net = Mlp::new(
+            &config(vec![4], Activation::Tanh, Activation::Linear),
+            &mut rng,
+        );
         let copy = net.box_clone();
         net.train(&[1.0, 0.0, 0.0], &[1.0, 1.0], 0.5);
         assert_ne!(net.params(), copy.params());

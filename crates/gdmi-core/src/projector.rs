@@ -18,7 +18,11 @@ impl Projector {
     /// Replaces `action` by the nearest feasible point (Euclidean, in physical units).
     pub fn project(&mut self, action: &mut [f64]) {
         for ((a, &lo), &hi) in action.iter_mut().zip(&self.lo).zip(&self.hi) {
-            *a = if a.is_nan() { 0.5 * (lo + hi) } else { a.clamp(lo, hi) };
+            *a = if a.is_nan() {
+                0.5 * (lo + hi)
+            } else {
+                a.clamp(lo, hi)
+            };
         }
     }
 

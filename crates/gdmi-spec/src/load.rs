@@ -61,7 +61,8 @@ impl Spec {
             .iter()
             .map(|g| g.component.name.as_str())
             .collect();
-        let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
+        let values: Result<Vec<f64>, _> =
+            text.split(',').map(|v| v.trim().parse::<f64>()).collect();
         match values {
             Ok(v) if v.len() == names.len() && v.iter().all(|x| x.is_finite()) => Ok(v),
             _ => Err(format!(
@@ -144,7 +145,10 @@ impl Checker<'_> {
         if lo < hi {
             Ok((lo, hi))
         } else {
-            Err(self.err(at, format!("expected [lo, hi] with lo < hi, found [{lo}, {hi}]")))
+            Err(self.err(
+                at,
+                format!("expected [lo, hi] with lo < hi, found [{lo}, {hi}]"),
+            ))
         }
     }
 
@@ -298,7 +302,10 @@ impl Checker<'_> {
         config.limits = actions.iter().map(|c| (c.lo, c.hi)).collect();
         if let Some(base) = plant.base {
             let b = at.key("base");
-            config.base = [self.finite(&b.index(0), base[0])?, self.finite(&b.index(1), base[1])?];
+            config.base = [
+                self.finite(&b.index(0), base[0])?,
+                self.finite(&b.index(1), base[1])?,
+            ];
         }
         let joint = |name: &str, at: &FieldPath| -> R<usize> {
             actions.iter().position(|c| c.name == name).ok_or_else(|| {
@@ -306,7 +313,11 @@ impl Checker<'_> {
                     at,
                     format!(
                         "no action component is called `{name}`; expected one of {}",
-                        actions.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                        actions
+                            .iter()
+                            .map(|c| c.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ),
                 )
             })
@@ -322,7 +333,10 @@ impl Checker<'_> {
             let f = at.key("freeze");
             let i = joint(&freeze.joint, &f.key("joint"))?;
             if freeze.after_calls == 0 {
-                return Err(self.err(&f.key("after_calls"), "expected a number of plant calls of at least 1"));
+                return Err(self.err(
+                    &f.key("after_calls"),
+                    "expected a number of plant calls of at least 1",
+                ));
             }
             config.runtime_freeze = Some(RuntimeFreeze {
                 joint: i,
@@ -360,7 +374,10 @@ impl Checker<'_> {
         }
         let hidden = raw.hidden.clone().unwrap_or_else(|| vec![30]);
         if let Some(i) = hidden.iter().position(|&h| h == 0) {
-            return Err(self.err(&at.key("hidden").index(i), "expected a layer size of at least 1"));
+            return Err(self.err(
+                &at.key("hidden").index(i),
+                "expected a layer size of at least 1",
+            ));
         }
         let act = |a: Option<RawActivation>, default| match a {
             None => default,
@@ -384,11 +401,17 @@ impl Checker<'_> {
 
     fn solver(&self, raw: &RawSolver) -> R<(String, PaperSettings, usize, u64)> {
         let at = FieldPath::root().key("solver");
-        let method = raw.method.clone().unwrap_or_else(|| "gdmi-paper".to_string());
+        let method = raw
+            .method
+            .clone()
+            .unwrap_or_else(|| "gdmi-paper".to_string());
         if !METHODS.contains(&method.as_str()) {
             return Err(self.err(
                 &at.key("method"),
-                format!("unknown method `{method}`, expected one of {}", METHODS.join(", ")),
+                format!(
+                    "unknown method `{method}`, expected one of {}",
+                    METHODS.join(", ")
+                ),
             ));
         }
         let mut s = PaperSettings::default();
@@ -412,7 +435,10 @@ impl Checker<'_> {
         }
         let max_calls = raw.max_calls.unwrap_or(2000);
         if max_calls == 0 {
-            return Err(self.err(&at.key("max_calls"), "expected a plant-call cap of at least 1"));
+            return Err(self.err(
+                &at.key("max_calls"),
+                "expected a plant-call cap of at least 1",
+            ));
         }
         Ok((method, s, max_calls, raw.seed.unwrap_or(1)))
     }
@@ -425,9 +451,16 @@ impl Checker<'_> {
         let at = FieldPath::root().key("goals");
         let Some(list) = raw else { return Ok(vec![]) };
         if list.is_empty() {
-            return Err(self.err(&at, "the goal list is empty; give at least one goal, or leave `goals` out"));
+            return Err(self.err(
+                &at,
+                "the goal list is empty; give at least one goal, or leave `goals` out",
+            ));
         }
-        let names: Vec<&str> = problem.goal.iter().map(|g| g.component.name.as_str()).collect();
+        let names: Vec<&str> = problem
+            .goal
+            .iter()
+            .map(|g| g.component.name.as_str())
+            .collect();
         list.iter()
             .enumerate()
             .map(|(i, g)| {
@@ -435,7 +468,10 @@ impl Checker<'_> {
                 if let Some(extra) = g.keys().find(|k| !names.contains(&k.as_str())) {
                     return Err(self.err(
                         &gi.key(extra),
-                        format!("`{extra}` is not a goal component; expected {}", names.join(", ")),
+                        format!(
+                            "`{extra}` is not a goal component; expected {}",
+                            names.join(", ")
+                        ),
                     ));
                 }
                 names
@@ -471,7 +507,10 @@ impl Checker<'_> {
                 if problem.goal_dim() != 2 {
                     return Err(self.err(
                         &at.key("kind"),
-                        format!("a disk needs a 2-D goal, but the goal has {} components", problem.goal_dim()),
+                        format!(
+                            "a disk needs a 2-D goal, but the goal has {} components",
+                            problem.goal_dim()
+                        ),
                     ));
                 }
                 let PlantBinding::Arm(arm) = binding;
@@ -486,7 +525,10 @@ impl Checker<'_> {
                     Some(r) => {
                         let (lo, hi) = self.range(&at.key("radius"), r)?;
                         if lo < 0.0 {
-                            return Err(self.err(&at.key("radius").index(0), "expected a radius of at least 0"));
+                            return Err(self.err(
+                                &at.key("radius").index(0),
+                                "expected a radius of at least 0",
+                            ));
                         }
                         (lo, hi)
                     }
@@ -532,7 +574,10 @@ mod tests {
 
     #[test]
     fn semantic_errors_point_at_the_field() {
-        let e = bad(&ARM2.replace("range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y", "range: [1.5, -1.5], tolerance: 0.01}\n  - {name: y"));
+        let e = bad(&ARM2.replace(
+            "range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y",
+            "range: [1.5, -1.5], tolerance: 0.01}\n  - {name: y",
+        ));
         assert_eq!(e.field, "goal[0].range");
         assert_eq!(e.position, Some((6, 31)));
         assert!(e.message.contains("lo < hi"), "{e}");
@@ -541,12 +586,19 @@ mod tests {
         assert!(e.message.contains("3 links"), "{e}");
         let e = bad(&ARM2.replace("name: y", "name: z"));
         assert_eq!(e.field, "goal[1].name");
-        assert!(e.message.contains("expected one of x, y, orientation"), "{e}");
+        assert!(
+            e.message.contains("expected one of x, y, orientation"),
+            "{e}"
+        );
     }
 
     #[test]
     fn goals_are_read_by_component_name() {
-        let spec = load_str(Path::new("a.yaml"), &format!("{ARM2}goals:\n  - {{y: 0.5, x: 1.0}}\n")).unwrap();
+        let spec = load_str(
+            Path::new("a.yaml"),
+            &format!("{ARM2}goals:\n  - {{y: 0.5, x: 1.0}}\n"),
+        )
+        .unwrap();
         assert_eq!(spec.goals, vec![vec![1.0, 0.5]]);
         let e = bad(&format!("{ARM2}goals:\n  - {{x: 1.0}}\n"));
         assert!(e.message.contains("missing goal component `y`"), "{e}");

@@ -37,9 +37,9 @@ impl Visitor<'_> for NumVisitor {
     }
 
     fn visit_str<E: de::Error>(self, v: &str) -> Result<Num, E> {
-        parse_pi(v).map(Num).ok_or_else(|| {
-            E::invalid_value(de::Unexpected::Str(v), &self)
-        })
+        parse_pi(v)
+            .map(Num)
+            .ok_or_else(|| E::invalid_value(de::Unexpected::Str(v), &self))
     }
 }
 

@@ -175,7 +175,10 @@ mod tests {
         let p = FieldPath::root();
         assert_eq!(loc.position(&p.key("a")), Some((1, 4)));
         assert_eq!(loc.position(&p.key("b").index(0).key("y")), Some((4, 8)));
-        assert_eq!(loc.position(&p.key("b").index(0).key("y").index(1)), Some((4, 12)));
+        assert_eq!(
+            loc.position(&p.key("b").index(0).key("y").index(1)),
+            Some((4, 12))
+        );
         assert_eq!(loc.position(&p.key("b").index(1).key("x")), Some((5, 9)));
         // A missing field points at the mapping that should hold it.
         assert_eq!(loc.position(&p.key("b").index(1).key("z")), Some((5, 5)));

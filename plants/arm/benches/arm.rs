@@ -35,7 +35,14 @@ fn arm3_problem() -> Problem {
         output_activation: Activation::Tanh,
         init_scale: 1.0,
     };
-    Problem::new(Arc::new(ArmFactory { config }), actions, goal, learner, false, 3)
+    Problem::new(
+        Arc::new(ArmFactory { config }),
+        actions,
+        goal,
+        learner,
+        false,
+        3,
+    )
 }
 
 fn arm_execute(c: &mut Criterion) {

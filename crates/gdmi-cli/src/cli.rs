@@ -1,0 +1,97 @@
+//! The command line's shape (clap). Flags are turned into checked values here or in the
+//! command that uses them, before anything runs.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// gdmi — learn the inverse of a black-box plant with Goal Directed Model Inversion.
+///
+/// Exit status: 0 on success; 1 when the run worked but some goal was not reached;
+/// 2 on bad input (a malformed spec, a bad flag, an unreadable or unwritable file).
+#[derive(Debug, Parser)]
+#[command(name = "gdmi", version, about, long_about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check a spec: exit 0 when valid, else `SPEC:LINE:COL: message` and exit 2.
+    Check(CheckArgs),
+    /// Solve the spec's goals (or those given with --goal), one after another.
+    ///
+    /// Exit 0 when every goal was reached, 1 when some were not, 2 on bad input.
+    Solve(SolveArgs),
+    /// Solve many random reachable goals, each from a fresh learner, in parallel.
+    ///
+    /// Results are identical whatever --jobs is. Exit 0 when the evaluation ran
+    /// (whatever its success rate), 2 on bad input.
+    Evaluate(EvaluateArgs),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Text,
+    Json,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The spec file (YAML).
+    pub spec: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    /// The spec file (YAML).
+    pub spec: PathBuf,
+    /// A goal as comma-separated values in the order of the spec's `goal:` components;
+    /// repeat for several. Replaces the spec's own goals.
+    #[arg(long = "goal", value_name = "X,Y", allow_hyphen_values = true)]
+    pub goals: Vec<String>,
+    /// The method (default: the spec's `solver.method`).
+    #[arg(long)]
+    pub method: Option<String>,
+    /// Seed of every random choice (default: the spec's `solver.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
+    #[arg(long)]
+    pub max_calls: Option<usize>,
+    /// One learner walks all the goals in order instead of a fresh one per goal
+    /// (the seed's A→B→A setting).
+    #[arg(long)]
+    pub keep_weights: bool,
+    /// Write one CSV row per plant call.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<PathBuf>,
+    /// Draw the arm's learning sequence as SVG (the seed's figure 6).
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct EvaluateArgs {
+    /// The spec file (YAML).
+    pub spec: PathBuf,
+    /// Number of random goals (default: the spec's `evaluation.goals`).
+    #[arg(long)]
+    pub goals: Option<usize>,
+    /// Seed of the goals and of every run (default: the spec's `solver.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// The method (default: the spec's `solver.method`).
+    #[arg(long)]
+    pub method: Option<String>,
+    /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
+    #[arg(long)]
+    pub max_calls: Option<usize>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}

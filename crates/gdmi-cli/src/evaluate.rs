@@ -1,0 +1,97 @@
+//! `gdmi evaluate`: many random reachable goals, each from a fresh learner, in parallel.
+
+use crate::cli::{EvaluateArgs, Format};
+use crate::solve::number;
+use anyhow::{bail, Context};
+use gdmi_core::{evaluate, rng, EvaluationSummary};
+use serde_json::json;
+use std::process::ExitCode;
+use std::time::Instant;
+
+pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
+    let spec = match crate::load_spec(&args.spec) {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    let method_name = args.method.clone().unwrap_or_else(|| spec.method.clone());
+    let method = spec
+        .method_named(&method_name)
+        .map_err(anyhow::Error::msg)?;
+    let n = args.goals.unwrap_or(spec.evaluation_goals);
+    let seed = args.seed.unwrap_or(spec.seed);
+    let max_calls = args.max_calls.unwrap_or(spec.max_calls);
+    if n == 0 || max_calls == 0 {
+        bail!("--goals and --max-calls must be at least 1");
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    // Goals come from their own stream of the seed, apart from the per-goal streams.
+    let goals = spec
+        .sampler
+        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
+        .context("the plant failed while sampling goals")?;
+    let bar = crate::progress::bar(n, "goals");
+    let start = Instant::now();
+    let results = pool.install(|| {
+        evaluate(
+            &spec.problem,
+            method.as_ref(),
+            &goals,
+            seed,
+            max_calls,
+            &|| bar.inc(1),
+        )
+    });
+    let wall = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let s = EvaluationSummary::of(&results);
+    match args.format {
+        Format::Json => {
+            let out = json!({
+                "method": method_name,
+                "goals": s.goals,
+                "seed": seed,
+                "max_calls": max_calls,
+                "success_rate": s.success_rate,
+                "plant_calls": {
+                    "median": number(s.plant_calls.median),
+                    "p90": number(s.plant_calls.p90),
+                    "max": number(s.plant_calls.max),
+                    "mean": number(s.plant_calls.mean),
+                },
+                "error": {"median": number(s.error.median), "p90": number(s.error.p90)},
+                "perturbations": {"mean": s.perturbations_mean},
+                "jolts": {"mean": s.jolts_mean},
+                "plant_failures": s.plant_failures,
+                "wall_seconds": wall,
+            });
+            println!("{}", serde_json::to_string_pretty(&out)?);
+        }
+        Format::Text => {
+            println!(
+                "{} — method {method_name}, {} goals, seed {seed}, cap {max_calls} calls",
+                spec.name, s.goals
+            );
+            println!("success rate    {:.1} %", 100.0 * s.success_rate);
+            println!(
+                "plant calls     median {:.0}, p90 {:.0}, max {:.0}, mean {:.1}",
+                s.plant_calls.median, s.plant_calls.p90, s.plant_calls.max, s.plant_calls.mean
+            );
+            println!(
+                "error           median {:.5}, p90 {:.5}",
+                s.error.median, s.error.p90
+            );
+            println!(
+                "per goal        {:.1} perturbations, {:.2} jolts on average",
+                s.perturbations_mean, s.jolts_mean
+            );
+            if s.plant_failures > 0 {
+                println!("plant failures  {}", s.plant_failures);
+            }
+            println!("wall time       {wall:.2} s");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,227 @@
+//! `gdmi solve`: the spec's goals (or the given ones), in order, with a trace of every
+//! plant call and an optional plot of the arm's learning sequence.
+
+use crate::cli::{Format, SolveArgs};
+use crate::output::{csv_field, csv_number, write_atomic};
+use anyhow::{bail, Context};
+use gdmi_core::evaluate::solve_sequence;
+use gdmi_core::{GoalOutcome, GoalResult, Trace};
+use gdmi_spec::Spec;
+use serde_json::{json, Map, Value};
+use std::process::ExitCode;
+
+pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
+    let spec = match crate::load_spec(&args.spec) {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    let method_name = args.method.clone().unwrap_or_else(|| spec.method.clone());
+    let method = spec
+        .method_named(&method_name)
+        .map_err(anyhow::Error::msg)?;
+    let goals = if args.goals.is_empty() {
+        spec.goals.clone()
+    } else {
+        args.goals
+            .iter()
+            .map(|g| spec.parse_goal(g))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(anyhow::Error::msg)?
+    };
+    if goals.is_empty() {
+        bail!(
+            "{}: the spec declares no goals; give one with --goal {}",
+            args.spec.display(),
+            goal_names(&spec).join(",")
+        );
+    }
+    let seed = args.seed.unwrap_or(spec.seed);
+    let max_calls = args.max_calls.unwrap_or(spec.max_calls);
+    if max_calls == 0 {
+        bail!("--max-calls must be at least 1");
+    }
+    let mut traces = vec![Trace::default(); goals.len()];
+    let results = solve_sequence(
+        &spec.problem,
+        method.as_ref(),
+        &goals,
+        seed,
+        max_calls,
+        args.keep_weights,
+        &mut traces,
+    );
+
+    if let Some(path) = &args.trace {
+        write_atomic(path, trace_csv(&spec, &traces).as_bytes())?;
+    }
+    if let Some(path) = &args.plot {
+        let svg = crate::plot::arm_sequence(&spec, &traces)
+            .with_context(|| format!("cannot draw {}", path.display()))?;
+        write_atomic(path, svg.as_bytes())?;
+    }
+    match args.format {
+        Format::Json => {
+            let out = json!({
+                "method": method_name,
+                "seed": seed,
+                "results": results.iter().map(|r| result_json(&spec, r)).collect::<Vec<_>>(),
+            });
+            println!("{}", serde_json::to_string_pretty(&out)?);
+        }
+        Format::Text => print_text(&spec, &method_name, seed, &results),
+    }
+    Ok(if results.iter().all(GoalResult::reached) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn goal_names(spec: &Spec) -> Vec<String> {
+    spec.problem
+        .goal
+        .iter()
+        .map(|g| g.component.name.clone())
+        .collect()
+}
+
+fn action_names(spec: &Spec) -> Vec<String> {
+    spec.problem
+        .actions
+        .components()
+        .iter()
+        .map(|c| c.name.clone())
+        .collect()
+}
+
+/// Named values as a JSON object, in the spec's order.
+pub fn named(names: &[String], values: &[f64]) -> Value {
+    let mut m = Map::new();
+    for (n, v) in names.iter().zip(values) {
+        m.insert(n.clone(), number(*v));
+    }
+    Value::Object(m)
+}
+
+/// A number for JSON; NaN and infinities become null.
+pub fn number(x: f64) -> Value {
+    serde_json::Number::from_f64(x)
+        .map(Value::Number)
+        .unwrap_or(Value::Null)
+}
+
+fn result_json(spec: &Spec, r: &GoalResult) -> Value {
+    let (goal_n, action_n) = (goal_names(spec), action_names(spec));
+    let mut v = json!({
+        "goal": named(&goal_n, &r.goal),
+        "reached": r.reached(),
+        "plant_calls": r.plant_calls,
+        "error": number(r.error),
+        "action": named(&action_n, &r.action),
+        "outcome": named(&goal_n, &r.reached_outcome),
+        "perturbations": r.perturbations,
+        "jolts": r.jolts,
+        "status": status(&r.outcome),
+    });
+    if let GoalOutcome::PlantFailed { message } = &r.outcome {
+        v["message"] = Value::String(message.clone());
+    }
+    v
+}
+
+fn status(o: &GoalOutcome) -> &'static str {
+    match o {
+        GoalOutcome::Reached => "reached",
+        GoalOutcome::Exhausted => "exhausted",
+        GoalOutcome::PlantFailed { .. } => "plant_failed",
+    }
+}
+
+fn fmt_named(names: &[String], values: &[f64], units: &[String]) -> String {
+    names
+        .iter()
+        .zip(values)
+        .zip(units)
+        .map(|((n, v), u)| {
+            if u.is_empty() {
+                format!("{n}={v:.4}")
+            } else {
+                format!("{n}={v:.4} {u}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
+    let (goal_n, action_n) = (goal_names(spec), action_names(spec));
+    let goal_u: Vec<String> = spec
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.component.unit.clone())
+        .collect();
+    let action_u: Vec<String> = spec
+        .problem
+        .actions
+        .components()
+        .iter()
+        .map(|c| c.unit.clone())
+        .collect();
+    println!("{} — method {method}, seed {seed}", spec.name);
+    for (i, r) in results.iter().enumerate() {
+        let how = match &r.outcome {
+            GoalOutcome::Reached => format!("reached in {} plant calls", r.plant_calls),
+            GoalOutcome::Exhausted => format!("NOT reached after {} plant calls", r.plant_calls),
+            GoalOutcome::PlantFailed { message } => {
+                format!("plant failed at call {}: {message}", r.plant_calls)
+            }
+        };
+        println!(
+            "goal {}: {} — {how}",
+            i + 1,
+            fmt_named(&goal_n, &r.goal, &goal_u)
+        );
+        if !r.action.is_empty() && r.action.iter().all(|a| a.is_finite()) {
+            println!("  action   {}", fmt_named(&action_n, &r.action, &action_u));
+            println!(
+                "  outcome  {}",
+                fmt_named(&goal_n, &r.reached_outcome, &goal_u)
+            );
+        }
+        println!(
+            "  error {:.5}, {} perturbations, {} jolts",
+            r.error, r.perturbations, r.jolts
+        );
+    }
+    let reached = results.iter().filter(|r| r.reached()).count();
+    println!("{reached} of {} goals reached", results.len());
+}
+
+/// One row per plant call: `call,kind,error`, then every goal, action and outcome
+/// component by name.
+fn trace_csv(spec: &Spec, traces: &[Trace]) -> String {
+    let (goal_n, action_n) = (goal_names(spec), action_names(spec));
+    let mut header = vec!["call".to_string(), "kind".into(), "error".into()];
+    header.extend(goal_n.iter().map(|n| csv_field(&format!("goal.{n}"))));
+    header.extend(action_n.iter().map(|n| csv_field(&format!("action.{n}"))));
+    header.extend(goal_n.iter().map(|n| csv_field(&format!("outcome.{n}"))));
+    let mut out = header.join(",");
+    out.push('\n');
+    for row in traces.iter().flat_map(|t| &t.rows) {
+        let mut cells = vec![
+            row.call.to_string(),
+            row.kind.as_str().to_string(),
+            csv_number(row.error),
+        ];
+        cells.extend(row.goal.iter().map(|&v| csv_number(v)));
+        cells.extend(row.action.iter().map(|&v| csv_number(v)));
+        match &row.outcome {
+            Some(o) => cells.extend(o.iter().map(|&v| csv_number(v))),
+            None => cells.extend(goal_n.iter().map(|_| String::new())),
+        }
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
