@@ -296,3 +296,7 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sum::<f64>()
         .sqrt()
 }
+
+#[cfg(test)]
+#[path = "gdmi_paper_tests.rs"]
+mod tests;

@@ -1,0 +1,272 @@
+//! End-to-end: the `gdmi` binary on the shipped specs.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn gdmi(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("gdmi runs")
+}
+
+fn json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "not JSON ({e}):\n{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+fn spec(name: &str) -> String {
+    Path::new("specs").join(name).to_string_lossy().into_owned()
+}
+
+/// End-effector position of a planar arm at base (0, 0).
+fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {
+    let (mut x, mut y, mut phi) = (0.0, 0.0, 0.0);
+    for (l, a) in links.iter().zip(q) {
+        phi += a;
+        x += l * phi.cos();
+        y += l * phi.sin();
+    }
+    (x, y)
+}
+
+#[test]
+fn solve_arm2_reaches_its_goals_with_a_closed_form_elbow() {
+    let out = gdmi(&["solve", &spec("arm2.yaml"), "--format", "json"]);
+    let v = json(&out);
+    assert_eq!(out.status.code(), Some(0), "{v}");
+    assert_eq!(v["method"], "gdmi-paper");
+    assert_eq!(v["seed"], 1);
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 2);
+    for r in results {
+        for key in [
+            "goal",
+            "reached",
+            "plant_calls",
+            "error",
+            "action",
+            "outcome",
+            "perturbations",
+            "jolts",
+        ] {
+            assert!(r.get(key).is_some(), "missing {key} in {r}");
+        }
+        assert_eq!(r["reached"], true);
+        let (gx, gy) = (
+            r["goal"]["x"].as_f64().unwrap(),
+            r["goal"]["y"].as_f64().unwrap(),
+        );
+        let q = [
+            r["action"]["q1"].as_f64().unwrap(),
+            r["action"]["q2"].as_f64().unwrap(),
+        ];
+        // The reported outcome is what the arm does with the reported action...
+        let (x, y) = forward(&[1.0, 0.7], &q);
+        assert!((x - r["outcome"]["x"].as_f64().unwrap()).abs() < 1e-9);
+        assert!((y - r["outcome"]["y"].as_f64().unwrap()).abs() < 1e-9);
+        assert!((x - gx).abs() <= 0.017 && (y - gy).abs() <= 0.017);
+        // ...and its elbow is one of the two closed-form solutions.
+        let c2 = (gx * gx + gy * gy - 1.0 - 0.49) / (2.0 * 0.7);
+        let elbow = c2.acos();
+        let off = (q[1].abs() - elbow).abs();
+        assert!(off < 0.08, "elbow {} vs closed form ±{elbow}", q[1]);
+    }
+}
+
+#[test]
+fn an_unreachable_goal_is_reported_not_reached_with_exit_1() {
+    let out = gdmi(&[
+        "solve",
+        &spec("arm3.yaml"),
+        "--goal",
+        "5,5",
+        "--max-calls",
+        "40",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v = json(&out);
+    let r = &v["results"][0];
+    assert_eq!(r["reached"], false);
+    assert_eq!(r["plant_calls"], 40);
+    assert!(r["error"].as_f64().unwrap() > 3.0);
+}
+
+#[test]
+fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = dir.path().join("trace.csv");
+    let plot = dir.path().join("arm.svg");
+    let out = gdmi(&[
+        "solve",
+        &spec("arm3.yaml"),
+        "--goal",
+        "1.0,-1.2",
+        "--goal",
+        "-0.5,0.4",
+        "--seed",
+        "4",
+        "--trace",
+        trace.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let v = json(&out);
+    let results = v["results"].as_array().unwrap();
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "call,kind,error,goal.x,goal.y,action.q1,action.q2,action.q3,outcome.x,outcome.y"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let calls: u64 = results
+        .iter()
+        .map(|r| r["plant_calls"].as_u64().unwrap())
+        .sum();
+    assert_eq!(rows.len() as u64, calls);
+    let perturbed = rows.iter().filter(|r| r[1] == "perturbed").count() as u64;
+    let jolts = rows.iter().filter(|r| r[1] == "jolt").count() as u64;
+    let want_p: u64 = results
+        .iter()
+        .map(|r| r["perturbations"].as_u64().unwrap())
+        .sum();
+    let want_j: u64 = results.iter().map(|r| r["jolts"].as_u64().unwrap()).sum();
+    assert_eq!((perturbed, jolts), (want_p, want_j));
+    let mut expected_call = 0;
+    for row in &rows {
+        let n: Vec<f64> = row.iter().skip(3).map(|c| c.parse().unwrap()).collect();
+        let call: u64 = row[0].parse().unwrap();
+        expected_call = if call == 1 { 1 } else { expected_call + 1 };
+        assert_eq!(call, expected_call, "calls count up within a goal");
+        assert!(["proposed", "perturbed", "jolt"].contains(&row[1]));
+        assert!(
+            n[2..5].iter().all(|q| q.abs() <= std::f64::consts::PI),
+            "action in range"
+        );
+        let (x, y) = forward(&[1.0, 0.8, 0.6], &n[2..5]);
+        assert!((x - n[5]).abs() < 1e-9 && (y - n[6]).abs() < 1e-9);
+        let err: f64 = row[2].parse().unwrap();
+        assert!((err - ((x - n[0]).powi(2) + (y - n[1]).powi(2)).sqrt()).abs() < 1e-9);
+    }
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    // One faint polyline per tried configuration, and a panel title per goal.
+    assert_eq!(
+        svg.matches(r#"stroke-opacity="0.15""#).count() as u64,
+        calls
+    );
+    assert_eq!(svg.matches("<text").count(), 2);
+}
+
+#[test]
+fn evaluate_does_not_depend_on_the_number_of_jobs() {
+    let run = |jobs: &str| {
+        let out = gdmi(&[
+            "evaluate",
+            &spec("arm3.yaml"),
+            "--goals",
+            "24",
+            "--seed",
+            "7",
+            "--jobs",
+            jobs,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(0));
+        let mut v = json(&out);
+        v.as_object_mut().unwrap().remove("wall_seconds");
+        v
+    };
+    let one = run("1");
+    assert_eq!(one, run("2"));
+    assert_eq!(one["goals"], 24);
+    assert_eq!(one["seed"], 7);
+    let other_seed = json(&gdmi(&[
+        "evaluate",
+        &spec("arm3.yaml"),
+        "--goals",
+        "24",
+        "--seed",
+        "8",
+        "--format",
+        "json",
+    ]));
+    assert_ne!(one["plant_calls"], other_seed["plant_calls"]);
+}
+
+#[test]
+fn evaluate_arm3_reaches_most_goals() {
+    let out = gdmi(&[
+        "evaluate",
+        &spec("arm3.yaml"),
+        "--goals",
+        "100",
+        "--format",
+        "json",
+    ]);
+    let v = json(&out);
+    for key in [
+        "method",
+        "goals",
+        "seed",
+        "success_rate",
+        "plant_calls",
+        "error",
+        "perturbations",
+        "jolts",
+        "wall_seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in ["median", "p90", "max", "mean"] {
+        assert!(v["plant_calls"][key].is_number(), "plant_calls.{key}");
+    }
+    // Measured 0.89–0.91 over seeds; the literal loop is far from "almost always".
+    let rate = v["success_rate"].as_f64().unwrap();
+    assert!((0.75..=1.0).contains(&rate), "success rate {rate}");
+    let median = v["plant_calls"]["median"].as_f64().unwrap();
+    assert!(median > 1.0 && median < 2000.0, "median calls {median}");
+    assert!(v["perturbations"]["mean"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn bad_flags_and_goals_exit_2() {
+    let cases: [&[&str]; 4] = [
+        &["solve", "specs/arm3.yaml", "--goal", "1,2,3"],
+        &["solve", "specs/arm3.yaml", "--method", "newton"],
+        &["evaluate", "specs/arm3.yaml", "--goals", "0"],
+        &["solve", "specs/arm3.yaml", "--trace", "/no/such/dir/t.csv"],
+    ];
+    for args in cases {
+        let out = gdmi(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(!out.stderr.is_empty(), "{args:?} says why");
+    }
+    let out = gdmi(&["solve", "specs/arm3.yaml", "--method", "newton"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("gdmi-paper"));
+}
+
+#[test]
+fn text_output_names_the_components() {
+    let out = gdmi(&["solve", &spec("arm2.yaml")]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("q1=") && text.contains("x=") && text.contains("2 of 2 goals reached"),
+        "{text}"
+    );
+    let out = gdmi(&["evaluate", &spec("arm2.yaml"), "--goals", "10"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("success rate"));
+}
