@@ -74,3 +74,93 @@ impl GoalSampler {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::encoding::Component;
+    use crate::mlp::{Activation, MlpConfig};
+    use crate::plant::{Plant, PlantFactory};
+    use crate::problem::GoalComponent;
+    use std::sync::Arc;
+
+    /// outcome = (a, a²): reachable goals lie on a parabola.
+    struct Parabola;
+    impl Plant for Parabola {
+        fn action_dim(&self) -> usize {
+            1
+        }
+        fn outcome_dim(&self) -> usize {
+            2
+        }
+        fn execute(&mut self, a: &[f64], o: &mut [f64]) -> Result<(), PlantError> {
+            o[0] = a[0];
+            o[1] = a[0] * a[0];
+            Ok(())
+        }
+    }
+    impl PlantFactory for Parabola {
+        fn describe(&self) -> String {
+            "parabola".into()
+        }
+        fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+            Ok(Box::new(Parabola))
+        }
+    }
+
+    fn problem() -> Problem {
+        let goal = ["x", "y"]
+            .iter()
+            .map(|n| GoalComponent {
+                component: Component::linear(n, "", -2.0, 2.0),
+                tolerance: 0.1,
+            })
+            .collect();
+        let learner = MlpConfig {
+            inputs: 0,
+            outputs: 0,
+            hidden: vec![],
+            hidden_activation: Activation::Tanh,
+            output_activation: Activation::Linear,
+            init_scale: 1.0,
+        };
+        Problem::new(
+            Arc::new(Parabola),
+            vec![Component::linear("a", "", -1.0, 1.0)],
+            goal,
+            learner,
+            false,
+            0,
+        )
+    }
+
+    #[test]
+    fn disk_goals_are_uniform_by_area() {
+        let s = GoalSampler::Disk {
+            center: [1.0, -1.0],
+            r_min: 0.0,
+            r_max: 2.0,
+        };
+        let goals = s.sample(&problem(), 20_000, &mut crate::rng::stream(1, 0)).unwrap();
+        let r = |g: &Vec<f64>| ((g[0] - 1.0).powi(2) + (g[1] + 1.0).powi(2)).sqrt();
+        assert!(goals.iter().all(|g| r(g) <= 2.0 + 1e-12));
+        // A quarter of the area lies within half the radius.
+        let inner = goals.iter().filter(|g| r(g) < 1.0).count() as f64 / goals.len() as f64;
+        assert!((inner - 0.25).abs() < 0.015, "{inner}");
+        let right = goals.iter().filter(|g| g[0] > 1.0).count() as f64 / goals.len() as f64;
+        assert!((right - 0.5).abs() < 0.015, "{right}");
+    }
+
+    #[test]
+    fn action_goals_are_reachable_by_construction() {
+        let goals = GoalSampler::Actions
+            .sample(&problem(), 200, &mut crate::rng::stream(2, 0))
+            .unwrap();
+        assert_eq!(goals.len(), 200);
+        assert!(goals.iter().all(|g| (g[1] - g[0] * g[0]).abs() < 1e-12 && g[0].abs() <= 1.0));
+        let again = GoalSampler::Actions
+            .sample(&problem(), 200, &mut crate::rng::stream(2, 0))
+            .unwrap();
+        assert_eq!(goals, again);
+    }
+}

@@ -614,3 +614,24 @@ mod tests {
         assert!(spec.parse_goal("a,b").is_err());
     }
 }
+
+#[cfg(test)]
+mod plant_tests {
+    use super::*;
+
+    #[test]
+    fn frozen_joints_and_the_state_input_reach_the_plant_and_learner() {
+        let text = "plant: {kind: arm, links: [1.0, 0.5], frozen: {q2: pi/2}, freeze: {joint: q1, after_calls: 2}}\nactions:\n  - {name: q1, range: [-pi, pi]}\n  - {name: q2, range: [-pi, pi]}\ngoal:\n  - {name: x, range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y, range: [-1.5, 1.5], tolerance: 0.01}\nlearner: {hidden: [8, 4], state_input: true}\n";
+        let spec = load_str(Path::new("f.yaml"), text).unwrap();
+        assert_eq!(spec.problem.learner.inputs, 4, "goal (2) + joint angles (2)");
+        assert_eq!(spec.problem.learner.hidden, vec![8, 4]);
+        let mut arm = spec.problem.plant.build().unwrap();
+        let mut o = [0.0; 2];
+        arm.execute(&[0.0, -1.0], &mut o).unwrap();
+        assert!((o[0] - 1.0).abs() < 1e-12 && (o[1] - 0.5).abs() < 1e-12, "q2 held at pi/2: {o:?}");
+        arm.execute(&[0.3, 0.0], &mut o).unwrap();
+        let second = o;
+        arm.execute(&[-1.0, 0.0], &mut o).unwrap();
+        assert_eq!(o, second, "q1 froze after two calls");
+    }
+}

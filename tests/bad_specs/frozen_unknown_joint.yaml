@@ -1,0 +1,11 @@
+# expect: 5:16 plant.frozen.q3: no action component is called `q3`; expected one of q1, q2
+plant:
+  kind: arm
+  links: [1.0, 0.5]
+  frozen: {q3: 0.0}
+actions:
+  - {name: q1, unit: rad, range: [-pi, pi]}
+  - {name: q2, unit: rad, range: [-pi, pi]}
+goal:
+  - {name: x, unit: m, range: [-1.5, 1.5], tolerance: 0.01}
+  - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01}

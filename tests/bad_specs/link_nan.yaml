@@ -1,0 +1,10 @@
+# expect: 4:16 plant.links[1]: expected a finite number, found NaN
+plant:
+  kind: arm
+  links: [1.0, .nan]
+actions:
+  - {name: q1, unit: rad, range: [-pi, pi]}
+  - {name: q2, unit: rad, range: [-pi, pi]}
+goal:
+  - {name: x, unit: m, range: [-1.5, 1.5], tolerance: 0.01}
+  - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01}

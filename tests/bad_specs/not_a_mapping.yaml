@@ -1,0 +1,3 @@
+# expect: 2:1 invalid type: sequence, expected struct RawSpec
+- plant
+- actions

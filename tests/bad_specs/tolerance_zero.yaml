@@ -1,0 +1,13 @@
+# expect: 12:16 goal[0].tolerance: expected a number greater than 0, found 0
+plant:
+  kind: arm
+  links: [1.0, 0.5]
+actions:
+  - {name: q1, unit: rad, range: [-pi, pi]}
+  - {name: q2, unit: rad, range: [-pi, pi]}
+goal:
+  - name: x
+    unit: m
+    range: [-1.5, 1.5]
+    tolerance: 0
+  - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01}
