@@ -1,1 +1,1 @@
-# expect: 2:1 missing field `plant`
+# expect: - the file is empty

@@ -1,4 +1,4 @@
-# expect: 5:16 plant.frozen.q3: no action component is called `q3`; expected one of q1, q2
+# expect: 5:12 no action component is called `q3`
 plant:
   kind: arm
   links: [1.0, 0.5]

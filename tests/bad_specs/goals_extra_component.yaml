@@ -1,4 +1,4 @@
-# expect: 13:25 goals[1].z: `z` is not a goal component; expected x, y
+# expect: 13:22 `z` is not a goal component
 plant:
   kind: arm
   links: [1.0, 0.5]

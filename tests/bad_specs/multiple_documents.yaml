@@ -1,4 +1,4 @@
-# expect: - more than one document is not supported
+# expect: 9:1 expected one YAML document
 plant: {kind: arm, links: [1.0, 0.5]}
 actions:
   - {name: q1, unit: rad, range: [-pi, pi]}

@@ -1,3 +1,3 @@
-# expect: 2:1 invalid type: sequence, expected struct RawSpec
+# expect: 2:1 expected a mapping of fields
 - plant
 - actions

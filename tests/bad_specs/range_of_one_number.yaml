@@ -1,4 +1,4 @@
-# expect: 10:31 goal[1].range: invalid length 1, expected an array of length 2
+# expect: 10:31 invalid length 1, expected a list of two numbers
 plant:
   kind: arm
   links: [1.0, 0.5]

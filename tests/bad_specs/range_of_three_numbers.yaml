@@ -1,4 +1,4 @@
-# expect: 7:34 actions[1].range: invalid length 3, expected sequence of 2 elements
+# expect: 7:34 invalid length 3, expected a list of two numbers
 plant:
   kind: arm
   links: [1.0, 0.5]

@@ -141,7 +141,9 @@ mod tests {
             r_min: 0.0,
             r_max: 2.0,
         };
-        let goals = s.sample(&problem(), 20_000, &mut crate::rng::stream(1, 0)).unwrap();
+        let goals = s
+            .sample(&problem(), 20_000, &mut crate::rng::stream(1, 0))
+            .unwrap();
         let r = |g: &Vec<f64>| ((g[0] - 1.0).powi(2) + (g[1] + 1.0).powi(2)).sqrt();
         assert!(goals.iter().all(|g| r(g) <= 2.0 + 1e-12));
         // A quarter of the area lies within half the radius.
@@ -157,7 +159,9 @@ mod tests {
             .sample(&problem(), 200, &mut crate::rng::stream(2, 0))
             .unwrap();
         assert_eq!(goals.len(), 200);
-        assert!(goals.iter().all(|g| (g[1] - g[0] * g[0]).abs() < 1e-12 && g[0].abs() <= 1.0));
+        assert!(goals
+            .iter()
+            .all(|g| (g[1] - g[0] * g[0]).abs() < 1e-12 && g[0].abs() <= 1.0));
         let again = GoalSampler::Actions
             .sample(&problem(), 200, &mut crate::rng::stream(2, 0))
             .unwrap();

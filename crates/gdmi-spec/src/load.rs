@@ -1,7 +1,7 @@
 //! From the spec as written to a ready problem: every check, in one pass.
 
 use crate::error::{FieldPath, SpecError};
-use crate::num::Num;
+use crate::num::{Num, Pair};
 use crate::raw::*;
 use crate::yaml::{self, Locator};
 use gdmi_arm::{ArmConfig, ArmFactory, ArmOutput, RuntimeFreeze};
@@ -113,6 +113,14 @@ impl Checker<'_> {
         }
     }
 
+    /// An error about the key that names the node at `at` (an unknown name).
+    fn err_key(&self, at: &FieldPath, message: impl Into<String>) -> SpecError {
+        SpecError {
+            position: self.locator.key_position(at),
+            ..self.err(at, message)
+        }
+    }
+
     fn finite(&self, at: &FieldPath, v: Num) -> R<f64> {
         if v.0.is_finite() {
             Ok(v.0)
@@ -139,9 +147,9 @@ impl Checker<'_> {
         }
     }
 
-    fn range(&self, at: &FieldPath, r: [Num; 2]) -> R<(f64, f64)> {
-        let lo = self.finite(&at.index(0), r[0])?;
-        let hi = self.finite(&at.index(1), r[1])?;
+    fn range(&self, at: &FieldPath, r: Pair) -> R<(f64, f64)> {
+        let lo = self.finite(&at.index(0), r.0)?;
+        let hi = self.finite(&at.index(1), r.1)?;
         if lo < hi {
             Ok((lo, hi))
         } else {
@@ -157,7 +165,7 @@ impl Checker<'_> {
         at: &FieldPath,
         name: &str,
         unit: &str,
-        range: [Num; 2],
+        range: Pair,
         encoding: Option<RawEncoding>,
     ) -> R<Component> {
         if name.trim().is_empty() {
@@ -303,35 +311,37 @@ impl Checker<'_> {
         if let Some(base) = plant.base {
             let b = at.key("base");
             config.base = [
-                self.finite(&b.index(0), base[0])?,
-                self.finite(&b.index(1), base[1])?,
+                self.finite(&b.index(0), base.0)?,
+                self.finite(&b.index(1), base.1)?,
             ];
         }
-        let joint = |name: &str, at: &FieldPath| -> R<usize> {
+        // `is_key`: the name is a mapping key (`frozen: {q3: 0}`), not a value.
+        let names = actions
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let joint = |name: &str, at: &FieldPath, is_key: bool| -> R<usize> {
             actions.iter().position(|c| c.name == name).ok_or_else(|| {
-                self.err(
-                    at,
-                    format!(
-                        "no action component is called `{name}`; expected one of {}",
-                        actions
-                            .iter()
-                            .map(|c| c.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                )
+                let message =
+                    format!("no action component is called `{name}`; expected one of {names}");
+                if is_key {
+                    self.err_key(at, message)
+                } else {
+                    self.err(at, message)
+                }
             })
         };
         if let Some(frozen) = &plant.frozen {
             for (name, &angle) in frozen {
                 let f = at.key("frozen").key(name);
-                let i = joint(name, &f)?;
+                let i = joint(name, &f, true)?;
                 config.frozen[i] = Some(self.finite(&f, angle)?);
             }
         }
         if let Some(freeze) = &plant.freeze {
             let f = at.key("freeze");
-            let i = joint(&freeze.joint, &f.key("joint"))?;
+            let i = joint(&freeze.joint, &f.key("joint"), false)?;
             if freeze.after_calls == 0 {
                 return Err(self.err(
                     &f.key("after_calls"),
@@ -466,7 +476,7 @@ impl Checker<'_> {
             .map(|(i, g)| {
                 let gi = at.index(i);
                 if let Some(extra) = g.keys().find(|k| !names.contains(&k.as_str())) {
-                    return Err(self.err(
+                    return Err(self.err_key(
                         &gi.key(extra),
                         format!(
                             "`{extra}` is not a goal component; expected {}",
@@ -516,8 +526,8 @@ impl Checker<'_> {
                 let PlantBinding::Arm(arm) = binding;
                 let center = match sample.center {
                     Some(c) => [
-                        self.finite(&at.key("center").index(0), c[0])?,
-                        self.finite(&at.key("center").index(1), c[1])?,
+                        self.finite(&at.key("center").index(0), c.0)?,
+                        self.finite(&at.key("center").index(1), c.1)?,
                     ],
                     None => arm.base,
                 };
@@ -623,12 +633,18 @@ mod plant_tests {
     fn frozen_joints_and_the_state_input_reach_the_plant_and_learner() {
         let text = "plant: {kind: arm, links: [1.0, 0.5], frozen: {q2: pi/2}, freeze: {joint: q1, after_calls: 2}}\nactions:\n  - {name: q1, range: [-pi, pi]}\n  - {name: q2, range: [-pi, pi]}\ngoal:\n  - {name: x, range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y, range: [-1.5, 1.5], tolerance: 0.01}\nlearner: {hidden: [8, 4], state_input: true}\n";
         let spec = load_str(Path::new("f.yaml"), text).unwrap();
-        assert_eq!(spec.problem.learner.inputs, 4, "goal (2) + joint angles (2)");
+        assert_eq!(
+            spec.problem.learner.inputs, 4,
+            "goal (2) + joint angles (2)"
+        );
         assert_eq!(spec.problem.learner.hidden, vec![8, 4]);
         let mut arm = spec.problem.plant.build().unwrap();
         let mut o = [0.0; 2];
         arm.execute(&[0.0, -1.0], &mut o).unwrap();
-        assert!((o[0] - 1.0).abs() < 1e-12 && (o[1] - 0.5).abs() < 1e-12, "q2 held at pi/2: {o:?}");
+        assert!(
+            (o[0] - 1.0).abs() < 1e-12 && (o[1] - 0.5).abs() < 1e-12,
+            "q2 held at pi/2: {o:?}"
+        );
         arm.execute(&[0.3, 0.0], &mut o).unwrap();
         let second = o;
         arm.execute(&[-1.0, 0.0], &mut o).unwrap();

@@ -62,6 +62,43 @@ fn parse_pi(s: &str) -> Option<f64> {
     Some(sign * k * std::f64::consts::PI / d)
 }
 
+/// Two numbers written `[a, b]`: a range `[lo, hi]`, a point `[x, y]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pair(pub Num, pub Num);
+
+impl<'de> Deserialize<'de> for Pair {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_seq(PairVisitor)
+    }
+}
+
+struct PairVisitor;
+
+impl<'de> Visitor<'de> for PairVisitor {
+    type Value = Pair;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a list of two numbers, [lo, hi] or [x, y]")
+    }
+
+    fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<Pair, A::Error> {
+        let a: Num = seq
+            .next_element()?
+            .ok_or_else(|| de::Error::invalid_length(0, &self))?;
+        let b: Num = seq
+            .next_element()?
+            .ok_or_else(|| de::Error::invalid_length(1, &self))?;
+        let mut n = 2;
+        while seq.next_element::<de::IgnoredAny>()?.is_some() {
+            n += 1;
+        }
+        if n > 2 {
+            return Err(de::Error::invalid_length(n, &self));
+        }
+        Ok(Pair(a, b))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,7 +4,7 @@
 //! Tagged enums are avoided on purpose: serde buffers their contents and loses the line
 //! and column of errors inside them, so `kind` is a plain field beside the others.
 
-use crate::num::Num;
+use crate::num::{Num, Pair};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -38,7 +38,7 @@ pub struct RawPlant {
     /// arm: link lengths, base first.
     pub links: Option<Vec<Num>>,
     /// arm: position of the base.
-    pub base: Option<[Num; 2]>,
+    pub base: Option<Pair>,
     /// arm: joints frozen from the start, by action name.
     pub frozen: Option<BTreeMap<String, Num>>,
     /// arm: a joint that freezes during a run.
@@ -67,7 +67,7 @@ pub struct RawComponent {
     pub name: String,
     #[serde(default)]
     pub unit: String,
-    pub range: [Num; 2],
+    pub range: Pair,
     pub encoding: Option<RawEncoding>,
 }
 
@@ -77,7 +77,7 @@ pub struct RawGoalComponent {
     pub name: String,
     #[serde(default)]
     pub unit: String,
-    pub range: [Num; 2],
+    pub range: Pair,
     pub encoding: Option<RawEncoding>,
     pub tolerance: Num,
 }
@@ -147,7 +147,7 @@ pub struct RawEvaluation {
 pub struct RawSample {
     pub kind: SampleKind,
     /// disk: the centre (default: the arm's base, or the origin).
-    pub center: Option<[Num; 2]>,
+    pub center: Option<Pair>,
     /// disk: inner and outer radius (default: the arm's workspace).
-    pub radius: Option<[Num; 2]>,
+    pub radius: Option<Pair>,
 }

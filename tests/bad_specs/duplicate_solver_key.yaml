@@ -1,0 +1,11 @@
+# expect: 11:3 the key `max_calls` appears twice
+plant: {kind: arm, links: [1.0, 0.5]}
+actions:
+  - {name: q1, unit: rad, range: [-pi, pi]}
+  - {name: q2, unit: rad, range: [-pi, pi]}
+goal:
+  - {name: x, unit: m, range: [-1.5, 1.5], tolerance: 0.01}
+  - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01}
+solver:
+  max_calls: 100
+  max_calls: 200
