@@ -150,12 +150,6 @@ pub struct EvaluationSummary {
     pub plant_failures: usize,
 }
 
-/// A set of results with its summary.
-pub struct Evaluation {
-    pub results: Vec<GoalResult>,
-    pub summary: EvaluationSummary,
-}
-
 impl EvaluationSummary {
     pub fn of(results: &[GoalResult]) -> Self {
         let n = results.len().max(1) as f64;

@@ -207,7 +207,7 @@ impl<'p> PaperRun<'p> {
             // A = A′ but G ≠ G′: nothing to learn; perturb A to A* and try that.
             self.perturbations += 1;
             self.kind = CallKind::Perturbed;
-            let code = self.action_code.clone();
+            let code = std::mem::take(&mut self.action_code);
             self.set_action_from_code(code, settings.perturbation, ctx);
             return None;
         }

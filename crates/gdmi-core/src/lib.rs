@@ -23,7 +23,7 @@ pub mod trace;
 
 pub use codec::Codec;
 pub use encoding::{Component, Encoding};
-pub use evaluate::{evaluate, Evaluation, EvaluationSummary};
+pub use evaluate::{evaluate, EvaluationSummary};
 pub use gdmi_paper::{GdmiPaper, PaperSettings, StuckThreshold};
 pub use learner::InverseModel;
 pub use method::{GoalOutcome, GoalResult, Method, SolveContext};
