@@ -223,6 +223,7 @@ fn flows(p: &Params, f: &Faults, h: &[f64; 3]) -> Flows {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::*;
 
