@@ -1,0 +1,520 @@
+//! The FMI 2.0 co-simulation C API over a [`Slave`], and [`export_fmi2!`](crate::export_fmi2)
+//! that exports it from a model's `cdylib` under the standard's names.
+
+use crate::ffi::{c_string, guard, slice, slice_mut, text};
+use crate::{Model, Slave, Status};
+use std::ffi::{c_char, c_int, c_void};
+
+/// `fmi2CallbackLogger`: variadic in C (a printf format and its arguments).
+pub type Logger = Option<
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
+>;
+
+/// `fmi2CallbackFunctions`, field for field.
+#[repr(C)]
+pub struct CallbackFunctions {
+    pub logger: Logger,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    pub component_environment: *mut c_void,
+}
+
+/// `fmi2Type`: only co-simulation is offered.
+pub const CO_SIMULATION: c_int = 1;
+
+/// `fmi2StatusKind` values.
+pub const LAST_SUCCESSFUL_TIME: c_int = 2;
+pub const TERMINATED: c_int = 3;
+
+/// Types platform and version strings of the standard.
+pub const TYPES_PLATFORM: &[u8] = b"default\0";
+pub const VERSION: &[u8] = b"2.0\0";
+
+/// An instance as the importer holds it (`fmi2Component`).
+pub struct Instance<M: Model> {
+    pub slave: Slave<M>,
+}
+
+/// The instance behind a component pointer.
+///
+/// # Safety
+/// `c` must be null or a pointer returned by [`instantiate`] for the same `M`, not freed.
+pub unsafe fn instance<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Instance<M>> {
+    c.cast::<Instance<M>>().as_mut()
+}
+
+/// `file:///path/to/resources` → `/path/to/resources/`.
+fn resource_folder(uri: &str) -> Option<String> {
+    let path = uri
+        .strip_prefix("file://")
+        .or_else(|| uri.strip_prefix("file:"))?;
+    let path = path.strip_prefix("localhost").unwrap_or(path);
+    let mut path = path.replace("%20", " ");
+    if !path.ends_with('/') {
+        path.push('/');
+    }
+    Some(path)
+}
+
+/// `fmi2Instantiate`.
+///
+/// # Safety
+/// The pointers must be as the standard says: strings NUL-terminated, `functions` a
+/// valid callback structure that outlives the instance.
+pub unsafe fn instantiate<M: Model>(
+    name: *const c_char,
+    fmu_type: c_int,
+    guid: *const c_char,
+    resource_location: *const c_char,
+    functions: *const CallbackFunctions,
+    _visible: c_int,
+    _logging_on: c_int,
+) -> *mut c_void {
+    let Some(functions) = functions.as_ref() else {
+        return std::ptr::null_mut();
+    };
+    let logger = functions.logger;
+    let env = functions.component_environment as usize;
+    let name = text(name).unwrap_or_default();
+    let c_name = c_string(&name);
+    let log = move |status: Status, message: &str| {
+        if let Some(logger) = logger {
+            let category = if matches!(status, Status::Error | Status::Fatal) {
+                c"logStatusError"
+            } else {
+                c"logStatusWarning"
+            };
+            let message = c_string(message);
+            logger(
+                env as *mut c_void,
+                c_name.as_ptr(),
+                status as c_int,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    };
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let info = M::info();
+        if fmu_type != CO_SIMULATION {
+            log(Status::Error, "this FMU offers co-simulation only");
+            return std::ptr::null_mut();
+        }
+        let token = info.token();
+        let given = text(guid).unwrap_or_default();
+        if given != token {
+            log(
+                Status::Error,
+                &format!("GUID `{given}` does not match the model's `{token}`"),
+            );
+            return std::ptr::null_mut();
+        }
+        let resources = text(resource_location).and_then(|u| resource_folder(&u));
+        match Slave::<M>::new(resources, Box::new(log.clone())) {
+            Ok(slave) => Box::into_raw(Box::new(Instance { slave })).cast::<c_void>(),
+            Err(e) => {
+                log(Status::Error, &e);
+                std::ptr::null_mut()
+            }
+        }
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`.
+///
+/// # Safety
+/// As [`instance`]; `c` is invalid afterwards.
+pub unsafe fn free_instance<M: Model>(c: *mut c_void) {
+    if !c.is_null() {
+        drop(Box::from_raw(c.cast::<Instance<M>>()));
+    }
+}
+
+/// Runs `f` on the instance, or returns an error status for a null pointer.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn with<M: Model>(c: *mut c_void, f: impl FnOnce(&mut Slave<M>) -> Status) -> c_int {
+    guard(|| match instance::<M>(c) {
+        Some(i) => f(&mut i.slave),
+        None => Status::Error,
+    })
+}
+
+/// `fmi2SetupExperiment`.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn setup_experiment<M: Model>(
+    c: *mut c_void,
+    _tolerance_defined: c_int,
+    _tolerance: f64,
+    start: f64,
+    stop_defined: c_int,
+    stop: f64,
+) -> c_int {
+    with::<M>(c, |s| s.setup(start, (stop_defined != 0).then_some(stop)))
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// As [`instance`]; `vr` and `value` point at `n` elements.
+pub unsafe fn get_real<M: Model>(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *mut f64,
+) -> c_int {
+    with::<M>(c, |s| match (slice(vr, n), slice_mut(value, n)) {
+        (Some(vr), Some(value)) => s.get(vr, value),
+        _ => s.fail(Status::Error, "fmi2GetReal: null array"),
+    })
+}
+
+/// `fmi2SetReal`.
+///
+/// # Safety
+/// As [`instance`]; `vr` and `value` point at `n` elements.
+pub unsafe fn set_real<M: Model>(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *const f64,
+) -> c_int {
+    with::<M>(c, |s| match (slice(vr, n), slice(value, n)) {
+        (Some(vr), Some(value)) => s.set(vr, value),
+        _ => s.fail(Status::Error, "fmi2SetReal: null array"),
+    })
+}
+
+/// The getters and setters of the types this model has none of: fine for no variables.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn no_variables<M: Model>(c: *mut c_void, n: usize, call: &str) -> c_int {
+    with::<M>(c, |s| {
+        if n == 0 {
+            Status::Ok
+        } else {
+            s.fail(
+                Status::Error,
+                &format!("{call}: the model has only real variables"),
+            )
+        }
+    })
+}
+
+/// `fmi2GetRealStatus`: the last successful time is the present time.
+///
+/// # Safety
+/// As [`instance`]; `value` is valid.
+pub unsafe fn get_real_status<M: Model>(c: *mut c_void, kind: c_int, value: *mut f64) -> c_int {
+    with::<M>(c, |s| match (kind, value.as_mut()) {
+        (LAST_SUCCESSFUL_TIME, Some(v)) => {
+            *v = s.time();
+            Status::Ok
+        }
+        _ => Status::Discard,
+    })
+}
+
+/// `fmi2GetBooleanStatus`: the model never asks to terminate.
+///
+/// # Safety
+/// As [`instance`]; `value` is valid.
+pub unsafe fn get_boolean_status<M: Model>(
+    c: *mut c_void,
+    kind: c_int,
+    value: *mut c_int,
+) -> c_int {
+    with::<M>(c, |_| match (kind, value.as_mut()) {
+        (TERMINATED, Some(v)) => {
+            *v = 0;
+            Status::Ok
+        }
+        _ => Status::Discard,
+    })
+}
+
+/// A function of the standard this FMU does not offer: an error, logged.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn unsupported<M: Model>(c: *mut c_void, call: &str) -> c_int {
+    with::<M>(c, |s| {
+        s.fail(
+            Status::Error,
+            &format!("{call} is not supported by this FMU"),
+        )
+    })
+}
+
+/// Exports the FMI 2.0 co-simulation API for `$model` under the standard's names.
+///
+/// Functions the FMU does not offer (model exchange, FMU state, derivatives) are exported
+/// too, because some importers bind every name at load time; they take the instance
+/// first and return `fmi2Error` with a log message. Their further arguments are not
+/// declared: under the C calling conventions of the supported platforms the caller
+/// removes them.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        mod fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use super::*;
+            use std::ffi::{c_char, c_int, c_void};
+            use $crate::fmi2 as f;
+            type M = $model;
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                f::TYPES_PLATFORM.as_ptr().cast()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                f::VERSION.as_ptr().cast()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: *mut c_void,
+                _on: c_int,
+                _n: usize,
+                _categories: *const *const c_char,
+            ) -> c_int {
+                f::with::<M>(c, |_| $crate::Status::Ok)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: *const c_char,
+                fmu_type: c_int,
+                guid: *const c_char,
+                resources: *const c_char,
+                functions: *const f::CallbackFunctions,
+                visible: c_int,
+                logging_on: c_int,
+            ) -> *mut c_void {
+                f::instantiate::<M>(
+                    name, fmu_type, guid, resources, functions, visible, logging_on,
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
+                f::free_instance::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: *mut c_void,
+                tolerance_defined: c_int,
+                tolerance: f64,
+                start: f64,
+                stop_defined: c_int,
+                stop: f64,
+            ) -> c_int {
+                f::setup_experiment::<M>(c, tolerance_defined, tolerance, start, stop_defined, stop)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int {
+                f::with::<M>(c, |s| s.enter_initialization())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int {
+                f::with::<M>(c, |s| s.exit_initialization())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> c_int {
+                f::with::<M>(c, |s| s.terminate())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> c_int {
+                f::with::<M>(c, |s| s.reset())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: *mut c_void,
+                vr: *const u32,
+                n: usize,
+                value: *mut f64,
+            ) -> c_int {
+                f::get_real::<M>(c, vr, n, value)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: *mut c_void,
+                vr: *const u32,
+                n: usize,
+                value: *const f64,
+            ) -> c_int {
+                f::set_real::<M>(c, vr, n, value)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: *mut c_void,
+                _vr: *const u32,
+                n: usize,
+                _value: *mut c_int,
+            ) -> c_int {
+                f::no_variables::<M>(c, n, "fmi2GetInteger")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: *mut c_void,
+                _vr: *const u32,
+                n: usize,
+                _value: *mut c_int,
+            ) -> c_int {
+                f::no_variables::<M>(c, n, "fmi2GetBoolean")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: *mut c_void,
+                _vr: *const u32,
+                n: usize,
+                _value: *mut *const c_char,
+            ) -> c_int {
+                f::no_variables::<M>(c, n, "fmi2GetString")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: *mut c_void,
+                _vr: *const u32,
+                n: usize,
+                _value: *const c_int,
+            ) -> c_int {
+                f::no_variables::<M>(c, n, "fmi2SetInteger")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: *mut c_void,
+                _vr: *const u32,
+                n: usize,
+                _value: *const c_int,
+            ) -> c_int {
+                f::no_variables::<M>(c, n, "fmi2SetBoolean")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: *mut c_void,
+                _vr: *const u32,
+                n: usize,
+                _value: *const *const c_char,
+            ) -> c_int {
+                f::no_variables::<M>(c, n, "fmi2SetString")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: *mut c_void,
+                t: f64,
+                h: f64,
+                _no_set_state_prior: c_int,
+            ) -> c_int {
+                f::with::<M>(c, |s| s.do_step(t, h))
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: *mut c_void) -> c_int {
+                f::unsupported::<M>(c, "fmi2CancelStep (steps are synchronous)")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: *mut c_void,
+                _kind: c_int,
+                _value: *mut c_int,
+            ) -> c_int {
+                f::with::<M>(c, |_| $crate::Status::Discard)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: *mut c_void,
+                kind: c_int,
+                value: *mut f64,
+            ) -> c_int {
+                f::get_real_status::<M>(c, kind, value)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: *mut c_void,
+                _kind: c_int,
+                _value: *mut c_int,
+            ) -> c_int {
+                f::with::<M>(c, |_| $crate::Status::Discard)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: *mut c_void,
+                kind: c_int,
+                value: *mut c_int,
+            ) -> c_int {
+                f::get_boolean_status::<M>(c, kind, value)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: *mut c_void,
+                _kind: c_int,
+                _value: *mut *const c_char,
+            ) -> c_int {
+                f::with::<M>(c, |_| $crate::Status::Discard)
+            }
+            $crate::fmi2_unsupported!(
+                fmi2GetFMUstate,
+                fmi2SetFMUstate,
+                fmi2FreeFMUstate,
+                fmi2SerializedFMUstateSize,
+                fmi2SerializeFMUstate,
+                fmi2DeSerializeFMUstate,
+                fmi2GetDirectionalDerivative,
+                fmi2SetRealInputDerivatives,
+                fmi2GetRealOutputDerivatives,
+                fmi2EnterEventMode,
+                fmi2NewDiscreteStates,
+                fmi2EnterContinuousTimeMode,
+                fmi2CompletedIntegratorStep,
+                fmi2SetTime,
+                fmi2SetContinuousStates,
+                fmi2GetDerivatives,
+                fmi2GetEventIndicators,
+                fmi2GetContinuousStates,
+                fmi2GetNominalsOfContinuousStates
+            );
+        }
+    };
+}
+
+/// The functions of the standard an FMU built with [`export_fmi2!`](crate::export_fmi2)
+/// does not offer.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi2_unsupported {
+    ($($name:ident),* $(,)?) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(c: *mut c_void) -> c_int {
+                f::unsupported::<M>(c, stringify!($name))
+            }
+        )*
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::resource_folder;
+
+    #[test]
+    fn resource_uris_become_folders_with_a_trailing_slash() {
+        assert_eq!(
+            resource_folder("file:///tmp/x/resources").as_deref(),
+            Some("/tmp/x/resources/")
+        );
+        assert_eq!(
+            resource_folder("file:/tmp/a%20b/").as_deref(),
+            Some("/tmp/a b/")
+        );
+        assert_eq!(
+            resource_folder("file://localhost/r").as_deref(),
+            Some("/r/")
+        );
+        assert_eq!(resource_folder("http://x"), None);
+    }
+}
