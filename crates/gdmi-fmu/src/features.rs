@@ -1,0 +1,233 @@
+//! Features of an output trace: the numbers an outcome component reads off a signal.
+//!
+//! A trace is the signal at the communication points, taken as linear in between, so
+//! windows, instants and crossings between points are interpolated and the integrals
+//! (`mean`, `rms`, `integral`) are exact for that piecewise-linear signal.
+
+/// A time window; either end open means the run's own end.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Window {
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+}
+
+/// Which way a crossing goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// The signal reaches the threshold from below (or starts at or above it).
+    Up,
+    /// The signal reaches the threshold from above (or starts at or below it).
+    Down,
+}
+
+/// What an outcome component reads off its signal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Feature {
+    /// The last value.
+    Final,
+    /// The value at a time.
+    At(f64),
+    Mean(Window),
+    Min(Window),
+    Max(Window),
+    /// Root mean square.
+    Rms(Window),
+    /// The time integral.
+    Integral(Window),
+    /// The first time within the window the signal reaches `threshold`; the window's end
+    /// when it never does.
+    Crossing {
+        threshold: f64,
+        direction: Direction,
+        window: Window,
+    },
+}
+
+impl Feature {
+    /// The names a spec may use.
+    pub const NAMES: [&'static str; 8] = [
+        "final", "at", "mean", "min", "max", "rms", "integral", "crossing",
+    ];
+
+    /// The feature of the signal `x` sampled at times `t` (increasing, same length, at
+    /// least one point).
+    pub fn of(&self, t: &[f64], x: &[f64]) -> f64 {
+        let n = t.len().min(x.len());
+        let (t, x) = (&t[..n], &x[..n]);
+        if n == 0 {
+            return f64::NAN;
+        }
+        match *self {
+            Feature::Final => x[n - 1],
+            Feature::At(time) => value_at(t, x, time),
+            Feature::Mean(w) => {
+                let (a, b) = bounds(t, w);
+                if b > a {
+                    integral(t, x, a, b, false) / (b - a)
+                } else {
+                    value_at(t, x, a)
+                }
+            }
+            Feature::Rms(w) => {
+                let (a, b) = bounds(t, w);
+                if b > a {
+                    (integral(t, x, a, b, true) / (b - a)).sqrt()
+                } else {
+                    value_at(t, x, a).abs()
+                }
+            }
+            Feature::Integral(w) => {
+                let (a, b) = bounds(t, w);
+                integral(t, x, a, b, false)
+            }
+            Feature::Min(w) => extreme(t, x, w, f64::min),
+            Feature::Max(w) => extreme(t, x, w, f64::max),
+            Feature::Crossing {
+                threshold,
+                direction,
+                window,
+            } => crossing(t, x, threshold, direction, window),
+        }
+    }
+}
+
+/// The window clipped to the trace.
+fn bounds(t: &[f64], w: Window) -> (f64, f64) {
+    let (first, last) = (t[0], t[t.len() - 1]);
+    let a = w.from.unwrap_or(first).clamp(first, last);
+    let b = w.to.unwrap_or(last).clamp(first, last);
+    (a, b.max(a))
+}
+
+/// Linear interpolation; held constant outside the trace.
+fn value_at(t: &[f64], x: &[f64], time: f64) -> f64 {
+    let i = t.partition_point(|&s| s <= time);
+    if i == 0 {
+        return x[0];
+    }
+    if i == t.len() {
+        return x[t.len() - 1];
+    }
+    let (t0, t1) = (t[i - 1], t[i]);
+    if t1 == t0 {
+        return x[i];
+    }
+    x[i - 1] + (x[i] - x[i - 1]) * (time - t0) / (t1 - t0)
+}
+
+/// ∫ x dt (or ∫ x² dt) over [a, b] of the piecewise-linear signal.
+fn integral(t: &[f64], x: &[f64], a: f64, b: f64, squared: bool) -> f64 {
+    let mut sum = 0.0;
+    for i in 1..t.len() {
+        let (s0, s1) = (t[i - 1].max(a), t[i].min(b));
+        if s1 <= s0 {
+            continue;
+        }
+        let (y0, y1) = (value_at(t, x, s0), value_at(t, x, s1));
+        sum += if squared {
+            (s1 - s0) * (y0 * y0 + y0 * y1 + y1 * y1) / 3.0
+        } else {
+            (s1 - s0) * (y0 + y1) / 2.0
+        };
+    }
+    sum
+}
+
+fn extreme(t: &[f64], x: &[f64], w: Window, pick: fn(f64, f64) -> f64) -> f64 {
+    let (a, b) = bounds(t, w);
+    t.iter()
+        .zip(x)
+        .filter(|(&s, _)| s > a && s < b)
+        .map(|(_, &v)| v)
+        .fold(pick(value_at(t, x, a), value_at(t, x, b)), pick)
+}
+
+fn crossing(t: &[f64], x: &[f64], threshold: f64, direction: Direction, w: Window) -> f64 {
+    let (a, b) = bounds(t, w);
+    let reached = |v: f64| match direction {
+        Direction::Up => v >= threshold,
+        Direction::Down => v <= threshold,
+    };
+    let mut s0 = a;
+    let mut y0 = value_at(t, x, a);
+    if reached(y0) {
+        return a;
+    }
+    let later = t
+        .iter()
+        .copied()
+        .filter(|&s| s > a && s < b)
+        .chain(std::iter::once(b));
+    for s1 in later {
+        let y1 = value_at(t, x, s1);
+        if reached(y1) {
+            return s0 + (s1 - s0) * (threshold - y0) / (y1 - y0);
+        }
+        (s0, y0) = (s1, y1);
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const T: [f64; 5] = [0.0, 1.0, 2.0, 3.0, 4.0];
+    const X: [f64; 5] = [0.0, 2.0, 4.0, 2.0, -2.0];
+
+    fn w(from: f64, to: f64) -> Window {
+        Window {
+            from: Some(from),
+            to: Some(to),
+        }
+    }
+
+    #[test]
+    fn instants_and_extremes_interpolate() {
+        assert_eq!(Feature::Final.of(&T, &X), -2.0);
+        assert_eq!(Feature::At(1.5).of(&T, &X), 3.0);
+        assert_eq!(Feature::At(-1.0).of(&T, &X), 0.0);
+        assert_eq!(Feature::At(9.0).of(&T, &X), -2.0);
+        assert_eq!(Feature::Max(Window::default()).of(&T, &X), 4.0);
+        assert_eq!(Feature::Min(Window::default()).of(&T, &X), -2.0);
+        // A window between samples uses the interpolated ends.
+        assert_eq!(Feature::Max(w(0.25, 0.75)).of(&T, &X), 1.5);
+        assert_eq!(Feature::Min(w(2.5, 3.5)).of(&T, &X), 0.0);
+    }
+
+    #[test]
+    fn integrals_are_exact_for_the_piecewise_linear_signal() {
+        // ∫0^4: triangles 0→4 over [0,2] = 4, 4→2→-2 over [2,4] = 3 + 0 = 3.
+        assert!((Feature::Integral(Window::default()).of(&T, &X) - 7.0).abs() < 1e-12);
+        assert!((Feature::Mean(Window::default()).of(&T, &X) - 7.0 / 4.0).abs() < 1e-12);
+        // ∫0^1 (2t)² dt = 4/3 over a window of 1: rms = sqrt(4/3).
+        assert!((Feature::Rms(w(0.0, 1.0)).of(&T, &X) - (4.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        // Half a segment: ∫1^1.5 (2 + 2(t-1)) dt = 1 + 0.25.
+        assert!((Feature::Integral(w(1.0, 1.5)).of(&T, &X) - 1.25).abs() < 1e-12);
+        // A window of zero width: the value there.
+        assert_eq!(Feature::Mean(w(1.5, 1.5)).of(&T, &X), 3.0);
+    }
+
+    #[test]
+    fn crossings_interpolate_and_default_to_the_window_end() {
+        let up = |thr, win| Feature::Crossing {
+            threshold: thr,
+            direction: Direction::Up,
+            window: win,
+        };
+        let down = |thr, win| Feature::Crossing {
+            threshold: thr,
+            direction: Direction::Down,
+            window: win,
+        };
+        assert_eq!(up(3.0, Window::default()).of(&T, &X), 1.5);
+        assert_eq!(up(9.0, Window::default()).of(&T, &X), 4.0, "never: the end");
+        assert_eq!(down(0.0, w(1.0, 4.0)).of(&T, &X), 3.5);
+        assert_eq!(
+            up(1.0, w(2.0, 4.0)).of(&T, &X),
+            2.0,
+            "already above at the start"
+        );
+        assert_eq!(up(3.0, w(0.0, 1.2)).of(&T, &X), 1.2);
+    }
+}

@@ -1,0 +1,129 @@
+//! One FMU, unpacked and imported once: shared by every worker, which each make their
+//! own instance of it.
+
+use crate::description::{reduced_for_fmi_crate, Description, FmiVersion};
+use crate::logs;
+use fmi::schema::traits::FmiModelDescription as _;
+use fmi::traits::FmiImport;
+use std::path::{Path, PathBuf};
+
+/// Why an FMU could not be opened.
+#[derive(Debug, thiserror::Error)]
+pub enum FmuError {
+    #[error("{path}: {message}")]
+    Open { path: PathBuf, message: String },
+}
+
+/// The `fmi` crate's import of one FMI version.
+pub(crate) enum Import {
+    V2(fmi::fmi2::import::Fmi2Import),
+    V3(fmi::fmi3::import::Fmi3Import),
+}
+
+/// An FMU file, unpacked into a temporary folder that lives as long as this value.
+pub struct Fmu {
+    pub path: PathBuf,
+    pub description: Description,
+    pub(crate) import: Import,
+    /// The `fmi` crate refused the model description as written, and was given it with
+    /// the parts it cannot read removed (see [`reduced_for_fmi_crate`]).
+    pub reduced_description: bool,
+}
+
+// The import holds the parsed description and the unpacked folder: plain data that
+// workers only read. Instances (not `Send` in the `fmi` crate) are made per worker.
+unsafe impl Sync for Fmu {}
+unsafe impl Send for Fmu {}
+
+impl Fmu {
+    /// Unpacks and imports the FMU at `path`. It must offer co-simulation.
+    pub fn open(path: &Path) -> Result<Self, FmuError> {
+        logs::install();
+        let err = |message: String| FmuError::Open {
+            path: path.to_path_buf(),
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(|e| err(format!("cannot open: {e}")))?;
+        let mut archive = zip::ZipArchive::new(file)
+            .map_err(|e| err(format!("not an FMU (zip) archive: {e}")))?;
+        let dir = tempfile::Builder::new()
+            .prefix("gdmi-fmu")
+            .tempdir()
+            .map_err(|e| err(format!("cannot make a temporary folder: {e}")))?;
+        archive
+            .extract(dir.path())
+            .map_err(|e| err(format!("cannot unpack: {e}")))?;
+        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
+            .map_err(|e| err(format!("no readable modelDescription.xml: {e}")))?;
+        let description = Description::parse(&xml).map_err(|e| err(e.to_string()))?;
+        if description.co_simulation.is_none() {
+            return Err(err(format!(
+                "the FMU offers no co-simulation interface (it offers: {})",
+                match description.interfaces().join(", ") {
+                    s if s.is_empty() => "none".to_string(),
+                    s => s,
+                }
+            )));
+        }
+        // What the `fmi` crate's strict parser accepts: the file, or the file without
+        // what it cannot read.
+        let accepted = |x: &str| match description.fmi_version {
+            FmiVersion::V2 => x.parse::<fmi::fmi2::schema::Fmi2ModelDescription>().is_ok(),
+            FmiVersion::V3 => fmi::fmi3::schema::Fmi3ModelDescription::deserialize(x).is_ok(),
+        };
+        let (xml, reduced_description) = if accepted(&xml) {
+            (xml, false)
+        } else {
+            (reduced_for_fmi_crate(&xml, description.fmi_version), true)
+        };
+        if description.fmi_version == FmiVersion::V3 {
+            link_resources_without_separator(dir.path());
+        }
+        let import = match description.fmi_version {
+            FmiVersion::V2 => fmi::fmi2::import::Fmi2Import::new(dir, &xml).map(Import::V2),
+            FmiVersion::V3 => fmi::fmi3::import::Fmi3Import::new(dir, &xml).map(Import::V3),
+        }
+        .map_err(|e| {
+            err(format!(
+                "the fmi crate cannot read the model description: {e}"
+            ))
+        })?;
+        Ok(Fmu {
+            path: path.to_path_buf(),
+            description,
+            import,
+            reduced_description,
+        })
+    }
+}
+
+impl Fmu {
+    /// The folder the FMU was unpacked into.
+    pub fn unpacked_dir(&self) -> &Path {
+        match &self.import {
+            Import::V2(i) => i.archive_path(),
+            Import::V3(i) => i.archive_path(),
+        }
+    }
+}
+
+/// The `fmi` crate 0.8 hands FMI 3.0 instances the resources path without the trailing
+/// separator the standard promises, so an FMU that appends a file name to it looks for
+/// `.../resourcesNAME`. We make those names exist: a link beside `resources/` for each
+/// of its entries.
+fn link_resources_without_separator(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir.join("resources")) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let link = dir.join(format!("resources{}", name.to_string_lossy()));
+        if link.exists() {
+            continue;
+        }
+        #[cfg(unix)]
+        let _ = std::os::unix::fs::symlink(Path::new("resources").join(&name), &link);
+        #[cfg(not(unix))]
+        let _ = std::fs::copy(e.path(), &link);
+    }
+}

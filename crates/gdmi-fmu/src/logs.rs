@@ -1,0 +1,60 @@
+//! The FMU's own log messages, caught per thread.
+//!
+//! The `fmi` crate hands what an FMU logs to the `log` facade (FMI 2.0 under the module
+//! path `logger`, FMI 3.0 under `fmu`) and its errors carry no text. We install a sink
+//! once that keeps those records in a buffer of the calling thread: an FMU logs during
+//! the call that fails, on the thread that made it, so each worker reads its own.
+
+use std::cell::RefCell;
+use std::sync::Once;
+
+/// At most this many messages are kept per thread between two drains.
+const KEEP: usize = 64;
+
+thread_local! {
+    static CAUGHT: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+}
+
+struct Sink;
+
+impl log::Log for Sink {
+    fn enabled(&self, _metadata: &log::Metadata) -> bool {
+        true
+    }
+
+    fn log(&self, record: &log::Record) {
+        if !matches!(record.module_path(), Some("fmu" | "logger")) {
+            return;
+        }
+        let line = format!(
+            "[{}] {}: {}",
+            record.level().as_str().to_lowercase(),
+            record.target(),
+            record.args()
+        );
+        CAUGHT.with(|c| {
+            let mut c = c.borrow_mut();
+            if c.len() < KEEP {
+                c.push(line);
+            }
+        });
+    }
+
+    fn flush(&self) {}
+}
+
+/// Installs the sink (once per process). When another logger was installed first the
+/// FMU's messages go there instead, and our errors carry only their status.
+pub fn install() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        if log::set_logger(&Sink).is_ok() {
+            log::set_max_level(log::LevelFilter::Trace);
+        }
+    });
+}
+
+/// The messages this thread caught since the last drain, emptied.
+pub fn drain() -> Vec<String> {
+    CAUGHT.with(|c| std::mem::take(&mut *c.borrow_mut()))
+}
