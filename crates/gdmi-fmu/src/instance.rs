@@ -8,8 +8,8 @@ use fmi::fmi3::{CoSimulation as _, Fmi3Model as _, GetSet as _};
 use fmi::traits::FmiInstance;
 
 enum Inner {
-    V2(fmi::fmi2::instance::InstanceCS),
-    V3(fmi::fmi3::instance::InstanceCS),
+    V2(Box<fmi::fmi2::instance::InstanceCS>),
+    V3(Box<fmi::fmi3::instance::InstanceCS>),
 }
 
 /// An instance. Not shared between threads; one per worker.
@@ -49,10 +49,12 @@ impl Instance {
     pub fn new(fmu: &Fmu, name: &str) -> Result<Self, CallError> {
         logs::drain();
         let inner = match &fmu.import {
-            Import::V2(i) => i.instantiate_cs(name, false, true).map(Inner::V2),
+            Import::V2(i) => i
+                .instantiate_cs(name, false, true)
+                .map(|i| Inner::V2(Box::new(i))),
             Import::V3(i) => i
                 .instantiate_cs(name, false, true, false, false, &[])
-                .map(Inner::V3),
+                .map(|i| Inner::V3(Box::new(i))),
         }
         .map_err(|e| failed("instantiation", e))?;
         Ok(Instance { inner })
@@ -100,11 +102,11 @@ impl Instance {
         match &mut self.inner {
             Inner::V2(i) => check(
                 "fmi2SetupExperiment/EnterInitializationMode",
-                FmiInstance::enter_initialization_mode(i, tolerance, start, stop),
+                FmiInstance::enter_initialization_mode(&mut **i, tolerance, start, stop),
             ),
             Inner::V3(i) => check(
                 "fmi3EnterInitializationMode",
-                FmiInstance::enter_initialization_mode(i, tolerance, start, stop),
+                FmiInstance::enter_initialization_mode(&mut **i, tolerance, start, stop),
             ),
         }
     }
@@ -113,11 +115,11 @@ impl Instance {
         match &mut self.inner {
             Inner::V2(i) => check(
                 "fmi2ExitInitializationMode",
-                FmiInstance::exit_initialization_mode(i),
+                FmiInstance::exit_initialization_mode(&mut **i),
             ),
             Inner::V3(i) => check(
                 "fmi3ExitInitializationMode",
-                FmiInstance::exit_initialization_mode(i),
+                FmiInstance::exit_initialization_mode(&mut **i),
             ),
         }
     }
@@ -151,16 +153,16 @@ impl Instance {
 
     pub fn terminate(&mut self) -> Result<(), CallError> {
         match &mut self.inner {
-            Inner::V2(i) => check("fmi2Terminate", FmiInstance::terminate(i)),
-            Inner::V3(i) => check("fmi3Terminate", FmiInstance::terminate(i)),
+            Inner::V2(i) => check("fmi2Terminate", FmiInstance::terminate(&mut **i)),
+            Inner::V3(i) => check("fmi3Terminate", FmiInstance::terminate(&mut **i)),
         }
     }
 
     /// Back to the state right after instantiation.
     pub fn reset(&mut self) -> Result<(), CallError> {
         match &mut self.inner {
-            Inner::V2(i) => check("fmi2Reset", FmiInstance::reset(i)),
-            Inner::V3(i) => check("fmi3Reset", FmiInstance::reset(i)),
+            Inner::V2(i) => check("fmi2Reset", FmiInstance::reset(&mut **i)),
+            Inner::V3(i) => check("fmi3Reset", FmiInstance::reset(&mut **i)),
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The project's own FMUs through gdmi-fmu: import, runs, plants, failures, bindings.
 
-use gdmi_core::{Plant, PlantError, PlantFactory};
+use gdmi_core::{PlantError, PlantFactory};
 use gdmi_fmu::*;
 use std::path::PathBuf;
 use std::sync::Arc;
