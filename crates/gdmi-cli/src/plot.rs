@@ -11,7 +11,9 @@ use std::fmt::Write;
 /// the goal with its tolerance, every configuration tried (faint), the start (blue), the
 /// farthest overshoot past the goal (orange), the last (green), and the end-effector path.
 pub fn arm_sequence(spec: &Spec, traces: &[Trace]) -> anyhow::Result<String> {
-    let PlantBinding::Arm(config) = &spec.plant;
+    let PlantBinding::Arm(config) = &spec.plant else {
+        bail!("--plot draws the arm's learning sequence; this spec's plant is not an arm");
+    };
     let goal_names: Vec<&str> = spec
         .problem
         .goal

@@ -4,10 +4,12 @@
 //! ([`SpecError`]). Nothing downstream re-reads the file or re-checks what is here.
 
 pub mod error;
+mod fmu;
 mod load;
 mod num;
 mod raw;
 pub mod yaml;
 
 pub use error::SpecError;
+pub use fmu::FmuPlantInfo;
 pub use load::{load, load_str, PlantBinding, Spec};

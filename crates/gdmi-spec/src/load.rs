@@ -16,6 +16,7 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub enum PlantBinding {
     Arm(ArmConfig),
+    Fmu(crate::fmu::FmuPlantInfo),
 }
 
 /// A checked spec, ready to run.
@@ -96,15 +97,15 @@ pub fn load_str(path: &Path, text: &str) -> Result<Spec, SpecError> {
     .spec(raw)
 }
 
-struct Checker<'a> {
-    file: &'a Path,
+pub(crate) struct Checker<'a> {
+    pub(crate) file: &'a Path,
     locator: &'a Locator,
 }
 
-type R<T> = Result<T, SpecError>;
+pub(crate) type R<T> = Result<T, SpecError>;
 
 impl Checker<'_> {
-    fn err(&self, at: &FieldPath, message: impl Into<String>) -> SpecError {
+    pub(crate) fn err(&self, at: &FieldPath, message: impl Into<String>) -> SpecError {
         SpecError {
             file: self.file.to_path_buf(),
             position: self.locator.position(at),
@@ -114,14 +115,14 @@ impl Checker<'_> {
     }
 
     /// An error about the key that names the node at `at` (an unknown name).
-    fn err_key(&self, at: &FieldPath, message: impl Into<String>) -> SpecError {
+    pub(crate) fn err_key(&self, at: &FieldPath, message: impl Into<String>) -> SpecError {
         SpecError {
             position: self.locator.key_position(at),
             ..self.err(at, message)
         }
     }
 
-    fn finite(&self, at: &FieldPath, v: Num) -> R<f64> {
+    pub(crate) fn finite(&self, at: &FieldPath, v: Num) -> R<f64> {
         if v.0.is_finite() {
             Ok(v.0)
         } else {
@@ -129,7 +130,7 @@ impl Checker<'_> {
         }
     }
 
-    fn positive(&self, at: &FieldPath, v: Num) -> R<f64> {
+    pub(crate) fn positive(&self, at: &FieldPath, v: Num) -> R<f64> {
         let x = self.finite(at, v)?;
         if x > 0.0 {
             Ok(x)
@@ -147,7 +148,7 @@ impl Checker<'_> {
         }
     }
 
-    fn range(&self, at: &FieldPath, r: Pair) -> R<(f64, f64)> {
+    pub(crate) fn range(&self, at: &FieldPath, r: Pair) -> R<(f64, f64)> {
         let lo = self.finite(&at.index(0), r.0)?;
         let hi = self.finite(&at.index(1), r.1)?;
         if lo < hi {
@@ -241,6 +242,7 @@ impl Checker<'_> {
         // The plant, checked against the components.
         let (binding, factory, state_dim) = match raw.plant.kind {
             PlantKind::Arm => self.arm(&raw.plant, &actions, &goal_names)?,
+            PlantKind::Fmu => self.fmu(&raw.plant, &actions, &goal_names)?,
         };
 
         let learner = self.learner(&raw.learner)?;
@@ -283,6 +285,23 @@ impl Checker<'_> {
         goal_names: &[&str],
     ) -> R<(PlantBinding, Arc<dyn gdmi_core::PlantFactory>, usize)> {
         let at = FieldPath::root().key("plant");
+        for (present, field) in [
+            (plant.path.is_some(), "path"),
+            (plant.start_time.is_some(), "start_time"),
+            (plant.stop_time.is_some(), "stop_time"),
+            (plant.step.is_some(), "step"),
+            (plant.timeout.is_some(), "timeout"),
+            (plant.set.is_some(), "set"),
+            (plant.bind.is_some(), "bind"),
+            (plant.outcomes.is_some(), "outcomes"),
+        ] {
+            if present {
+                return Err(self.err_key(
+                    &at.key(field),
+                    format!("`{field}` is a field of `kind: fmu`, not of `kind: arm`"),
+                ));
+            }
+        }
         let links_at = at.key("links");
         let Some(raw_links) = &plant.links else {
             return Err(self.err(&at, "an arm needs `links`: the link lengths, base first"));
@@ -523,13 +542,23 @@ impl Checker<'_> {
                         ),
                     ));
                 }
-                let PlantBinding::Arm(arm) = binding;
-                let center = match sample.center {
-                    Some(c) => [
+                let arm = match binding {
+                    PlantBinding::Arm(arm) => Some(arm),
+                    PlantBinding::Fmu(_) => None,
+                };
+                if arm.is_none() && (sample.center.is_none() || sample.radius.is_none()) {
+                    return Err(self.err(
+                        &at,
+                        "a disk around an FMU plant needs its `center` and `radius`",
+                    ));
+                }
+                let center = match (sample.center, arm) {
+                    (Some(c), _) => [
                         self.finite(&at.key("center").index(0), c.0)?,
                         self.finite(&at.key("center").index(1), c.1)?,
                     ],
-                    None => arm.base,
+                    (None, Some(arm)) => arm.base,
+                    (None, None) => unreachable!("checked above"),
                 };
                 let (r_min, r_max) = match sample.radius {
                     Some(r) => {
@@ -542,7 +571,10 @@ impl Checker<'_> {
                         }
                         (lo, hi)
                     }
-                    None => (arm.inner_radius(), arm.reach()),
+                    None => match arm {
+                        Some(arm) => (arm.inner_radius(), arm.reach()),
+                        None => unreachable!("checked above"),
+                    },
                 };
                 GoalSampler::Disk {
                     center,

@@ -29,6 +29,7 @@ pub struct RawSpec {
 #[serde(rename_all = "lowercase")]
 pub enum PlantKind {
     Arm,
+    Fmu,
 }
 
 #[derive(Debug, Deserialize)]
@@ -43,6 +44,58 @@ pub struct RawPlant {
     pub frozen: Option<BTreeMap<String, Num>>,
     /// arm: a joint that freezes during a run.
     pub freeze: Option<RawFreeze>,
+    /// fmu: the FMU file, relative to the spec's folder.
+    pub path: Option<String>,
+    /// fmu: start and stop time and communication step [s] (default: the FMU's default
+    /// experiment, as FMPy takes it).
+    pub start_time: Option<Num>,
+    pub stop_time: Option<Num>,
+    pub step: Option<Num>,
+    /// fmu: wall-clock limit of one rollout [s].
+    pub timeout: Option<Num>,
+    /// fmu: values set before initialisation on every rollout (parameters, inputs).
+    pub set: Option<BTreeMap<String, Num>>,
+    /// fmu: the FMU variable each action component sets (default: its own name).
+    pub bind: Option<BTreeMap<String, String>>,
+    /// fmu: what each goal component reads (default: the final value of the variable of
+    /// its own name).
+    pub outcomes: Option<BTreeMap<String, RawOutcome>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawFeature {
+    Final,
+    At,
+    Mean,
+    Min,
+    Max,
+    Rms,
+    Integral,
+    Crossing,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawDirection {
+    Up,
+    Down,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutcome {
+    /// The FMU variable (default: the goal component's name).
+    pub variable: Option<String>,
+    /// Default `final`.
+    pub feature: Option<RawFeature>,
+    /// at: the time [s].
+    pub time: Option<Num>,
+    /// mean, min, max, rms, integral, crossing: the window [from, to] in s.
+    pub window: Option<Pair>,
+    /// crossing: the level, and which way (default up).
+    pub threshold: Option<Num>,
+    pub direction: Option<RawDirection>,
 }
 
 #[derive(Debug, Deserialize)]

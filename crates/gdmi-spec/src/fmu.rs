@@ -1,0 +1,258 @@
+//! The `kind: fmu` plant: the FMU opened at load time and every binding checked against
+//! its model description, with errors at the field of the spec that names the variable.
+
+use crate::error::FieldPath;
+use crate::load::{Checker, PlantBinding, R};
+use crate::raw::{RawDirection, RawFeature, RawOutcome, RawPlant};
+use gdmi_core::{Component, PlantFactory};
+use gdmi_fmu::{
+    BindError, Direction, Experiment, Feature, Fmu, FmuBinding, FmuPlantFactory, Outcome, Window,
+};
+use std::sync::Arc;
+use std::time::Duration;
+
+/// What a spec says an FMU plant is, kept for describing it.
+#[derive(Debug, Clone)]
+pub struct FmuPlantInfo {
+    pub path: std::path::PathBuf,
+    pub description: gdmi_fmu::Description,
+    pub experiment: Experiment,
+}
+
+impl Checker<'_> {
+    pub(crate) fn fmu(
+        &self,
+        plant: &RawPlant,
+        actions: &[Component],
+        goal_names: &[&str],
+    ) -> R<(PlantBinding, Arc<dyn PlantFactory>, usize)> {
+        let at = FieldPath::root().key("plant");
+        for (present, field) in [
+            (plant.links.is_some(), "links"),
+            (plant.base.is_some(), "base"),
+            (plant.frozen.is_some(), "frozen"),
+            (plant.freeze.is_some(), "freeze"),
+        ] {
+            if present {
+                return Err(self.err_key(
+                    &at.key(field),
+                    format!("`{field}` is a field of `kind: arm`, not of `kind: fmu`"),
+                ));
+            }
+        }
+        let Some(rel) = &plant.path else {
+            return Err(self.err(
+                &at,
+                "an fmu plant needs `path`: the FMU file, relative to the spec",
+            ));
+        };
+        let path = self
+            .file
+            .parent()
+            .unwrap_or_else(|| std::path::Path::new("."))
+            .join(rel);
+        let fmu = Fmu::open(&path).map_err(|e| self.err(&at.key("path"), e.to_string()))?;
+        let d = &fmu.description;
+        let time = |field: &str, v: Option<crate::num::Num>| -> R<Option<f64>> {
+            v.map(|v| self.finite(&at.key(field), v)).transpose()
+        };
+        let step = plant
+            .step
+            .map(|v| self.positive(&at.key("step"), v))
+            .transpose()?;
+        let experiment = Experiment::with_defaults(
+            d,
+            time("start_time", plant.start_time)?,
+            time("stop_time", plant.stop_time)?,
+            step,
+        )
+        .map_err(|e| {
+            let field = if plant.stop_time.is_some() {
+                "stop_time"
+            } else {
+                "path"
+            };
+            self.err(&at.key(field), e)
+        })?;
+        let time_limit = plant
+            .timeout
+            .map(|v| {
+                self.positive(&at.key("timeout"), v)
+                    .map(Duration::from_secs_f64)
+            })
+            .transpose()?;
+        let bind_error = |path: &FieldPath, e: BindError| self.err(path, e.to_string());
+
+        // Fixed values.
+        let mut fixed = vec![];
+        for (name, &v) in plant.set.iter().flatten() {
+            let f = at.key("set").key(name);
+            gdmi_fmu::settable(d, name).map_err(|e| self.err_key(&f, e.to_string()))?;
+            fixed.push((name.clone(), self.finite(&f, v)?));
+        }
+        // Actions: each sets a variable, by default the one of its name.
+        let names: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
+        if let Some(bind) = &plant.bind {
+            if let Some(extra) = bind.keys().find(|k| !names.contains(&k.as_str())) {
+                return Err(self.err_key(
+                    &at.key("bind").key(extra),
+                    format!(
+                        "`{extra}` is not an action component; expected one of {}",
+                        names.join(", ")
+                    ),
+                ));
+            }
+        }
+        let mut action_vars = vec![];
+        for (i, name) in names.iter().enumerate() {
+            let (var, place) = match plant.bind.as_ref().and_then(|b| b.get(*name)) {
+                Some(v) => (v.clone(), at.key("bind").key(name)),
+                None => (
+                    name.to_string(),
+                    FieldPath::root().key("actions").index(i).key("name"),
+                ),
+            };
+            gdmi_fmu::settable(d, &var).map_err(|e| bind_error(&place, e))?;
+            if let Some((n, _)) = fixed.iter().find(|(n, _)| *n == var) {
+                return Err(self.err_key(
+                    &at.key("set").key(n),
+                    format!("`{n}` is set by action `{name}`; it cannot also be fixed"),
+                ));
+            }
+            action_vars.push(var);
+        }
+        // Outcomes: each goal component reads a feature of a variable.
+        if let Some(outcomes) = &plant.outcomes {
+            if let Some(extra) = outcomes.keys().find(|k| !goal_names.contains(&k.as_str())) {
+                return Err(self.err_key(
+                    &at.key("outcomes").key(extra),
+                    format!(
+                        "`{extra}` is not a goal component; expected one of {}",
+                        goal_names.join(", ")
+                    ),
+                ));
+            }
+        }
+        let mut outcomes = vec![];
+        for (i, name) in goal_names.iter().enumerate() {
+            let raw = plant.outcomes.as_ref().and_then(|o| o.get(*name));
+            let o_at = at.key("outcomes").key(name);
+            let (variable, place) = match raw.and_then(|r| r.variable.clone()) {
+                Some(v) => (v, o_at.key("variable")),
+                None => (
+                    name.to_string(),
+                    FieldPath::root().key("goal").index(i).key("name"),
+                ),
+            };
+            gdmi_fmu::readable(d, &variable).map_err(|e| bind_error(&place, e))?;
+            let feature = match raw {
+                Some(r) => self.feature(&o_at, r, &experiment)?,
+                None => Feature::Final,
+            };
+            outcomes.push(Outcome { variable, feature });
+        }
+        let info = FmuPlantInfo {
+            path,
+            description: d.clone(),
+            experiment,
+        };
+        let factory = FmuPlantFactory::new(FmuBinding {
+            fmu: Arc::new(fmu),
+            experiment,
+            fixed,
+            actions: action_vars,
+            outcomes,
+            time_limit,
+        })
+        .map_err(|e| self.err(&at, e.to_string()))?;
+        Ok((PlantBinding::Fmu(info), Arc::new(factory), 0))
+    }
+
+    fn feature(&self, at: &FieldPath, r: &RawOutcome, e: &Experiment) -> R<Feature> {
+        let kind = r.feature.unwrap_or(RawFeature::Final);
+        let name = format!("{kind:?}").to_lowercase();
+        let refuse = |field: &str, present: bool, for_: &str| -> R<()> {
+            if present {
+                Err(self.err_key(
+                    &at.key(field),
+                    format!("`{field}` applies to {for_}, not to feature `{name}`"),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let windowed = !matches!(kind, RawFeature::Final | RawFeature::At);
+        refuse(
+            "time",
+            r.time.is_some() && kind != RawFeature::At,
+            "feature `at`",
+        )?;
+        refuse(
+            "threshold",
+            r.threshold.is_some() && kind != RawFeature::Crossing,
+            "feature `crossing`",
+        )?;
+        refuse(
+            "direction",
+            r.direction.is_some() && kind != RawFeature::Crossing,
+            "feature `crossing`",
+        )?;
+        refuse(
+            "window",
+            r.window.is_some() && !windowed,
+            "features mean, min, max, rms, integral and crossing",
+        )?;
+        let window = match r.window {
+            Some(w) => {
+                let (from, to) = self.range(&at.key("window"), w)?;
+                self.within(&at.key("window"), from, e)?;
+                self.within(&at.key("window"), to, e)?;
+                Window {
+                    from: Some(from),
+                    to: Some(to),
+                }
+            }
+            None => Window::default(),
+        };
+        Ok(match kind {
+            RawFeature::Final => Feature::Final,
+            RawFeature::At => {
+                let Some(t) = r.time else {
+                    return Err(self.err(at, "feature `at` needs `time`: the instant, in s"));
+                };
+                let t = self.finite(&at.key("time"), t)?;
+                self.within(&at.key("time"), t, e)?;
+                Feature::At(t)
+            }
+            RawFeature::Mean => Feature::Mean(window),
+            RawFeature::Min => Feature::Min(window),
+            RawFeature::Max => Feature::Max(window),
+            RawFeature::Rms => Feature::Rms(window),
+            RawFeature::Integral => Feature::Integral(window),
+            RawFeature::Crossing => {
+                let Some(th) = r.threshold else {
+                    return Err(self.err(at, "feature `crossing` needs `threshold`: the level"));
+                };
+                Feature::Crossing {
+                    threshold: self.finite(&at.key("threshold"), th)?,
+                    direction: match r.direction.unwrap_or(RawDirection::Up) {
+                        RawDirection::Up => Direction::Up,
+                        RawDirection::Down => Direction::Down,
+                    },
+                    window,
+                }
+            }
+        })
+    }
+
+    fn within(&self, at: &FieldPath, t: f64, e: &Experiment) -> R<()> {
+        if t < e.start || t > e.stop {
+            Err(self.err(
+                at,
+                format!("{t} s is outside the run, from {} to {} s", e.start, e.stop),
+            ))
+        } else {
+            Ok(())
+        }
+    }
+}
