@@ -165,7 +165,7 @@ impl Checker<'_> {
             time_limit,
         })
         .map_err(|e| self.err(&at, e.to_string()))?;
-        Ok((PlantBinding::Fmu(info), Arc::new(factory), 0))
+        Ok((PlantBinding::Fmu(Box::new(info)), Arc::new(factory), 0))
     }
 
     fn feature(&self, at: &FieldPath, r: &RawOutcome, e: &Experiment) -> R<Feature> {

@@ -16,7 +16,7 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub enum PlantBinding {
     Arm(ArmConfig),
-    Fmu(crate::fmu::FmuPlantInfo),
+    Fmu(Box<crate::fmu::FmuPlantInfo>),
 }
 
 /// A checked spec, ready to run.
