@@ -28,6 +28,49 @@ pub enum Command {
     /// Results are identical whatever --jobs is. Exit 0 when the evaluation ran
     /// (whatever its success rate), 2 on bad input.
     Evaluate(EvaluateArgs),
+    /// Inspect or simulate an FMU (FMI 2.0 or 3.0, co-simulation).
+    #[command(subcommand)]
+    Fmu(FmuCommand),
+}
+
+#[derive(Debug, Subcommand)]
+pub enum FmuCommand {
+    /// FMI version, model name, generating tool, interfaces, default experiment and
+    /// the variables (name, causality, variability, start, unit).
+    Info(FmuInfoArgs),
+    /// Simulate an FMU from start to stop; the outputs at every output interval as CSV
+    /// in FMPy's layout (`"time","<output>",...`, one row per t = start + i·h).
+    ///
+    /// Exit 0 when the run completed, 1 when the FMU failed during it, 2 on bad input.
+    Simulate(FmuSimulateArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct FmuInfoArgs {
+    /// The FMU file.
+    pub fmu: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct FmuSimulateArgs {
+    /// The FMU file.
+    pub fmu: PathBuf,
+    /// Values set before initialisation (parameters and inputs; inputs are held for the
+    /// whole run).
+    #[arg(long = "start-values", value_name = "NAME=VALUE", num_args = 1..)]
+    pub start_values: Vec<String>,
+    /// Start time [s] (default: the FMU's default experiment, else 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start_time: Option<f64>,
+    /// Stop time [s] (default: the FMU's default experiment, else start + 1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub stop_time: Option<f64>,
+    /// Output interval = communication step [s] (default: as FMPy chooses it).
+    #[arg(long)]
+    pub output_interval: Option<f64>,
+    /// Write the CSV here (default: standard output).
+    #[arg(long, value_name = "FILE.csv")]
+    pub output: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

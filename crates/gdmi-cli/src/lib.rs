@@ -7,6 +7,7 @@
 
 mod cli;
 mod evaluate;
+mod fmu;
 mod output;
 mod plot;
 mod progress;
@@ -35,6 +36,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Check(args) => check(&args.spec),
         cli::Command::Solve(args) => solve::run(args),
         cli::Command::Evaluate(args) => evaluate::run(args),
+        cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),
+        cli::Command::Fmu(cli::FmuCommand::Simulate(args)) => fmu::simulate(args),
     }
 }
 
