@@ -68,7 +68,10 @@ fn fmu_simulate_refuses_bad_start_values_and_reports_fmu_failures() {
     let out = gdmi(&["fmu", "simulate", MOTOR, "--start-values", "f_R=2"]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
-    assert!(err.contains("fault `f_R` = 2 is outside [0, 1]"), "{err}");
+    assert!(
+        err.contains("parameter `f_R` = 2 is outside its range [0, 1]"),
+        "{err}"
+    );
 }
 
 #[test]

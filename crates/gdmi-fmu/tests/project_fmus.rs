@@ -180,7 +180,7 @@ fn failed_rollouts_are_plant_errors_with_the_fmus_messages() {
     };
     assert!(message.contains("fmi2ExitInitializationMode"), "{message}");
     assert!(
-        message.contains("fault `leak2` = 1.5 is outside [0, 1]"),
+        message.contains("parameter `leak2` = 1.5 is outside its range [0, 1]"),
         "{message}"
     );
     // The plant recovers: the next rollout runs.

@@ -95,11 +95,6 @@ impl Model for DcMotorFmu {
     }
 
     fn initialize(&mut self, v: &mut [f64], start_time: f64) -> Result<(), String> {
-        for (i, var) in VARIABLES.iter().enumerate().take(OUT).skip(FAULTS) {
-            if !(0.0..=1.0).contains(&v[i]) {
-                return Err(format!("fault `{}` = {} is outside [0, 1]", var.name, v[i]));
-            }
-        }
         for (i, var) in VARIABLES.iter().enumerate().take(STATE0).skip(PARAMS) {
             if v[i].is_nan() || v[i] <= 0.0 {
                 return Err(format!(

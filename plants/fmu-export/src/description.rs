@@ -9,72 +9,83 @@ pub const GENERATION_TOOL: &str = concat!("gdmi-fmu-export ", env!("CARGO_PKG_VE
 
 /// An FMI 2.0 co-simulation model description.
 pub fn fmi2(info: &ModelInfo) -> String {
-    let mut x = String::new();
-    header(&mut x, info, "2.0", "guid");
-    let _ = writeln!(
-        x,
-        "  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" canNotUseMemoryManagementFunctions=\"true\"/>",
-        info.model_identifier
-    );
-    units(&mut x, info);
-    experiment(&mut x, info);
-    x.push_str("  <ModelVariables>\n");
-    for (vr, v) in info.variables.iter().enumerate() {
-        let _ = write!(
-            x,
-            "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{}>\n      <Real{}/>\n    </ScalarVariable>\n",
-            esc(v.name),
-            esc(v.description),
-            v.causality.as_str(),
-            v.variability.as_str(),
-            initial(v),
-            attributes(v),
-        );
-    }
-    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
     // FMI 2.0 indexes the ModelVariables list from 1.
-    for i in outputs(info) {
-        let _ = writeln!(x, "      <Unknown index=\"{}\"/>", i + 1);
-    }
-    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-    for i in outputs(info) {
-        let _ = writeln!(x, "      <Unknown index=\"{}\"/>", i + 1);
-    }
-    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
-    x
+    let unknowns: String = outputs(info)
+        .map(|i| format!("      <Unknown index=\"{}\"/>\n", i + 1))
+        .collect();
+    document(
+        info,
+        "2.0",
+        "guid",
+        "canNotUseMemoryManagementFunctions=\"true\"",
+        |vr, v, common| {
+            format!(
+                "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\"{common}>\n      <Real{}/>\n    </ScalarVariable>\n",
+                esc(v.name),
+                attributes(v)
+            )
+        },
+        format!(
+            "    <Outputs>\n{unknowns}    </Outputs>\n    <InitialUnknowns>\n{unknowns}    </InitialUnknowns>\n"
+        ),
+    )
 }
 
 /// An FMI 3.0 co-simulation model description.
 pub fn fmi3(info: &ModelInfo) -> String {
+    let structure: String = outputs(info)
+        .map(|i| format!("    <Output valueReference=\"{i}\"/>\n"))
+        .chain(outputs(info).map(|i| format!("    <InitialUnknown valueReference=\"{i}\"/>\n")))
+        .collect();
+    document(
+        info,
+        "3.0",
+        "instantiationToken",
+        "canGetAndSetFMUState=\"false\" hasEventMode=\"false\" providesIntermediateUpdate=\"false\"",
+        |vr, v, common| {
+            format!(
+                "    <Float64 name=\"{}\" valueReference=\"{vr}\"{common}{}/>\n",
+                esc(v.name),
+                attributes(v)
+            )
+        },
+        structure,
+    )
+}
+
+/// The document both versions share: header, interface, units, default experiment,
+/// variables (each written by `variable`, given the attributes common to both) and the
+/// model structure.
+fn document(
+    info: &ModelInfo,
+    version: &str,
+    token_attribute: &str,
+    co_simulation: &str,
+    variable: impl Fn(usize, &Variable, &str) -> String,
+    structure: String,
+) -> String {
     let mut x = String::new();
-    header(&mut x, info, "3.0", "instantiationToken");
+    header(&mut x, info, version, token_attribute);
     let _ = writeln!(
         x,
-        "  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUState=\"false\" hasEventMode=\"false\" providesIntermediateUpdate=\"false\"/>",
+        "  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" {co_simulation}/>",
         info.model_identifier
     );
     units(&mut x, info);
     experiment(&mut x, info);
     x.push_str("  <ModelVariables>\n");
     for (vr, v) in info.variables.iter().enumerate() {
-        let _ = writeln!(
-            x,
-            "    <Float64 name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{}{}/>",
-            esc(v.name),
+        let common = format!(
+            " description=\"{}\" causality=\"{}\" variability=\"{}\"{}",
             esc(v.description),
             v.causality.as_str(),
             v.variability.as_str(),
-            initial(v),
-            attributes(v),
+            initial(v)
         );
+        x.push_str(&variable(vr, v, &common));
     }
     x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    for i in outputs(info) {
-        let _ = writeln!(x, "    <Output valueReference=\"{i}\"/>");
-    }
-    for i in outputs(info) {
-        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{i}\"/>");
-    }
+    x.push_str(&structure);
     x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
     x
 }

@@ -1,7 +1,7 @@
 //! Helpers both C APIs use: slices from C pointers, C strings, panics kept out of C.
 
-use crate::Status;
-use std::ffi::{c_char, CStr};
+use crate::{Model, Slave, Status};
+use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// Runs `f`, turning a panic into a fatal status: a panic must never cross into C.
@@ -52,4 +52,73 @@ pub unsafe fn text(p: *const c_char) -> Option<String> {
 /// A message as a C string (interior NULs dropped).
 pub fn c_string(s: &str) -> std::ffi::CString {
     std::ffi::CString::new(s.replace('\0', "")).unwrap_or_default()
+}
+
+/// An instance as the importer holds it (`fmi2Component`, `fmi3Instance`).
+pub struct Instance<M: Model> {
+    pub slave: Slave<M>,
+}
+
+/// A new instance, boxed and handed out as the importer's pointer.
+pub fn into_raw<M: Model>(slave: Slave<M>) -> *mut c_void {
+    Box::into_raw(Box::new(Instance { slave })).cast::<c_void>()
+}
+
+/// The instance behind an importer's pointer.
+///
+/// # Safety
+/// `c` must be null or a pointer from [`into_raw`] for the same `M`, not freed.
+pub unsafe fn instance<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Instance<M>> {
+    c.cast::<Instance<M>>().as_mut()
+}
+
+/// Frees an instance (`fmi2FreeInstance`, `fmi3FreeInstance`).
+///
+/// # Safety
+/// As [`instance`]; `c` is invalid afterwards.
+pub unsafe fn free_instance<M: Model>(c: *mut c_void) {
+    if !c.is_null() {
+        drop(Box::from_raw(c.cast::<Instance<M>>()));
+    }
+}
+
+/// Runs `f` on the instance, or returns an error status for a null pointer.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn with<M: Model>(c: *mut c_void, f: impl FnOnce(&mut Slave<M>) -> Status) -> c_int {
+    guard(|| match instance::<M>(c) {
+        Some(i) => f(&mut i.slave),
+        None => Status::Error,
+    })
+}
+
+/// The getters and setters of the types a model has none of: fine for no variables.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn no_variables<M: Model>(c: *mut c_void, n: usize, call: &str) -> c_int {
+    with::<M>(c, |s| {
+        if n == 0 {
+            Status::Ok
+        } else {
+            s.fail(
+                Status::Error,
+                &format!("{call}: the model has only 64-bit real variables"),
+            )
+        }
+    })
+}
+
+/// A function of the standard the FMU does not offer: an error, logged.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn unsupported<M: Model>(c: *mut c_void, call: &str) -> c_int {
+    with::<M>(c, |s| {
+        s.fail(
+            Status::Error,
+            &format!("{call} is not supported by this FMU"),
+        )
+    })
 }

@@ -1,7 +1,8 @@
 //! The FMI 2.0 co-simulation C API over a [`Slave`], and [`export_fmi2!`](crate::export_fmi2)
 //! that exports it from a model's `cdylib` under the standard's names.
 
-use crate::ffi::{c_string, guard, slice, slice_mut, text};
+use crate::ffi::{c_string, into_raw, slice, slice_mut, text};
+pub use crate::ffi::{free_instance, instance, no_variables, unsupported, with, Instance};
 use crate::{Model, Slave, Status};
 use std::ffi::{c_char, c_int, c_void};
 
@@ -30,19 +31,6 @@ pub const TERMINATED: c_int = 3;
 /// Types platform and version strings of the standard.
 pub const TYPES_PLATFORM: &[u8] = b"default\0";
 pub const VERSION: &[u8] = b"2.0\0";
-
-/// An instance as the importer holds it (`fmi2Component`).
-pub struct Instance<M: Model> {
-    pub slave: Slave<M>,
-}
-
-/// The instance behind a component pointer.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by [`instantiate`] for the same `M`, not freed.
-pub unsafe fn instance<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Instance<M>> {
-    c.cast::<Instance<M>>().as_mut()
-}
 
 /// `file:///path/to/resources` → `/path/to/resources/`.
 fn resource_folder(uri: &str) -> Option<String> {
@@ -113,7 +101,7 @@ pub unsafe fn instantiate<M: Model>(
         }
         let resources = text(resource_location).and_then(|u| resource_folder(&u));
         match Slave::<M>::new(resources, Box::new(log.clone())) {
-            Ok(slave) => Box::into_raw(Box::new(Instance { slave })).cast::<c_void>(),
+            Ok(slave) => into_raw(slave),
             Err(e) => {
                 log(Status::Error, &e);
                 std::ptr::null_mut()
@@ -121,27 +109,6 @@ pub unsafe fn instantiate<M: Model>(
         }
     }));
     result.unwrap_or(std::ptr::null_mut())
-}
-
-/// `fmi2FreeInstance`.
-///
-/// # Safety
-/// As [`instance`]; `c` is invalid afterwards.
-pub unsafe fn free_instance<M: Model>(c: *mut c_void) {
-    if !c.is_null() {
-        drop(Box::from_raw(c.cast::<Instance<M>>()));
-    }
-}
-
-/// Runs `f` on the instance, or returns an error status for a null pointer.
-///
-/// # Safety
-/// As [`instance`].
-pub unsafe fn with<M: Model>(c: *mut c_void, f: impl FnOnce(&mut Slave<M>) -> Status) -> c_int {
-    guard(|| match instance::<M>(c) {
-        Some(i) => f(&mut i.slave),
-        None => Status::Error,
-    })
 }
 
 /// `fmi2SetupExperiment`.
@@ -191,23 +158,6 @@ pub unsafe fn set_real<M: Model>(
     })
 }
 
-/// The getters and setters of the types this model has none of: fine for no variables.
-///
-/// # Safety
-/// As [`instance`].
-pub unsafe fn no_variables<M: Model>(c: *mut c_void, n: usize, call: &str) -> c_int {
-    with::<M>(c, |s| {
-        if n == 0 {
-            Status::Ok
-        } else {
-            s.fail(
-                Status::Error,
-                &format!("{call}: the model has only real variables"),
-            )
-        }
-    })
-}
-
 /// `fmi2GetRealStatus`: the last successful time is the present time.
 ///
 /// # Safety
@@ -237,19 +187,6 @@ pub unsafe fn get_boolean_status<M: Model>(
             Status::Ok
         }
         _ => Status::Discard,
-    })
-}
-
-/// A function of the standard this FMU does not offer: an error, logged.
-///
-/// # Safety
-/// As [`instance`].
-pub unsafe fn unsupported<M: Model>(c: *mut c_void, call: &str) -> c_int {
-    with::<M>(c, |s| {
-        s.fail(
-            Status::Error,
-            &format!("{call} is not supported by this FMU"),
-        )
     })
 }
 

@@ -1,7 +1,8 @@
 //! The FMI 3.0 co-simulation C API over a [`Slave`], and [`export_fmi3!`](crate::export_fmi3)
 //! that exports it from a model's `cdylib` under the standard's names.
 
-use crate::ffi::{c_string, guard, slice, slice_mut, text};
+use crate::ffi::{c_string, into_raw, slice, slice_mut, text};
+pub use crate::ffi::{free_instance, instance, no_variables, unsupported, with, Instance};
 use crate::{Model, Slave, Status};
 use std::ffi::{c_char, c_int, c_void};
 
@@ -10,20 +11,6 @@ pub type LogMessage =
     Option<unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char)>;
 
 pub const VERSION: &[u8] = b"3.0\0";
-
-/// An instance as the importer holds it (`fmi3Instance`).
-pub struct Instance<M: Model> {
-    pub slave: Slave<M>,
-}
-
-/// The instance behind an instance pointer.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by [`instantiate_co_simulation`] for the same
-/// `M`, not freed.
-pub unsafe fn instance<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Instance<M>> {
-    c.cast::<Instance<M>>().as_mut()
-}
 
 /// `fmi3InstantiateCoSimulation`. The resource path is handed to the model as given:
 /// the standard says it ends with a separator.
@@ -75,7 +62,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             return std::ptr::null_mut();
         }
         match Slave::<M>::new(text(resource_path), Box::new(log)) {
-            Ok(slave) => Box::into_raw(Box::new(Instance { slave })).cast::<c_void>(),
+            Ok(slave) => into_raw(slave),
             Err(e) => {
                 log(Status::Error, &e);
                 std::ptr::null_mut()
@@ -83,27 +70,6 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         }
     }));
     result.unwrap_or(std::ptr::null_mut())
-}
-
-/// `fmi3FreeInstance`.
-///
-/// # Safety
-/// As [`instance`]; `c` is invalid afterwards.
-pub unsafe fn free_instance<M: Model>(c: *mut c_void) {
-    if !c.is_null() {
-        drop(Box::from_raw(c.cast::<Instance<M>>()));
-    }
-}
-
-/// Runs `f` on the instance, or returns an error status for a null pointer.
-///
-/// # Safety
-/// As [`instance`].
-pub unsafe fn with<M: Model>(c: *mut c_void, f: impl FnOnce(&mut Slave<M>) -> Status) -> c_int {
-    guard(|| match instance::<M>(c) {
-        Some(i) => f(&mut i.slave),
-        None => Status::Error,
-    })
 }
 
 /// `fmi3EnterInitializationMode`: the experiment comes with it.
@@ -190,36 +156,6 @@ pub unsafe fn do_step<M: Model>(
             *last = s.time();
         }
         status
-    })
-}
-
-/// Getters and setters of the types this model has none of: fine for no variables.
-///
-/// # Safety
-/// As [`instance`].
-pub unsafe fn no_variables<M: Model>(c: *mut c_void, n: usize, call: &str) -> c_int {
-    with::<M>(c, |s| {
-        if n == 0 {
-            Status::Ok
-        } else {
-            s.fail(
-                Status::Error,
-                &format!("{call}: the model has only Float64 variables"),
-            )
-        }
-    })
-}
-
-/// A function of the standard this FMU does not offer: an error, logged.
-///
-/// # Safety
-/// As [`instance`].
-pub unsafe fn unsupported<M: Model>(c: *mut c_void, call: &str) -> c_int {
-    with::<M>(c, |s| {
-        s.fail(
-            Status::Error,
-            &format!("{call} is not supported by this FMU"),
-        )
     })
 }
 

@@ -112,6 +112,9 @@ impl<M: Model> Slave<M> {
         if let Err(s) = self.require("exiting initialization mode", &[Mode::Initialization]) {
             return s;
         }
+        if let Err(e) = self.check_ranges(&[Causality::Parameter, Causality::Input]) {
+            return self.fail(Status::Error, &e);
+        }
         match self.model.initialize(&mut self.values, self.start_time) {
             Ok(()) => {
                 self.mode = Mode::Step;
@@ -144,11 +147,36 @@ impl<M: Model> Slave<M> {
                 );
             }
         }
+        if let Err(e) = self.check_ranges(&[Causality::Input]) {
+            return self.fail(Status::Error, &e);
+        }
         if let Err(e) = self.model.step(&mut self.values, t, h) {
             return self.fail(Status::Error, &e);
         }
         self.values[0] = t + h;
         self.check_outputs("the step")
+    }
+
+    /// Refuses values outside the declared `[min, max]` of variables of these causalities
+    /// (fault magnitudes are declared in [0, 1]).
+    fn check_ranges(&self, causalities: &[Causality]) -> Result<(), String> {
+        for (v, &x) in M::info().variables.iter().zip(&self.values) {
+            if !causalities.contains(&v.causality) {
+                continue;
+            }
+            let (lo, hi) = (
+                v.min.unwrap_or(f64::NEG_INFINITY),
+                v.max.unwrap_or(f64::INFINITY),
+            );
+            if !(lo..=hi).contains(&x) {
+                return Err(format!(
+                    "{} `{}` = {x} is outside its range [{lo}, {hi}]",
+                    v.causality.as_str(),
+                    v.name
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn check_outputs(&mut self, after: &str) -> Status {

@@ -100,11 +100,6 @@ impl Model for ThreeTankFmu {
             pump_loss: [v[LOSS], v[LOSS + 1]],
             bias: [v[BIAS], v[BIAS + 1], v[BIAS + 2]],
         };
-        for (i, var) in VARIABLES.iter().enumerate().take(BIAS + 3).skip(LEAK) {
-            if !(0.0..=1.0).contains(&v[i]) {
-                return Err(format!("fault `{}` = {} is outside [0, 1]", var.name, v[i]));
-            }
-        }
         self.machine = ThreeTank::new(Params::default(), faults);
         self.machine
             .set_levels([v[H0], v[H0 + 1], v[H0 + 2]], start_time);
@@ -143,7 +138,7 @@ mod tests {
     }
 
     #[test]
-    fn the_model_steps_the_physics_and_refuses_bad_faults() {
+    fn the_model_steps_the_physics() {
         let mut m = ThreeTankFmu::new(None).unwrap();
         let mut v: Vec<f64> = VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect();
         v[BIAS] = 1.0;
@@ -160,8 +155,5 @@ mod tests {
         physics.q = [25.0, 25.0];
         physics.step(100.0);
         assert_eq!(&v[H..H + 3], &physics.levels());
-        v[LEAK + 1] = 1.5;
-        let e = m.initialize(&mut v, 0.0).unwrap_err();
-        assert!(e.contains("leak2"), "{e}");
     }
 }
