@@ -122,3 +122,20 @@ pub unsafe fn unsupported<M: Model>(c: *mut c_void, call: &str) -> c_int {
         )
     })
 }
+
+/// The typed getters and setters of the types a model has no variables of, for both C
+/// APIs: they take the instance, the value references and their count (the values that
+/// follow are not declared: under the C calling conventions of the supported platforms
+/// the caller removes them), and succeed for no variables.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! no_variables_exports {
+    ($($name:ident),* $(,)?) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(c: *mut c_void, _vr: *const u32, n: usize) -> c_int {
+                f::no_variables::<M>(c, n, stringify!($name))
+            }
+        )*
+    };
+}

@@ -287,60 +287,14 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 f::set_real::<M>(c, vr, n, value)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: *mut c_void,
-                _vr: *const u32,
-                n: usize,
-                _value: *mut c_int,
-            ) -> c_int {
-                f::no_variables::<M>(c, n, "fmi2GetInteger")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: *mut c_void,
-                _vr: *const u32,
-                n: usize,
-                _value: *mut c_int,
-            ) -> c_int {
-                f::no_variables::<M>(c, n, "fmi2GetBoolean")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(
-                c: *mut c_void,
-                _vr: *const u32,
-                n: usize,
-                _value: *mut *const c_char,
-            ) -> c_int {
-                f::no_variables::<M>(c, n, "fmi2GetString")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: *mut c_void,
-                _vr: *const u32,
-                n: usize,
-                _value: *const c_int,
-            ) -> c_int {
-                f::no_variables::<M>(c, n, "fmi2SetInteger")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: *mut c_void,
-                _vr: *const u32,
-                n: usize,
-                _value: *const c_int,
-            ) -> c_int {
-                f::no_variables::<M>(c, n, "fmi2SetBoolean")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(
-                c: *mut c_void,
-                _vr: *const u32,
-                n: usize,
-                _value: *const *const c_char,
-            ) -> c_int {
-                f::no_variables::<M>(c, n, "fmi2SetString")
-            }
+            $crate::no_variables_exports!(
+                fmi2GetInteger,
+                fmi2GetBoolean,
+                fmi2GetString,
+                fmi2SetInteger,
+                fmi2SetBoolean,
+                fmi2SetString
+            );
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(
                 c: *mut c_void,

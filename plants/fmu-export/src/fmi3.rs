@@ -292,7 +292,7 @@ macro_rules! export_fmi3 {
                     last_successful_time,
                 )
             }
-            $crate::fmi3_no_variables!(
+            $crate::no_variables_exports!(
                 fmi3GetFloat32,
                 fmi3GetInt8,
                 fmi3GetUInt8,
@@ -359,21 +359,6 @@ macro_rules! export_fmi3 {
                 fmi3ActivateModelPartition
             );
         }
-    };
-}
-
-/// Typed getters and setters an FMU built with [`export_fmi3!`](crate::export_fmi3) has
-/// no variables for.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! fmi3_no_variables {
-    ($($name:ident),* $(,)?) => {
-        $(
-            #[no_mangle]
-            pub unsafe extern "C" fn $name(c: *mut c_void, _vr: *const u32, nvr: usize) -> c_int {
-                f::no_variables::<M>(c, nvr, stringify!($name))
-            }
-        )*
     };
 }
 
