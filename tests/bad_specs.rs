@@ -14,6 +14,8 @@ use std::process::{Command, Output};
 const EXPECT: &str = "# expect: ";
 
 fn gdmi_check(spec: &Path) -> Output {
+    // Some specs bind the project's FMUs (`target/fmus/`): build them first.
+    gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");
     Command::new(env!("CARGO_BIN_EXE_gdmi"))
         .arg("check")
         .arg(spec)

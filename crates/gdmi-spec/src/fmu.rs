@@ -205,8 +205,8 @@ impl Checker<'_> {
         let window = match r.window {
             Some(w) => {
                 let (from, to) = self.range(&at.key("window"), w)?;
-                self.within(&at.key("window"), from, e)?;
-                self.within(&at.key("window"), to, e)?;
+                self.within(&at.key("window").index(0), from, e)?;
+                self.within(&at.key("window").index(1), to, e)?;
                 Window {
                     from: Some(from),
                     to: Some(to),

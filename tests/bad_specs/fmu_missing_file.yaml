@@ -1,0 +1,11 @@
+# expect: 4:9 no/such/three_tank.fmu: cannot open
+plant:
+  kind: fmu
+  path: no/such/three_tank.fmu
+  outcomes: {h1: {variable: y1}, h2: {variable: y2}}
+actions:
+  - {name: Q1, unit: cm3/s, range: [5, 35]}
+  - {name: Q2, unit: cm3/s, range: [5, 35]}
+goal:
+  - {name: h1, unit: cm, range: [0, 55], tolerance: 0.25}
+  - {name: h2, unit: cm, range: [0, 30], tolerance: 0.25}

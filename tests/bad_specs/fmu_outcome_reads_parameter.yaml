@@ -1,0 +1,11 @@
+# expect: 5:29 `leak1` has causality `parameter`: outcomes read outputs
+plant:
+  kind: fmu
+  path: ../../target/fmus/three_tank.fmu
+  outcomes: {h1: {variable: leak1}, h2: {variable: y2}}
+actions:
+  - {name: Q1, unit: cm3/s, range: [5, 35]}
+  - {name: Q2, unit: cm3/s, range: [5, 35]}
+goal:
+  - {name: h1, unit: cm, range: [0, 55], tolerance: 0.25}
+  - {name: h2, unit: cm, range: [0, 30], tolerance: 0.25}
