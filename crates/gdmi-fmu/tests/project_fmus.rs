@@ -239,3 +239,63 @@ fn without_the_resource_links_the_fmu_cannot_find_its_table() {
         "the FMU's own message: {e}"
     );
 }
+
+/// A copy of `fmu` whose model description went through `edit`.
+fn edited_copy(
+    fmu: &std::path::Path,
+    dir: &std::path::Path,
+    edit: impl Fn(&str) -> String,
+) -> PathBuf {
+    use std::io::{Read, Write};
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+    let out = dir.join(fmu.file_name().unwrap());
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
+    for i in 0..archive.len() {
+        let mut f = archive.by_index(i).unwrap();
+        let mut bytes = vec![];
+        f.read_to_end(&mut bytes).unwrap();
+        if f.name() == "modelDescription.xml" {
+            bytes = edit(std::str::from_utf8(&bytes).unwrap()).into_bytes();
+        }
+        z.start_file(f.name(), zip::write::SimpleFileOptions::default())
+            .unwrap();
+        z.write_all(&bytes).unwrap();
+    }
+    z.finish().unwrap();
+    out
+}
+
+#[test]
+fn vendor_annotations_the_fmi_crate_refuses_still_load() {
+    // AMESim-style per-variable annotations: legal FMI 2.0, refused by the fmi crate 0.8.
+    let dir = tempfile::tempdir().unwrap();
+    let path = edited_copy(&fmu_path("three_tank.fmu"), dir.path(), |xml| {
+        xml.replacen(
+            "<Real start=\"25.0\" min=\"0.0\" max=\"150.0\" unit=\"cm3/s\"/>",
+            "<Real start=\"25.0\" min=\"0.0\" max=\"150.0\" unit=\"cm3/s\"/>\n      <Annotations><Tool name=\"AMESim\"><Data/></Tool></Annotations>",
+            1,
+        )
+    });
+    let fmu = Arc::new(Fmu::open(&path).unwrap());
+    assert!(fmu.reduced_description, "the fallback was used");
+    assert_eq!(
+        fmu.description.variable("Q1").unwrap().start.as_deref(),
+        Some("25.0")
+    );
+    let e = Experiment::with_defaults(&fmu.description, None, Some(100.0), None).unwrap();
+    let trace = Runner::new(fmu.clone())
+        .run(&e, &[(vr(&fmu, "Q1"), 30.0)], &[vr(&fmu, "h1")], None)
+        .unwrap();
+    assert!(trace.columns[0].last().unwrap() > &1.0);
+    // A wrong GUID is refused at instantiation, with the FMU's message.
+    let path = edited_copy(&fmu_path("three_tank.fmu"), dir.path(), |xml| {
+        let token = Fmu::open(&fmu_path("three_tank.fmu"))
+            .unwrap()
+            .description
+            .token;
+        xml.replace(&token, "{00000000-0000-0000-0000-000000000000}")
+    });
+    let fmu = Fmu::open(&path).unwrap();
+    let e = Instance::new(&fmu, "x").err().unwrap();
+    assert!(e.0.contains("does not match the model's"), "{e}");
+}
