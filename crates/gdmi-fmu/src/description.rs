@@ -43,6 +43,9 @@ pub struct VariableInfo {
     /// `Real`, `Integer`, ... (FMI 2.0) or `Float64`, `Int32`, ... (FMI 3.0).
     pub type_name: String,
     pub start: Option<String>,
+    /// Declared bounds of a numeric variable.
+    pub min: Option<f64>,
+    pub max: Option<f64>,
     pub unit: Option<String>,
     pub description: Option<String>,
 }
@@ -212,6 +215,11 @@ fn value_reference(node: roxmltree::Node, name: &str) -> Result<u32, Description
         .ok_or_else(|| DescriptionError(format!("variable `{name}` has no valid valueReference")))
 }
 
+fn bound(node: roxmltree::Node, attribute: &str) -> Option<f64> {
+    node.attribute(attribute)
+        .and_then(|t| t.trim().parse().ok())
+}
+
 fn fmi2_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionError> {
     mv.children()
         .filter(|c| c.has_tag_name("ScalarVariable"))
@@ -237,6 +245,8 @@ fn fmi2_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionE
                 initial: sv.attribute("initial").map(str::to_string),
                 type_name: ty.tag_name().name().to_string(),
                 start: ty.attribute("start").map(str::to_string),
+                min: bound(ty, "min"),
+                max: bound(ty, "max"),
                 unit: ty.attribute("unit").map(str::to_string),
                 description: sv.attribute("description").map(str::to_string),
                 name,
@@ -266,6 +276,8 @@ fn fmi3_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionE
                 initial: v.attribute("initial").map(str::to_string),
                 type_name: ty.to_string(),
                 start: v.attribute("start").map(str::to_string),
+                min: bound(v, "min"),
+                max: bound(v, "max"),
                 unit: v.attribute("unit").map(str::to_string),
                 description: v.attribute("description").map(str::to_string),
                 name,
@@ -383,6 +395,7 @@ mod tests {
             ("continuous", Some("1.5"))
         );
         assert_eq!(q.unit.as_deref(), Some("l/s"));
+        assert_eq!((q.min, q.max), (None, None));
         assert!(q.is_real());
         assert!(!d.variable("mode").unwrap().is_real());
         assert_eq!(d.closest_names("levle", 1), vec!["level"]);

@@ -87,8 +87,19 @@ impl Checker<'_> {
         let mut fixed = vec![];
         for (name, &v) in plant.set.iter().flatten() {
             let f = at.key("set").key(name);
-            gdmi_fmu::settable(d, name).map_err(|e| self.err_key(&f, e.to_string()))?;
-            fixed.push((name.clone(), self.finite(&f, v)?));
+            let var = gdmi_fmu::settable(d, name).map_err(|e| self.err_key(&f, e.to_string()))?;
+            let x = self.finite(&f, v)?;
+            let (lo, hi) = (
+                var.min.unwrap_or(f64::NEG_INFINITY),
+                var.max.unwrap_or(f64::INFINITY),
+            );
+            if !(lo..=hi).contains(&x) {
+                return Err(self.err(
+                    &f,
+                    format!("{x} is outside the range [{lo}, {hi}] the FMU declares for `{name}`"),
+                ));
+            }
+            fixed.push((name.clone(), x));
         }
         // Actions: each sets a variable, by default the one of its name.
         let names: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
@@ -112,7 +123,21 @@ impl Checker<'_> {
                     FieldPath::root().key("actions").index(i).key("name"),
                 ),
             };
-            gdmi_fmu::settable(d, &var).map_err(|e| bind_error(&place, e))?;
+            let v = gdmi_fmu::settable(d, &var).map_err(|e| bind_error(&place, e))?;
+            let c = &actions[i];
+            let (lo, hi) = (
+                v.min.unwrap_or(f64::NEG_INFINITY),
+                v.max.unwrap_or(f64::INFINITY),
+            );
+            if c.lo < lo || c.hi > hi {
+                return Err(self.err(
+                    &FieldPath::root().key("actions").index(i).key("range"),
+                    format!(
+                        "[{}, {}] leaves the range [{lo}, {hi}] the FMU declares for `{var}`",
+                        c.lo, c.hi
+                    ),
+                ));
+            }
             if let Some((n, _)) = fixed.iter().find(|(n, _)| *n == var) {
                 return Err(self.err_key(
                     &at.key("set").key(n),
@@ -339,6 +364,9 @@ mod tests {
         let e = bad(&spec("  outcomes:\n    h2: {variable: leak1}\n"));
         assert_eq!(e.field, "plant.outcomes.h2.variable");
         assert!(e.message.contains("outcomes read outputs"), "{e}");
+        let e = bad(&spec("  set: {leak1: 2}\n"));
+        assert_eq!(e.position, Some((6, 16)), "at the value");
+        assert!(e.message.contains("2 is outside the range [0, 1]"), "{e}");
         let e = bad(&spec("  set: {Q1: 3}\n"));
         assert!(e.message.contains("set by action `Q1`"), "{e}");
         let e = bad(&spec("  outcomes:\n    h2: {feature: final, time: 3}\n"));
@@ -350,6 +378,16 @@ mod tests {
         );
         let e = bad(&spec("  outcomes:\n    h2: {feature: crossing}\n"));
         assert!(e.message.contains("needs `threshold`"), "{e}");
+        let e = bad(&spec("").replace(
+            "range: [5, 35]}\n  - {name: Q2",
+            "range: [5, 200]}\n  - {name: Q2",
+        ));
+        assert_eq!(e.field, "actions[0].range");
+        assert!(
+            e.message
+                .contains("leaves the range [0, 150] the FMU declares for `Q1`"),
+            "{e}"
+        );
         let e = bad(&spec("  links: [1.0]\n"));
         assert!(e.message.contains("field of `kind: arm`"), "{e}");
     }
