@@ -28,6 +28,7 @@ fn factory(
             })
             .collect(),
         time_limit: None,
+        schedules: vec![],
     })
     .expect("binds")
 }

@@ -20,5 +20,5 @@ pub use description::{Description, FmiVersion, VariableInfo};
 pub use features::{Direction, Feature, Window};
 pub use import::{Fmu, FmuError};
 pub use instance::{CallError, Instance};
-pub use plant::{readable, settable, BindError, FmuBinding, FmuPlantFactory, Outcome};
-pub use simulate::{python_float, to_csv, Experiment, RunError, Runner, Trace};
+pub use plant::{readable, schedulable, settable, BindError, FmuBinding, FmuPlantFactory, Outcome};
+pub use simulate::{python_float, to_csv, Experiment, RunError, Runner, Schedule, Trace};

@@ -4,7 +4,7 @@
 use crate::description::{Description, VariableInfo};
 use crate::features::Feature;
 use crate::import::Fmu;
-use crate::simulate::{Experiment, RunError, Runner};
+use crate::simulate::{Experiment, RunError, Runner, Schedule};
 use gdmi_core::{plant::check_finite, Plant, PlantError, PlantFactory};
 use std::sync::Arc;
 use std::time::Duration;
@@ -24,6 +24,8 @@ pub enum BindError {
     },
     #[error("`{name}` has causality `{causality}`: outcomes read outputs and local variables")]
     NotReadable { name: String, causality: String },
+    #[error("`{name}` has causality `{causality}`: only inputs follow a schedule")]
+    NotAnInput { name: String, causality: String },
 }
 
 fn find<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, BindError> {
@@ -76,6 +78,19 @@ pub fn readable<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, 
     }
 }
 
+/// The variable `name`, if it may follow a schedule during a run (an input).
+pub fn schedulable<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, BindError> {
+    let v = settable(d, name)?;
+    if v.causality == "input" {
+        Ok(v)
+    } else {
+        Err(BindError::NotAnInput {
+            name: name.to_string(),
+            causality: v.causality.clone(),
+        })
+    }
+}
+
 /// An outcome component: a feature of one variable's trace.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
@@ -94,6 +109,8 @@ pub struct FmuBinding {
     pub actions: Vec<String>,
     /// The outcome components, in order.
     pub outcomes: Vec<Outcome>,
+    /// Inputs that follow a piecewise-constant schedule: (variable, [(time, value)]).
+    pub schedules: Vec<(String, Vec<(f64, f64)>)>,
     /// Wall-clock limit of one run.
     pub time_limit: Option<Duration>,
 }
@@ -106,6 +123,7 @@ pub struct FmuPlantFactory {
     /// Recorded value references; outcome `i` reads column `columns[i]`.
     record: Vec<u32>,
     columns: Vec<usize>,
+    schedules: Vec<Schedule>,
 }
 
 impl FmuPlantFactory {
@@ -120,6 +138,16 @@ impl FmuPlantFactory {
             .actions
             .iter()
             .map(|n| Ok(settable(d, n)?.value_reference))
+            .collect::<Result<Vec<_>, BindError>>()?;
+        let schedules = binding
+            .schedules
+            .iter()
+            .map(|(n, steps)| {
+                Ok(Schedule {
+                    vr: schedulable(d, n)?.value_reference,
+                    steps: steps.clone(),
+                })
+            })
             .collect::<Result<Vec<_>, BindError>>()?;
         let mut record: Vec<u32> = vec![];
         let mut columns = vec![];
@@ -140,6 +168,7 @@ impl FmuPlantFactory {
             actions,
             record,
             columns,
+            schedules,
         })
     }
 
@@ -166,6 +195,7 @@ impl PlantFactory for FmuPlantFactory {
             actions: self.actions.clone(),
             record: self.record.clone(),
             columns: self.columns.clone(),
+            schedules: self.schedules.clone(),
             features: self.binding.outcomes.iter().map(|o| o.feature).collect(),
             limit: self.binding.time_limit,
             start_values: Vec::new(),
@@ -181,6 +211,7 @@ pub struct FmuPlant {
     actions: Vec<u32>,
     record: Vec<u32>,
     columns: Vec<usize>,
+    schedules: Vec<Schedule>,
     features: Vec<Feature>,
     limit: Option<Duration>,
     start_values: Vec<(u32, f64)>,
@@ -216,9 +247,10 @@ impl Plant for FmuPlant {
             .extend(self.actions.iter().copied().zip(action.iter().copied()));
         let trace = self
             .runner
-            .run(
+            .run_scheduled(
                 &self.experiment,
                 &self.start_values,
+                &self.schedules,
                 &self.record,
                 self.limit,
             )

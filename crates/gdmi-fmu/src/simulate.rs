@@ -119,6 +119,27 @@ impl From<CallError> for RunError {
     }
 }
 
+/// An input that follows a piecewise-constant schedule: from time `steps[i].0` on it
+/// holds `steps[i].1` (before the first time, its start value). A change takes effect at
+/// the first communication point at or after its time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    pub vr: u32,
+    /// (time, value), times not decreasing.
+    pub steps: Vec<(f64, f64)>,
+}
+
+impl Schedule {
+    /// The value the schedule gives at communication point `t`, if it has begun.
+    pub fn value_at(&self, t: f64) -> Option<f64> {
+        self.steps
+            .iter()
+            .take_while(|(time, _)| *time <= t || isclose(*time, t))
+            .last()
+            .map(|&(_, v)| v)
+    }
+}
+
 /// Runs an FMU again and again on one instance, resetting it in between (and making a
 /// new one when a reset fails).
 pub struct Runner {
@@ -170,6 +191,20 @@ impl Runner {
         record: &[u32],
         limit: Option<Duration>,
     ) -> Result<Trace, RunError> {
+        self.run_scheduled(experiment, start_values, &[], record, limit)
+    }
+
+    /// [`run`](Self::run), with inputs that follow `schedules` (set before
+    /// initialisation when they have begun by the start time, then before the step from
+    /// each communication point where their value changes).
+    pub fn run_scheduled(
+        &mut self,
+        experiment: &Experiment,
+        start_values: &[(u32, f64)],
+        schedules: &[Schedule],
+        record: &[u32],
+        limit: Option<Duration>,
+    ) -> Result<Trace, RunError> {
         let began = Instant::now();
         let names: Vec<String> = record
             .iter()
@@ -186,6 +221,12 @@ impl Runner {
         let inst = self.fresh()?;
         let (vrs, values): (Vec<u32>, Vec<f64>) = start_values.iter().copied().unzip();
         inst.set_reals(&vrs, &values)?;
+        let mut applied: Vec<Option<f64>> = schedules.iter().map(|s| s.value_at(e.start)).collect();
+        for (s, v) in schedules.iter().zip(&applied) {
+            if let Some(v) = v {
+                inst.set_reals(&[s.vr], &[*v])?;
+            }
+        }
         inst.enter_initialization(e.tolerance, e.start, Some(e.stop))?;
         inst.exit_initialization()?;
         let mut trace = Trace {
@@ -224,6 +265,15 @@ impl Runner {
             let mut next = regular;
             if next > e.stop && !isclose(next, e.stop) {
                 next = e.stop;
+            }
+            for (s, last) in schedules.iter().zip(applied.iter_mut()) {
+                let now = s.value_at(time);
+                if now != *last {
+                    if let Some(v) = now {
+                        inst.set_reals(&[s.vr], &[v])?;
+                    }
+                    *last = now;
+                }
             }
             inst.do_step(time, next - time)?;
             time = next;

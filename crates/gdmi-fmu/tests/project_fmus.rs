@@ -51,6 +51,7 @@ fn tank_binding(fmu: Arc<Fmu>, limit: Option<Duration>) -> FmuBinding {
             },
         ],
         time_limit: limit,
+        schedules: vec![],
     }
 }
 
@@ -298,4 +299,28 @@ fn vendor_annotations_the_fmi_crate_refuses_still_load() {
     let fmu = Fmu::open(&path).unwrap();
     let e = Instance::new(&fmu, "x").err().unwrap();
     assert!(e.0.contains("does not match the model's"), "{e}");
+}
+
+#[test]
+fn scheduled_inputs_change_during_the_run() {
+    let fmu = open("three_tank.fmu");
+    let mut binding = tank_binding(fmu.clone(), None);
+    // Pump 1 off until 300 s, then at 50 cm3/s; the action sets only Q2.
+    binding.actions = vec!["Q2".into()];
+    binding.schedules = vec![("Q1".into(), vec![(0.0, 0.0), (300.0, 50.0)])];
+    binding.outcomes[2].feature = Feature::Crossing {
+        threshold: 1.0,
+        direction: Direction::Up,
+        window: Window::default(),
+    };
+    let factory = FmuPlantFactory::new(binding.clone()).unwrap();
+    let mut o = [0.0; 3];
+    factory.build().unwrap().execute(&[0.0], &mut o).unwrap();
+    assert!(
+        o[2] > 300.0 && o[2] < 340.0,
+        "tank 1 starts filling at 300 s: {o:?}"
+    );
+    binding.schedules = vec![("leak1".into(), vec![(0.0, 0.1)])];
+    let e = FmuPlantFactory::new(binding).err().unwrap();
+    assert!(matches!(e, BindError::NotAnInput { .. }), "{e}");
 }

@@ -146,6 +146,35 @@ impl Checker<'_> {
             }
             action_vars.push(var);
         }
+        // Schedules: inputs that change during the run, neither actions nor fixed.
+        let mut schedules = vec![];
+        for (name, steps) in plant.schedule.iter().flatten() {
+            let s_at = at.key("schedule").key(name);
+            gdmi_fmu::schedulable(d, name).map_err(|e| self.err_key(&s_at, e.to_string()))?;
+            if action_vars.contains(name) || fixed.iter().any(|(n, _)| n == name) {
+                return Err(self.err_key(
+                    &s_at,
+                    format!("`{name}` is already set by an action or by `set`"),
+                ));
+            }
+            if steps.is_empty() {
+                return Err(self.err(&s_at, "expected at least one [time, value] step"));
+            }
+            let mut checked: Vec<(f64, f64)> = vec![];
+            for (k, p) in steps.iter().enumerate() {
+                let t = self.finite(&s_at.index(k).index(0), p.0)?;
+                let v = self.finite(&s_at.index(k).index(1), p.1)?;
+                self.within(&s_at.index(k).index(0), t, &experiment)?;
+                if checked.last().is_some_and(|&(last, _)| t < last) {
+                    return Err(self.err(
+                        &s_at.index(k).index(0),
+                        format!("the step at {t} s comes before the one above it"),
+                    ));
+                }
+                checked.push((t, v));
+            }
+            schedules.push((name.clone(), checked));
+        }
         // Outcomes: each goal component reads a feature of a variable.
         if let Some(outcomes) = &plant.outcomes {
             if let Some(extra) = outcomes.keys().find(|k| !goal_names.contains(&k.as_str())) {
@@ -188,6 +217,7 @@ impl Checker<'_> {
             actions: action_vars,
             outcomes,
             time_limit,
+            schedules,
         })
         .map_err(|e| self.err(&at, e.to_string()))?;
         Ok((PlantBinding::Fmu(Box::new(info)), Arc::new(factory), 0))
@@ -304,6 +334,32 @@ mod tests {
     }
 
     #[test]
+    fn a_scheduled_input_reaches_the_plant() {
+        let text = spec("  schedule: {h1_0: [[0, 1]]}\n");
+        assert!(bad(&text).message.contains("causality `parameter`"));
+        // Q2 follows a schedule; the second action binds to a fault instead.
+        let text = spec("  schedule: {Q2: [[0, 0], [100, 30]]}\n  bind: {Q2: loss1}\n")
+            .replace("name: Q2, range: [5, 35]", "name: Q2, range: [0, 1]");
+        let s = load_str(Path::new("specs/t.yaml"), &text).unwrap();
+        let mut o = [0.0; 2];
+        s.problem
+            .plant
+            .build()
+            .unwrap()
+            .execute(&[25.0, 0.0], &mut o)
+            .unwrap();
+        let mut m = gdmi_three_tank::ThreeTank::new(Default::default(), Default::default());
+        m.q = [25.0, 0.0];
+        for k in 0..10 {
+            if k == 5 {
+                m.q[1] = 30.0;
+            }
+            m.step(20.0);
+        }
+        assert_eq!(o[1], m.levels()[1]);
+    }
+
+    #[test]
     fn a_bound_fmu_plant_runs_its_outcomes() {
         let s = load_str(
             Path::new("specs/t.yaml"),
@@ -388,6 +444,10 @@ mod tests {
                 .contains("leaves the range [0, 150] the FMU declares for `Q1`"),
             "{e}"
         );
+        let e = bad(&spec("  schedule: {leak1: [[0, 0.1]]}\n"));
+        assert!(e.message.contains("only inputs follow a schedule"), "{e}");
+        let e = bad(&spec("  schedule: {Q1: [[0, 1]]}\n"));
+        assert!(e.message.contains("already set by an action"), "{e}");
         let e = bad(&spec("  links: [1.0]\n"));
         assert!(e.message.contains("field of `kind: arm`"), "{e}");
     }

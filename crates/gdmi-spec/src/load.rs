@@ -292,6 +292,7 @@ impl Checker<'_> {
             (plant.step.is_some(), "step"),
             (plant.timeout.is_some(), "timeout"),
             (plant.set.is_some(), "set"),
+            (plant.schedule.is_some(), "schedule"),
             (plant.bind.is_some(), "bind"),
             (plant.outcomes.is_some(), "outcomes"),
         ] {

@@ -55,6 +55,8 @@ pub struct RawPlant {
     pub timeout: Option<Num>,
     /// fmu: values set before initialisation on every rollout (parameters, inputs).
     pub set: Option<BTreeMap<String, Num>>,
+    /// fmu: inputs that follow a piecewise-constant schedule, `[[time, value], ...]`.
+    pub schedule: Option<BTreeMap<String, Vec<Pair>>>,
     /// fmu: the FMU variable each action component sets (default: its own name).
     pub bind: Option<BTreeMap<String, String>>,
     /// fmu: what each goal component reads (default: the final value of the variable of
