@@ -192,3 +192,46 @@ pub fn zip_fmu(fmu: &FmuSource, library: &Path, path: &Path) -> Result<(), PackE
     z.finish().map_err(zip_err)?;
     std::fs::rename(&tmp, path).map_err(io(path))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Read;
+
+    fn entries(path: &Path) -> Vec<String> {
+        let mut z = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+        let mut names: Vec<String> = (0..z.len())
+            .map(|i| z.by_index(i).unwrap().name().to_string())
+            .collect();
+        names.sort();
+        let mut xml = String::new();
+        z.by_name("modelDescription.xml")
+            .unwrap()
+            .read_to_string(&mut xml)
+            .unwrap();
+        assert!(xml.starts_with("<?xml"));
+        names
+    }
+
+    #[test]
+    fn the_fmus_have_the_layout_of_the_standard() {
+        let paths = packed_for_tests().unwrap();
+        assert_eq!(paths.len(), 2);
+        #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+        {
+            assert_eq!(
+                entries(&paths[0]),
+                ["binaries/linux64/three_tank.so", "modelDescription.xml"]
+            );
+            assert_eq!(
+                entries(&paths[1]),
+                [
+                    "binaries/x86_64-linux/dc_motor.so",
+                    "modelDescription.xml",
+                    "resources/load_profile.csv"
+                ]
+            );
+        }
+        assert_eq!(platform_folder(2).is_ok(), platform_folder(3).is_ok());
+    }
+}

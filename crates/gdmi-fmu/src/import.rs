@@ -30,11 +30,6 @@ pub struct Fmu {
     pub reduced_description: bool,
 }
 
-// The import holds the parsed description and the unpacked folder: plain data that
-// workers only read. Instances (not `Send` in the `fmi` crate) are made per worker.
-unsafe impl Sync for Fmu {}
-unsafe impl Send for Fmu {}
-
 impl Fmu {
     /// Unpacks and imports the FMU at `path`. It must offer co-simulation.
     pub fn open(path: &Path) -> Result<Self, FmuError> {
