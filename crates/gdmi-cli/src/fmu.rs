@@ -127,6 +127,9 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
             Ok(e) => e,
             Err(e) => return bad(e),
         };
+    if let Err(w) = experiment.check_step(d) {
+        eprintln!("warning: {w}");
+    }
     let outputs: Vec<_> = d
         .variables
         .iter()

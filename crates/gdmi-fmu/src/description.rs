@@ -73,6 +73,8 @@ pub struct Description {
     pub model_exchange: Option<String>,
     pub scheduled_execution: Option<String>,
     pub default_experiment: DefaultExperiment,
+    /// FMI 3.0 co-simulation `fixedInternalStepSize`: the FMU's own step, when declared.
+    pub fixed_internal_step: Option<f64>,
     pub variables: Vec<VariableInfo>,
 }
 
@@ -133,11 +135,14 @@ impl Description {
             |node: Option<roxmltree::Node>, a: &str| -> Result<Option<f64>, DescriptionError> {
                 match node.and_then(|n| n.attribute(a)) {
                     None => Ok(None),
-                    Some(t) => t.trim().parse::<f64>().map(Some).map_err(|_| {
-                        DescriptionError(format!("DefaultExperiment {a}=\"{t}\" is not a number"))
-                    }),
+                    Some(t) => t
+                        .trim()
+                        .parse::<f64>()
+                        .map(Some)
+                        .map_err(|_| DescriptionError(format!("{a}=\"{t}\" is not a number"))),
                 }
             };
+        let fixed_internal_step = number(child("CoSimulation"), "fixedInternalStepSize")?;
         let de = child("DefaultExperiment");
         let default_experiment = DefaultExperiment {
             start: number(de, "startTime")?,
@@ -168,6 +173,7 @@ impl Description {
             model_exchange: identifier("ModelExchange"),
             scheduled_execution: identifier("ScheduledExecution"),
             default_experiment,
+            fixed_internal_step,
             variables,
         })
     }
@@ -450,6 +456,7 @@ mod tests {
     #[test]
     fn reads_fmi3_defaults_and_refuses_other_versions() {
         let x = r#"<fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="t">
+  <ScheduledExecution modelIdentifier="m" fixedInternalStepSize="9"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" causality="independent"/>
     <Int32 name="n" valueReference="1" causality="parameter" variability="fixed" start="3"/>
@@ -459,6 +466,8 @@ mod tests {
         assert_eq!(d.fmi_version, FmiVersion::V3);
         assert_eq!(d.token, "t");
         assert!(d.co_simulation.is_none());
+        assert_eq!(d.interfaces(), vec!["ScheduledExecution"]);
+        assert_eq!(d.fixed_internal_step, None, "only co-simulation's counts");
         assert_eq!(d.variable("x").unwrap().causality, "local");
         assert_eq!(d.variable("x").unwrap().variability, "continuous");
         assert_eq!(d.variable("n").unwrap().type_name, "Int32");

@@ -20,8 +20,9 @@ pub struct Experiment {
 
 impl Experiment {
     /// FMPy's defaults for what is not given: start from the default experiment or 0,
-    /// stop from it or start + 1, step from it, else an automatic interval; a defaulted
-    /// step doubles until the run has at most 1000 steps.
+    /// stop from it or start + 1, step from the FMU's fixed internal step, else from the
+    /// default experiment, else an automatic interval; a defaulted step doubles until the
+    /// run has at most 1000 steps.
     pub fn with_defaults(
         d: &Description,
         start: Option<f64>,
@@ -34,7 +35,10 @@ impl Experiment {
         let step = match step {
             Some(h) => h,
             None => {
-                let mut h = de.step.unwrap_or_else(|| auto_interval(stop - start));
+                let mut h = d
+                    .fixed_internal_step
+                    .or(de.step)
+                    .unwrap_or_else(|| auto_interval(stop - start));
                 while (stop - start) / h > 1000.0 {
                     h *= 2.0;
                 }
@@ -57,6 +61,23 @@ impl Experiment {
             step,
             tolerance: de.tolerance,
         })
+    }
+
+    /// Refuses a communication step that is not a whole multiple of the FMU's declared
+    /// fixed internal step: some FMUs silently truncate such steps.
+    pub fn check_step(&self, d: &Description) -> Result<(), String> {
+        let Some(h) = d.fixed_internal_step else {
+            return Ok(());
+        };
+        let r = self.step / h;
+        if r.round() >= 1.0 && (r - r.round()).abs() <= 1e-9 * r {
+            Ok(())
+        } else {
+            Err(format!(
+                "the FMU steps internally by {h} s; a communication step of {} s is not a multiple of it (some FMUs silently truncate such steps)",
+                self.step
+            ))
+        }
     }
 
     /// Number of communication steps of a run.
@@ -394,6 +415,17 @@ mod tests {
                 .step,
             0.5
         );
+        d.fixed_internal_step = Some(0.25);
+        let e = Experiment::with_defaults(&d, None, Some(10.0), None).unwrap();
+        assert_eq!(e.step, 0.25);
+        assert!(e.check_step(&d).is_ok());
+        let e = Experiment::with_defaults(&d, None, Some(10.0), Some(0.75)).unwrap();
+        assert!(e.check_step(&d).is_ok());
+        let e = Experiment::with_defaults(&d, None, Some(10.0), Some(0.3)).unwrap();
+        assert!(e.check_step(&d).unwrap_err().contains("not a multiple"));
+        let e = Experiment::with_defaults(&d, None, Some(10.0), Some(0.1)).unwrap();
+        assert!(e.check_step(&d).is_err(), "a step below the internal step");
+        d.fixed_internal_step = None;
         d.default_experiment = Default::default();
         let e = Experiment::with_defaults(&d, Some(2.0), None, None).unwrap();
         assert_eq!((e.start, e.stop, e.step), (2.0, 3.0, 0.002));

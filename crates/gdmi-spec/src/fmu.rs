@@ -74,6 +74,9 @@ impl Checker<'_> {
             };
             self.err(&at.key(field), e)
         })?;
+        experiment
+            .check_step(d)
+            .map_err(|e| self.err(&at.key("step"), e))?;
         let time_limit = plant
             .timeout
             .map(|v| {
