@@ -324,3 +324,33 @@ fn scheduled_inputs_change_during_the_run() {
     let e = FmuPlantFactory::new(binding).err().unwrap();
     assert!(matches!(e, BindError::NotAnInput { .. }), "{e}");
 }
+
+#[test]
+fn a_diverging_model_is_a_failed_call_not_a_panic() {
+    // An inductance of 1 nH makes the motor's RK4 step (0.1 ms) explode to infinity.
+    let fmu = open("dc_motor.fmu");
+    let factory = FmuPlantFactory::new(FmuBinding {
+        experiment: Experiment::with_defaults(&fmu.description, None, Some(0.05), Some(0.01))
+            .unwrap(),
+        fmu,
+        fixed: vec![("L".into(), 1e-9)],
+        actions: vec!["U".into()],
+        outcomes: vec![Outcome {
+            variable: "I".into(),
+            feature: Feature::Final,
+        }],
+        time_limit: None,
+        schedules: vec![],
+    })
+    .unwrap();
+    let mut plant = factory.build().unwrap();
+    let mut o = [0.0];
+    let e = plant.execute(&[24.0], &mut o).unwrap_err();
+    let PlantError::Failed(m) = &e else {
+        panic!("{e:?}")
+    };
+    assert!(
+        m.contains("fmi3DoStep") && m.contains("output `I` is"),
+        "{m}"
+    );
+}
