@@ -543,26 +543,27 @@ impl Checker<'_> {
                         ),
                     ));
                 }
+                // An arm gives the defaults: its base and its workspace.
                 let arm = match binding {
                     PlantBinding::Arm(arm) => Some(arm),
                     PlantBinding::Fmu(_) => None,
                 };
-                if arm.is_none() && (sample.center.is_none() || sample.radius.is_none()) {
-                    return Err(self.err(
+                let needs = |field: &str| {
+                    self.err(
                         &at,
-                        "a disk around an FMU plant needs its `center` and `radius`",
-                    ));
-                }
+                        format!("a disk around an FMU plant needs its `{field}`"),
+                    )
+                };
                 let center = match (sample.center, arm) {
                     (Some(c), _) => [
                         self.finite(&at.key("center").index(0), c.0)?,
                         self.finite(&at.key("center").index(1), c.1)?,
                     ],
                     (None, Some(arm)) => arm.base,
-                    (None, None) => unreachable!("checked above"),
+                    (None, None) => return Err(needs("center")),
                 };
-                let (r_min, r_max) = match sample.radius {
-                    Some(r) => {
+                let (r_min, r_max) = match (sample.radius, arm) {
+                    (Some(r), _) => {
                         let (lo, hi) = self.range(&at.key("radius"), r)?;
                         if lo < 0.0 {
                             return Err(self.err(
@@ -572,10 +573,8 @@ impl Checker<'_> {
                         }
                         (lo, hi)
                     }
-                    None => match arm {
-                        Some(arm) => (arm.inner_radius(), arm.reach()),
-                        None => unreachable!("checked above"),
-                    },
+                    (None, Some(arm)) => (arm.inner_radius(), arm.reach()),
+                    (None, None) => return Err(needs("radius")),
                 };
                 GoalSampler::Disk {
                     center,
