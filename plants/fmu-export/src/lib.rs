@@ -218,7 +218,8 @@ pub trait Model: Sized + 'static {
     /// importer gave it (FMI 3.0), or `None`.
     fn new(resources: Option<&str>) -> Result<Self, String>;
     /// Takes the parameters and start inputs at the end of initialisation and computes
-    /// the outputs at the start time.
+    /// the outputs at the start time. It must build the model's whole state from
+    /// `values`: a reset keeps the model and initialises it again.
     fn initialize(&mut self, values: &mut [f64], start_time: f64) -> Result<(), String>;
     /// Advances from `t` by `h` with the inputs of `values` held, then writes the outputs.
     fn step(&mut self, values: &mut [f64], t: f64, h: f64) -> Result<(), String>;

@@ -31,7 +31,6 @@ pub type Log = Box<dyn Fn(Status, &str)>;
 /// One instance of a model.
 pub struct Slave<M: Model> {
     model: M,
-    resources: Option<String>,
     values: Vec<f64>,
     mode: Mode,
     start_time: f64,
@@ -45,7 +44,6 @@ impl<M: Model> Slave<M> {
         let model = M::new(resources.as_deref())?;
         Ok(Slave {
             model,
-            resources,
             values: start_values::<M>(),
             mode: Mode::Instantiated,
             start_time: 0.0,
@@ -204,19 +202,14 @@ impl<M: Model> Slave<M> {
         }
     }
 
-    /// Back to the state right after instantiation.
+    /// Back to the state right after instantiation. The model is kept (what it read at
+    /// instantiation, such as resource files, stays): `initialize` rebuilds its state.
     pub fn reset(&mut self) -> Status {
-        match M::new(self.resources.as_deref()) {
-            Ok(model) => {
-                self.model = model;
-                self.values = start_values::<M>();
-                self.mode = Mode::Instantiated;
-                self.start_time = 0.0;
-                self.stop_time = None;
-                Status::Ok
-            }
-            Err(e) => self.fail(Status::Fatal, &e),
-        }
+        self.values = start_values::<M>();
+        self.mode = Mode::Instantiated;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        Status::Ok
     }
 
     /// Sets real variables, refusing those whose causality, variability or the mode
