@@ -41,6 +41,14 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     );
     say!("  Token / GUID       {}", d.token);
     say!(
+        "  Platforms          {}",
+        listing(&fmu.unpacked_dir().join("binaries"))
+    );
+    say!(
+        "  Resources          {}",
+        listing(&fmu.unpacked_dir().join("resources"))
+    );
+    say!(
         "  Default Experiment start {}, stop {}, step {}, tolerance {}",
         opt(de.start),
         opt(de.stop),
@@ -92,6 +100,24 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     }
     emit(&out)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The entries of a folder of the unpacked FMU, sorted, or `-`.
+fn listing(dir: &std::path::Path) -> String {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    if names.is_empty() {
+        "-".into()
+    } else {
+        names.join(", ")
+    }
 }
 
 pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {

@@ -451,7 +451,10 @@ mod tests {
         assert!(e.message.contains("only inputs follow a schedule"), "{e}");
         let e = bad(&spec("  schedule: {Q1: [[0, 1]]}\n"));
         assert!(e.message.contains("already set by an action"), "{e}");
-        let e = bad(&format!("{}evaluation: {{sample: {{kind: disk}}}}\n", spec("")));
+        let e = bad(&format!(
+            "{}evaluation: {{sample: {{kind: disk}}}}\n",
+            spec("")
+        ));
         assert!(e.message.contains("needs its `center`"), "{e}");
         let e = bad(&spec("  links: [1.0]\n"));
         assert!(e.message.contains("field of `kind: arm`"), "{e}");
