@@ -226,11 +226,38 @@ fn bound(node: roxmltree::Node, attribute: &str) -> Option<f64> {
         .and_then(|t| t.trim().parse().ok())
 }
 
+/// One variable: `var` carries name, reference, causality, variability, initial and
+/// description; `ty` the start, bounds and unit (FMI 2.0 splits them over the
+/// `ScalarVariable` and its type element, FMI 3.0 has one element for both).
+fn variable_info(
+    var: roxmltree::Node,
+    ty: roxmltree::Node,
+    default_variability: &str,
+) -> Result<VariableInfo, DescriptionError> {
+    let name = var.attribute("name").unwrap_or_default().to_string();
+    let text = |n: roxmltree::Node, a: &str| n.attribute(a).map(str::to_string);
+    Ok(VariableInfo {
+        value_reference: value_reference(var, &name)?,
+        causality: var.attribute("causality").unwrap_or("local").to_string(),
+        variability: var
+            .attribute("variability")
+            .unwrap_or(default_variability)
+            .to_string(),
+        initial: text(var, "initial"),
+        type_name: ty.tag_name().name().to_string(),
+        start: text(ty, "start"),
+        min: bound(ty, "min"),
+        max: bound(ty, "max"),
+        unit: text(ty, "unit"),
+        description: text(var, "description"),
+        name,
+    })
+}
+
 fn fmi2_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionError> {
     mv.children()
         .filter(|c| c.has_tag_name("ScalarVariable"))
         .map(|sv| {
-            let name = sv.attribute("name").unwrap_or_default().to_string();
             let ty = sv
                 .children()
                 .find(|c| {
@@ -239,24 +266,12 @@ fn fmi2_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionE
                             .contains(&c.tag_name().name())
                 })
                 .ok_or_else(|| {
-                    DescriptionError(format!("variable `{name}` has no type element"))
+                    DescriptionError(format!(
+                        "variable `{}` has no type element",
+                        sv.attribute("name").unwrap_or_default()
+                    ))
                 })?;
-            Ok(VariableInfo {
-                value_reference: value_reference(sv, &name)?,
-                causality: sv.attribute("causality").unwrap_or("local").to_string(),
-                variability: sv
-                    .attribute("variability")
-                    .unwrap_or("continuous")
-                    .to_string(),
-                initial: sv.attribute("initial").map(str::to_string),
-                type_name: ty.tag_name().name().to_string(),
-                start: ty.attribute("start").map(str::to_string),
-                min: bound(ty, "min"),
-                max: bound(ty, "max"),
-                unit: ty.attribute("unit").map(str::to_string),
-                description: sv.attribute("description").map(str::to_string),
-                name,
-            })
+            variable_info(sv, ty, "continuous")
         })
         .collect()
 }
@@ -265,29 +280,8 @@ fn fmi3_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionE
     mv.children()
         .filter(|c| c.is_element() && FMI3_TYPES.contains(&c.tag_name().name()))
         .map(|v| {
-            let name = v.attribute("name").unwrap_or_default().to_string();
-            let ty = v.tag_name().name();
-            let default_variability = if ty.starts_with("Float") {
-                "continuous"
-            } else {
-                "discrete"
-            };
-            Ok(VariableInfo {
-                value_reference: value_reference(v, &name)?,
-                causality: v.attribute("causality").unwrap_or("local").to_string(),
-                variability: v
-                    .attribute("variability")
-                    .unwrap_or(default_variability)
-                    .to_string(),
-                initial: v.attribute("initial").map(str::to_string),
-                type_name: ty.to_string(),
-                start: v.attribute("start").map(str::to_string),
-                min: bound(v, "min"),
-                max: bound(v, "max"),
-                unit: v.attribute("unit").map(str::to_string),
-                description: v.attribute("description").map(str::to_string),
-                name,
-            })
+            let float = v.tag_name().name().starts_with("Float");
+            variable_info(v, v, if float { "continuous" } else { "discrete" })
         })
         .collect()
 }
