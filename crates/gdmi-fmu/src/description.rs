@@ -55,6 +55,14 @@ impl VariableInfo {
     pub fn is_real(&self) -> bool {
         self.type_name == "Real" || self.type_name == "Float64"
     }
+
+    /// The declared `[min, max]`, open ends infinite.
+    pub fn bounds(&self) -> (f64, f64) {
+        (
+            self.min.unwrap_or(f64::NEG_INFINITY),
+            self.max.unwrap_or(f64::INFINITY),
+        )
+    }
 }
 
 /// A model description, as far as gdmi reads it.

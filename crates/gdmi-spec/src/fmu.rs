@@ -6,10 +6,13 @@ use crate::load::{Checker, PlantBinding, R};
 use crate::raw::{RawDirection, RawFeature, RawOutcome, RawPlant};
 use gdmi_core::{Component, PlantFactory};
 use gdmi_fmu::{
-    BindError, Direction, Experiment, Feature, Fmu, FmuBinding, FmuPlantFactory, Outcome, Window,
+    Description, Direction, Experiment, Feature, Fmu, FmuBinding, FmuPlantFactory, Outcome, Window,
 };
 use std::sync::Arc;
 use std::time::Duration;
+
+/// Inputs by name, each with its `(time, value)` steps.
+type Schedules = Vec<(String, Vec<(f64, f64)>)>;
 
 /// What a spec says an FMU plant is, kept for describing it.
 #[derive(Debug, Clone)]
@@ -53,6 +56,36 @@ impl Checker<'_> {
             .join(rel);
         let fmu = Fmu::open(&path).map_err(|e| self.err(&at.key("path"), e.to_string()))?;
         let d = &fmu.description;
+        let (experiment, time_limit) = self.fmu_experiment(plant, d)?;
+        let fixed = self.fmu_fixed(plant, d)?;
+        let action_vars = self.fmu_actions(plant, d, actions, &fixed)?;
+        let schedules = self.fmu_schedules(plant, d, &action_vars, &fixed, &experiment)?;
+        let outcomes = self.fmu_outcomes(plant, d, goal_names, &experiment)?;
+        let info = FmuPlantInfo {
+            path,
+            description: d.clone(),
+            experiment,
+        };
+        let factory = FmuPlantFactory::new(FmuBinding {
+            fmu: Arc::new(fmu),
+            experiment,
+            fixed,
+            actions: action_vars,
+            outcomes,
+            time_limit,
+            schedules,
+        })
+        .map_err(|e| self.err(&at, e.to_string()))?;
+        Ok((PlantBinding::Fmu(Box::new(info)), Arc::new(factory), 0))
+    }
+
+    /// Start, stop, communication step (defaults as FMPy takes them) and time limit.
+    fn fmu_experiment(
+        &self,
+        plant: &RawPlant,
+        d: &Description,
+    ) -> R<(Experiment, Option<Duration>)> {
+        let at = FieldPath::root().key("plant");
         let time = |field: &str, v: Option<crate::num::Num>| -> R<Option<f64>> {
             v.map(|v| self.finite(&at.key(field), v)).transpose()
         };
@@ -84,18 +117,18 @@ impl Checker<'_> {
                     .map(Duration::from_secs_f64)
             })
             .transpose()?;
-        let bind_error = |path: &FieldPath, e: BindError| self.err(path, e.to_string());
+        Ok((experiment, time_limit))
+    }
 
-        // Fixed values.
+    /// `set`: values fixed before initialisation, within their declared bounds.
+    fn fmu_fixed(&self, plant: &RawPlant, d: &Description) -> R<Vec<(String, f64)>> {
+        let at = FieldPath::root().key("plant").key("set");
         let mut fixed = vec![];
         for (name, &v) in plant.set.iter().flatten() {
-            let f = at.key("set").key(name);
+            let f = at.key(name);
             let var = gdmi_fmu::settable(d, name).map_err(|e| self.err_key(&f, e.to_string()))?;
             let x = self.finite(&f, v)?;
-            let (lo, hi) = (
-                var.min.unwrap_or(f64::NEG_INFINITY),
-                var.max.unwrap_or(f64::INFINITY),
-            );
+            let (lo, hi) = var.bounds();
             if !(lo..=hi).contains(&x) {
                 return Err(self.err(
                     &f,
@@ -104,34 +137,55 @@ impl Checker<'_> {
             }
             fixed.push((name.clone(), x));
         }
-        // Actions: each sets a variable, by default the one of its name.
+        Ok(fixed)
+    }
+
+    /// Refuses a key of the mapping at `at` that names none of `names`.
+    fn only_names<'k>(
+        &self,
+        at: &FieldPath,
+        keys: impl IntoIterator<Item = &'k String>,
+        names: &[&str],
+        what: &str,
+    ) -> R<()> {
+        match keys.into_iter().find(|k| !names.contains(&k.as_str())) {
+            Some(extra) => Err(self.err_key(
+                &at.key(extra),
+                format!(
+                    "`{extra}` is not {what}; expected one of {}",
+                    names.join(", ")
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// The variable each action sets (`bind`, by default its own name): settable, its
+    /// range within the declared bounds, not also fixed.
+    fn fmu_actions(
+        &self,
+        plant: &RawPlant,
+        d: &Description,
+        actions: &[Component],
+        fixed: &[(String, f64)],
+    ) -> R<Vec<String>> {
+        let at = FieldPath::root().key("plant");
         let names: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
         if let Some(bind) = &plant.bind {
-            if let Some(extra) = bind.keys().find(|k| !names.contains(&k.as_str())) {
-                return Err(self.err_key(
-                    &at.key("bind").key(extra),
-                    format!(
-                        "`{extra}` is not an action component; expected one of {}",
-                        names.join(", ")
-                    ),
-                ));
-            }
+            self.only_names(&at.key("bind"), bind.keys(), &names, "an action component")?;
         }
-        let mut action_vars = vec![];
-        for (i, name) in names.iter().enumerate() {
-            let (var, place) = match plant.bind.as_ref().and_then(|b| b.get(*name)) {
+        let mut vars = vec![];
+        for (i, c) in actions.iter().enumerate() {
+            let name = c.name.as_str();
+            let (var, place) = match plant.bind.as_ref().and_then(|b| b.get(name)) {
                 Some(v) => (v.clone(), at.key("bind").key(name)),
                 None => (
                     name.to_string(),
                     FieldPath::root().key("actions").index(i).key("name"),
                 ),
             };
-            let v = gdmi_fmu::settable(d, &var).map_err(|e| bind_error(&place, e))?;
-            let c = &actions[i];
-            let (lo, hi) = (
-                v.min.unwrap_or(f64::NEG_INFINITY),
-                v.max.unwrap_or(f64::INFINITY),
-            );
+            let v = gdmi_fmu::settable(d, &var).map_err(|e| self.err(&place, e.to_string()))?;
+            let (lo, hi) = v.bounds();
             if c.lo < lo || c.hi > hi {
                 return Err(self.err(
                     &FieldPath::root().key("actions").index(i).key("range"),
@@ -147,12 +201,24 @@ impl Checker<'_> {
                     format!("`{n}` is set by action `{name}`; it cannot also be fixed"),
                 ));
             }
-            action_vars.push(var);
+            vars.push(var);
         }
-        // Schedules: inputs that change during the run, neither actions nor fixed.
+        Ok(vars)
+    }
+
+    /// `schedule`: inputs that change during the run, neither actions nor fixed.
+    fn fmu_schedules(
+        &self,
+        plant: &RawPlant,
+        d: &Description,
+        action_vars: &[String],
+        fixed: &[(String, f64)],
+        experiment: &Experiment,
+    ) -> R<Schedules> {
+        let at = FieldPath::root().key("plant").key("schedule");
         let mut schedules = vec![];
         for (name, steps) in plant.schedule.iter().flatten() {
-            let s_at = at.key("schedule").key(name);
+            let s_at = at.key(name);
             gdmi_fmu::schedulable(d, name).map_err(|e| self.err_key(&s_at, e.to_string()))?;
             if action_vars.contains(name) || fixed.iter().any(|(n, _)| n == name) {
                 return Err(self.err_key(
@@ -167,7 +233,7 @@ impl Checker<'_> {
             for (k, p) in steps.iter().enumerate() {
                 let t = self.finite(&s_at.index(k).index(0), p.0)?;
                 let v = self.finite(&s_at.index(k).index(1), p.1)?;
-                self.within(&s_at.index(k).index(0), t, &experiment)?;
+                self.within(&s_at.index(k).index(0), t, experiment)?;
                 if checked.last().is_some_and(|&(last, _)| t < last) {
                     return Err(self.err(
                         &s_at.index(k).index(0),
@@ -178,22 +244,26 @@ impl Checker<'_> {
             }
             schedules.push((name.clone(), checked));
         }
-        // Outcomes: each goal component reads a feature of a variable.
+        Ok(schedules)
+    }
+
+    /// What each goal component reads: a feature of a readable variable (by default the
+    /// final value of the variable of its own name).
+    fn fmu_outcomes(
+        &self,
+        plant: &RawPlant,
+        d: &Description,
+        goal_names: &[&str],
+        experiment: &Experiment,
+    ) -> R<Vec<Outcome>> {
+        let at = FieldPath::root().key("plant").key("outcomes");
         if let Some(outcomes) = &plant.outcomes {
-            if let Some(extra) = outcomes.keys().find(|k| !goal_names.contains(&k.as_str())) {
-                return Err(self.err_key(
-                    &at.key("outcomes").key(extra),
-                    format!(
-                        "`{extra}` is not a goal component; expected one of {}",
-                        goal_names.join(", ")
-                    ),
-                ));
-            }
+            self.only_names(&at, outcomes.keys(), goal_names, "a goal component")?;
         }
         let mut outcomes = vec![];
         for (i, name) in goal_names.iter().enumerate() {
             let raw = plant.outcomes.as_ref().and_then(|o| o.get(*name));
-            let o_at = at.key("outcomes").key(name);
+            let o_at = at.key(name);
             let (variable, place) = match raw.and_then(|r| r.variable.clone()) {
                 Some(v) => (v, o_at.key("variable")),
                 None => (
@@ -201,29 +271,14 @@ impl Checker<'_> {
                     FieldPath::root().key("goal").index(i).key("name"),
                 ),
             };
-            gdmi_fmu::readable(d, &variable).map_err(|e| bind_error(&place, e))?;
+            gdmi_fmu::readable(d, &variable).map_err(|e| self.err(&place, e.to_string()))?;
             let feature = match raw {
-                Some(r) => self.feature(&o_at, r, &experiment)?,
+                Some(r) => self.feature(&o_at, r, experiment)?,
                 None => Feature::Final,
             };
             outcomes.push(Outcome { variable, feature });
         }
-        let info = FmuPlantInfo {
-            path,
-            description: d.clone(),
-            experiment,
-        };
-        let factory = FmuPlantFactory::new(FmuBinding {
-            fmu: Arc::new(fmu),
-            experiment,
-            fixed,
-            actions: action_vars,
-            outcomes,
-            time_limit,
-            schedules,
-        })
-        .map_err(|e| self.err(&at, e.to_string()))?;
-        Ok((PlantBinding::Fmu(Box::new(info)), Arc::new(factory), 0))
+        Ok(outcomes)
     }
 
     fn feature(&self, at: &FieldPath, r: &RawOutcome, e: &Experiment) -> R<Feature> {
