@@ -9,6 +9,7 @@
 pub mod codec;
 pub mod encoding;
 pub mod evaluate;
+pub mod gdmi;
 pub mod gdmi_paper;
 pub mod learner;
 pub mod method;
@@ -24,6 +25,7 @@ pub mod trace;
 pub use codec::Codec;
 pub use encoding::{Component, Encoding};
 pub use evaluate::{evaluate, EvaluationSummary};
+pub use gdmi::{Gdmi, GdmiSettings};
 pub use gdmi_paper::{GdmiPaper, PaperSettings, StuckThreshold};
 pub use learner::InverseModel;
 pub use method::{GoalOutcome, GoalResult, Method, SolveContext};

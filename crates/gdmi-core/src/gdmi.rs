@@ -1,0 +1,419 @@
+//! `gdmi`: goal-directed model inversion that a user would choose — beyond the seed.
+//!
+//! It keeps the seed's core idea — every executed action A with outcome G′ is a true
+//! inverse sample, "right had the goal been G′" — and adds what the seed's loop lacks:
+//!
+//! * **hindsight replay**: the learner trains on every (G′ → A) pair seen, not just the
+//!   last one, for several steps per plant call (compute is cheap, calls are not);
+//! * **the GDMI step as a correction**: the next action is `A + net(G) − net(G′)` — the
+//!   difference the learner believes the goal difference needs — rather than `net(G)`,
+//!   so a learner that is right only up to an offset still lands on the goal;
+//! * **a secant model when the learner is not yet good**: a local linear model of the
+//!   plant, started from finite differences and updated by Broyden's rule from every
+//!   call, gives damped least-squares steps (the seed notes the learner need not be a
+//!   network); a trust region accepts steps that improve and shrinks on those that do not;
+//! * **restarts** when a run stalls (a local minimum, a singular configuration).
+//!
+//! All steps are taken in network units, where every component's range is [-1, 1].
+
+use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
+use crate::plant::check_finite;
+use crate::rng::Rng;
+use crate::trace::{CallKind, CallRecord};
+use nalgebra::{DMatrix, DVector};
+use rand::Rng as _;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the `gdmi` method.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GdmiSettings {
+    /// SGD step size of the learner's training steps.
+    pub learning_rate: f64,
+    /// Training steps on replayed pairs after every plant call.
+    pub replay_steps: usize,
+    /// Try learner-correction steps first (pays off once the learner has been trained).
+    pub learned_steps: bool,
+    /// Initial trust radius of a step, network units.
+    pub trust: f64,
+    /// Finite-difference step of the secant model's first Jacobian, network units.
+    pub probe: f64,
+    /// Levenberg–Marquardt damping of the secant step.
+    pub damping: f64,
+    /// Restart after this many calls without a better error.
+    pub patience: usize,
+}
+
+impl Default for GdmiSettings {
+    fn default() -> Self {
+        GdmiSettings {
+            learning_rate: 0.05,
+            replay_steps: 4,
+            learned_steps: true,
+            trust: 0.5,
+            probe: 0.02,
+            damping: 1e-6,
+            patience: 12,
+        }
+    }
+}
+
+/// The `gdmi` method.
+#[derive(Debug, Clone, Default)]
+pub struct Gdmi {
+    pub settings: GdmiSettings,
+}
+
+/// Pairs the learner has seen: network input (goal code) → target (action code).
+#[derive(Debug, Clone, Default)]
+pub struct Memory {
+    pub inputs: Vec<Vec<f64>>,
+    pub targets: Vec<Vec<f64>>,
+    /// The most pairs kept; older ones are overwritten at random.
+    pub capacity: usize,
+}
+
+impl Memory {
+    pub fn with_capacity(capacity: usize) -> Self {
+        Memory {
+            inputs: vec![],
+            targets: vec![],
+            capacity,
+        }
+    }
+
+    fn push(&mut self, input: &[f64], target: &[f64], rng: &mut Rng) {
+        if self.inputs.len() < self.capacity.max(1) {
+            self.inputs.push(input.to_vec());
+            self.targets.push(target.to_vec());
+        } else {
+            let i = rng.gen_range(0..self.inputs.len());
+            self.inputs[i] = input.to_vec();
+            self.targets[i] = target.to_vec();
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.inputs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.inputs.is_empty()
+    }
+}
+
+impl Method for Gdmi {
+    fn name(&self) -> &str {
+        "gdmi"
+    }
+
+    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult {
+        let mut memory = Memory::with_capacity(4096);
+        self.solve_with_memory(ctx, goal, &mut memory)
+    }
+}
+
+/// Where the search stands for one goal.
+struct Search {
+    goal: Vec<f64>,
+    goal_code: Vec<f64>,
+    calls: usize,
+    /// The best point of the current attempt (steps start from it), coded.
+    best_code: Vec<f64>,
+    best_outcome_code: Vec<f64>,
+    attempt_error: f64,
+    /// The best of all attempts: what the result reports.
+    best_error: f64,
+    best_action: Vec<f64>,
+    best_outcome: Vec<f64>,
+    /// The error and call of the attempt's last substantial improvement.
+    anchor: (f64, usize),
+    perturbations: usize,
+    jolts: usize,
+}
+
+/// The result of one plant call.
+enum Call {
+    Done(GoalOutcome),
+    Outcome { code: Vec<f64>, outcome_code: Vec<f64>, error: f64 },
+}
+
+impl Gdmi {
+    /// Solves `goal`, training the learner on every pair through `memory` (a fresh one
+    /// per goal, or one shared across goals while training).
+    pub fn solve_with_memory(
+        &self,
+        ctx: &mut SolveContext<'_>,
+        goal: &[f64],
+        memory: &mut Memory,
+    ) -> GoalResult {
+        let s = &self.settings;
+        let problem = ctx.problem;
+        let (wa, wg) = (problem.actions.width(), problem.goal_codec.width());
+        let mut goal_code = vec![0.0; wg];
+        problem.goal_codec.encode(goal, &mut goal_code);
+        let mut search = Search {
+            goal: goal.to_vec(),
+            goal_code: goal_code.clone(),
+            calls: 0,
+            best_code: vec![0.0; wa],
+            best_outcome_code: vec![0.0; wg],
+            attempt_error: f64::INFINITY,
+            best_error: f64::INFINITY,
+            best_action: vec![f64::NAN; problem.action_dim()],
+            best_outcome: vec![f64::NAN; problem.goal_dim()],
+            anchor: (f64::INFINITY, 0),
+            perturbations: 0,
+            jolts: 0,
+        };
+        let mut proposal = vec![0.0; wa];
+        ctx.net.predict(&goal_code, &mut proposal);
+
+        let mut start_kind = CallKind::Proposed;
+        'restart: loop {
+            search.attempt_error = f64::INFINITY;
+            search.anchor = (f64::INFINITY, search.calls);
+            // Start: the learner's proposal (or a random action on a restart).
+            let (code, outcome_code, _) = match self.call(ctx, &mut search, &proposal, start_kind, memory) {
+                Call::Done(outcome) => return finish(search, outcome),
+                Call::Outcome { code, outcome_code, error } => (code, outcome_code, error),
+            };
+            let mut here = (code, outcome_code);
+            let mut trust = s.trust;
+            // Learner corrections only on the first attempt: on a restart the learner
+            // would lead back to the basin that was just left.
+            let mut learned = s.learned_steps && search.jolts == 0;
+            let mut jacobian: Option<DMatrix<f64>> = None;
+            // Secant steps since the last finite differences.
+            let mut age = 0usize;
+            loop {
+                if search.calls - search.anchor.1 >= s.patience {
+                    search.jolts += 1;
+                    start_kind = CallKind::Jolt;
+                    proposal = random_code(problem, ctx.rng);
+                    continue 'restart;
+                }
+                let (base_code, base_outcome) = (search.best_code.clone(), search.best_outcome_code.clone());
+                let residual: Vec<f64> = goal_code.iter().zip(&base_outcome).map(|(g, o)| g - o).collect();
+                let step = if learned {
+                    // The GDMI correction: net(G) − net(G′).
+                    let mut at_goal = vec![0.0; wa];
+                    let mut at_outcome = vec![0.0; wa];
+                    ctx.net.predict(&goal_code, &mut at_goal);
+                    ctx.net.predict(&base_outcome, &mut at_outcome);
+                    at_goal.iter().zip(&at_outcome).map(|(a, b)| a - b).collect::<Vec<_>>()
+                } else {
+                    if jacobian.is_none() {
+                        // Finite differences around the best point: one call per unit.
+                        let mut j = DMatrix::zeros(wg, wa);
+                        for k in 0..wa {
+                            let mut probe = base_code.clone();
+                            let h = if probe[k] + s.probe > 1.0 { -s.probe } else { s.probe };
+                            probe[k] += h;
+                            match self.call(ctx, &mut search, &probe, CallKind::Probe, memory) {
+                                Call::Done(outcome) => return finish(search, outcome),
+                                Call::Outcome { code, outcome_code, .. } => {
+                                    let dk = code[k] - base_code[k];
+                                    if dk.abs() > 1e-12 {
+                                        for i in 0..wg {
+                                            j[(i, k)] = (outcome_code[i] - base_outcome[i]) / dk;
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                        jacobian = Some(j);
+                        age = 0;
+                        if search.best_code != base_code {
+                            continue; // a probe improved: step from there
+                        }
+                    }
+                    // Units held at a bound by the feasible set cannot follow the step:
+                    // solve again without them (one active-set pass).
+                    let mut j = jacobian.clone().expect("set above");
+                    let mut step = secant_step(&j, &residual, s.damping);
+                    for _ in 0..2 {
+                        let trial: Vec<f64> = base_code.iter().zip(&step).map(|(c, d)| c + d).collect();
+                        let fed = project_code(problem, ctx.projector, &trial);
+                        let blocked: Vec<usize> =
+                            (0..wa).filter(|&k| (fed[k] - trial[k]).abs() > 1e-9 && (fed[k] - base_code[k]).abs() < 1e-9).collect();
+                        if blocked.is_empty() {
+                            break;
+                        }
+                        for &k in &blocked {
+                            j.column_mut(k).fill(0.0);
+                        }
+                        step = secant_step(&j, &residual, s.damping);
+                    }
+                    step
+                };
+                let norm = step.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let scale = if norm > trust { trust / norm } else { 1.0 };
+                let target: Vec<f64> = base_code.iter().zip(&step).map(|(c, d)| c + scale * d).collect();
+                let before = search.attempt_error;
+                let kind = if learned { CallKind::Proposed } else { CallKind::Perturbed };
+                let (code, outcome_code) = match self.call(ctx, &mut search, &target, kind, memory) {
+                    Call::Done(outcome) => return finish(search, outcome),
+                    Call::Outcome { code, outcome_code, .. } => (code, outcome_code),
+                };
+                if !learned {
+                    search.perturbations += 1;
+                }
+                // Broyden: the secant model learns from every executed step.
+                if let Some(j) = jacobian.as_mut() {
+                    broyden(j, &here.0, &here.1, &code, &outcome_code);
+                    age += 1;
+                }
+                here = (code, outcome_code);
+                if search.attempt_error < before {
+                    trust = (trust * 2.0).min(2.0);
+                } else if learned {
+                    learned = false;
+                    trust = s.trust;
+                } else if age > wa {
+                    // An old secant model misleads: measure the Jacobian afresh.
+                    jacobian = None;
+                } else {
+                    trust *= 0.5;
+                }
+                if trust < 1e-6 {
+                    search.jolts += 1;
+                    start_kind = CallKind::Jolt;
+                    proposal = random_code(problem, ctx.rng);
+                    continue 'restart;
+                }
+            }
+        }
+    }
+
+    /// Executes the action coded by `code` (projected first), records it, trains the
+    /// learner on it in hindsight, and updates the best point.
+    fn call(
+        &self,
+        ctx: &mut SolveContext<'_>,
+        search: &mut Search,
+        code: &[f64],
+        kind: CallKind,
+        memory: &mut Memory,
+    ) -> Call {
+        let problem = ctx.problem;
+        let code = project_code(problem, ctx.projector, code);
+        let mut action = vec![0.0; problem.action_dim()];
+        problem.actions.decode(&code, &mut action);
+        let mut outcome = vec![0.0; problem.goal_dim()];
+        search.calls += 1;
+        if let Err(e) = ctx.plant.execute(&action, &mut outcome).and_then(|()| check_finite(&outcome)) {
+            ctx.observer.on_call(&CallRecord {
+                call: search.calls,
+                kind,
+                goal: &search.goal,
+                action: &action,
+                outcome: None,
+                error: f64::NAN,
+            });
+            return Call::Done(GoalOutcome::PlantFailed { message: e.to_string() });
+        }
+        let error = problem.error(&search.goal, &outcome);
+        ctx.observer.on_call(&CallRecord {
+            call: search.calls,
+            kind,
+            goal: &search.goal,
+            action: &action,
+            outcome: Some(&outcome),
+            error,
+        });
+        let mut outcome_code = vec![0.0; problem.goal_codec.width()];
+        problem.goal_codec.encode(&outcome, &mut outcome_code);
+        // Hindsight: A would have been right had the goal been G′.
+        memory.push(&outcome_code, &code, ctx.rng);
+        ctx.net.train(&outcome_code, &code, self.settings.learning_rate);
+        for _ in 0..self.settings.replay_steps {
+            let i = ctx.rng.gen_range(0..memory.len());
+            ctx.net.train(&memory.inputs[i], &memory.targets[i], self.settings.learning_rate);
+        }
+        let reached = problem.reached(&search.goal, &outcome);
+        if error < search.attempt_error {
+            search.attempt_error = error;
+            search.best_code.clone_from(&code);
+            search.best_outcome_code.clone_from(&outcome_code);
+            if error < 0.7 * search.anchor.0 {
+                search.anchor = (error, search.calls);
+            }
+        }
+        if error < search.best_error || reached {
+            search.best_error = error;
+            search.best_action.clone_from(&action);
+            search.best_outcome.clone_from(&outcome);
+        }
+        if reached {
+            return Call::Done(GoalOutcome::Reached);
+        }
+        if search.calls >= ctx.max_calls {
+            return Call::Done(GoalOutcome::Exhausted);
+        }
+        let _ = &search.goal_code;
+        Call::Outcome { code, outcome_code, error }
+    }
+}
+
+fn finish(search: Search, outcome: GoalOutcome) -> GoalResult {
+    GoalResult {
+        goal: search.goal,
+        outcome,
+        plant_calls: search.calls,
+        error: search.best_error,
+        action: search.best_action,
+        reached_outcome: search.best_outcome,
+        perturbations: search.perturbations,
+        jolts: search.jolts,
+    }
+}
+
+/// The code of the feasible action nearest to the one coded by `code`.
+fn project_code(problem: &crate::Problem, projector: &mut crate::Projector, code: &[f64]) -> Vec<f64> {
+    let mut action = vec![0.0; problem.action_dim()];
+    problem.actions.decode(code, &mut action);
+    projector.project(&mut action);
+    let mut out = vec![0.0; code.len()];
+    problem.actions.encode_near(&action, code, &mut out);
+    out
+}
+
+/// A uniformly random action, coded.
+fn random_code(problem: &crate::Problem, rng: &mut Rng) -> Vec<f64> {
+    let action: Vec<f64> = problem
+        .actions
+        .components()
+        .iter()
+        .map(|c| rng.gen_range(c.lo..=c.hi))
+        .collect();
+    let mut code = vec![0.0; problem.actions.width()];
+    problem.actions.encode(&action, &mut code);
+    code
+}
+
+/// The damped least-squares step `Jᵀ (J Jᵀ + λ I)⁻¹ r`: the smallest action change that
+/// the linear model says removes the residual `r`.
+fn secant_step(j: &DMatrix<f64>, residual: &[f64], damping: f64) -> Vec<f64> {
+    let r = DVector::from_column_slice(residual);
+    let m = j.nrows();
+    let jjt = j * j.transpose();
+    let scale = jjt.trace().abs().max(1e-12) / m as f64;
+    let a = jjt + DMatrix::identity(m, m) * (damping * scale);
+    match a.cholesky() {
+        Some(ch) => (j.transpose() * ch.solve(&r)).iter().copied().collect(),
+        None => (j.transpose() * r).iter().copied().collect(),
+    }
+}
+
+/// Broyden's rank-one update of the forward Jacobian from the step `a0 → a1` that moved
+/// the outcome `g0 → g1`.
+fn broyden(j: &mut DMatrix<f64>, a0: &[f64], g0: &[f64], a1: &[f64], g1: &[f64]) {
+    let s = DVector::from_iterator(a0.len(), a1.iter().zip(a0).map(|(x, y)| x - y));
+    let ss = s.dot(&s);
+    if ss < 1e-16 {
+        return;
+    }
+    let y = DVector::from_iterator(g0.len(), g1.iter().zip(g0).map(|(x, y)| x - y));
+    let r = y - &*j * &s;
+    *j += r * s.transpose() / ss;
+}
