@@ -9,7 +9,7 @@ plant:
   base: [0.0, 0.0]
 
 actions:
-  - {name: q1, unit: rad, range: [-pi, pi]}
+  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos}   # continuous across the back
   - {name: q2, unit: rad, range: [-pi, pi]}
   - {name: q3, unit: rad, range: [-pi, pi]}
 

@@ -28,6 +28,10 @@ pub enum Command {
     /// Results are identical whatever --jobs is. Exit 0 when the evaluation ran
     /// (whatever its success rate), 2 on bad input.
     Evaluate(EvaluateArgs),
+    /// Train one learner on a stream of goals (amortized GDMI) and save it as a model.
+    ///
+    /// `gdmi solve --model` and `gdmi evaluate --model` then start every goal from it.
+    Train(TrainArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -66,6 +70,9 @@ pub struct SolveArgs {
     /// Write one CSV row per plant call.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
+    /// Start from a trained model (`gdmi train`) instead of a fresh learner.
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<PathBuf>,
     /// Draw the arm's learning sequence as SVG (the seed's figure 6).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
@@ -92,6 +99,29 @@ pub struct EvaluateArgs {
     /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
     #[arg(long)]
     pub max_calls: Option<usize>,
+    /// Start every goal from a trained model (`gdmi train`) instead of a fresh learner.
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// The spec file (YAML).
+    pub spec: PathBuf,
+    /// Training budget in plant calls.
+    #[arg(long, default_value_t = 10_000)]
+    pub calls: usize,
+    /// Seed of the training goals and the learner (default: the spec's `solver.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Where to write the model (JSON; written atomically).
+    #[arg(long, value_name = "MODEL")]
+    pub out: PathBuf,
+    /// Draw the learning curve (median one-call error against training calls) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }

@@ -13,10 +13,8 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
-    let method_name = args.method.clone().unwrap_or_else(|| spec.method.clone());
-    let method = spec
-        .method_named(&method_name)
-        .map_err(anyhow::Error::msg)?;
+    let (method_name, method, start_params) =
+        crate::method_and_start(&spec, args.method.as_deref(), args.model.as_deref())?;
     let n = args.goals.unwrap_or(spec.evaluation_goals);
     let seed = args.seed.unwrap_or(spec.seed);
     let max_calls = args.max_calls.unwrap_or(spec.max_calls);
@@ -41,6 +39,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
             &goals,
             seed,
             max_calls,
+            start_params.as_deref(),
             &|| bar.inc(1),
         )
     });

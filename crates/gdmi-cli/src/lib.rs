@@ -11,6 +11,7 @@ mod output;
 mod plot;
 mod progress;
 mod solve;
+mod train;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -35,6 +36,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Check(args) => check(&args.spec),
         cli::Command::Solve(args) => solve::run(args),
         cli::Command::Evaluate(args) => evaluate::run(args),
+        cli::Command::Train(args) => train::run(args),
     }
 }
 
@@ -57,6 +59,34 @@ fn check(path: &std::path::Path) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::from(2))
         }
     }
+}
+
+/// A method's name, the method, and the learner parameters goals start from.
+pub(crate) type Chosen = (String, Box<dyn gdmi_core::Method>, Option<Vec<f64>>);
+
+/// The method a command runs and the learner parameters it starts from: with a model,
+/// the default method is `gdmi` and goals start from the model's learner.
+pub(crate) fn method_and_start(
+    spec: &gdmi_spec::Spec,
+    method: Option<&str>,
+    model: Option<&std::path::Path>,
+) -> anyhow::Result<Chosen> {
+    let start = match model {
+        Some(path) => Some(
+            gdmi_spec::Model::load(path, spec)
+                .map_err(anyhow::Error::msg)?
+                .params,
+        ),
+        None => None,
+    };
+    let default = if start.is_some() {
+        "gdmi"
+    } else {
+        spec.method.as_str()
+    };
+    let name = method.unwrap_or(default).to_string();
+    let m = spec.method_named(&name).map_err(anyhow::Error::msg)?;
+    Ok((name, m, start))
 }
 
 /// Loads a spec, printing its error and giving exit code 2 when it is malformed.

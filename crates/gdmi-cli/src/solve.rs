@@ -15,10 +15,8 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
-    let method_name = args.method.clone().unwrap_or_else(|| spec.method.clone());
-    let method = spec
-        .method_named(&method_name)
-        .map_err(anyhow::Error::msg)?;
+    let (method_name, method, start_params) =
+        crate::method_and_start(&spec, args.method.as_deref(), args.model.as_deref())?;
     let goals = if args.goals.is_empty() {
         spec.goals.clone()
     } else {
@@ -48,6 +46,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         seed,
         max_calls,
         args.keep_weights,
+        start_params.as_deref(),
         &mut traces,
     );
 

@@ -18,9 +18,21 @@ pub fn fresh_net(problem: &Problem, rng: &mut Rng) -> Box<dyn InverseModel> {
     Box::new(Mlp::new(&problem.learner, rng))
 }
 
+/// The learner a goal starts from: trained parameters when given, else fresh from `rng`.
+/// (A fresh net is drawn either way, so that `rng` is in the same state after.)
+pub fn start_net(problem: &Problem, rng: &mut Rng, start: Option<&[f64]>) -> Box<dyn InverseModel> {
+    let mut net = fresh_net(problem, rng);
+    if let Some(params) = start {
+        net.set_params(params);
+    }
+    net
+}
+
 /// Solves `goals` in order on one plant. With `keep_weights` one learner walks all the
 /// goals (the seed's A→B→A setting); otherwise each goal starts from a fresh learner.
-/// `observers[i]` sees the calls of goal `i` (one observer per goal).
+/// `observers[i]` sees the calls of goal `i` (one observer per goal). With `start`,
+/// learners start from those parameters (a trained model) instead of fresh ones.
+#[allow(clippy::too_many_arguments)]
 pub fn solve_sequence<O: Observer>(
     problem: &Problem,
     method: &dyn Method,
@@ -28,6 +40,7 @@ pub fn solve_sequence<O: Observer>(
     seed: u64,
     max_calls: usize,
     keep_weights: bool,
+    start: Option<&[f64]>,
     observers: &mut [O],
 ) -> Vec<GoalResult> {
     assert_eq!(observers.len(), goals.len(), "one observer per goal");
@@ -37,12 +50,12 @@ pub fn solve_sequence<O: Observer>(
     };
     let mut projector = problem.projector.clone();
     let mut rng = stream(seed, 0);
-    let mut net = fresh_net(problem, &mut rng);
+    let mut net = start_net(problem, &mut rng, start);
     let mut results = Vec::with_capacity(goals.len());
     for (i, goal) in goals.iter().enumerate() {
         if !keep_weights && i > 0 {
             rng = stream(seed, i as u64);
-            net = fresh_net(problem, &mut rng);
+            net = start_net(problem, &mut rng, start);
         }
         let mut ctx = SolveContext {
             problem,
@@ -58,15 +71,16 @@ pub fn solve_sequence<O: Observer>(
     results
 }
 
-/// Solves every goal from a fresh learner, in parallel on the current rayon pool. Each
-/// worker builds its own plant once and resets it between goals. `done` is called once
-/// per finished goal (for progress bars).
+/// Solves every goal from a fresh learner (or from `start`, a trained model's
+/// parameters), in parallel on the current rayon pool. Each worker builds its own plant
+/// once and resets it between goals. `done` is called once per finished goal.
 pub fn evaluate(
     problem: &Problem,
     method: &dyn Method,
     goals: &[Vec<f64>],
     seed: u64,
     max_calls: usize,
+    start: Option<&[f64]>,
     done: &(dyn Fn() + Sync),
 ) -> Vec<GoalResult> {
     goals
@@ -76,7 +90,7 @@ pub fn evaluate(
             || (problem.plant.build(), problem.projector.clone()),
             |(plant, projector), (i, goal)| {
                 let result = match plant {
-                    Ok(plant) => solve_fresh(
+                    Ok(plant) => solve_one(
                         problem,
                         method,
                         plant.as_mut(),
@@ -85,6 +99,7 @@ pub fn evaluate(
                         seed,
                         i,
                         max_calls,
+                        start,
                     ),
                     Err(e) => unbuilt(goal, &e.to_string()),
                 };
@@ -96,7 +111,7 @@ pub fn evaluate(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn solve_fresh(
+fn solve_one(
     problem: &Problem,
     method: &dyn Method,
     plant: &mut dyn Plant,
@@ -105,10 +120,11 @@ fn solve_fresh(
     seed: u64,
     index: usize,
     max_calls: usize,
+    start: Option<&[f64]>,
 ) -> GoalResult {
     plant.reset();
     let mut rng = stream(seed, index as u64);
-    let mut net = fresh_net(problem, &mut rng);
+    let mut net = start_net(problem, &mut rng, start);
     let mut ctx = SolveContext {
         problem,
         plant,

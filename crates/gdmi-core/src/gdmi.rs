@@ -16,6 +16,7 @@
 //!
 //! All steps are taken in network units, where every component's range is [-1, 1].
 
+use crate::encoding::Encoding;
 use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
 use crate::plant::check_finite;
 use crate::rng::Rng;
@@ -39,8 +40,11 @@ pub struct GdmiSettings {
     pub probe: f64,
     /// Levenberg–Marquardt damping of the secant step.
     pub damping: f64,
-    /// Restart after this many calls without a better error.
+    /// Restart after this many calls without a substantial improvement.
     pub patience: usize,
+    /// Restart from the learner's proposal plus noise of this size (network units)
+    /// rather than from a uniformly random action; `None` restarts at random.
+    pub restart_noise: Option<f64>,
 }
 
 impl Default for GdmiSettings {
@@ -51,8 +55,9 @@ impl Default for GdmiSettings {
             learned_steps: true,
             trust: 0.5,
             probe: 0.02,
-            damping: 1e-6,
-            patience: 12,
+            damping: 1e-3,
+            patience: 10,
+            restart_noise: None,
         }
     }
 }
@@ -115,7 +120,6 @@ impl Method for Gdmi {
 /// Where the search stands for one goal.
 struct Search {
     goal: Vec<f64>,
-    goal_code: Vec<f64>,
     calls: usize,
     /// The best point of the current attempt (steps start from it), coded.
     best_code: Vec<f64>,
@@ -134,7 +138,11 @@ struct Search {
 /// The result of one plant call.
 enum Call {
     Done(GoalOutcome),
-    Outcome { code: Vec<f64>, outcome_code: Vec<f64>, error: f64 },
+    Outcome {
+        code: Vec<f64>,
+        outcome_code: Vec<f64>,
+        error: f64,
+    },
 }
 
 impl Gdmi {
@@ -148,12 +156,17 @@ impl Gdmi {
     ) -> GoalResult {
         let s = &self.settings;
         let problem = ctx.problem;
-        let (wa, wg) = (problem.actions.width(), problem.goal_codec.width());
+        // Steps are taken in search coordinates (one per action component, its range
+        // mapped onto [-1, 1], turns unwrapped); the learner works in its own codes.
+        let (wa, wc, wg) = (
+            problem.action_dim(),
+            problem.actions.width(),
+            problem.goal_codec.width(),
+        );
         let mut goal_code = vec![0.0; wg];
         problem.goal_codec.encode(goal, &mut goal_code);
         let mut search = Search {
             goal: goal.to_vec(),
-            goal_code: goal_code.clone(),
             calls: 0,
             best_code: vec![0.0; wa],
             best_outcome_code: vec![0.0; wg],
@@ -165,18 +178,24 @@ impl Gdmi {
             perturbations: 0,
             jolts: 0,
         };
-        let mut proposal = vec![0.0; wa];
-        ctx.net.predict(&goal_code, &mut proposal);
+        let mut net_out = vec![0.0; wc];
+        ctx.net.predict(&goal_code, &mut net_out);
+        let mut proposal = search_of_code(problem, &net_out);
 
         let mut start_kind = CallKind::Proposed;
         'restart: loop {
             search.attempt_error = f64::INFINITY;
             search.anchor = (f64::INFINITY, search.calls);
             // Start: the learner's proposal (or a random action on a restart).
-            let (code, outcome_code, _) = match self.call(ctx, &mut search, &proposal, start_kind, memory) {
-                Call::Done(outcome) => return finish(search, outcome),
-                Call::Outcome { code, outcome_code, error } => (code, outcome_code, error),
-            };
+            let (code, outcome_code, _) =
+                match self.call(ctx, &mut search, &proposal, start_kind, memory) {
+                    Call::Done(outcome) => return finish(search, outcome),
+                    Call::Outcome {
+                        code,
+                        outcome_code,
+                        error,
+                    } => (code, outcome_code, error),
+                };
             let mut here = (code, outcome_code);
             let mut trust = s.trust;
             // Learner corrections only on the first attempt: on a restart the learner
@@ -189,29 +208,52 @@ impl Gdmi {
                 if search.calls - search.anchor.1 >= s.patience {
                     search.jolts += 1;
                     start_kind = CallKind::Jolt;
-                    proposal = random_code(problem, ctx.rng);
+                    proposal = self.restart_code(ctx, &goal_code);
                     continue 'restart;
                 }
-                let (base_code, base_outcome) = (search.best_code.clone(), search.best_outcome_code.clone());
-                let residual: Vec<f64> = goal_code.iter().zip(&base_outcome).map(|(g, o)| g - o).collect();
+                let (base_code, base_outcome) =
+                    (search.best_code.clone(), search.best_outcome_code.clone());
+                let residual: Vec<f64> = goal_code
+                    .iter()
+                    .zip(&base_outcome)
+                    .map(|(g, o)| g - o)
+                    .collect();
                 let step = if learned {
-                    // The GDMI correction: net(G) − net(G′).
-                    let mut at_goal = vec![0.0; wa];
-                    let mut at_outcome = vec![0.0; wa];
+                    // The GDMI correction: A + net(G) − net(G′), in the learner's codes.
+                    let mut at_goal = vec![0.0; wc];
+                    let mut at_outcome = vec![0.0; wc];
                     ctx.net.predict(&goal_code, &mut at_goal);
                     ctx.net.predict(&base_outcome, &mut at_outcome);
-                    at_goal.iter().zip(&at_outcome).map(|(a, b)| a - b).collect::<Vec<_>>()
+                    let mut action = action_of_search(problem, &base_code);
+                    let mut code = vec![0.0; wc];
+                    problem.actions.encode(&action, &mut code);
+                    for ((c, g), o) in code.iter_mut().zip(&at_goal).zip(&at_outcome) {
+                        *c += g - o;
+                    }
+                    problem.actions.decode(&code, &mut action);
+                    let target = search_of(problem, &action, Some(&base_code));
+                    target
+                        .iter()
+                        .zip(&base_code)
+                        .map(|(t, b)| t - b)
+                        .collect::<Vec<_>>()
                 } else {
                     if jacobian.is_none() {
                         // Finite differences around the best point: one call per unit.
                         let mut j = DMatrix::zeros(wg, wa);
                         for k in 0..wa {
                             let mut probe = base_code.clone();
-                            let h = if probe[k] + s.probe > 1.0 { -s.probe } else { s.probe };
+                            let h = if probe[k] + s.probe > 1.0 {
+                                -s.probe
+                            } else {
+                                s.probe
+                            };
                             probe[k] += h;
                             match self.call(ctx, &mut search, &probe, CallKind::Probe, memory) {
                                 Call::Done(outcome) => return finish(search, outcome),
-                                Call::Outcome { code, outcome_code, .. } => {
+                                Call::Outcome {
+                                    code, outcome_code, ..
+                                } => {
                                     let dk = code[k] - base_code[k];
                                     if dk.abs() > 1e-12 {
                                         for i in 0..wg {
@@ -232,10 +274,15 @@ impl Gdmi {
                     let mut j = jacobian.clone().expect("set above");
                     let mut step = secant_step(&j, &residual, s.damping);
                     for _ in 0..2 {
-                        let trial: Vec<f64> = base_code.iter().zip(&step).map(|(c, d)| c + d).collect();
+                        let trial: Vec<f64> =
+                            base_code.iter().zip(&step).map(|(c, d)| c + d).collect();
                         let fed = project_code(problem, ctx.projector, &trial);
-                        let blocked: Vec<usize> =
-                            (0..wa).filter(|&k| (fed[k] - trial[k]).abs() > 1e-9 && (fed[k] - base_code[k]).abs() < 1e-9).collect();
+                        let blocked: Vec<usize> = (0..wa)
+                            .filter(|&k| {
+                                (fed[k] - trial[k]).abs() > 1e-9
+                                    && (fed[k] - base_code[k]).abs() < 1e-9
+                            })
+                            .collect();
                         if blocked.is_empty() {
                             break;
                         }
@@ -248,12 +295,23 @@ impl Gdmi {
                 };
                 let norm = step.iter().map(|x| x * x).sum::<f64>().sqrt();
                 let scale = if norm > trust { trust / norm } else { 1.0 };
-                let target: Vec<f64> = base_code.iter().zip(&step).map(|(c, d)| c + scale * d).collect();
+                let target: Vec<f64> = base_code
+                    .iter()
+                    .zip(&step)
+                    .map(|(c, d)| c + scale * d)
+                    .collect();
                 let before = search.attempt_error;
-                let kind = if learned { CallKind::Proposed } else { CallKind::Perturbed };
-                let (code, outcome_code) = match self.call(ctx, &mut search, &target, kind, memory) {
+                let kind = if learned {
+                    CallKind::Proposed
+                } else {
+                    CallKind::Perturbed
+                };
+                let (code, outcome_code) = match self.call(ctx, &mut search, &target, kind, memory)
+                {
                     Call::Done(outcome) => return finish(search, outcome),
-                    Call::Outcome { code, outcome_code, .. } => (code, outcome_code),
+                    Call::Outcome {
+                        code, outcome_code, ..
+                    } => (code, outcome_code),
                 };
                 if !learned {
                     search.perturbations += 1;
@@ -278,9 +336,29 @@ impl Gdmi {
                 if trust < 1e-6 {
                     search.jolts += 1;
                     start_kind = CallKind::Jolt;
-                    proposal = random_code(problem, ctx.rng);
+                    proposal = self.restart_code(ctx, &goal_code);
                     continue 'restart;
                 }
+            }
+        }
+    }
+
+    /// Where a restart begins: a random action, or the learner's proposal jittered.
+    fn restart_code(&self, ctx: &mut SolveContext<'_>, goal_code: &[f64]) -> Vec<f64> {
+        match self.settings.restart_noise {
+            None => random_code(ctx.problem, ctx.rng),
+            Some(size) => {
+                let mut code = vec![0.0; ctx.problem.actions.width()];
+                ctx.net.predict(goal_code, &mut code);
+                let mut at = search_of_code(ctx.problem, &code);
+                for c in &mut at {
+                    let n: f64 = rand_distr::Distribution::sample(
+                        &rand_distr::StandardNormal,
+                        &mut *ctx.rng,
+                    );
+                    *c += size * n;
+                }
+                at
             }
         }
     }
@@ -296,12 +374,17 @@ impl Gdmi {
         memory: &mut Memory,
     ) -> Call {
         let problem = ctx.problem;
-        let code = project_code(problem, ctx.projector, code);
-        let mut action = vec![0.0; problem.action_dim()];
-        problem.actions.decode(&code, &mut action);
+        let at = project_code(problem, ctx.projector, code);
+        let action = action_of_search(problem, &at);
+        let mut code = vec![0.0; problem.actions.width()];
+        problem.actions.encode(&action, &mut code);
         let mut outcome = vec![0.0; problem.goal_dim()];
         search.calls += 1;
-        if let Err(e) = ctx.plant.execute(&action, &mut outcome).and_then(|()| check_finite(&outcome)) {
+        if let Err(e) = ctx
+            .plant
+            .execute(&action, &mut outcome)
+            .and_then(|()| check_finite(&outcome))
+        {
             ctx.observer.on_call(&CallRecord {
                 call: search.calls,
                 kind,
@@ -310,7 +393,9 @@ impl Gdmi {
                 outcome: None,
                 error: f64::NAN,
             });
-            return Call::Done(GoalOutcome::PlantFailed { message: e.to_string() });
+            return Call::Done(GoalOutcome::PlantFailed {
+                message: e.to_string(),
+            });
         }
         let error = problem.error(&search.goal, &outcome);
         ctx.observer.on_call(&CallRecord {
@@ -325,15 +410,20 @@ impl Gdmi {
         problem.goal_codec.encode(&outcome, &mut outcome_code);
         // Hindsight: A would have been right had the goal been G′.
         memory.push(&outcome_code, &code, ctx.rng);
-        ctx.net.train(&outcome_code, &code, self.settings.learning_rate);
+        ctx.net
+            .train(&outcome_code, &code, self.settings.learning_rate);
         for _ in 0..self.settings.replay_steps {
             let i = ctx.rng.gen_range(0..memory.len());
-            ctx.net.train(&memory.inputs[i], &memory.targets[i], self.settings.learning_rate);
+            ctx.net.train(
+                &memory.inputs[i],
+                &memory.targets[i],
+                self.settings.learning_rate,
+            );
         }
         let reached = problem.reached(&search.goal, &outcome);
         if error < search.attempt_error {
             search.attempt_error = error;
-            search.best_code.clone_from(&code);
+            search.best_code.clone_from(&at);
             search.best_outcome_code.clone_from(&outcome_code);
             if error < 0.7 * search.anchor.0 {
                 search.anchor = (error, search.calls);
@@ -350,8 +440,11 @@ impl Gdmi {
         if search.calls >= ctx.max_calls {
             return Call::Done(GoalOutcome::Exhausted);
         }
-        let _ = &search.goal_code;
-        Call::Outcome { code, outcome_code, error }
+        Call::Outcome {
+            code: at,
+            outcome_code,
+            error,
+        }
     }
 }
 
@@ -368,17 +461,67 @@ fn finish(search: Search, outcome: GoalOutcome) -> GoalResult {
     }
 }
 
-/// The code of the feasible action nearest to the one coded by `code`.
-fn project_code(problem: &crate::Problem, projector: &mut crate::Projector, code: &[f64]) -> Vec<f64> {
-    let mut action = vec![0.0; problem.action_dim()];
-    problem.actions.decode(code, &mut action);
-    projector.project(&mut action);
-    let mut out = vec![0.0; code.len()];
-    problem.actions.encode_near(&action, code, &mut out);
-    out
+/// An action in search coordinates: each component's range mapped onto [-1, 1]; angles
+/// (`angle` and `sincos` codes) unwrapped next to `near` so that a step across the end
+/// of the range continues the turn.
+fn search_of(problem: &crate::Problem, action: &[f64], near: Option<&[f64]>) -> Vec<f64> {
+    problem
+        .actions
+        .components()
+        .iter()
+        .zip(action)
+        .enumerate()
+        .map(|(i, (c, &x))| {
+            let u = 2.0 * (x - c.lo) / c.span() - 1.0;
+            match (c.encoding, near) {
+                (Encoding::Angle | Encoding::Sincos, Some(near)) => {
+                    let period = 2.0 * std::f64::consts::TAU / c.span();
+                    u + period * ((near[i] - u) / period).round()
+                }
+                _ => u,
+            }
+        })
+        .collect()
 }
 
-/// A uniformly random action, coded.
+/// The action at search coordinates `at` (not yet projected).
+fn action_of_search(problem: &crate::Problem, at: &[f64]) -> Vec<f64> {
+    problem
+        .actions
+        .components()
+        .iter()
+        .zip(at)
+        .map(|(c, &u)| {
+            let x = c.lo + (u + 1.0) * 0.5 * c.span();
+            match c.encoding {
+                Encoding::Angle | Encoding::Sincos => {
+                    c.lo + (x - c.lo).rem_euclid(std::f64::consts::TAU)
+                }
+                _ => x,
+            }
+        })
+        .collect()
+}
+
+/// Search coordinates of the action the learner's output `code` stands for.
+fn search_of_code(problem: &crate::Problem, code: &[f64]) -> Vec<f64> {
+    let mut action = vec![0.0; problem.action_dim()];
+    problem.actions.decode(code, &mut action);
+    search_of(problem, &action, None)
+}
+
+/// The feasible point nearest to `at`, in search coordinates next to `at`.
+fn project_code(
+    problem: &crate::Problem,
+    projector: &mut crate::Projector,
+    at: &[f64],
+) -> Vec<f64> {
+    let mut action = action_of_search(problem, at);
+    projector.project(&mut action);
+    search_of(problem, &action, Some(at))
+}
+
+/// A uniformly random action, in search coordinates.
 fn random_code(problem: &crate::Problem, rng: &mut Rng) -> Vec<f64> {
     let action: Vec<f64> = problem
         .actions
@@ -386,9 +529,7 @@ fn random_code(problem: &crate::Problem, rng: &mut Rng) -> Vec<f64> {
         .iter()
         .map(|c| rng.gen_range(c.lo..=c.hi))
         .collect();
-    let mut code = vec![0.0; problem.actions.width()];
-    problem.actions.encode(&action, &mut code);
-    code
+    search_of(problem, &action, None)
 }
 
 /// The damped least-squares step `Jᵀ (J Jᵀ + λ I)⁻¹ r`: the smallest action change that
@@ -417,3 +558,7 @@ fn broyden(j: &mut DMatrix<f64>, a0: &[f64], g0: &[f64], a1: &[f64], g1: &[f64])
     let r = y - &*j * &s;
     *j += r * s.transpose() / ss;
 }
+
+#[cfg(test)]
+#[path = "gdmi_tests.rs"]
+mod tests;

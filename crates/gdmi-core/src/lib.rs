@@ -6,6 +6,7 @@
 //! baselines) solves goals on it, counting every plant call and reporting each one to an
 //! [`Observer`]. Nothing here reads files, parses YAML or prints.
 
+pub mod amortized;
 pub mod codec;
 pub mod encoding;
 pub mod evaluate;

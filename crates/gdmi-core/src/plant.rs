@@ -40,6 +40,12 @@ pub trait Plant: Send {
 pub trait PlantFactory: Send + Sync {
     /// A short description for messages ("arm with 3 links").
     fn describe(&self) -> String;
+    /// Everything that makes this plant behave as it does (geometry, parameters, the
+    /// model file's identity), as text: a learner trained on one plant is refused on a
+    /// plant with another fingerprint.
+    fn fingerprint(&self) -> String {
+        self.describe()
+    }
     /// A fresh plant in its initial condition.
     fn build(&self) -> Result<Box<dyn Plant>, PlantError>;
 }

@@ -5,9 +5,11 @@
 
 pub mod error;
 mod load;
+pub mod model;
 mod num;
 mod raw;
 pub mod yaml;
 
 pub use error::SpecError;
 pub use load::{load, load_str, PlantBinding, Spec};
+pub use model::{Model, TrainingInfo};

@@ -43,7 +43,7 @@ impl Spec {
     /// The method called `name`, configured from this spec.
     pub fn method_named(&self, name: &str) -> Result<Box<dyn Method>, String> {
         match name {
-            "gdmi" => Ok(Box::new(gdmi_core::Gdmi { settings: tune() })),
+            "gdmi" => Ok(Box::new(gdmi_core::Gdmi::default())),
             "gdmi-paper" => Ok(Box::new(GdmiPaper {
                 settings: self.paper.clone(),
             })),
@@ -73,16 +73,6 @@ impl Spec {
             )),
         }
     }
-}
-
-fn tune() -> gdmi_core::GdmiSettings {
-    let mut s = gdmi_core::GdmiSettings::default();
-    if let Ok(v) = std::env::var("GT") {
-        let f: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
-        s.learning_rate = f[0]; s.replay_steps = f[1] as usize; s.learned_steps = f[2] > 0.5;
-        s.trust = f[3]; s.probe = f[4]; s.damping = f[5]; s.patience = f[6] as usize;
-    }
-    s
 }
 
 /// Reads and checks the spec at `path`.

@@ -94,5 +94,43 @@ fn paper_iteration(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, arm_execute, paper_iteration);
+/// The `gdmi` method's cost per plant call (its whole loop — replay training, secant
+/// algebra, projections — divided by the calls it made), from fresh nets on random goals.
+fn gdmi_iteration(c: &mut Criterion) {
+    use gdmi_core::Method;
+    let problem = arm3_problem();
+    let method = gdmi_core::Gdmi::default();
+    let mut plant = problem.plant.build().expect("arm");
+    let mut projector = problem.projector.clone();
+    let mut rng = gdmi_core::rng::stream(3, 0);
+    let mut goal_rng = gdmi_core::rng::stream(4, 0);
+    c.bench_function("gdmi_iteration_arm3_h30", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut done = 0;
+            while done < iters {
+                let r = goal_rng.gen_range(0.3..2.3);
+                let phi = goal_rng.gen_range(-PI..PI);
+                let goal = [r * phi.cos(), r * phi.sin()];
+                let mut net = gdmi_core::evaluate::fresh_net(&problem, &mut rng);
+                let mut ctx = SolveContext {
+                    problem: &problem,
+                    plant: plant.as_mut(),
+                    net: net.as_mut(),
+                    projector: &mut projector,
+                    rng: &mut rng,
+                    observer: &mut NoObserver,
+                    max_calls: (iters - done) as usize,
+                };
+                let start = Instant::now();
+                let result = method.solve(&mut ctx, &goal);
+                elapsed += start.elapsed();
+                done += result.plant_calls as u64;
+            }
+            elapsed
+        })
+    });
+}
+
+criterion_group!(benches, arm_execute, paper_iteration, gdmi_iteration);
 criterion_main!(benches);

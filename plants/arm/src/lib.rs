@@ -219,6 +219,14 @@ impl PlantFactory for ArmFactory {
         format!("planar arm with {} links", self.config.links.len())
     }
 
+    fn fingerprint(&self) -> String {
+        let c = &self.config;
+        format!(
+            "arm links {:?} base {:?} limits {:?} frozen {:?} freeze {:?} outputs {:?}",
+            c.links, c.base, c.limits, c.frozen, c.runtime_freeze, c.outputs
+        )
+    }
+
     fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
         Ok(Box::new(Arm::new(self.config.clone())))
     }

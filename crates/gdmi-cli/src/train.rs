@@ -1,0 +1,107 @@
+//! `gdmi train`: amortized GDMI — one learner trained on a stream of goals, saved as a
+//! model file for `solve --model` and `evaluate --model`.
+
+use crate::cli::{Format, TrainArgs};
+use crate::output::write_atomic;
+use crate::solve::number;
+use anyhow::{bail, Context};
+use gdmi_core::amortized::{self, TrainingSettings};
+use gdmi_core::{evaluate::fresh_net, rng, Gdmi};
+use gdmi_spec::{Model, TrainingInfo};
+use serde_json::json;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The stream of the seed that training draws from, apart from the per-goal streams.
+const TRAINING_STREAM: u64 = u64::MAX - 1;
+
+pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
+    let spec = match crate::load_spec(&args.spec) {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    if args.calls == 0 {
+        bail!("--calls must be at least 1");
+    }
+    let seed = args.seed.unwrap_or(spec.seed);
+    let gdmi = Gdmi::default();
+    let settings = TrainingSettings {
+        calls: args.calls,
+        ..TrainingSettings::default()
+    };
+    let mut plant = spec
+        .problem
+        .plant
+        .build()
+        .with_context(|| format!("cannot build the plant of {}", args.spec.display()))?;
+    let mut projector = spec.problem.projector.clone();
+    let mut rng = rng::stream(seed, TRAINING_STREAM);
+    let mut net = fresh_net(&spec.problem, &mut rng);
+    let bar = crate::progress::bar(args.calls, "training calls");
+    let start = Instant::now();
+    let run = amortized::train(
+        &gdmi,
+        &spec.problem,
+        &spec.sampler,
+        plant.as_mut(),
+        &mut projector,
+        net.as_mut(),
+        &mut rng,
+        &settings,
+        &mut |calls| bar.set_position(calls as u64),
+    );
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    let model = Model::new(
+        &spec,
+        net.params(),
+        TrainingInfo {
+            method: "gdmi".into(),
+            seed,
+            plant_calls: run.plant_calls,
+            goals: run.goals,
+            reached: run.reached,
+        },
+    );
+    write_atomic(&args.out, model.to_json().as_bytes())?;
+    if let Some(path) = &args.plot {
+        let points: Vec<(f64, f64)> = run.curve.iter().map(|&(c, e)| (c as f64, e)).collect();
+        let svg = crate::plot::line_chart(
+            &format!("{}: amortized GDMI learning curve", spec.name),
+            "training plant calls",
+            "median one-call error",
+            &[("gdmi", points)],
+            true,
+        );
+        write_atomic(path, svg.as_bytes())?;
+    }
+    let last = run.curve.last().map_or(f64::NAN, |p| p.1);
+    match args.format {
+        Format::Json => {
+            let out = json!({
+                "spec": spec.name,
+                "seed": seed,
+                "plant_calls": run.plant_calls,
+                "goals": run.goals,
+                "reached": run.reached,
+                "plant_failures": run.plant_failures,
+                "curve": run.curve.iter().map(|&(c, e)| json!({"calls": c, "median_one_call_error": number(e)})).collect::<Vec<_>>(),
+                "final_median_one_call_error": number(last),
+                "model": args.out.display().to_string(),
+                "wall_seconds": wall,
+            });
+            println!("{}", serde_json::to_string_pretty(&out)?);
+        }
+        Format::Text => {
+            println!(
+                "{} — trained gdmi on {} goals in {} plant calls (seed {seed})",
+                spec.name, run.goals, run.plant_calls
+            );
+            println!("training goals reached  {} of {}", run.reached, run.goals);
+            println!("median one-call error   {last:.5} over the last goals");
+            println!("model                   {}", args.out.display());
+            println!("wall time               {wall:.2} s");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

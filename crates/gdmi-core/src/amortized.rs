@@ -1,0 +1,171 @@
+//! Amortized GDMI: one learner trained on a stream of goals (the seed's on-line learning,
+//! across goals), so that later goals start from a learner that already knows the plant.
+
+use crate::gdmi::{Gdmi, Memory};
+use crate::learner::InverseModel;
+use crate::method::SolveContext;
+use crate::plant::{check_finite, Plant};
+use crate::problem::Problem;
+use crate::projector::Projector;
+use crate::rng::Rng;
+use crate::sampler::GoalSampler;
+use crate::stats::quantile;
+use crate::trace::{CallRecord, Observer};
+use rand::Rng as _;
+use serde::Serialize;
+
+/// How a training run went: its cost and its learning curve.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TrainingRun {
+    /// Plant calls made, every one (goal sampling, probes and steps alike).
+    pub plant_calls: usize,
+    /// Training goals attempted.
+    pub goals: usize,
+    /// Training goals reached within the per-goal cap.
+    pub reached: usize,
+    /// Plant calls that failed (their pairs are not learned from).
+    pub plant_failures: usize,
+    /// The learning curve: (training calls so far, median one-call error over the last
+    /// `window` goals). A one-call error is the distance to its goal of the learner's
+    /// first proposal for it — measured on the training goals themselves, at no extra cost.
+    pub curve: Vec<(usize, f64)>,
+}
+
+/// Settings of an amortized training run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainingSettings {
+    /// Total plant-call budget.
+    pub calls: usize,
+    /// Plant calls allowed per training goal.
+    pub calls_per_goal: usize,
+    /// Training steps on replayed pairs after every call.
+    pub replay_steps: usize,
+    /// Goals per point of the learning curve.
+    pub window: usize,
+    /// The learner's step size while training.
+    pub learning_rate: f64,
+    /// Restarts of a training goal begin at the learner's proposal plus noise of this
+    /// size, so that the pairs learned from stay on the learner's branch of the inverse.
+    pub restart_noise: f64,
+    /// Calls without substantial progress before a training goal restarts.
+    pub patience: usize,
+}
+
+impl Default for TrainingSettings {
+    fn default() -> Self {
+        TrainingSettings {
+            calls: 10_000,
+            calls_per_goal: 40,
+            replay_steps: 64,
+            window: 50,
+            learning_rate: 0.01,
+            restart_noise: 0.2,
+            patience: 30,
+        }
+    }
+}
+
+/// Counts the calls of a training goal and notes the first call's error.
+struct FirstCall {
+    first_error: Option<f64>,
+    calls: usize,
+}
+
+impl Observer for FirstCall {
+    fn on_call(&mut self, r: &CallRecord<'_>) {
+        if self.calls == 0 {
+            self.first_error = Some(r.error);
+        }
+        self.calls += 1;
+    }
+}
+
+/// Trains `net` on goals drawn from `sampler` until `settings.calls` plant calls are spent.
+#[allow(clippy::too_many_arguments)]
+pub fn train(
+    gdmi: &Gdmi,
+    problem: &Problem,
+    sampler: &GoalSampler,
+    plant: &mut dyn Plant,
+    projector: &mut Projector,
+    net: &mut dyn InverseModel,
+    rng: &mut Rng,
+    settings: &TrainingSettings,
+    progress: &mut dyn FnMut(usize),
+) -> TrainingRun {
+    let mut run = TrainingRun::default();
+    let mut memory = Memory::with_capacity(settings.calls.max(1));
+    let mut trainer = gdmi.clone();
+    trainer.settings.replay_steps = settings.replay_steps;
+    trainer.settings.learning_rate = settings.learning_rate;
+    trainer.settings.restart_noise = Some(settings.restart_noise);
+    trainer.settings.patience = settings.patience;
+    let mut window: Vec<f64> = Vec::with_capacity(settings.window);
+    let mut outcome = vec![0.0; problem.goal_dim()];
+    while run.plant_calls < settings.calls {
+        // A goal: drawn in goal space, or (for the `actions` sampler) the outcome of a
+        // random action — a plant call, counted, and a pair to learn from.
+        let goal = match sampler {
+            GoalSampler::Actions => {
+                let action: Vec<f64> = problem
+                    .actions
+                    .components()
+                    .iter()
+                    .map(|c| rng.gen_range(c.lo..=c.hi))
+                    .collect();
+                run.plant_calls += 1;
+                if plant
+                    .execute(&action, &mut outcome)
+                    .and_then(|()| check_finite(&outcome))
+                    .is_err()
+                {
+                    run.plant_failures += 1;
+                    continue;
+                }
+                outcome.clone()
+            }
+            other => match other.sample(problem, 1, rng) {
+                Ok(mut g) => g.remove(0),
+                Err(_) => break,
+            },
+        };
+        if run.plant_calls >= settings.calls {
+            break;
+        }
+        let mut watch = FirstCall {
+            first_error: None,
+            calls: 0,
+        };
+        let cap = settings
+            .calls_per_goal
+            .min(settings.calls - run.plant_calls);
+        let result = {
+            let mut ctx = SolveContext {
+                problem,
+                plant: &mut *plant,
+                net: &mut *net,
+                projector: &mut *projector,
+                rng: &mut *rng,
+                observer: &mut watch,
+                max_calls: cap,
+            };
+            trainer.solve_with_memory(&mut ctx, &goal, &mut memory)
+        };
+        run.plant_calls += result.plant_calls;
+        run.goals += 1;
+        run.reached += usize::from(result.reached());
+        if matches!(result.outcome, crate::GoalOutcome::PlantFailed { .. }) {
+            run.plant_failures += 1;
+        }
+        if let Some(e) = watch.first_error.filter(|e| e.is_finite()) {
+            window.push(e);
+        }
+        if window.len() >= settings.window {
+            window.sort_by(f64::total_cmp);
+            run.curve.push((run.plant_calls, quantile(&window, 0.5)));
+            window.clear();
+        }
+        progress(run.plant_calls.min(settings.calls));
+    }
+    run
+}

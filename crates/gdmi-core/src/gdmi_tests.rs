@@ -1,0 +1,224 @@
+//! The `gdmi` method on a small nonlinear plant whose inverse is known.
+
+use super::*;
+use crate::encoding::Component;
+use crate::mlp::{Activation, MlpConfig};
+use crate::plant::{Plant, PlantError, PlantFactory};
+use crate::problem::{GoalComponent, Problem};
+use crate::rng::stream;
+use crate::trace::Trace;
+use std::sync::Arc;
+
+/// A two-link arm (links 1 and 0.7), written out here so that core's tests need no
+/// plant crate.
+#[derive(Clone, Default)]
+struct TwoLink {
+    calls: usize,
+}
+
+impl Plant for TwoLink {
+    fn action_dim(&self) -> usize {
+        2
+    }
+    fn outcome_dim(&self) -> usize {
+        2
+    }
+    fn execute(&mut self, a: &[f64], o: &mut [f64]) -> Result<(), PlantError> {
+        self.calls += 1;
+        o[0] = a[0].cos() + 0.7 * (a[0] + a[1]).cos();
+        o[1] = a[0].sin() + 0.7 * (a[0] + a[1]).sin();
+        Ok(())
+    }
+}
+
+impl PlantFactory for TwoLink {
+    fn describe(&self) -> String {
+        "two-link".into()
+    }
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(TwoLink::default()))
+    }
+}
+
+fn problem(encoding: Encoding) -> Problem {
+    let pi = std::f64::consts::PI;
+    let actions = ["q1", "q2"]
+        .iter()
+        .map(|n| Component {
+            encoding,
+            ..Component::linear(n, "rad", -pi, pi)
+        })
+        .collect();
+    let goal = ["x", "y"]
+        .iter()
+        .map(|n| GoalComponent {
+            component: Component::linear(n, "m", -1.7, 1.7),
+            tolerance: 0.017,
+        })
+        .collect();
+    let learner = MlpConfig {
+        inputs: 0,
+        outputs: 0,
+        hidden: vec![20],
+        hidden_activation: Activation::Tanh,
+        output_activation: Activation::Linear,
+        init_scale: 1.0,
+    };
+    Problem::new(
+        Arc::new(TwoLink::default()),
+        actions,
+        goal,
+        learner,
+        false,
+        0,
+    )
+}
+
+fn goals(n: usize, seed: u64) -> Vec<Vec<f64>> {
+    crate::GoalSampler::Disk {
+        center: [0.0, 0.0],
+        r_min: 0.35,
+        r_max: 1.65,
+    }
+    .sample(&problem(Encoding::Linear), n, &mut stream(seed, 0))
+    .unwrap()
+}
+
+#[test]
+fn every_reachable_goal_is_reached_in_few_calls_from_a_fresh_net() {
+    for encoding in [Encoding::Linear, Encoding::Angle, Encoding::Sincos] {
+        let p = problem(encoding);
+        let results = crate::evaluate(&p, &Gdmi::default(), &goals(60, 3), 1, 500, None, &|| {});
+        let summary = crate::EvaluationSummary::of(&results);
+        assert_eq!(summary.success_rate, 1.0, "{encoding:?}");
+        assert!(
+            summary.plant_calls.median <= 25.0,
+            "{encoding:?}: {:?}",
+            summary.plant_calls
+        );
+        for r in &results {
+            assert!(
+                p.reached(&r.goal, &r.reached_outcome),
+                "the reported outcome reaches the goal"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_call_is_observed_counted_and_feasible() {
+    let p = problem(Encoding::Linear);
+    let goal = [-1.2, 0.3];
+    let mut plant = TwoLink::default();
+    let mut rng = stream(4, 0);
+    let mut net = crate::evaluate::fresh_net(&p, &mut rng);
+    let mut trace = Trace::default();
+    let mut projector = p.projector.clone();
+    let r = Gdmi::default().solve(
+        &mut SolveContext {
+            problem: &p,
+            plant: &mut plant,
+            net: net.as_mut(),
+            projector: &mut projector,
+            rng: &mut rng,
+            observer: &mut trace,
+            max_calls: 300,
+        },
+        &goal,
+    );
+    assert!(r.reached());
+    assert_eq!(plant.calls, r.plant_calls);
+    assert_eq!(trace.rows.len(), r.plant_calls);
+    assert!(trace
+        .rows
+        .iter()
+        .enumerate()
+        .all(|(i, row)| row.call == i + 1));
+    assert!(trace
+        .rows
+        .iter()
+        .all(|row| p.projector.contains(&row.action, 1e-12)));
+    assert_eq!(trace.rows.last().unwrap().action, r.action);
+}
+
+#[test]
+fn an_unreachable_goal_spends_its_cap_and_reports_the_nearest_outcome() {
+    let p = problem(Encoding::Sincos);
+    let results = crate::evaluate(
+        &p,
+        &Gdmi::default(),
+        &[vec![3.0, 0.0]],
+        2,
+        120,
+        None,
+        &|| {},
+    );
+    let r = &results[0];
+    assert_eq!(r.outcome, GoalOutcome::Exhausted);
+    assert_eq!(r.plant_calls, 120);
+    // The nearest reachable point is the stretched arm at (1.7, 0): error 1.3.
+    assert!(r.error < 1.35 && r.error >= 1.3 - 1e-9, "{}", r.error);
+}
+
+#[test]
+fn amortized_training_teaches_the_net_and_later_goals_get_cheap() {
+    let p = problem(Encoding::Sincos);
+    let sampler = crate::GoalSampler::Disk {
+        center: [0.0, 0.0],
+        r_min: 0.35,
+        r_max: 1.65,
+    };
+    let mut plant = TwoLink::default();
+    let mut projector = p.projector.clone();
+    let mut rng = stream(9, 0);
+    let mut net = crate::evaluate::fresh_net(&p, &mut rng);
+    let fresh = net.params();
+    let settings = crate::amortized::TrainingSettings {
+        calls: 3000,
+        ..Default::default()
+    };
+    let run = crate::amortized::train(
+        &Gdmi::default(),
+        &p,
+        &sampler,
+        &mut plant,
+        &mut projector,
+        net.as_mut(),
+        &mut rng,
+        &settings,
+        &mut |_| {},
+    );
+    assert_eq!(
+        run.plant_calls, plant.calls,
+        "every training call is counted"
+    );
+    assert!(run.plant_calls <= 3000);
+    let (first, last) = (run.curve[0].1, run.curve[run.curve.len() - 1].1);
+    assert!(last < 0.75 * first, "one-call error {first} -> {last}");
+    let test = goals(60, 11);
+    let cold = crate::EvaluationSummary::of(&crate::evaluate(
+        &p,
+        &Gdmi::default(),
+        &test,
+        1,
+        500,
+        Some(&fresh),
+        &|| {},
+    ));
+    let warm = crate::EvaluationSummary::of(&crate::evaluate(
+        &p,
+        &Gdmi::default(),
+        &test,
+        1,
+        500,
+        Some(&net.params()),
+        &|| {},
+    ));
+    assert_eq!(warm.success_rate, 1.0);
+    assert!(
+        warm.plant_calls.median * 2.0 <= cold.plant_calls.median,
+        "trained {:?} vs fresh {:?}",
+        warm.plant_calls,
+        cold.plant_calls
+    );
+}
