@@ -202,6 +202,7 @@ impl Gdmi {
             // would lead back to the basin that was just left.
             let mut learned = s.learned_steps && search.jolts == 0;
             let mut jacobian: Option<DMatrix<f64>> = None;
+            let mut inverse: Option<DMatrix<f64>> = None;
             // Secant steps since the last finite differences.
             let mut age = 0usize;
             loop {
@@ -218,7 +219,14 @@ impl Gdmi {
                     .zip(&base_outcome)
                     .map(|(g, o)| g - o)
                     .collect();
-                let step = if learned {
+                let step = if learned && inverse.is_some() {
+                    // The learner's inverse Jacobian, corrected by every observed step.
+                    let b = inverse.as_ref().expect("checked");
+                    (b * DVector::from_column_slice(&residual))
+                        .iter()
+                        .copied()
+                        .collect()
+                } else if learned {
                     // The GDMI correction: A + net(G) − net(G′), in the learner's codes.
                     let mut at_goal = vec![0.0; wc];
                     let mut at_outcome = vec![0.0; wc];
@@ -320,6 +328,14 @@ impl Gdmi {
                 if let Some(j) = jacobian.as_mut() {
                     broyden(j, &here.0, &here.1, &code, &outcome_code);
                     age += 1;
+                }
+                if learned {
+                    // The learner's local inverse, read off the net at no plant cost, then
+                    // corrected by Broyden's inverse rule with each observed step.
+                    let b = inverse.get_or_insert_with(|| {
+                        net_inverse_jacobian(problem, ctx.net, &outcome_code, &code)
+                    });
+                    broyden(b, &here.1, &here.0, &outcome_code, &code);
                 }
                 here = (code, outcome_code);
                 if search.attempt_error < before {
@@ -501,6 +517,36 @@ fn action_of_search(problem: &crate::Problem, at: &[f64]) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// ∂(search coordinates of net(g)) / ∂g at the goal code `g`, by central differences of
+/// the learner (no plant calls); `near` unwraps angles.
+fn net_inverse_jacobian(
+    problem: &crate::Problem,
+    net: &mut dyn crate::InverseModel,
+    g: &[f64],
+    near: &[f64],
+) -> DMatrix<f64> {
+    let h = 1e-4;
+    let mut b = DMatrix::zeros(near.len(), g.len());
+    let mut out = vec![0.0; net.output_dim()];
+    let mut at = |gg: &[f64], net: &mut dyn crate::InverseModel| {
+        net.predict(gg, &mut out);
+        let mut action = vec![0.0; problem.action_dim()];
+        problem.actions.decode(&out, &mut action);
+        search_of(problem, &action, Some(near))
+    };
+    for j in 0..g.len() {
+        let mut up = g.to_vec();
+        up[j] += h;
+        let mut down = g.to_vec();
+        down[j] -= h;
+        let (a, z) = (at(&up, net), at(&down, net));
+        for i in 0..near.len() {
+            b[(i, j)] = (a[i] - z[i]) / (2.0 * h);
+        }
+    }
+    b
 }
 
 /// Search coordinates of the action the learner's output `code` stands for.
