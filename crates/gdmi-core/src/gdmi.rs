@@ -219,9 +219,8 @@ impl Gdmi {
                     .zip(&base_outcome)
                     .map(|(g, o)| g - o)
                     .collect();
-                let step = if learned && inverse.is_some() {
+                let step = if let (true, Some(b)) = (learned, inverse.as_ref()) {
                     // The learner's inverse Jacobian, corrected by every observed step.
-                    let b = inverse.as_ref().expect("checked");
                     (b * DVector::from_column_slice(&residual))
                         .iter()
                         .copied()
