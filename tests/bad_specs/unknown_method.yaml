@@ -1,4 +1,4 @@
-# expect: 12:11 solver.method: unknown method `gradient-descent`, expected one of gdmi-paper
+# expect: 12:11 solver.method: unknown method `gradient-descent`, expected one of gdmi-paper, direct, indirect, dls
 plant:
   kind: arm
   links: [1.0, 0.5]

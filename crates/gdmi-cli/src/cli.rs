@@ -28,6 +28,14 @@ pub enum Command {
     /// Results are identical whatever --jobs is. Exit 0 when the evaluation ran
     /// (whatever its success rate), 2 on bad input.
     Evaluate(EvaluateArgs),
+    /// Run several methods on the same random goals and compare their plant calls.
+    ///
+    /// Every method gets the same goals (those `evaluate` draws with the same seed).
+    /// Methods with a training phase (direct, indirect) spend --training-calls plant
+    /// calls on it once, reported apart from the per-goal calls. Results are identical
+    /// whatever --jobs is. Exit 0 when the comparison ran (whatever the success rates),
+    /// 2 on bad input.
+    Compare(CompareArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -94,4 +102,41 @@ pub struct EvaluateArgs {
     pub max_calls: Option<usize>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The spec file (YAML).
+    pub spec: PathBuf,
+    /// The methods to compare, comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "gdmi-paper,direct,indirect,dls"
+    )]
+    pub methods: Vec<String>,
+    /// Number of random goals (default: the spec's `evaluation.goals`).
+    #[arg(long)]
+    pub goals: Option<usize>,
+    /// Seed of the goals, of training and of every run (default: the spec's `solver.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Plant calls each learned baseline may spend on training before any goal.
+    #[arg(long, default_value_t = 2000)]
+    pub training_calls: usize,
+    /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
+    #[arg(long)]
+    pub max_calls: Option<usize>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Draw the fraction of goals reached against plant calls per goal, one curve per
+    /// method (SVG).
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Write one CSV row per goal and method.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
 }

@@ -6,11 +6,13 @@
 //! (a malformed spec, a bad flag, an unreadable or unwritable file).
 
 mod cli;
+mod compare;
 mod evaluate;
 mod output;
 mod plot;
 mod progress;
 mod solve;
+mod success_plot;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -35,6 +37,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Check(args) => check(&args.spec),
         cli::Command::Solve(args) => solve::run(args),
         cli::Command::Evaluate(args) => evaluate::run(args),
+        cli::Command::Compare(args) => compare::run(args),
     }
 }
 

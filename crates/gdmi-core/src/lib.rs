@@ -2,11 +2,14 @@
 //!
 //! A [`Plant`] maps an action to an outcome and can only be run forward. A [`Problem`]
 //! names the plant's action and goal components with their [`Encoding`]s, the learner
-//! and the feasible set. A [`Method`] (the seed's loop [`GdmiPaper`], and later the
-//! baselines) solves goals on it, counting every plant call and reporting each one to an
-//! [`Observer`]. Nothing here reads files, parses YAML or prints.
+//! and the feasible set. A [`Method`] (the seed's loop [`GdmiPaper`], and the
+//! [`baselines`] it is compared against) solves goals on it, counting every plant call
+//! and reporting each one to an [`Observer`]. Nothing here reads files, parses YAML or
+//! prints.
 
+pub mod baselines;
 pub mod codec;
+pub mod compare;
 pub mod encoding;
 pub mod evaluate;
 pub mod gdmi_paper;
@@ -21,12 +24,14 @@ pub mod sampler;
 pub mod stats;
 pub mod trace;
 
+pub use baselines::{Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings};
 pub use codec::Codec;
+pub use compare::{train_and_solve, MethodRun};
 pub use encoding::{Component, Encoding};
 pub use evaluate::{evaluate, EvaluationSummary};
 pub use gdmi_paper::{GdmiPaper, PaperSettings, StuckThreshold};
 pub use learner::InverseModel;
-pub use method::{GoalOutcome, GoalResult, Method, SolveContext};
+pub use method::{GoalOutcome, GoalResult, Method, SolveContext, TrainContext, TrainingReport};
 pub use mlp::{Activation, Mlp, MlpConfig};
 pub use plant::{Plant, PlantError, PlantFactory};
 pub use problem::{GoalComponent, Problem};

@@ -58,10 +58,42 @@ pub struct SolveContext<'a> {
     pub max_calls: usize,
 }
 
+/// What a method's training phase works with: the problem, one plant, the learner to
+/// train (per-goal runs start from a copy of it), a generator, an observer of the phase's
+/// plant calls, and the most plant calls it may make.
+pub struct TrainContext<'a> {
+    pub problem: &'a Problem,
+    pub plant: &'a mut dyn Plant,
+    pub net: &'a mut dyn InverseModel,
+    pub projector: &'a mut Projector,
+    pub rng: &'a mut Rng,
+    pub observer: &'a mut dyn Observer,
+    /// The most plant calls training may use.
+    pub budget: usize,
+}
+
+/// What a training phase cost, counted apart from any goal's calls.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct TrainingReport {
+    /// Plant calls made (every call, failed ones included).
+    pub plant_calls: usize,
+    /// Calls whose outcome was unusable (skipped as training samples).
+    pub plant_failures: usize,
+}
+
 /// A way of finding an action for a goal.
 pub trait Method: Send + Sync {
     /// The name users select it by (`gdmi-paper`, `direct`, ...).
     fn name(&self) -> &str;
+
+    /// Learns about the plant before any goal (the baselines' sampling phase), leaving
+    /// the trained learner in `ctx.net` and anything else it learned in `self`. Returns
+    /// `None` for methods without such a phase (`gdmi-paper`, `dls`): their goals each
+    /// start from a fresh learner.
+    fn train(&mut self, _ctx: &mut TrainContext<'_>) -> Option<TrainingReport> {
+        None
+    }
+
     /// Solves `goal` (physical units), spending at most `ctx.max_calls` plant calls.
     fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult;
 }

@@ -60,6 +60,7 @@ pub struct MlpConfig {
     pub init_scale: f64,
 }
 
+#[derive(Clone)]
 struct Layer {
     w: DMatrix<f64>,
     b: DVector<f64>,
@@ -67,6 +68,7 @@ struct Layer {
 }
 
 /// A multilayer perceptron with per-layer activations and preallocated buffers.
+#[derive(Clone)]
 pub struct Mlp {
     config: MlpConfig,
     layers: Vec<Layer>,
@@ -143,6 +145,27 @@ impl Mlp {
         g
     }
 
+    /// The vector–Jacobian product `vᵀ · ∂net(input)/∂input`, written into `grad` (one
+    /// entry per input). With `v` a goal-space error, this is how a distal teacher sends
+    /// that error back through a forward model to the actions that caused it.
+    pub fn input_gradient(&mut self, input: &[f64], v: &[f64], grad: &mut [f64]) {
+        self.forward(input);
+        let last = self.layers.len() - 1;
+        let act = self.layers[last].activation;
+        for ((d, &vi), &y) in self.deltas[last]
+            .iter_mut()
+            .zip(v)
+            .zip(self.acts[last + 1].iter())
+        {
+            *d = vi * act.slope(y);
+        }
+        self.propagate_deltas();
+        let w = &self.layers[0].w;
+        for (i, g) in grad.iter_mut().enumerate() {
+            *g = w.column(i).dot(&self.deltas[0]);
+        }
+    }
+
     /// Fills `deltas` from the cached forward pass; returns the squared error.
     fn backward(&mut self, target: &[f64]) -> f64 {
         let last = self.layers.len() - 1;
@@ -154,6 +177,13 @@ impl Mlp {
             sq += e * e;
             *d = e * act.slope(out[i]);
         }
+        self.propagate_deltas();
+        sq
+    }
+
+    /// Back-propagates the output layer's delta down to the first layer's.
+    fn propagate_deltas(&mut self) {
+        let last = self.layers.len() - 1;
         for k in (0..last).rev() {
             let (lower, upper) = self.deltas.split_at_mut(k + 1);
             let d = &mut lower[k];
@@ -163,7 +193,6 @@ impl Mlp {
                 *v *= act.slope(y);
             }
         }
-        sq
     }
 }
 
@@ -215,20 +244,7 @@ impl InverseModel for Mlp {
     }
 
     fn box_clone(&self) -> Box<dyn InverseModel> {
-        Box::new(Mlp {
-            config: self.config.clone(),
-            layers: self
-                .layers
-                .iter()
-                .map(|l| Layer {
-                    w: l.w.clone(),
-                    b: l.b.clone(),
-                    activation: l.activation,
-                })
-                .collect(),
-            acts: self.acts.clone(),
-            deltas: self.deltas.clone(),
-        })
+        Box::new(self.clone())
     }
 }
 
@@ -286,6 +302,41 @@ mod tests {
                 );
             }
             net.set_params(&p);
+        }
+    }
+
+    #[test]
+    fn input_gradient_matches_finite_differences() {
+        let shapes = [
+            (vec![5], Activation::Tanh, Activation::Linear),
+            (vec![4, 6], Activation::Tanh, Activation::Tanh),
+            (vec![7], Activation::Sigmoid, Activation::Sigmoid),
+            (vec![], Activation::Tanh, Activation::Linear),
+        ];
+        let x = [0.3, -0.7, 0.9];
+        let v = [0.6, -1.3];
+        for (hidden, h, o) in shapes {
+            let mut rng = crate::rng::Rng::seed_from_u64(4);
+            let mut net = Mlp::new(&config(hidden.clone(), h, o), &mut rng);
+            let mut analytic = [0.0; 3];
+            net.input_gradient(&x, &v, &mut analytic);
+            let vy = |net: &mut Mlp, x: &[f64]| {
+                let mut y = [0.0; 2];
+                net.predict(x, &mut y);
+                y[0] * v[0] + y[1] * v[1]
+            };
+            let eps = 1e-6;
+            for i in 0..3 {
+                let (mut up, mut down) = (x, x);
+                up[i] += eps;
+                down[i] -= eps;
+                let numeric = (vy(&mut net, &up) - vy(&mut net, &down)) / (2.0 * eps);
+                assert!(
+                    (numeric - analytic[i]).abs() < 1e-7 * (1.0 + numeric.abs()),
+                    "{hidden:?} {h:?}/{o:?} input {i}: vjp {} vs numeric {numeric}",
+                    analytic[i]
+                );
+            }
         }
     }
 

@@ -6,8 +6,8 @@ use crate::raw::*;
 use crate::yaml::{self, Locator};
 use gdmi_arm::{ArmConfig, ArmFactory, ArmOutput, RuntimeFreeze};
 use gdmi_core::{
-    Activation, Component, Encoding, GdmiPaper, GoalComponent, GoalSampler, Method, MlpConfig,
-    PaperSettings, Problem, StuckThreshold,
+    Activation, Component, Direct, Dls, Encoding, GdmiPaper, GoalComponent, GoalSampler, Indirect,
+    Method, MlpConfig, PaperSettings, Problem, StuckThreshold,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -37,7 +37,7 @@ pub struct Spec {
 }
 
 /// The methods a spec or a command line may name.
-pub const METHODS: [&str; 1] = ["gdmi-paper"];
+pub const METHODS: [&str; 4] = ["gdmi-paper", "direct", "indirect", "dls"];
 
 impl Spec {
     /// The method called `name`, configured from this spec.
@@ -46,6 +46,10 @@ impl Spec {
             "gdmi-paper" => Ok(Box::new(GdmiPaper {
                 settings: self.paper.clone(),
             })),
+            // The baselines take their defaults: the spec's solver settings are GDMI's.
+            "direct" => Ok(Box::new(Direct::default())),
+            "indirect" => Ok(Box::new(Indirect::default())),
+            "dls" => Ok(Box::new(Dls::default())),
             other => Err(format!(
                 "unknown method `{other}`, expected one of {}",
                 METHODS.join(", ")

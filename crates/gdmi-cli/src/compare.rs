@@ -1,0 +1,215 @@
+//! `gdmi compare`: several methods on the same random goals, each trained once (when it
+//! has a training phase), with plant calls counted identically.
+
+use crate::cli::{CompareArgs, Format};
+use crate::output::{csv_field, csv_number, write_atomic};
+use crate::solve::number;
+use anyhow::{bail, Context};
+use gdmi_core::{rng, train_and_solve, Distribution, GoalResult, Method};
+use gdmi_spec::Spec;
+use serde_json::{json, Value};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// One method's row of the comparison.
+pub struct Row {
+    pub method: String,
+    pub training_calls: usize,
+    pub results: Vec<GoalResult>,
+    pub wall_seconds: f64,
+}
+
+impl Row {
+    pub fn success_rate(&self) -> f64 {
+        let reached = self.results.iter().filter(|r| r.reached()).count();
+        reached as f64 / self.results.len().max(1) as f64
+    }
+
+    pub fn plant_calls(&self) -> Distribution {
+        Distribution::of(self.results.iter().map(|r| r.plant_calls as f64))
+    }
+
+    pub fn error(&self) -> Distribution {
+        Distribution::of(self.results.iter().map(|r| r.error))
+    }
+}
+
+pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
+    let spec = match crate::load_spec(&args.spec) {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    let mut methods: Vec<Box<dyn Method>> = Vec::new();
+    for (i, name) in args.methods.iter().enumerate() {
+        if args.methods[..i].contains(name) {
+            bail!("--methods names `{name}` twice");
+        }
+        methods.push(spec.method_named(name).map_err(anyhow::Error::msg)?);
+    }
+    if methods.is_empty() {
+        bail!("--methods: name at least one method");
+    }
+    let n = args.goals.unwrap_or(spec.evaluation_goals);
+    let seed = args.seed.unwrap_or(spec.seed);
+    let max_calls = args.max_calls.unwrap_or(spec.max_calls);
+    if n == 0 || max_calls == 0 {
+        bail!("--goals and --max-calls must be at least 1");
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    // The same goals as `gdmi evaluate` with this seed, for every method.
+    let goals = spec
+        .sampler
+        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
+        .context("the plant failed while sampling goals")?;
+    let bar = crate::progress::bar(n * methods.len(), "goal runs");
+    let mut rows = Vec::with_capacity(methods.len());
+    for method in &mut methods {
+        let start = Instant::now();
+        let run = pool
+            .install(|| {
+                train_and_solve(
+                    &spec.problem,
+                    method.as_mut(),
+                    &goals,
+                    seed,
+                    args.training_calls,
+                    max_calls,
+                    &|| bar.inc(1),
+                )
+            })
+            .with_context(|| format!("{}: cannot build the plant", method.name()))?;
+        rows.push(Row {
+            method: method.name().to_string(),
+            training_calls: run.training_calls(),
+            results: run.results,
+            wall_seconds: start.elapsed().as_secs_f64(),
+        });
+    }
+    bar.finish_and_clear();
+
+    if let Some(path) = &args.csv {
+        write_atomic(path, goals_csv(&spec, &rows).as_bytes())?;
+    }
+    if let Some(path) = &args.plot {
+        let title = format!("{} — {n} goals, seed {seed}", spec.name);
+        let svg = crate::success_plot::cumulative_success(&title, &rows, max_calls);
+        write_atomic(path, svg.as_bytes())?;
+    }
+    match args.format {
+        Format::Json => {
+            let out = json!({
+                "goals": n,
+                "seed": seed,
+                "max_calls": max_calls,
+                "methods": rows.iter().map(row_json).collect::<Vec<_>>(),
+            });
+            println!("{}", serde_json::to_string_pretty(&out)?);
+        }
+        Format::Text => print_table(&spec, n, seed, max_calls, &rows),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn row_json(row: &Row) -> Value {
+    let (calls, error) = (row.plant_calls(), row.error());
+    json!({
+        "method": row.method,
+        "training_calls": row.training_calls,
+        "success_rate": row.success_rate(),
+        "plant_calls": {
+            "median": number(calls.median),
+            "p90": number(calls.p90),
+            "max": number(calls.max),
+        },
+        "error": {"median": number(error.median), "p90": number(error.p90)},
+        "wall_seconds": row.wall_seconds,
+    })
+}
+
+fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row]) {
+    println!(
+        "{} — {n} goals, seed {seed}, cap {max_calls} plant calls per goal",
+        spec.name
+    );
+    let header = [
+        "method",
+        "training",
+        "success",
+        "calls p50",
+        "p90",
+        "max",
+        "error p50",
+        "p90",
+        "wall s",
+    ];
+    let mut table: Vec<Vec<String>> = vec![header.iter().map(|h| h.to_string()).collect()];
+    for row in rows {
+        let (calls, error) = (row.plant_calls(), row.error());
+        table.push(vec![
+            row.method.clone(),
+            row.training_calls.to_string(),
+            format!("{:.1} %", 100.0 * row.success_rate()),
+            format!("{:.0}", calls.median),
+            format!("{:.0}", calls.p90),
+            format!("{:.0}", calls.max),
+            format!("{:.4}", error.median),
+            format!("{:.4}", error.p90),
+            format!("{:.2}", row.wall_seconds),
+        ]);
+    }
+    let widths: Vec<usize> = (0..header.len())
+        .map(|c| {
+            table
+                .iter()
+                .map(|r| r[c].chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    for r in &table {
+        let cells: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .enumerate()
+            .map(|(c, (cell, &w))| {
+                if c == 0 {
+                    format!("{cell:<w$}")
+                } else {
+                    format!("{cell:>w$}")
+                }
+            })
+            .collect();
+        println!("{}", cells.join("  ").trim_end());
+    }
+    println!("(plant calls are per goal; training calls are spent once per method)");
+}
+
+/// One row per goal and method: the goal, whether it was reached, its calls and error.
+fn goals_csv(spec: &Spec, rows: &[Row]) -> String {
+    let mut out = String::from("method,goal");
+    for g in &spec.problem.goal {
+        out.push(',');
+        out.push_str(&csv_field(&g.component.name));
+    }
+    out.push_str(",reached,plant_calls,error\n");
+    for row in rows {
+        for (i, r) in row.results.iter().enumerate() {
+            out.push_str(&csv_field(&row.method));
+            out.push_str(&format!(",{i}"));
+            for v in &r.goal {
+                out.push(',');
+                out.push_str(&csv_number(*v));
+            }
+            out.push_str(&format!(
+                ",{},{},{}\n",
+                r.reached(),
+                r.plant_calls,
+                csv_number(r.error)
+            ));
+        }
+    }
+    out
+}

@@ -1,0 +1,86 @@
+//! `direct`: direct inverse modeling (the seed's section 3.1). Execute random actions,
+//! then train the net on the reversed pairs, outcome → action; a goal then costs the one
+//! plant call that checks the net's answer.
+//!
+//! Its known failure: where many actions reach one outcome (a redundant arm), the net
+//! learns their average, and the average of several solutions is usually none of them.
+//! Untrained (as `gdmi solve` and `gdmi evaluate` run it), it executes what a fresh net
+//! says; `gdmi compare` always trains it first.
+
+use super::{fit, join, sample_plant, state_width, Tally};
+use crate::method::{GoalOutcome, GoalResult, Method, SolveContext, TrainContext, TrainingReport};
+use crate::trace::CallKind;
+use serde::{Deserialize, Serialize};
+
+/// How the reversed pairs are learned.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DirectSettings {
+    /// Passes of SGD over the samples.
+    pub epochs: usize,
+    pub learning_rate: f64,
+}
+
+impl Default for DirectSettings {
+    fn default() -> Self {
+        DirectSettings {
+            epochs: 60,
+            learning_rate: 0.02,
+        }
+    }
+}
+
+/// The `direct` method.
+#[derive(Debug, Clone, Default)]
+pub struct Direct {
+    pub settings: DirectSettings,
+}
+
+impl Method for Direct {
+    fn name(&self) -> &str {
+        "direct"
+    }
+
+    fn train(&mut self, ctx: &mut TrainContext<'_>) -> Option<TrainingReport> {
+        let (samples, report) = sample_plant(ctx);
+        let inputs: Vec<Vec<f64>> = samples
+            .outcomes
+            .iter()
+            .zip(&samples.states)
+            .map(|(g, s)| {
+                let mut input = vec![0.0; g.len() + s.len()];
+                join(&mut input, g, s);
+                input
+            })
+            .collect();
+        fit(
+            ctx.net,
+            &inputs,
+            &samples.actions,
+            self.settings.epochs,
+            self.settings.learning_rate,
+            ctx.rng,
+        );
+        Some(report)
+    }
+
+    /// A = project(net(G, S)), executed once.
+    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult {
+        let problem = ctx.problem;
+        let mut tally = Tally::new(problem, goal);
+        let mut goal_code = vec![0.0; problem.goal_codec.width()];
+        problem.goal_codec.encode(goal, &mut goal_code);
+        let mut state = vec![0.0; state_width(problem, ctx.plant)];
+        ctx.plant.state(&mut state);
+        let mut input = vec![0.0; ctx.net.input_dim()];
+        join(&mut input, &goal_code, &state);
+        let mut code = vec![0.0; problem.actions.width()];
+        ctx.net.predict(&input, &mut code);
+        let mut action = vec![0.0; problem.action_dim()];
+        problem.actions.decode(&code, &mut action);
+        ctx.projector.project(&mut action);
+        let outcome = tally
+            .call(ctx, &action, CallKind::Proposed)
+            .unwrap_or(GoalOutcome::Exhausted);
+        tally.finish(outcome, 0)
+    }
+}

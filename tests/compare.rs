@@ -1,0 +1,268 @@
+//! End-to-end: `gdmi compare` on the shipped specs.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn gdmi(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("gdmi runs")
+}
+
+fn json(out: &Output) -> Value {
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "not JSON ({e}):\n{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+fn spec(name: &str) -> String {
+    Path::new("specs").join(name).to_string_lossy().into_owned()
+}
+
+fn method<'a>(v: &'a Value, name: &str) -> &'a Value {
+    v["methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["method"] == name)
+        .unwrap_or_else(|| panic!("no method {name} in {v}"))
+}
+
+/// All four methods on a few arm3 goals, kept small for a debug build.
+const SMALL: [&str; 8] = [
+    "--goals",
+    "4",
+    "--max-calls",
+    "30",
+    "--training-calls",
+    "200",
+    "--methods",
+    "gdmi-paper,direct,indirect,dls",
+];
+
+#[test]
+fn every_method_gets_the_same_goals_and_the_json_has_its_shape() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("goals.csv");
+    let plot = dir.path().join("success.svg");
+    let mut args = vec![
+        "compare",
+        "specs/arm3.yaml",
+        "--format",
+        "json",
+        "--jobs",
+        "1",
+    ];
+    args.extend(SMALL);
+    args.extend(["--csv", csv.to_str().unwrap()]);
+    args.extend(["--plot", plot.to_str().unwrap()]);
+    let v = json(&gdmi(&args));
+    assert_eq!(v["goals"], 4);
+    assert_eq!(v["seed"], 1);
+    let methods = v["methods"].as_array().unwrap();
+    let names: Vec<&str> = methods
+        .iter()
+        .map(|m| m["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["gdmi-paper", "direct", "indirect", "dls"]);
+    for m in methods {
+        for key in ["median", "p90", "max"] {
+            let calls = m["plant_calls"][key].as_f64().unwrap();
+            assert!((1.0..=30.0).contains(&calls), "{m}");
+        }
+        for key in ["median", "p90"] {
+            assert!(m["error"][key].as_f64().unwrap() >= 0.0, "{m}");
+        }
+        let rate = m["success_rate"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&rate));
+        assert!(m["wall_seconds"].as_f64().unwrap() >= 0.0);
+    }
+    // Training is spent once, by the methods that have a training phase.
+    for (name, calls) in [
+        ("gdmi-paper", 0),
+        ("direct", 200),
+        ("indirect", 200),
+        ("dls", 0),
+    ] {
+        assert_eq!(method(&v, name)["training_calls"], calls, "{name}");
+    }
+    assert_eq!(method(&v, "direct")["plant_calls"]["max"], 1.0);
+
+    // One CSV row per goal and method, and the same goal columns for every method.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("method,goal,x,y,reached,plant_calls,error")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 16);
+    let goals_of = |name: &str| -> Vec<(String, String, String)> {
+        rows.iter()
+            .filter(|r| r[0] == name)
+            .map(|r| (r[1].to_string(), r[2].to_string(), r[3].to_string()))
+            .collect()
+    };
+    let reference = goals_of("gdmi-paper");
+    assert_eq!(reference.len(), 4);
+    for name in ["direct", "indirect", "dls"] {
+        assert_eq!(goals_of(name), reference, "{name} got other goals");
+    }
+    for r in &rows {
+        assert!(r[4] == "true" || r[4] == "false");
+        let calls: usize = r[5].parse().unwrap();
+        assert!((1..=30).contains(&calls));
+    }
+
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    for name in names {
+        assert!(svg.contains(name), "legend lacks {name}");
+    }
+    assert_eq!(svg.matches("<polyline").count(), 4);
+}
+
+#[test]
+fn results_do_not_depend_on_the_number_of_jobs() {
+    let dir = tempfile::tempdir().unwrap();
+    let runs: Vec<(Value, String)> = ["1", "2"]
+        .iter()
+        .map(|jobs| {
+            let csv = dir.path().join(format!("jobs{jobs}.csv"));
+            let mut args = vec!["compare", "specs/arm3.yaml", "--format", "json"];
+            args.extend(SMALL);
+            args.extend([
+                "--seed",
+                "7",
+                "--jobs",
+                jobs,
+                "--csv",
+                csv.to_str().unwrap(),
+            ]);
+            let mut v = json(&gdmi(&args));
+            for m in v["methods"].as_array_mut().unwrap() {
+                m.as_object_mut().unwrap().remove("wall_seconds");
+            }
+            (v, std::fs::read_to_string(&csv).unwrap())
+        })
+        .collect();
+    assert_eq!(runs[0].0, runs[1].0);
+    assert_eq!(runs[0].1, runs[1].1);
+}
+
+#[test]
+fn direct_stays_far_from_its_goals_on_the_redundant_arm_where_dls_reaches_them() {
+    let v = json(&gdmi(&[
+        "compare",
+        &spec("arm10.yaml"),
+        "--methods",
+        "direct,dls",
+        "--goals",
+        "10",
+        "--training-calls",
+        "500",
+        "--max-calls",
+        "1000",
+        "--format",
+        "json",
+    ]));
+    let (direct, dls) = (method(&v, "direct"), method(&v, "dls"));
+    assert_eq!(direct["success_rate"], 0.0, "{direct}");
+    let direct_error = direct["error"]["median"].as_f64().unwrap();
+    let dls_error = dls["error"]["median"].as_f64().unwrap();
+    assert!(direct_error > 0.5, "{direct}");
+    assert!(dls_error < 0.024, "{dls}");
+    assert!(dls["success_rate"].as_f64().unwrap() >= 0.8, "{dls}");
+}
+
+#[test]
+fn dls_reaches_nearly_every_arm3_goal_in_a_few_tens_of_calls() {
+    let v = json(&gdmi(&[
+        "compare",
+        &spec("arm3.yaml"),
+        "--methods",
+        "dls",
+        "--goals",
+        "40",
+        "--max-calls",
+        "500",
+        "--format",
+        "json",
+    ]));
+    let dls = method(&v, "dls");
+    assert!(dls["success_rate"].as_f64().unwrap() >= 0.95, "{dls}");
+    assert!(
+        dls["plant_calls"]["median"].as_f64().unwrap() <= 60.0,
+        "{dls}"
+    );
+    assert_eq!(dls["training_calls"], 0);
+}
+
+#[test]
+fn gdmi_paper_in_a_comparison_is_gdmi_evaluate_on_the_same_goals() {
+    let common = [
+        "specs/arm2.yaml",
+        "--goals",
+        "8",
+        "--max-calls",
+        "300",
+        "--format",
+        "json",
+    ];
+    let evaluated = json(&gdmi(&[&["evaluate"][..], &common[..]].concat()));
+    let compared = json(&gdmi(
+        &[&["compare", "--methods", "gdmi-paper"][..], &common[..]].concat(),
+    ));
+    let m = method(&compared, "gdmi-paper");
+    assert_eq!(m["success_rate"], evaluated["success_rate"]);
+    for key in ["median", "p90", "max"] {
+        assert_eq!(
+            m["plant_calls"][key], evaluated["plant_calls"][key],
+            "{key}"
+        );
+    }
+    assert_eq!(m["error"]["median"], evaluated["error"]["median"]);
+}
+
+#[test]
+fn the_text_table_names_every_method() {
+    let mut args = vec!["compare", "specs/arm3.yaml"];
+    args.extend(SMALL);
+    let out = gdmi(&args);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let header = text.lines().nth(1).unwrap();
+    assert!(header.starts_with("method") && header.contains("training"));
+    for name in ["gdmi-paper", "direct", "indirect", "dls"] {
+        assert!(
+            text.lines().any(|l| l.starts_with(name)),
+            "no row for {name}:\n{text}"
+        );
+    }
+}
+
+#[test]
+fn bad_methods_exit_2() {
+    for (methods, says) in [
+        ("gdmi-paper,newton", "unknown method `newton`"),
+        ("dls,dls", "names `dls` twice"),
+    ] {
+        let out = gdmi(&["compare", "specs/arm3.yaml", "--methods", methods]);
+        assert_eq!(out.status.code(), Some(2), "{methods}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{methods}: {err}");
+    }
+}
