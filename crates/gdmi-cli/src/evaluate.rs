@@ -13,10 +13,17 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
-    let (method_name, method, start_params) =
-        crate::method_and_start(&spec, args.method.as_deref(), args.model.as_deref())?;
+
     let n = args.goals.unwrap_or(spec.evaluation_goals);
     let seed = args.seed.unwrap_or(spec.seed);
+    let chosen = crate::choose_method(
+        &spec,
+        args.method.as_deref(),
+        args.model.as_deref(),
+        seed,
+        args.training_calls,
+    )?;
+    let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
     let max_calls = args.max_calls.unwrap_or(spec.max_calls);
     if n == 0 || max_calls == 0 {
         bail!("--goals and --max-calls must be at least 1");
@@ -35,11 +42,11 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let results = pool.install(|| {
         evaluate(
             &spec.problem,
-            method.as_ref(),
+            method,
             &goals,
             seed,
             max_calls,
-            start_params.as_deref(),
+            chosen.start.as_deref(),
             &|| bar.inc(1),
         )
     });
@@ -53,6 +60,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "goals": s.goals,
                 "seed": seed,
                 "max_calls": max_calls,
+                "training_calls": chosen.training_calls(),
                 "success_rate": s.success_rate,
                 "plant_calls": {
                     "median": number(s.plant_calls.median),
@@ -86,6 +94,12 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "per goal        {:.1} perturbations, {:.2} jolts on average",
                 s.perturbations_mean, s.jolts_mean
             );
+            if chosen.training_calls() > 0 {
+                println!(
+                    "training        {} plant calls, before the goals",
+                    chosen.training_calls()
+                );
+            }
             if s.plant_failures > 0 {
                 println!("plant failures  {}", s.plant_failures);
             }

@@ -6,11 +6,13 @@
 //! (a malformed spec, a bad flag, an unreadable or unwritable file).
 
 mod cli;
+mod compare;
 mod evaluate;
 mod output;
 mod plot;
 mod progress;
 mod solve;
+mod success_plot;
 mod train;
 
 use clap::Parser;
@@ -37,6 +39,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Solve(args) => solve::run(args),
         cli::Command::Evaluate(args) => evaluate::run(args),
         cli::Command::Train(args) => train::run(args),
+        cli::Command::Compare(args) => compare::run(args),
     }
 }
 
@@ -61,32 +64,59 @@ fn check(path: &std::path::Path) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// A method's name, the method, and the learner parameters goals start from.
-pub(crate) type Chosen = (String, Box<dyn gdmi_core::Method>, Option<Vec<f64>>);
+/// The method a command runs, and what its goals start from.
+pub(crate) struct Chosen {
+    pub name: String,
+    pub method: Box<dyn gdmi_core::Method>,
+    /// Learner parameters every goal starts from (a model's, or the training phase's).
+    pub start: Option<Vec<f64>>,
+    /// The method's training phase, when it ran one here.
+    pub training: Option<gdmi_core::TrainingReport>,
+}
 
-/// The method a command runs and the learner parameters it starts from: with a model,
-/// the default method is `gdmi` and goals start from the model's learner.
-pub(crate) fn method_and_start(
+impl Chosen {
+    /// Plant calls of the training phase run here (0 without one, or with a model).
+    pub fn training_calls(&self) -> usize {
+        self.training.map_or(0, |t| t.plant_calls)
+    }
+}
+
+/// Picks the method and readies its learner: with a model, the default method is `gdmi`
+/// and goals start from the model's learner; otherwise a method with a training phase
+/// (`direct`, `indirect`, `gdmi-amortized`) spends up to `training_calls` on it first.
+pub(crate) fn choose_method(
     spec: &gdmi_spec::Spec,
     method: Option<&str>,
     model: Option<&std::path::Path>,
+    seed: u64,
+    training_calls: usize,
 ) -> anyhow::Result<Chosen> {
-    let start = match model {
-        Some(path) => Some(
-            gdmi_spec::Model::load(path, spec)
-                .map_err(anyhow::Error::msg)?
-                .params,
-        ),
+    let model = match model {
+        Some(path) => Some(gdmi_spec::Model::load(path, spec).map_err(anyhow::Error::msg)?),
         None => None,
     };
-    let default = if start.is_some() {
+    let default = if model.is_some() {
         "gdmi"
     } else {
         spec.method.as_str()
     };
     let name = method.unwrap_or(default).to_string();
-    let m = spec.method_named(&name).map_err(anyhow::Error::msg)?;
-    Ok((name, m, start))
+    let mut m = spec.method_named(&name).map_err(anyhow::Error::msg)?;
+    let (start, training) = match model {
+        Some(model) => (Some(model.params), None),
+        None => {
+            let (training, start) =
+                gdmi_core::compare::train_method(&spec.problem, m.as_mut(), seed, training_calls)
+                    .map_err(|e| anyhow::anyhow!("the plant failed before training: {e}"))?;
+            (start, training)
+        }
+    };
+    Ok(Chosen {
+        name,
+        method: m,
+        start,
+        training,
+    })
 }
 
 /// Loads a spec, printing its error and giving exit code 2 when it is malformed.

@@ -15,8 +15,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
-    let (method_name, method, start_params) =
-        crate::method_and_start(&spec, args.method.as_deref(), args.model.as_deref())?;
+
     let goals = if args.goals.is_empty() {
         spec.goals.clone()
     } else {
@@ -34,6 +33,14 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let seed = args.seed.unwrap_or(spec.seed);
+    let chosen = crate::choose_method(
+        &spec,
+        args.method.as_deref(),
+        args.model.as_deref(),
+        seed,
+        args.training_calls,
+    )?;
+    let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
     let max_calls = args.max_calls.unwrap_or(spec.max_calls);
     if max_calls == 0 {
         bail!("--max-calls must be at least 1");
@@ -41,12 +48,12 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     let mut traces = vec![Trace::default(); goals.len()];
     let results = solve_sequence(
         &spec.problem,
-        method.as_ref(),
+        method,
         &goals,
         seed,
         max_calls,
         args.keep_weights,
-        start_params.as_deref(),
+        chosen.start.as_deref(),
         &mut traces,
     );
 
@@ -63,6 +70,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
             let out = json!({
                 "method": method_name,
                 "seed": seed,
+                "training_calls": chosen.training_calls(),
                 "results": results.iter().map(|r| result_json(&spec, r)).collect::<Vec<_>>(),
             });
             println!("{}", serde_json::to_string_pretty(&out)?);

@@ -12,9 +12,6 @@ use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// The stream of the seed that training draws from, apart from the per-goal streams.
-const TRAINING_STREAM: u64 = u64::MAX - 1;
-
 pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
     let spec = match crate::load_spec(&args.spec) {
         Ok(s) => s,
@@ -35,7 +32,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         .build()
         .with_context(|| format!("cannot build the plant of {}", args.spec.display()))?;
     let mut projector = spec.problem.projector.clone();
-    let mut rng = rng::stream(seed, TRAINING_STREAM);
+    let mut rng = rng::stream(seed, gdmi_core::compare::TRAINING_STREAM);
     let mut net = fresh_net(&spec.problem, &mut rng);
     let bar = crate::progress::bar(args.calls, "training calls");
     let start = Instant::now();

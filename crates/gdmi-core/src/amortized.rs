@@ -169,3 +169,44 @@ pub fn train(
     }
     run
 }
+
+/// `gdmi-amortized`: the `gdmi` method behind a training phase — amortized training on
+/// goals drawn from `sampler` — so that `gdmi compare` measures it like the baselines.
+#[derive(Debug, Clone)]
+pub struct GdmiAmortized {
+    pub gdmi: Gdmi,
+    pub sampler: GoalSampler,
+    pub settings: TrainingSettings,
+}
+
+impl crate::Method for GdmiAmortized {
+    fn name(&self) -> &str {
+        "gdmi-amortized"
+    }
+
+    fn train(&mut self, ctx: &mut crate::TrainContext<'_>) -> Option<crate::TrainingReport> {
+        let settings = TrainingSettings {
+            calls: ctx.budget,
+            ..self.settings.clone()
+        };
+        let run = train(
+            &self.gdmi,
+            ctx.problem,
+            &self.sampler,
+            ctx.plant,
+            ctx.projector,
+            ctx.net,
+            ctx.rng,
+            &settings,
+            &mut |_| {},
+        );
+        Some(crate::TrainingReport {
+            plant_calls: run.plant_calls,
+            plant_failures: run.plant_failures,
+        })
+    }
+
+    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> crate::GoalResult {
+        crate::Method::solve(&self.gdmi, ctx, goal)
+    }
+}

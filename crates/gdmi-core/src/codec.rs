@@ -50,6 +50,17 @@ impl Codec {
         }
     }
 
+    /// Moves every component's code onto the codes it can take (see
+    /// [`Component::canonical`]).
+    pub fn canonical(&self, units: &mut [f64]) {
+        let mut at = 0;
+        for c in &self.components {
+            let w = c.encoding.width();
+            c.canonical(&mut units[at..at + w]);
+            at += w;
+        }
+    }
+
     /// Writes the physical values coded by `units` into `physical`.
     pub fn decode(&self, units: &[f64], physical: &mut [f64]) {
         let mut at = 0;

@@ -73,6 +73,25 @@ impl Component {
         }
     }
 
+    /// Moves `units` onto the codes this component can take: linear and log codes into
+    /// [-1, 1], angle codes wrapped into it, a sin/cos pair onto the unit circle.
+    pub fn canonical(&self, units: &mut [f64]) {
+        match self.encoding {
+            Encoding::Linear | Encoding::Log => units[0] = units[0].clamp(-1.0, 1.0),
+            Encoding::Angle => units[0] = (units[0] + 1.0).rem_euclid(2.0) - 1.0,
+            Encoding::Sincos => {
+                let r = units[0].hypot(units[1]);
+                if r > 1e-12 {
+                    units[0] /= r;
+                    units[1] /= r;
+                } else {
+                    units[0] = 0.0;
+                    units[1] = 1.0;
+                }
+            }
+        }
+    }
+
     /// The physical value coded by `units` (`width()` network units). The result may lie
     /// outside `[lo, hi]` for `Linear` and `Log`; the projector puts it back.
     pub fn decode(&self, units: &[f64]) -> f64 {
@@ -183,6 +202,19 @@ mod tests {
         let lin = comp(Encoding::Linear, -PI, PI);
         lin.encode_near(-0.9 * PI, &[1.05], &mut u);
         assert!((u[0] + 0.9).abs() < 1e-12, "linear codes never wrap");
+    }
+
+    #[test]
+    fn canonical_codes() {
+        let mut u = [1.7];
+        comp(Encoding::Linear, 0.0, 1.0).canonical(&mut u);
+        assert_eq!(u, [1.0]);
+        let mut u = [1.5];
+        comp(Encoding::Angle, -PI, PI).canonical(&mut u);
+        assert!((u[0] + 0.5).abs() < 1e-12);
+        let mut u = [3.0, 4.0];
+        comp(Encoding::Sincos, -PI, PI).canonical(&mut u);
+        assert!((u[0] - 0.6).abs() < 1e-12 && (u[1] - 0.8).abs() < 1e-12);
     }
 
     #[test]

@@ -6,8 +6,8 @@ use crate::raw::*;
 use crate::yaml::{self, Locator};
 use gdmi_arm::{ArmConfig, ArmFactory, ArmOutput, RuntimeFreeze};
 use gdmi_core::{
-    Activation, Component, Encoding, GdmiPaper, GoalComponent, GoalSampler, Method, MlpConfig,
-    PaperSettings, Problem, StuckThreshold,
+    Activation, Component, Direct, Dls, Encoding, GdmiPaper, GoalComponent, GoalSampler, Indirect,
+    Method, MlpConfig, PaperSettings, Problem, StuckThreshold,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -37,16 +37,32 @@ pub struct Spec {
 }
 
 /// The methods a spec or a command line may name.
-pub const METHODS: [&str; 2] = ["gdmi", "gdmi-paper"];
+pub const METHODS: [&str; 6] = [
+    "gdmi",
+    "gdmi-amortized",
+    "gdmi-paper",
+    "direct",
+    "indirect",
+    "dls",
+];
 
 impl Spec {
     /// The method called `name`, configured from this spec.
     pub fn method_named(&self, name: &str) -> Result<Box<dyn Method>, String> {
         match name {
             "gdmi" => Ok(Box::new(gdmi_core::Gdmi::default())),
+            "gdmi-amortized" => Ok(Box::new(gdmi_core::amortized::GdmiAmortized {
+                gdmi: gdmi_core::Gdmi::default(),
+                sampler: self.sampler.clone(),
+                settings: Default::default(),
+            })),
             "gdmi-paper" => Ok(Box::new(GdmiPaper {
                 settings: self.paper.clone(),
             })),
+            // The baselines take their defaults: the spec's solver settings are GDMI's.
+            "direct" => Ok(Box::new(Direct::default())),
+            "indirect" => Ok(Box::new(Indirect::default())),
+            "dls" => Ok(Box::new(Dls::default())),
             other => Err(format!(
                 "unknown method `{other}`, expected one of {}",
                 METHODS.join(", ")
