@@ -8,16 +8,16 @@ plant:
   links: [0.24, 0.24, 0.24, 0.24, 0.24, 0.24, 0.24, 0.24, 0.24, 0.24]
 
 actions:
-  - {name: q1, unit: rad, range: [-pi, pi]}
-  - {name: q2, unit: rad, range: [-pi, pi]}
-  - {name: q3, unit: rad, range: [-pi, pi]}
-  - {name: q4, unit: rad, range: [-pi, pi]}
-  - {name: q5, unit: rad, range: [-pi, pi]}
-  - {name: q6, unit: rad, range: [-pi, pi]}
-  - {name: q7, unit: rad, range: [-pi, pi]}
-  - {name: q8, unit: rad, range: [-pi, pi]}
-  - {name: q9, unit: rad, range: [-pi, pi]}
-  - {name: q10, unit: rad, range: [-pi, pi]}
+  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q2, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q3, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q4, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q5, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q6, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q7, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q8, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q9, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q10, unit: rad, range: [-pi, pi], encoding: sincos}
 
 goal:
   - {name: x, unit: m, range: [-2.4, 2.4], tolerance: 0.024}

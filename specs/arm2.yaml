@@ -8,8 +8,8 @@ plant:
   links: [1.0, 0.7]
 
 actions:
-  - {name: q1, unit: rad, range: [-pi, pi]}
-  - {name: q2, unit: rad, range: [-pi, pi]}
+  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q2, unit: rad, range: [-pi, pi], encoding: sincos}
 
 goal:                       # tolerance: 1 % of the reach (1.7)
   - {name: x, unit: m, range: [-1.7, 1.7], tolerance: 0.017}

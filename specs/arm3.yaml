@@ -8,10 +8,11 @@ plant:
   links: [1.0, 0.8, 0.6]
   base: [0.0, 0.0]
 
-actions:
-  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos}   # continuous across the back
-  - {name: q2, unit: rad, range: [-pi, pi]}
-  - {name: q3, unit: rad, range: [-pi, pi]}
+actions:                    # revolute joints over the whole circle: coded (sin q, cos q),
+                            # continuous where a linear code of the angle would jump at ±π
+  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q2, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q3, unit: rad, range: [-pi, pi], encoding: sincos}
 
 goal:                       # tolerance: 1 % of the reach (2.4)
   - {name: x, unit: m, range: [-2.4, 2.4], tolerance: 0.024}

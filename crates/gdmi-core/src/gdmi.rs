@@ -40,7 +40,8 @@ pub struct GdmiSettings {
     pub probe: f64,
     /// Levenberg–Marquardt damping of the secant step.
     pub damping: f64,
-    /// Restart after this many calls without a substantial improvement.
+    /// Restart after this many calls (plus one per action component) without a
+    /// substantial improvement.
     pub patience: usize,
     /// Restart from the learner's proposal plus noise of this size (network units)
     /// rather than from a uniformly random action; `None` restarts at random.
@@ -206,7 +207,7 @@ impl Gdmi {
             // Secant steps since the last finite differences.
             let mut age = 0usize;
             loop {
-                if search.calls - search.anchor.1 >= s.patience {
+                if search.calls - search.anchor.1 >= s.patience + wa {
                     search.jolts += 1;
                     start_kind = CallKind::Jolt;
                     proposal = self.restart_code(ctx, &goal_code);
@@ -272,6 +273,8 @@ impl Gdmi {
                         }
                         jacobian = Some(j);
                         age = 0;
+                        // Probing is an investment, not a lack of progress.
+                        search.anchor.1 = search.calls;
                         if search.best_code != base_code {
                             continue; // a probe improved: step from there
                         }
@@ -337,11 +340,13 @@ impl Gdmi {
                     broyden(b, &here.1, &here.0, &outcome_code, &code);
                 }
                 here = (code, outcome_code);
-                if search.attempt_error < before {
-                    trust = (trust * 2.0).min(2.0);
-                } else if learned {
+                if learned && search.attempt_error >= 0.7 * before {
+                    // The learner's steps must pay their way (a good learner cuts the
+                    // error by far more); otherwise the secant model takes over.
                     learned = false;
                     trust = s.trust;
+                } else if search.attempt_error < before {
+                    trust = (trust * 2.0).min(2.0);
                 } else if age > wa {
                     // An old secant model misleads: measure the Jacobian afresh.
                     jacobian = None;

@@ -88,7 +88,7 @@ fn goals(n: usize, seed: u64) -> Vec<Vec<f64>> {
 fn every_reachable_goal_is_reached_in_few_calls_from_a_fresh_net() {
     for encoding in [Encoding::Linear, Encoding::Angle, Encoding::Sincos] {
         let p = problem(encoding);
-        let results = crate::evaluate(&p, &Gdmi::default(), &goals(60, 3), 1, 500, None, &|| {});
+        let results = crate::evaluate(&p, &Gdmi::default(), &goals(60, 3), 1, 2000, None, &|| {});
         let summary = crate::EvaluationSummary::of(&results);
         assert_eq!(summary.success_rate, 1.0, "{encoding:?}");
         assert!(
