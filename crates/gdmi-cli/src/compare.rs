@@ -66,7 +66,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
         .context("the plant failed while sampling goals")?;
     let bar = crate::progress::bar(n * methods.len(), "goal runs");
     let mut rows = Vec::with_capacity(methods.len());
-    for method in &mut methods {
+    for (method, name) in methods.iter_mut().zip(&args.methods) {
         let start = Instant::now();
         let run = pool
             .install(|| {
@@ -80,9 +80,10 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
                     &|| bar.inc(1),
                 )
             })
-            .with_context(|| format!("{}: cannot build the plant", method.name()))?;
+            .with_context(|| format!("{name}: cannot build the plant"))?;
         rows.push(Row {
-            method: method.name().to_string(),
+            // As the user named it, overrides included (`gdmi[replay_steps=0]`).
+            method: name.clone(),
             training_calls: run.training_calls(),
             results: run.results,
             wall_seconds: start.elapsed().as_secs_f64(),

@@ -32,7 +32,8 @@ pub struct TrainingRun {
 }
 
 /// Settings of an amortized training run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TrainingSettings {
     /// Total plant-call budget.
     pub calls: usize,

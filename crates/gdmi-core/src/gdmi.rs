@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 /// Settings of the `gdmi` method.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GdmiSettings {
     /// SGD step size of the learner's training steps.
     pub learning_rate: f64,

@@ -34,6 +34,7 @@ pub struct StuckThreshold {
 
 /// The settings of the seed's loop. Checked once by whoever builds them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PaperSettings {
     /// SGD step size of the one training step per iteration.
     pub learning_rate: f64,

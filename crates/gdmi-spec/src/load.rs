@@ -47,22 +47,37 @@ pub const METHODS: [&str; 6] = [
 ];
 
 impl Spec {
-    /// The method called `name`, configured from this spec.
+    /// The method called `name`, configured from this spec. A name may carry setting
+    /// overrides for ablations, `gdmi[replay_steps=0;learned_steps=false]`: keys are the
+    /// fields of the method's settings (`GdmiSettings`, `PaperSettings`; for
+    /// `gdmi-amortized` also `train.<field>` of `TrainingSettings`), values JSON.
     pub fn method_named(&self, name: &str) -> Result<Box<dyn Method>, String> {
-        match name {
-            "gdmi" => Ok(Box::new(gdmi_core::Gdmi::default())),
+        let (base, overrides) = split_overrides(name)?;
+        let unsupported = || {
+            if overrides.is_empty() {
+                Ok(())
+            } else {
+                Err(format!("method `{base}` takes no setting overrides"))
+            }
+        };
+        match base {
+            "gdmi" => Ok(Box::new(gdmi_core::Gdmi {
+                settings: with_overrides(gdmi_core::GdmiSettings::default(), &overrides, "")?,
+            })),
             "gdmi-amortized" => Ok(Box::new(gdmi_core::amortized::GdmiAmortized {
-                gdmi: gdmi_core::Gdmi::default(),
+                gdmi: gdmi_core::Gdmi {
+                    settings: with_overrides(gdmi_core::GdmiSettings::default(), &overrides, "")?,
+                },
                 sampler: self.sampler.clone(),
-                settings: Default::default(),
+                settings: with_overrides(Default::default(), &overrides, "train.")?,
             })),
             "gdmi-paper" => Ok(Box::new(GdmiPaper {
-                settings: self.paper.clone(),
+                settings: with_overrides(self.paper.clone(), &overrides, "")?,
             })),
             // The baselines take their defaults: the spec's solver settings are GDMI's.
-            "direct" => Ok(Box::new(Direct::default())),
-            "indirect" => Ok(Box::new(Indirect::default())),
-            "dls" => Ok(Box::new(Dls::default())),
+            "direct" => unsupported().map(|()| Box::new(Direct::default()) as Box<dyn Method>),
+            "indirect" => unsupported().map(|()| Box::new(Indirect::default()) as Box<dyn Method>),
+            "dls" => unsupported().map(|()| Box::new(Dls::default()) as Box<dyn Method>),
             other => Err(format!(
                 "unknown method `{other}`, expected one of {}",
                 METHODS.join(", ")
@@ -89,6 +104,58 @@ impl Spec {
             )),
         }
     }
+}
+
+/// Splits `gdmi[a=1;b=true]` into `gdmi` and its `key=value` overrides.
+fn split_overrides(name: &str) -> Result<(&str, Vec<(String, String)>), String> {
+    let Some((base, rest)) = name.split_once('[') else {
+        return Ok((name, vec![]));
+    };
+    let inner = rest
+        .strip_suffix(']')
+        .ok_or_else(|| format!("method `{name}`: expected `name[key=value;...]`"))?;
+    let overrides = inner
+        .split(';')
+        .filter(|kv| !kv.trim().is_empty())
+        .map(|kv| match kv.split_once('=') {
+            Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+            None => Err(format!("method `{name}`: `{kv}` is not `key=value`")),
+        })
+        .collect::<Result<_, _>>()?;
+    Ok((base, overrides))
+}
+
+/// `settings` with the overrides whose key starts with `prefix` applied (the rest are
+/// for another part of the method; a key no part knows is an error).
+fn with_overrides<T: serde::Serialize + serde::de::DeserializeOwned>(
+    settings: T,
+    overrides: &[(String, String)],
+    prefix: &str,
+) -> Result<T, String> {
+    let mut value = serde_json::to_value(&settings).map_err(|e| e.to_string())?;
+    let fields: Vec<String> = value
+        .as_object()
+        .map(|m| m.keys().cloned().collect())
+        .unwrap_or_default();
+    for (key, raw) in overrides {
+        let Some(field) = key.strip_prefix(prefix) else { continue };
+        if prefix.is_empty() && key.contains('.') {
+            continue; // for another part (`train.…`)
+        }
+        if !fields.iter().any(|f| f == field) {
+            return Err(format!(
+                "setting `{key}` is not one of {}",
+                fields.iter().map(|f| format!("{prefix}{f}")).collect::<Vec<_>>().join(", ")
+            ));
+        }
+        let v: serde_json::Value = serde_json::from_str(raw)
+            .map_err(|_| format!("setting `{key}`: `{raw}` is not a JSON value"))?;
+        if v.as_f64().is_some_and(|x| x < 0.0) {
+            return Err(format!("setting `{key}`: expected a value of at least 0, found {raw}"));
+        }
+        value[field] = v;
+    }
+    serde_json::from_value(value).map_err(|e| format!("setting overrides: {e}"))
 }
 
 /// Reads and checks the spec at `path`.
@@ -630,6 +697,30 @@ mod tests {
         let e = bad(&format!("{ARM2}goals:\n  - {{x: 1.0}}\n"));
         assert!(e.message.contains("missing goal component `y`"), "{e}");
         assert_eq!(e.position, Some((9, 5)));
+    }
+
+    #[test]
+    fn methods_take_setting_overrides_for_ablations() {
+        let spec = load_str(Path::new("a.yaml"), ARM2).unwrap();
+        for name in [
+            "gdmi",
+            "gdmi[replay_steps=0]",
+            "gdmi[learned_steps=false; patience=1000]",
+            "gdmi-amortized[train.replay_steps=8;trust=0.25]",
+            "gdmi-paper[learning_rate=0.5]",
+            "dls",
+        ] {
+            assert!(spec.method_named(name).is_ok(), "{name}");
+        }
+        let err = |name: &str| spec.method_named(name).err().unwrap_or_default();
+        assert!(err("gdmi[replay=0]").contains("not one of"), "{}", err("gdmi[replay=0]"));
+        assert!(err("gdmi[replay_steps=0").contains("expected `name[key=value;...]`"));
+        assert!(err("gdmi[replay_steps]").contains("not `key=value`"));
+        assert!(err("gdmi[learned_steps=maybe]").contains("not a JSON value"));
+        assert!(err("gdmi[trust=-1]").contains("at least 0"));
+        assert!(err("gdmi[replay_steps=true]").contains("setting overrides"));
+        assert!(err("dls[damping=1]").contains("takes no setting overrides"));
+        assert!(err("gdmi-amortized[train.nope=1]").contains("train.calls"));
     }
 
     #[test]
