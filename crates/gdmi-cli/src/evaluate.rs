@@ -53,9 +53,10 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     let s = EvaluationSummary::of(&results);
+    let sides = arm_sides(&spec, &results);
     match args.format {
         Format::Json => {
-            let out = json!({
+            let mut out = json!({
                 "method": method_name,
                 "goals": s.goals,
                 "seed": seed,
@@ -74,6 +75,16 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "plant_failures": s.plant_failures,
                 "wall_seconds": wall,
             });
+            if let Some(sides) = &sides {
+                let side = |r: &EvaluationSummary| {
+                    json!({
+                        "goals": r.goals,
+                        "success_rate": r.success_rate,
+                        "plant_calls": {"median": number(r.plant_calls.median), "p90": number(r.plant_calls.p90)},
+                    })
+                };
+                out["sides"] = json!({"front": side(&sides.0), "behind": side(&sides.1)});
+            }
             println!("{}", serde_json::to_string_pretty(&out)?);
         }
         Format::Text => {
@@ -94,6 +105,16 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "per goal        {:.1} perturbations, {:.2} jolts on average",
                 s.perturbations_mean, s.jolts_mean
             );
+            if let Some((front, behind)) = &sides {
+                for (name, r) in [("front", front), ("behind", behind)] {
+                    println!(
+                        "{name:<16}{} goals, {:.1} % reached, median {:.0} calls",
+                        r.goals,
+                        100.0 * r.success_rate,
+                        r.plant_calls.median
+                    );
+                }
+            }
             if chosen.training_calls() > 0 {
                 println!(
                     "training        {} plant calls, before the goals",
@@ -107,4 +128,26 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// For an arm reaching x, y: the goals in front of the base (x at or right of it) and
+/// behind it, where the first joint's range wraps and continuous inverses struggle.
+fn arm_sides(
+    spec: &gdmi_spec::Spec,
+    results: &[gdmi_core::GoalResult],
+) -> Option<(EvaluationSummary, EvaluationSummary)> {
+    let gdmi_spec::PlantBinding::Arm(arm) = &spec.plant;
+    let ix = spec
+        .problem
+        .goal
+        .iter()
+        .position(|g| g.component.name == "x")?;
+    let (front, behind): (Vec<_>, Vec<_>) = results
+        .iter()
+        .cloned()
+        .partition(|r| r.goal[ix] >= arm.base[0]);
+    Some((
+        EvaluationSummary::of(&front),
+        EvaluationSummary::of(&behind),
+    ))
 }

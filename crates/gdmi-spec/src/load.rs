@@ -138,20 +138,28 @@ fn with_overrides<T: serde::Serialize + serde::de::DeserializeOwned>(
         .map(|m| m.keys().cloned().collect())
         .unwrap_or_default();
     for (key, raw) in overrides {
-        let Some(field) = key.strip_prefix(prefix) else { continue };
+        let Some(field) = key.strip_prefix(prefix) else {
+            continue;
+        };
         if prefix.is_empty() && key.contains('.') {
             continue; // for another part (`train.…`)
         }
         if !fields.iter().any(|f| f == field) {
             return Err(format!(
                 "setting `{key}` is not one of {}",
-                fields.iter().map(|f| format!("{prefix}{f}")).collect::<Vec<_>>().join(", ")
+                fields
+                    .iter()
+                    .map(|f| format!("{prefix}{f}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ));
         }
         let v: serde_json::Value = serde_json::from_str(raw)
             .map_err(|_| format!("setting `{key}`: `{raw}` is not a JSON value"))?;
         if v.as_f64().is_some_and(|x| x < 0.0) {
-            return Err(format!("setting `{key}`: expected a value of at least 0, found {raw}"));
+            return Err(format!(
+                "setting `{key}`: expected a value of at least 0, found {raw}"
+            ));
         }
         value[field] = v;
     }
@@ -713,7 +721,11 @@ mod tests {
             assert!(spec.method_named(name).is_ok(), "{name}");
         }
         let err = |name: &str| spec.method_named(name).err().unwrap_or_default();
-        assert!(err("gdmi[replay=0]").contains("not one of"), "{}", err("gdmi[replay=0]"));
+        assert!(
+            err("gdmi[replay=0]").contains("not one of"),
+            "{}",
+            err("gdmi[replay=0]")
+        );
         assert!(err("gdmi[replay_steps=0").contains("expected `name[key=value;...]`"));
         assert!(err("gdmi[replay_steps]").contains("not `key=value`"));
         assert!(err("gdmi[learned_steps=maybe]").contains("not a JSON value"));

@@ -1,4 +1,5 @@
-//! One arm execution, and one `gdmi-paper` iteration on arm3 at 30 hidden units.
+//! One arm execution, and one iteration of `gdmi-paper` and of `gdmi` on arm3 (joints
+//! coded sin/cos, 30 hidden units).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gdmi_arm::{Arm, ArmConfig, ArmFactory};
@@ -16,7 +17,7 @@ fn arm3_problem() -> Problem {
     let config = ArmConfig::planar(vec![1.0, 0.8, 0.6]);
     let actions = (1..=3)
         .map(|i| Component {
-            encoding: Encoding::Linear,
+            encoding: Encoding::Sincos, // as specs/arm3.yaml codes its joints
             ..Component::linear(&format!("q{i}"), "rad", -PI, PI)
         })
         .collect();
