@@ -106,8 +106,11 @@ impl Spec {
     }
 }
 
+/// `key=value` setting overrides of a method name.
+type Overrides = Vec<(String, String)>;
+
 /// Splits `gdmi[a=1;b=true]` into `gdmi` and its `key=value` overrides.
-fn split_overrides(name: &str) -> Result<(&str, Vec<(String, String)>), String> {
+fn split_overrides(name: &str) -> Result<(&str, Overrides), String> {
     let Some((base, rest)) = name.split_once('[') else {
         return Ok((name, vec![]));
     };
