@@ -240,6 +240,12 @@ fn evaluate_arm3_reaches_most_goals() {
     let median = v["plant_calls"]["median"].as_f64().unwrap();
     assert!(median > 1.0 && median < 2000.0, "median calls {median}");
     assert!(v["perturbations"]["mean"].as_f64().unwrap() > 0.0);
+    let within: Vec<f64> = ["1", "3", "10", "25", "50"]
+        .iter()
+        .map(|k| v["reached_within"][k].as_f64().unwrap())
+        .collect();
+    assert!(within.windows(2).all(|w| w[0] <= w[1]), "{within:?}");
+    assert!(within[4] <= rate);
     let (front, behind) = (&v["sides"]["front"], &v["sides"]["behind"]);
     assert_eq!(
         front["goals"].as_u64().unwrap() + behind["goals"].as_u64().unwrap(),

@@ -73,6 +73,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "perturbations": {"mean": s.perturbations_mean},
                 "jolts": {"mean": s.jolts_mean},
                 "plant_failures": s.plant_failures,
+                "reached_within": within(&results),
                 "wall_seconds": wall,
             });
             if let Some(sides) = &sides {
@@ -150,4 +151,15 @@ fn arm_sides(
         EvaluationSummary::of(&front),
         EvaluationSummary::of(&behind),
     ))
+}
+
+/// The fraction of goals reached within 1, 3, 10, 25 and 50 plant calls.
+fn within(results: &[gdmi_core::GoalResult]) -> serde_json::Value {
+    let n = results.len().max(1) as f64;
+    let mut m = serde_json::Map::new();
+    for k in [1usize, 3, 10, 25, 50] {
+        let hit = results.iter().filter(|r| r.reached() && r.plant_calls <= k).count();
+        m.insert(k.to_string(), json!(hit as f64 / n));
+    }
+    serde_json::Value::Object(m)
 }
