@@ -37,13 +37,48 @@ impl Activation {
     }
 }
 
-/// tanh through one `exp`: twice as fast as libm's `tanh`, which dominates a forward
-/// pass of a net this small. Within 4e-16 of libm everywhere (absolute error).
-#[inline]
+/// tanh through one exponential: `(e − 1) / (e + 1)` with `e = exp(2z)`. The activation
+/// dominates a forward pass of a net this small, and libm's `tanh` costs three times as
+/// much. Within 4e-16 of libm everywhere (absolute error).
+#[inline(always)]
 fn tanh(z: f64) -> f64 {
-    // Beyond ±19.1, tanh is ±1 in double precision (and exp would overflow at ±355).
-    let e = (2.0 * z.clamp(-19.1, 19.1)).exp();
+    // Beyond ±19.1, tanh is ±1 in double precision.
+    let e = exp(2.0 * z.clamp(-19.1, 19.1));
     (e - 1.0) / (e + 1.0)
+}
+
+/// e^x for |x| ≤ 38.2 (all `tanh` needs), written so that a loop of them vectorises with
+/// plain SSE2: x = n·ln2 + r with |r| ≤ ln2/2, e^r by its Taylor series to degree 12
+/// (truncation below 2e-17), 2^n put straight into the exponent bits. Relative error
+/// below 4e-16 against libm.
+#[inline(always)]
+fn exp(x: f64) -> f64 {
+    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    const INV_LN2: f64 = 1.442_695_040_888_963_387;
+    // Round to nearest by adding 1.5·2^52: the low bits of the sum then hold n.
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let t = x * INV_LN2 + MAGIC;
+    let n = t - MAGIC;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    let mut p = 1.0 / 479_001_600.0;
+    for c in [
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ] {
+        p = p * r + c;
+    }
+    p * f64::from_bits(t.to_bits().wrapping_add(1023) << 52)
 }
 
 /// The shape and initialisation of an [`Mlp`].
@@ -123,11 +158,24 @@ impl Mlp {
         self.acts[0].copy_from_slice(input);
         for (k, layer) in self.layers.iter().enumerate() {
             let (before, after) = self.acts.split_at_mut(k + 1);
-            let (x, y) = (&before[k], &mut after[0]);
-            y.copy_from(&layer.b);
-            y.gemv(1.0, &layer.w, x, 1.0);
-            let act = layer.activation;
-            y.apply(|v| *v = act.apply(*v));
+            let (x, y) = (before[k].as_slice(), after[0].as_mut_slice());
+            // y = W x + b, column by column of the column-major W: plain loops that the
+            // compiler vectorises, without a general gemv's dispatch on nets this small.
+            y.copy_from_slice(layer.b.as_slice());
+            let rows = y.len();
+            for (col, &xj) in layer.w.as_slice().chunks_exact(rows).zip(x) {
+                for (yi, &wij) in y.iter_mut().zip(col) {
+                    *yi += wij * xj;
+                }
+            }
+            // One loop per activation, so that the tanh loop vectorises.
+            match layer.activation {
+                Activation::Tanh => y.iter_mut().for_each(|v| *v = tanh(*v)),
+                Activation::Sigmoid => y
+                    .iter_mut()
+                    .for_each(|v| *v = Activation::Sigmoid.apply(*v)),
+                Activation::Linear => {}
+            }
         }
     }
 
@@ -186,11 +234,17 @@ impl Mlp {
         let last = self.layers.len() - 1;
         for k in (0..last).rev() {
             let (lower, upper) = self.deltas.split_at_mut(k + 1);
-            let d = &mut lower[k];
-            d.gemv_tr(1.0, &self.layers[k + 1].w, &upper[0], 0.0);
+            let (d, up) = (lower[k].as_mut_slice(), upper[0].as_slice());
+            // d = Wᵀ δ (one dot product per column of W), times the activation's slope.
+            let w = &self.layers[k + 1].w;
             let act = self.layers[k].activation;
-            for (v, &y) in d.iter_mut().zip(self.acts[k + 1].iter()) {
-                *v *= act.slope(y);
+            for ((v, col), &y) in d
+                .iter_mut()
+                .zip(w.as_slice().chunks_exact(w.nrows()))
+                .zip(self.acts[k + 1].iter())
+            {
+                let dot: f64 = col.iter().zip(up).map(|(a, b)| a * b).sum();
+                *v = dot * act.slope(y);
             }
         }
     }
@@ -213,10 +267,18 @@ impl InverseModel for Mlp {
     fn train_last(&mut self, target: &[f64], learning_rate: f64) -> f64 {
         let sq = self.backward(target);
         for (k, layer) in self.layers.iter_mut().enumerate() {
-            layer
-                .w
-                .ger(-learning_rate, &self.deltas[k], &self.acts[k], 1.0);
-            layer.b.axpy(-learning_rate, &self.deltas[k], 1.0);
+            // W −= lr · δ aᵀ, column by column; b −= lr · δ.
+            let (d, a) = (self.deltas[k].as_slice(), self.acts[k].as_slice());
+            let rows = d.len();
+            for (col, &aj) in layer.w.as_mut_slice().chunks_exact_mut(rows).zip(a) {
+                let scale = learning_rate * aj;
+                for (wij, &di) in col.iter_mut().zip(d) {
+                    *wij -= scale * di;
+                }
+            }
+            for (bi, &di) in layer.b.iter_mut().zip(d) {
+                *bi -= learning_rate * di;
+            }
         }
         sq
     }
@@ -337,6 +399,15 @@ mod tests {
                     analytic[i]
                 );
             }
+        }
+    }
+
+    #[test]
+    fn fast_exp_agrees_with_libm() {
+        for i in -38_200..=38_200 {
+            let x = i as f64 * 0.001;
+            let rel = ((exp(x) - x.exp()) / x.exp()).abs();
+            assert!(rel < 4e-16, "{x}: {} vs {}", exp(x), x.exp());
         }
     }
 
