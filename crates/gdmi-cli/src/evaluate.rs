@@ -158,7 +158,10 @@ fn within(results: &[gdmi_core::GoalResult]) -> serde_json::Value {
     let n = results.len().max(1) as f64;
     let mut m = serde_json::Map::new();
     for k in [1usize, 3, 10, 25, 50] {
-        let hit = results.iter().filter(|r| r.reached() && r.plant_calls <= k).count();
+        let hit = results
+            .iter()
+            .filter(|r| r.reached() && r.plant_calls <= k)
+            .count();
         m.insert(k.to_string(), json!(hit as f64 / n));
     }
     serde_json::Value::Object(m)

@@ -53,9 +53,10 @@ fn tanh(z: f64) -> f64 {
 /// below 4e-16 against libm.
 #[inline(always)]
 fn exp(x: f64) -> f64 {
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
-    const INV_LN2: f64 = 1.442_695_040_888_963_387;
+    // ln 2 split in two (fdlibm's constants): n·LN2_HI is exact for the n used here.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    const INV_LN2: f64 = std::f64::consts::LOG2_E;
     // Round to nearest by adding 1.5·2^52: the low bits of the sum then hold n.
     const MAGIC: f64 = 6_755_399_441_055_744.0;
     let t = x * INV_LN2 + MAGIC;
