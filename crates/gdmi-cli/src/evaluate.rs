@@ -137,7 +137,11 @@ fn arm_sides(
     spec: &gdmi_spec::Spec,
     results: &[gdmi_core::GoalResult],
 ) -> Option<(EvaluationSummary, EvaluationSummary)> {
-    let gdmi_spec::PlantBinding::Arm(arm) = &spec.plant;
+    #[allow(unreachable_patterns)] // other plant kinds have no base
+    let arm = match &spec.plant {
+        gdmi_spec::PlantBinding::Arm(arm) => arm,
+        _ => return None,
+    };
     let ix = spec
         .problem
         .goal
