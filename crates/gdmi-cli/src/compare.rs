@@ -5,7 +5,7 @@ use crate::cli::{CompareArgs, Format};
 use crate::output::{csv_field, csv_number, write_atomic};
 use crate::solve::number;
 use anyhow::{bail, Context};
-use gdmi_core::{rng, train_and_solve, Distribution, GoalResult, Method};
+use gdmi_core::{train_and_solve, Distribution, GoalResult, Method};
 use gdmi_spec::Spec;
 use serde_json::{json, Value};
 use std::process::ExitCode;
@@ -55,15 +55,8 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     if n == 0 || max_calls == 0 {
         bail!("--goals and --max-calls must be at least 1");
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .context("cannot start the worker threads")?;
     // The same goals as `gdmi evaluate` with this seed, for every method.
-    let goals = spec
-        .sampler
-        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
-        .context("the plant failed while sampling goals")?;
+    let (pool, goals) = crate::evaluate::pool_and_goals(&spec, args.jobs, n, seed)?;
     let bar = crate::progress::bar(n * methods.len(), "goal runs");
     let mut rows = Vec::with_capacity(methods.len());
     for (method, name) in methods.iter_mut().zip(&args.methods) {

@@ -8,6 +8,26 @@ use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
+/// The worker pool (`jobs` threads, default one per core) and the `n` random goals of
+/// `seed` that `evaluate` and `compare` solve: drawn from their own stream of the seed,
+/// apart from the per-goal streams, so every method of a comparison gets the same ones.
+pub(crate) fn pool_and_goals(
+    spec: &gdmi_spec::Spec,
+    jobs: Option<usize>,
+    n: usize,
+    seed: u64,
+) -> anyhow::Result<(rayon::ThreadPool, Vec<Vec<f64>>)> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    let goals = spec
+        .sampler
+        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
+        .context("the plant failed while sampling goals")?;
+    Ok((pool, goals))
+}
+
 pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let spec = match crate::load_spec(&args.spec) {
         Ok(s) => s,
@@ -28,15 +48,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     if n == 0 || max_calls == 0 {
         bail!("--goals and --max-calls must be at least 1");
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .context("cannot start the worker threads")?;
-    // Goals come from their own stream of the seed, apart from the per-goal streams.
-    let goals = spec
-        .sampler
-        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
-        .context("the plant failed while sampling goals")?;
+    let (pool, goals) = pool_and_goals(&spec, args.jobs, n, seed)?;
     let bar = crate::progress::bar(n, "goals");
     let start = Instant::now();
     let results = pool.install(|| {
