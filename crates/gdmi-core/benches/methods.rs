@@ -1,5 +1,6 @@
 //! The per-goal cost of each method (wall time of one goal's run, plant calls included)
-//! on a three-link planar arm like `specs/arm3.yaml`, after the method's training phase.
+//! on a three-link planar arm like `specs/arm3.yaml` (joints coded sin/cos), after the
+//! method's training phase (2000 plant calls).
 //! The plant is written here because gdmi-core knows no plant crate.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -47,7 +48,10 @@ fn problem() -> Problem {
     let pi = std::f64::consts::PI;
     let actions = ["q1", "q2", "q3"]
         .iter()
-        .map(|n| Component::linear(n, "rad", -pi, pi))
+        .map(|n| Component {
+            encoding: gdmi_core::Encoding::Sincos, // as specs/arm3.yaml codes its joints
+            ..Component::linear(n, "rad", -pi, pi)
+        })
         .collect();
     let goal = ["x", "y"]
         .iter()
@@ -77,10 +81,23 @@ fn per_goal(c: &mut Criterion) {
         Box::new(Direct::default()),
         Box::new(Indirect::default()),
         Box::new(Dls::default()),
+        Box::new(gdmi_core::Gdmi::default()),
+        Box::new(gdmi_core::amortized::GdmiAmortized {
+            gdmi: gdmi_core::Gdmi::default(),
+            sampler: GoalSampler::Actions,
+            settings: Default::default(),
+        }),
     ];
     let mut group = c.benchmark_group("per_goal_arm3");
     group.sample_size(10);
-    for mut method in methods {
+    for (mut method, name) in methods.into_iter().zip([
+        "gdmi-paper",
+        "direct",
+        "indirect",
+        "dls",
+        "gdmi",
+        "gdmi-amortized",
+    ]) {
         let mut plant = Arm3;
         let mut projector = problem.projector.clone();
         let mut rng = stream(1, u64::MAX - 1);
@@ -97,7 +114,7 @@ fn per_goal(c: &mut Criterion) {
             })
             .map(|_| net.params());
         let mut i = 0;
-        group.bench_function(method.name().to_string(), |b| {
+        group.bench_function(name, |b| {
             b.iter(|| {
                 i = (i + 1) % goals.len();
                 let mut rng = stream(1, i as u64);
