@@ -8,52 +8,72 @@ use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
+/// The worker pool (`jobs` threads, default one per core) and the `n` random goals of
+/// `seed` that `evaluate` and `compare` solve: drawn from their own stream of the seed,
+/// apart from the per-goal streams, so every method of a comparison gets the same ones.
+pub(crate) fn pool_and_goals(
+    spec: &gdmi_spec::Spec,
+    jobs: Option<usize>,
+    n: usize,
+    seed: u64,
+) -> anyhow::Result<(rayon::ThreadPool, Vec<Vec<f64>>)> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    let goals = spec
+        .sampler
+        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
+        .context("the plant failed while sampling goals")?;
+    Ok((pool, goals))
+}
+
 pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let spec = match crate::load_spec(&args.spec) {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
-    let method_name = args.method.clone().unwrap_or_else(|| spec.method.clone());
-    let method = spec
-        .method_named(&method_name)
-        .map_err(anyhow::Error::msg)?;
+
     let n = args.goals.unwrap_or(spec.evaluation_goals);
     let seed = args.seed.unwrap_or(spec.seed);
+    let chosen = crate::choose_method(
+        &spec,
+        args.method.as_deref(),
+        args.model.as_deref(),
+        seed,
+        args.training_calls,
+    )?;
+    let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
     let max_calls = args.max_calls.unwrap_or(spec.max_calls);
     if n == 0 || max_calls == 0 {
         bail!("--goals and --max-calls must be at least 1");
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .context("cannot start the worker threads")?;
-    // Goals come from their own stream of the seed, apart from the per-goal streams.
-    let goals = spec
-        .sampler
-        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
-        .context("the plant failed while sampling goals")?;
+    let (pool, goals) = pool_and_goals(&spec, args.jobs, n, seed)?;
     let bar = crate::progress::bar(n, "goals");
     let start = Instant::now();
     let results = pool.install(|| {
         evaluate(
             &spec.problem,
-            method.as_ref(),
+            method,
             &goals,
             seed,
             max_calls,
+            chosen.start.as_deref(),
             &|| bar.inc(1),
         )
     });
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     let s = EvaluationSummary::of(&results);
+    let sides = arm_sides(&spec, &results);
     match args.format {
         Format::Json => {
-            let out = json!({
+            let mut out = json!({
                 "method": method_name,
                 "goals": s.goals,
                 "seed": seed,
                 "max_calls": max_calls,
+                "training_calls": chosen.training_calls(),
                 "success_rate": s.success_rate,
                 "plant_calls": {
                     "median": number(s.plant_calls.median),
@@ -65,8 +85,19 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "perturbations": {"mean": s.perturbations_mean},
                 "jolts": {"mean": s.jolts_mean},
                 "plant_failures": s.plant_failures,
+                "reached_within": within(&results),
                 "wall_seconds": wall,
             });
+            if let Some(sides) = &sides {
+                let side = |r: &EvaluationSummary| {
+                    json!({
+                        "goals": r.goals,
+                        "success_rate": r.success_rate,
+                        "plant_calls": {"median": number(r.plant_calls.median), "p90": number(r.plant_calls.p90)},
+                    })
+                };
+                out["sides"] = json!({"front": side(&sides.0), "behind": side(&sides.1)});
+            }
             println!("{}", serde_json::to_string_pretty(&out)?);
         }
         Format::Text => {
@@ -87,6 +118,22 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "per goal        {:.1} perturbations, {:.2} jolts on average",
                 s.perturbations_mean, s.jolts_mean
             );
+            if let Some((front, behind)) = &sides {
+                for (name, r) in [("front", front), ("behind", behind)] {
+                    println!(
+                        "{name:<16}{} goals, {:.1} % reached, median {:.0} calls",
+                        r.goals,
+                        100.0 * r.success_rate,
+                        r.plant_calls.median
+                    );
+                }
+            }
+            if chosen.training_calls() > 0 {
+                println!(
+                    "training        {} plant calls, before the goals",
+                    chosen.training_calls()
+                );
+            }
             if s.plant_failures > 0 {
                 println!("plant failures  {}", s.plant_failures);
             }
@@ -94,4 +141,44 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// For an arm reaching x, y: the goals in front of the base (x at or right of it) and
+/// behind it, where the first joint's range wraps and continuous inverses struggle.
+fn arm_sides(
+    spec: &gdmi_spec::Spec,
+    results: &[gdmi_core::GoalResult],
+) -> Option<(EvaluationSummary, EvaluationSummary)> {
+    #[allow(unreachable_patterns)] // other plant kinds have no base
+    let arm = match &spec.plant {
+        gdmi_spec::PlantBinding::Arm(arm) => arm,
+        _ => return None,
+    };
+    let ix = spec
+        .problem
+        .goal
+        .iter()
+        .position(|g| g.component.name == "x")?;
+    let (front, behind): (Vec<_>, Vec<_>) = results
+        .iter()
+        .cloned()
+        .partition(|r| r.goal[ix] >= arm.base[0]);
+    Some((
+        EvaluationSummary::of(&front),
+        EvaluationSummary::of(&behind),
+    ))
+}
+
+/// The fraction of goals reached within 1, 3, 10, 25 and 50 plant calls.
+fn within(results: &[gdmi_core::GoalResult]) -> serde_json::Value {
+    let n = results.len().max(1) as f64;
+    let mut m = serde_json::Map::new();
+    for k in [1usize, 3, 10, 25, 50] {
+        let hit = results
+            .iter()
+            .filter(|r| r.reached() && r.plant_calls <= k)
+            .count();
+        m.insert(k.to_string(), json!(hit as f64 / n));
+    }
+    serde_json::Value::Object(m)
 }

@@ -62,6 +62,36 @@ impl Component {
         }
     }
 
+    /// Like [`Self::encode`], but an `Angle` takes the representative nearest to
+    /// `reference` (network units) rather than the one inside [-1, 1]: the code of a turn
+    /// past the end of the range continues smoothly instead of jumping by a period.
+    pub fn encode_near(&self, x: f64, reference: &[f64], out: &mut [f64]) {
+        self.encode(x, out);
+        if self.encoding == Encoding::Angle && reference[0].is_finite() {
+            // One period is 2 network units.
+            out[0] += 2.0 * ((reference[0] - out[0]) / 2.0).round();
+        }
+    }
+
+    /// Moves `units` onto the codes this component can take: linear and log codes into
+    /// [-1, 1], angle codes wrapped into it, a sin/cos pair onto the unit circle.
+    pub fn canonical(&self, units: &mut [f64]) {
+        match self.encoding {
+            Encoding::Linear | Encoding::Log => units[0] = units[0].clamp(-1.0, 1.0),
+            Encoding::Angle => units[0] = (units[0] + 1.0).rem_euclid(2.0) - 1.0,
+            Encoding::Sincos => {
+                let r = units[0].hypot(units[1]);
+                if r > 1e-12 {
+                    units[0] /= r;
+                    units[1] /= r;
+                } else {
+                    units[0] = 0.0;
+                    units[1] = 1.0;
+                }
+            }
+        }
+    }
+
     /// The physical value coded by `units` (`width()` network units). The result may lie
     /// outside `[lo, hi]` for `Linear` and `Log`; the projector puts it back.
     pub fn decode(&self, units: &[f64]) -> f64 {
@@ -159,6 +189,32 @@ mod tests {
         // 1.5 network units is 1.5π, which is -0.5π on the circle.
         let x = c.decode(&[1.5]);
         assert!((x + 0.5 * PI).abs() < 1e-12, "{x}");
+    }
+
+    #[test]
+    fn angles_encode_near_a_reference_without_jumping() {
+        let c = comp(Encoding::Angle, -PI, PI);
+        let mut u = [0.0];
+        // -0.9π is code -0.9, but next to a reference of 1.05 it is 1.1 (1.1π ≡ -0.9π).
+        c.encode_near(-0.9 * PI, &[1.05], &mut u);
+        assert!((u[0] - 1.1).abs() < 1e-12, "{}", u[0]);
+        assert!((c.decode(&u) + 0.9 * PI).abs() < 1e-12);
+        let lin = comp(Encoding::Linear, -PI, PI);
+        lin.encode_near(-0.9 * PI, &[1.05], &mut u);
+        assert!((u[0] + 0.9).abs() < 1e-12, "linear codes never wrap");
+    }
+
+    #[test]
+    fn canonical_codes() {
+        let mut u = [1.7];
+        comp(Encoding::Linear, 0.0, 1.0).canonical(&mut u);
+        assert_eq!(u, [1.0]);
+        let mut u = [1.5];
+        comp(Encoding::Angle, -PI, PI).canonical(&mut u);
+        assert!((u[0] + 0.5).abs() < 1e-12);
+        let mut u = [3.0, 4.0];
+        comp(Encoding::Sincos, -PI, PI).canonical(&mut u);
+        assert!((u[0] - 0.6).abs() < 1e-12 && (u[1] - 0.8).abs() < 1e-12);
     }
 
     #[test]

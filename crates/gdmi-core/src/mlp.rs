@@ -37,13 +37,49 @@ impl Activation {
     }
 }
 
-/// tanh through one `exp`: twice as fast as libm's `tanh`, which dominates a forward
-/// pass of a net this small. Within 4e-16 of libm everywhere (absolute error).
-#[inline]
+/// tanh through one exponential: `(e − 1) / (e + 1)` with `e = exp(2z)`. The activation
+/// dominates a forward pass of a net this small, and libm's `tanh` costs three times as
+/// much. Within 4e-16 of libm everywhere (absolute error).
+#[inline(always)]
 fn tanh(z: f64) -> f64 {
-    // Beyond ±19.1, tanh is ±1 in double precision (and exp would overflow at ±355).
-    let e = (2.0 * z.clamp(-19.1, 19.1)).exp();
+    // Beyond ±19.1, tanh is ±1 in double precision.
+    let e = exp(2.0 * z.clamp(-19.1, 19.1));
     (e - 1.0) / (e + 1.0)
+}
+
+/// e^x for |x| ≤ 38.2 (all `tanh` needs), written so that a loop of them vectorises with
+/// plain SSE2: x = n·ln2 + r with |r| ≤ ln2/2, e^r by its Taylor series to degree 12
+/// (truncation below 2e-17), 2^n put straight into the exponent bits. Relative error
+/// below 4e-16 against libm.
+#[inline(always)]
+fn exp(x: f64) -> f64 {
+    // ln 2 split in two (fdlibm's constants): n·LN2_HI is exact for the n used here.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    const INV_LN2: f64 = std::f64::consts::LOG2_E;
+    // Round to nearest by adding 1.5·2^52: the low bits of the sum then hold n.
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let t = x * INV_LN2 + MAGIC;
+    let n = t - MAGIC;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    let mut p = 1.0 / 479_001_600.0;
+    for c in [
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ] {
+        p = p * r + c;
+    }
+    p * f64::from_bits(t.to_bits().wrapping_add(1023) << 52)
 }
 
 /// The shape and initialisation of an [`Mlp`].
@@ -60,6 +96,7 @@ pub struct MlpConfig {
     pub init_scale: f64,
 }
 
+#[derive(Clone)]
 struct Layer {
     w: DMatrix<f64>,
     b: DVector<f64>,
@@ -67,6 +104,7 @@ struct Layer {
 }
 
 /// A multilayer perceptron with per-layer activations and preallocated buffers.
+#[derive(Clone)]
 pub struct Mlp {
     config: MlpConfig,
     layers: Vec<Layer>,
@@ -121,11 +159,24 @@ impl Mlp {
         self.acts[0].copy_from_slice(input);
         for (k, layer) in self.layers.iter().enumerate() {
             let (before, after) = self.acts.split_at_mut(k + 1);
-            let (x, y) = (&before[k], &mut after[0]);
-            y.copy_from(&layer.b);
-            y.gemv(1.0, &layer.w, x, 1.0);
-            let act = layer.activation;
-            y.apply(|v| *v = act.apply(*v));
+            let (x, y) = (before[k].as_slice(), after[0].as_mut_slice());
+            // y = W x + b, column by column of the column-major W: plain loops that the
+            // compiler vectorises, without a general gemv's dispatch on nets this small.
+            y.copy_from_slice(layer.b.as_slice());
+            let rows = y.len();
+            for (col, &xj) in layer.w.as_slice().chunks_exact(rows).zip(x) {
+                for (yi, &wij) in y.iter_mut().zip(col) {
+                    *yi += wij * xj;
+                }
+            }
+            // One loop per activation, so that the tanh loop vectorises.
+            match layer.activation {
+                Activation::Tanh => y.iter_mut().for_each(|v| *v = tanh(*v)),
+                Activation::Sigmoid => y
+                    .iter_mut()
+                    .for_each(|v| *v = Activation::Sigmoid.apply(*v)),
+                Activation::Linear => {}
+            }
         }
     }
 
@@ -143,6 +194,27 @@ impl Mlp {
         g
     }
 
+    /// The vector–Jacobian product `vᵀ · ∂net(input)/∂input`, written into `grad` (one
+    /// entry per input). With `v` a goal-space error, this is how a distal teacher sends
+    /// that error back through a forward model to the actions that caused it.
+    pub fn input_gradient(&mut self, input: &[f64], v: &[f64], grad: &mut [f64]) {
+        self.forward(input);
+        let last = self.layers.len() - 1;
+        let act = self.layers[last].activation;
+        for ((d, &vi), &y) in self.deltas[last]
+            .iter_mut()
+            .zip(v)
+            .zip(self.acts[last + 1].iter())
+        {
+            *d = vi * act.slope(y);
+        }
+        self.propagate_deltas();
+        let w = &self.layers[0].w;
+        for (i, g) in grad.iter_mut().enumerate() {
+            *g = w.column(i).dot(&self.deltas[0]);
+        }
+    }
+
     /// Fills `deltas` from the cached forward pass; returns the squared error.
     fn backward(&mut self, target: &[f64]) -> f64 {
         let last = self.layers.len() - 1;
@@ -154,16 +226,28 @@ impl Mlp {
             sq += e * e;
             *d = e * act.slope(out[i]);
         }
+        self.propagate_deltas();
+        sq
+    }
+
+    /// Back-propagates the output layer's delta down to the first layer's.
+    fn propagate_deltas(&mut self) {
+        let last = self.layers.len() - 1;
         for k in (0..last).rev() {
             let (lower, upper) = self.deltas.split_at_mut(k + 1);
-            let d = &mut lower[k];
-            d.gemv_tr(1.0, &self.layers[k + 1].w, &upper[0], 0.0);
+            let (d, up) = (lower[k].as_mut_slice(), upper[0].as_slice());
+            // d = Wᵀ δ (one dot product per column of W), times the activation's slope.
+            let w = &self.layers[k + 1].w;
             let act = self.layers[k].activation;
-            for (v, &y) in d.iter_mut().zip(self.acts[k + 1].iter()) {
-                *v *= act.slope(y);
+            for ((v, col), &y) in d
+                .iter_mut()
+                .zip(w.as_slice().chunks_exact(w.nrows()))
+                .zip(self.acts[k + 1].iter())
+            {
+                let dot: f64 = col.iter().zip(up).map(|(a, b)| a * b).sum();
+                *v = dot * act.slope(y);
             }
         }
-        sq
     }
 }
 
@@ -184,10 +268,18 @@ impl InverseModel for Mlp {
     fn train_last(&mut self, target: &[f64], learning_rate: f64) -> f64 {
         let sq = self.backward(target);
         for (k, layer) in self.layers.iter_mut().enumerate() {
-            layer
-                .w
-                .ger(-learning_rate, &self.deltas[k], &self.acts[k], 1.0);
-            layer.b.axpy(-learning_rate, &self.deltas[k], 1.0);
+            // W −= lr · δ aᵀ, column by column; b −= lr · δ.
+            let (d, a) = (self.deltas[k].as_slice(), self.acts[k].as_slice());
+            let rows = d.len();
+            for (col, &aj) in layer.w.as_mut_slice().chunks_exact_mut(rows).zip(a) {
+                let scale = learning_rate * aj;
+                for (wij, &di) in col.iter_mut().zip(d) {
+                    *wij -= scale * di;
+                }
+            }
+            for (bi, &di) in layer.b.iter_mut().zip(d) {
+                *bi -= learning_rate * di;
+            }
         }
         sq
     }
@@ -215,20 +307,7 @@ impl InverseModel for Mlp {
     }
 
     fn box_clone(&self) -> Box<dyn InverseModel> {
-        Box::new(Mlp {
-            config: self.config.clone(),
-            layers: self
-                .layers
-                .iter()
-                .map(|l| Layer {
-                    w: l.w.clone(),
-                    b: l.b.clone(),
-                    activation: l.activation,
-                })
-                .collect(),
-            acts: self.acts.clone(),
-            deltas: self.deltas.clone(),
-        })
+        Box::new(self.clone())
     }
 }
 
@@ -286,6 +365,50 @@ mod tests {
                 );
             }
             net.set_params(&p);
+        }
+    }
+
+    #[test]
+    fn input_gradient_matches_finite_differences() {
+        let shapes = [
+            (vec![5], Activation::Tanh, Activation::Linear),
+            (vec![4, 6], Activation::Tanh, Activation::Tanh),
+            (vec![7], Activation::Sigmoid, Activation::Sigmoid),
+            (vec![], Activation::Tanh, Activation::Linear),
+        ];
+        let x = [0.3, -0.7, 0.9];
+        let v = [0.6, -1.3];
+        for (hidden, h, o) in shapes {
+            let mut rng = crate::rng::Rng::seed_from_u64(4);
+            let mut net = Mlp::new(&config(hidden.clone(), h, o), &mut rng);
+            let mut analytic = [0.0; 3];
+            net.input_gradient(&x, &v, &mut analytic);
+            let vy = |net: &mut Mlp, x: &[f64]| {
+                let mut y = [0.0; 2];
+                net.predict(x, &mut y);
+                y[0] * v[0] + y[1] * v[1]
+            };
+            let eps = 1e-6;
+            for i in 0..3 {
+                let (mut up, mut down) = (x, x);
+                up[i] += eps;
+                down[i] -= eps;
+                let numeric = (vy(&mut net, &up) - vy(&mut net, &down)) / (2.0 * eps);
+                assert!(
+                    (numeric - analytic[i]).abs() < 1e-7 * (1.0 + numeric.abs()),
+                    "{hidden:?} {h:?}/{o:?} input {i}: vjp {} vs numeric {numeric}",
+                    analytic[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn fast_exp_agrees_with_libm() {
+        for i in -38_200..=38_200 {
+            let x = i as f64 * 0.001;
+            let rel = ((exp(x) - x.exp()) / x.exp()).abs();
+            assert!(rel < 4e-16, "{x}: {} vs {}", exp(x), x.exp());
         }
     }
 

@@ -6,6 +6,7 @@
 pub mod error;
 mod fmu;
 mod load;
+pub mod model;
 mod num;
 mod raw;
 pub mod yaml;
@@ -13,3 +14,4 @@ pub mod yaml;
 pub use error::SpecError;
 pub use fmu::FmuPlantInfo;
 pub use load::{load, load_str, PlantBinding, Spec};
+pub use model::{Model, TrainingInfo};
