@@ -30,19 +30,16 @@ impl Checker<'_> {
         goal_names: &[&str],
     ) -> R<(PlantBinding, Arc<dyn PlantFactory>, usize)> {
         let at = FieldPath::root().key("plant");
-        for (present, field) in [
-            (plant.links.is_some(), "links"),
-            (plant.base.is_some(), "base"),
-            (plant.frozen.is_some(), "frozen"),
-            (plant.freeze.is_some(), "freeze"),
-        ] {
-            if present {
-                return Err(self.err_key(
-                    &at.key(field),
-                    format!("`{field}` is a field of `kind: arm`, not of `kind: fmu`"),
-                ));
-            }
-        }
+        self.foreign_fields(
+            &[
+                (plant.links.is_some(), "links"),
+                (plant.base.is_some(), "base"),
+                (plant.frozen.is_some(), "frozen"),
+                (plant.freeze.is_some(), "freeze"),
+            ],
+            "arm",
+            "fmu",
+        )?;
         let Some(rel) = &plant.path else {
             return Err(self.err(
                 &at,

@@ -209,6 +209,18 @@ impl Checker<'_> {
         }
     }
 
+    /// Refuses the plant fields (present, name) that belong to kind `of`, in a plant
+    /// of kind `not_of`.
+    pub(crate) fn foreign_fields(&self, fields: &[(bool, &str)], of: &str, not_of: &str) -> R<()> {
+        match fields.iter().find(|(present, _)| *present) {
+            Some((_, field)) => Err(self.err_key(
+                &FieldPath::root().key("plant").key(field),
+                format!("`{field}` is a field of `kind: {of}`, not of `kind: {not_of}`"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// An error about the key that names the node at `at` (an unknown name).
     pub(crate) fn err_key(&self, at: &FieldPath, message: impl Into<String>) -> SpecError {
         SpecError {
@@ -380,24 +392,21 @@ impl Checker<'_> {
         goal_names: &[&str],
     ) -> R<(PlantBinding, Arc<dyn gdmi_core::PlantFactory>, usize)> {
         let at = FieldPath::root().key("plant");
-        for (present, field) in [
-            (plant.path.is_some(), "path"),
-            (plant.start_time.is_some(), "start_time"),
-            (plant.stop_time.is_some(), "stop_time"),
-            (plant.step.is_some(), "step"),
-            (plant.timeout.is_some(), "timeout"),
-            (plant.set.is_some(), "set"),
-            (plant.schedule.is_some(), "schedule"),
-            (plant.bind.is_some(), "bind"),
-            (plant.outcomes.is_some(), "outcomes"),
-        ] {
-            if present {
-                return Err(self.err_key(
-                    &at.key(field),
-                    format!("`{field}` is a field of `kind: fmu`, not of `kind: arm`"),
-                ));
-            }
-        }
+        self.foreign_fields(
+            &[
+                (plant.path.is_some(), "path"),
+                (plant.start_time.is_some(), "start_time"),
+                (plant.stop_time.is_some(), "stop_time"),
+                (plant.step.is_some(), "step"),
+                (plant.timeout.is_some(), "timeout"),
+                (plant.set.is_some(), "set"),
+                (plant.schedule.is_some(), "schedule"),
+                (plant.bind.is_some(), "bind"),
+                (plant.outcomes.is_some(), "outcomes"),
+            ],
+            "fmu",
+            "arm",
+        )?;
         let links_at = at.key("links");
         let Some(raw_links) = &plant.links else {
             return Err(self.err(&at, "an arm needs `links`: the link lengths, base first"));
