@@ -6,13 +6,15 @@
 //! the call that fails, on the thread that made it, so each worker reads its own.
 
 use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::sync::Once;
 
-/// At most this many messages are kept per thread between two drains.
+/// At most this many messages are kept per thread between two drains: the latest, since
+/// the message that explains a failure comes last.
 const KEEP: usize = 64;
 
 thread_local! {
-    static CAUGHT: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+    static CAUGHT: RefCell<VecDeque<String>> = const { RefCell::new(VecDeque::new()) };
 }
 
 struct Sink;
@@ -34,9 +36,10 @@ impl log::Log for Sink {
         );
         CAUGHT.with(|c| {
             let mut c = c.borrow_mut();
-            if c.len() < KEEP {
-                c.push(line);
+            if c.len() == KEEP {
+                c.pop_front();
             }
+            c.push_back(line);
         });
     }
 
@@ -56,5 +59,47 @@ pub fn install() {
 
 /// The messages this thread caught since the last drain, emptied.
 pub fn drain() -> Vec<String> {
-    CAUGHT.with(|c| std::mem::take(&mut *c.borrow_mut()))
+    CAUGHT.with(|c| c.borrow_mut().drain(..).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use log::Log as _;
+
+    fn fmu_record(message: &str) {
+        Sink.log(
+            &log::Record::builder()
+                .args(format_args!("{message}"))
+                .level(log::Level::Error)
+                .module_path(Some("fmu"))
+                .target("logStatusError")
+                .build(),
+        );
+    }
+
+    #[test]
+    fn the_latest_messages_of_this_thread_are_kept() {
+        drain();
+        for i in 0..(KEEP + 10) {
+            fmu_record(&format!("m{i}"));
+        }
+        Sink.log(
+            &log::Record::builder()
+                .args(format_args!("not the FMU's"))
+                .module_path(Some("fmi::fmi2"))
+                .build(),
+        );
+        let got = drain();
+        assert_eq!(got.len(), KEEP);
+        assert_eq!(
+            got[KEEP - 1],
+            format!("[error] logStatusError: m{}", KEEP + 9)
+        );
+        assert!(drain().is_empty());
+        std::thread::spawn(|| fmu_record("elsewhere"))
+            .join()
+            .unwrap();
+        assert!(drain().is_empty(), "another thread's messages stay there");
+    }
 }

@@ -239,6 +239,8 @@ impl Runner {
             })
             .collect();
         let e = *experiment;
+        // What the FMU logged before this run explains nothing in it.
+        crate::logs::drain();
         let inst = self.fresh()?;
         let (vrs, values): (Vec<u32>, Vec<f64>) = start_values.iter().copied().unzip();
         inst.set_reals(&vrs, &values)?;
