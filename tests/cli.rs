@@ -282,3 +282,43 @@ fn text_output_names_the_components() {
     let out = gdmi(&["evaluate", &spec("arm2.yaml"), "--goals", "10"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("success rate"));
 }
+
+#[test]
+fn every_method_runs_with_the_state_presented_to_the_learner() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("specs/arm2.yaml").unwrap().replace(
+        "learner:\n  hidden: [30]",
+        "learner:\n  hidden: [30]\n  state_input: true",
+    );
+    assert!(text.contains("state_input: true"));
+    let spec = dir.path().join("arm2-state.yaml");
+    std::fs::write(&spec, text).unwrap();
+    let out = gdmi(&[
+        "compare",
+        spec.to_str().unwrap(),
+        "--goals",
+        "4",
+        "--training-calls",
+        "300",
+        "--methods",
+        "gdmi-paper,direct,indirect,dls,gdmi,gdmi-amortized",
+        "--max-calls",
+        "300",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    let methods = v["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 6);
+    for m in methods {
+        if ["dls", "gdmi"].contains(&m["method"].as_str().unwrap()) {
+            assert_eq!(m["success_rate"], 1.0, "{m}");
+        }
+    }
+}

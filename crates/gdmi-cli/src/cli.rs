@@ -35,7 +35,7 @@ pub enum Command {
     /// Run several methods on the same random goals and compare their plant calls.
     ///
     /// Every method gets the same goals (those `evaluate` draws with the same seed).
-    /// Methods with a training phase (direct, indirect) spend --training-calls plant
+    /// Methods with a training phase (direct, indirect, gdmi-amortized) spend --training-calls plant
     /// calls on it once, reported apart from the per-goal calls. Results are identical
     /// whatever --jobs is. Exit 0 when the comparison ran (whatever the success rates),
     /// 2 on bad input.
@@ -112,7 +112,7 @@ pub struct SolveArgs {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one())]
     pub max_calls: Option<usize>,
     /// One learner walks all the goals in order instead of a fresh one per goal
     /// (the seed's A→B→A setting).
@@ -140,7 +140,7 @@ pub struct EvaluateArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
     /// Number of random goals (default: the spec's `evaluation.goals`).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one())]
     pub goals: Option<usize>,
     /// Seed of the goals and of every run (default: the spec's `solver.seed`).
     #[arg(long)]
@@ -152,7 +152,7 @@ pub struct EvaluateArgs {
     #[arg(long)]
     pub method: Option<String>,
     /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one())]
     pub max_calls: Option<usize>,
     /// Start every goal from a trained model (`gdmi train`) instead of a fresh learner.
     #[arg(long, value_name = "MODEL")]
@@ -170,7 +170,7 @@ pub struct TrainArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
     /// Training budget in plant calls.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 10_000, value_parser = at_least_one())]
     pub calls: usize,
     /// Seed of the training goals and the learner (default: the spec's `solver.seed`).
     #[arg(long)]
@@ -197,7 +197,7 @@ pub struct CompareArgs {
     )]
     pub methods: Vec<String>,
     /// Number of random goals (default: the spec's `evaluation.goals`).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one())]
     pub goals: Option<usize>,
     /// Seed of the goals, of training and of every run (default: the spec's `solver.seed`).
     #[arg(long)]
@@ -209,7 +209,7 @@ pub struct CompareArgs {
     #[arg(long, default_value_t = 2000)]
     pub training_calls: usize,
     /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one())]
     pub max_calls: Option<usize>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
@@ -220,4 +220,10 @@ pub struct CompareArgs {
     /// Write one CSV row per goal and method.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
+}
+
+/// Counts that must be at least 1 (goals, plant-call caps, budgets), refused by clap
+/// before anything runs.
+fn at_least_one() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
 }

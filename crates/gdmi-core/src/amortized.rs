@@ -115,14 +115,22 @@ pub fn train(
                     .map(|c| rng.gen_range(c.lo..=c.hi))
                     .collect();
                 run.plant_calls += 1;
-                if plant
+                plant.reset();
+                let executed = plant
                     .execute(&action, &mut outcome)
-                    .and_then(|()| check_finite(&outcome))
-                    .is_err()
-                {
+                    .and_then(|()| check_finite(&outcome));
+                if executed.is_err() {
                     run.plant_failures += 1;
                     continue;
                 }
+                // The sample is itself a true inverse pair: learn from it.
+                let mut goal_code = vec![0.0; problem.goal_codec.width()];
+                problem.goal_codec.encode(&outcome, &mut goal_code);
+                let mut action_code = vec![0.0; problem.actions.width()];
+                problem.actions.encode(&action, &mut action_code);
+                let input = problem.learner_input(&goal_code, &*plant);
+                memory.push(&input, &action_code, rng);
+                net.train(&input, &action_code, trainer.settings.learning_rate);
                 outcome.clone()
             }
             other => match other.sample(problem, 1, rng) {

@@ -54,7 +54,11 @@ impl Component {
     pub fn encode(&self, x: f64, out: &mut [f64]) {
         match self.encoding {
             Encoding::Linear | Encoding::Angle => out[0] = to_unit(x, self.lo, self.hi),
-            Encoding::Log => out[0] = to_unit(x.ln(), self.lo.ln(), self.hi.ln()),
+            // Outside the log's domain (an outcome at or below 0) the code stays finite,
+            // far below the range, rather than becoming NaN.
+            Encoding::Log => {
+                out[0] = to_unit(x.max(self.lo * 1e-12).ln(), self.lo.ln(), self.hi.ln())
+            }
             Encoding::Sincos => {
                 out[0] = x.sin();
                 out[1] = x.cos();
@@ -215,6 +219,16 @@ mod tests {
         let mut u = [3.0, 4.0];
         comp(Encoding::Sincos, -PI, PI).canonical(&mut u);
         assert!((u[0] - 0.6).abs() < 1e-12 && (u[1] - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_log_code_of_a_value_at_or_below_zero_is_finite() {
+        let c = comp(Encoding::Log, 0.01, 100.0);
+        for x in [0.0, -3.0] {
+            let mut u = [0.0];
+            c.encode(x, &mut u);
+            assert!(u[0].is_finite() && u[0] < -1.0, "{x}: {}", u[0]);
+        }
     }
 
     #[test]

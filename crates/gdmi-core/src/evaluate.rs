@@ -54,6 +54,9 @@ pub fn solve_sequence<O: Observer>(
     let mut results = Vec::with_capacity(goals.len());
     for (i, goal) in goals.iter().enumerate() {
         if !keep_weights && i > 0 {
+            // A fresh start for the plant too: a runtime freeze or a state S must not
+            // carry over from the goal before.
+            plant.reset();
             rng = stream(seed, i as u64);
             net = start_net(problem, &mut rng, start);
         }

@@ -88,7 +88,8 @@ impl Memory {
         }
     }
 
-    fn push(&mut self, input: &[f64], target: &[f64], rng: &mut Rng) {
+    /// Stores a pair; once full, it replaces one chosen at random.
+    pub fn push(&mut self, input: &[f64], target: &[f64], rng: &mut Rng) {
         if self.inputs.len() < self.capacity.max(1) {
             self.inputs.push(input.to_vec());
             self.targets.push(target.to_vec());
@@ -181,7 +182,10 @@ impl Gdmi {
             jolts: 0,
         };
         let mut net_out = vec![0.0; wc];
-        ctx.net.predict(&goal_code, &mut net_out);
+        ctx.net.predict(
+            &problem.learner_input(&goal_code, &*ctx.plant),
+            &mut net_out,
+        );
         let mut proposal = search_of_code(problem, &net_out);
 
         let mut start_kind = CallKind::Proposed;
@@ -231,8 +235,14 @@ impl Gdmi {
                     // The GDMI correction: A + net(G) − net(G′), in the learner's codes.
                     let mut at_goal = vec![0.0; wc];
                     let mut at_outcome = vec![0.0; wc];
-                    ctx.net.predict(&goal_code, &mut at_goal);
-                    ctx.net.predict(&base_outcome, &mut at_outcome);
+                    ctx.net.predict(
+                        &problem.learner_input(&goal_code, &*ctx.plant),
+                        &mut at_goal,
+                    );
+                    ctx.net.predict(
+                        &problem.learner_input(&base_outcome, &*ctx.plant),
+                        &mut at_outcome,
+                    );
                     let mut action = action_of_search(problem, &base_code);
                     let mut code = vec![0.0; wc];
                     problem.actions.encode(&action, &mut code);
@@ -335,8 +345,9 @@ impl Gdmi {
                 if learned {
                     // The learner's local inverse, read off the net at no plant cost, then
                     // corrected by Broyden's inverse rule with each observed step.
+                    let state = problem.learner_input(&[], &*ctx.plant);
                     let b = inverse.get_or_insert_with(|| {
-                        net_inverse_jacobian(problem, ctx.net, &outcome_code, &code)
+                        net_inverse_jacobian(problem, ctx.net, &outcome_code, &state, &code)
                     });
                     broyden(b, &here.1, &here.0, &outcome_code, &code);
                 }
@@ -370,7 +381,8 @@ impl Gdmi {
             None => random_code(ctx.problem, ctx.rng),
             Some(size) => {
                 let mut code = vec![0.0; ctx.problem.actions.width()];
-                ctx.net.predict(goal_code, &mut code);
+                let input = ctx.problem.learner_input(goal_code, &*ctx.plant);
+                ctx.net.predict(&input, &mut code);
                 let mut at = search_of_code(ctx.problem, &code);
                 for c in &mut at {
                     let n: f64 = rand_distr::Distribution::sample(
@@ -430,9 +442,9 @@ impl Gdmi {
         let mut outcome_code = vec![0.0; problem.goal_codec.width()];
         problem.goal_codec.encode(&outcome, &mut outcome_code);
         // Hindsight: A would have been right had the goal been G′.
-        memory.push(&outcome_code, &code, ctx.rng);
-        ctx.net
-            .train(&outcome_code, &code, self.settings.learning_rate);
+        let input = problem.learner_input(&outcome_code, &*ctx.plant);
+        memory.push(&input, &code, ctx.rng);
+        ctx.net.train(&input, &code, self.settings.learning_rate);
         for _ in 0..self.settings.replay_steps {
             let i = ctx.rng.gen_range(0..memory.len());
             ctx.net.train(
@@ -495,7 +507,7 @@ fn search_of(problem: &crate::Problem, action: &[f64], near: Option<&[f64]>) -> 
         .map(|(i, (c, &x))| {
             let u = 2.0 * (x - c.lo) / c.span() - 1.0;
             match (c.encoding, near) {
-                (Encoding::Angle | Encoding::Sincos, Some(near)) => {
+                (Encoding::Angle | Encoding::Sincos, Some(near)) if near[i].is_finite() => {
                     let period = 2.0 * std::f64::consts::TAU / c.span();
                     u + period * ((near[i] - u) / period).round()
                 }
@@ -524,19 +536,21 @@ fn action_of_search(problem: &crate::Problem, at: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// ∂(search coordinates of net(g)) / ∂g at the goal code `g`, by central differences of
-/// the learner (no plant calls); `near` unwraps angles.
+/// ∂(search coordinates of net(g ‖ state)) / ∂g at the goal code `g`, by central
+/// differences of the learner (no plant calls); `near` unwraps angles.
 fn net_inverse_jacobian(
     problem: &crate::Problem,
     net: &mut dyn crate::InverseModel,
     g: &[f64],
+    state: &[f64],
     near: &[f64],
 ) -> DMatrix<f64> {
     let h = 1e-4;
     let mut b = DMatrix::zeros(near.len(), g.len());
     let mut out = vec![0.0; net.output_dim()];
     let mut at = |gg: &[f64], net: &mut dyn crate::InverseModel| {
-        net.predict(gg, &mut out);
+        let input: Vec<f64> = gg.iter().chain(state).copied().collect();
+        net.predict(&input, &mut out);
         let mut action = vec![0.0; problem.action_dim()];
         problem.actions.decode(&out, &mut action);
         search_of(problem, &action, Some(near))

@@ -266,6 +266,11 @@ impl InverseModel for Mlp {
     }
 
     fn train_last(&mut self, target: &[f64], learning_rate: f64) -> f64 {
+        // A non-finite input or target would poison every weight: learn nothing from it.
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !finite(target) || !finite(self.acts[0].as_slice()) {
+            return f64::NAN;
+        }
         let sq = self.backward(target);
         for (k, layer) in self.layers.iter_mut().enumerate() {
             // W −= lr · δ aᵀ, column by column; b −= lr · δ.
@@ -453,6 +458,21 @@ mod tests {
         assert_ne!(a, d);
         let limit = (6.0f64 / 7.0).sqrt();
         assert!(a.iter().all(|w| w.abs() <= limit));
+    }
+
+    #[test]
+    fn a_non_finite_pair_teaches_nothing() {
+        let mut rng = crate::rng::Rng::seed_from_u64(2);
+        let mut net = Mlp::new(
+            &config(vec![4], Activation::Tanh, Activation::Linear),
+            &mut rng,
+        );
+        let before = net.params();
+        assert!(net.train(&[f64::NAN, 0.0, 0.0], &[0.1, 0.2], 0.5).is_nan());
+        assert!(net
+            .train(&[0.1, 0.0, 0.0], &[f64::INFINITY, 0.2], 0.5)
+            .is_nan());
+        assert_eq!(net.params(), before);
     }
 
     #[test]

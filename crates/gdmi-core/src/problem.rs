@@ -16,6 +16,19 @@ pub struct GoalComponent {
     pub tolerance: f64,
 }
 
+impl GoalComponent {
+    /// `got − want` in the component's unit; for an angle (`angle` or `sincos` code) the
+    /// shorter way round the circle, so that 3.13 rad and −3.13 rad are 0.02 apart.
+    pub fn difference(&self, want: f64, got: f64) -> f64 {
+        let period = match self.component.encoding {
+            crate::Encoding::Angle => self.component.span(),
+            crate::Encoding::Sincos => std::f64::consts::TAU,
+            _ => return got - want,
+        };
+        (got - want + 0.5 * period).rem_euclid(period) - 0.5 * period
+    }
+}
+
 /// Everything a method needs to solve goals on one plant. Built and checked once (by
 /// `gdmi-spec`, or by hand in tests); nothing downstream re-validates it.
 #[derive(Clone)]
@@ -68,21 +81,59 @@ impl Problem {
         self.goal.len()
     }
 
+    /// The learner's input for a goal code: the code, then the plant's present state S
+    /// when the problem presents it.
+    pub fn learner_input(&self, code: &[f64], plant: &dyn crate::Plant) -> Vec<f64> {
+        let mut input = code.to_vec();
+        if self.state_input {
+            let at = input.len();
+            input.resize(at + plant.state_dim(), 0.0);
+            plant.state(&mut input[at..]);
+        }
+        input
+    }
+
     /// Whether `outcome` reaches `goal` in every component.
     pub fn reached(&self, goal: &[f64], outcome: &[f64]) -> bool {
         self.goal
             .iter()
             .zip(goal.iter().zip(outcome))
-            .all(|(g, (&want, &got))| (got - want).abs() <= g.tolerance)
+            .all(|(g, (&want, &got))| g.difference(want, got).abs() <= g.tolerance)
     }
 
     /// The distance from `outcome` to `goal`: the Euclidean norm of the residual in the
     /// goal's physical units (for the arm, a distance in the plane).
     pub fn error(&self, goal: &[f64], outcome: &[f64]) -> f64 {
-        goal.iter()
-            .zip(outcome)
-            .map(|(a, b)| (a - b) * (a - b))
+        self.goal
+            .iter()
+            .zip(goal.iter().zip(outcome))
+            .map(|(g, (&want, &got))| g.difference(want, got).powi(2))
             .sum::<f64>()
             .sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Encoding;
+
+    #[test]
+    fn angular_goal_components_compare_the_short_way_round() {
+        let mut c = Component::linear("phi", "rad", -3.2, 3.2);
+        let linear = GoalComponent {
+            component: c.clone(),
+            tolerance: 0.05,
+        };
+        assert!((linear.difference(3.13, -3.13) + 6.26).abs() < 1e-12);
+        c.encoding = Encoding::Sincos;
+        let angle = GoalComponent {
+            component: c,
+            tolerance: 0.05,
+        };
+        assert!(
+            (angle.difference(3.13, -3.13) - (2.0 * std::f64::consts::PI - 6.26)).abs() < 1e-12
+        );
+        assert!((angle.difference(0.5, 0.7) - 0.2).abs() < 1e-12);
     }
 }

@@ -35,6 +35,9 @@ impl Distribution {
 
 /// The `q`-quantile of sorted `v`, interpolating linearly between ranks (numpy's default).
 pub fn quantile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
     let pos = q * (v.len() - 1) as f64;
     let (i, frac) = (pos.floor() as usize, pos.fract());
     if i + 1 < v.len() {
@@ -71,6 +74,7 @@ mod tests {
         assert_eq!(d.mean, 4.0);
         assert_eq!(Distribution::of([2.0, 4.0]).median, 3.0);
         assert!(Distribution::of([f64::NAN]).median.is_nan());
+        assert!(quantile(&[], 0.5).is_nan());
     }
 
     #[test]

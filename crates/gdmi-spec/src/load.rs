@@ -131,7 +131,7 @@ fn split_overrides(name: &str) -> Result<(&str, Overrides), String> {
 
 /// `settings` with the overrides whose key starts with `prefix` applied (the rest are
 /// for another part of the method; a key no part knows is an error).
-fn with_overrides<T: serde::Serialize + serde::de::DeserializeOwned>(
+fn with_overrides<T: serde::Serialize + serde::de::DeserializeOwned + Check>(
     settings: T,
     overrides: &[(String, String)],
     prefix: &str,
@@ -167,7 +167,58 @@ fn with_overrides<T: serde::Serialize + serde::de::DeserializeOwned>(
         }
         value[field] = v;
     }
-    serde_json::from_value(value).map_err(|e| format!("setting overrides: {e}"))
+    let settings: T =
+        serde_json::from_value(value).map_err(|e| format!("setting overrides: {e}"))?;
+    settings.check()?;
+    Ok(settings)
+}
+
+/// Settings that overrides may change, checked once they are applied.
+trait Check {
+    fn check(&self) -> Result<(), String>;
+}
+
+fn positive(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "setting `{name}`: expected a number greater than 0, found {v}"
+        ))
+    }
+}
+
+fn at_least_one(name: &str, v: usize) -> Result<(), String> {
+    if v >= 1 {
+        Ok(())
+    } else {
+        Err(format!("setting `{name}`: expected at least 1"))
+    }
+}
+
+impl Check for gdmi_core::GdmiSettings {
+    fn check(&self) -> Result<(), String> {
+        positive("learning_rate", self.learning_rate)?;
+        positive("trust", self.trust)?;
+        positive("probe", self.probe)?;
+        positive("damping", self.damping)
+    }
+}
+
+impl Check for gdmi_core::amortized::TrainingSettings {
+    fn check(&self) -> Result<(), String> {
+        at_least_one("train.calls_per_goal", self.calls_per_goal)?;
+        at_least_one("train.window", self.window)?;
+        positive("train.learning_rate", self.learning_rate)
+    }
+}
+
+impl Check for PaperSettings {
+    fn check(&self) -> Result<(), String> {
+        positive("learning_rate", self.learning_rate)?;
+        positive("perturbation", self.perturbation)?;
+        positive("jolt", self.jolt)
+    }
 }
 
 /// Reads and checks the spec at `path`.
@@ -777,6 +828,8 @@ mod tests {
         assert!(err("gdmi[replay_steps=true]").contains("setting overrides"));
         assert!(err("dls[damping=1]").contains("takes no setting overrides"));
         assert!(err("gdmi-amortized[train.nope=1]").contains("train.calls"));
+        assert!(err("gdmi-amortized[train.window=0]").contains("at least 1"));
+        assert!(err("gdmi[learning_rate=0]").contains("greater than 0"));
     }
 
     #[test]

@@ -4,8 +4,8 @@
 //!
 //! Its known failure: where many actions reach one outcome (a redundant arm), the net
 //! learns their average, and the average of several solutions is usually none of them.
-//! Untrained (as `gdmi solve` and `gdmi evaluate` run it), it executes what a fresh net
-//! says; `gdmi compare` always trains it first.
+//! Untrained, it executes what a fresh net says; `gdmi solve`, `evaluate` and
+//! `compare` always run its training phase first (`--training-calls`).
 
 use super::{fit, join, sample_plant, state_width, Tally};
 use crate::method::{GoalOutcome, GoalResult, Method, SolveContext, TrainContext, TrainingReport};

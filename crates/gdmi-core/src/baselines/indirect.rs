@@ -48,9 +48,9 @@ impl Default for IndirectSettings {
 }
 
 /// The `indirect` method; after [`Method::train`] it holds the learned forward model.
-/// Untrained (as `gdmi solve` and `gdmi evaluate` run it), each goal starts from a
-/// fresh forward model that learns only from the goal's own calls, which seldom
-/// suffices: `gdmi compare` always trains it first.
+/// Untrained, each goal starts from a fresh forward model that learns only from the
+/// goal's own calls, which seldom suffices: `gdmi solve`, `evaluate` and `compare`
+/// always run its training phase first (`--training-calls`).
 #[derive(Clone, Default)]
 pub struct Indirect {
     pub settings: IndirectSettings,
