@@ -24,8 +24,8 @@ learner:
   activation: tanh
   output: linear
 
-solver:
-  method: gdmi-paper
+solver:                     # learning_rate … jolt: the settings of gdmi-paper
+  method: gdmi               # the default; `--method gdmi-paper` runs the seed's loop
   max_calls: 2000
   seed: 1
   learning_rate: 0.2

@@ -39,7 +39,14 @@ fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {
 
 #[test]
 fn solve_arm2_reaches_its_goals_with_a_closed_form_elbow() {
-    let out = gdmi(&["solve", &spec("arm2.yaml"), "--format", "json"]);
+    let out = gdmi(&[
+        "solve",
+        &spec("arm2.yaml"),
+        "--method",
+        "gdmi-paper",
+        "--format",
+        "json",
+    ]);
     let v = json(&out);
     assert_eq!(out.status.code(), Some(0), "{v}");
     assert_eq!(v["method"], "gdmi-paper");
@@ -150,7 +157,7 @@ fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
         let call: u64 = row[0].parse().unwrap();
         expected_call = if call == 1 { 1 } else { expected_call + 1 };
         assert_eq!(call, expected_call, "calls count up within a goal");
-        assert!(["proposed", "perturbed", "jolt"].contains(&row[1]));
+        assert!(["proposed", "perturbed", "jolt", "probe"].contains(&row[1]));
         assert!(
             n[2..5].iter().all(|q| q.abs() <= std::f64::consts::PI),
             "action in range"

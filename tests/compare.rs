@@ -222,7 +222,9 @@ fn gdmi_paper_in_a_comparison_is_gdmi_evaluate_on_the_same_goals() {
         "--format",
         "json",
     ];
-    let evaluated = json(&gdmi(&[&["evaluate"][..], &common[..]].concat()));
+    let evaluated = json(&gdmi(
+        &[&["evaluate", "--method", "gdmi-paper"][..], &common[..]].concat(),
+    ));
     let compared = json(&gdmi(
         &[&["compare", "--methods", "gdmi-paper"][..], &common[..]].concat(),
     ));

@@ -327,6 +327,9 @@ impl Gdmi {
                 } else {
                     CallKind::Perturbed
                 };
+                if !learned {
+                    search.perturbations += 1; // a secant step, counted as it is made
+                }
                 let (code, outcome_code) = match self.call(ctx, &mut search, &target, kind, memory)
                 {
                     Call::Done(outcome) => return finish(search, outcome),
@@ -334,9 +337,6 @@ impl Gdmi {
                         code, outcome_code, ..
                     } => (code, outcome_code),
                 };
-                if !learned {
-                    search.perturbations += 1;
-                }
                 // Broyden: the secant model learns from every executed step.
                 if let Some(j) = jacobian.as_mut() {
                     broyden(j, &here.0, &here.1, &code, &outcome_code);

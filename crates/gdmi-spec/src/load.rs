@@ -586,10 +586,7 @@ impl Checker<'_> {
 
     fn solver(&self, raw: &RawSolver) -> R<(String, PaperSettings, usize, u64)> {
         let at = FieldPath::root().key("solver");
-        let method = raw
-            .method
-            .clone()
-            .unwrap_or_else(|| "gdmi-paper".to_string());
+        let method = raw.method.clone().unwrap_or_else(|| "gdmi".to_string());
         if !METHODS.contains(&method.as_str()) {
             return Err(self.err(
                 &at.key("method"),
@@ -762,7 +759,7 @@ mod tests {
         assert_eq!(spec.problem.learner.hidden, vec![30]);
         assert_eq!(spec.problem.learner.inputs, 2);
         assert_eq!(spec.problem.learner.outputs, 2);
-        assert_eq!(spec.method, "gdmi-paper");
+        assert_eq!(spec.method, "gdmi", "the default method is the best one");
         assert_eq!(spec.paper, PaperSettings::default());
         assert!(spec.goals.is_empty());
         assert_eq!(spec.sampler, GoalSampler::Actions);
