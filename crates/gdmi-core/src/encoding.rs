@@ -121,6 +121,16 @@ impl Component {
         }
     }
 
+    /// The period of a component that is an angle: the range's width for an `angle` code
+    /// (which wraps over its range), a full turn for a `sincos` code; `None` otherwise.
+    pub fn period(&self) -> Option<f64> {
+        match self.encoding {
+            Encoding::Angle => Some(self.span()),
+            Encoding::Sincos => Some(std::f64::consts::TAU),
+            Encoding::Linear | Encoding::Log => None,
+        }
+    }
+
     /// The range's width in physical units.
     pub fn span(&self) -> f64 {
         self.hi - self.lo
@@ -229,6 +239,13 @@ mod tests {
             c.encode(x, &mut u);
             assert!(u[0].is_finite() && u[0] < -1.0, "{x}: {}", u[0]);
         }
+    }
+
+    #[test]
+    fn angles_know_their_period() {
+        assert_eq!(comp(Encoding::Angle, -180.0, 180.0).period(), Some(360.0));
+        assert_eq!(comp(Encoding::Sincos, 0.0, 1.0).period(), Some(2.0 * PI));
+        assert_eq!(comp(Encoding::Linear, -PI, PI).period(), None);
     }
 
     #[test]

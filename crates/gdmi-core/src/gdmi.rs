@@ -16,7 +16,6 @@
 //!
 //! All steps are taken in network units, where every component's range is [-1, 1].
 
-use crate::encoding::Encoding;
 use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
 use crate::plant::check_finite;
 use crate::rng::Rng;
@@ -506,9 +505,10 @@ fn search_of(problem: &crate::Problem, action: &[f64], near: Option<&[f64]>) -> 
         .enumerate()
         .map(|(i, (c, &x))| {
             let u = 2.0 * (x - c.lo) / c.span() - 1.0;
-            match (c.encoding, near) {
-                (Encoding::Angle | Encoding::Sincos, Some(near)) if near[i].is_finite() => {
-                    let period = 2.0 * std::f64::consts::TAU / c.span();
+            match (c.period(), near) {
+                (Some(period), Some(near)) if near[i].is_finite() => {
+                    // One period in search units (the range maps onto a width of 2).
+                    let period = 2.0 * period / c.span();
                     u + period * ((near[i] - u) / period).round()
                 }
                 _ => u,
@@ -526,11 +526,9 @@ fn action_of_search(problem: &crate::Problem, at: &[f64]) -> Vec<f64> {
         .zip(at)
         .map(|(c, &u)| {
             let x = c.lo + (u + 1.0) * 0.5 * c.span();
-            match c.encoding {
-                Encoding::Angle | Encoding::Sincos => {
-                    c.lo + (x - c.lo).rem_euclid(std::f64::consts::TAU)
-                }
-                _ => x,
+            match c.period() {
+                Some(period) => c.lo + (x - c.lo).rem_euclid(period),
+                None => x,
             }
         })
         .collect()

@@ -1,7 +1,7 @@
 //! The `gdmi` method on a small nonlinear plant whose inverse is known.
 
 use super::*;
-use crate::encoding::Component;
+use crate::encoding::{Component, Encoding};
 use crate::mlp::{Activation, MlpConfig};
 use crate::plant::{Plant, PlantError, PlantFactory};
 use crate::problem::{GoalComponent, Problem};

@@ -20,10 +20,8 @@ impl GoalComponent {
     /// `got − want` in the component's unit; for an angle (`angle` or `sincos` code) the
     /// shorter way round the circle, so that 3.13 rad and −3.13 rad are 0.02 apart.
     pub fn difference(&self, want: f64, got: f64) -> f64 {
-        let period = match self.component.encoding {
-            crate::Encoding::Angle => self.component.span(),
-            crate::Encoding::Sincos => std::f64::consts::TAU,
-            _ => return got - want,
+        let Some(period) = self.component.period() else {
+            return got - want;
         };
         (got - want + 0.5 * period).rem_euclid(period) - 0.5 * period
     }
@@ -135,5 +133,13 @@ mod tests {
             (angle.difference(3.13, -3.13) - (2.0 * std::f64::consts::PI - 6.26)).abs() < 1e-12
         );
         assert!((angle.difference(0.5, 0.7) - 0.2).abs() < 1e-12);
+        let degrees = GoalComponent {
+            component: Component {
+                encoding: Encoding::Angle,
+                ..Component::linear("heading", "deg", -180.0, 180.0)
+            },
+            tolerance: 1.0,
+        };
+        assert!((degrees.difference(179.0, -179.0) - 2.0).abs() < 1e-12);
     }
 }
