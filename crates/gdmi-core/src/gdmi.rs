@@ -17,9 +17,9 @@
 //! All steps are taken in network units, where every component's range is [-1, 1].
 
 use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
-use crate::plant::check_finite;
+
 use crate::rng::Rng;
-use crate::trace::{CallKind, CallRecord};
+use crate::trace::CallKind;
 use nalgebra::{DMatrix, DVector};
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
@@ -411,33 +411,14 @@ impl Gdmi {
         let mut code = vec![0.0; problem.actions.width()];
         problem.actions.encode(&action, &mut code);
         let mut outcome = vec![0.0; problem.goal_dim()];
-        search.calls += 1;
-        if let Err(e) = ctx
-            .plant
-            .execute(&action, &mut outcome)
-            .and_then(|()| check_finite(&outcome))
-        {
-            ctx.observer.on_call(&CallRecord {
-                call: search.calls,
-                kind,
-                goal: &search.goal,
-                action: &action,
-                outcome: None,
-                error: f64::NAN,
-            });
-            return Call::Done(GoalOutcome::PlantFailed {
-                message: e.to_string(),
-            });
-        }
-        let error = problem.error(&search.goal, &outcome);
-        ctx.observer.on_call(&CallRecord {
-            call: search.calls,
-            kind,
-            goal: &search.goal,
-            action: &action,
-            outcome: Some(&outcome),
-            error,
-        });
+        let error = match ctx.call(&mut search.calls, kind, &search.goal, &action, &mut outcome) {
+            Ok(error) => error,
+            Err(e) => {
+                return Call::Done(GoalOutcome::PlantFailed {
+                    message: e.to_string(),
+                })
+            }
+        };
         let mut outcome_code = vec![0.0; problem.goal_codec.width()];
         problem.goal_codec.encode(&outcome, &mut outcome_code);
         // Hindsight: A would have been right had the goal been G′.

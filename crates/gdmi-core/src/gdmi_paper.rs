@@ -18,9 +18,9 @@
 //! network units, so one setting suits actions of any physical scale.
 
 use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
-use crate::plant::{check_finite, Plant, PlantError};
+use crate::plant::{Plant, PlantError};
 use crate::problem::Problem;
-use crate::trace::{CallKind, CallRecord};
+use crate::trace::CallKind;
 use rand_distr::{Distribution as _, StandardNormal};
 use serde::{Deserialize, Serialize};
 
@@ -149,37 +149,22 @@ impl<'p> PaperRun<'p> {
         ctx: &mut SolveContext<'_>,
     ) -> Option<GoalOutcome> {
         let problem = self.problem;
-        self.calls += 1;
-        let executed = ctx
-            .plant
-            .execute(&self.action, &mut self.outcome)
-            .and_then(|()| check_finite(&self.outcome));
-        if let Err(e) = executed {
-            ctx.observer.on_call(&CallRecord {
-                call: self.calls,
-                kind: self.kind,
-                goal: &self.goal,
-                action: &self.action,
-                outcome: None,
-                error: f64::NAN,
-            });
-            return Some(failed(e));
-        }
-        let error = problem.error(&self.goal, &self.outcome);
+        let error = match ctx.call(
+            &mut self.calls,
+            self.kind,
+            &self.goal,
+            &self.action,
+            &mut self.outcome,
+        ) {
+            Ok(error) => error,
+            Err(e) => return Some(failed(e)),
+        };
         if error < self.best_error {
             self.best_error = error;
             self.best_call = self.calls;
             self.best_action.copy_from_slice(&self.action);
             self.best_outcome.copy_from_slice(&self.outcome);
         }
-        ctx.observer.on_call(&CallRecord {
-            call: self.calls,
-            kind: self.kind,
-            goal: &self.goal,
-            action: &self.action,
-            outcome: Some(&self.outcome),
-            error,
-        });
         if problem.reached(&self.goal, &self.outcome) {
             self.best_action.copy_from_slice(&self.action);
             self.best_outcome.copy_from_slice(&self.outcome);

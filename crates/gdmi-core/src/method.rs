@@ -2,11 +2,11 @@
 //! stand behind this one face, so that comparisons count identically.
 
 use crate::learner::InverseModel;
-use crate::plant::Plant;
+use crate::plant::{check_finite, Plant, PlantError};
 use crate::problem::Problem;
 use crate::projector::Projector;
 use crate::rng::Rng;
-use crate::trace::Observer;
+use crate::trace::{CallKind, CallRecord, Observer};
 use serde::Serialize;
 
 /// How a goal's run ended.
@@ -56,6 +56,39 @@ pub struct SolveContext<'a> {
     pub observer: &'a mut dyn Observer,
     /// The most plant calls this goal may use.
     pub max_calls: usize,
+}
+
+impl SolveContext<'_> {
+    /// One counted plant call, the same for every method: increments `calls`, executes
+    /// `action`, refuses a non-finite outcome, and reports the call to the observer.
+    /// Returns the outcome's distance to `goal`, or why the call failed (still a call).
+    pub fn call(
+        &mut self,
+        calls: &mut usize,
+        kind: CallKind,
+        goal: &[f64],
+        action: &[f64],
+        outcome: &mut [f64],
+    ) -> Result<f64, PlantError> {
+        *calls += 1;
+        let executed = self
+            .plant
+            .execute(action, outcome)
+            .and_then(|()| check_finite(outcome));
+        let error = match &executed {
+            Ok(()) => self.problem.error(goal, outcome),
+            Err(_) => f64::NAN,
+        };
+        self.observer.on_call(&CallRecord {
+            call: *calls,
+            kind,
+            goal,
+            action,
+            outcome: executed.is_ok().then_some(&*outcome),
+            error,
+        });
+        executed.map(|()| error)
+    }
 }
 
 /// What a method's training phase works with: the problem, one plant, the learner to

@@ -57,33 +57,14 @@ impl Tally {
         action: &[f64],
         kind: CallKind,
     ) -> Option<GoalOutcome> {
-        self.calls += 1;
-        let executed = ctx
-            .plant
-            .execute(action, &mut self.outcome)
-            .and_then(|()| check_finite(&self.outcome));
-        if let Err(e) = executed {
-            ctx.observer.on_call(&CallRecord {
-                call: self.calls,
-                kind,
-                goal: &self.goal,
-                action,
-                outcome: None,
-                error: f64::NAN,
-            });
-            return Some(GoalOutcome::PlantFailed {
-                message: e.to_string(),
-            });
-        }
-        let error = ctx.problem.error(&self.goal, &self.outcome);
-        ctx.observer.on_call(&CallRecord {
-            call: self.calls,
-            kind,
-            goal: &self.goal,
-            action,
-            outcome: Some(&self.outcome),
-            error,
-        });
+        let error = match ctx.call(&mut self.calls, kind, &self.goal, action, &mut self.outcome) {
+            Ok(error) => error,
+            Err(e) => {
+                return Some(GoalOutcome::PlantFailed {
+                    message: e.to_string(),
+                })
+            }
+        };
         let reached = ctx.problem.reached(&self.goal, &self.outcome);
         if reached || error < self.best_error {
             self.best_error = error;
