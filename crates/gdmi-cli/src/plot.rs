@@ -292,7 +292,8 @@ fn tick(v: f64) -> String {
     }
 }
 
-fn xml(s: &str) -> String {
+/// `s` with the characters XML reserves escaped, for SVG text.
+pub(crate) fn xml(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -29,7 +29,7 @@ pub fn cumulative_success(title: &str, rows: &[Row], max_calls: usize) -> String
         svg,
         r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
         w / 2.0,
-        escape(title)
+        crate::plot::xml(title)
     );
     // Axes, grid and ticks.
     for k in 0..=10 {
@@ -127,17 +127,11 @@ pub fn cumulative_success(title: &str, rows: &[Row], max_calls: usize) -> String
             r#"<text x="{:.1}" y="{:.1}">{} — {:.1} % reached, {} training calls</text>"#,
             left + 40.0,
             ly + 4.0,
-            escape(&row.method),
+            crate::plot::xml(&row.method),
             100.0 * row.success_rate(),
             row.training_calls
         );
     }
     svg.push_str("</svg>\n");
     svg
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }

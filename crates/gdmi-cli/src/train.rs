@@ -6,7 +6,7 @@ use crate::output::write_atomic;
 use crate::solve::number;
 use anyhow::{bail, Context};
 use gdmi_core::amortized::{self, TrainingSettings};
-use gdmi_core::{evaluate::fresh_net, rng, Gdmi};
+use gdmi_core::Gdmi;
 use gdmi_spec::{Model, TrainingInfo};
 use serde_json::json;
 use std::process::ExitCode;
@@ -26,32 +26,22 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         calls: args.calls,
         ..TrainingSettings::default()
     };
-    let mut plant = spec
-        .problem
-        .plant
-        .build()
-        .with_context(|| format!("cannot build the plant of {}", args.spec.display()))?;
-    let mut projector = spec.problem.projector.clone();
-    let mut rng = rng::stream(seed, gdmi_core::compare::TRAINING_STREAM);
-    let mut net = fresh_net(&spec.problem, &mut rng);
     let bar = crate::progress::bar(args.calls, "training calls");
     let start = Instant::now();
-    let run = amortized::train(
+    let (run, params) = amortized::train_from_seed(
         &gdmi,
         &spec.problem,
         &spec.sampler,
-        plant.as_mut(),
-        &mut projector,
-        net.as_mut(),
-        &mut rng,
+        seed,
         &settings,
         &mut |calls| bar.set_position(calls as u64),
-    );
+    )
+    .with_context(|| format!("cannot build the plant of {}", args.spec.display()))?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let model = Model::new(
         &spec,
-        net.params(),
+        params,
         TrainingInfo {
             method: "gdmi".into(),
             seed,

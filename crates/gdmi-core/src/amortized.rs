@@ -219,3 +219,32 @@ impl crate::Method for GdmiAmortized {
         crate::Method::solve(&self.gdmi, ctx, goal)
     }
 }
+
+/// A whole training run as `gdmi train` makes it: a plant, a projector and a fresh
+/// learner, all from the training stream of `seed` (the stream `gdmi compare` trains
+/// `gdmi-amortized` from). Returns the run and the trained learner's parameters.
+pub fn train_from_seed(
+    gdmi: &Gdmi,
+    problem: &Problem,
+    sampler: &GoalSampler,
+    seed: u64,
+    settings: &TrainingSettings,
+    progress: &mut dyn FnMut(usize),
+) -> Result<(TrainingRun, Vec<f64>), crate::PlantError> {
+    let mut plant = problem.plant.build()?;
+    let mut projector = problem.projector.clone();
+    let mut rng = crate::rng::stream(seed, crate::compare::TRAINING_STREAM);
+    let mut net = crate::evaluate::fresh_net(problem, &mut rng);
+    let run = train(
+        gdmi,
+        problem,
+        sampler,
+        plant.as_mut(),
+        &mut projector,
+        net.as_mut(),
+        &mut rng,
+        settings,
+        progress,
+    );
+    Ok((run, net.params()))
+}

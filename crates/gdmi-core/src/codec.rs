@@ -39,17 +39,6 @@ impl Codec {
         }
     }
 
-    /// Like [`Self::encode`], with angles unwrapped next to `reference` (see
-    /// [`Component::encode_near`]).
-    pub fn encode_near(&self, physical: &[f64], reference: &[f64], units: &mut [f64]) {
-        let mut at = 0;
-        for (c, &x) in self.components.iter().zip(physical) {
-            let w = c.encoding.width();
-            c.encode_near(x, &reference[at..at + w], &mut units[at..at + w]);
-            at += w;
-        }
-    }
-
     /// Moves every component's code onto the codes it can take (see
     /// [`Component::canonical`]).
     pub fn canonical(&self, units: &mut [f64]) {

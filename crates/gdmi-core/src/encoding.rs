@@ -66,17 +66,6 @@ impl Component {
         }
     }
 
-    /// Like [`Self::encode`], but an `Angle` takes the representative nearest to
-    /// `reference` (network units) rather than the one inside [-1, 1]: the code of a turn
-    /// past the end of the range continues smoothly instead of jumping by a period.
-    pub fn encode_near(&self, x: f64, reference: &[f64], out: &mut [f64]) {
-        self.encode(x, out);
-        if self.encoding == Encoding::Angle && reference[0].is_finite() {
-            // One period is 2 network units.
-            out[0] += 2.0 * ((reference[0] - out[0]) / 2.0).round();
-        }
-    }
-
     /// Moves `units` onto the codes this component can take: linear and log codes into
     /// [-1, 1], angle codes wrapped into it, a sin/cos pair onto the unit circle.
     pub fn canonical(&self, units: &mut [f64]) {
@@ -203,19 +192,6 @@ mod tests {
         // 1.5 network units is 1.5π, which is -0.5π on the circle.
         let x = c.decode(&[1.5]);
         assert!((x + 0.5 * PI).abs() < 1e-12, "{x}");
-    }
-
-    #[test]
-    fn angles_encode_near_a_reference_without_jumping() {
-        let c = comp(Encoding::Angle, -PI, PI);
-        let mut u = [0.0];
-        // -0.9π is code -0.9, but next to a reference of 1.05 it is 1.1 (1.1π ≡ -0.9π).
-        c.encode_near(-0.9 * PI, &[1.05], &mut u);
-        assert!((u[0] - 1.1).abs() < 1e-12, "{}", u[0]);
-        assert!((c.decode(&u) + 0.9 * PI).abs() < 1e-12);
-        let lin = comp(Encoding::Linear, -PI, PI);
-        lin.encode_near(-0.9 * PI, &[1.05], &mut u);
-        assert!((u[0] + 0.9).abs() < 1e-12, "linear codes never wrap");
     }
 
     #[test]

@@ -338,17 +338,21 @@ mod tests {
         0.5 * y.iter().zip(t).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
     }
 
-    #[test]
-    fn backprop_gradient_matches_finite_differences() {
-        let shapes = [
+    /// Net shapes the gradient checks run over: depths 0 to 2, every activation.
+    fn shapes() -> [(Vec<usize>, Activation, Activation); 4] {
+        [
             (vec![5], Activation::Tanh, Activation::Linear),
             (vec![4, 6], Activation::Tanh, Activation::Tanh),
             (vec![7], Activation::Sigmoid, Activation::Sigmoid),
             (vec![], Activation::Tanh, Activation::Linear),
-        ];
+        ]
+    }
+
+    #[test]
+    fn backprop_gradient_matches_finite_differences() {
         let x = [0.3, -0.7, 0.9];
         let t = [0.2, -0.4];
-        for (hidden, h, o) in shapes {
+        for (hidden, h, o) in shapes() {
             let mut rng = crate::rng::Rng::seed_from_u64(3);
             let mut net = Mlp::new(&config(hidden.clone(), h, o), &mut rng);
             let analytic = net.gradient(&x, &t);
@@ -375,15 +379,9 @@ mod tests {
 
     #[test]
     fn input_gradient_matches_finite_differences() {
-        let shapes = [
-            (vec![5], Activation::Tanh, Activation::Linear),
-            (vec![4, 6], Activation::Tanh, Activation::Tanh),
-            (vec![7], Activation::Sigmoid, Activation::Sigmoid),
-            (vec![], Activation::Tanh, Activation::Linear),
-        ];
         let x = [0.3, -0.7, 0.9];
         let v = [0.6, -1.3];
-        for (hidden, h, o) in shapes {
+        for (hidden, h, o) in shapes() {
             let mut rng = crate::rng::Rng::seed_from_u64(4);
             let mut net = Mlp::new(&config(hidden.clone(), h, o), &mut rng);
             let mut analytic = [0.0; 3];
