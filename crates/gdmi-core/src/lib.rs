@@ -13,6 +13,7 @@ pub mod codec;
 pub mod compare;
 pub mod encoding;
 pub mod evaluate;
+pub mod experiment;
 pub mod gdmi;
 pub mod gdmi_paper;
 pub mod learner;

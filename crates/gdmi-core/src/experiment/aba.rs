@@ -1,0 +1,135 @@
+//! A→B→A (the seed's 4.2): goals A, B, then A again, one learner throughout — what
+//! reaching A does for B, and how much of A is forgotten on the way.
+
+use super::leg::{LegRecord, LegSummary, Watch};
+use super::{par_jobs, with_hidden, ExperimentSettings};
+use crate::evaluate::fresh_net;
+use crate::method::{Method, SolveContext};
+use crate::problem::Problem;
+use crate::rng::stream;
+use serde::Serialize;
+
+/// The legs, in order.
+pub const LEG_NAMES: [&str; 3] = ["A", "B", "A again"];
+
+/// Where A and B come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AbaGoals {
+    /// The same A and B for every trial (the seed's setting: trials differ in the
+    /// learner's initial weights and the random choices of the run).
+    Fixed { a: Vec<f64>, b: Vec<f64> },
+    /// Trial `i` walks `pairs[i]` (A, B).
+    PerTrial(Vec<(Vec<f64>, Vec<f64>)>),
+}
+
+impl AbaGoals {
+    fn of_trial(&self, trial: usize) -> (&[f64], &[f64]) {
+        match self {
+            AbaGoals::Fixed { a, b } => (a, b),
+            AbaGoals::PerTrial(pairs) => (&pairs[trial].0, &pairs[trial].1),
+        }
+    }
+}
+
+/// One leg of one hidden size.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AbaLeg {
+    pub leg: &'static str,
+    #[serde(flatten)]
+    pub summary: LegSummary,
+}
+
+/// One hidden size.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AbaHidden {
+    pub hidden: usize,
+    pub legs: Vec<AbaLeg>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AbaReport {
+    pub trials: usize,
+    pub hidden: Vec<AbaHidden>,
+}
+
+/// Runs `settings.trials` A→B→A trials for each hidden size. Trial `i` draws the
+/// learner's initial weights and every random choice from `stream(seed, i)` — the same
+/// stream for every hidden size. A leg that is cut off hands its learner on as it is: the
+/// next leg starts from the weights it left.
+pub fn aba(
+    problem: &Problem,
+    method: &dyn Method,
+    hidden: &[usize],
+    goals: &AbaGoals,
+    settings: &ExperimentSettings,
+    done: &(dyn Fn() + Sync),
+) -> AbaReport {
+    let problems: Vec<Problem> = hidden.iter().map(|&h| with_hidden(problem, h)).collect();
+    let trials = settings.trials;
+    let window = settings.stall_window;
+    let run = |job: usize, plant: &mut dyn crate::Plant| -> Vec<LegRecord> {
+        let (cell, trial) = (job / trials, job % trials);
+        let problem = &problems[cell];
+        let (a, b) = goals.of_trial(trial);
+        let mut rng = stream(settings.seed, trial as u64);
+        let mut net = fresh_net(problem, &mut rng);
+        let mut projector = problem.projector.clone();
+        [a, b, a]
+            .iter()
+            .map(|goal| {
+                let mut watch = Watch::default();
+                let mut ctx = SolveContext {
+                    problem,
+                    plant: &mut *plant,
+                    net: net.as_mut(),
+                    projector: &mut projector,
+                    rng: &mut rng,
+                    observer: &mut watch,
+                    max_calls: settings.max_calls,
+                };
+                let result = method.solve(&mut ctx, goal);
+                LegRecord::of(&result, &watch, window)
+            })
+            .collect()
+    };
+    let failed = |_: usize, _: &crate::PlantError| -> Vec<LegRecord> {
+        vec![
+            LegRecord {
+                reached: false,
+                plant_calls: 0,
+                jolts: 0,
+                perturbations: 0,
+                longest_stall: 0,
+                cut_off: Some(super::CutOff::PlantFailed),
+            };
+            3
+        ]
+    };
+    let records = par_jobs(
+        problem.plant.as_ref(),
+        hidden.len() * trials,
+        &run,
+        &failed,
+        done,
+    );
+    let hidden = hidden
+        .iter()
+        .enumerate()
+        .map(|(cell, &h)| {
+            let rows = &records[cell * trials..(cell + 1) * trials];
+            let legs = LEG_NAMES
+                .iter()
+                .enumerate()
+                .map(|(leg, &name)| {
+                    let legs: Vec<&LegRecord> = rows.iter().map(|r| &r[leg]).collect();
+                    AbaLeg {
+                        leg: name,
+                        summary: LegSummary::of(&legs, window),
+                    }
+                })
+                .collect();
+            AbaHidden { hidden: h, legs }
+        })
+        .collect();
+    AbaReport { trials, hidden }
+}

@@ -1,0 +1,112 @@
+//! Success and plant calls against hidden units (the seed's 4.1–4.2 trend, measured on
+//! many goals): each cell is a hidden-layer width with a learning rate, every cell solves
+//! the same random goals, each from a fresh learner.
+
+use super::leg::{LegRecord, LegSummary, Watch};
+use super::{par_jobs, with_hidden, ExperimentSettings};
+use crate::evaluate::fresh_net;
+use crate::method::{Method, SolveContext};
+use crate::plant::{Plant, PlantError};
+use crate::problem::Problem;
+use crate::rng::stream;
+use serde::Serialize;
+
+/// How a cell's learning rate was chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RateRule {
+    /// The method's own rate, whatever the width.
+    Fixed,
+    /// The method's rate times `reference / hidden`: a wider layer sums more hidden
+    /// units into each output, so one SGD step moves the output more; scaling the rate
+    /// by the inverse width keeps that step about the same size.
+    Scaled,
+}
+
+/// One cell of the sweep: a width, a rate, and the method configured with that rate.
+pub struct SweepCell {
+    pub hidden: usize,
+    pub rule: RateRule,
+    pub learning_rate: f64,
+    pub method: Box<dyn Method>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepRow {
+    pub hidden: usize,
+    pub rate: RateRule,
+    pub learning_rate: f64,
+    #[serde(flatten)]
+    pub summary: LegSummary,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepReport {
+    pub trials: usize,
+    pub cells: Vec<SweepRow>,
+}
+
+/// Solves `goals` (one per trial; `settings.trials` is their number) in every cell. Goal
+/// `i` starts from a learner drawn from `stream(seed, i)` in every cell.
+pub fn hidden_sweep(
+    problem: &Problem,
+    cells: &[SweepCell],
+    goals: &[Vec<f64>],
+    settings: &ExperimentSettings,
+    done: &(dyn Fn() + Sync),
+) -> SweepReport {
+    let trials = goals.len();
+    let window = settings.stall_window;
+    let problems: Vec<Problem> = cells
+        .iter()
+        .map(|c| with_hidden(problem, c.hidden))
+        .collect();
+    let run = |job: usize, plant: &mut dyn Plant| -> LegRecord {
+        let (cell, trial) = (job / trials, job % trials);
+        let problem = &problems[cell];
+        let mut rng = stream(settings.seed, trial as u64);
+        let mut net = fresh_net(problem, &mut rng);
+        let mut projector = problem.projector.clone();
+        let mut watch = Watch::default();
+        let mut ctx = SolveContext {
+            problem,
+            plant,
+            net: net.as_mut(),
+            projector: &mut projector,
+            rng: &mut rng,
+            observer: &mut watch,
+            max_calls: settings.max_calls,
+        };
+        let result = cells[cell].method.solve(&mut ctx, &goals[trial]);
+        LegRecord::of(&result, &watch, window)
+    };
+    let failed = |_: usize, _: &PlantError| LegRecord {
+        reached: false,
+        plant_calls: 0,
+        jolts: 0,
+        perturbations: 0,
+        longest_stall: 0,
+        cut_off: Some(super::CutOff::PlantFailed),
+    };
+    let records = par_jobs(
+        problem.plant.as_ref(),
+        cells.len() * trials,
+        &run,
+        &failed,
+        done,
+    );
+    let cells = cells
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let legs: Vec<&LegRecord> = records[i * trials..(i + 1) * trials].iter().collect();
+            SweepRow {
+                hidden: c.hidden,
+                rate: c.rule,
+                learning_rate: c.learning_rate,
+                summary: LegSummary::of(&legs, window),
+            }
+        })
+        .collect();
+    SweepReport { trials, cells }
+}

@@ -1,0 +1,285 @@
+//! The experiments on a small two-link arm written here (gdmi-core knows no plant crate).
+
+use super::*;
+use crate::encoding::Component;
+use crate::method::{GoalOutcome, GoalResult};
+use crate::mlp::{Activation, MlpConfig};
+use crate::problem::GoalComponent;
+use crate::trace::{CallKind, CallRecord, Observer};
+use crate::{GdmiPaper, Method};
+use std::sync::Arc;
+
+/// A two-link planar arm (links 1.0 and 0.7), joint angles in, (x, y) out.
+#[derive(Clone)]
+struct TwoLink;
+impl Plant for TwoLink {
+    fn action_dim(&self) -> usize {
+        2
+    }
+    fn outcome_dim(&self) -> usize {
+        2
+    }
+    fn execute(&mut self, a: &[f64], o: &mut [f64]) -> Result<(), PlantError> {
+        o[0] = a[0].cos() + 0.7 * (a[0] + a[1]).cos();
+        o[1] = a[0].sin() + 0.7 * (a[0] + a[1]).sin();
+        Ok(())
+    }
+}
+impl PlantFactory for TwoLink {
+    fn describe(&self) -> String {
+        "two-link arm".into()
+    }
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(TwoLink))
+    }
+}
+
+fn problem() -> Problem {
+    let actions = vec![
+        Component::linear("q1", "rad", -3.0, 3.0),
+        Component::linear("q2", "rad", -3.0, 3.0),
+    ];
+    let goal = ["x", "y"]
+        .iter()
+        .map(|n| GoalComponent {
+            component: Component::linear(n, "", -1.7, 1.7),
+            tolerance: 0.03,
+        })
+        .collect();
+    let learner = MlpConfig {
+        inputs: 0,
+        outputs: 0,
+        hidden: vec![10],
+        hidden_activation: Activation::Tanh,
+        output_activation: Activation::Linear,
+        init_scale: 1.0,
+    };
+    Problem::new(Arc::new(TwoLink), actions, goal, learner, false, 0)
+}
+
+fn settings(trials: usize) -> ExperimentSettings {
+    ExperimentSettings {
+        trials,
+        seed: 5,
+        max_calls: 600,
+        stall_window: 100,
+    }
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn aba_walks_three_legs_per_hidden_size_and_ignores_the_pool_size() {
+    let p = problem();
+    let goals = AbaGoals::Fixed {
+        a: vec![1.2, 0.6],
+        b: vec![-0.4, 1.1],
+    };
+    let run = |threads| {
+        pool(threads).install(|| {
+            aba(
+                &p,
+                &GdmiPaper::default(),
+                &[4, 12],
+                &goals,
+                &settings(24),
+                &|| {},
+            )
+        })
+    };
+    let one = run(1);
+    assert_eq!(one, run(2), "results depend on the pool size");
+    assert_eq!(one.trials, 24);
+    assert_eq!(
+        one.hidden.iter().map(|h| h.hidden).collect::<Vec<_>>(),
+        [4, 12]
+    );
+    for h in &one.hidden {
+        let names: Vec<&str> = h.legs.iter().map(|l| l.leg).collect();
+        assert_eq!(names, LEG_NAMES);
+        for l in &h.legs {
+            let s = &l.summary;
+            assert_eq!(s.trials, 24);
+            assert!((0.0..=1.0).contains(&s.success_rate));
+            assert_eq!(s.cut_off, s.limit_cycles + s.spirals + s.plant_failures);
+            let reached = (s.success_rate * 24.0).round() as usize;
+            assert_eq!(reached + s.cut_off, 24, "every leg is reached or cut off");
+        }
+        // The seed's loop reaches most goals of this easy arm.
+        assert!(
+            h.legs.iter().all(|l| l.summary.success_rate >= 0.7),
+            "{h:?}"
+        );
+    }
+}
+
+#[test]
+fn gdmi_carrying_its_weights_returns_to_a_cheaper_than_it_first_reached_it() {
+    let p = problem();
+    let goals = AbaGoals::Fixed {
+        a: vec![1.2, 0.6],
+        b: vec![-0.4, 1.1],
+    };
+    let r = aba(
+        &p,
+        &crate::Gdmi::default(),
+        &[12],
+        &goals,
+        &settings(60),
+        &|| {},
+    );
+    let legs = &r.hidden[0].legs;
+    assert!(
+        legs[2].summary.mean_calls_all < 0.75 * legs[0].summary.mean_calls_all,
+        "A again {} vs A {}",
+        legs[2].summary.mean_calls_all,
+        legs[0].summary.mean_calls_all
+    );
+}
+
+#[test]
+fn a_jammed_component_is_held_from_the_call_after_the_jam() {
+    let mut inner = TwoLink;
+    let mut jam = Jammed::new(&mut inner, 1, 0.5, 2);
+    let mut o = [0.0; 2];
+    let mut at = |jam: &mut Jammed, q2: f64| {
+        jam.execute(&[0.3, q2], &mut o).unwrap();
+        o
+    };
+    let free = at(&mut jam, -1.0);
+    assert_ne!(free, at(&mut jam, 0.5 + 0.9), "still free on call 2");
+    let held = at(&mut jam, -1.0);
+    let mut reference = [0.0; 2];
+    TwoLink.execute(&[0.3, 0.5], &mut reference).unwrap();
+    assert_eq!(held, reference, "call 3 sees the jammed value");
+    jam.reset();
+    assert_eq!(at(&mut jam, -1.0), free, "reset undoes the jam");
+}
+
+#[test]
+fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals() {
+    let p = problem();
+    let s = settings(30);
+    let r = pool(2)
+        .install(|| frozen(&p, &GdmiPaper::default(), 1, FreezeAt::Halfway, &s, &|| {}))
+        .unwrap();
+    let again = pool(1)
+        .install(|| frozen(&p, &GdmiPaper::default(), 1, FreezeAt::Halfway, &s, &|| {}))
+        .unwrap();
+    assert_eq!(r, again);
+    assert_eq!(r.runs.len(), 30);
+    for t in &r.runs {
+        assert_eq!(t.jam_after, t.control.plant_calls / 2);
+        if !t.affected() {
+            assert_eq!(t.control, t.frozen, "no jam, no difference");
+        }
+    }
+    assert!(r.affected > 20, "{}", r.affected);
+    assert!(r.frozen.success_rate >= 0.7, "{:?}", r.frozen);
+    // Jammed too late to matter: the runs are the control's.
+    let late = frozen(
+        &p,
+        &GdmiPaper::default(),
+        1,
+        FreezeAt::Call(10_000),
+        &s,
+        &|| {},
+    )
+    .unwrap();
+    assert_eq!(late.affected, 0);
+    assert_eq!(late.control, late.frozen);
+    assert_eq!(late.control, r.control, "the same goals and learners");
+}
+
+#[test]
+fn the_sweep_solves_the_same_goals_in_every_cell() {
+    let p = problem();
+    let goals = vec![
+        vec![1.2, 0.6],
+        vec![-0.4, 1.1],
+        vec![0.2, -1.3],
+        vec![1.5, 0.0],
+    ];
+    let cell = |hidden, rule, lr| SweepCell {
+        hidden,
+        rule,
+        learning_rate: lr,
+        method: Box::new(GdmiPaper {
+            settings: crate::PaperSettings {
+                learning_rate: lr,
+                ..Default::default()
+            },
+        }) as Box<dyn Method>,
+    };
+    let cells = [
+        cell(4, RateRule::Fixed, 0.2),
+        cell(16, RateRule::Fixed, 0.2),
+        cell(16, RateRule::Scaled, 0.05),
+    ];
+    let s = settings(goals.len());
+    let r = pool(2).install(|| hidden_sweep(&p, &cells, &goals, &s, &|| {}));
+    assert_eq!(
+        r,
+        pool(1).install(|| hidden_sweep(&p, &cells, &goals, &s, &|| {}))
+    );
+    assert_eq!(r.cells.len(), 3);
+    assert_eq!(r.cells[2].rate, RateRule::Scaled);
+    assert!(r.cells.iter().all(|c| c.summary.trials == 4));
+    assert_ne!(r.cells[1], r.cells[2], "the rate matters");
+}
+
+#[test]
+fn a_cut_off_leg_is_a_limit_cycle_when_it_stopped_improving() {
+    let record = |errors: &[f64]| {
+        let mut w = Watch::default();
+        for (i, &e) in errors.iter().enumerate() {
+            w.on_call(&CallRecord {
+                call: i + 1,
+                kind: CallKind::Proposed,
+                goal: &[0.0],
+                action: &[0.0],
+                outcome: Some(&[0.0]),
+                error: e,
+            });
+        }
+        let result = GoalResult {
+            goal: vec![0.0],
+            outcome: GoalOutcome::Exhausted,
+            plant_calls: errors.len(),
+            error: 0.0,
+            action: vec![],
+            reached_outcome: vec![],
+            perturbations: 0,
+            jolts: 1,
+        };
+        LegRecord::of(&result, &w, 10)
+    };
+    // Better and better, very slowly: a spiral.
+    let spiral: Vec<f64> = (0..50).map(|i| 1.0 - 0.001 * i as f64).collect();
+    let s = record(&spiral);
+    assert_eq!(s.cut_off, Some(CutOff::Spiral));
+    assert_eq!(s.longest_stall, 0);
+    // Round and round between two errors after an early best: a limit cycle.
+    let cycle: Vec<f64> = [0.1]
+        .into_iter()
+        .chain((0..40).map(|i| if i % 2 == 0 { 0.3 } else { 0.4 }))
+        .collect();
+    let c = record(&cycle);
+    assert_eq!(c.cut_off, Some(CutOff::LimitCycle));
+    assert_eq!(c.longest_stall, 40);
+    assert!(c.stalled(10) && !s.stalled(10));
+    let summary = LegSummary::of(&[&s, &c], 10);
+    assert_eq!(
+        (summary.cut_off, summary.limit_cycles, summary.spirals),
+        (2, 1, 1)
+    );
+    assert_eq!(summary.jolted, 2);
+    assert_eq!(summary.success_rate, 0.0);
+    assert!(summary.mean_calls.is_nan(), "no leg reached");
+    assert_eq!(summary.mean_calls_all, 45.5);
+}
