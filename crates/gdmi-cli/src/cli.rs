@@ -40,6 +40,13 @@ pub enum Command {
     /// whatever --jobs is. Exit 0 when the comparison ran (whatever the success rates),
     /// 2 on bad input.
     Compare(CompareArgs),
+    /// The seed's experiments (section 4): A→B→A, a joint frozen mid-run, hidden units.
+    ///
+    /// Each trial runs on its own stream of the seed: results are identical whatever
+    /// --jobs is. Methods: gdmi-paper (the default, the seed's loop) or gdmi, with
+    /// overrides. Exit 0 when the experiment ran (whatever it found), 2 on bad input.
+    #[command(subcommand)]
+    Experiment(ExperimentCommand),
     /// Inspect or simulate an FMU (FMI 2.0 or 3.0, co-simulation).
     #[command(subcommand)]
     Fmu(FmuCommand),
@@ -220,6 +227,87 @@ pub struct CompareArgs {
     /// Write one CSV row per goal and method.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum ExperimentCommand {
+    /// Goals A, B, then A again with one learner, per hidden-layer width (the seed's
+    /// 4.2 and figure 7): success, mean and std of plant calls per leg, cut-off legs.
+    Aba(AbaArgs),
+    /// A joint jams mid-run (the seed's 4.3), on goals still reachable with it stuck,
+    /// against a control run on the same goals from the same learners with no fault.
+    Frozen(FrozenArgs),
+    /// Success and plant calls against hidden units, at the method's learning rate and
+    /// with the rate scaled by the spec's width over the layer's width.
+    Hidden(HiddenArgs),
+}
+
+/// What every experiment takes.
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    /// The spec file (YAML).
+    pub spec: PathBuf,
+    /// Trials per cell (per hidden width, ...).
+    #[arg(long, default_value_t = 100, value_parser = at_least_one())]
+    pub trials: usize,
+    /// Seed of the goals and of every trial (default: the spec's `solver.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// gdmi-paper (default) or gdmi, optionally with overrides (`gdmi-paper[jolt=1]`).
+    #[arg(long, default_value = "gdmi-paper")]
+    pub method: String,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Plant-call cap per goal (per leg); a leg that spends it is cut off (default: the
+    /// spec's `solver.max_calls`).
+    #[arg(long, value_parser = at_least_one())]
+    pub max_calls: Option<usize>,
+    /// A cut-off leg with no better error in its last N calls is a limit cycle (else a
+    /// spiral); a leg with N calls in a row without a better error has stalled.
+    #[arg(long, default_value_t = 100, value_parser = at_least_one())]
+    pub stall_window: usize,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Draw the experiment's figure (SVG, written atomically).
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct AbaArgs {
+    #[command(flatten)]
+    pub common: ExperimentArgs,
+    /// Hidden-layer widths, comma-separated (one hidden layer each).
+    #[arg(long, value_delimiter = ',', default_value = "15,30,45", value_parser = at_least_one())]
+    pub hidden: Vec<usize>,
+    /// Draw a new A and B for every trial from the spec's `evaluation.sample` instead
+    /// of the spec's first two goals (the default, as the seed: one A, one B).
+    #[arg(long)]
+    pub random_goals: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct FrozenArgs {
+    #[command(flatten)]
+    pub common: ExperimentArgs,
+    /// The joint that jams: an action component's name (`q2`) or its position counting
+    /// from 1.
+    #[arg(long)]
+    pub joint: String,
+    /// The joint jams after this many plant calls (0: from the start). Default: halfway
+    /// through each trial's control run.
+    #[arg(long)]
+    pub at_call: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct HiddenArgs {
+    #[command(flatten)]
+    pub common: ExperimentArgs,
+    /// Hidden-layer widths, comma-separated (one hidden layer each).
+    #[arg(long, value_delimiter = ',', default_value = "5,15,30,45,100", value_parser = at_least_one())]
+    pub hidden: Vec<usize>,
 }
 
 /// Counts that must be at least 1 (goals, plant-call caps, budgets), refused by clap

@@ -8,6 +8,8 @@
 mod cli;
 mod compare;
 mod evaluate;
+mod experiment;
+mod experiment_plot;
 mod fmu;
 mod output;
 mod plot;
@@ -41,6 +43,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Evaluate(args) => evaluate::run(args),
         cli::Command::Train(args) => train::run(args),
         cli::Command::Compare(args) => compare::run(args),
+        cli::Command::Experiment(command) => experiment::run(command),
         cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),
         cli::Command::Fmu(cli::FmuCommand::Simulate(args)) => fmu::simulate(args),
     }
