@@ -156,7 +156,7 @@ pub fn grouped_bars(
 
 /// The smallest of 1, 2, 2.5, 5 times a power of ten at or above `v` (1 for nothing).
 fn nice_ceiling(v: f64) -> f64 {
-    if !(v > 0.0) || !v.is_finite() {
+    if v.is_nan() || v <= 0.0 || v.is_infinite() {
         return 1.0;
     }
     let p = 10f64.powf(v.log10().floor());

@@ -162,12 +162,11 @@ pub fn frozen(
     })
 }
 
+/// A random action and its outcome.
+type Draw = (Vec<f64>, Vec<f64>);
+
 /// `n` random actions, uniform over the action box, and their outcomes.
-fn draw(
-    problem: &Problem,
-    n: usize,
-    rng: &mut Rng,
-) -> Result<Vec<(Vec<f64>, Vec<f64>)>, PlantError> {
+fn draw(problem: &Problem, n: usize, rng: &mut Rng) -> Result<Vec<Draw>, PlantError> {
     let mut plant = problem.plant.build()?;
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {

@@ -1,0 +1,278 @@
+//! End-to-end: `gdmi experiment aba|frozen|hidden` on the shipped arm specs (small trial
+//! counts; the figures in docs/experiments.md come from larger runs).
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn gdmi(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("gdmi runs")
+}
+
+fn json(out: &Output) -> Value {
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("not JSON ({e}):\n{}", String::from_utf8_lossy(&out.stdout)))
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn rate(v: &Value) -> f64 {
+    let r = v["success_rate"].as_f64().expect("a success rate");
+    assert!((0.0..=1.0).contains(&r), "{r}");
+    r
+}
+
+#[test]
+fn aba_reports_three_legs_per_width_whatever_the_jobs_and_draws_their_bars() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("aba.svg");
+    let run = |jobs: &str, plot: Option<&str>| {
+        let mut args = vec![
+            "experiment",
+            "aba",
+            "specs/arm3.yaml",
+            "--hidden",
+            "5,15",
+            "--trials",
+            "6",
+            "--seed",
+            "3",
+            "--format",
+            "json",
+            "--jobs",
+            jobs,
+        ];
+        if let Some(p) = plot {
+            args.extend(["--plot", p]);
+        }
+        gdmi(&args)
+    };
+    let one = json(&run("1", Some(plot.to_str().unwrap())));
+    let two = json(&run("2", None));
+    assert_eq!(one, two, "results depend on --jobs");
+    assert_eq!(one["method"], "gdmi-paper");
+    assert_eq!(one["trials"], 6);
+    let hidden = one["hidden"].as_array().unwrap();
+    assert_eq!(
+        hidden
+            .iter()
+            .map(|h| h["hidden"].as_u64().unwrap())
+            .collect::<Vec<_>>(),
+        [5, 15]
+    );
+    let mut drawn = 0;
+    for h in hidden {
+        let legs = h["legs"].as_array().unwrap();
+        assert_eq!(legs.len(), 3);
+        let names: Vec<&str> = legs.iter().map(|l| l["leg"].as_str().unwrap()).collect();
+        assert_eq!(names, ["A", "B", "A again"]);
+        for l in legs {
+            let r = rate(l);
+            let cut = l["cut_off"].as_u64().unwrap();
+            assert_eq!((r * 6.0).round() as u64 + cut, 6, "reached or cut off: {l}");
+            if r > 0.0 {
+                drawn += 1;
+                let (mean, std) = (
+                    l["mean_calls"].as_f64().unwrap(),
+                    l["std_calls"].as_f64().unwrap(),
+                );
+                assert!(mean >= 1.0 && std >= 0.0, "{l}");
+            } else {
+                assert!(l["mean_calls"].is_null(), "no reached leg, no mean: {l}");
+            }
+        }
+    }
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches(r#"<rect class="bar""#).count(), drawn);
+    assert!(svg.contains("A again") && svg.contains("15 hidden units"));
+}
+
+#[test]
+fn gdmi_returns_to_a_faster_than_it_first_reached_it() {
+    let v = json(&gdmi(&[
+        "experiment",
+        "aba",
+        "specs/arm3.yaml",
+        "--hidden",
+        "30",
+        "--trials",
+        "30",
+        "--method",
+        "gdmi",
+        "--format",
+        "json",
+    ]));
+    let legs = v["hidden"][0]["legs"].as_array().unwrap();
+    assert!(legs.iter().all(|l| rate(l) == 1.0), "{v}");
+    let mean = |i: usize| legs[i]["mean_calls"].as_f64().unwrap();
+    assert!(
+        mean(2) < 0.8 * mean(0),
+        "A again {} vs A {}",
+        mean(2),
+        mean(0)
+    );
+}
+
+#[test]
+fn frozen_pairs_every_goal_with_a_control_whatever_the_jobs() {
+    let run = |jobs: &str, extra: &[&str]| {
+        let mut args = vec![
+            "experiment",
+            "frozen",
+            "specs/arm3.yaml",
+            "--trials",
+            "8",
+            "--format",
+            "json",
+            "--jobs",
+            jobs,
+        ];
+        if !extra.contains(&"--joint") {
+            args.extend(["--joint", "q2"]);
+        }
+        args.extend(extra);
+        json(&gdmi(&args))
+    };
+    let v = run("1", &[]);
+    assert_eq!(v, run("2", &[]));
+    assert_eq!(
+        (v["joint"].as_str(), v["at_call"].as_str()),
+        (Some("q2"), Some("halfway"))
+    );
+    for k in ["control", "frozen", "affected_control", "affected_frozen"] {
+        rate(&v[k]);
+    }
+    assert!(v["affected"].as_u64().unwrap() <= 8);
+    // A jam after the runs have ended changes nothing: the same goals, the same runs.
+    let late = run("2", &["--at-call", "100000"]);
+    assert_eq!(late["affected"], 0);
+    assert_eq!(late["control"], late["frozen"]);
+    assert_eq!(late["control"], v["control"]);
+    // The third joint by position is q3.
+    assert_eq!(run("1", &["--joint", "3"])["joint"], "q3");
+}
+
+#[test]
+fn frozen_refuses_a_joint_the_arm_does_not_have() {
+    for (joint, says) in [
+        ("4", "joints 1 to 3"),
+        ("0", "joints 1 to 3"),
+        ("elbow", "q1, q2, q3"),
+    ] {
+        let out = gdmi(&[
+            "experiment",
+            "frozen",
+            "specs/arm3.yaml",
+            "--joint",
+            joint,
+            "--trials",
+            "2",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "--joint {joint}");
+        assert!(stderr(&out).contains(says), "{}", stderr(&out));
+    }
+}
+
+#[test]
+fn frozen_refuses_a_plant_that_is_not_an_arm() {
+    gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");
+    let out = gdmi(&[
+        "experiment",
+        "frozen",
+        "specs/three_tank_levels.yaml",
+        "--joint",
+        "1",
+        "--trials",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("freezes a joint of an arm"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn hidden_sweeps_widths_at_a_fixed_and_a_scaled_rate() {
+    let v = json(&gdmi(&[
+        "experiment",
+        "hidden",
+        "specs/arm3.yaml",
+        "--hidden",
+        "10,60",
+        "--trials",
+        "4",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["learning_rate"], 0.2);
+    assert_eq!(v["reference_hidden"], 30);
+    let cells = v["cells"].as_array().unwrap();
+    let shape: Vec<(u64, &str, f64)> = cells
+        .iter()
+        .map(|c| {
+            rate(c);
+            (
+                c["hidden"].as_u64().unwrap(),
+                c["rate"].as_str().unwrap(),
+                c["learning_rate"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    assert_eq!(shape.len(), 4);
+    assert_eq!((shape[0].0, shape[0].1), (10, "fixed"));
+    assert!(close(shape[1].2, 0.2) && shape[1].0 == 60);
+    assert_eq!((shape[2].0, shape[2].1), (10, "scaled"));
+    assert!(
+        close(shape[2].2, 0.6) && close(shape[3].2, 0.1),
+        "{shape:?}"
+    );
+}
+
+#[test]
+fn experiments_refuse_methods_that_do_not_learn_and_unwritable_plots() {
+    let out = gdmi(&[
+        "experiment",
+        "aba",
+        "specs/arm3.yaml",
+        "--method",
+        "dls",
+        "--trials",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("gdmi-paper or gdmi"),
+        "{}",
+        stderr(&out)
+    );
+    let out = gdmi(&[
+        "experiment",
+        "hidden",
+        "specs/arm2.yaml",
+        "--hidden",
+        "5",
+        "--trials",
+        "2",
+        "--plot",
+        "/no/such/dir/h.svg",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
+    let out = gdmi(&["experiment", "aba", "specs/no-such.yaml"]);
+    assert_eq!(out.status.code(), Some(2));
+}
