@@ -333,7 +333,7 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
         let bar = |s: &LegSummary| Bar {
             mean: s.mean_calls,
             std: s.std_calls,
-            note: Some(format!("{:.0} % reached", 100.0 * s.success_rate)),
+            note: Some(format!("{:.1} % reached", 100.0 * s.success_rate)),
         };
         grouped_bars(
             &format!(
@@ -486,7 +486,7 @@ fn run_hidden(args: HiddenArgs) -> anyhow::Result<ExitCode> {
                         Bar {
                             mean: s.mean_calls,
                             std: s.std_calls,
-                            note: Some(format!("{:.0} %", 100.0 * s.success_rate)),
+                            note: Some(format!("{:.1} %", 100.0 * s.success_rate)),
                         }
                     })
                     .collect()

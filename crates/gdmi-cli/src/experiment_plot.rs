@@ -16,7 +16,7 @@ pub struct Bar {
 
 /// Bars in groups: `bars[g][s]` is series `s` of group `g`. Every bar is a
 /// `<rect class="bar">` and every whisker a `<line class="std">`; a bar whose mean is not
-/// a number is left out and marked `n/a`.
+/// a number is left out, its note (or `n/a`) in its place.
 pub fn grouped_bars(
     title: &str,
     y_label: &str,
@@ -80,8 +80,9 @@ pub fn grouped_bars(
             if !bar.mean.is_finite() {
                 let _ = writeln!(
                     svg,
-                    r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle" font-size="10">n/a</text>"#,
-                    top + ph - 4.0
+                    r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle" font-size="10">{}</text>"#,
+                    top + ph - 4.0,
+                    xml(bar.note.as_deref().unwrap_or("n/a"))
                 );
                 continue;
             }
