@@ -98,11 +98,12 @@ fn goal_json(spec: &Spec, goal: &[f64]) -> Value {
 /// One text row of a leg summary (the header is [`SUMMARY_HEADER`]).
 fn summary_row(s: &LegSummary) -> String {
     format!(
-        "{:>6.1} % {:>8.1} {:>8.1} {:>7.0}   {:>3} ({}/{}/{}) {:>6} {:>7}   {}",
+        "{:>6.1} % {:>8.1} {:>8.1} {:>7.0} {:>9.3}   {:>3} ({}/{}/{}) {:>6} {:>7}   {}",
         100.0 * s.success_rate,
         s.mean_calls,
         s.std_calls,
         s.median_calls,
+        s.first_error.median,
         s.cut_off,
         s.limit_cycles,
         s.spirals,
@@ -118,7 +119,7 @@ fn summary_row(s: &LegSummary) -> String {
 }
 
 const SUMMARY_HEADER: &str =
-    " reached     mean      std  median   cut off (cycle/spiral/failed) jolted stalled   spiral calls median/max";
+    " reached     mean      std  median 1st error   cut off (cycle/spiral/failed) jolted stalled   spiral calls median/max";
 
 fn cut_note(s: &LegSummary) -> Option<String> {
     (s.cut_off > 0).then(|| format!("{} cut off", s.cut_off))

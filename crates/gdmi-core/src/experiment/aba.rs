@@ -100,6 +100,7 @@ pub fn aba(
                 jolts: 0,
                 perturbations: 0,
                 longest_stall: 0,
+                first_error: f64::NAN,
                 cut_off: Some(super::CutOff::PlantFailed),
             };
             3

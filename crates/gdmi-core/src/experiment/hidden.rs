@@ -86,6 +86,7 @@ pub fn hidden_sweep(
         jolts: 0,
         perturbations: 0,
         longest_stall: 0,
+        first_error: f64::NAN,
         cut_off: Some(super::CutOff::PlantFailed),
     };
     let records = par_jobs(

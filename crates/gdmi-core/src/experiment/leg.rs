@@ -24,6 +24,7 @@ pub enum CutOff {
 /// stretch of calls without a better one.
 #[derive(Debug, Clone)]
 pub struct Watch {
+    first: f64,
     best: f64,
     last_best_call: usize,
     longest_stall: usize,
@@ -33,6 +34,7 @@ pub struct Watch {
 impl Default for Watch {
     fn default() -> Self {
         Watch {
+            first: f64::NAN,
             best: f64::INFINITY,
             last_best_call: 0,
             longest_stall: 0,
@@ -44,6 +46,9 @@ impl Default for Watch {
 impl Observer for Watch {
     fn on_call(&mut self, r: &CallRecord<'_>) {
         self.calls = r.call;
+        if r.call == 1 {
+            self.first = r.error;
+        }
         if r.error < self.best {
             self.best = r.error;
             self.last_best_call = r.call;
@@ -62,6 +67,9 @@ pub struct LegRecord {
     pub perturbations: usize,
     /// The longest stretch of calls without a better error.
     pub longest_stall: usize,
+    /// How far the leg's first call landed from its goal (NaN when it failed): on a
+    /// return to A, what the learner forgot on the way.
+    pub first_error: f64,
     pub cut_off: Option<CutOff>,
 }
 
@@ -85,6 +93,7 @@ impl LegRecord {
             jolts: result.jolts,
             perturbations: result.perturbations,
             longest_stall: watch.longest_stall,
+            first_error: watch.first,
             cut_off,
         }
     }
@@ -120,6 +129,8 @@ pub struct LegSummary {
     pub stalled: usize,
     /// Plant calls of the stalled legs that still reached their goal: the long spirals.
     pub spiral_calls: Distribution,
+    /// Distance from the goal of each leg's first call.
+    pub first_error: Distribution,
 }
 
 impl LegSummary {
@@ -152,6 +163,7 @@ impl LegSummary {
             jolts_mean: legs.iter().map(|l| l.jolts as f64).sum::<f64>() / n.max(1) as f64,
             stalled: legs.iter().filter(|l| l.stalled(stall_window)).count(),
             spiral_calls: Distribution::of(calls(&|l| l.reached && l.stalled(stall_window))),
+            first_error: Distribution::of(legs.iter().map(|l| l.first_error)),
         }
     }
 }

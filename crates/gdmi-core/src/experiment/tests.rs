@@ -264,6 +264,7 @@ fn a_cut_off_leg_is_a_limit_cycle_when_it_stopped_improving() {
     let s = record(&spiral);
     assert_eq!(s.cut_off, Some(CutOff::Spiral));
     assert_eq!(s.longest_stall, 0);
+    assert_eq!(s.first_error, 1.0);
     // Round and round between two errors after an early best: a limit cycle.
     let cycle: Vec<f64> = [0.1]
         .into_iter()
