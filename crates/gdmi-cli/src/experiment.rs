@@ -336,21 +336,25 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
             std: s.std_calls,
             note: Some(format!("{:.1} % reached", 100.0 * s.success_rate)),
         };
+        // The trials the jam struck, apart, when it missed some.
+        let mut groups = vec![format!("every trial ({})", settings.trials)];
+        let mut bars = vec![vec![bar(&report.control), bar(&report.frozen)]];
+        if report.affected < settings.trials {
+            groups.push(format!("jam struck ({} trials)", report.affected));
+            bars.push(vec![
+                bar(&report.affected_control),
+                bar(&report.affected_frozen),
+            ]);
+        }
         grouped_bars(
             &format!(
                 "{}: joint {name} jams {at_text} — {} ({} goals)",
                 spec.name, c.method, settings.trials
             ),
             "plant calls to reach the goal (mean ± std)",
-            &[
-                "every trial".to_string(),
-                format!("jam struck ({} trials)", report.affected),
-            ],
+            &groups,
             &["control (no fault)".to_string(), format!("{name} jammed")],
-            &[
-                vec![bar(&report.control), bar(&report.frozen)],
-                vec![bar(&report.affected_control), bar(&report.affected_frozen)],
-            ],
+            &bars,
             &format!(
                 "Goals reachable with the joint jammed; reached runs only, cap {} calls. Seed {}.",
                 settings.max_calls, settings.seed
