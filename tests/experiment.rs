@@ -154,12 +154,38 @@ fn frozen_pairs_every_goal_with_a_control_whatever_the_jobs() {
     for k in ["control", "frozen", "affected_control", "affected_frozen"] {
         rate(&v[k]);
     }
-    assert!(v["affected"].as_u64().unwrap() <= 8);
+    assert_eq!(v["jam_angle"], "current");
+    let (affected, unreachable) = (
+        v["affected"].as_u64().unwrap(),
+        v["unreachable"].as_u64().unwrap(),
+    );
+    assert!(affected + unreachable <= 8);
+    assert_eq!(v["frozen"]["trials"].as_u64().unwrap(), 8 - unreachable);
+    // Jammed at the angle of a configuration that reaches the goal, every goal counts.
+    let reaching = run("1", &["--jam-angle", "reaching"]);
+    assert_eq!(reaching["unreachable"], 0);
+    assert_eq!(reaching["frozen"]["trials"], 8);
     // A jam after the runs have ended changes nothing: the same goals, the same runs.
     let late = run("2", &["--at-call", "100000"]);
     assert_eq!(late["affected"], 0);
     assert_eq!(late["control"], late["frozen"]);
-    assert_eq!(late["control"], v["control"]);
+    assert_eq!(late["control"], reaching["control"]);
+    // The figure: control and jammed bars, and the struck trials apart when the jam
+    // missed some (here it strikes after call 60, past the end of some runs).
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("frozen.svg");
+    let some = run("2", &["--at-call", "60", "--plot", plot.to_str().unwrap()]);
+    let struck = some["affected"].as_u64().unwrap();
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let counted = 8 - some["unreachable"].as_u64().unwrap();
+    let groups = if struck < counted { 2 } else { 1 };
+    let drawn = |k: &str| u64::from(some[k]["success_rate"].as_f64().unwrap() > 0.0);
+    let mut want = drawn("control") + drawn("frozen");
+    if groups == 2 {
+        want += drawn("affected_control") + drawn("affected_frozen");
+    }
+    assert_eq!(svg.matches(r#"<rect class="bar""#).count() as u64, want);
+    assert!(svg.contains("q2 jammed") && svg.trim_end().ends_with("</svg>"));
     // The third joint by position is q3.
     assert_eq!(run("1", &["--joint", "3"])["joint"], "q3");
 }

@@ -299,6 +299,17 @@ pub struct FrozenArgs {
     /// through each trial's control run.
     #[arg(long)]
     pub at_call: Option<usize>,
+    /// Where the joint jams: `current`, at the angle it has then (goals that leaves out
+    /// of reach are counted apart), or `reaching`, at the angle of the configuration the
+    /// goal was drawn from (every goal stays reachable).
+    #[arg(long, value_enum, default_value_t = JamAngleArg::Current)]
+    pub jam_angle: JamAngleArg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum JamAngleArg {
+    Current,
+    Reaching,
 }
 
 #[derive(Debug, Args)]

@@ -1,12 +1,14 @@
 //! `gdmi experiment aba|frozen|hidden`: the seed's experiments, one command each.
 
-use crate::cli::{AbaArgs, ExperimentArgs, ExperimentCommand, Format, FrozenArgs, HiddenArgs};
+use crate::cli::{
+    AbaArgs, ExperimentArgs, ExperimentCommand, Format, FrozenArgs, HiddenArgs, JamAngleArg,
+};
 use crate::experiment_plot::{grouped_bars, Bar};
 use crate::output::{emit, write_atomic};
 use anyhow::{bail, Context};
 use gdmi_core::experiment::{
-    aba, frozen, hidden_sweep, AbaGoals, ExperimentSettings, FreezeAt, LegSummary, RateRule,
-    SweepCell, LEG_NAMES,
+    aba, frozen, hidden_sweep, AbaGoals, ExperimentSettings, Fault, FreezeAt, JamAngle, LegSummary,
+    RateRule, SweepCell, LEG_NAMES,
 };
 use gdmi_core::{rng, Method};
 use gdmi_spec::{PlantBinding, Spec};
@@ -317,10 +319,46 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let at = args.at_call.map_or(FreezeAt::Halfway, FreezeAt::Call);
+    let names: Vec<&str> = spec
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.component.name.as_str())
+        .collect();
+    let tolerance = spec
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.tolerance)
+        .fold(f64::INFINITY, f64::min);
+    let reach = |goal: &[f64], angle: f64| {
+        arm.reaches_with_jammed(k, angle, [goal[0], goal[1]], tolerance)
+            .unwrap_or(true)
+    };
+    let angle = match args.jam_angle {
+        JamAngleArg::Reaching => JamAngle::Reaching,
+        JamAngleArg::Current => {
+            if names != ["x", "y"] || arm.reaches_with_jammed(k, 0.0, [0.0, 0.0], 0.0).is_none() {
+                bail!(
+                    "{}: with --jam-angle current the experiment must tell which goals a jam \
+                     leaves reachable, which it can for goals x, y of an arm whose joints all \
+                     turn the full circle; use --jam-angle reaching",
+                    spec.path.display()
+                );
+            }
+            JamAngle::WhereItIs
+        }
+    };
+    let fault = Fault {
+        component: k,
+        at,
+        angle,
+        reachable: Some(&reach),
+    };
     let bar = crate::progress::bar(settings.trials, "trials");
     let report = pool
         .install(|| {
-            frozen(&spec.problem, method.as_ref(), k, at, &settings, &|| {
+            frozen(&spec.problem, method.as_ref(), &fault, &settings, &|| {
                 bar.inc(1)
             })
         })
@@ -329,7 +367,11 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
     let at_text = match at {
         FreezeAt::Call(c) => format!("after call {c}"),
         FreezeAt::Halfway => "halfway through each control run".to_string(),
+    } + match angle {
+        JamAngle::WhereItIs => " where it is",
+        JamAngle::Reaching => " at a reaching angle",
     };
+    let counted = settings.trials - report.unreachable;
     write_plot(c, || {
         let bar = |s: &LegSummary| Bar {
             mean: s.mean_calls,
@@ -337,9 +379,9 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
             note: Some(format!("{:.1} % reached", 100.0 * s.success_rate)),
         };
         // The trials the jam struck, apart, when it missed some.
-        let mut groups = vec![format!("every trial ({})", settings.trials)];
+        let mut groups = vec![format!("goals still reachable ({counted})")];
         let mut bars = vec![vec![bar(&report.control), bar(&report.frozen)]];
-        if report.affected < settings.trials {
+        if report.affected < counted {
             groups.push(format!("jam struck ({} trials)", report.affected));
             bars.push(vec![
                 bar(&report.affected_control),
@@ -356,8 +398,8 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
             &["control (no fault)".to_string(), format!("{name} jammed")],
             &bars,
             &format!(
-                "Goals reachable with the joint jammed; reached runs only, cap {} calls. Seed {}.",
-                settings.max_calls, settings.seed
+                "{} of {} goals left out of reach by the jam; reached runs only, cap {} calls. Seed {}.",
+                report.unreachable, settings.trials, settings.max_calls, settings.seed
             ),
         )
     })?;
@@ -372,6 +414,8 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
             "stall_window": settings.stall_window,
             "joint": name,
             "at_call": match at { FreezeAt::Call(c) => json!(c), FreezeAt::Halfway => json!("halfway") },
+            "jam_angle": match angle { JamAngle::WhereItIs => "current", JamAngle::Reaching => "reaching" },
+            "unreachable": report.unreachable,
             "control": report.control,
             "frozen": report.frozen,
             "affected": report.affected,
@@ -384,8 +428,12 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
         }))?,
         Format::Text => {
             let mut out = format!(
-                "{} — joint {name} jams {at_text}, method {}, {} goals reachable with it jammed, seed {}, cap {} calls\n",
+                "{} — joint {name} jams {at_text}, method {}, {} goals, seed {}, cap {} calls\n",
                 spec.name, c.method, settings.trials, settings.seed, settings.max_calls
+            );
+            out += &format!(
+                "{} of them out of reach once the joint jammed, left out below\n",
+                report.unreachable
             );
             out += &format!("runs              {SUMMARY_HEADER}\n");
             for (label, s) in [
@@ -397,8 +445,8 @@ fn run_frozen(args: FrozenArgs) -> anyhow::Result<ExitCode> {
                 out += &format!("{label:<17} {}\n", summary_row(s));
             }
             out += &format!(
-                "the jam struck before the goal on {} of {} trials; extra calls it cost where both reached: {:.1} ± {:.1}\n",
-                report.affected, settings.trials, report.extra_calls_mean, report.extra_calls_std
+                "the jam struck before the goal on {} of {counted} trials; extra calls it cost where both reached: {:.1} ± {:.1}\n",
+                report.affected, report.extra_calls_mean, report.extra_calls_std
             );
             emit(&out)?;
         }

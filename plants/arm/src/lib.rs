@@ -7,6 +7,8 @@
 
 use gdmi_core::{Plant, PlantError, PlantFactory};
 
+mod reach;
+
 /// What the arm reports as its outcome, component by component.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ArmOutput {

@@ -2,29 +2,44 @@
 
 use crate::plant::{Plant, PlantError};
 
-/// `inner` with action component `component` jammed at `value` after `after_calls`
-/// calls: from call `after_calls + 1` on the plant sees `value` there, whatever is
-/// commanded (a frozen joint of an arm, a stuck valve). The learner is not told.
+/// `inner` with action component `component` jammed after `after_calls` calls: from
+/// call `after_calls + 1` on the plant sees the jam's value there, whatever is commanded
+/// (a frozen joint of an arm, a stuck valve). The value is given, or (`None`) the one the
+/// component had in call `after_calls` — where it was when it jammed (in the first call,
+/// for a jam from the start). The learner is not told.
 pub struct Jammed<'a> {
     inner: &'a mut dyn Plant,
     component: usize,
-    value: f64,
+    given: Option<f64>,
+    value: Option<f64>,
     after_calls: usize,
     calls: usize,
     action: Vec<f64>,
 }
 
 impl<'a> Jammed<'a> {
-    pub fn new(inner: &'a mut dyn Plant, component: usize, value: f64, after_calls: usize) -> Self {
+    pub fn new(
+        inner: &'a mut dyn Plant,
+        component: usize,
+        value: Option<f64>,
+        after_calls: usize,
+    ) -> Self {
         let action = vec![0.0; inner.action_dim()];
         Jammed {
             inner,
             component,
+            given: value,
             value,
             after_calls,
             calls: 0,
             action,
         }
+    }
+
+    /// The value the component is (or will be) held at; `None` while a jam "where it is"
+    /// has not yet happened.
+    pub fn value(&self) -> Option<f64> {
+        self.value
     }
 }
 
@@ -39,12 +54,19 @@ impl Plant for Jammed<'_> {
 
     fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
         self.calls += 1;
-        if self.calls <= self.after_calls || self.component >= action.len() {
+        let Some(&commanded) = action.get(self.component) else {
+            return self.inner.execute(action, outcome);
+        };
+        if self.calls <= self.after_calls {
+            if self.calls == self.after_calls && self.value.is_none() {
+                self.value = Some(commanded);
+            }
             return self.inner.execute(action, outcome);
         }
+        let value = *self.value.get_or_insert(commanded);
         self.action.clear();
         self.action.extend_from_slice(action);
-        self.action[self.component] = self.value;
+        self.action[self.component] = value;
         self.inner.execute(&self.action, outcome)
     }
 
@@ -58,6 +80,7 @@ impl Plant for Jammed<'_> {
 
     fn reset(&mut self) {
         self.calls = 0;
+        self.value = self.given;
         self.inner.reset();
     }
 }

@@ -2,11 +2,13 @@
 //! stuck, does the learner treat the changed plant as a new problem and solve it?
 //!
 //! Trial `i` draws a random action a* (uniform over the action box) and takes its outcome
-//! as the goal G, and a*'s component K as the angle the joint jams at: G is reachable
-//! with the joint stuck by construction (a* reaches it). Two runs then start from the
-//! same learner and the same random stream: a control on the intact plant, and a run on
-//! which component K jams after C calls. Until the jam both runs are identical, call for
-//! call, so their difference is the fault's alone.
+//! as the goal G. Two runs then start from the same learner and the same random stream: a
+//! control on the intact plant, and a run on which component K jams after C calls. Until
+//! the jam both runs are identical, call for call, so their difference is the fault's
+//! alone. The joint jams either at a*'s angle ([`JamAngle::Reaching`]: G is reachable
+//! with the joint stuck by construction) or where it is at the jam
+//! ([`JamAngle::WhereItIs`]: trials whose goal that angle puts out of reach, by the
+//! caller's test, are counted apart and left out of the summaries).
 
 use super::fault::Jammed;
 use super::leg::{LegRecord, LegSummary, Watch};
@@ -32,13 +34,42 @@ pub enum FreezeAt {
     Halfway,
 }
 
+/// At which angle the joint jams.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JamAngle {
+    /// At the angle of the configuration a* the goal was drawn from: the goal stays
+    /// reachable, but the jam also puts the joint where one solution has it.
+    Reaching,
+    /// Where the joint is when it jams (the angle of call C): a fault that knows nothing
+    /// of the goal.
+    WhereItIs,
+}
+
+/// Whether `goal` is reachable with the jammed component held at `value`.
+pub type Reachable<'a> = &'a (dyn Fn(&[f64], f64) -> bool + Sync);
+
+/// The fault to inject.
+#[derive(Clone, Copy)]
+pub struct Fault<'a> {
+    pub component: usize,
+    pub at: FreezeAt,
+    pub angle: JamAngle,
+    /// For [`JamAngle::WhereItIs`]: the test of which goals the jam leaves reachable
+    /// (`None`: every one counts).
+    pub reachable: Option<Reachable<'a>>,
+}
+
 /// One trial.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FrozenTrial {
     pub goal: Vec<f64>,
-    /// The value the component jams at (a*'s), and after how many calls.
+    /// The value the component jammed at (NaN when it was to jam where it was and the run
+    /// ended first), and after how many calls.
     pub jam_value: f64,
     pub jam_after: usize,
+    /// Whether the goal was reachable with the component at `jam_value`.
+    pub reachable: bool,
     pub control: LegRecord,
     pub frozen: LegRecord,
 }
@@ -55,11 +86,14 @@ pub struct FrozenReport {
     pub trials: usize,
     pub component: usize,
     pub at: FreezeAt,
-    /// Every trial: the control, and the run with the jam.
+    pub angle: JamAngle,
+    /// Trials whose goal the jam put out of reach: left out of everything below.
+    pub unreachable: usize,
+    /// The control, and the run with the jam, over the trials whose goal stayed reachable.
     pub control: LegSummary,
     pub frozen: LegSummary,
-    /// Trials on which the jam struck before the goal was reached, and both runs over
-    /// just those.
+    /// Of those, the trials on which the jam struck before the goal was reached, and both
+    /// runs over just them.
     pub affected: usize,
     pub affected_control: LegSummary,
     pub affected_frozen: LegSummary,
@@ -71,13 +105,12 @@ pub struct FrozenReport {
     pub runs: Vec<FrozenTrial>,
 }
 
-/// Runs the experiment on action component `component`. Fails only when the plant fails
-/// while the goals are drawn.
+/// Runs the experiment. Fails only when the plant fails while the goals are drawn, or
+/// cannot be built.
 pub fn frozen(
     problem: &Problem,
     method: &dyn Method,
-    component: usize,
-    at: FreezeAt,
+    fault: &Fault<'_>,
     settings: &ExperimentSettings,
     done: &(dyn Fn() + Sync),
 ) -> Result<FrozenReport, PlantError> {
@@ -87,45 +120,60 @@ pub fn frozen(
         &mut stream(settings.seed, u64::MAX),
     )?;
     let window = settings.stall_window;
-    let run_one = |trial: usize, plant: &mut dyn Plant, jam: Option<(f64, usize)>| {
+    let k = fault.component;
+    // One run of trial `trial`; with a jam (value, after), also the value it jammed at.
+    let run_one = |trial: usize, plant: &mut dyn Plant, jam: Option<(Option<f64>, usize)>| {
         let goal = &draws[trial].1;
         let mut rng = stream(settings.seed, trial as u64);
         let mut net = fresh_net(problem, &mut rng);
         let mut projector = problem.projector.clone();
         let mut watch = Watch::default();
         plant.reset();
-        let mut jammed;
-        let plant: &mut dyn Plant = match jam {
+        let mut solve = |plant: &mut dyn Plant| {
+            let mut ctx = SolveContext {
+                problem,
+                plant,
+                net: net.as_mut(),
+                projector: &mut projector,
+                rng: &mut rng,
+                observer: &mut watch,
+                max_calls: settings.max_calls,
+            };
+            method.solve(&mut ctx, goal)
+        };
+        let (result, value) = match jam {
             Some((value, after)) => {
-                jammed = Jammed::new(plant, component, value, after);
-                &mut jammed
+                let mut jammed = Jammed::new(plant, k, value, after);
+                let result = solve(&mut jammed);
+                (result, jammed.value().unwrap_or(f64::NAN))
             }
-            None => plant,
+            None => (solve(plant), f64::NAN),
         };
-        let mut ctx = SolveContext {
-            problem,
-            plant,
-            net: net.as_mut(),
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut watch,
-            max_calls: settings.max_calls,
-        };
-        let result = method.solve(&mut ctx, goal);
-        LegRecord::of(&result, &watch, window)
+        (LegRecord::of(&result, &watch, window), value)
     };
     let run = |trial: usize, plant: &mut dyn Plant| -> Option<FrozenTrial> {
         let (action, goal) = &draws[trial];
-        let control = run_one(trial, plant, None);
-        let jam_after = match at {
+        let (control, _) = run_one(trial, plant, None);
+        let jam_after = match fault.at {
             FreezeAt::Call(c) => c,
             FreezeAt::Halfway => control.plant_calls / 2,
         };
-        let frozen = run_one(trial, plant, Some((action[component], jam_after)));
+        let given = match fault.angle {
+            JamAngle::Reaching => Some(action[k]),
+            JamAngle::WhereItIs => None,
+        };
+        let (frozen, jam_value) = run_one(trial, plant, Some((given, jam_after)));
+        // A jam that struck after the run had ended leaves every goal as it was.
+        let struck = control.plant_calls > jam_after && jam_value.is_finite();
+        let reachable = match (fault.angle, fault.reachable) {
+            (JamAngle::WhereItIs, Some(test)) if struck => test(goal, jam_value),
+            _ => true,
+        };
         Some(FrozenTrial {
             goal: goal.clone(),
-            jam_value: action[component],
+            jam_value,
             jam_after,
+            reachable,
             control,
             frozen,
         })
@@ -137,23 +185,27 @@ pub fn frozen(
             .collect::<Option<_>>()
             .ok_or_else(|| PlantError::Failed("could not build the plant".into()))?;
 
+    let counted = |t: &&FrozenTrial| t.reachable;
     let summary = |pick: &dyn Fn(&FrozenTrial) -> Option<&LegRecord>| {
-        let legs: Vec<&LegRecord> = runs.iter().filter_map(pick).collect();
+        let legs: Vec<&LegRecord> = runs.iter().filter(counted).filter_map(pick).collect();
         LegSummary::of(&legs, window)
     };
     let extra: Vec<f64> = runs
         .iter()
+        .filter(counted)
         .filter(|t| t.affected() && t.control.reached && t.frozen.reached)
         .map(|t| t.frozen.plant_calls as f64 - t.control.plant_calls as f64)
         .collect();
     let (extra_calls_mean, extra_calls_std) = mean_std(&extra);
     Ok(FrozenReport {
         trials: settings.trials,
-        component,
-        at,
+        component: k,
+        at: fault.at,
+        angle: fault.angle,
+        unreachable: runs.iter().filter(|t| !t.reachable).count(),
         control: summary(&|t| Some(&t.control)),
         frozen: summary(&|t| Some(&t.frozen)),
-        affected: runs.iter().filter(|t| t.affected()).count(),
+        affected: runs.iter().filter(counted).filter(|t| t.affected()).count(),
         affected_control: summary(&|t| t.affected().then_some(&t.control)),
         affected_frozen: summary(&|t| t.affected().then_some(&t.frozen)),
         extra_calls_mean,

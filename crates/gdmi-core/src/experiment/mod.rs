@@ -15,7 +15,7 @@ mod leg;
 
 pub use aba::{aba, AbaGoals, AbaHidden, AbaLeg, AbaReport, LEG_NAMES};
 pub use fault::Jammed;
-pub use frozen::{frozen, FreezeAt, FrozenReport, FrozenTrial};
+pub use frozen::{frozen, Fault, FreezeAt, FrozenReport, FrozenTrial, JamAngle, Reachable};
 pub use hidden::{hidden_sweep, RateRule, SweepCell, SweepReport, SweepRow};
 pub use leg::{CutOff, LegRecord, LegSummary, Watch};
 

@@ -145,7 +145,7 @@ fn gdmi_carrying_its_weights_returns_to_a_cheaper_than_it_first_reached_it() {
 #[test]
 fn a_jammed_component_is_held_from_the_call_after_the_jam() {
     let mut inner = TwoLink;
-    let mut jam = Jammed::new(&mut inner, 1, 0.5, 2);
+    let mut jam = Jammed::new(&mut inner, 1, Some(0.5), 2);
     let mut o = [0.0; 2];
     let mut at = |jam: &mut Jammed, q2: f64| {
         jam.execute(&[0.3, q2], &mut o).unwrap();
@@ -159,17 +159,35 @@ fn a_jammed_component_is_held_from_the_call_after_the_jam() {
     assert_eq!(held, reference, "call 3 sees the jammed value");
     jam.reset();
     assert_eq!(at(&mut jam, -1.0), free, "reset undoes the jam");
+    // Jammed where it is: at the angle of the last free call.
+    let mut inner = TwoLink;
+    let mut jam = Jammed::new(&mut inner, 1, None, 2);
+    at(&mut jam, -1.0);
+    assert_eq!(jam.value(), None);
+    at(&mut jam, 0.5);
+    assert_eq!(jam.value(), Some(0.5));
+    assert_eq!(at(&mut jam, -1.0), reference);
+    jam.reset();
+    assert_eq!(jam.value(), None, "reset forgets where it jammed");
 }
 
 #[test]
 fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals() {
     let p = problem();
     let s = settings(30);
+    let fault = |at, angle| Fault {
+        component: 1,
+        at,
+        angle,
+        reachable: None,
+    };
+    let halfway = fault(FreezeAt::Halfway, JamAngle::Reaching);
+    let m = GdmiPaper::default();
     let r = pool(2)
-        .install(|| frozen(&p, &GdmiPaper::default(), 1, FreezeAt::Halfway, &s, &|| {}))
+        .install(|| frozen(&p, &m, &halfway, &s, &|| {}))
         .unwrap();
     let again = pool(1)
-        .install(|| frozen(&p, &GdmiPaper::default(), 1, FreezeAt::Halfway, &s, &|| {}))
+        .install(|| frozen(&p, &m, &halfway, &s, &|| {}))
         .unwrap();
     assert_eq!(r, again);
     assert_eq!(r.runs.len(), 30);
@@ -184,9 +202,8 @@ fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals()
     // Jammed too late to matter: the runs are the control's.
     let late = frozen(
         &p,
-        &GdmiPaper::default(),
-        1,
-        FreezeAt::Call(10_000),
+        &m,
+        &fault(FreezeAt::Call(10_000), JamAngle::Reaching),
         &s,
         &|| {},
     )
@@ -194,6 +211,25 @@ fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals()
     assert_eq!(late.affected, 0);
     assert_eq!(late.control, late.frozen);
     assert_eq!(late.control, r.control, "the same goals and learners");
+    // Jammed where it is: the value is that of the last free call, and goals the test
+    // calls unreachable are left out.
+    let here = fault(FreezeAt::Call(3), JamAngle::WhereItIs);
+    let w = frozen(&p, &m, &here, &s, &|| {}).unwrap();
+    assert_eq!(w.unreachable, 0);
+    for t in w.runs.iter().filter(|t| t.affected()) {
+        assert!(t.jam_value.abs() <= 3.0, "{}", t.jam_value);
+    }
+    let none: Reachable = &|_, _| false;
+    let out = Fault {
+        reachable: Some(none),
+        ..here
+    };
+    let w = frozen(&p, &m, &out, &s, &|| {}).unwrap();
+    assert_eq!(
+        w.unreachable,
+        w.runs.iter().filter(|t| t.affected()).count()
+    );
+    assert_eq!(w.frozen.trials, 30 - w.unreachable);
 }
 
 #[test]
