@@ -9,7 +9,6 @@ mod cli;
 mod compare;
 mod evaluate;
 mod experiment;
-mod experiment_plot;
 mod fmu;
 mod output;
 mod plot;

@@ -1,0 +1,149 @@
+//! `gdmi experiment aba`: A, B, then A again, one network per trial.
+
+use super::plot::{grouped_bars, Bar};
+use super::{
+    cut_note, goal_json, goal_text, print_json, setup, summary_row, write_plot, Setup,
+    SUMMARY_HEADER,
+};
+use crate::cli::{AbaArgs, Format};
+use crate::output::emit;
+use anyhow::{bail, Context};
+use gdmi_core::experiment::{aba, AbaGoals, LEG_NAMES};
+use gdmi_core::rng;
+use serde_json::json;
+use std::process::ExitCode;
+
+pub fn run(args: AbaArgs) -> anyhow::Result<ExitCode> {
+    let c = &args.common;
+    let Setup {
+        spec,
+        method,
+        settings,
+        pool,
+    } = match setup(c)? {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    let goals = if args.random_goals {
+        let g = spec
+            .sampler
+            .sample(
+                &spec.problem,
+                2 * settings.trials,
+                &mut rng::stream(settings.seed, u64::MAX),
+            )
+            .context("the plant failed while sampling goals")?;
+        AbaGoals::PerTrial(g.chunks(2).map(|p| (p[0].clone(), p[1].clone())).collect())
+    } else {
+        if spec.goals.len() < 2 {
+            bail!(
+                "{}: A→B→A takes A and B from the spec's first two `goals:`, and it has {}; \
+                 add them or pass --random-goals",
+                spec.path.display(),
+                spec.goals.len()
+            );
+        }
+        AbaGoals::Fixed {
+            a: spec.goals[0].clone(),
+            b: spec.goals[1].clone(),
+        }
+    };
+    let bar = crate::progress::bar(args.hidden.len() * settings.trials, "trials");
+    let report = pool.install(|| {
+        aba(
+            &spec.problem,
+            method.as_ref(),
+            &args.hidden,
+            &goals,
+            &settings,
+            &|| bar.inc(1),
+        )
+    });
+    bar.finish_and_clear();
+    let goals_json = match &goals {
+        AbaGoals::Fixed { a, b } => {
+            json!({"kind": "fixed", "A": goal_json(&spec, a), "B": goal_json(&spec, b)})
+        }
+        AbaGoals::PerTrial(_) => json!({"kind": "random", "sample": format!("{:?}", spec.sampler)}),
+    };
+    write_plot(c, || {
+        let groups: Vec<String> = report
+            .hidden
+            .iter()
+            .map(|h| format!("{} hidden units", h.hidden))
+            .collect();
+        let series: Vec<String> = LEG_NAMES.iter().map(|s| s.to_string()).collect();
+        let bars: Vec<Vec<Bar>> = report
+            .hidden
+            .iter()
+            .map(|h| {
+                h.legs
+                    .iter()
+                    .map(|l| Bar {
+                        mean: l.summary.mean_calls,
+                        std: l.summary.std_calls,
+                        note: cut_note(&l.summary),
+                    })
+                    .collect()
+            })
+            .collect();
+        grouped_bars(
+            &format!(
+                "{}: A, B, then A again — {} ({} trials per width)",
+                spec.name, c.method, settings.trials
+            ),
+            "plant calls to reach the goal (mean ± std)",
+            &groups,
+            &series,
+            &bars,
+            &format!(
+                "Reached legs only; legs cut off at {} calls are counted above the bars. Seed {}.",
+                settings.max_calls, settings.seed
+            ),
+        )
+    })?;
+    match c.format {
+        Format::Json => {
+            let hidden = serde_json::to_value(&report.hidden)?;
+            print_json(&json!({
+                "method": c.method,
+                "trials": settings.trials,
+                "hidden": hidden,
+                "experiment": "aba",
+                "spec": spec.name,
+                "seed": settings.seed,
+                "max_calls": settings.max_calls,
+                "stall_window": settings.stall_window,
+                "goals": goals_json,
+            }))?;
+        }
+        Format::Text => {
+            let mut out = format!(
+                "{} — A→B→A, method {}, {} trials per width, seed {}, cap {} calls per leg\n",
+                spec.name, c.method, settings.trials, settings.seed, settings.max_calls
+            );
+            if let AbaGoals::Fixed { a, b } = &goals {
+                out += &format!(
+                    "A = ({}), B = ({})\n",
+                    goal_text(&spec, a),
+                    goal_text(&spec, b)
+                );
+            } else {
+                out += "A and B drawn anew for every trial\n";
+            }
+            out += &format!("hidden  leg      {SUMMARY_HEADER}\n");
+            for h in &report.hidden {
+                for l in &h.legs {
+                    out += &format!(
+                        "{:>6}  {:<8} {}\n",
+                        h.hidden,
+                        l.leg,
+                        summary_row(&l.summary)
+                    );
+                }
+            }
+            emit(&out)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

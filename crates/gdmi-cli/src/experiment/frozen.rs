@@ -1,0 +1,203 @@
+//! `gdmi experiment frozen`: a joint of an arm jams mid-run, beside a control run.
+
+use super::plot::{grouped_bars, Bar};
+use super::{print_json, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use crate::cli::{Format, FrozenArgs, JamAngleArg};
+use crate::output::emit;
+use anyhow::{bail, Context};
+use gdmi_core::experiment::{frozen, Fault, FreezeAt, JamAngle, LegSummary};
+use gdmi_spec::{PlantBinding, Spec};
+use serde_json::json;
+use std::process::ExitCode;
+
+/// The action component `--joint` names: by name, or by position counting from 1.
+fn joint_index(spec: &Spec, joint: &str) -> anyhow::Result<usize> {
+    let components = spec.problem.actions.components();
+    let names: Vec<&str> = components.iter().map(|c| c.name.as_str()).collect();
+    if let Some(i) = names.iter().position(|n| *n == joint) {
+        return Ok(i);
+    }
+    match joint.parse::<usize>() {
+        Ok(k) if (1..=names.len()).contains(&k) => Ok(k - 1),
+        Ok(k) => bail!(
+            "--joint {k}: the arm has joints 1 to {} ({})",
+            names.len(),
+            names.join(", ")
+        ),
+        Err(_) => bail!(
+            "--joint {joint}: no action component is called so; expected one of {} or 1 to {}",
+            names.join(", "),
+            names.len()
+        ),
+    }
+}
+
+pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
+    let c = &args.common;
+    let Setup {
+        spec,
+        method,
+        settings,
+        pool,
+    } = match setup(c)? {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    #[allow(unreachable_patterns)] // other plant kinds have no joints
+    let arm = match &spec.plant {
+        PlantBinding::Arm(arm) => arm,
+        _ => bail!(
+            "{}: `gdmi experiment frozen` freezes a joint of an arm; this spec's plant is {}",
+            spec.path.display(),
+            spec.problem.plant.describe()
+        ),
+    };
+    let k = joint_index(&spec, &args.joint)?;
+    let name = spec.problem.actions.components()[k].name.clone();
+    if arm.frozen[k].is_some() {
+        bail!(
+            "--joint {}: joint {name} is already frozen by the spec (plant.frozen)",
+            args.joint
+        );
+    }
+    if arm.runtime_freeze.is_some() {
+        bail!(
+            "{}: the spec freezes a joint itself (plant.freeze); the experiment freezes its own, remove it",
+            spec.path.display()
+        );
+    }
+    let at = args.at_call.map_or(FreezeAt::Halfway, FreezeAt::Call);
+    let names: Vec<&str> = spec
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.component.name.as_str())
+        .collect();
+    let tolerance = spec
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.tolerance)
+        .fold(f64::INFINITY, f64::min);
+    let reach = |goal: &[f64], angle: f64| {
+        arm.reaches_with_jammed(k, angle, [goal[0], goal[1]], tolerance)
+            .unwrap_or(true)
+    };
+    let angle = match args.jam_angle {
+        JamAngleArg::Reaching => JamAngle::Reaching,
+        JamAngleArg::Current => {
+            if names != ["x", "y"] || arm.reaches_with_jammed(k, 0.0, [0.0, 0.0], 0.0).is_none() {
+                bail!(
+                    "{}: with --jam-angle current the experiment must tell which goals a jam \
+                     leaves reachable, which it can for goals x, y of an arm whose joints all \
+                     turn the full circle; use --jam-angle reaching",
+                    spec.path.display()
+                );
+            }
+            JamAngle::WhereItIs
+        }
+    };
+    let fault = Fault {
+        component: k,
+        at,
+        angle,
+        reachable: Some(&reach),
+    };
+    let bar = crate::progress::bar(settings.trials, "trials");
+    let report = pool
+        .install(|| {
+            frozen(&spec.problem, method.as_ref(), &fault, &settings, &|| {
+                bar.inc(1)
+            })
+        })
+        .context("the plant failed while drawing the goals")?;
+    bar.finish_and_clear();
+    let at_text = match at {
+        FreezeAt::Call(c) => format!("after call {c}"),
+        FreezeAt::Halfway => "halfway through each control run".to_string(),
+    } + match angle {
+        JamAngle::WhereItIs => " where it is",
+        JamAngle::Reaching => " at a reaching angle",
+    };
+    let counted = settings.trials - report.unreachable;
+    write_plot(c, || {
+        let bar = |s: &LegSummary| Bar {
+            mean: s.mean_calls,
+            std: s.std_calls,
+            note: Some(format!("{:.1} % reached", 100.0 * s.success_rate)),
+        };
+        // The trials the jam struck, apart, when it missed some.
+        let mut groups = vec![format!("goals still reachable ({counted})")];
+        let mut bars = vec![vec![bar(&report.control), bar(&report.frozen)]];
+        if report.affected < counted {
+            groups.push(format!("jam struck ({} trials)", report.affected));
+            bars.push(vec![
+                bar(&report.affected_control),
+                bar(&report.affected_frozen),
+            ]);
+        }
+        grouped_bars(
+            &format!(
+                "{}: joint {name} jams {at_text} — {} ({} goals)",
+                spec.name, c.method, settings.trials
+            ),
+            "plant calls to reach the goal (mean ± std)",
+            &groups,
+            &["control (no fault)".to_string(), format!("{name} jammed")],
+            &bars,
+            &format!(
+                "{} of {} goals left out of reach by the jam; reached runs only, cap {} calls. Seed {}.",
+                report.unreachable, settings.trials, settings.max_calls, settings.seed
+            ),
+        )
+    })?;
+    match c.format {
+        Format::Json => print_json(&json!({
+            "experiment": "frozen",
+            "spec": spec.name,
+            "method": c.method,
+            "trials": settings.trials,
+            "seed": settings.seed,
+            "max_calls": settings.max_calls,
+            "stall_window": settings.stall_window,
+            "joint": name,
+            "at_call": match at { FreezeAt::Call(c) => json!(c), FreezeAt::Halfway => json!("halfway") },
+            "jam_angle": match angle { JamAngle::WhereItIs => "current", JamAngle::Reaching => "reaching" },
+            "unreachable": report.unreachable,
+            "control": report.control,
+            "frozen": report.frozen,
+            "affected": report.affected,
+            "affected_control": report.affected_control,
+            "affected_frozen": report.affected_frozen,
+            "extra_calls": {
+                "mean": crate::solve::number(report.extra_calls_mean),
+                "std": crate::solve::number(report.extra_calls_std),
+            },
+        }))?,
+        Format::Text => {
+            let mut out = format!(
+                "{} — joint {name} jams {at_text}, method {}, {} goals, seed {}, cap {} calls\n",
+                spec.name, c.method, settings.trials, settings.seed, settings.max_calls
+            );
+            out += &format!(
+                "{} of them out of reach once the joint jammed, left out below\n",
+                report.unreachable
+            );
+            out += &format!("runs              {SUMMARY_HEADER}\n");
+            for (label, s) in [
+                ("control", &report.control),
+                ("jammed", &report.frozen),
+                ("struck: control", &report.affected_control),
+                ("struck: jammed", &report.affected_frozen),
+            ] {
+                out += &format!("{label:<17} {}\n", summary_row(s));
+            }
+            out += &format!(
+                "the jam struck before the goal on {} of {counted} trials; extra calls it cost where both reached: {:.1} ± {:.1}\n",
+                report.affected, report.extra_calls_mean, report.extra_calls_std
+            );
+            emit(&out)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,155 @@
+//! `gdmi experiment hidden`: success and plant calls against hidden units.
+
+use super::plot::{grouped_bars, Bar};
+use super::{learning_method, print_json, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use crate::cli::{Format, HiddenArgs};
+use crate::output::emit;
+use anyhow::Context;
+use gdmi_core::experiment::{hidden_sweep, RateRule, SweepCell};
+use gdmi_core::rng;
+use gdmi_spec::Spec;
+use serde_json::json;
+use std::process::ExitCode;
+
+/// The method's learning rate (its override, else the spec's or the method's default),
+/// and its name with the rate replaced by `rate`.
+fn rate_variants(spec: &Spec, name: &str) -> anyhow::Result<(f64, impl Fn(f64) -> String)> {
+    let (base, inner) = match name.split_once('[') {
+        Some((b, rest)) => (b.trim().to_string(), rest.trim_end_matches(']').to_string()),
+        None => (name.trim().to_string(), String::new()),
+    };
+    let mut rate = if base == "gdmi-paper" {
+        spec.paper.learning_rate
+    } else {
+        gdmi_core::GdmiSettings::default().learning_rate
+    };
+    let mut others = vec![];
+    for kv in inner.split(';').filter(|kv| !kv.trim().is_empty()) {
+        match kv.split_once('=') {
+            Some((k, v)) if k.trim() == "learning_rate" => {
+                rate = v.trim().parse().context("learning_rate override")?;
+            }
+            _ => others.push(kv.trim().to_string()),
+        }
+    }
+    let variant = move |r: f64| {
+        let mut kv = others.clone();
+        kv.push(format!("learning_rate={r}"));
+        format!("{base}[{}]", kv.join(";"))
+    };
+    Ok((rate, variant))
+}
+
+pub fn run(args: HiddenArgs) -> anyhow::Result<ExitCode> {
+    let c = &args.common;
+    let Setup {
+        spec,
+        settings,
+        pool,
+        ..
+    } = match setup(c)? {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    let (rate, variant) = rate_variants(&spec, &c.method)?;
+    let reference = spec.problem.learner.hidden.first().copied().unwrap_or(30);
+    let mut cells = vec![];
+    for rule in [RateRule::Fixed, RateRule::Scaled] {
+        for &h in &args.hidden {
+            let lr = match rule {
+                RateRule::Fixed => rate,
+                RateRule::Scaled => rate * reference as f64 / h as f64,
+            };
+            cells.push(SweepCell {
+                hidden: h,
+                rule,
+                learning_rate: lr,
+                method: learning_method(&spec, &variant(lr))?,
+            });
+        }
+    }
+    let goals = spec
+        .sampler
+        .sample(
+            &spec.problem,
+            settings.trials,
+            &mut rng::stream(settings.seed, u64::MAX),
+        )
+        .context("the plant failed while sampling goals")?;
+    let bar = crate::progress::bar(cells.len() * settings.trials, "trials");
+    let report =
+        pool.install(|| hidden_sweep(&spec.problem, &cells, &goals, &settings, &|| bar.inc(1)));
+    bar.finish_and_clear();
+    write_plot(c, || {
+        let groups: Vec<String> = args.hidden.iter().map(|h| format!("{h} hidden")).collect();
+        let series = vec![
+            format!("fixed rate {rate}"),
+            format!("rate × {reference}/width"),
+        ];
+        let n = args.hidden.len();
+        let bars: Vec<Vec<Bar>> = (0..n)
+            .map(|i| {
+                [i, n + i]
+                    .iter()
+                    .map(|&j| {
+                        let s = &report.cells[j].summary;
+                        Bar {
+                            mean: s.mean_calls,
+                            std: s.std_calls,
+                            note: Some(format!("{:.1} %", 100.0 * s.success_rate)),
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        grouped_bars(
+            &format!(
+                "{}: plant calls against hidden units — {} ({} goals)",
+                spec.name, c.method, settings.trials
+            ),
+            "plant calls to reach the goal (mean ± std)",
+            &groups,
+            &series,
+            &bars,
+            &format!(
+                "Reached goals only; the % above a bar is its success rate (cap {} calls). Seed {}.",
+                settings.max_calls, settings.seed
+            ),
+        )
+    })?;
+    match c.format {
+        Format::Json => print_json(&json!({
+            "experiment": "hidden",
+            "spec": spec.name,
+            "method": c.method,
+            "trials": settings.trials,
+            "seed": settings.seed,
+            "max_calls": settings.max_calls,
+            "stall_window": settings.stall_window,
+            "learning_rate": rate,
+            "reference_hidden": reference,
+            "cells": report.cells,
+        }))?,
+        Format::Text => {
+            let mut out = format!(
+                "{} — hidden units, method {}, {} random goals, seed {}, cap {} calls; scaled rate = {rate} × {reference}/width\n",
+                spec.name, c.method, settings.trials, settings.seed, settings.max_calls
+            );
+            out += &format!("hidden  rate   lr       {SUMMARY_HEADER}\n");
+            for row in &report.cells {
+                let rule = match row.rate {
+                    RateRule::Fixed => "fixed",
+                    RateRule::Scaled => "scaled",
+                };
+                out += &format!(
+                    "{:>6}  {rule:<7}{:<8.4} {}\n",
+                    row.hidden,
+                    row.learning_rate,
+                    summary_row(&row.summary)
+                );
+            }
+            emit(&out)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,128 @@
+//! `gdmi experiment aba|frozen|hidden`: the seed's experiments, one command each. This
+//! file holds what they share: the checked flags, the method, output helpers.
+
+mod aba;
+mod frozen;
+mod hidden;
+mod plot;
+
+use crate::cli::{ExperimentArgs, ExperimentCommand};
+use crate::output::{emit, write_atomic};
+use anyhow::{bail, Context};
+use gdmi_core::experiment::{ExperimentSettings, LegSummary};
+use gdmi_core::Method;
+use gdmi_spec::Spec;
+use serde_json::{json, Value};
+use std::process::ExitCode;
+
+pub fn run(command: ExperimentCommand) -> anyhow::Result<ExitCode> {
+    match command {
+        ExperimentCommand::Aba(args) => aba::run(args),
+        ExperimentCommand::Frozen(args) => frozen::run(args),
+        ExperimentCommand::Hidden(args) => hidden::run(args),
+    }
+}
+
+/// What every experiment has once its flags are checked.
+struct Setup {
+    spec: Spec,
+    method: Box<dyn Method>,
+    settings: ExperimentSettings,
+    pool: rayon::ThreadPool,
+}
+
+fn setup(c: &ExperimentArgs) -> anyhow::Result<Result<Setup, ExitCode>> {
+    let spec = match crate::load_spec(&c.spec) {
+        Ok(s) => s,
+        Err(code) => return Ok(Err(code)),
+    };
+    let method = learning_method(&spec, &c.method)?;
+    let settings = ExperimentSettings {
+        trials: c.trials,
+        seed: c.seed.unwrap_or(spec.seed),
+        max_calls: c.max_calls.unwrap_or(spec.max_calls),
+        stall_window: c.stall_window,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(c.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    Ok(Ok(Setup {
+        spec,
+        method,
+        settings,
+        pool,
+    }))
+}
+
+/// The experiments are about methods that learn as they go, from the spec's network.
+fn learning_method(spec: &Spec, name: &str) -> anyhow::Result<Box<dyn Method>> {
+    let base = name.split('[').next().unwrap_or(name).trim();
+    if !matches!(base, "gdmi" | "gdmi-paper") {
+        bail!(
+            "--method {name}: the experiments run the methods that learn as they go, \
+             gdmi-paper or gdmi (optionally with overrides)"
+        );
+    }
+    spec.method_named(name).map_err(anyhow::Error::msg)
+}
+
+fn write_plot(c: &ExperimentArgs, svg: impl FnOnce() -> String) -> anyhow::Result<()> {
+    match &c.plot {
+        Some(path) => write_atomic(path, svg().as_bytes()),
+        None => Ok(()),
+    }
+}
+
+fn print_json(v: &Value) -> anyhow::Result<()> {
+    emit(&format!("{}\n", serde_json::to_string_pretty(v)?))
+}
+
+/// A goal as `x 1.2, y 1.1`.
+fn goal_text(spec: &Spec, goal: &[f64]) -> String {
+    spec.problem
+        .goal
+        .iter()
+        .zip(goal)
+        .map(|(g, v)| format!("{} {v:.3}", g.component.name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn goal_json(spec: &Spec, goal: &[f64]) -> Value {
+    let mut m = serde_json::Map::new();
+    for (g, v) in spec.problem.goal.iter().zip(goal) {
+        m.insert(g.component.name.clone(), json!(v));
+    }
+    Value::Object(m)
+}
+
+/// One text row of a leg summary (the header is [`SUMMARY_HEADER`]).
+fn summary_row(s: &LegSummary) -> String {
+    format!(
+        "{:>6.1} % {:>8.1} {:>8.1} {:>7.0} {:>9.3}   {:>3} ({}/{}/{}) {:>6} {:>7}   {}",
+        100.0 * s.success_rate,
+        s.mean_calls,
+        s.std_calls,
+        s.median_calls,
+        s.first_error.median,
+        s.cut_off,
+        s.limit_cycles,
+        s.spirals,
+        s.plant_failures,
+        s.jolted,
+        s.stalled,
+        if s.spiral_calls.median.is_nan() {
+            "-".to_string()
+        } else {
+            format!("{:.0}/{:.0}", s.spiral_calls.median, s.spiral_calls.max)
+        }
+    )
+}
+
+const SUMMARY_HEADER: &str =
+    " reached     mean      std  median 1st error   cut off (cycle/spiral/failed) jolted stalled   spiral calls median/max";
+
+fn cut_note(s: &LegSummary) -> Option<String> {
+    (s.cut_off > 0).then(|| format!("{} cut off", s.cut_off))
+}
