@@ -64,7 +64,9 @@ pub fn run(args: AbaArgs) -> anyhow::Result<ExitCode> {
         AbaGoals::Fixed { a, b } => {
             json!({"kind": "fixed", "A": goal_json(&spec, a), "B": goal_json(&spec, b)})
         }
-        AbaGoals::PerTrial(_) => json!({"kind": "random", "sample": format!("{:?}", spec.sampler)}),
+        AbaGoals::PerTrial(_) => {
+            json!({"kind": "random", "sample": serde_json::to_value(&spec.sampler)?})
+        }
     };
     write_plot(c, || {
         let groups: Vec<String> = report
