@@ -130,7 +130,9 @@ fn result_json(spec: &Spec, r: &GoalResult) -> Value {
         "jolts": r.jolts,
         "status": status(&r.outcome),
     });
-    if let GoalOutcome::PlantFailed { message } = &r.outcome {
+    if let GoalOutcome::PlantFailed { message } | GoalOutcome::ProjectionFailed { message } =
+        &r.outcome
+    {
         v["message"] = Value::String(message.clone());
     }
     v
@@ -141,6 +143,7 @@ fn status(o: &GoalOutcome) -> &'static str {
         GoalOutcome::Reached => "reached",
         GoalOutcome::Exhausted => "exhausted",
         GoalOutcome::PlantFailed { .. } => "plant_failed",
+        GoalOutcome::ProjectionFailed { .. } => "projection_failed",
     }
 }
 
@@ -182,6 +185,9 @@ fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
             GoalOutcome::Exhausted => format!("NOT reached after {} plant calls", r.plant_calls),
             GoalOutcome::PlantFailed { message } => {
                 format!("plant failed at call {}: {message}", r.plant_calls)
+            }
+            GoalOutcome::ProjectionFailed { message } => {
+                format!("stopped after {} plant calls: {message}", r.plant_calls)
             }
         };
         println!(

@@ -296,7 +296,10 @@ impl Gdmi {
                     for _ in 0..2 {
                         let trial: Vec<f64> =
                             base_code.iter().zip(&step).map(|(c, d)| c + d).collect();
-                        let fed = project_code(problem, ctx.projector, &trial);
+                        let fed = match project_code(problem, ctx.projector, &trial) {
+                            Ok(fed) => fed,
+                            Err(e) => return finish(search, e.into()),
+                        };
                         let blocked: Vec<usize> = (0..wa)
                             .filter(|&k| {
                                 (fed[k] - trial[k]).abs() > 1e-9
@@ -406,7 +409,10 @@ impl Gdmi {
         memory: &mut Memory,
     ) -> Call {
         let problem = ctx.problem;
-        let at = project_code(problem, ctx.projector, code);
+        let at = match project_code(problem, ctx.projector, code) {
+            Ok(at) => at,
+            Err(e) => return Call::Done(e.into()),
+        };
         let action = action_of_search(problem, &at);
         let mut code = vec![0.0; problem.actions.width()];
         problem.actions.encode(&action, &mut code);
@@ -559,10 +565,10 @@ fn project_code(
     problem: &crate::Problem,
     projector: &mut crate::Projector,
     at: &[f64],
-) -> Vec<f64> {
+) -> Result<Vec<f64>, crate::projector::ProjectionError> {
     let mut action = action_of_search(problem, at);
-    projector.project(&mut action);
-    search_of(problem, &action, Some(at))
+    projector.project(&mut action)?;
+    Ok(search_of(problem, &action, Some(at)))
 }
 
 /// A uniformly random action, in search coordinates.

@@ -105,6 +105,8 @@ pub struct PaperRun<'p> {
     best_call: usize,
     best_action: Vec<f64>,
     best_outcome: Vec<f64>,
+    /// Set when the next action could not be projected: the run ends with it.
+    unprojected: Option<crate::projector::ProjectionError>,
 }
 
 impl<'p> PaperRun<'p> {
@@ -131,6 +133,7 @@ impl<'p> PaperRun<'p> {
             best_call: 0,
             best_action: vec![f64::NAN; problem.action_dim()],
             best_outcome: vec![f64::NAN; problem.goal_dim()],
+            unprojected: None,
         };
         run.propose(ctx, None);
         run
@@ -149,6 +152,9 @@ impl<'p> PaperRun<'p> {
         ctx: &mut SolveContext<'_>,
     ) -> Option<GoalOutcome> {
         let problem = self.problem;
+        if let Some(e) = self.unprojected.take() {
+            return Some(e.into());
+        }
         let error = match ctx.call(
             &mut self.calls,
             self.kind,
@@ -242,7 +248,7 @@ impl<'p> PaperRun<'p> {
             None => {
                 self.kind = CallKind::Proposed;
                 self.problem.actions.decode(&code, &mut self.action);
-                ctx.projector.project(&mut self.action);
+                self.unprojected = ctx.projector.project(&mut self.action).err();
                 self.action_code = code;
             }
         }
@@ -255,7 +261,7 @@ impl<'p> PaperRun<'p> {
             *c += size * n;
         }
         self.problem.actions.decode(&code, &mut self.action);
-        ctx.projector.project(&mut self.action);
+        self.unprojected = ctx.projector.project(&mut self.action).err();
         self.action_code = code;
     }
 }

@@ -19,6 +19,17 @@ pub enum GoalOutcome {
     Exhausted,
     /// The plant failed on the last call; the message says why.
     PlantFailed { message: String },
+    /// An action could not be put into the feasible set (the projection's solver did
+    /// not solve); the message says why. Nothing infeasible was executed.
+    ProjectionFailed { message: String },
+}
+
+impl From<crate::projector::ProjectionError> for GoalOutcome {
+    fn from(e: crate::projector::ProjectionError) -> Self {
+        GoalOutcome::ProjectionFailed {
+            message: e.to_string(),
+        }
+    }
 }
 
 /// The result of one goal's run: the best action found and what it cost.

@@ -1,59 +1,131 @@
 //! Keeps actions inside their feasible set before they reach the plant.
+//!
+//! The feasible set is the action box `lo ≤ a ≤ hi` and any linear constraints on the
+//! actions in physical units (`c·a ≤ max`, `c·a ≥ min`, `c·a = v`). The projection is the
+//! nearest feasible point (Euclidean, physical units): the clamp when the clamped point
+//! satisfies every constraint (exact for a box), otherwise the QP
+//! `min ½‖x − a‖² s.t. the box and the rows`, solved by Clarabel ([`qp`]). Each worker
+//! owns its projector and so its own solver, built on the first QP and reused after.
 
-/// The feasible set of actions and the projection onto it. With only bounds declared
-/// the projection is a clamp, exact and cheap.
+mod constraints;
+mod qp;
+
+pub use constraints::{infeasible_subset, LinearConstraint};
+
+use std::sync::Arc;
+use thiserror::Error;
+
+/// Why an action could not be projected (the QP solver did not report a solution).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("projection onto the feasible set failed: {0}")]
+pub struct ProjectionError(pub String);
+
+/// The feasible set of actions, shared by every worker's projector.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Projector {
-    lo: Vec<f64>,
-    hi: Vec<f64>,
+pub struct FeasibleSet {
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+    pub constraints: Vec<LinearConstraint>,
 }
+
+/// The feasible set of actions and the projection onto it. Cloning gives a projector
+/// with its own (not yet built) solver: clone one per worker.
+#[derive(Debug)]
+pub struct Projector {
+    set: Arc<FeasibleSet>,
+    qp: Option<Box<qp::Qp>>,
+}
+
+impl Clone for Projector {
+    fn clone(&self) -> Self {
+        Projector {
+            set: Arc::clone(&self.set),
+            qp: None,
+        }
+    }
+}
+
+impl PartialEq for Projector {
+    fn eq(&self, other: &Self) -> bool {
+        self.set == other.set
+    }
+}
+
+/// Rows are met within this (relative) slack: the QP's interior-point solution is
+/// feasible to its own tolerance, not exactly.
+pub const FEASIBILITY_TOLERANCE: f64 = 1e-7;
 
 impl Projector {
     /// A box `lo ≤ a ≤ hi`; the caller has checked `lo ≤ hi` componentwise.
     pub fn bounds(lo: Vec<f64>, hi: Vec<f64>) -> Self {
-        debug_assert_eq!(lo.len(), hi.len());
-        Projector { lo, hi }
+        Self::new(lo, hi, vec![])
     }
 
-    /// Replaces `action` by the nearest feasible point (Euclidean, in physical units).
-    pub fn project(&mut self, action: &mut [f64]) {
-        for ((a, &lo), &hi) in action.iter_mut().zip(&self.lo).zip(&self.hi) {
-            *a = if a.is_nan() {
-                0.5 * (lo + hi)
-            } else {
-                a.clamp(lo, hi)
-            };
+    /// The box and linear `constraints` (each as wide as the box); the caller has checked
+    /// the rows (finite, of the right width) and that the set is not empty.
+    pub fn new(lo: Vec<f64>, hi: Vec<f64>, constraints: Vec<LinearConstraint>) -> Self {
+        debug_assert_eq!(lo.len(), hi.len());
+        debug_assert!(constraints.iter().all(|c| c.coefficients.len() == lo.len()));
+        Projector {
+            set: Arc::new(FeasibleSet {
+                lo,
+                hi,
+                constraints,
+            }),
+            qp: None,
         }
     }
 
-    /// Whether `action` lies in the feasible set (within `tol`).
+    pub fn set(&self) -> &FeasibleSet {
+        &self.set
+    }
+
+    pub fn constraints(&self) -> &[LinearConstraint] {
+        &self.set.constraints
+    }
+
+    /// Replaces `action` by the nearest feasible point (Euclidean, in physical units). A
+    /// NaN component becomes the middle of its range first.
+    pub fn project(&mut self, action: &mut [f64]) -> Result<(), ProjectionError> {
+        let set = &*self.set;
+        for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
+            if a.is_nan() {
+                *a = 0.5 * (lo + hi);
+            }
+        }
+        let wanted = action.to_vec();
+        for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
+            *a = a.clamp(lo, hi);
+        }
+        if set.constraints.iter().all(|c| c.holds(action, 0.0)) {
+            return Ok(());
+        }
+        action.copy_from_slice(&wanted);
+        if self.qp.is_none() {
+            self.qp = Some(Box::new(qp::Qp::new(set)?));
+        }
+        let qp = self.qp.as_mut().expect("built above");
+        qp.project(action)?;
+        // The interior point sits within the solver's tolerance of the box; put it on it.
+        for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
+            *a = a.clamp(lo, hi);
+        }
+        Ok(())
+    }
+
+    /// Whether `action` lies in the feasible set: within `tol` of every bound, and within
+    /// `tol` (scaled by the row's size) of every constraint.
     pub fn contains(&self, action: &[f64], tol: f64) -> bool {
-        action
-            .iter()
-            .zip(self.lo.iter().zip(&self.hi))
-            .all(|(&a, (&lo, &hi))| a >= lo - tol && a <= hi + tol)
+        let set = &*self.set;
+        action.len() == set.lo.len()
+            && action
+                .iter()
+                .zip(set.lo.iter().zip(&set.hi))
+                .all(|(&a, (&lo, &hi))| a >= lo - tol && a <= hi + tol)
+            && set.constraints.iter().all(|c| c.holds(action, tol))
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn clamp_is_the_box_projection() {
-        let mut p = Projector::bounds(vec![-1.0, 0.0, 2.0], vec![1.0, 5.0, 3.0]);
-        let mut a = [3.0, 2.5, -7.0];
-        p.project(&mut a);
-        assert_eq!(a, [1.0, 2.5, 2.0]);
-        assert!(p.contains(&a, 0.0));
-        assert!(!p.contains(&[0.0, 6.0, 2.5], 0.0));
-    }
-
-    #[test]
-    fn nan_becomes_the_middle_of_its_range() {
-        let mut p = Projector::bounds(vec![0.0], vec![4.0]);
-        let mut a = [f64::NAN];
-        p.project(&mut a);
-        assert_eq!(a, [2.0]);
-    }
-}
+#[path = "projector/tests.rs"]
+mod tests;

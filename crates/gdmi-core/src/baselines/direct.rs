@@ -77,7 +77,9 @@ impl Method for Direct {
         ctx.net.predict(&input, &mut code);
         let mut action = vec![0.0; problem.action_dim()];
         problem.actions.decode(&code, &mut action);
-        ctx.projector.project(&mut action);
+        if let Err(e) = ctx.projector.project(&mut action) {
+            return tally.finish(e.into(), 0);
+        }
         let outcome = tally
             .call(ctx, &action, CallKind::Proposed)
             .unwrap_or(GoalOutcome::Exhausted);

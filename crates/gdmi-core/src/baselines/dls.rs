@@ -225,7 +225,7 @@ impl DlsRun {
         for ((a, c), &u) in self.action.iter_mut().zip(components).zip(x.iter()) {
             *a = from_unit(c, u);
         }
-        ctx.projector.project(&mut self.action);
+        ctx.projector.project(&mut self.action)?;
         let feasible = DVector::from_iterator(
             self.n,
             self.action

@@ -215,7 +215,9 @@ impl Method for Indirect {
             ctx.net.predict(&input, &mut code);
             problem.actions.canonical(&mut code);
             problem.actions.decode(&code, &mut action);
-            ctx.projector.project(&mut action);
+            if let Err(e) = ctx.projector.project(&mut action) {
+                return tally.finish(e.into(), 0);
+            }
             problem.actions.encode(&action, &mut code);
             join(&mut executed, &code, &state);
             if let Some(end) = tally.call(ctx, &action, CallKind::Proposed) {

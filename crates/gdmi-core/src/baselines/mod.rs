@@ -127,7 +127,11 @@ fn sample_plant(ctx: &mut TrainContext<'_>) -> (Samples, TrainingReport) {
         for (a, c) in action.iter_mut().zip(problem.actions.components()) {
             *a = ctx.rng.gen_range(c.lo..=c.hi);
         }
-        ctx.projector.project(&mut action);
+        if ctx.projector.project(&mut action).is_err() {
+            // Not executed: nothing infeasible reaches the plant.
+            report.plant_failures += 1;
+            continue;
+        }
         ctx.plant.state(&mut state);
         report.plant_calls += 1;
         let executed = ctx

@@ -1,0 +1,142 @@
+//! The projection QP `min ½‖x − a‖²` over the box and the linear rows, with Clarabel.
+//! One solver is built per projector and reused: only `q = −a` changes between calls.
+
+use super::{FeasibleSet, LinearConstraint, ProjectionError};
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
+    ZeroConeT,
+};
+
+pub(super) struct Qp {
+    solver: DefaultSolver<f64>,
+    q: Vec<f64>,
+}
+
+impl std::fmt::Debug for Qp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Qp").field("n", &self.q.len()).finish()
+    }
+}
+
+impl Qp {
+    pub(super) fn new(set: &FeasibleSet) -> Result<Self, ProjectionError> {
+        let n = set.lo.len();
+        let q = vec![0.0; n];
+        let solver = build(&set.lo, &set.hi, &set.constraints, &q)?;
+        Ok(Qp { solver, q })
+    }
+
+    /// Replaces `action` by the QP's solution for `a = action`.
+    pub(super) fn project(&mut self, action: &mut [f64]) -> Result<(), ProjectionError> {
+        for (q, a) in self.q.iter_mut().zip(action.iter()) {
+            *q = -a;
+        }
+        self.solver
+            .update_q(&self.q)
+            .map_err(|e| ProjectionError(e.to_string()))?;
+        self.solver.solve();
+        let solution = &self.solver.solution;
+        match solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+                if solution.x.iter().all(|x| x.is_finite()) =>
+            {
+                action.copy_from_slice(&solution.x);
+                Ok(())
+            }
+            status => Err(ProjectionError(format!("the QP solver ended with {status:?}"))),
+        }
+    }
+}
+
+/// Whether the box and `constraints` have a point in common.
+pub(super) fn feasible(
+    lo: &[f64],
+    hi: &[f64],
+    constraints: &[LinearConstraint],
+) -> Result<bool, ProjectionError> {
+    let q = vec![0.0; lo.len()];
+    let mut solver = build(lo, hi, constraints, &q)?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(true),
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Ok(false),
+        status => Err(ProjectionError(format!(
+            "the feasibility check ended with {status:?}"
+        ))),
+    }
+}
+
+/// The solver for `min ½‖x‖² + qᵀx` over the box and the rows: equality rows in a zero
+/// cone, then `c·x ≤ max`, `−c·x ≤ −min`, `x ≤ hi`, `−x ≤ −lo` in a nonnegative cone.
+fn build(
+    lo: &[f64],
+    hi: &[f64],
+    constraints: &[LinearConstraint],
+    q: &[f64],
+) -> Result<DefaultSolver<f64>, ProjectionError> {
+    let n = lo.len();
+    let (mut rows, mut cols, mut vals, mut b) = (vec![], vec![], vec![], vec![]);
+    let mut row = |coefficients: &[(usize, f64)], bound: f64, b: &mut Vec<f64>| {
+        let r = b.len();
+        for &(j, v) in coefficients {
+            if v != 0.0 {
+                rows.push(r);
+                cols.push(j);
+                vals.push(v);
+            }
+        }
+        b.push(bound);
+    };
+    let dense = |c: &LinearConstraint, sign: f64| -> Vec<(usize, f64)> {
+        c.coefficients
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| (j, sign * v))
+            .collect()
+    };
+    let mut zeros = 0;
+    for c in constraints {
+        if let (Some(min), Some(max)) = (c.min, c.max) {
+            if min == max {
+                row(&dense(c, 1.0), max, &mut b);
+                zeros += 1;
+            }
+        }
+    }
+    for c in constraints {
+        if c.min.is_some() && c.min == c.max {
+            continue;
+        }
+        if let Some(max) = c.max {
+            row(&dense(c, 1.0), max, &mut b);
+        }
+        if let Some(min) = c.min {
+            row(&dense(c, -1.0), -min, &mut b);
+        }
+    }
+    for j in 0..n {
+        row(&[(j, 1.0)], hi[j], &mut b);
+        row(&[(j, -1.0)], -lo[j], &mut b);
+    }
+    let m = b.len();
+    let a = CscMatrix::new_from_triplets(m, n, rows, cols, vals);
+    let p = CscMatrix::identity(n);
+    let mut cones: Vec<SupportedConeT<f64>> = vec![];
+    if zeros > 0 {
+        cones.push(ZeroConeT(zeros));
+    }
+    cones.push(NonnegativeConeT(m - zeros));
+    let settings = DefaultSettings {
+        verbose: false,
+        presolve_enable: false,
+        // Tighter than the defaults: a projection is a point, not an objective value.
+        tol_gap_abs: 1e-11,
+        tol_gap_rel: 1e-11,
+        tol_feas: 1e-11,
+        tol_ktratio: 1e-9,
+        ..DefaultSettings::default()
+    };
+    DefaultSolver::new(&p, q, &a, &b, &cones, settings).map_err(|e| ProjectionError(e.to_string()))
+}
+
