@@ -38,7 +38,7 @@ pub use method::{GoalOutcome, GoalResult, Method, SolveContext, TrainContext, Tr
 pub use mlp::{Activation, Mlp, MlpConfig};
 pub use plant::{Plant, PlantError, PlantFactory};
 pub use problem::{GoalComponent, Problem};
-pub use projector::Projector;
+pub use projector::{LinearConstraint, ProjectionError, Projector};
 pub use sampler::GoalSampler;
 pub use stats::Distribution;
 pub use trace::{CallKind, CallRecord, NoObserver, Observer, Trace};

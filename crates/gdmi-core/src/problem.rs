@@ -71,6 +71,14 @@ impl Problem {
         }
     }
 
+    /// The same problem with linear `constraints` on its actions beside their ranges (the
+    /// caller has checked them, and that some action meets them all).
+    pub fn constrained(mut self, constraints: Vec<crate::projector::LinearConstraint>) -> Self {
+        let set = self.projector.set();
+        self.projector = Projector::new(set.lo.clone(), set.hi.clone(), constraints);
+        self
+    }
+
     pub fn action_dim(&self) -> usize {
         self.actions.dim()
     }

@@ -3,6 +3,7 @@
 //! Every error names the file, the line and column, the field, and what was expected
 //! ([`SpecError`]). Nothing downstream re-reads the file or re-checks what is here.
 
+mod constraints;
 pub mod error;
 mod fmu;
 mod load;

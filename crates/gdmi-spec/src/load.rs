@@ -403,6 +403,7 @@ impl Checker<'_> {
             PlantKind::Fmu => self.fmu(&raw.plant, &actions, &goal_names)?,
         };
 
+        let constraints = self.constraints(&raw.constraints, &actions)?;
         let learner = self.learner(&raw.learner)?;
         let (method, paper, max_calls, seed) = self.solver(&raw.solver)?;
         let problem = Problem::new(
@@ -412,7 +413,8 @@ impl Checker<'_> {
             learner,
             raw.learner.state_input.unwrap_or(false),
             state_dim,
-        );
+        )
+        .constrained(constraints);
         let goals = self.goals(&raw.goals, &problem)?;
         let (evaluation_goals, sampler) = self.evaluation(&raw.evaluation, &binding, &problem)?;
         Ok(Spec {

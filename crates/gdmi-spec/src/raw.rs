@@ -23,6 +23,8 @@ pub struct RawSpec {
     pub goals: Option<Vec<BTreeMap<String, Num>>>,
     #[serde(default)]
     pub evaluation: RawEvaluation,
+    /// Linear constraints on the actions (checked in `constraints.rs`).
+    pub constraints: Option<Vec<crate::constraints::RawConstraint>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

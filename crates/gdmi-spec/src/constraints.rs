@@ -1,0 +1,114 @@
+//! `constraints:` — linear constraints on the actions, checked once: widths, finite
+//! numbers, a bound on every row, and a feasible set that is not empty.
+
+use crate::error::FieldPath;
+use crate::load::{Checker, R};
+use crate::num::Num;
+use gdmi_core::{Component, LinearConstraint};
+use serde::Deserialize;
+
+/// One row as written: `{coefficients: [1.0, 1.0, 0.0], max: 1.0}` (`min:`, `equal:`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawConstraint {
+    pub coefficients: Vec<Num>,
+    pub min: Option<Num>,
+    pub max: Option<Num>,
+    pub equal: Option<Num>,
+}
+
+impl Checker<'_> {
+    /// The checked rows; with the action ranges they must leave some action feasible.
+    pub(crate) fn constraints(
+        &self,
+        raw: &Option<Vec<RawConstraint>>,
+        actions: &[Component],
+    ) -> R<Vec<LinearConstraint>> {
+        let at = FieldPath::root().key("constraints");
+        let Some(list) = raw else { return Ok(vec![]) };
+        let mut rows = Vec::with_capacity(list.len());
+        for (i, c) in list.iter().enumerate() {
+            rows.push(self.constraint(&at.index(i), c, actions)?);
+        }
+        let lo: Vec<f64> = actions.iter().map(|c| c.lo).collect();
+        let hi: Vec<f64> = actions.iter().map(|c| c.hi).collect();
+        let conflict = gdmi_core::projector::infeasible_subset(&lo, &hi, &rows)
+            .map_err(|e| self.err(&at, e.to_string()))?;
+        if let Some(conflict) = conflict {
+            let named = conflict
+                .iter()
+                .map(|i| format!("constraints[{i}]"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let first = conflict.first().copied().unwrap_or(0);
+            return Err(self.err(
+                &at.index(first),
+                format!("no action is feasible: {named} cannot all hold within the action ranges"),
+            ));
+        }
+        Ok(rows)
+    }
+
+    fn constraint(
+        &self,
+        at: &FieldPath,
+        c: &RawConstraint,
+        actions: &[Component],
+    ) -> R<LinearConstraint> {
+        let names = actions
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        if c.coefficients.len() != actions.len() {
+            return Err(self.err(
+                &at.key("coefficients"),
+                format!(
+                    "expected {} coefficients, one per action ({names}), found {}",
+                    actions.len(),
+                    c.coefficients.len()
+                ),
+            ));
+        }
+        let coefficients = c
+            .coefficients
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| self.finite(&at.key("coefficients").index(j), v))
+            .collect::<R<Vec<f64>>>()?;
+        if coefficients.iter().all(|&v| v == 0.0) {
+            return Err(self.err(
+                &at.key("coefficients"),
+                "every coefficient is 0: the row constrains no action",
+            ));
+        }
+        let bound = |key: &str, v: Option<Num>| -> R<Option<f64>> {
+            v.map(|v| self.finite(&at.key(key), v)).transpose()
+        };
+        let (min, max, equal) = (
+            bound("min", c.min)?,
+            bound("max", c.max)?,
+            bound("equal", c.equal)?,
+        );
+        match (min, max, equal) {
+            (None, None, None) => Err(self.err(
+                at,
+                "a constraint needs a bound: `min:`, `max:` (or both), or `equal:`",
+            )),
+            (_, _, Some(_)) if min.is_some() || max.is_some() => Err(self.err(
+                &at.key("equal"),
+                "`equal:` stands alone; give `min:` and `max:` for a range",
+            )),
+            (_, _, Some(v)) => Ok(LinearConstraint::equal(coefficients, v)),
+            (Some(lo), Some(hi), None) if lo > hi => Err(self.err(
+                &at.key("min"),
+                format!("expected min ≤ max, found min {lo} > max {hi}"),
+            )),
+            (min, max, None) => Ok(LinearConstraint {
+                coefficients,
+                min,
+                max,
+            }),
+        }
+    }
+}
