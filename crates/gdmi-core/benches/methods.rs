@@ -55,10 +55,7 @@ fn problem() -> Problem {
         .collect();
     let goal = ["x", "y"]
         .iter()
-        .map(|n| GoalComponent {
-            component: Component::linear(n, "m", -2.4, 2.4),
-            tolerance: 0.024,
-        })
+        .map(|n| GoalComponent::target(Component::linear(n, "m", -2.4, 2.4), 0.024))
         .collect();
     let learner = MlpConfig {
         inputs: 0,

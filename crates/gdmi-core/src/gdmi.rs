@@ -165,8 +165,8 @@ impl Gdmi {
             problem.actions.width(),
             problem.goal_codec.width(),
         );
-        let mut goal_code = vec![0.0; wg];
-        problem.goal_codec.encode(goal, &mut goal_code);
+        // One-sided components are aimed a little inside their bound.
+        let goal_code = problem.aim_code(goal);
         let mut search = Search {
             goal: goal.to_vec(),
             calls: 0,
@@ -217,8 +217,11 @@ impl Gdmi {
                     proposal = self.restart_code(ctx, &goal_code);
                     continue 'restart;
                 }
-                let (base_code, base_outcome) =
-                    (search.best_code.clone(), search.best_outcome_code.clone());
+                let base_code = search.best_code.clone();
+                let measured = search.best_outcome_code.clone();
+                // Bounds already met drop out of the residual (only active ones steer).
+                let (base_outcome, active) =
+                    problem.settle(goal, &goal_code, &search.best_outcome_code);
                 let residual: Vec<f64> = goal_code
                     .iter()
                     .zip(&base_outcome)
@@ -275,7 +278,7 @@ impl Gdmi {
                                     let dk = code[k] - base_code[k];
                                     if dk.abs() > 1e-12 {
                                         for i in 0..wg {
-                                            j[(i, k)] = (outcome_code[i] - base_outcome[i]) / dk;
+                                            j[(i, k)] = (outcome_code[i] - measured[i]) / dk;
                                         }
                                     }
                                 }
@@ -292,6 +295,9 @@ impl Gdmi {
                     // Units held at a bound by the feasible set cannot follow the step:
                     // solve again without them (one active-set pass).
                     let mut j = jacobian.clone().expect("set above");
+                    for (i, _) in active.iter().enumerate().filter(|(_, a)| !**a) {
+                        j.row_mut(i).fill(0.0);
+                    }
                     let mut step = secant_step(&j, &residual, s.damping);
                     for _ in 0..2 {
                         let trial: Vec<f64> =

@@ -113,8 +113,8 @@ impl<'p> PaperRun<'p> {
     /// Sets up the run and makes the first proposal A = project(net(G, S)).
     pub fn new(ctx: &mut SolveContext<'p>, goal: &[f64]) -> Self {
         let problem = ctx.problem;
-        let mut goal_code = vec![0.0; problem.goal_codec.width()];
-        problem.goal_codec.encode(goal, &mut goal_code);
+        // One-sided components are asked for a little inside their bound.
+        let goal_code = problem.aim_code(goal);
         let mut run = PaperRun {
             problem,
             goal: goal.to_vec(),
@@ -194,7 +194,8 @@ impl<'p> PaperRun<'p> {
         ctx.net.predict(&self.input, &mut self.second_pass);
         problem.actions.encode(&self.action, &mut self.action_code);
         let disagreement = distance(&self.action_code, &self.second_pass);
-        let miss = distance(&self.outcome_code, &self.goal_code);
+        let (settled, _) = problem.settle(&self.goal, &self.goal_code, &self.outcome_code);
+        let miss = distance(&settled, &self.goal_code);
         if disagreement < settings.stuck.absolute + settings.stuck.relative * miss {
             // A = A′ but G ≠ G′: nothing to learn; perturb A to A* and try that.
             self.perturbations += 1;

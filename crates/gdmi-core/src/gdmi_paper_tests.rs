@@ -69,10 +69,7 @@ fn problem(hidden: Vec<usize>) -> Problem {
     ];
     let goal = ["x", "y"]
         .iter()
-        .map(|n| GoalComponent {
-            component: Component::linear(n, "", -1.5, 1.5),
-            tolerance: 0.01,
-        })
+        .map(|n| GoalComponent::target(Component::linear(n, "", -1.5, 1.5), 0.01))
         .collect();
     let learner = MlpConfig {
         inputs: 0,

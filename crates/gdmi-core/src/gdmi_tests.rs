@@ -51,10 +51,7 @@ fn problem(encoding: Encoding) -> Problem {
         .collect();
     let goal = ["x", "y"]
         .iter()
-        .map(|n| GoalComponent {
-            component: Component::linear(n, "m", -1.7, 1.7),
-            tolerance: 0.017,
-        })
+        .map(|n| GoalComponent::target(Component::linear(n, "m", -1.7, 1.7), 0.017))
         .collect();
     let learner = MlpConfig {
         inputs: 0,

@@ -7,25 +7,7 @@ use crate::plant::PlantFactory;
 use crate::projector::Projector;
 use std::sync::Arc;
 
-/// A goal component: the outcome component it reads and the tolerance within which a
-/// goal value counts as reached.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GoalComponent {
-    pub component: Component,
-    /// Reached when `|outcome − goal| ≤ tolerance`, in the component's unit.
-    pub tolerance: f64,
-}
-
-impl GoalComponent {
-    /// `got − want` in the component's unit; for an angle (`angle` or `sincos` code) the
-    /// shorter way round the circle, so that 3.13 rad and −3.13 rad are 0.02 apart.
-    pub fn difference(&self, want: f64, got: f64) -> f64 {
-        let Some(period) = self.component.period() else {
-            return got - want;
-        };
-        (got - want + 0.5 * period).rem_euclid(period) - 0.5 * period
-    }
-}
+pub use crate::goal::{GoalComponent, GoalKind};
 
 /// Everything a method needs to solve goals on one plant. Built and checked once (by
 /// `gdmi-spec`, or by hand in tests); nothing downstream re-validates it.
@@ -99,55 +81,68 @@ impl Problem {
         input
     }
 
-    /// Whether `outcome` reaches `goal` in every component.
+    /// Whether `outcome` reaches `goal` in every component (a target within its
+    /// tolerance, a one-sided component on its side of the bound).
     pub fn reached(&self, goal: &[f64], outcome: &[f64]) -> bool {
         self.goal
             .iter()
             .zip(goal.iter().zip(outcome))
-            .all(|(g, (&want, &got))| g.difference(want, got).abs() <= g.tolerance)
+            .all(|(g, (&want, &got))| g.reached(want, got))
     }
 
     /// The distance from `outcome` to `goal`: the Euclidean norm of the residual in the
-    /// goal's physical units (for the arm, a distance in the plane).
+    /// goal's physical units (for the arm, a distance in the plane); a one-sided
+    /// component adds only how far it is on the wrong side of its bound (a hinge).
     pub fn error(&self, goal: &[f64], outcome: &[f64]) -> f64 {
         self.goal
             .iter()
             .zip(goal.iter().zip(outcome))
-            .map(|(g, (&want, &got))| g.difference(want, got).powi(2))
+            .map(|(g, (&want, &got))| g.residual(want, got).powi(2))
             .sum::<f64>()
             .sqrt()
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::Encoding;
+    /// What the methods ask the learner for and steer towards: the goal, with each
+    /// one-sided bound moved a little inside its side (see [`GoalComponent::aim`]).
+    pub fn aim(&self, goal: &[f64]) -> Vec<f64> {
+        self.goal
+            .iter()
+            .zip(goal)
+            .map(|(g, &want)| g.aim(want))
+            .collect()
+    }
 
-    #[test]
-    fn angular_goal_components_compare_the_short_way_round() {
-        let mut c = Component::linear("phi", "rad", -3.2, 3.2);
-        let linear = GoalComponent {
-            component: c.clone(),
-            tolerance: 0.05,
-        };
-        assert!((linear.difference(3.13, -3.13) + 6.26).abs() < 1e-12);
-        c.encoding = Encoding::Sincos;
-        let angle = GoalComponent {
-            component: c,
-            tolerance: 0.05,
-        };
-        assert!(
-            (angle.difference(3.13, -3.13) - (2.0 * std::f64::consts::PI - 6.26)).abs() < 1e-12
-        );
-        assert!((angle.difference(0.5, 0.7) - 0.2).abs() < 1e-12);
-        let degrees = GoalComponent {
-            component: Component {
-                encoding: Encoding::Angle,
-                ..Component::linear("heading", "deg", -180.0, 180.0)
-            },
-            tolerance: 1.0,
-        };
-        assert!((degrees.difference(179.0, -179.0) - 2.0).abs() < 1e-12);
+    /// The code of [`Problem::aim`].
+    pub fn aim_code(&self, goal: &[f64]) -> Vec<f64> {
+        let mut code = vec![0.0; self.goal_codec.width()];
+        self.goal_codec.encode(&self.aim(goal), &mut code);
+        code
+    }
+
+    /// An outcome code with every one-sided component that already meets `goal` set to
+    /// the aim's code (`aim_code`): the residual `aim − outcome` then holds only the
+    /// active components, so that steps do not chase a bound that is already met. Also
+    /// returns which code units are active (false for the settled ones).
+    pub fn settle(
+        &self,
+        goal: &[f64],
+        aim_code: &[f64],
+        outcome_code: &[f64],
+    ) -> (Vec<f64>, Vec<bool>) {
+        let mut settled = outcome_code.to_vec();
+        let mut active = vec![true; settled.len()];
+        let mut at = 0;
+        for (g, &want) in self.goal.iter().zip(goal) {
+            let w = g.component.encoding.width();
+            if g.kind != GoalKind::Target {
+                let got = g.component.decode(&outcome_code[at..at + w]);
+                if g.reached(want, got) {
+                    settled[at..at + w].copy_from_slice(&aim_code[at..at + w]);
+                    active[at..at + w].fill(false);
+                }
+            }
+            at += w;
+        }
+        (settled, active)
     }
 }

@@ -1,7 +1,8 @@
 //! Where evaluation goals come from.
 
 use crate::plant::{check_finite, PlantError};
-use crate::problem::Problem;
+use crate::problem::{GoalKind, Problem};
+use crate::projector::Projector;
 use crate::rng::Rng;
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
@@ -9,9 +10,11 @@ use serde::{Deserialize, Serialize};
 /// How to draw random reachable goals.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum GoalSampler {
-    /// The outcomes of uniformly random actions: reachable by construction, distributed
-    /// as the plant maps the action box (the default). These calls are not charged to
-    /// any method.
+    /// The outcomes of uniformly random feasible actions: reachable by construction,
+    /// distributed as the plant maps the feasible set (the default). Outcomes that miss
+    /// a one-sided goal component's declared bound are drawn again, and the bound is the
+    /// goal's value there: every goal is reachable with its bounds met. These calls are
+    /// not charged to any method.
     Actions,
     /// Uniform by area over an annulus `r_min ≤ |g − center| ≤ r_max` of a 2-D goal.
     Disk {
@@ -34,19 +37,36 @@ impl GoalSampler {
         match self {
             GoalSampler::Actions => {
                 let mut plant = problem.plant.build()?;
+                let mut projector = problem.projector.clone();
                 let mut goals = Vec::with_capacity(n);
                 let mut outcome = vec![0.0; problem.goal_dim()];
+                let mut misses = 0usize;
                 while goals.len() < n {
-                    let action: Vec<f64> = problem
-                        .actions
-                        .components()
-                        .iter()
-                        .map(|c| rng.gen_range(c.lo..=c.hi))
-                        .collect();
+                    let action = feasible_action(problem, &mut projector, rng)?;
                     plant.reset();
                     plant.execute(&action, &mut outcome)?;
                     check_finite(&outcome)?;
-                    goals.push(outcome.clone());
+                    let mut goal = outcome.clone();
+                    let mut met = true;
+                    for (g, (value, &got)) in problem.goal.iter().zip(goal.iter_mut().zip(&outcome))
+                    {
+                        if let GoalKind::Min(bound) | GoalKind::Max(bound) = g.kind {
+                            met &= g.reached(bound, got);
+                            *value = bound;
+                        }
+                    }
+                    if met {
+                        goals.push(goal);
+                    } else {
+                        misses += 1;
+                        if misses > 1000 * (n + 1) {
+                            return Err(PlantError::Failed(format!(
+                                "found {} of {n} goals: random feasible actions almost never \
+                                 meet the goal's bounds",
+                                goals.len()
+                            )));
+                        }
+                    }
                 }
                 Ok(goals)
             }
@@ -73,6 +93,34 @@ impl GoalSampler {
                 .collect()),
         }
     }
+}
+
+/// A uniformly random action of the box that meets the constraints: drawn again while
+/// it does not, and after 20 draws the last one projected (a thin feasible set).
+fn feasible_action(
+    problem: &Problem,
+    projector: &mut Projector,
+    rng: &mut Rng,
+) -> Result<Vec<f64>, PlantError> {
+    let draw = |rng: &mut Rng| -> Vec<f64> {
+        problem
+            .actions
+            .components()
+            .iter()
+            .map(|c| rng.gen_range(c.lo..=c.hi))
+            .collect()
+    };
+    let mut action = draw(rng);
+    for _ in 0..20 {
+        if projector.contains(&action, 0.0) {
+            return Ok(action);
+        }
+        action = draw(rng);
+    }
+    projector
+        .project(&mut action)
+        .map_err(|e| PlantError::Failed(e.to_string()))?;
+    Ok(action)
 }
 
 #[cfg(test)]
@@ -111,10 +159,7 @@ mod tests {
     fn problem() -> Problem {
         let goal = ["x", "y"]
             .iter()
-            .map(|n| GoalComponent {
-                component: Component::linear(n, "", -2.0, 2.0),
-                tolerance: 0.1,
-            })
+            .map(|n| GoalComponent::target(Component::linear(n, "", -2.0, 2.0), 0.1))
             .collect();
         let learner = MlpConfig {
             inputs: 0,

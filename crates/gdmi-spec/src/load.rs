@@ -352,6 +352,50 @@ impl Checker<'_> {
         })
     }
 
+    /// A target (`tolerance:`) or a one-sided component (`min:` or `max:`, with an
+    /// optional slack `tolerance:`).
+    fn goal_component(
+        &self,
+        at: &FieldPath,
+        g: &RawGoalComponent,
+        c: Component,
+    ) -> R<GoalComponent> {
+        use gdmi_core::GoalKind;
+        let kind = match (g.min, g.max) {
+            (Some(_), Some(_)) => {
+                return Err(self.err(
+                    &at.key("max"),
+                    "a goal component is `min:` or `max:`, not both (give two components)",
+                ))
+            }
+            (Some(v), None) => GoalKind::Min(self.finite(&at.key("min"), v)?),
+            (None, Some(v)) => GoalKind::Max(self.finite(&at.key("max"), v)?),
+            (None, None) => GoalKind::Target,
+        };
+        let tolerance = match (kind, g.tolerance) {
+            (GoalKind::Target, Some(t)) => self.positive(&at.key("tolerance"), t)?,
+            (GoalKind::Target, None) => {
+                return Err(self.err(
+                    at,
+                    "missing field `tolerance` (a target needs one; `min:` or `max:` make a one-sided component)",
+                ))
+            }
+            (_, Some(t)) => self.non_negative(&at.key("tolerance"), t)?,
+            (_, None) => 0.0,
+        };
+        if kind != GoalKind::Target && c.period().is_some() {
+            return Err(self.err(
+                &at.key(if g.min.is_some() { "min" } else { "max" }),
+                "an angle has no `min:` or `max:` (it wraps); give it a target with a tolerance",
+            ));
+        }
+        Ok(GoalComponent {
+            component: c,
+            tolerance,
+            kind,
+        })
+    }
+
     fn unique(&self, at: &FieldPath, names: &[&str]) -> R<()> {
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
@@ -388,11 +432,7 @@ impl Checker<'_> {
         let mut goal = Vec::with_capacity(raw.goal.len());
         for (i, g) in raw.goal.iter().enumerate() {
             let c = self.component(&at.index(i), &g.name, &g.unit, g.range, g.encoding)?;
-            let tolerance = self.positive(&at.index(i).key("tolerance"), g.tolerance)?;
-            goal.push(GoalComponent {
-                component: c,
-                tolerance,
-            });
+            goal.push(self.goal_component(&at.index(i), g, c)?);
         }
         let goal_names: Vec<&str> = goal.iter().map(|g| g.component.name.as_str()).collect();
         self.unique(&at, &goal_names)?;
@@ -660,9 +700,12 @@ impl Checker<'_> {
                 }
                 names
                     .iter()
-                    .map(|n| match g.get(*n) {
-                        Some(&v) => self.finite(&gi.key(n), v),
-                        None => Err(self.err(&gi, format!("missing goal component `{n}`"))),
+                    .zip(&problem.goal)
+                    .map(|(n, c)| match (g.get(*n), c.kind) {
+                        (Some(&v), _) => self.finite(&gi.key(n), v),
+                        // A one-sided component left out keeps its declared bound.
+                        (None, gdmi_core::GoalKind::Min(b) | gdmi_core::GoalKind::Max(b)) => Ok(b),
+                        (None, _) => Err(self.err(&gi, format!("missing goal component `{n}`"))),
                     })
                     .collect()
             })

@@ -136,7 +136,11 @@ pub struct RawGoalComponent {
     pub unit: String,
     pub range: Pair,
     pub encoding: Option<RawEncoding>,
-    pub tolerance: Num,
+    /// Required of a target; the slack of a one-sided bound (default 0).
+    pub tolerance: Option<Num>,
+    /// A one-sided component: the outcome at least (`min`) or at most (`max`) this.
+    pub min: Option<Num>,
+    pub max: Option<Num>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

@@ -67,8 +67,7 @@ impl Method for Direct {
     fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult {
         let problem = ctx.problem;
         let mut tally = Tally::new(problem, goal);
-        let mut goal_code = vec![0.0; problem.goal_codec.width()];
-        problem.goal_codec.encode(goal, &mut goal_code);
+        let goal_code = problem.aim_code(goal);
         let mut state = vec![0.0; state_width(problem, ctx.plant)];
         ctx.plant.state(&mut state);
         let mut input = vec![0.0; ctx.net.input_dim()];

@@ -245,7 +245,7 @@ impl DlsRun {
                 .iter()
                 .zip(goal)
                 .zip(&ctx.problem.goal)
-                .map(|((o, g), c)| (o - g) / c.tolerance),
+                .map(|((&o, &g), c)| c.scaled_residual(g, o)),
         );
         Ok((feasible, r))
     }

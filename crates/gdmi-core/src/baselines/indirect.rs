@@ -198,8 +198,7 @@ impl Method for Indirect {
         };
         let mut tally = Tally::new(problem, goal);
         let mut teacher = Teacher::new(&forward, problem.actions.width());
-        let mut goal_code = vec![0.0; problem.goal_codec.width()];
-        problem.goal_codec.encode(goal, &mut goal_code);
+        let goal_code = problem.aim_code(goal);
         let enough = 0.5 * code_tolerance(problem, goal);
         let mut state = vec![0.0; state_dim];
         let mut input = vec![0.0; ctx.net.input_dim()];

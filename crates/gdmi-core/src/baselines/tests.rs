@@ -80,10 +80,7 @@ fn problem(plant: Small, tolerance: f64) -> Problem {
     ];
     let goal = ["x", "y"]
         .iter()
-        .map(|n| GoalComponent {
-            component: Component::linear(n, "", -1.2, 1.2),
-            tolerance,
-        })
+        .map(|n| GoalComponent::target(Component::linear(n, "", -1.2, 1.2), tolerance))
         .collect();
     let learner = MlpConfig {
         inputs: 0,

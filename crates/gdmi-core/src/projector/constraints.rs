@@ -38,7 +38,11 @@ impl LinearConstraint {
 
     /// `c·a`.
     pub fn value(&self, action: &[f64]) -> f64 {
-        self.coefficients.iter().zip(action).map(|(c, a)| c * a).sum()
+        self.coefficients
+            .iter()
+            .zip(action)
+            .map(|(c, a)| c * a)
+            .sum()
     }
 
     /// Whether `action` meets the row within `tol` (scaled by `‖c‖` and the bound's size).

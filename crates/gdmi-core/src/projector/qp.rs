@@ -44,7 +44,9 @@ impl Qp {
                 action.copy_from_slice(&solution.x);
                 Ok(())
             }
-            status => Err(ProjectionError(format!("the QP solver ended with {status:?}"))),
+            status => Err(ProjectionError(format!(
+                "the QP solver ended with {status:?}"
+            ))),
         }
     }
 }
@@ -139,4 +141,3 @@ fn build(
     };
     DefaultSolver::new(&p, q, &a, &b, &cones, settings).map_err(|e| ProjectionError(e.to_string()))
 }
-

@@ -62,7 +62,10 @@ fn a_min_row_and_an_equality_are_projections_too() {
     );
     let mut a = [0.0, 0.0];
     p.project(&mut a).unwrap();
-    assert!((a[0] - 0.5).abs() < 1e-6 && (a[1] - 0.5).abs() < 1e-6, "{a:?}");
+    assert!(
+        (a[0] - 0.5).abs() < 1e-6 && (a[1] - 0.5).abs() < 1e-6,
+        "{a:?}"
+    );
     // On the line x − y = 2 the nearest point to (0, 0) is (1, −1), from either side.
     let mut p = Projector::new(
         vec![-10.0; 2],
@@ -155,7 +158,10 @@ fn empty_sets_name_the_rows_that_conflict() {
         Some(vec![0])
     );
     let fine = vec![LinearConstraint::at_most(vec![1.0, 1.0], 1.0)];
-    assert_eq!(infeasible_subset(&[0.0; 2], &[1.0; 2], &fine).unwrap(), None);
+    assert_eq!(
+        infeasible_subset(&[0.0; 2], &[1.0; 2], &fine).unwrap(),
+        None
+    );
 }
 
 #[test]
