@@ -36,6 +36,7 @@ impl Checker<'_> {
                 (plant.base.is_some(), "base"),
                 (plant.frozen.is_some(), "frozen"),
                 (plant.freeze.is_some(), "freeze"),
+                (plant.obstacles.is_some(), "obstacles"),
             ],
             "arm",
             "fmu",

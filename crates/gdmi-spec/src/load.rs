@@ -570,20 +570,55 @@ impl Checker<'_> {
                 after_calls: freeze.after_calls,
             });
         }
+        if let Some(obstacles) = &plant.obstacles {
+            for (i, o) in obstacles.iter().enumerate() {
+                let oi = at.key("obstacles").index(i);
+                config.obstacles.push(gdmi_arm::Obstacle {
+                    center: [
+                        self.finite(&oi.key("center").index(0), o.center.0)?,
+                        self.finite(&oi.key("center").index(1), o.center.1)?,
+                    ],
+                    radius: self.positive(&oi.key("radius"), o.radius)?,
+                });
+            }
+        }
         let g = FieldPath::root().key("goal");
+        let n_links = config.links.len();
         config.outputs = goal_names
             .iter()
             .enumerate()
             .map(|(i, n)| {
-                ArmOutput::from_name(n).ok_or_else(|| {
-                    self.err(
+                // `<joint>_x`, `<joint>_y`: the position of the joint an action turns.
+                let joint_output = || {
+                    let (joint, axis) = n.rsplit_once('_')?;
+                    let j = actions.iter().position(|c| c.name == joint)?;
+                    match axis {
+                        "x" => Some(ArmOutput::JointX(j)),
+                        "y" => Some(ArmOutput::JointY(j)),
+                        _ => None,
+                    }
+                };
+                let output = ArmOutput::from_name(n, n_links)
+                    .or_else(joint_output)
+                    .ok_or_else(|| {
+                        self.err(
+                            &g.index(i).key("name"),
+                            format!(
+                                "an arm has no outcome `{n}`; expected one of {}, or \
+                                 `<joint>_x`/`<joint>_y` for a joint named by its action",
+                                ArmOutput::NAMES.join(", ")
+                            ),
+                        )
+                    })?;
+                if output == ArmOutput::Clearance && config.obstacles.is_empty() {
+                    return Err(self.err(
                         &g.index(i).key("name"),
-                        format!(
-                            "an arm has no outcome `{n}`; expected one of {}",
-                            ArmOutput::NAMES.join(", ")
-                        ),
-                    )
-                })
+                        "`clearance` measures the distance to obstacles, but the plant \
+                         declares none; add `obstacles: [{center: [x, y], radius: r}]` to \
+                         the plant",
+                    ));
+                }
+                Ok(output)
             })
             .collect::<R<Vec<_>>>()?;
         let state_dim = config.links.len();

@@ -46,6 +46,8 @@ pub struct RawPlant {
     pub frozen: Option<BTreeMap<String, Num>>,
     /// arm: a joint that freezes during a run.
     pub freeze: Option<RawFreeze>,
+    /// arm: discs the `clearance` outcome measures the distance to.
+    pub obstacles: Option<Vec<RawObstacle>>,
     /// fmu: the FMU file, relative to the spec's folder.
     pub path: Option<String>,
     /// fmu: start and stop time and communication step [s] (default: the FMU's default
@@ -100,6 +102,13 @@ pub struct RawOutcome {
     /// crossing: the level, and which way (default up).
     pub threshold: Option<Num>,
     pub direction: Option<RawDirection>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawObstacle {
+    pub center: Pair,
+    pub radius: Num,
 }
 
 #[derive(Debug, Deserialize)]

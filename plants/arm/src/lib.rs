@@ -5,6 +5,10 @@
 //! from the start, or freeze at run time after a given number of plant calls (the seed's
 //! 4.3 experiment: the plant changes under the learner's feet).
 
+mod obstacles;
+
+pub use obstacles::{clearance, segment_distance, Obstacle};
+
 use gdmi_core::{Plant, PlantError, PlantFactory};
 
 /// What the arm reports as its outcome, component by component.
@@ -16,17 +20,30 @@ pub enum ArmOutput {
     Y,
     /// Absolute orientation of the last link, radians in (−π, π].
     Orientation,
+    /// Position of joint `i` (0 is the base; the last joint is the elbow before the
+    /// last link).
+    JointX(usize),
+    JointY(usize),
+    /// The least distance from any link to any obstacle's edge (negative inside one).
+    Clearance,
 }
 
 impl ArmOutput {
-    /// The outcome names a spec may use.
-    pub const NAMES: [&'static str; 3] = ["x", "y", "orientation"];
+    /// The outcome names a spec may use; `<joint>_x` and `<joint>_y` name the position of
+    /// a joint by its action's name.
+    pub const NAMES: [&'static str; 6] =
+        ["x", "y", "orientation", "elbow_x", "elbow_y", "clearance"];
 
-    pub fn from_name(name: &str) -> Option<Self> {
+    /// The output called `name` on an arm of `links` links.
+    pub fn from_name(name: &str, links: usize) -> Option<Self> {
+        let elbow = links.saturating_sub(1);
         match name {
             "x" => Some(ArmOutput::X),
             "y" => Some(ArmOutput::Y),
             "orientation" => Some(ArmOutput::Orientation),
+            "elbow_x" => Some(ArmOutput::JointX(elbow)),
+            "elbow_y" => Some(ArmOutput::JointY(elbow)),
+            "clearance" => Some(ArmOutput::Clearance),
             _ => None,
         }
     }
@@ -52,6 +69,8 @@ pub struct ArmConfig {
     pub frozen: Vec<Option<f64>>,
     pub runtime_freeze: Option<RuntimeFreeze>,
     pub outputs: Vec<ArmOutput>,
+    /// Discs whose distance the `clearance` output reports.
+    pub obstacles: Vec<Obstacle>,
 }
 
 impl ArmConfig {
@@ -65,6 +84,7 @@ impl ArmConfig {
             frozen: vec![None; n],
             runtime_freeze: None,
             outputs: vec![ArmOutput::X, ArmOutput::Y],
+            obstacles: vec![],
         }
     }
 
@@ -157,6 +177,8 @@ impl Plant for Arm {
             )));
         }
         let (mut x, mut y, mut phi) = (self.config.base[0], self.config.base[1], 0.0);
+        let mut points = Vec::with_capacity(self.config.links.len() + 1);
+        points.push([x, y]);
         for (i, &l) in self.config.links.iter().enumerate() {
             let theta = self.effective_angle(i, action[i]);
             self.angles[i] = theta;
@@ -164,12 +186,16 @@ impl Plant for Arm {
             let (s, c) = phi.sin_cos();
             x += l * c;
             y += l * s;
+            points.push([x, y]);
         }
         for (o, kind) in outcome.iter_mut().zip(&self.config.outputs) {
-            *o = match kind {
+            *o = match *kind {
                 ArmOutput::X => x,
                 ArmOutput::Y => y,
                 ArmOutput::Orientation => wrap_angle(phi),
+                ArmOutput::JointX(j) => points[j.min(points.len() - 1)][0],
+                ArmOutput::JointY(j) => points[j.min(points.len() - 1)][1],
+                ArmOutput::Clearance => clearance(&points, &self.config.obstacles),
             };
         }
         self.calls += 1;
@@ -222,8 +248,19 @@ impl PlantFactory for ArmFactory {
     fn fingerprint(&self) -> String {
         let c = &self.config;
         format!(
-            "arm links {:?} base {:?} limits {:?} frozen {:?} freeze {:?} outputs {:?}",
-            c.links, c.base, c.limits, c.frozen, c.runtime_freeze, c.outputs
+            "arm links {:?} base {:?} limits {:?} frozen {:?} freeze {:?} outputs {:?}{}",
+            c.links,
+            c.base,
+            c.limits,
+            c.frozen,
+            c.runtime_freeze,
+            c.outputs,
+            // Arms without obstacles keep the fingerprint they had before obstacles.
+            if c.obstacles.is_empty() {
+                String::new()
+            } else {
+                format!(" obstacles {:?}", c.obstacles)
+            }
         )
     }
 
@@ -299,6 +336,34 @@ mod tests {
         let mut arm = Arm::new(config);
         let out = run(&mut arm, &[3.0, 1.0]);
         assert!((out[0] - (4.0 - 2.0 * PI)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn elbow_and_clearance_outputs() {
+        let mut config = ArmConfig::planar(vec![1.0, 1.0]);
+        config.outputs = vec![
+            ArmOutput::from_name("elbow_x", 2).unwrap(),
+            ArmOutput::from_name("elbow_y", 2).unwrap(),
+            ArmOutput::Clearance,
+            ArmOutput::JointX(0),
+        ];
+        config.obstacles = vec![Obstacle {
+            center: [2.0, 1.0],
+            radius: 0.5,
+        }];
+        let mut arm = Arm::new(config);
+        // Straight up the y axis: the elbow at (0, 1); the nearest point of the links to
+        // the centre (2, 1) is the elbow, 2 away, so the clearance is 2 − 0.5.
+        let o = run(&mut arm, &[FRAC_PI_2, 0.0]);
+        assert!(o[0].abs() < 1e-12 && (o[1] - 1.0).abs() < 1e-12, "{o:?}");
+        assert!((o[2] - 1.5).abs() < 1e-12, "{o:?}");
+        assert_eq!(o[3], 0.0);
+        // Along x, then up: the second link runs from (1, 0) to (1, 1), 1 from the centre.
+        let o = run(&mut arm, &[0.0, FRAC_PI_2]);
+        assert!((o[2] - 0.5).abs() < 1e-12, "{o:?}");
+        // Bent through the obstacle: negative clearance.
+        let o = run(&mut arm, &[0.0, PI / 4.0]);
+        assert!(o[2] < 0.0, "{o:?}");
     }
 
     #[test]
