@@ -66,18 +66,21 @@ impl Default for TrainingSettings {
     }
 }
 
-/// Counts the calls of a training goal and notes the first call's error.
-struct FirstCall {
+/// Counts the calls of a training goal and notes the first call's error, passing each
+/// call on to the training's observer.
+struct FirstCall<'o> {
     first_error: Option<f64>,
     calls: usize,
+    observer: &'o mut dyn Observer,
 }
 
-impl Observer for FirstCall {
+impl Observer for FirstCall<'_> {
     fn on_call(&mut self, r: &CallRecord<'_>) {
         if self.calls == 0 {
             self.first_error = Some(r.error);
         }
         self.calls += 1;
+        self.observer.on_call(r);
     }
 }
 
@@ -92,6 +95,7 @@ pub fn train(
     net: &mut dyn InverseModel,
     rng: &mut Rng,
     settings: &TrainingSettings,
+    observer: &mut dyn Observer,
     progress: &mut dyn FnMut(usize),
 ) -> TrainingRun {
     let mut run = TrainingRun::default();
@@ -108,17 +112,30 @@ pub fn train(
         // random action — a plant call, counted, and a pair to learn from.
         let goal = match sampler {
             GoalSampler::Actions => {
-                let action: Vec<f64> = problem
+                let mut action: Vec<f64> = problem
                     .actions
                     .components()
                     .iter()
                     .map(|c| rng.gen_range(c.lo..=c.hi))
                     .collect();
+                if projector.project(&mut action).is_err() {
+                    // Not executed: nothing infeasible reaches the plant.
+                    run.plant_failures += 1;
+                    continue;
+                }
                 run.plant_calls += 1;
                 plant.reset();
                 let executed = plant
                     .execute(&action, &mut outcome)
                     .and_then(|()| check_finite(&outcome));
+                observer.on_call(&CallRecord {
+                    call: run.plant_calls,
+                    kind: crate::trace::CallKind::Probe,
+                    goal: &[],
+                    action: &action,
+                    outcome: executed.is_ok().then_some(&outcome[..]),
+                    error: f64::NAN,
+                });
                 if executed.is_err() {
                     run.plant_failures += 1;
                     continue;
@@ -131,7 +148,15 @@ pub fn train(
                 let input = problem.learner_input(&goal_code, &*plant);
                 memory.push(&input, &action_code, rng);
                 net.train(&input, &action_code, trainer.settings.learning_rate);
-                outcome.clone()
+                // The goal to practise on: this outcome, with one-sided components at
+                // their declared bounds.
+                let mut goal = outcome.clone();
+                for (g, v) in problem.goal.iter().zip(&mut goal) {
+                    if let crate::GoalKind::Min(b) | crate::GoalKind::Max(b) = g.kind {
+                        *v = b;
+                    }
+                }
+                goal
             }
             other => match other.sample(problem, 1, rng) {
                 Ok(mut g) => g.remove(0),
@@ -144,6 +169,7 @@ pub fn train(
         let mut watch = FirstCall {
             first_error: None,
             calls: 0,
+            observer: &mut *observer,
         };
         let cap = settings
             .calls_per_goal
@@ -207,6 +233,7 @@ impl crate::Method for GdmiAmortized {
             ctx.net,
             ctx.rng,
             &settings,
+            &mut *ctx.observer,
             &mut |_| {},
         );
         Some(crate::TrainingReport {
@@ -244,6 +271,7 @@ pub fn train_from_seed(
         net.as_mut(),
         &mut rng,
         settings,
+        &mut crate::trace::NoObserver,
         progress,
     );
     Ok((run, net.params()))

@@ -183,6 +183,7 @@ fn amortized_training_teaches_the_net_and_later_goals_get_cheap() {
         net.as_mut(),
         &mut rng,
         &settings,
+        &mut crate::trace::NoObserver,
         &mut |_| {},
     );
     assert_eq!(
