@@ -90,6 +90,9 @@ pub struct PaperRun<'p> {
     goal: Vec<f64>,
     /// enc(G), and the learner's input buffer [code ‖ S].
     goal_code: Vec<f64>,
+    /// What the learner is asked for: `goal_code`, with bounds already met held where
+    /// the last outcome put them.
+    ask_code: Vec<f64>,
     input: Vec<f64>,
     /// The action to execute next, physical and coded; where it came from.
     action: Vec<f64>,
@@ -118,6 +121,7 @@ impl<'p> PaperRun<'p> {
         let mut run = PaperRun {
             problem,
             goal: goal.to_vec(),
+            ask_code: goal_code.clone(),
             goal_code,
             input: vec![0.0; ctx.net.input_dim()],
             action: vec![0.0; problem.action_dim()],
@@ -196,6 +200,7 @@ impl<'p> PaperRun<'p> {
         let disagreement = distance(&self.action_code, &self.second_pass);
         let (settled, _) = problem.settle(&self.goal, &self.goal_code, &self.outcome_code);
         let miss = distance(&settled, &self.goal_code);
+        self.ask_code = problem.keep_met(&self.goal, &self.goal_code, &self.outcome_code);
         if disagreement < settings.stuck.absolute + settings.stuck.relative * miss {
             // A = A′ but G ≠ G′: nothing to learn; perturb A to A* and try that.
             self.perturbations += 1;
@@ -235,7 +240,7 @@ impl<'p> PaperRun<'p> {
     fn propose(&mut self, ctx: &mut SolveContext<'_>, jolt: Option<f64>) {
         fill_input(
             &mut self.input,
-            &self.goal_code,
+            &self.ask_code,
             ctx.plant,
             self.problem.state_input,
         );

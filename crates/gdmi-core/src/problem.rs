@@ -119,6 +119,19 @@ impl Problem {
         code
     }
 
+    /// What to ask the learner for next, having reached `outcome_code`: the aim, except
+    /// that a one-sided component whose bound the outcome meets asks for the value it
+    /// reached (keep what is met; a learner need not move it to the aim).
+    pub fn keep_met(&self, goal: &[f64], aim_code: &[f64], outcome_code: &[f64]) -> Vec<f64> {
+        let (_, active) = self.settle(goal, aim_code, outcome_code);
+        aim_code
+            .iter()
+            .zip(&active)
+            .zip(outcome_code)
+            .map(|((&aim, &active), &o)| if active { aim } else { o })
+            .collect()
+    }
+
     /// An outcome code with every one-sided component that already meets `goal` set to
     /// the aim's code (`aim_code`): the residual `aim − outcome` then holds only the
     /// active components, so that steps do not chase a bound that is already met. Also

@@ -89,9 +89,16 @@ impl Projector {
     pub fn project(&mut self, action: &mut [f64]) -> Result<(), ProjectionError> {
         let set = &*self.set;
         for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
-            if a.is_nan() {
-                *a = 0.5 * (lo + hi);
-            }
+            *a = if a.is_nan() {
+                0.5 * (lo + hi)
+            } else if set.constraints.is_empty() {
+                a.clamp(lo, hi)
+            } else {
+                *a
+            };
+        }
+        if set.constraints.is_empty() {
+            return Ok(());
         }
         let wanted = action.to_vec();
         for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {

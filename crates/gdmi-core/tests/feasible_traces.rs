@@ -8,7 +8,7 @@ use gdmi_core::rng::stream;
 use gdmi_core::{
     Activation, Component, Direct, Dls, Encoding, Gdmi, GdmiPaper, GoalComponent, GoalKind,
     GoalOutcome, GoalSampler, Indirect, LinearConstraint, Method, MlpConfig, Plant, PlantError,
-    PlantFactory, Problem, TrainContext, Trace,
+    PlantFactory, Problem, Trace, TrainContext,
 };
 use std::sync::Arc;
 
@@ -104,7 +104,10 @@ fn assert_feasible(p: &Problem, method: &str, what: &str, trace: &Trace) -> usiz
     let on_a_row = |a: &[f64]| {
         p.projector.constraints().iter().any(|c| {
             let v = c.value(a);
-            [c.min, c.max].iter().flatten().any(|b| (v - b).abs() < 1e-6)
+            [c.min, c.max]
+                .iter()
+                .flatten()
+                .any(|b| (v - b).abs() < 1e-6)
         })
     };
     let mut on_rows = 0;
@@ -174,7 +177,10 @@ fn no_method_ever_executes_an_infeasible_action() {
                 }
             }
             // The constraints bind: some calls had to be projected, not just clamped.
-            assert!(on_rows > 0, "{name} ({encoding:?}): no call on a constraint");
+            assert!(
+                on_rows > 0,
+                "{name} ({encoding:?}): no call on a constraint"
+            );
         }
     }
 }
