@@ -50,7 +50,9 @@ impl LinearConstraint {
         let v = self.value(action);
         let norm = self.coefficients.iter().map(|c| c * c).sum::<f64>().sqrt();
         let slack = |b: f64| tol * norm.max(1.0) * (1.0 + b.abs());
-        self.min.map_or(true, |m| v >= m - slack(m)) && self.max.map_or(true, |m| v <= m + slack(m))
+        let below = matches!(self.min, Some(m) if v < m - slack(m));
+        let above = matches!(self.max, Some(m) if v > m + slack(m));
+        !below && !above
     }
 }
 

@@ -1,0 +1,12 @@
+# expect: 12:65 goal[2].min: an angle has no `min:` or `max:`
+plant:
+  kind: arm
+  links: [1.0, 0.8, 0.6]
+actions:
+  - {name: q1, unit: rad, range: [-pi, pi]}
+  - {name: q2, unit: rad, range: [-pi, pi]}
+  - {name: q3, unit: rad, range: [-pi, pi]}
+goal:
+  - {name: x, unit: m, range: [-2.4, 2.4], tolerance: 0.01}
+  - {name: y, unit: m, range: [-2.4, 2.4], tolerance: 0.01}
+  - {name: orientation, range: [-pi, pi], encoding: angle, min: 0.1}
