@@ -50,6 +50,15 @@ pub fn arm_sequence(spec: &Spec, traces: &[Trace]) -> anyhow::Result<String> {
             ty(config.base[1]),
             reach * scale
         );
+        for o in &config.obstacles {
+            let _ = writeln!(
+                svg,
+                r##"<circle cx="{}" cy="{}" r="{}" fill="#444" fill-opacity="0.25" stroke="#444"/>"##,
+                tx(o.center[0]),
+                ty(o.center[1]),
+                o.radius * scale
+            );
+        }
         let Some(first) = trace.rows.first() else {
             continue;
         };
