@@ -112,3 +112,32 @@ impl Checker<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::load_str;
+    use std::path::Path;
+
+    const SPEC: &str = "plant:\n  kind: arm\n  links: [1.0, 0.8, 0.6]\n  obstacles: [{center: [1.2, 0.6], radius: 0.3}]\nactions:\n  - {name: q1, range: [0, 1]}\n  - {name: q2, range: [0, 1]}\n  - {name: q3, range: [0, 1]}\nconstraints:\n  - {coefficients: [1, 1, 1], max: 1.5}\n  - {coefficients: [1, -1, 0], equal: 0}\n  - {coefficients: [0, 1, 1], min: 0.2, max: 1.2}\ngoal:\n  - {name: x, range: [-2.4, 2.4], tolerance: 0.01}\n  - {name: y, range: [-2.4, 2.4], tolerance: 0.01}\n  - {name: clearance, range: [-0.6, 2.4], min: 0.05}\ngoals:\n  - {x: 1, y: 1}\n  - {x: 1, y: 1, clearance: 0.2}\n";
+
+    #[test]
+    fn rows_reach_the_projector_and_bounds_fill_goals() {
+        let spec = load_str(Path::new("c.yaml"), SPEC).unwrap();
+        let rows = spec.problem.projector.constraints();
+        assert_eq!(rows.len(), 3);
+        assert_eq!((rows[0].min, rows[0].max), (None, Some(1.5)));
+        assert_eq!((rows[1].min, rows[1].max), (Some(0.0), Some(0.0)));
+        assert_eq!((rows[2].min, rows[2].max), (Some(0.2), Some(1.2)));
+        // A fault budget on any action set: Σ ≤ 1.5 binds the box [0, 1]³.
+        let mut p = spec.problem.projector.clone();
+        let mut a = [1.0, 1.0, 1.0];
+        p.project(&mut a).unwrap();
+        assert!(p.contains(&a, 1e-7), "{a:?}");
+        assert!((a.iter().sum::<f64>() - 1.5).abs() < 1e-6 && (a[0] - a[1]).abs() < 1e-6);
+        // A goal that leaves the one-sided component out keeps its declared bound.
+        assert_eq!(spec.goals[0], vec![1.0, 1.0, 0.05]);
+        assert_eq!(spec.goals[1], vec![1.0, 1.0, 0.2]);
+        assert_eq!(spec.problem.goal[2].kind, gdmi_core::GoalKind::Min(0.05));
+        assert_eq!(spec.problem.goal[2].tolerance, 0.0);
+    }
+}
