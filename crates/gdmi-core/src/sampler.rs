@@ -22,7 +22,8 @@ pub enum GoalSampler {
         r_min: f64,
         r_max: f64,
     },
-    /// Uniform over the goal components' ranges (not necessarily reachable).
+    /// Uniform over the goal components' ranges (not necessarily reachable); one-sided
+    /// components at their declared bounds.
     Box,
 }
 
@@ -87,7 +88,10 @@ impl GoalSampler {
                     problem
                         .goal
                         .iter()
-                        .map(|g| rng.gen_range(g.component.lo..=g.component.hi))
+                        .map(|g| match g.kind {
+                            GoalKind::Min(bound) | GoalKind::Max(bound) => bound,
+                            GoalKind::Target => rng.gen_range(g.component.lo..=g.component.hi),
+                        })
                         .collect()
                 })
                 .collect()),
