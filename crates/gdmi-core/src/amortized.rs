@@ -106,6 +106,8 @@ pub fn train(
     trainer.settings.restart_noise = Some(settings.restart_noise);
     trainer.settings.patience = settings.patience;
     let mut window: Vec<f64> = Vec::with_capacity(settings.window);
+    // Rounds that made no plant call: bounded, so that training always ends.
+    let mut idle = 0usize;
     let mut outcome = vec![0.0; problem.goal_dim()];
     while run.plant_calls < settings.calls {
         // A goal: drawn in goal space, or (for the `actions` sampler) the outcome of a
@@ -121,6 +123,10 @@ pub fn train(
                 if projector.project(&mut action).is_err() {
                     // Not executed: nothing infeasible reaches the plant.
                     run.plant_failures += 1;
+                    idle += 1;
+                    if idle >= settings.calls.max(1) {
+                        break; // projections keep failing: nothing can be learned
+                    }
                     continue;
                 }
                 run.plant_calls += 1;
@@ -187,6 +193,12 @@ pub fn train(
             trainer.solve_with_memory(&mut ctx, &goal, &mut memory)
         };
         run.plant_calls += result.plant_calls;
+        if result.plant_calls == 0 {
+            idle += 1;
+            if idle >= settings.calls.max(1) {
+                break; // goals end before any call (failed projections)
+            }
+        }
         run.goals += 1;
         run.reached += usize::from(result.reached());
         if matches!(result.outcome, crate::GoalOutcome::PlantFailed { .. }) {

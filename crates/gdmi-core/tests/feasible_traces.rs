@@ -203,3 +203,48 @@ fn sampled_goals_meet_their_bounds_and_come_from_feasible_actions() {
         assert!(p.projector.contains(&r.action, TOL));
     }
 }
+
+#[test]
+fn a_projection_that_does_not_solve_ends_the_goal_without_a_plant_call() {
+    // An empty feasible set, built by hand past the spec's check: every QP is infeasible.
+    let p = problem(Encoding::Linear).constrained(vec![
+        LinearConstraint::at_least(vec![1.0, 0.0, 0.0], 2.0),
+        LinearConstraint::at_most(vec![1.0, 0.0, 0.0], 1.0),
+    ]);
+    let goal = vec![vec![1.0, 1.0, 0.0]];
+    for mut method in methods() {
+        let name = method.name().to_string();
+        let mut plant = p.plant.build().unwrap();
+        let mut projector = p.projector.clone();
+        let mut rng = stream(5, 0);
+        let mut net = fresh_net(&p, &mut rng);
+        let mut training = Trace::default();
+        let report = method.train(&mut TrainContext {
+            problem: &p,
+            plant: plant.as_mut(),
+            net: net.as_mut(),
+            projector: &mut projector,
+            rng: &mut rng,
+            observer: &mut training,
+            budget: 50,
+        });
+        assert!(
+            training.rows.is_empty(),
+            "{name} executed {:?}",
+            training.rows[0].action
+        );
+        if let Some(report) = report {
+            assert_eq!(report.plant_calls, 0, "{name}");
+        }
+        let mut traces = vec![Trace::default()];
+        let r = solve_sequence(&p, method.as_ref(), &goal, 1, 100, false, None, &mut traces);
+        assert!(
+            matches!(&r[0].outcome, GoalOutcome::ProjectionFailed { message }
+                if message.contains("PrimalInfeasible")),
+            "{name}: {:?}",
+            r[0].outcome
+        );
+        assert_eq!(r[0].plant_calls, 0, "{name}");
+        assert!(traces[0].rows.is_empty(), "{name}");
+    }
+}
