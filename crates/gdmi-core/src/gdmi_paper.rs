@@ -90,6 +90,9 @@ pub struct PaperRun<'p> {
     goal: Vec<f64>,
     /// enc(G), and the learner's input buffer [code ‖ S].
     goal_code: Vec<f64>,
+    /// What the learner is asked for: `goal_code`, with bounds already met held where
+    /// the last outcome put them.
+    ask_code: Vec<f64>,
     input: Vec<f64>,
     /// The action to execute next, physical and coded; where it came from.
     action: Vec<f64>,
@@ -105,17 +108,20 @@ pub struct PaperRun<'p> {
     best_call: usize,
     best_action: Vec<f64>,
     best_outcome: Vec<f64>,
+    /// Set when the next action could not be projected: the run ends with it.
+    unprojected: Option<crate::projector::ProjectionError>,
 }
 
 impl<'p> PaperRun<'p> {
     /// Sets up the run and makes the first proposal A = project(net(G, S)).
     pub fn new(ctx: &mut SolveContext<'p>, goal: &[f64]) -> Self {
         let problem = ctx.problem;
-        let mut goal_code = vec![0.0; problem.goal_codec.width()];
-        problem.goal_codec.encode(goal, &mut goal_code);
+        // One-sided components are asked for a little inside their bound.
+        let goal_code = problem.aim_code(goal);
         let mut run = PaperRun {
             problem,
             goal: goal.to_vec(),
+            ask_code: goal_code.clone(),
             goal_code,
             input: vec![0.0; ctx.net.input_dim()],
             action: vec![0.0; problem.action_dim()],
@@ -131,6 +137,7 @@ impl<'p> PaperRun<'p> {
             best_call: 0,
             best_action: vec![f64::NAN; problem.action_dim()],
             best_outcome: vec![f64::NAN; problem.goal_dim()],
+            unprojected: None,
         };
         run.propose(ctx, None);
         run
@@ -149,6 +156,9 @@ impl<'p> PaperRun<'p> {
         ctx: &mut SolveContext<'_>,
     ) -> Option<GoalOutcome> {
         let problem = self.problem;
+        if let Some(e) = self.unprojected.take() {
+            return Some(e.into());
+        }
         let error = match ctx.call(
             &mut self.calls,
             self.kind,
@@ -188,7 +198,9 @@ impl<'p> PaperRun<'p> {
         ctx.net.predict(&self.input, &mut self.second_pass);
         problem.actions.encode(&self.action, &mut self.action_code);
         let disagreement = distance(&self.action_code, &self.second_pass);
-        let miss = distance(&self.outcome_code, &self.goal_code);
+        let (settled, _) = problem.settle(&self.goal, &self.goal_code, &self.outcome_code);
+        let miss = distance(&settled, &self.goal_code);
+        self.ask_code = problem.keep_met(&self.goal, &self.goal_code, &self.outcome_code);
         if disagreement < settings.stuck.absolute + settings.stuck.relative * miss {
             // A = A′ but G ≠ G′: nothing to learn; perturb A to A* and try that.
             self.perturbations += 1;
@@ -228,7 +240,7 @@ impl<'p> PaperRun<'p> {
     fn propose(&mut self, ctx: &mut SolveContext<'_>, jolt: Option<f64>) {
         fill_input(
             &mut self.input,
-            &self.goal_code,
+            &self.ask_code,
             ctx.plant,
             self.problem.state_input,
         );
@@ -242,7 +254,7 @@ impl<'p> PaperRun<'p> {
             None => {
                 self.kind = CallKind::Proposed;
                 self.problem.actions.decode(&code, &mut self.action);
-                ctx.projector.project(&mut self.action);
+                self.unprojected = ctx.projector.project(&mut self.action).err();
                 self.action_code = code;
             }
         }
@@ -255,7 +267,7 @@ impl<'p> PaperRun<'p> {
             *c += size * n;
         }
         self.problem.actions.decode(&code, &mut self.action);
-        ctx.projector.project(&mut self.action);
+        self.unprojected = ctx.projector.project(&mut self.action).err();
         self.action_code = code;
     }
 }

@@ -352,6 +352,50 @@ impl Checker<'_> {
         })
     }
 
+    /// A target (`tolerance:`) or a one-sided component (`min:` or `max:`, with an
+    /// optional slack `tolerance:`).
+    fn goal_component(
+        &self,
+        at: &FieldPath,
+        g: &RawGoalComponent,
+        c: Component,
+    ) -> R<GoalComponent> {
+        use gdmi_core::GoalKind;
+        let kind = match (g.min, g.max) {
+            (Some(_), Some(_)) => {
+                return Err(self.err(
+                    &at.key("max"),
+                    "a goal component is `min:` or `max:`, not both (give two components)",
+                ))
+            }
+            (Some(v), None) => GoalKind::Min(self.finite(&at.key("min"), v)?),
+            (None, Some(v)) => GoalKind::Max(self.finite(&at.key("max"), v)?),
+            (None, None) => GoalKind::Target,
+        };
+        let tolerance = match (kind, g.tolerance) {
+            (GoalKind::Target, Some(t)) => self.positive(&at.key("tolerance"), t)?,
+            (GoalKind::Target, None) => {
+                return Err(self.err(
+                    at,
+                    "missing field `tolerance` (a target needs one; `min:` or `max:` make a one-sided component)",
+                ))
+            }
+            (_, Some(t)) => self.non_negative(&at.key("tolerance"), t)?,
+            (_, None) => 0.0,
+        };
+        if kind != GoalKind::Target && c.period().is_some() {
+            return Err(self.err(
+                &at.key(if g.min.is_some() { "min" } else { "max" }),
+                "an angle has no `min:` or `max:` (it wraps); give it a target with a tolerance",
+            ));
+        }
+        Ok(GoalComponent {
+            component: c,
+            tolerance,
+            kind,
+        })
+    }
+
     fn unique(&self, at: &FieldPath, names: &[&str]) -> R<()> {
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
@@ -388,11 +432,7 @@ impl Checker<'_> {
         let mut goal = Vec::with_capacity(raw.goal.len());
         for (i, g) in raw.goal.iter().enumerate() {
             let c = self.component(&at.index(i), &g.name, &g.unit, g.range, g.encoding)?;
-            let tolerance = self.positive(&at.index(i).key("tolerance"), g.tolerance)?;
-            goal.push(GoalComponent {
-                component: c,
-                tolerance,
-            });
+            goal.push(self.goal_component(&at.index(i), g, c)?);
         }
         let goal_names: Vec<&str> = goal.iter().map(|g| g.component.name.as_str()).collect();
         self.unique(&at, &goal_names)?;
@@ -403,6 +443,7 @@ impl Checker<'_> {
             PlantKind::Fmu => self.fmu(&raw.plant, &actions, &goal_names)?,
         };
 
+        let constraints = self.constraints(&raw.constraints, &actions)?;
         let learner = self.learner(&raw.learner)?;
         let (method, paper, max_calls, seed) = self.solver(&raw.solver)?;
         let problem = Problem::new(
@@ -412,7 +453,8 @@ impl Checker<'_> {
             learner,
             raw.learner.state_input.unwrap_or(false),
             state_dim,
-        );
+        )
+        .constrained(constraints);
         let goals = self.goals(&raw.goals, &problem)?;
         let (evaluation_goals, sampler) = self.evaluation(&raw.evaluation, &binding, &problem)?;
         Ok(Spec {
@@ -528,20 +570,55 @@ impl Checker<'_> {
                 after_calls: freeze.after_calls,
             });
         }
+        if let Some(obstacles) = &plant.obstacles {
+            for (i, o) in obstacles.iter().enumerate() {
+                let oi = at.key("obstacles").index(i);
+                config.obstacles.push(gdmi_arm::Obstacle {
+                    center: [
+                        self.finite(&oi.key("center").index(0), o.center.0)?,
+                        self.finite(&oi.key("center").index(1), o.center.1)?,
+                    ],
+                    radius: self.positive(&oi.key("radius"), o.radius)?,
+                });
+            }
+        }
         let g = FieldPath::root().key("goal");
+        let n_links = config.links.len();
         config.outputs = goal_names
             .iter()
             .enumerate()
             .map(|(i, n)| {
-                ArmOutput::from_name(n).ok_or_else(|| {
-                    self.err(
+                // `<joint>_x`, `<joint>_y`: the position of the joint an action turns.
+                let joint_output = || {
+                    let (joint, axis) = n.rsplit_once('_')?;
+                    let j = actions.iter().position(|c| c.name == joint)?;
+                    match axis {
+                        "x" => Some(ArmOutput::JointX(j)),
+                        "y" => Some(ArmOutput::JointY(j)),
+                        _ => None,
+                    }
+                };
+                let output = ArmOutput::from_name(n, n_links)
+                    .or_else(joint_output)
+                    .ok_or_else(|| {
+                        self.err(
+                            &g.index(i).key("name"),
+                            format!(
+                                "an arm has no outcome `{n}`; expected one of {}, or \
+                                 `<joint>_x`/`<joint>_y` for a joint named by its action",
+                                ArmOutput::NAMES.join(", ")
+                            ),
+                        )
+                    })?;
+                if output == ArmOutput::Clearance && config.obstacles.is_empty() {
+                    return Err(self.err(
                         &g.index(i).key("name"),
-                        format!(
-                            "an arm has no outcome `{n}`; expected one of {}",
-                            ArmOutput::NAMES.join(", ")
-                        ),
-                    )
-                })
+                        "`clearance` measures the distance to obstacles, but the plant \
+                         declares none; add `obstacles: [{center: [x, y], radius: r}]` to \
+                         the plant",
+                    ));
+                }
+                Ok(output)
             })
             .collect::<R<Vec<_>>>()?;
         let state_dim = config.links.len();
@@ -658,9 +735,12 @@ impl Checker<'_> {
                 }
                 names
                     .iter()
-                    .map(|n| match g.get(*n) {
-                        Some(&v) => self.finite(&gi.key(n), v),
-                        None => Err(self.err(&gi, format!("missing goal component `{n}`"))),
+                    .zip(&problem.goal)
+                    .map(|(n, c)| match (g.get(*n), c.kind) {
+                        (Some(&v), _) => self.finite(&gi.key(n), v),
+                        // A one-sided component left out keeps its declared bound.
+                        (None, gdmi_core::GoalKind::Min(b) | gdmi_core::GoalKind::Max(b)) => Ok(b),
+                        (None, _) => Err(self.err(&gi, format!("missing goal component `{n}`"))),
                     })
                     .collect()
             })

@@ -23,6 +23,8 @@ pub struct RawSpec {
     pub goals: Option<Vec<BTreeMap<String, Num>>>,
     #[serde(default)]
     pub evaluation: RawEvaluation,
+    /// Linear constraints on the actions (checked in `constraints.rs`).
+    pub constraints: Option<Vec<crate::constraints::RawConstraint>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -44,6 +46,8 @@ pub struct RawPlant {
     pub frozen: Option<BTreeMap<String, Num>>,
     /// arm: a joint that freezes during a run.
     pub freeze: Option<RawFreeze>,
+    /// arm: discs the `clearance` outcome measures the distance to.
+    pub obstacles: Option<Vec<RawObstacle>>,
     /// fmu: the FMU file, relative to the spec's folder.
     pub path: Option<String>,
     /// fmu: start and stop time and communication step [s] (default: the FMU's default
@@ -102,6 +106,13 @@ pub struct RawOutcome {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+pub struct RawObstacle {
+    pub center: Pair,
+    pub radius: Num,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RawFreeze {
     pub joint: String,
     pub after_calls: usize,
@@ -134,7 +145,11 @@ pub struct RawGoalComponent {
     pub unit: String,
     pub range: Pair,
     pub encoding: Option<RawEncoding>,
-    pub tolerance: Num,
+    /// Required of a target; the slack of a one-sided bound (default 0).
+    pub tolerance: Option<Num>,
+    /// A one-sided component: the outcome at least (`min`) or at most (`max`) this.
+    pub min: Option<Num>,
+    pub max: Option<Num>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

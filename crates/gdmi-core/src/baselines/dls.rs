@@ -225,7 +225,7 @@ impl DlsRun {
         for ((a, c), &u) in self.action.iter_mut().zip(components).zip(x.iter()) {
             *a = from_unit(c, u);
         }
-        ctx.projector.project(&mut self.action);
+        ctx.projector.project(&mut self.action)?;
         let feasible = DVector::from_iterator(
             self.n,
             self.action
@@ -245,7 +245,7 @@ impl DlsRun {
                 .iter()
                 .zip(goal)
                 .zip(&ctx.problem.goal)
-                .map(|((o, g), c)| (o - g) / c.tolerance),
+                .map(|((&o, &g), c)| c.scaled_residual(g, o)),
         );
         Ok((feasible, r))
     }

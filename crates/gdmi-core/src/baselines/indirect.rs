@@ -198,8 +198,7 @@ impl Method for Indirect {
         };
         let mut tally = Tally::new(problem, goal);
         let mut teacher = Teacher::new(&forward, problem.actions.width());
-        let mut goal_code = vec![0.0; problem.goal_codec.width()];
-        problem.goal_codec.encode(goal, &mut goal_code);
+        let goal_code = problem.aim_code(goal);
         let enough = 0.5 * code_tolerance(problem, goal);
         let mut state = vec![0.0; state_dim];
         let mut input = vec![0.0; ctx.net.input_dim()];
@@ -215,7 +214,9 @@ impl Method for Indirect {
             ctx.net.predict(&input, &mut code);
             problem.actions.canonical(&mut code);
             problem.actions.decode(&code, &mut action);
-            ctx.projector.project(&mut action);
+            if let Err(e) = ctx.projector.project(&mut action) {
+                return tally.finish(e.into(), 0);
+            }
             problem.actions.encode(&action, &mut code);
             join(&mut executed, &code, &state);
             if let Some(end) = tally.call(ctx, &action, CallKind::Proposed) {
