@@ -16,7 +16,8 @@ pub enum CutOff {
     /// The call cap was spent while the error was still improving in the last
     /// `stall_window` calls: a long spiral towards the goal.
     Spiral,
-    /// The plant failed (an error, a non-finite outcome, a time limit).
+    /// The run failed: the plant failed (an error, a non-finite outcome, a time limit)
+    /// or an action could not be put into the feasible set.
     PlantFailed,
 }
 
@@ -78,7 +79,9 @@ impl LegRecord {
     pub fn of(result: &GoalResult, watch: &Watch, stall_window: usize) -> Self {
         let cut_off = match result.outcome {
             GoalOutcome::Reached => None,
-            GoalOutcome::PlantFailed { .. } => Some(CutOff::PlantFailed),
+            GoalOutcome::PlantFailed { .. } | GoalOutcome::ProjectionFailed { .. } => {
+                Some(CutOff::PlantFailed)
+            }
             GoalOutcome::Exhausted => {
                 if watch.calls - watch.last_best_call >= stall_window {
                     Some(CutOff::LimitCycle)
