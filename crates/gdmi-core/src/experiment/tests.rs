@@ -41,10 +41,7 @@ fn problem() -> Problem {
     ];
     let goal = ["x", "y"]
         .iter()
-        .map(|n| GoalComponent {
-            component: Component::linear(n, "", -1.7, 1.7),
-            tolerance: 0.03,
-        })
+        .map(|n| GoalComponent::target(Component::linear(n, "", -1.7, 1.7), 0.03))
         .collect();
     let learner = MlpConfig {
         inputs: 0,
