@@ -13,6 +13,7 @@ pub mod codec;
 pub mod compare;
 pub mod encoding;
 pub mod evaluate;
+pub mod features;
 pub mod gdmi;
 pub mod gdmi_paper;
 pub mod learner;
@@ -23,6 +24,7 @@ pub mod problem;
 pub mod projector;
 pub mod rng;
 pub mod sampler;
+pub mod script;
 pub mod stats;
 pub mod trace;
 

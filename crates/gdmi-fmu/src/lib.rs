@@ -9,7 +9,6 @@
 //! FMU logged, never a panic.
 
 pub mod description;
-pub mod features;
 mod import;
 mod instance;
 mod logs;
@@ -18,6 +17,8 @@ pub mod simulate;
 
 pub use description::{Description, FmiVersion, VariableInfo};
 pub use features::{Direction, Feature, Window};
+/// Features of traces are gdmi-core's, shared with the built-in diagnosis plants.
+pub use gdmi_core::features;
 pub use import::{Fmu, FmuError};
 pub use instance::{CallError, Instance};
 pub use plant::{readable, schedulable, settable, BindError, FmuBinding, FmuPlantFactory, Outcome};

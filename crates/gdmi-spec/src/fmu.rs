@@ -278,7 +278,7 @@ impl Checker<'_> {
         Ok(outcomes)
     }
 
-    fn feature(&self, at: &FieldPath, r: &RawOutcome, e: &Experiment) -> R<Feature> {
+    pub(crate) fn feature(&self, at: &FieldPath, r: &RawOutcome, e: &Experiment) -> R<Feature> {
         let kind = r.feature.unwrap_or(RawFeature::Final);
         let name = format!("{kind:?}").to_lowercase();
         let refuse = |field: &str, present: bool, for_: &str| -> R<()> {

@@ -8,6 +8,7 @@ mod fmu;
 mod load;
 pub mod model;
 mod num;
+mod plants;
 mod raw;
 pub mod yaml;
 
@@ -15,3 +16,4 @@ pub use error::SpecError;
 pub use fmu::FmuPlantInfo;
 pub use load::{load, load_str, PlantBinding, Spec};
 pub use model::{Model, TrainingInfo};
+pub use plants::DiagnosisPlantInfo;

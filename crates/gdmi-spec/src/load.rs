@@ -17,6 +17,8 @@ use std::sync::Arc;
 pub enum PlantBinding {
     Arm(ArmConfig),
     Fmu(Box<crate::fmu::FmuPlantInfo>),
+    /// A built-in diagnosis plant (three-tank, dc-motor).
+    Diagnosis(Box<crate::plants::DiagnosisPlantInfo>),
 }
 
 /// A checked spec, ready to run.
@@ -401,6 +403,9 @@ impl Checker<'_> {
         let (binding, factory, state_dim) = match raw.plant.kind {
             PlantKind::Arm => self.arm(&raw.plant, &actions, &goal_names)?,
             PlantKind::Fmu => self.fmu(&raw.plant, &actions, &goal_names)?,
+            PlantKind::ThreeTank | PlantKind::DcMotor => {
+                self.diagnosis_plant(raw.plant.kind, &raw.plant, &actions, &goal_names)?
+            }
         };
 
         let learner = self.learner(&raw.learner)?;
@@ -698,7 +703,7 @@ impl Checker<'_> {
                 // An arm gives the defaults: its base and its workspace.
                 let arm = match binding {
                     PlantBinding::Arm(arm) => Some(arm),
-                    PlantBinding::Fmu(_) => None,
+                    PlantBinding::Fmu(_) | PlantBinding::Diagnosis(_) => None,
                 };
                 let needs = |field: &str| {
                     self.err(

@@ -30,6 +30,12 @@ pub struct RawSpec {
 pub enum PlantKind {
     Arm,
     Fmu,
+    /// The built-in three-tank diagnosis plant (faults in, symptoms out).
+    #[serde(rename = "three-tank")]
+    ThreeTank,
+    /// The built-in DC-motor diagnosis plant.
+    #[serde(rename = "dc-motor")]
+    DcMotor,
 }
 
 #[derive(Debug, Deserialize)]
@@ -47,7 +53,8 @@ pub struct RawPlant {
     /// fmu: the FMU file, relative to the spec's folder.
     pub path: Option<String>,
     /// fmu: start and stop time and communication step [s] (default: the FMU's default
-    /// experiment, as FMPy takes it).
+    /// experiment, as FMPy takes it). three-tank, dc-motor: stop time and step of the
+    /// scripted experiment (default: the built-in experiment's).
     pub start_time: Option<Num>,
     pub stop_time: Option<Num>,
     pub step: Option<Num>,
@@ -55,12 +62,13 @@ pub struct RawPlant {
     pub timeout: Option<Num>,
     /// fmu: values set before initialisation on every rollout (parameters, inputs).
     pub set: Option<BTreeMap<String, Num>>,
-    /// fmu: inputs that follow a piecewise-constant schedule, `[[time, value], ...]`.
+    /// fmu, three-tank, dc-motor: inputs that follow a piecewise-constant schedule,
+    /// `[[time, value], ...]` (three-tank, dc-motor: default, the built-in experiment).
     pub schedule: Option<BTreeMap<String, Vec<Pair>>>,
     /// fmu: the FMU variable each action component sets (default: its own name).
     pub bind: Option<BTreeMap<String, String>>,
     /// fmu: what each goal component reads (default: the final value of the variable of
-    /// its own name).
+    /// its own name). three-tank, dc-motor: symptoms beyond the built-in ones.
     pub outcomes: Option<BTreeMap<String, RawOutcome>>,
 }
 

@@ -13,9 +13,9 @@ use gdmi_fmu_export::{export_fmi3, read_resource, Experiment, Model, ModelInfo, 
 pub const PROFILE_FILE: &str = "load_profile.csv";
 
 /// The variables, by value reference.
-pub static VARIABLES: [Variable; 23] = [
+pub static VARIABLES: [Variable; 24] = [
     Variable::time(),
-    Variable::input("U", 24.0, (0.0, 100.0), "V", "armature voltage"),
+    Variable::input("U", 24.0, (-100.0, 100.0), "V", "armature voltage"),
     Variable::input(
         "M_L",
         0.5,
@@ -43,6 +43,8 @@ pub static VARIABLES: [Variable; 23] = [
     Variable::output("I", "A", "armature current, as the sensor reads it"),
     Variable::output("w", "rad/s", "speed, as the sensor reads it"),
     Variable::output("M_load", "N.m", "load torque applied"),
+    // Added after the outputs so that the earlier value references stay as they were.
+    Variable::fault("f_M_L", "extra load torque (fraction of 0.5 N.m)"),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -63,6 +65,7 @@ const PARAMS: usize = 3;
 const STATE0: usize = 10;
 const FAULTS: usize = 12;
 const OUT: usize = 20;
+const FAULT_LOAD: usize = 23;
 
 /// The FMU's model: the physics crate's motor and the profile read from resources.
 pub struct DcMotorFmu {
@@ -123,6 +126,7 @@ impl Model for DcMotorFmu {
             current_gain: f[5],
             speed_offset: f[6],
             speed_gain: f[7],
+            load: v[FAULT_LOAD],
         };
         self.motor = DcMotor::new(params, faults);
         self.motor.profile = self.profile.clone();
@@ -170,7 +174,8 @@ mod tests {
             assert_eq!(VARIABLES[i].name, name);
         }
         assert_eq!(VARIABLES[FAULTS + 7].name, "f_w_gain");
-        assert_eq!(VARIABLES.len(), OUT + 3);
+        assert_eq!(VARIABLES[FAULT_LOAD].name, "f_M_L");
+        assert_eq!(VARIABLES.len(), FAULT_LOAD + 1);
     }
 
     #[test]

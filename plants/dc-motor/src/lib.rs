@@ -4,8 +4,9 @@
 //! and load torque M_L [N·m], the load optionally shaped in time by a [`LoadProfile`].
 //! Faults are magnitudes in [0, 1]: winding-resistance rise, Coulomb and viscous bearing
 //! friction rise, flux loss (demagnetisation), offset and gain errors of the current and
-//! speed sensors. Plain Rust, no FMI: the FMU and the built-in plant both step this.
+//! speed sensors, and an extra load torque (a dragging brake, a jammed load). Plain Rust, no FMI: the FMU and the built-in plant both step this.
 
+pub mod diagnosis;
 mod profile;
 
 pub use profile::{LoadProfile, ProfileError};
@@ -42,6 +43,8 @@ pub struct Params {
     pub current_offset_max: f64,
     pub speed_offset_max: f64,
     pub gain_error_max: f64,
+    /// ...and an extra load torque of this many N·m acts on the shaft.
+    pub load_fault_max: f64,
     /// The integrator's fixed step [s] (the electrical time constant is ~4.5 ms).
     pub step: f64,
 }
@@ -63,6 +66,7 @@ impl Default for Params {
             current_offset_max: 0.5,
             speed_offset_max: 5.0,
             gain_error_max: 0.1,
+            load_fault_max: 0.5,
             step: 1e-4,
         }
     }
@@ -83,6 +87,8 @@ pub struct Faults {
     pub current_gain: f64,
     pub speed_offset: f64,
     pub speed_gain: f64,
+    /// Extra load torque: f·load_fault_max, whichever way the motor turns.
+    pub load: f64,
 }
 
 /// The physical coefficients after the faults.
@@ -92,6 +98,8 @@ pub struct Effective {
     pub psi: f64,
     pub m_f0: f64,
     pub m_f1: f64,
+    /// The extra load torque of the load fault [N·m].
+    pub m_extra: f64,
 }
 
 impl Effective {
@@ -101,6 +109,7 @@ impl Effective {
             psi: p.psi * (1.0 - f.flux_loss * p.flux_loss_max),
             m_f0: p.m_f0 * (1.0 + f.coulomb * p.friction_rise_max),
             m_f1: p.m_f1 * (1.0 + f.viscous * p.friction_rise_max),
+            m_extra: f.load * p.load_fault_max,
         }
     }
 }
@@ -151,9 +160,10 @@ impl DcMotor {
         self.time
     }
 
-    /// The load torque at time `t` [N·m].
+    /// The load torque at time `t` [N·m]: the input's, shaped by the profile, and the
+    /// load fault's.
     pub fn load_at(&self, t: f64) -> f64 {
-        self.load * self.profile.at(t)
+        self.load * self.profile.at(t) + self.faults.load * self.params.load_fault_max
     }
 
     /// What the current and speed sensors read: gain error, then offset.
@@ -184,20 +194,21 @@ impl DcMotor {
                 let coulomb = e.m_f0 * (w / eps).clamp(-1.0, 1.0);
                 [
                     (u - e.r * i - e.psi * w - p.k_b * w.abs() * i) / p.l,
-                    (e.psi * i - e.m_f1 * w - coulomb - load * profile.at(t)) / p.j,
+                    (e.psi * i - e.m_f1 * w - coulomb - load * profile.at(t) - e.m_extra) / p.j,
                 ]
             },
             |_| {},
         );
     }
 
-    /// The steady state (I, ω) at voltage `u` and load `m_l`, turning forward, in
+    /// The steady state (I, ω) at voltage `u` and load `m_l` (plus the load fault's),
+    /// turning forward, in
     /// closed form: I = (M_F0 + M_F1·ω + M_L)/Ψ put into the voltage equation gives a
     /// quadratic in ω.
     pub fn steady_state(params: &Params, faults: &Faults, u: f64, m_l: f64) -> (f64, f64) {
         let e = Effective::of(params, faults);
         let a = e.m_f1 / e.psi;
-        let b = (e.m_f0 + m_l) / e.psi;
+        let b = (e.m_f0 + m_l + e.m_extra) / e.psi;
         // k_b·a·ω² + (R·a + Ψ + k_b·b)·ω + R·b − U = 0
         let qa = params.k_b * a;
         let qb = e.r * a + e.psi + params.k_b * b;

@@ -6,6 +6,8 @@
 //! each pump, a bias of each level sensor. Levels clamp at the tank height (overflow)
 //! and at the bottom. Plain Rust, no FMI: the FMU and the built-in plant both step this.
 
+pub mod diagnosis;
+
 use gdmi_ode::integrate;
 
 /// The machine's constants (DTS200 values by default). Lengths in cm, time in s.

@@ -1,0 +1,241 @@
+//! The DC motor as a diagnosis plant: fault magnitudes in, symptoms out.
+//!
+//! One plant call runs a scripted experiment from rest — start-up at 24 V, reversal to
+//! −24 V, back to 24 V under a 1 N·m test load, then 60 V under the same load — and reads
+//! named symptom features off the current and speed traces. Faults that look alike in
+//! one steady state separate across the phases: Coulomb friction adds the same current
+//! at 24 V and 60 V while viscous friction grows with speed; Coulomb friction turns
+//! with the motor while a load torque does not (the reversal); a resistance rise barely
+//! shows at no load but does under load and in the start-up current; sensor offsets show
+//! at rest, sensor gains scale with the reading.
+
+use crate::{DcMotor, Faults, Params};
+use gdmi_core::features::{Feature, Window};
+use gdmi_core::script::{fault_magnitude, Recording, Script, Scripted, Symptom};
+use gdmi_core::{Plant, PlantError, PlantFactory};
+
+/// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
+pub const FAULTS: [&str; 9] = [
+    "resistance",
+    "coulomb",
+    "viscous",
+    "flux_loss",
+    "current_offset",
+    "current_gain",
+    "speed_offset",
+    "speed_gain",
+    "load",
+];
+
+/// The FMU parameter of each fault of [`FAULTS`] (`dc_motor.fmu`).
+pub const FMU_FAULTS: [&str; 9] = [
+    "f_R",
+    "f_F0",
+    "f_F1",
+    "f_Psi",
+    "f_I_offset",
+    "f_I_gain",
+    "f_w_offset",
+    "f_w_gain",
+    "f_M_L",
+];
+
+/// The inputs a script drives, with their defaults (the FMU's start values) and ranges:
+/// the armature voltage [V] and the test load torque [N·m].
+pub const INPUTS: [(&str, f64, (f64, f64)); 2] =
+    [("U", 24.0, (-100.0, 100.0)), ("M_L", 0.5, (0.0, 3.0))];
+
+/// The signals recorded at every communication point (the FMU's outputs of the same
+/// names): what the current [A] and speed [rad/s] sensors read, the load torque [N·m].
+pub const SIGNALS: [&str; 3] = ["I", "w", "M_load"];
+
+/// Sets fault `index` of [`FAULTS`] to `value`.
+pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
+    let field = match index {
+        0 => &mut f.resistance,
+        1 => &mut f.coulomb,
+        2 => &mut f.viscous,
+        3 => &mut f.flux_loss,
+        4 => &mut f.current_offset,
+        5 => &mut f.current_gain,
+        6 => &mut f.speed_offset,
+        7 => &mut f.speed_gain,
+        8 => &mut f.load,
+        _ => panic!("no fault {index}"),
+    };
+    *field = value;
+}
+
+/// The phases of the default experiment: name, start [s], voltage U [V], test load M_L
+/// [N·m]. Each lasts [`PHASE`] seconds. The test load starts at 0.5 s, where the FMU's
+/// load profile steps from 0 to 1, so that the FMU applies the same load.
+pub const PHASES: [(&str, f64, f64, f64); 4] = [
+    ("start", 0.0, 24.0, 0.0),
+    ("rev", 0.25, -24.0, 0.0),
+    ("load", 0.5, 24.0, 1.0),
+    ("high", 0.75, 60.0, 1.0),
+];
+
+/// Duration of a phase of the default experiment [s].
+pub const PHASE: f64 = 0.25;
+
+/// The default experiment (1 s from rest, recorded every 1 ms; [`PHASES`]).
+pub fn default_script() -> Script {
+    Script {
+        stop: PHASES.len() as f64 * PHASE,
+        step: 1e-3,
+        inputs: vec![
+            PHASES.iter().map(|&(_, t, u, _)| (t, u)).collect(),
+            PHASES.iter().map(|&(_, t, _, m)| (t, m)).collect(),
+        ],
+    }
+}
+
+/// The default symptoms, each defined on the default experiment, by name (`<s>` is one of
+/// the sensors I, w):
+/// `<s>_rest` the reading at rest, at time 0;
+/// `<s>_<phase>` the steady reading at the end of a phase, the mean over its last 50 ms;
+/// `<s>_<phase>_rise` the mean over the first 50 ms of a phase (the transient).
+pub fn default_symptoms() -> Vec<Symptom> {
+    let mean = |from: f64, to: f64| {
+        Feature::Mean(Window {
+            from: Some(from),
+            to: Some(to),
+        })
+    };
+    let mut features = vec![("rest".to_string(), Feature::At(0.0))];
+    for (phase, t, _, _) in PHASES {
+        features.push((phase.to_string(), mean(t + PHASE - 0.05, t + PHASE)));
+        features.push((format!("{phase}_rise"), mean(t, t + 0.05)));
+    }
+    let mut out = vec![];
+    for (suffix, feature) in features {
+        for (signal, s) in SIGNALS.iter().take(2).enumerate() {
+            out.push(Symptom {
+                name: format!("{s}_{suffix}"),
+                signal,
+                feature,
+            });
+        }
+    }
+    out
+}
+
+/// The motor as a script drives it (a constant load profile: the script shapes the load).
+struct Machine(DcMotor);
+
+impl Scripted for Machine {
+    fn set_input(&mut self, index: usize, value: f64) {
+        match index {
+            0 => self.0.voltage = value,
+            _ => self.0.load = value,
+        }
+    }
+    fn advance(&mut self, dt: f64) {
+        self.0.step(dt);
+    }
+    fn read(&self, s: &mut [f64]) {
+        let (i, w) = self.0.measured();
+        s[0] = i;
+        s[1] = w;
+        s[2] = self.0.load_at(self.0.time());
+    }
+}
+
+/// Everything that defines the diagnosis plant: the motor, the experiment, the faults the
+/// actions set and the symptoms the outcome holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnosis {
+    pub params: Params,
+    pub script: Script,
+    /// Indices into [`FAULTS`], one per action component.
+    pub faults: Vec<usize>,
+    /// The outcome components.
+    pub symptoms: Vec<Symptom>,
+}
+
+impl Diagnosis {
+    /// The default motor and experiment with the named faults and default symptoms;
+    /// `None` when a name is unknown.
+    pub fn named(faults: &[&str], symptoms: &[&str]) -> Option<Self> {
+        let all = default_symptoms();
+        Some(Diagnosis {
+            params: Params::default(),
+            script: default_script(),
+            faults: faults
+                .iter()
+                .map(|n| FAULTS.iter().position(|f| f == n))
+                .collect::<Option<_>>()?,
+            symptoms: symptoms
+                .iter()
+                .map(|n| all.iter().find(|s| s.name == *n).cloned())
+                .collect::<Option<_>>()?,
+        })
+    }
+
+    /// Runs the experiment on the motor with `faults` and records its signals.
+    pub fn record(&self, faults: Faults, rec: &mut Recording) {
+        let mut m = Machine(DcMotor::new(self.params.clone(), faults));
+        let defaults = INPUTS.map(|(_, d, _)| d);
+        self.script.run(&mut m, &defaults, rec);
+    }
+
+    /// The faults of an action (magnitudes of the faults in `self.faults`).
+    pub fn faults_of(&self, action: &[f64]) -> Result<Faults, PlantError> {
+        let mut f = Faults::default();
+        for (&i, &v) in self.faults.iter().zip(action) {
+            set_fault(&mut f, i, fault_magnitude(FAULTS[i], v)?);
+        }
+        Ok(f)
+    }
+}
+
+/// One worker's diagnosis plant.
+pub struct DiagnosisPlant {
+    diagnosis: Diagnosis,
+    rec: Recording,
+}
+
+impl Plant for DiagnosisPlant {
+    fn action_dim(&self) -> usize {
+        self.diagnosis.faults.len()
+    }
+    fn outcome_dim(&self) -> usize {
+        self.diagnosis.symptoms.len()
+    }
+    fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
+        let faults = self.diagnosis.faults_of(action)?;
+        self.diagnosis.record(faults, &mut self.rec);
+        for (o, s) in outcome.iter_mut().zip(&self.diagnosis.symptoms) {
+            *o = self.rec.symptom(s);
+        }
+        Ok(())
+    }
+}
+
+impl PlantFactory for Diagnosis {
+    fn describe(&self) -> String {
+        format!(
+            "DC motor, {} faults, {} symptoms",
+            self.faults.len(),
+            self.symptoms.len()
+        )
+    }
+    fn fingerprint(&self) -> String {
+        let faults: Vec<&str> = self.faults.iter().map(|&i| FAULTS[i]).collect();
+        format!(
+            "dc-motor {:?} {:?} faults {faults:?} symptoms {:?}",
+            self.params, self.script, self.symptoms
+        )
+    }
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(DiagnosisPlant {
+            diagnosis: self.clone(),
+            rec: Recording::new(SIGNALS.len()),
+        }))
+    }
+}
+
+#[cfg(test)]
+#[path = "diagnosis_tests.rs"]
+mod tests;

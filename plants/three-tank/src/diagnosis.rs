@@ -1,0 +1,224 @@
+//! The three-tank machine as a diagnosis plant: fault magnitudes in, symptoms out.
+//!
+//! One plant call runs a scripted experiment from empty tanks — filling at a steady pump
+//! setting, then pump 2 off, then pump 1 up — and reads named symptom features off the
+//! sensor traces. Faults that look alike at one steady state separate across the phases:
+//! with pump 2 off a pump-2 loss no longer matters while a tank-2 leak still drains;
+//! the clogging of the 1→3 pipe grows with pump 1's flow while a sensor-1 bias is the
+//! same at every level (and shows on its own in the empty tank at the start).
+
+use crate::{Faults, Params, ThreeTank};
+use gdmi_core::features::{Feature, Window};
+use gdmi_core::script::{fault_magnitude, Recording, Script, Scripted, Symptom};
+use gdmi_core::{Plant, PlantError, PlantFactory};
+
+/// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
+pub const FAULTS: [&str; 11] = [
+    "leak1",
+    "leak2",
+    "leak3",
+    "clog13",
+    "clog32",
+    "clog20",
+    "pump_loss1",
+    "pump_loss2",
+    "bias1",
+    "bias2",
+    "bias3",
+];
+
+/// The FMU parameter of each fault of [`FAULTS`] (`three_tank.fmu`).
+pub const FMU_FAULTS: [&str; 11] = [
+    "leak1", "leak2", "leak3", "clog13", "clog32", "clog20", "loss1", "loss2", "bias1", "bias2",
+    "bias3",
+];
+
+/// The inputs a script drives, with their defaults (the FMU's start values) and ranges.
+pub const INPUTS: [(&str, f64, (f64, f64)); 2] =
+    [("Q1", 25.0, (0.0, 150.0)), ("Q2", 25.0, (0.0, 150.0))];
+
+/// The signals recorded at every communication point: the sensor readings and the true
+/// levels (the FMU's outputs of the same names) [cm].
+pub const SIGNALS: [&str; 6] = ["y1", "y2", "y3", "h1", "h2", "h3"];
+
+/// Sets fault `index` of [`FAULTS`] to `value`.
+pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
+    match index {
+        0..=2 => f.leak[index] = value,
+        3 => f.clog13 = value,
+        4 => f.clog32 = value,
+        5 => f.clog20 = value,
+        6 | 7 => f.pump_loss[index - 6] = value,
+        8..=10 => f.bias[index - 8] = value,
+        _ => panic!("no fault {index}"),
+    }
+}
+
+/// The phases of the default experiment: name, start [s], pump flows Q1, Q2 [cm³/s].
+/// Each lasts [`PHASE`] seconds.
+pub const PHASES: [(&str, f64, f64, f64); 4] = [
+    ("q1", 0.0, 35.0, 0.0),
+    ("q2", 800.0, 0.0, 35.0),
+    ("both", 1600.0, 25.0, 25.0),
+    ("low", 2400.0, 10.0, 10.0),
+];
+
+/// Duration of a phase of the default experiment [s].
+pub const PHASE: f64 = 800.0;
+
+/// The default experiment (3200 s from empty tanks, recorded every 10 s): pump 1 alone,
+/// pump 2 alone, both at the benchmark's operating point, both low ([`PHASES`]).
+pub fn default_script() -> Script {
+    Script {
+        stop: PHASES.len() as f64 * PHASE,
+        step: 10.0,
+        inputs: vec![
+            PHASES.iter().map(|&(_, t, q1, _)| (t, q1)).collect(),
+            PHASES.iter().map(|&(_, t, _, q2)| (t, q2)).collect(),
+        ],
+    }
+}
+
+/// The default symptoms, each defined on the default experiment, by name (`<y>` is one of
+/// the sensors y1, y2, y3):
+/// `<y>_empty` the reading of the (nearly) empty tank, the mean over the first 10 s;
+/// `<y>_<phase>` the level at the end of a phase, the mean over its last 100 s;
+/// `<y>_<phase>_rise` the mean over the first 200 s of a phase (how the level moves).
+pub fn default_symptoms() -> Vec<Symptom> {
+    let mean = |from: f64, to: f64| {
+        Feature::Mean(Window {
+            from: Some(from),
+            to: Some(to),
+        })
+    };
+    let mut features = vec![("empty".to_string(), mean(0.0, 10.0))];
+    for (phase, t, _, _) in PHASES {
+        features.push((phase.to_string(), mean(t + PHASE - 100.0, t + PHASE)));
+        features.push((format!("{phase}_rise"), mean(t, t + 200.0)));
+    }
+    let mut out = vec![];
+    for (suffix, feature) in features {
+        for (signal, y) in SIGNALS.iter().take(3).enumerate() {
+            out.push(Symptom {
+                name: format!("{y}_{suffix}"),
+                signal,
+                feature,
+            });
+        }
+    }
+    out
+}
+
+/// The machine as a script drives it.
+struct Machine(ThreeTank);
+
+impl Scripted for Machine {
+    fn set_input(&mut self, index: usize, value: f64) {
+        self.0.q[index] = value;
+    }
+    fn advance(&mut self, dt: f64) {
+        self.0.step(dt);
+    }
+    fn read(&self, s: &mut [f64]) {
+        s[..3].copy_from_slice(&self.0.measured());
+        s[3..6].copy_from_slice(&self.0.levels());
+    }
+}
+
+/// Everything that defines the diagnosis plant: the machine, the experiment, the faults
+/// the actions set and the symptoms the outcome holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnosis {
+    pub params: Params,
+    pub script: Script,
+    /// Indices into [`FAULTS`], one per action component.
+    pub faults: Vec<usize>,
+    /// The outcome components.
+    pub symptoms: Vec<Symptom>,
+}
+
+impl Diagnosis {
+    /// The default machine and experiment with the named faults and default symptoms;
+    /// `None` when a name is unknown.
+    pub fn named(faults: &[&str], symptoms: &[&str]) -> Option<Self> {
+        let all = default_symptoms();
+        Some(Diagnosis {
+            params: Params::default(),
+            script: default_script(),
+            faults: faults
+                .iter()
+                .map(|n| FAULTS.iter().position(|f| f == n))
+                .collect::<Option<_>>()?,
+            symptoms: symptoms
+                .iter()
+                .map(|n| all.iter().find(|s| s.name == *n).cloned())
+                .collect::<Option<_>>()?,
+        })
+    }
+
+    /// Runs the experiment on the machine with `faults` and records its signals.
+    pub fn record(&self, faults: Faults, rec: &mut Recording) {
+        let mut m = Machine(ThreeTank::new(self.params.clone(), faults));
+        let defaults = INPUTS.map(|(_, d, _)| d);
+        self.script.run(&mut m, &defaults, rec);
+    }
+
+    /// The faults of an action (magnitudes of the faults in `self.faults`).
+    pub fn faults_of(&self, action: &[f64]) -> Result<Faults, PlantError> {
+        let mut f = Faults::default();
+        for (&i, &v) in self.faults.iter().zip(action) {
+            set_fault(&mut f, i, fault_magnitude(FAULTS[i], v)?);
+        }
+        Ok(f)
+    }
+}
+
+/// One worker's diagnosis plant.
+pub struct DiagnosisPlant {
+    diagnosis: Diagnosis,
+    rec: Recording,
+}
+
+impl Plant for DiagnosisPlant {
+    fn action_dim(&self) -> usize {
+        self.diagnosis.faults.len()
+    }
+    fn outcome_dim(&self) -> usize {
+        self.diagnosis.symptoms.len()
+    }
+    fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
+        let faults = self.diagnosis.faults_of(action)?;
+        self.diagnosis.record(faults, &mut self.rec);
+        for (o, s) in outcome.iter_mut().zip(&self.diagnosis.symptoms) {
+            *o = self.rec.symptom(s);
+        }
+        Ok(())
+    }
+}
+
+impl PlantFactory for Diagnosis {
+    fn describe(&self) -> String {
+        format!(
+            "three-tank machine, {} faults, {} symptoms",
+            self.faults.len(),
+            self.symptoms.len()
+        )
+    }
+    fn fingerprint(&self) -> String {
+        let faults: Vec<&str> = self.faults.iter().map(|&i| FAULTS[i]).collect();
+        format!(
+            "three-tank {:?} {:?} faults {faults:?} symptoms {:?}",
+            self.params, self.script, self.symptoms
+        )
+    }
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(DiagnosisPlant {
+            diagnosis: self.clone(),
+            rec: Recording::new(SIGNALS.len()),
+        }))
+    }
+}
+
+#[cfg(test)]
+#[path = "diagnosis_tests.rs"]
+mod tests;
