@@ -1,4 +1,4 @@
-# expect: 3:9 plant.kind: unknown variant `robot`, expected `arm`
+# expect: 3:9 plant.kind: unknown variant `robot`, expected one of `arm`, `fmu`, `three-tank`, `dc-motor`
 plant:
   kind: robot
   links: [1.0, 0.5]
