@@ -196,4 +196,35 @@ mod tests {
         v[PARAMS] = 0.0;
         assert!(m.initialize(&mut v, 0.0).unwrap_err().contains("`R`"));
     }
+
+    #[test]
+    fn the_load_fault_adds_its_torque_in_either_direction() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources");
+        let mut m = DcMotorFmu::new(Some(&format!("{}/", dir.display()))).unwrap();
+        let mut v: Vec<f64> = VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect();
+        v[FAULT_LOAD] = 0.5;
+        v[U] = -24.0;
+        m.initialize(&mut v, 0.0).unwrap();
+        assert_eq!(
+            v[OUT + 2],
+            0.25,
+            "half of 0.5 N·m, no test load before 0.5 s"
+        );
+        m.step(&mut v, 0.0, 0.3).unwrap();
+        // Turning backwards against the fault's torque as well as friction.
+        let mut physics = DcMotor::new(
+            Params::default(),
+            Faults {
+                load: 0.5,
+                ..Faults::default()
+            },
+        );
+        physics.voltage = -24.0;
+        physics.load = 0.5;
+        physics.profile =
+            LoadProfile::parse(include_str!("../resources/load_profile.csv")).unwrap();
+        physics.step(0.3);
+        assert_eq!(v[OUT + 1], physics.measured().1);
+        assert!(v[OUT + 1] < -60.0);
+    }
 }
