@@ -97,7 +97,6 @@ impl Checker<'_> {
                 (plant.path.is_some(), "path"),
                 (plant.start_time.is_some(), "start_time"),
                 (plant.timeout.is_some(), "timeout"),
-                (plant.set.is_some(), "set"),
                 (plant.bind.is_some(), "bind"),
             ],
             "fmu",
@@ -107,18 +106,32 @@ impl Checker<'_> {
         let script = self.diagnosis_script(&m, plant)?;
         let symptoms = self.diagnosis_symptoms(&m, plant, goal_names, &script)?;
         let factory: Arc<dyn PlantFactory> = match kind {
-            PlantKind::DcMotor => Arc::new(motor::Diagnosis {
-                params: Default::default(),
-                script: script.clone(),
-                faults: faults.clone(),
-                symptoms: symptoms.clone(),
-            }),
-            _ => Arc::new(tank::Diagnosis {
-                params: Default::default(),
-                script: script.clone(),
-                faults: faults.clone(),
-                symptoms: symptoms.clone(),
-            }),
+            PlantKind::DcMotor => {
+                let mut d = motor::Diagnosis {
+                    params: Default::default(),
+                    script: script.clone(),
+                    faults: faults.clone(),
+                    symptoms: symptoms.clone(),
+                    initial: [0.0; 2],
+                };
+                self.diagnosis_set(plant, m.kind, &motor::PARAMETERS, |n, v| {
+                    d.set_parameter(n, v)
+                })?;
+                Arc::new(d)
+            }
+            _ => {
+                let mut d = tank::Diagnosis {
+                    params: Default::default(),
+                    script: script.clone(),
+                    faults: faults.clone(),
+                    symptoms: symptoms.clone(),
+                    initial: [0.0; 3],
+                };
+                self.diagnosis_set(plant, m.kind, &tank::PARAMETERS, |n, v| {
+                    d.set_parameter(n, v)
+                })?;
+                Arc::new(d)
+            }
         };
         let info = DiagnosisPlantInfo {
             kind: m.kind.to_string(),
@@ -127,6 +140,32 @@ impl Checker<'_> {
             script,
         };
         Ok((PlantBinding::Diagnosis(Box::new(info)), factory, 0))
+    }
+
+    /// `set`: the machine's constants and initial state, by the FMU's parameter names.
+    fn diagnosis_set(
+        &self,
+        plant: &RawPlant,
+        kind: &str,
+        known: &[&str],
+        mut set: impl FnMut(&str, f64) -> Result<(), String>,
+    ) -> R<()> {
+        let at = FieldPath::root().key("plant").key("set");
+        for (name, &v) in plant.set.iter().flatten() {
+            let f = at.key(name);
+            if !known.contains(&name.as_str()) {
+                return Err(self.err_key(
+                    &f,
+                    format!(
+                        "the {kind} plant has no parameter `{name}`; expected one of {}",
+                        known.join(", ")
+                    ),
+                ));
+            }
+            let x = self.finite(&f, v)?;
+            set(name, x).map_err(|e| self.err(&f, e))?;
+        }
+        Ok(())
     }
 
     /// Each action names a fault, its range within the magnitudes [0, 1].

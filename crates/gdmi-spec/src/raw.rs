@@ -61,6 +61,7 @@ pub struct RawPlant {
     /// fmu: wall-clock limit of one rollout [s].
     pub timeout: Option<Num>,
     /// fmu: values set before initialisation on every rollout (parameters, inputs).
+    /// three-tank, dc-motor: constants and initial state, by the FMU's parameter names.
     pub set: Option<BTreeMap<String, Num>>,
     /// fmu, three-tank, dc-motor: inputs that follow a piecewise-constant schedule,
     /// `[[time, value], ...]` (three-tank, dc-motor: default, the built-in experiment).

@@ -2,15 +2,28 @@
 //! project's FMUs of the same machines, declared with the same faults and symptoms, give
 //! the same symptoms for the same faults.
 
-use gdmi_spec::{load, PlantBinding, Spec};
+use gdmi_spec::{load, load_str, PlantBinding, Spec};
 use std::path::{Path, PathBuf};
 
-fn spec(name: &str) -> Spec {
+fn path(name: &str) -> PathBuf {
     gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");
-    let path: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+    Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../specs")
-        .join(name);
-    load(&path).unwrap_or_else(|e| panic!("{e}"))
+        .join(name)
+}
+
+fn spec(name: &str) -> Spec {
+    load(&path(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The spec `name` with `line` added to its plant (after its `kind:`).
+fn spec_with(name: &str, line: &str) -> Spec {
+    let p = path(name);
+    let text = std::fs::read_to_string(&p).unwrap();
+    let at = text.find("  kind: ").expect("a plant kind");
+    let end = at + text[at..].find('\n').unwrap() + 1;
+    let text = format!("{}{line}\n{}", &text[..end], &text[end..]);
+    load_str(&p, &text).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Symptoms of `faults` (by name, the rest 0) on the spec's plant.
@@ -38,8 +51,7 @@ fn symptoms(spec: &Spec, faults: &[(&str, f64)]) -> Vec<f64> {
 
 /// The largest difference between the built-in plant's and the FMU's symptoms, relative
 /// to the symptom's size (at least 1).
-fn agreement(builtin: &str, fmu: &str, scenarios: &[&[(&str, f64)]]) -> f64 {
-    let (b, f) = (spec(builtin), spec(fmu));
+fn agreement(b: &Spec, f: &Spec, scenarios: &[&[(&str, f64)]]) -> f64 {
     assert!(matches!(b.plant, PlantBinding::Diagnosis(_)));
     assert!(matches!(f.plant, PlantBinding::Fmu(_)));
     let names = |s: &Spec| -> Vec<String> {
@@ -49,10 +61,10 @@ fn agreement(builtin: &str, fmu: &str, scenarios: &[&[(&str, f64)]]) -> f64 {
             .map(|g| g.component.name.clone())
             .collect()
     };
-    assert_eq!(names(&b), names(&f), "the same symptoms, in the same order");
+    assert_eq!(names(b), names(f), "the same symptoms, in the same order");
     let mut worst: f64 = 0.0;
     for faults in scenarios {
-        let (sb, sf) = (symptoms(&b, faults), symptoms(&f, faults));
+        let (sb, sf) = (symptoms(b, faults), symptoms(f, faults));
         for (k, (x, y)) in sb.iter().zip(&sf).enumerate() {
             let d = (x - y).abs() / x.abs().max(1.0);
             assert!(
@@ -64,7 +76,7 @@ fn agreement(builtin: &str, fmu: &str, scenarios: &[&[(&str, f64)]]) -> f64 {
         }
         // The scenario is not trivially healthy: the faults move the symptoms.
         if !faults.is_empty() {
-            let healthy = symptoms(&b, &[]);
+            let healthy = symptoms(b, &[]);
             assert!(sb.iter().zip(&healthy).any(|(x, h)| (x - h).abs() > 0.05));
         }
     }
@@ -74,8 +86,8 @@ fn agreement(builtin: &str, fmu: &str, scenarios: &[&[(&str, f64)]]) -> f64 {
 #[test]
 fn the_three_tank_fmu_gives_the_built_in_symptoms() {
     let worst = agreement(
-        "three_tank_diagnosis.yaml",
-        "three_tank_diagnosis_fmu.yaml",
+        &spec("three_tank_diagnosis.yaml"),
+        &spec("three_tank_diagnosis_fmu.yaml"),
         &[
             &[],
             &[("leak2", 0.3)],
@@ -91,8 +103,8 @@ fn the_three_tank_fmu_gives_the_built_in_symptoms() {
 #[test]
 fn the_dc_motor_fmu_gives_the_built_in_symptoms() {
     let worst = agreement(
-        "dc_motor_diagnosis.yaml",
-        "dc_motor_diagnosis_fmu.yaml",
+        &spec("dc_motor_diagnosis.yaml"),
+        &spec("dc_motor_diagnosis_fmu.yaml"),
         &[
             &[],
             &[("resistance", 0.5)],
@@ -107,4 +119,25 @@ fn the_dc_motor_fmu_gives_the_built_in_symptoms() {
         ],
     );
     println!("dc-motor: largest relative difference {worst:e}");
+}
+
+#[test]
+fn constants_and_initial_states_set_alike_on_both() {
+    // A cold motor (R = 1.35 Ω instead of 1.52) already turning at 10 rad/s; tanks that
+    // start part full: `set` takes the FMU's parameter names on the built-in plants too.
+    let motor = "  set: {R: 1.35, w_0: 10}";
+    let (b, f) = (
+        spec_with("dc_motor_diagnosis.yaml", motor),
+        spec_with("dc_motor_diagnosis_fmu.yaml", motor),
+    );
+    agreement(&b, &f, &[&[], &[("coulomb", 0.4), ("speed_gain", 0.5)]]);
+    let warm = symptoms(&spec("dc_motor_diagnosis.yaml"), &[]);
+    let cold = symptoms(&b, &[]);
+    assert!(warm.iter().zip(&cold).any(|(w, c)| (w - c).abs() > 0.1));
+    let tanks = "  set: {h1_0: 20, h2_0: 5, h3_0: 12}";
+    agreement(
+        &spec_with("three_tank_diagnosis.yaml", tanks),
+        &spec_with("three_tank_diagnosis_fmu.yaml", tanks),
+        &[&[], &[("leak3", 0.3)]],
+    );
 }

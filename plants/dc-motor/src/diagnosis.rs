@@ -49,6 +49,11 @@ pub const INPUTS: [(&str, f64, (f64, f64)); 2] =
 /// names): what the current [A] and speed [rad/s] sensors read, the load torque [N·m].
 pub const SIGNALS: [&str; 3] = ["I", "w", "M_load"];
 
+/// The motor's constants and initial state a spec may set, by the FMU's parameter names:
+/// R, L, Psi, K_B, J, M_F1, M_F0 (SI units, above 0) and the initial current I_0 [A]
+/// and speed w_0 [rad/s].
+pub const PARAMETERS: [&str; 9] = ["R", "L", "Psi", "K_B", "J", "M_F1", "M_F0", "I_0", "w_0"];
+
 /// Sets fault `index` of [`FAULTS`] to `value`.
 pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
     let field = match index {
@@ -152,6 +157,8 @@ pub struct Diagnosis {
     pub faults: Vec<usize>,
     /// The outcome components.
     pub symptoms: Vec<Symptom>,
+    /// Current [A] and speed [rad/s] at the start of the experiment.
+    pub initial: [f64; 2],
 }
 
 impl Diagnosis {
@@ -170,12 +177,47 @@ impl Diagnosis {
                 .iter()
                 .map(|n| all.iter().find(|s| s.name == *n).cloned())
                 .collect::<Option<_>>()?,
+            initial: [0.0, 0.0],
         })
+    }
+
+    /// Sets a constant or the initial state by its name in [`PARAMETERS`] (as the FMU's
+    /// parameter of that name would be set).
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(format!("`{name}` must be a finite number, found {value}"));
+        }
+        let p = &mut self.params;
+        let constant = match name {
+            "I_0" | "w_0" => {
+                self.initial[usize::from(name == "w_0")] = value;
+                return Ok(());
+            }
+            "R" => &mut p.r,
+            "L" => &mut p.l,
+            "Psi" => &mut p.psi,
+            "K_B" => &mut p.k_b,
+            "J" => &mut p.j,
+            "M_F1" => &mut p.m_f1,
+            "M_F0" => &mut p.m_f0,
+            _ => {
+                return Err(format!(
+                    "the dc-motor plant has no parameter `{name}`; expected one of {}",
+                    PARAMETERS.join(", ")
+                ))
+            }
+        };
+        if value <= 0.0 {
+            return Err(format!("`{name}` must be above 0, found {value}"));
+        }
+        *constant = value;
+        Ok(())
     }
 
     /// Runs the experiment on the motor with `faults` and records its signals.
     pub fn record(&self, faults: Faults, rec: &mut Recording) {
         let mut m = Machine(DcMotor::new(self.params.clone(), faults));
+        m.0.set_state(self.initial[0], self.initial[1], 0.0);
         let defaults = INPUTS.map(|(_, d, _)| d);
         self.script.run(&mut m, &defaults, rec);
     }
@@ -224,8 +266,8 @@ impl PlantFactory for Diagnosis {
     fn fingerprint(&self) -> String {
         let faults: Vec<&str> = self.faults.iter().map(|&i| FAULTS[i]).collect();
         format!(
-            "dc-motor {:?} {:?} faults {faults:?} symptoms {:?}",
-            self.params, self.script, self.symptoms
+            "dc-motor {:?} from {:?} {:?} faults {faults:?} symptoms {:?}",
+            self.params, self.initial, self.script, self.symptoms
         )
     }
     fn build(&self) -> Result<Box<dyn Plant>, PlantError> {

@@ -41,6 +41,10 @@ pub const INPUTS: [(&str, f64, (f64, f64)); 2] =
 /// levels (the FMU's outputs of the same names) [cm].
 pub const SIGNALS: [&str; 6] = ["y1", "y2", "y3", "h1", "h2", "h3"];
 
+/// The initial state a spec may set, by the FMU's parameter names: the levels h1_0,
+/// h2_0, h3_0 [cm] at the start of the experiment (default: empty tanks).
+pub const PARAMETERS: [&str; 3] = ["h1_0", "h2_0", "h3_0"];
+
 /// Sets fault `index` of [`FAULTS`] to `value`.
 pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
     match index {
@@ -135,6 +139,8 @@ pub struct Diagnosis {
     pub faults: Vec<usize>,
     /// The outcome components.
     pub symptoms: Vec<Symptom>,
+    /// The levels at the start of the experiment [cm].
+    pub initial: [f64; 3],
 }
 
 impl Diagnosis {
@@ -153,12 +159,33 @@ impl Diagnosis {
                 .iter()
                 .map(|n| all.iter().find(|s| s.name == *n).cloned())
                 .collect::<Option<_>>()?,
+            initial: [0.0; 3],
         })
+    }
+
+    /// Sets an initial level by its name in [`PARAMETERS`] (as the FMU's parameter of
+    /// that name would be set).
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+        let Some(i) = PARAMETERS.iter().position(|p| *p == name) else {
+            return Err(format!(
+                "the three-tank plant has no parameter `{name}`; expected one of {}",
+                PARAMETERS.join(", ")
+            ));
+        };
+        let height = self.params.height;
+        if !(0.0..=height).contains(&value) {
+            return Err(format!(
+                "`{name}` must be a level within [0, {height}] cm, found {value}"
+            ));
+        }
+        self.initial[i] = value;
+        Ok(())
     }
 
     /// Runs the experiment on the machine with `faults` and records its signals.
     pub fn record(&self, faults: Faults, rec: &mut Recording) {
         let mut m = Machine(ThreeTank::new(self.params.clone(), faults));
+        m.0.set_levels(self.initial, 0.0);
         let defaults = INPUTS.map(|(_, d, _)| d);
         self.script.run(&mut m, &defaults, rec);
     }
@@ -207,8 +234,8 @@ impl PlantFactory for Diagnosis {
     fn fingerprint(&self) -> String {
         let faults: Vec<&str> = self.faults.iter().map(|&i| FAULTS[i]).collect();
         format!(
-            "three-tank {:?} {:?} faults {faults:?} symptoms {:?}",
-            self.params, self.script, self.symptoms
+            "three-tank {:?} from {:?} {:?} faults {faults:?} symptoms {:?}",
+            self.params, self.initial, self.script, self.symptoms
         )
     }
     fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
