@@ -70,7 +70,7 @@ fn agreement(b: &Spec, f: &Spec, scenarios: &[&[(&str, f64)]]) -> f64 {
             assert!(
                 d < 1e-9,
                 "{faults:?}: {} built-in {x}, FMU {y}",
-                names(&b)[k]
+                names(b)[k]
             );
             worst = worst.max(d);
         }
