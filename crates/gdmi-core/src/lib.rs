@@ -14,6 +14,7 @@ pub mod compare;
 pub mod encoding;
 pub mod evaluate;
 pub mod experiment;
+pub mod features;
 pub mod gdmi;
 pub mod gdmi_paper;
 pub mod goal;
@@ -25,6 +26,7 @@ pub mod problem;
 pub mod projector;
 pub mod rng;
 pub mod sampler;
+pub mod script;
 pub mod stats;
 pub mod trace;
 
