@@ -11,6 +11,7 @@ pub mod amortized;
 pub mod baselines;
 pub mod codec;
 pub mod compare;
+pub mod diagnosis;
 pub mod encoding;
 pub mod evaluate;
 pub mod gdmi;

@@ -1,0 +1,458 @@
+//! From observed symptoms to ranked fault candidates: the trained net's proposal, then
+//! (optionally) refinement on the plant from several starts, one per fault hypothesis.
+
+use super::scenario::{self, fraction, from_fraction};
+use super::simulate::simulate;
+use super::train::{log_prior, softmax, DiagnosisModel};
+use crate::encoding::Component;
+use crate::learner::InverseModel;
+use crate::method::SolveContext;
+use crate::mlp::Mlp;
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+/// One explanation of the symptoms: which causes are faulty, and by how much.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Candidate {
+    /// Indices of the faulty causes, ascending (empty: the healthy machine).
+    pub faulty: Vec<usize>,
+    /// The value of every cause, physical units (healthy for those not faulty).
+    pub causes: Vec<f64>,
+    /// Posterior weight among the candidates; the weights sum to 1.
+    pub weight: f64,
+    /// χ² of the candidate's simulated symptoms against the observed ones, in noise units
+    /// (about the number of symptoms for a right candidate); NaN when not simulated.
+    pub residual: f64,
+    /// Plant calls spent refining this candidate.
+    pub plant_calls: usize,
+}
+
+/// A diagnosis of one set of observed symptoms.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnosis {
+    /// Whether the symptoms differ from the healthy machine's by more than noise.
+    pub detected: bool,
+    /// χ² of the symptoms against the healthy machine's, and the detection threshold.
+    pub statistic: f64,
+    pub threshold: f64,
+    /// Best first.
+    pub candidates: Vec<Candidate>,
+    /// Groups of causes (indices) the symptoms cannot tell apart, among those of the
+    /// top candidate.
+    pub ambiguity_groups: Vec<Vec<usize>>,
+    /// Per cause, the probability that it is faulty (the weight of the candidates that
+    /// hold it).
+    pub health: Vec<f64>,
+    /// Plant calls of this diagnosis (refinement only; candidates beyond those reported
+    /// included).
+    pub plant_calls: usize,
+}
+
+impl Diagnosis {
+    /// The most probable faulty cause, or `None` when the top candidate is the healthy
+    /// machine.
+    pub fn top_cause(&self) -> Option<usize> {
+        let top = self.candidates.first()?;
+        top.faulty
+            .iter()
+            .copied()
+            .max_by(|&a, &b| self.health[a].total_cmp(&self.health[b]))
+    }
+}
+
+/// A trained diagnoser ready to run: the model, the causes it names, and its net.
+#[derive(Clone)]
+pub struct Diagnoser {
+    model: DiagnosisModel,
+    causes: Vec<Component>,
+    net: Mlp,
+    /// The fault sets the net's class outputs stand for.
+    classes: Vec<Vec<usize>>,
+    input: Vec<f64>,
+    output: Vec<f64>,
+}
+
+impl Diagnoser {
+    /// `causes` are the problem's action components the model was trained on.
+    pub fn new(model: DiagnosisModel, causes: Vec<Component>) -> Self {
+        let mut rng = crate::rng::stream(0, 0);
+        let mut net = Mlp::new(&model.net, &mut rng);
+        net.set_params(&model.params);
+        Diagnoser {
+            classes: scenario::hypotheses(causes.len(), model.max_faults),
+            input: vec![0.0; model.net.inputs],
+            output: vec![0.0; model.net.outputs],
+            model,
+            causes,
+            net,
+        }
+    }
+
+    pub fn model(&self) -> &DiagnosisModel {
+        &self.model
+    }
+
+    /// The net's reading of `symptoms`: each cause's signed fraction of its range, and
+    /// the probability of each fault set ([`scenario::hypotheses`]).
+    pub fn proposal(&mut self, symptoms: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let m = &self.model;
+        for (j, x) in self.input.iter_mut().enumerate() {
+            *x = (symptoms[j] - m.input_mean[j]) / m.input_scale[j];
+        }
+        self.net.predict(&self.input, &mut self.output);
+        let n = self.causes.len();
+        let fractions = self.output[..n].to_vec();
+        let mut probs = self.output[n..].to_vec();
+        softmax(&mut probs);
+        (fractions, probs)
+    }
+
+    /// Diagnoses `symptoms` (physical units, in the order of the goal components). With
+    /// `refine`, spends up to `refine_calls` plant calls fitting the most likely fault
+    /// hypotheses on the plant, and weighs them by their residuals under the noise model;
+    /// without, weighs the net's hypotheses by its fault probabilities (no plant call).
+    pub fn diagnose(
+        &mut self,
+        symptoms: &[f64],
+        refine: Option<(&mut SolveContext<'_>, usize)>,
+    ) -> Diagnosis {
+        let n = self.causes.len();
+        let statistic = self.model.noise.chi2(symptoms, &self.model.nominal);
+        let (fractions, probs) = self.proposal(symptoms);
+        let mut presence = vec![0.0; n];
+        for (c, p) in self.classes.iter().zip(&probs) {
+            for &i in c {
+                presence[i] += p;
+            }
+        }
+        let hypotheses = self.hypotheses(&probs, 12);
+        let mut plant_calls = 0;
+        let mut candidates: Vec<Candidate> = match refine {
+            Some((ctx, budget)) if budget > 0 => {
+                let c = self.refine(ctx, budget, symptoms, &fractions, &presence, &hypotheses);
+                plant_calls = c.iter().map(|c| c.plant_calls).sum();
+                c
+            }
+            _ => {
+                let mut c: Vec<(f64, Candidate)> = hypotheses
+                    .iter()
+                    .take(self.model.settings.candidates.max(1))
+                    .map(|(score, faulty)| (*score, self.candidate(faulty, &fractions)))
+                    .collect();
+                normalise(&mut c);
+                c.into_iter().map(|(_, c)| c).collect()
+            }
+        };
+        candidates.truncate(self.model.settings.candidates.max(1));
+        let total: f64 = candidates.iter().map(|c| c.weight).sum();
+        candidates.iter_mut().for_each(|c| c.weight /= total);
+        // Without refinement the net's marginals (over every fault set, not only the
+        // candidates reported); with it, the refined candidates' weights.
+        let health = if plant_calls == 0 {
+            presence
+        } else {
+            let mut h = vec![0.0; n];
+            for c in &candidates {
+                for &i in &c.faulty {
+                    h[i] += c.weight;
+                }
+            }
+            h
+        };
+        let top: &[usize] = candidates.first().map_or(&[], |c| &c.faulty);
+        let ambiguity_groups = self
+            .model
+            .groups
+            .iter()
+            .filter(|g| g.iter().any(|i| top.contains(i)))
+            .cloned()
+            .collect();
+        Diagnosis {
+            detected: statistic > self.model.threshold,
+            statistic,
+            threshold: self.model.threshold,
+            plant_calls,
+            candidates,
+            ambiguity_groups,
+            health,
+        }
+    }
+
+    /// The net's `count` most probable fault sets, with their log-probabilities, best
+    /// first.
+    fn hypotheses(&self, probs: &[f64], count: usize) -> Vec<(f64, Vec<usize>)> {
+        let mut order: Vec<usize> = (0..probs.len()).collect();
+        order.sort_by(|&a, &b| probs[b].total_cmp(&probs[a]));
+        order
+            .into_iter()
+            .take(count)
+            .map(|c| (probs[c].max(1e-300).ln(), self.classes[c].clone()))
+            .collect()
+    }
+
+    /// The candidate `faulty` with the net's magnitudes, not simulated.
+    fn candidate(&self, faulty: &[usize], fractions: &[f64]) -> Candidate {
+        let mut causes = scenario::nominal(&self.causes);
+        for &i in faulty {
+            causes[i] = from_fraction(
+                &self.causes[i],
+                start_fraction(&self.causes[i], fractions[i]),
+            );
+        }
+        Candidate {
+            faulty: faulty.to_vec(),
+            causes,
+            weight: 0.0,
+            residual: f64::NAN,
+            plant_calls: 0,
+        }
+    }
+
+    /// Refinement: restarts from the net's top hypotheses, the single-cause hypotheses of
+    /// its most suspected causes, and the top hypothesis with each cause removed; each
+    /// fitted on the plant by Levenberg–Marquardt within its share of `budget`.
+    fn refine(
+        &self,
+        ctx: &mut SolveContext<'_>,
+        budget: usize,
+        symptoms: &[f64],
+        fractions: &[f64],
+        presence: &[f64],
+        hypotheses: &[(f64, Vec<usize>)],
+    ) -> Vec<Candidate> {
+        let n = self.causes.len();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| presence[b].total_cmp(&presence[a]));
+        let mut starts: Vec<Vec<usize>> = vec![];
+        let mut push = |s: Vec<usize>| {
+            if !starts.contains(&s) {
+                starts.push(s);
+            }
+        };
+        let top = hypotheses.first().map(|h| h.1.clone()).unwrap_or_default();
+        push(vec![]);
+        if !top.is_empty() {
+            push(top.clone());
+        }
+        for &i in order.iter().take(2) {
+            push(vec![i]);
+        }
+        if top.len() > 1 {
+            for k in 0..top.len() {
+                let mut s = top.clone();
+                s.remove(k);
+                push(s);
+            }
+        }
+        for (_, h) in hypotheses.iter().skip(1).take(3) {
+            push(h.clone());
+        }
+        let mut left = budget;
+        let mut scored: Vec<(f64, Candidate)> = vec![];
+        let fitted = starts.iter().filter(|s| !s.is_empty()).count();
+        let mut remaining = fitted;
+        for faulty in &starts {
+            if faulty.is_empty() {
+                let residual = self.model.noise.chi2(symptoms, &self.model.nominal);
+                let mut c = self.candidate(&[], fractions);
+                c.residual = residual;
+                scored.push((log_prior(0, n) - 0.5 * residual, c));
+                continue;
+            }
+            // The net's favourite gets two shares of the budget, the others one each.
+            let shares = remaining + usize::from(remaining == fitted);
+            let share = (left * (1 + usize::from(remaining == fitted)) / shares.max(1))
+                .max(faulty.len() + 2);
+            remaining = remaining.saturating_sub(1);
+            if left < faulty.len() + 1 {
+                break;
+            }
+            let share = share.min(left);
+            let (c, occam) = self.fit(ctx, symptoms, faulty, fractions, share);
+            left -= c.plant_calls;
+            if c.residual.is_finite() {
+                scored.push((log_prior(faulty.len(), n) + occam - 0.5 * c.residual, c));
+            }
+        }
+        normalise(&mut scored);
+        scored.sort_by(|a, b| b.1.weight.total_cmp(&a.1.weight));
+        scored.into_iter().map(|(_, c)| c).collect()
+    }
+
+    /// Levenberg–Marquardt on the noise-scaled residual over the causes `faulty` (signed
+    /// range fractions, kept in range), from the net's magnitudes; a finite-difference
+    /// Jacobian, then Broyden updates, within `budget` plant calls.
+    fn fit(
+        &self,
+        ctx: &mut SolveContext<'_>,
+        symptoms: &[f64],
+        faulty: &[usize],
+        fractions: &[f64],
+        budget: usize,
+    ) -> (Candidate, f64) {
+        let k = faulty.len();
+        let causes = &self.causes;
+        let bounds: Vec<(f64, f64)> = faulty
+            .iter()
+            .map(|&i| {
+                (
+                    fraction(&causes[i], causes[i].lo),
+                    fraction(&causes[i], causes[i].hi),
+                )
+            })
+            .collect();
+        let mut calls = 0;
+        let std = &self.model.noise.std;
+        let mut eval = |x: &[f64], calls: &mut usize| -> Option<DVector<f64>> {
+            let mut values = scenario::nominal(causes);
+            for (&i, &f) in faulty.iter().zip(x) {
+                values[i] = from_fraction(&causes[i], f);
+            }
+            let y = simulate(ctx, &values, Some(symptoms), calls).ok()?;
+            Some(DVector::from_iterator(
+                y.len(),
+                y.iter()
+                    .zip(symptoms)
+                    .zip(std)
+                    .map(|((a, b), s)| (a - b) / s),
+            ))
+        };
+        let mut x: Vec<f64> = faulty
+            .iter()
+            .map(|&i| start_fraction(&causes[i], fractions[i]))
+            .collect();
+        let mut best = eval(&x, &mut calls);
+        let mut jac: Option<DMatrix<f64>> = None;
+        let mut lambda = 1e-3;
+        let mut rejects = 0;
+        while let Some(r) = best.clone() {
+            if jac.is_none() || rejects >= 2 {
+                if calls + k + 1 > budget {
+                    break;
+                }
+                let mut j = DMatrix::zeros(r.len(), k);
+                let mut ok = true;
+                for c in 0..k {
+                    let h = if x[c] + 0.02 <= bounds[c].1 {
+                        0.02
+                    } else {
+                        -0.02
+                    };
+                    let mut xh = x.clone();
+                    xh[c] += h;
+                    match eval(&xh, &mut calls) {
+                        Some(rh) => j.set_column(c, &((rh - &r) / h)),
+                        None => ok = false,
+                    }
+                }
+                if !ok {
+                    break;
+                }
+                jac = Some(j);
+                rejects = 0;
+            }
+            if calls >= budget {
+                break;
+            }
+            let j = jac.as_ref().expect("a Jacobian");
+            let jtj = j.transpose() * j;
+            let g = j.transpose() * &r;
+            let mut a = jtj.clone();
+            for d in 0..k {
+                a[(d, d)] += lambda * (jtj[(d, d)] + 1e-6);
+            }
+            let Some(step) = a.lu().solve(&(-&g)) else {
+                break;
+            };
+            let trial: Vec<f64> = x
+                .iter()
+                .zip(step.iter())
+                .zip(&bounds)
+                .map(|((v, s), (lo, hi))| (v + s).clamp(*lo, *hi))
+                .collect();
+            let moved: Vec<f64> = trial.iter().zip(&x).map(|(t, v)| t - v).collect();
+            if moved.iter().map(|m| m * m).sum::<f64>() < 1e-12 {
+                break;
+            }
+            match eval(&trial, &mut calls) {
+                Some(rt) if rt.norm_squared() < r.norm_squared() => {
+                    // Broyden's update of the Jacobian along the step taken.
+                    let dx = DVector::from_vec(moved);
+                    let dr = &rt - &r;
+                    let jd = j * &dx;
+                    let upd = (dr - jd) * dx.transpose() / dx.norm_squared();
+                    jac = Some(j + upd);
+                    x = trial;
+                    best = Some(rt);
+                    lambda = (lambda / 3.0).max(1e-7);
+                    rejects = 0;
+                }
+                _ => {
+                    lambda *= 4.0;
+                    rejects += 1;
+                }
+            }
+            if calls >= budget {
+                break;
+            }
+        }
+        let mut values = scenario::nominal(causes);
+        for (&i, &f) in faulty.iter().zip(&x) {
+            values[i] = from_fraction(&causes[i], f);
+        }
+        // Laplace's Occam factor: a fault set pays, per magnitude it fits, the ratio of
+        // the magnitude's posterior spread to its prior's (uniform over [0.05, 1] of the
+        // range), so that an extra cause that only fits the noise does not win.
+        let occam = jac.map_or(0.0, |j| {
+            let jtj = j.transpose() * j;
+            nalgebra::SymmetricEigen::new(jtj)
+                .eigenvalues
+                .iter()
+                .map(|&l| {
+                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - 0.95_f64.ln()).min(0.0)
+                })
+                .sum()
+        });
+        let c = Candidate {
+            faulty: faulty.to_vec(),
+            causes: values,
+            weight: 0.0,
+            residual: best.map_or(f64::INFINITY, |r| r.norm_squared()),
+            plant_calls: calls,
+        };
+        (c, occam)
+    }
+}
+
+/// Where a faulty cause starts: the net's magnitude, at least a tenth of the way to the
+/// end of the range it points to (a one-sided range points to its far end).
+fn start_fraction(c: &Component, f: f64) -> f64 {
+    let (lo, hi) = (fraction(c, c.lo), fraction(c, c.hi));
+    let f = f.clamp(lo, hi);
+    if f.abs() >= 0.05 {
+        return f;
+    }
+    let up = if lo < 0.0 && hi > 0.0 {
+        f >= 0.0
+    } else {
+        hi > 0.0
+    };
+    if up {
+        (0.1 * hi).max(f)
+    } else {
+        (0.1 * lo).min(f)
+    }
+}
+
+/// Turns log-scores into weights that sum to 1.
+fn normalise(scored: &mut [(f64, Candidate)]) {
+    let top = scored.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max);
+    let mut total = 0.0;
+    for (s, c) in scored.iter_mut() {
+        c.weight = (*s - top).exp();
+        total += c.weight;
+    }
+    for (_, c) in scored.iter_mut() {
+        c.weight /= total.max(f64::MIN_POSITIVE);
+    }
+}

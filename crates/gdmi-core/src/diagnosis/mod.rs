@@ -1,0 +1,22 @@
+//! Fault diagnosis (the seed's section 5): the faults are the actions, the symptoms the
+//! goals. A diagnoser is trained on simulated fault scenarios under measurement noise
+//! ([`train_diagnoser`]); [`Diagnoser::diagnose`] turns observed symptoms into ranked
+//! fault candidates, ambiguity groups, per-cause fault probabilities and a detection
+//! verdict; [`evaluate_scenarios`] scores it on sampled scenarios. Every simulation is a
+//! counted plant call ([`crate::SolveContext::call`]).
+
+pub mod diagnose;
+pub mod metrics;
+pub mod noise;
+pub mod scenario;
+pub mod simulate;
+pub mod train;
+
+#[cfg(test)]
+mod tests;
+
+pub use diagnose::{Candidate, Diagnoser, Diagnosis};
+pub use metrics::{evaluate_scenarios, ScenarioMetrics};
+pub use noise::NoiseModel;
+pub use scenario::Scenario;
+pub use train::{train_diagnoser, DiagnosisModel, DiagnosisSettings};

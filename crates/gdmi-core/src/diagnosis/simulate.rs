@@ -1,0 +1,69 @@
+//! One plant per worker, run on a cause vector through the counted plant call.
+
+use crate::learner::InverseModel;
+use crate::method::SolveContext;
+use crate::mlp::Mlp;
+use crate::plant::{Plant, PlantError};
+use crate::problem::Problem;
+use crate::projector::Projector;
+use crate::rng::Rng;
+use crate::trace::{CallKind, NoObserver};
+
+/// A plant with what [`SolveContext::call`] needs beside it, so that every simulation of
+/// a diagnosis is one counted plant call like any method's.
+pub struct Simulator<'p> {
+    problem: &'p Problem,
+    plant: Box<dyn Plant>,
+    net: Box<dyn InverseModel>,
+    projector: Projector,
+    rng: Rng,
+    observer: NoObserver,
+}
+
+impl<'p> Simulator<'p> {
+    pub fn new(problem: &'p Problem) -> Result<Self, PlantError> {
+        let mut rng = crate::rng::stream(0, 0);
+        Ok(Simulator {
+            problem,
+            plant: problem.plant.build()?,
+            net: Box::new(Mlp::new(&problem.learner, &mut rng)),
+            projector: problem.projector.clone(),
+            rng,
+            observer: NoObserver,
+        })
+    }
+
+    /// A context over this simulator's plant, for at most `max_calls` calls.
+    pub fn context(&mut self, max_calls: usize) -> SolveContext<'_> {
+        SolveContext {
+            problem: self.problem,
+            plant: self.plant.as_mut(),
+            net: self.net.as_mut(),
+            projector: &mut self.projector,
+            rng: &mut self.rng,
+            observer: &mut self.observer,
+            max_calls,
+        }
+    }
+
+    /// The symptoms of the machine with cause values `causes` (physical units): one
+    /// counted call (added to `calls`) from the plant's initial condition.
+    pub fn run(&mut self, causes: &[f64], calls: &mut usize) -> Result<Vec<f64>, PlantError> {
+        simulate(&mut self.context(1), causes, None, calls)
+    }
+}
+
+/// One counted plant call on `causes` from the plant's initial condition; `observed`
+/// (when given) is the goal the call's error is measured against.
+pub fn simulate(
+    ctx: &mut SolveContext<'_>,
+    causes: &[f64],
+    observed: Option<&[f64]>,
+    calls: &mut usize,
+) -> Result<Vec<f64>, PlantError> {
+    let mut out = vec![0.0; ctx.problem.goal_dim()];
+    let goal = observed.map_or_else(|| vec![0.0; out.len()], <[f64]>::to_vec);
+    ctx.plant.reset();
+    ctx.call(calls, CallKind::Probe, &goal, causes, &mut out)?;
+    Ok(out)
+}

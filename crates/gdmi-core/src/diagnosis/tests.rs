@@ -1,0 +1,223 @@
+//! The diagnosis engine on a synthetic fault-symptom plant: five causes, six nonlinear
+//! symptoms, one pair of causes (`clog`, `twin`) that act identically on every symptom.
+
+use super::*;
+use crate::encoding::Component;
+use crate::mlp::MlpConfig;
+use crate::plant::{Plant, PlantError, PlantFactory};
+use crate::problem::{GoalComponent, Problem};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+
+struct Machine {
+    calls: Arc<AtomicUsize>,
+}
+
+impl Plant for Machine {
+    fn action_dim(&self) -> usize {
+        5
+    }
+    fn outcome_dim(&self) -> usize {
+        6
+    }
+    fn execute(&mut self, x: &[f64], y: &mut [f64]) -> Result<(), PlantError> {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        let (a, b, c, d, e) = (x[0], x[1], x[2], x[3], x[4]);
+        if a > 0.995 {
+            return Err(PlantError::Failed("the tank ran dry".into()));
+        }
+        y[0] = 10.0 - 4.0 * a + 2.0 * (d + e);
+        y[1] = 5.0 + 1.5 * b + 0.5 * a;
+        y[2] = 2.0 + 1.5 * (c - 1.0) + a * a;
+        y[3] = 3.0 * (d + e) - a + 0.5 * c.sin();
+        y[4] = 1.0 + (c - 1.0) * (1.0 + a) - 0.5 * b;
+        y[5] = (0.5 * a).exp() + d + e;
+        Ok(())
+    }
+}
+
+struct Factory {
+    calls: Arc<AtomicUsize>,
+}
+
+impl PlantFactory for Factory {
+    fn describe(&self) -> String {
+        "synthetic machine".into()
+    }
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(Machine {
+            calls: self.calls.clone(),
+        }))
+    }
+}
+
+fn problem() -> (Problem, Arc<AtomicUsize>) {
+    let calls = Arc::new(AtomicUsize::new(0));
+    let causes = vec![
+        Component::linear("leak", "1", 0.0, 1.0),
+        Component::linear("bias", "cm", -2.0, 2.0),
+        Component::linear("R", "ohm", 1.0, 3.0),
+        Component::linear("clog", "1", 0.0, 1.0),
+        Component::linear("twin", "1", 0.0, 1.0),
+    ];
+    let symptoms = (0..6)
+        .map(|j| GoalComponent {
+            component: Component::linear(&format!("y{j}"), "1", -20.0, 20.0),
+            tolerance: 0.1,
+        })
+        .collect();
+    let learner = MlpConfig {
+        inputs: 0,
+        outputs: 0,
+        hidden: vec![4],
+        hidden_activation: crate::Activation::Tanh,
+        output_activation: crate::Activation::Linear,
+        init_scale: 1.0,
+    };
+    let p = Problem::new(
+        Arc::new(Factory {
+            calls: calls.clone(),
+        }),
+        causes,
+        symptoms,
+        learner,
+        false,
+        0,
+    );
+    (p, calls)
+}
+
+fn noise() -> NoiseModel {
+    NoiseModel { std: vec![0.03; 6] }
+}
+
+fn settings() -> DiagnosisSettings {
+    DiagnosisSettings {
+        scenarios: 1500,
+        epochs: 20,
+        hidden: vec![32],
+        learning_rate: 3e-3,
+        ..DiagnosisSettings::default()
+    }
+}
+
+fn trained() -> (Problem, Arc<AtomicUsize>, Diagnoser) {
+    let (p, calls) = problem();
+    let model = train_diagnoser(&p, &noise(), &settings(), 5).unwrap();
+    let d = Diagnoser::new(model, p.actions.components().to_vec());
+    (p, calls, d)
+}
+
+#[test]
+fn training_counts_its_calls_and_finds_the_twin_causes() {
+    let (p, calls) = problem();
+    let model = train_diagnoser(&p, &noise(), &settings(), 5).unwrap();
+    // The scenarios, the healthy machine, three probes per cause.
+    assert_eq!(model.training_calls, 1500 + 1 + 15);
+    assert_eq!(calls.load(Ordering::Relaxed), model.training_calls);
+    assert_eq!(model.groups, vec![vec![3, 4]]);
+    // Some scenarios have a leak above 0.995: failed calls, left out, no panic.
+    assert!(model.plant_failures > 0 && model.plant_failures < 30);
+    // Same seed, same model.
+    let again = train_diagnoser(&p, &noise(), &settings(), 5).unwrap();
+    assert_eq!(again.params, model.params);
+}
+
+#[test]
+fn a_single_fault_is_detected_isolated_and_sized() {
+    let (p, calls, mut d) = trained();
+    let mut sim = simulate::Simulator::new(&p).unwrap();
+    let mut n = 0;
+    let truth = [0.0, 0.0, 2.2, 0.0, 0.0]; // R raised from 1 to 2.2 ohm
+    let mut y = sim.run(&truth, &mut n).unwrap();
+    noise().perturb(&mut y, &mut crate::rng::stream(1, 1));
+    let plain = d.diagnose(&y, None);
+    assert!(plain.detected);
+    assert_eq!(plain.candidates[0].faulty, vec![2]);
+    assert_eq!(plain.plant_calls, 0);
+    let before = calls.load(Ordering::Relaxed);
+    let mut ctx = sim.context(30);
+    let refined = d.diagnose(&y, Some((&mut ctx, 30)));
+    let spent = calls.load(Ordering::Relaxed) - before;
+    assert_eq!(refined.plant_calls, spent);
+    assert!(spent <= 30, "{spent}");
+    let top = &refined.candidates[0];
+    assert_eq!(top.faulty, vec![2]);
+    // The estimate's standard deviation under this noise is about 0.016 ohm.
+    assert!((top.causes[2] - 2.2).abs() < 0.05, "{:?}", top.causes);
+    assert!(top.residual < 20.0, "{}", top.residual);
+    let total: f64 = refined.candidates.iter().map(|c| c.weight).sum();
+    assert!((total - 1.0).abs() < 1e-9);
+    assert!(refined.health[2] > 0.9, "{:?}", refined.health);
+    assert!(refined.ambiguity_groups.is_empty());
+
+    // The healthy machine is not reported as faulty.
+    let mut y = sim.run(&[0.0, 0.0, 1.0, 0.0, 0.0], &mut n).unwrap();
+    noise().perturb(&mut y, &mut crate::rng::stream(1, 2));
+    assert!(!d.diagnose(&y, None).detected);
+}
+
+#[test]
+fn twin_causes_are_reported_as_an_ambiguity_group() {
+    let (p, _, mut d) = trained();
+    let mut sim = simulate::Simulator::new(&p).unwrap();
+    let mut n = 0;
+    let mut y = sim.run(&[0.0, 0.0, 1.0, 0.6, 0.0], &mut n).unwrap();
+    noise().perturb(&mut y, &mut crate::rng::stream(2, 0));
+    let mut ctx = sim.context(40);
+    let r = d.diagnose(&y, Some((&mut ctx, 40)));
+    let top = &r.candidates[0].faulty;
+    assert!(top == &vec![3] || top == &vec![4], "{top:?}");
+    assert_eq!(r.ambiguity_groups, vec![vec![3, 4]]);
+}
+
+#[test]
+fn scenario_metrics_are_good_and_do_not_depend_on_the_thread_count() {
+    let (p, _, d) = trained();
+    let run = |threads: usize, refine: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| evaluate_scenarios(&p, &d, 300, 9, refine, &|| {}))
+    };
+    let one = run(1, 0);
+    let two = run(2, 0);
+    let strip = |m: &ScenarioMetrics| {
+        let mut m = m.clone();
+        m.latency_ms = metrics::Latency { p50: 0.0, p99: 0.0 };
+        m
+    };
+    assert_eq!(strip(&one), strip(&two));
+    assert_eq!(one.scenarios, 300);
+    assert!(one.false_alarm_rate <= 0.1, "{}", one.false_alarm_rate);
+    assert!(one.detection_rate > 0.85, "{}", one.detection_rate);
+    assert!(one.top1_single_group > 0.8, "{}", one.top1_single_group);
+    assert!(one.top1_single < one.top1_single_group);
+    assert_eq!(one.plant_calls_per_diagnosis.median, 0.0);
+    let refined = run(2, 40);
+    assert!(refined.top1_single_group >= one.top1_single_group - 0.02);
+    assert!(
+        refined.top1_single_group > 0.97,
+        "{}",
+        refined.top1_single_group
+    );
+    assert!(
+        refined.top3_double_group > 0.9,
+        "{}",
+        refined.top3_double_group
+    );
+    // The twins' magnitudes are ambiguous (only their sum shows); the others' estimates
+    // improve on the plant.
+    for i in 0..3 {
+        assert!(
+            refined.rmse_pct[i].1 < one.rmse_pct[i].1,
+            "{:?}",
+            refined.rmse_pct
+        );
+    }
+    assert!(refined.plant_calls_per_diagnosis.median <= 40.0);
+    let total: usize = one.confusion.counts.iter().flatten().sum();
+    let healthy_or_single = one.by_fault_count[0] + one.by_fault_count[1];
+    assert!(total <= healthy_or_single && total + one.plant_failures >= healthy_or_single);
+}
