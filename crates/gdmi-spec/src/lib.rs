@@ -3,15 +3,19 @@
 //! Every error names the file, the line and column, the field, and what was expected
 //! ([`SpecError`]). Nothing downstream re-reads the file or re-checks what is here.
 
+mod diagnosis;
 pub mod error;
 mod fmu;
 mod load;
 pub mod model;
 mod num;
 mod raw;
+mod symptoms;
 pub mod yaml;
 
+pub use diagnosis::DiagnosisSpec;
 pub use error::SpecError;
 pub use fmu::FmuPlantInfo;
 pub use load::{load, load_str, PlantBinding, Spec};
 pub use model::{Model, TrainingInfo};
+pub use symptoms::read_symptoms;

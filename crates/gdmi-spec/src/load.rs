@@ -35,6 +35,8 @@ pub struct Spec {
     pub goals: Vec<Vec<f64>>,
     pub evaluation_goals: usize,
     pub sampler: GoalSampler,
+    /// The diagnosis part, when the spec is a diagnosis spec (`diagnosis:`).
+    pub diagnosis: Option<crate::DiagnosisSpec>,
 }
 
 /// The methods a spec or a command line may name.
@@ -414,6 +416,8 @@ impl Checker<'_> {
             state_dim,
         );
         let goals = self.goals(&raw.goals, &problem)?;
+        let noise: Vec<Option<Num>> = raw.goal.iter().map(|g| g.noise).collect();
+        let diagnosis = self.diagnosis(raw.diagnosis.as_ref(), &noise, &problem.goal)?;
         let (evaluation_goals, sampler) = self.evaluation(&raw.evaluation, &binding, &problem)?;
         Ok(Spec {
             path: self.file.to_path_buf(),
@@ -433,6 +437,7 @@ impl Checker<'_> {
             goals,
             evaluation_goals,
             sampler,
+            diagnosis,
         })
     }
 

@@ -50,6 +50,9 @@ pub struct Model {
     pub fingerprint: Fingerprint,
     pub training: TrainingInfo,
     pub params: Vec<f64>,
+    /// A diagnosis spec's trained diagnoser (then `params` is empty).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diagnosis: Option<gdmi_core::diagnosis::DiagnosisModel>,
 }
 
 fn component(c: &Component) -> String {
@@ -147,7 +150,80 @@ impl Model {
             fingerprint: Fingerprint::of(spec),
             training,
             params,
+            diagnosis: None,
         }
+    }
+
+    /// A model holding the diagnoser trained on the diagnosis spec `spec`.
+    pub fn diagnosis(spec: &Spec, diagnoser: gdmi_core::diagnosis::DiagnosisModel) -> Self {
+        let training = TrainingInfo {
+            method: "gdmi-diagnosis".into(),
+            seed: diagnoser.seed,
+            plant_calls: diagnoser.training_calls,
+            goals: diagnoser.settings.scenarios,
+            reached: diagnoser.settings.scenarios - diagnoser.plant_failures,
+        };
+        Model {
+            diagnosis: Some(diagnoser),
+            ..Model::new(spec, vec![], training)
+        }
+    }
+
+    /// Reads the diagnosis model at `path` and checks it against the diagnosis spec
+    /// `spec`: the same problem, the same noise model, a net of the declared shape.
+    pub fn load_diagnosis(
+        path: &Path,
+        spec: &Spec,
+    ) -> Result<gdmi_core::diagnosis::DiagnosisModel, String> {
+        let model = Self::read(path, spec)?;
+        let Some(d) = model.diagnosis else {
+            return Err(format!(
+                "{}: a model for solving goals, not a diagnosis model; train one with `gdmi train {}`",
+                path.display(),
+                spec.path.display()
+            ));
+        };
+        let Some(here) = &spec.diagnosis else {
+            return Err(format!(
+                "{}: a diagnosis model, but {} has no `diagnosis:` block",
+                path.display(),
+                spec.path.display()
+            ));
+        };
+        if d.noise != here.noise {
+            return Err(format!(
+                "{}: trained under the noise {:?}, but {} declares {:?}; train again",
+                path.display(),
+                d.noise.std,
+                spec.path.display(),
+                here.noise.std
+            ));
+        }
+        let n = spec.problem.action_dim();
+        let classes = gdmi_core::diagnosis::scenario::hypotheses(n, d.max_faults).len();
+        let want = gdmi_core::Mlp::new(&d.net, &mut gdmi_core::rng::stream(0, 0)).param_count();
+        let d_in = spec.problem.goal_dim();
+        if d.net.inputs != d_in
+            || d.net.outputs != n + classes
+            || d.params.len() != want
+            || d.input_mean.len() != d_in
+            || d.input_scale.len() != d_in
+            || d.nominal.len() != d_in
+            || d.groups.iter().flatten().any(|&i| i >= n)
+        {
+            return Err(format!(
+                "{}: the diagnoser's shape does not fit {} ({n} causes, {d_in} symptoms)",
+                path.display(),
+                spec.path.display()
+            ));
+        }
+        if let Some(i) = d.params.iter().position(|p| !p.is_finite()) {
+            return Err(format!(
+                "{}: parameter {i} is not a finite number",
+                path.display()
+            ));
+        }
+        Ok(d)
     }
 
     pub fn to_json(&self) -> String {
@@ -156,6 +232,35 @@ impl Model {
 
     /// Reads the model at `path` and checks that it was trained on `spec`'s problem.
     pub fn load(path: &Path, spec: &Spec) -> Result<Model, String> {
+        let model = Self::read(path, spec)?;
+        if model.diagnosis.is_some() {
+            return Err(format!(
+                "{}: a diagnosis model; run it with `gdmi diagnose {} --model {}`",
+                path.display(),
+                spec.path.display(),
+                path.display()
+            ));
+        }
+        let want = gdmi_core::Mlp::new(&spec.problem.learner, &mut gdmi_core::rng::stream(0, 0))
+            .param_count();
+        if model.params.len() != want {
+            return Err(format!(
+                "{}: the model holds {} parameters, the learner has {want}",
+                path.display(),
+                model.params.len()
+            ));
+        }
+        if let Some(i) = model.params.iter().position(|p| !p.is_finite()) {
+            return Err(format!(
+                "{}: parameter {i} is not a finite number",
+                path.display()
+            ));
+        }
+        Ok(model)
+    }
+
+    /// Reads a model file and checks its format and fingerprint against `spec`.
+    fn read(path: &Path, spec: &Spec) -> Result<Model, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("{}: cannot read the model: {e}", path.display()))?;
         let model: Model = serde_json::from_str(&text).map_err(|e| {
@@ -183,21 +288,6 @@ impl Model {
                 model.spec,
                 spec.path.display(),
                 diff.join("; ")
-            ));
-        }
-        let want = gdmi_core::Mlp::new(&spec.problem.learner, &mut gdmi_core::rng::stream(0, 0))
-            .param_count();
-        if model.params.len() != want {
-            return Err(format!(
-                "{}: the model holds {} parameters, the learner has {want}",
-                path.display(),
-                model.params.len()
-            ));
-        }
-        if let Some(i) = model.params.iter().position(|p| !p.is_finite()) {
-            return Err(format!(
-                "{}: parameter {i} is not a finite number",
-                path.display()
             ));
         }
         Ok(model)

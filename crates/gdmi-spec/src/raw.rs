@@ -23,6 +23,7 @@ pub struct RawSpec {
     pub goals: Option<Vec<BTreeMap<String, Num>>>,
     #[serde(default)]
     pub evaluation: RawEvaluation,
+    pub diagnosis: Option<crate::diagnosis::RawDiagnosis>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -135,6 +136,8 @@ pub struct RawGoalComponent {
     pub range: Pair,
     pub encoding: Option<RawEncoding>,
     pub tolerance: Num,
+    /// Diagnosis specs: the measurement noise's standard deviation, in the unit.
+    pub noise: Option<Num>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

@@ -1,0 +1,157 @@
+//! The diagnosis part of a spec: measurement noise on the goal components (`noise:`, the
+//! standard deviation in the component's unit) and a `diagnosis:` block. A spec with a
+//! `diagnosis:` block is a diagnosis spec: its actions are the causes (faults), its goal
+//! components the symptoms.
+
+use crate::error::FieldPath;
+use crate::load::{Checker, R};
+use crate::num::Num;
+use gdmi_core::diagnosis::{DiagnosisSettings, NoiseModel};
+use gdmi_core::GoalComponent;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDiagnosis {
+    /// Simulated fault scenarios to train on (default 9000).
+    pub scenarios: Option<usize>,
+    pub epochs: Option<usize>,
+    pub batch: Option<usize>,
+    pub learning_rate: Option<Num>,
+    pub hidden: Option<Vec<usize>>,
+    /// Probability of a false alarm on the healthy machine (default 0.01).
+    pub false_alarm: Option<Num>,
+    /// Candidates reported per diagnosis (default 5).
+    pub candidates: Option<usize>,
+    /// Noise standard deviations within which two causes' symptoms count as alike.
+    pub ambiguity: Option<Num>,
+    /// Plant calls `gdmi diagnose` spends refining by default (default 0).
+    pub refine_calls: Option<usize>,
+    /// Named sets of observed symptoms, `{name: {symptom: value, ...}}`.
+    pub symptoms: Option<BTreeMap<String, BTreeMap<String, Num>>>,
+}
+
+/// The checked diagnosis part of a spec.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagnosisSpec {
+    pub noise: NoiseModel,
+    pub settings: DiagnosisSettings,
+    pub refine_calls: usize,
+    /// The spec's named symptom sets, values in the order of the goal components.
+    pub symptoms: Vec<(String, Vec<f64>)>,
+}
+
+impl Checker<'_> {
+    /// Checks the `diagnosis:` block and the goal components' `noise:` fields.
+    pub(crate) fn diagnosis(
+        &self,
+        raw: Option<&RawDiagnosis>,
+        noise: &[Option<Num>],
+        goal: &[GoalComponent],
+    ) -> R<Option<DiagnosisSpec>> {
+        let root = FieldPath::root();
+        let Some(raw) = raw else {
+            if let Some(i) = noise.iter().position(Option::is_some) {
+                return Err(self.err_key(
+                    &root.key("goal").index(i).key("noise"),
+                    "`noise` is read by diagnosis specs only; add a `diagnosis:` block, or leave `noise` out",
+                ));
+            }
+            return Ok(None);
+        };
+        let std = noise
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                let at = root.key("goal").index(i);
+                match n {
+                    Some(v) => self.positive(&at.key("noise"), *v),
+                    None => Err(self.err(
+                        &at,
+                        format!(
+                            "a diagnosis spec needs `noise` on every symptom: the measurement noise's standard deviation of `{}`, in {}",
+                            goal[i].component.name,
+                            if goal[i].component.unit.is_empty() { "its unit" } else { &goal[i].component.unit }
+                        ),
+                    )),
+                }
+            })
+            .collect::<R<Vec<f64>>>()?;
+        let at = root.key("diagnosis");
+        let defaults = DiagnosisSettings::default();
+        let count = |v: Option<usize>, name: &str, default: usize| -> R<usize> {
+            match v {
+                Some(0) => Err(self.err(&at.key(name), "expected at least 1")),
+                Some(v) => Ok(v),
+                None => Ok(default),
+            }
+        };
+        let scenarios = count(raw.scenarios, "scenarios", defaults.scenarios)?;
+        let false_alarm = match raw.false_alarm {
+            Some(v) => {
+                let p = self.positive(&at.key("false_alarm"), v)?;
+                if p >= 0.5 {
+                    return Err(self.err(
+                        &at.key("false_alarm"),
+                        format!("expected a probability below 0.5, found {p}"),
+                    ));
+                }
+                p
+            }
+            None => defaults.false_alarm,
+        };
+        if let Some(h) = &raw.hidden {
+            if let Some(i) = h.iter().position(|&n| n == 0) {
+                return Err(self.err(
+                    &at.key("hidden").index(i),
+                    "expected a layer size of at least 1",
+                ));
+            }
+        }
+        let settings = DiagnosisSettings {
+            scenarios,
+            epochs: count(raw.epochs, "epochs", defaults.epochs)?,
+            batch: count(raw.batch, "batch", defaults.batch)?,
+            learning_rate: match raw.learning_rate {
+                Some(v) => self.positive(&at.key("learning_rate"), v)?,
+                None => defaults.learning_rate,
+            },
+            hidden: raw.hidden.clone().unwrap_or(defaults.hidden),
+            false_alarm,
+            candidates: count(raw.candidates, "candidates", defaults.candidates)?,
+            ambiguity: match raw.ambiguity {
+                Some(v) => self.positive(&at.key("ambiguity"), v)?,
+                None => defaults.ambiguity,
+            },
+        };
+        let names: Vec<&str> = goal.iter().map(|g| g.component.name.as_str()).collect();
+        let mut symptoms = vec![];
+        for (name, set) in raw.symptoms.iter().flatten() {
+            let si = at.key("symptoms").key(name);
+            if let Some(extra) = set.keys().find(|k| !names.contains(&k.as_str())) {
+                return Err(self.err_key(
+                    &si.key(extra),
+                    format!(
+                        "`{extra}` is not a symptom (goal component); expected {}",
+                        names.join(", ")
+                    ),
+                ));
+            }
+            let values = names
+                .iter()
+                .map(|n| match set.get(*n) {
+                    Some(&v) => self.finite(&si.key(n), v),
+                    None => Err(self.err(&si, format!("missing symptom `{n}`"))),
+                })
+                .collect::<R<Vec<f64>>>()?;
+            symptoms.push((name.clone(), values));
+        }
+        Ok(Some(DiagnosisSpec {
+            noise: NoiseModel { std },
+            settings,
+            refine_calls: raw.refine_calls.unwrap_or(0),
+            symptoms,
+        }))
+    }
+}
