@@ -14,6 +14,7 @@ pub mod compare;
 pub mod diagnosis;
 pub mod encoding;
 pub mod evaluate;
+pub mod features;
 pub mod gdmi;
 pub mod gdmi_paper;
 pub mod learner;
@@ -24,6 +25,7 @@ pub mod problem;
 pub mod projector;
 pub mod rng;
 pub mod sampler;
+pub mod script;
 pub mod stats;
 pub mod trace;
 
