@@ -23,15 +23,23 @@ pub enum Command {
     ///
     /// Exit 0 when every goal was reached, 1 when some were not, 2 on bad input.
     Solve(SolveArgs),
-    /// Solve many random reachable goals, each from a fresh learner, in parallel.
+    /// Solve many random reachable goals, each from a fresh learner, in parallel; on a
+    /// diagnosis spec with --scenarios, diagnose sampled fault scenarios instead.
     ///
-    /// Results are identical whatever --jobs is. Exit 0 when the evaluation ran
+    /// Results are identical whatever --jobs is (latencies aside). Exit 0 when the evaluation ran
     /// (whatever its success rate), 2 on bad input.
     Evaluate(EvaluateArgs),
-    /// Train one learner on a stream of goals (amortized GDMI) and save it as a model.
+    /// Train one learner on a stream of goals (amortized GDMI) and save it as a model;
+    /// on a diagnosis spec, train a diagnoser on simulated fault scenarios.
     ///
     /// `gdmi solve --model` and `gdmi evaluate --model` then start every goal from it.
     Train(TrainArgs),
+    /// Diagnose observed symptoms on a diagnosis spec: ranked fault candidates, groups of
+    /// causes the symptoms cannot tell apart, a fault probability per cause, and whether
+    /// a fault was detected at all.
+    ///
+    /// Exit 0 when the diagnosis ran (whatever it found), 2 on bad input.
+    Diagnose(DiagnoseArgs),
     /// Run several methods on the same random goals and compare their plant calls.
     ///
     /// Every method gets the same goals (those `evaluate` draws with the same seed).
@@ -154,13 +162,48 @@ pub struct EvaluateArgs {
     /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
     #[arg(long, value_parser = at_least_one())]
     pub max_calls: Option<usize>,
-    /// Start every goal from a trained model (`gdmi train`) instead of a fresh learner.
+    /// Start every goal from a trained model (`gdmi train`) instead of a fresh learner;
+    /// with --scenarios, the diagnosis model (default: train one first, with --seed).
     #[arg(long, value_name = "MODEL")]
     pub model: Option<PathBuf>,
     /// Plant calls a method with a training phase (direct, indirect, gdmi-amortized)
     /// spends on it before the goals; reported apart from the goals' calls.
     #[arg(long, default_value_t = 2000)]
     pub training_calls: usize,
+    /// Diagnosis specs: diagnose this many sampled fault scenarios (10 % healthy, 50 %
+    /// single, 30 % double, 10 % triple faults) under the spec's measurement noise.
+    #[arg(long, value_parser = at_least_one())]
+    pub scenarios: Option<usize>,
+    /// With --scenarios: plant calls each diagnosis may spend refining (default: the
+    /// spec's `diagnosis.refine_calls`).
+    #[arg(long)]
+    pub refine_calls: Option<usize>,
+    /// With --scenarios: write the confusion matrix (true single cause × top cause) as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct DiagnoseArgs {
+    /// The diagnosis spec (YAML).
+    pub spec: PathBuf,
+    /// The diagnosis model (`gdmi train SPEC`); default: train one first.
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<PathBuf>,
+    /// The observed symptoms: YAML or JSON (`{name: value}`) or CSV (a header row of
+    /// names and a row of values, or `name,value` rows). Default: the spec's own
+    /// `diagnosis.symptoms` sets, each in turn.
+    #[arg(long, value_name = "FILE")]
+    pub symptoms: Option<PathBuf>,
+    /// Plant calls to spend refining the candidates on the plant (default: the spec's
+    /// `diagnosis.refine_calls`; 0 = the trained net alone, no plant call).
+    #[arg(long)]
+    pub refine_calls: Option<usize>,
+    /// Seed of the training when no --model is given (default: the spec's `solver.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }

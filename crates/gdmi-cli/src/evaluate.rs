@@ -33,6 +33,12 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
+    if let Some(n) = args.scenarios {
+        return crate::diagnosis_eval::run(&spec, &args, n);
+    }
+    if args.csv.is_some() || args.refine_calls.is_some() {
+        bail!("--csv and --refine-calls go with --scenarios (diagnosis specs)");
+    }
 
     let n = args.goals.unwrap_or(spec.evaluation_goals);
     let seed = args.seed.unwrap_or(spec.seed);

@@ -7,6 +7,8 @@
 
 mod cli;
 mod compare;
+mod diagnose;
+mod diagnosis_eval;
 mod evaluate;
 mod fmu;
 mod output;
@@ -41,6 +43,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Evaluate(args) => evaluate::run(args),
         cli::Command::Train(args) => train::run(args),
         cli::Command::Compare(args) => compare::run(args),
+        cli::Command::Diagnose(args) => diagnose::run(args),
         cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),
         cli::Command::Fmu(cli::FmuCommand::Simulate(args)) => fmu::simulate(args),
     }

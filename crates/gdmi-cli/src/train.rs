@@ -20,6 +20,9 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
     if args.calls == 0 {
         bail!("--calls must be at least 1");
     }
+    if spec.diagnosis.is_some() {
+        return crate::diagnose::train(&spec, &args);
+    }
     let seed = args.seed.unwrap_or(spec.seed);
     let gdmi = Gdmi::default();
     let settings = TrainingSettings {

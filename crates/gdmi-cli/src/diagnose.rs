@@ -1,0 +1,333 @@
+//! `gdmi diagnose` and `gdmi train` on a diagnosis spec: symptoms in, ranked fault
+//! candidates out.
+
+use crate::cli::{DiagnoseArgs, Format, TrainArgs};
+use crate::output::{emit, write_atomic};
+use crate::solve::number;
+use anyhow::{bail, Context};
+use gdmi_core::diagnosis::{
+    simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel, DiagnosisSettings,
+};
+use gdmi_spec::{DiagnosisSpec, Model, Spec};
+use serde_json::{json, Map, Value};
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The diagnosis part of `spec`, or an error saying the spec is not a diagnosis spec.
+pub(crate) fn part(spec: &Spec) -> anyhow::Result<&DiagnosisSpec> {
+    spec.diagnosis.as_ref().with_context(|| {
+        format!(
+            "{} is not a diagnosis spec (it has no `diagnosis:` block)",
+            spec.path.display()
+        )
+    })
+}
+
+/// Trains a diagnoser on `spec` within `calls` plant calls, from `seed`.
+pub(crate) fn train_model(spec: &Spec, calls: usize, seed: u64) -> anyhow::Result<DiagnosisModel> {
+    let d = part(spec)?;
+    let overhead = 1 + 3 * spec.problem.action_dim();
+    if calls <= overhead {
+        bail!(
+            "a budget of {calls} plant calls leaves no fault scenario to train on: the healthy machine and the sensitivity probes take {overhead}"
+        );
+    }
+    let settings = DiagnosisSettings {
+        scenarios: d.settings.scenarios.min(calls - overhead),
+        ..d.settings.clone()
+    };
+    train_diagnoser(&spec.problem, &d.noise, &settings, seed)
+        .map_err(|e| anyhow::anyhow!("the plant failed on the healthy machine: {e}"))
+}
+
+/// The diagnoser a command runs: the model file's, or one trained here (the default
+/// budget, 10 000 plant calls). Returns it and the plant calls trained here.
+pub(crate) fn diagnoser(
+    spec: &Spec,
+    model: Option<&Path>,
+    seed: u64,
+) -> anyhow::Result<(Diagnoser, usize)> {
+    let causes = spec.problem.actions.components().to_vec();
+    match model {
+        Some(path) => {
+            let m = Model::load_diagnosis(path, spec).map_err(anyhow::Error::msg)?;
+            Ok((Diagnoser::new(m, causes), 0))
+        }
+        None => {
+            let m = train_model(spec, 10_000, seed)?;
+            let calls = m.training_calls;
+            Ok((Diagnoser::new(m, causes), calls))
+        }
+    }
+}
+
+/// `gdmi train` on a diagnosis spec.
+pub fn train(spec: &Spec, args: &TrainArgs) -> anyhow::Result<ExitCode> {
+    if args.plot.is_some() {
+        bail!("--plot draws a goal-directed learning curve; a diagnosis spec has none");
+    }
+    let seed = args.seed.unwrap_or(spec.seed);
+    let start = Instant::now();
+    let model = train_model(spec, args.calls, seed)?;
+    let wall = start.elapsed().as_secs_f64();
+    let names = cause_names(spec);
+    let groups: Vec<Vec<&str>> = model
+        .groups
+        .iter()
+        .map(|g| g.iter().map(|&i| names[i]).collect())
+        .collect();
+    let file = Model::diagnosis(spec, model.clone());
+    write_atomic(&args.out, file.to_json().as_bytes())?;
+    match args.format {
+        Format::Json => {
+            let out = json!({
+                "spec": spec.name,
+                "seed": seed,
+                "plant_calls": model.training_calls,
+                "scenarios": model.settings.scenarios,
+                "plant_failures": model.plant_failures,
+                "ambiguity_groups": groups,
+                "detection_threshold": model.threshold,
+                "model": args.out.display().to_string(),
+                "wall_seconds": wall,
+            });
+            emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
+        }
+        Format::Text => {
+            let mut t = format!(
+                "{} — trained a diagnoser on {} fault scenarios in {} plant calls (seed {seed})\n",
+                spec.name, model.settings.scenarios, model.training_calls
+            );
+            if model.plant_failures > 0 {
+                t += &format!(
+                    "plant failures    {} scenarios (not learned from)\n",
+                    model.plant_failures
+                );
+            }
+            t += &format!("ambiguity groups  {}\n", render_groups(&groups));
+            t += &format!("model             {}\n", args.out.display());
+            t += &format!("wall time         {wall:.2} s\n");
+            emit(&t)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `gdmi diagnose SPEC --symptoms FILE`.
+pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
+    let spec = match crate::load_spec(&args.spec) {
+        Ok(s) => s,
+        Err(code) => return Ok(code),
+    };
+    let d = part(&spec)?;
+    let sets: Vec<(String, Vec<f64>)> = match &args.symptoms {
+        Some(path) => match gdmi_spec::read_symptoms(path, &spec) {
+            Ok(v) => vec![(path.display().to_string(), v)],
+            Err(e) => {
+                eprintln!("{e}");
+                return Ok(ExitCode::from(2));
+            }
+        },
+        None if d.symptoms.is_empty() => bail!(
+            "no symptoms to diagnose: give --symptoms FILE, or list sets under `diagnosis.symptoms` in {}",
+            spec.path.display()
+        ),
+        None => d.symptoms.clone(),
+    };
+    let refine = args.refine_calls.unwrap_or(d.refine_calls);
+    let seed = args.seed.unwrap_or(spec.seed);
+    let (mut diagnoser, trained) = diagnoser(&spec, args.model.as_deref(), seed)?;
+    let mut sim = if refine > 0 {
+        Some(Simulator::new(&spec.problem).context("cannot build the plant")?)
+    } else {
+        None
+    };
+    let mut results = vec![];
+    for (name, y) in &sets {
+        let start = Instant::now();
+        let diagnosis = match sim.as_mut() {
+            Some(sim) => {
+                let mut ctx = sim.context(refine);
+                diagnoser.diagnose(y, Some((&mut ctx, refine)))
+            }
+            None => diagnoser.diagnose(y, None),
+        };
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        results.push((name, diagnosis, ms));
+    }
+    match args.format {
+        Format::Json => {
+            let mut all: Vec<Value> = results
+                .iter()
+                .map(|(name, d, ms)| {
+                    let mut v = diagnosis_json(&spec, d);
+                    v["symptoms"] = json!(name);
+                    v["latency_ms"] = json!(ms);
+                    v["training_calls"] = json!(trained);
+                    v
+                })
+                .collect();
+            let out = if all.len() == 1 {
+                all.remove(0)
+            } else {
+                Value::Array(all)
+            };
+            emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
+        }
+        Format::Text => {
+            let mut t = String::new();
+            if trained > 0 {
+                t += &format!("(no --model: trained a diagnoser first, {trained} plant calls)\n");
+            }
+            for (name, d, ms) in &results {
+                t += &diagnosis_text(&spec, name, d, *ms);
+            }
+            emit(&t)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cause_names(spec: &Spec) -> Vec<&str> {
+    spec.problem
+        .actions
+        .components()
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect()
+}
+
+fn render_groups(groups: &[Vec<&str>]) -> String {
+    if groups.is_empty() {
+        return "none".into();
+    }
+    groups
+        .iter()
+        .map(|g| format!("{{{}}}", g.join(", ")))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The JSON shape of a diagnosis (issue 6): causes by name, physical units.
+pub(crate) fn diagnosis_json(spec: &Spec, d: &Diagnosis) -> Value {
+    let names = cause_names(spec);
+    let components = spec.problem.actions.components();
+    let candidates: Vec<Value> = d
+        .candidates
+        .iter()
+        .map(|c| {
+            let mut causes = Map::new();
+            for &i in &c.faulty {
+                causes.insert(names[i].to_string(), json!(c.causes[i]));
+            }
+            json!({
+                "causes": causes,
+                "weight": c.weight,
+                "residual": number(c.residual),
+                "plant_calls": c.plant_calls,
+            })
+        })
+        .collect();
+    let mut health = Map::new();
+    let mut units = Map::new();
+    for (i, c) in components.iter().enumerate() {
+        health.insert(c.name.clone(), json!(d.health[i]));
+        units.insert(c.name.clone(), json!(c.unit));
+    }
+    let groups: Vec<Vec<&str>> = d
+        .ambiguity_groups
+        .iter()
+        .map(|g| g.iter().map(|&i| names[i]).collect())
+        .collect();
+    json!({
+        "detected": d.detected,
+        "statistic": d.statistic,
+        "threshold": d.threshold,
+        "candidates": candidates,
+        "ambiguity_groups": groups,
+        "health": health,
+        "units": units,
+        "plant_calls": d.plant_calls,
+    })
+}
+
+fn diagnosis_text(spec: &Spec, name: &str, d: &Diagnosis, ms: f64) -> String {
+    let names = cause_names(spec);
+    let components = spec.problem.actions.components();
+    let mut t = format!(
+        "{} — symptoms {name}: {} (χ² {:.1} against the healthy machine, threshold {:.1})\n",
+        spec.name,
+        if d.detected {
+            "fault detected"
+        } else {
+            "no fault detected"
+        },
+        d.statistic,
+        d.threshold
+    );
+    t += "rank  weight  residual  calls  causes\n";
+    for (k, c) in d.candidates.iter().enumerate() {
+        let causes = if c.faulty.is_empty() {
+            "healthy".to_string()
+        } else {
+            c.faulty
+                .iter()
+                .map(|&i| {
+                    let unit = &components[i].unit;
+                    format!(
+                        "{} = {:.4}{}{}",
+                        names[i],
+                        c.causes[i],
+                        if unit.is_empty() { "" } else { " " },
+                        unit
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let residual = if c.residual.is_nan() {
+            "-".to_string()
+        } else {
+            format!("{:.1}", c.residual)
+        };
+        t += &format!(
+            "{:<5} {:<7.3} {:<9} {:<6} {causes}\n",
+            k + 1,
+            c.weight,
+            residual,
+            c.plant_calls
+        );
+    }
+    let groups: Vec<Vec<&str>> = d
+        .ambiguity_groups
+        .iter()
+        .map(|g| g.iter().map(|&i| names[i]).collect())
+        .collect();
+    t += &format!("ambiguity groups  {}\n", render_groups(&groups));
+    let mut suspects: Vec<(usize, f64)> = d
+        .health
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|(_, p)| *p >= 0.01)
+        .collect();
+    suspects.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let suspects: Vec<String> = suspects
+        .iter()
+        .map(|(i, p)| format!("{} {:.3}", names[*i], p))
+        .collect();
+    t += &format!(
+        "fault probability {}\n",
+        if suspects.is_empty() {
+            "none above 0.01".to_string()
+        } else {
+            suspects.join(", ")
+        }
+    );
+    t += &format!(
+        "plant calls       {}\nlatency           {ms:.3} ms\n",
+        d.plant_calls
+    );
+    t
+}

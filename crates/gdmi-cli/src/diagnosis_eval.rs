@@ -1,0 +1,153 @@
+//! `gdmi evaluate SPEC --scenarios N` on a diagnosis spec: sampled fault scenarios,
+//! noisy symptoms, and how well the diagnoser does on them.
+
+use crate::cli::{EvaluateArgs, Format};
+use crate::output::{csv_field, emit, write_atomic};
+use crate::solve::number;
+use anyhow::Context;
+use gdmi_core::diagnosis::evaluate_scenarios;
+use gdmi_spec::Spec;
+use serde_json::{json, Map};
+use std::process::ExitCode;
+use std::time::Instant;
+
+pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCode> {
+    let d = crate::diagnose::part(spec)?;
+    if args.method.is_some() || args.max_calls.is_some() || args.goals.is_some() {
+        anyhow::bail!(
+            "--method, --max-calls and --goals are for goals; with --scenarios use --refine-calls"
+        );
+    }
+    let seed = args.seed.unwrap_or(spec.seed);
+    let refine = args.refine_calls.unwrap_or(d.refine_calls);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    let start = Instant::now();
+    let (diagnoser, trained_here) =
+        pool.install(|| crate::diagnose::diagnoser(spec, args.model.as_deref(), seed))?;
+    let bar = crate::progress::bar(n, "scenarios");
+    let m = pool
+        .install(|| evaluate_scenarios(&spec.problem, &diagnoser, n, seed, refine, &|| bar.inc(1)));
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(path) = &args.csv {
+        let c = &m.confusion;
+        let mut csv = String::from("true\\top");
+        for l in &c.labels {
+            csv += &format!(",{}", csv_field(l));
+        }
+        csv += "\n";
+        for (label, row) in c.labels.iter().zip(&c.counts) {
+            csv += &csv_field(label);
+            for k in row {
+                csv += &format!(",{k}");
+            }
+            csv += "\n";
+        }
+        write_atomic(path, csv.as_bytes())?;
+    }
+    match args.format {
+        Format::Json => {
+            let mut rmse = Map::new();
+            for (name, v) in &m.rmse_pct {
+                rmse.insert(name.clone(), number(*v));
+            }
+            rmse.insert("overall".into(), number(m.rmse_pct_overall));
+            let out = json!({
+                "spec": spec.name,
+                "scenarios": m.scenarios,
+                "seed": seed,
+                "by_fault_count": m.by_fault_count,
+                "refine_calls": refine,
+                "noise": d.noise.std,
+                "detection_rate": number(m.detection_rate),
+                "false_alarm_rate": number(m.false_alarm_rate),
+                "top1_single": number(m.top1_single),
+                "top1_single_group": number(m.top1_single_group),
+                "top3_double": number(m.top3_double),
+                "top3_double_group": number(m.top3_double_group),
+                "true_weight_mean": number(m.true_weight_mean),
+                "rmse_pct": rmse,
+                "training_calls": m.training_calls,
+                "trained_here": trained_here > 0,
+                "plant_calls_per_diagnosis": {
+                    "median": number(m.plant_calls_per_diagnosis.median),
+                    "p99": number(m.plant_calls_per_diagnosis.p99),
+                },
+                "latency_ms": {"p50": number(m.latency_ms.p50), "p99": number(m.latency_ms.p99)},
+                "plant_failures": m.plant_failures,
+                "ambiguity_groups": m.ambiguity_groups,
+                "confusion": {"labels": m.confusion.labels, "counts": m.confusion.counts},
+                "wall_seconds": wall,
+            });
+            emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
+        }
+        Format::Text => {
+            let pct = |x: f64| format!("{:.1} %", 100.0 * x);
+            let mut t = format!(
+                "{} — {} fault scenarios (healthy/single/double/triple {}/{}/{}/{}), seed {seed}, refinement {refine} calls\n",
+                spec.name, m.scenarios, m.by_fault_count[0], m.by_fault_count[1], m.by_fault_count[2], m.by_fault_count[3]
+            );
+            t += &format!("detection rate        {}\n", pct(m.detection_rate));
+            t += &format!("false-alarm rate      {}\n", pct(m.false_alarm_rate));
+            t += &format!(
+                "single faults top-1   {} ({} within ambiguity groups)\n",
+                pct(m.top1_single),
+                pct(m.top1_single_group)
+            );
+            t += &format!(
+                "double faults top-3   {} ({} within ambiguity groups)\n",
+                pct(m.top3_double),
+                pct(m.top3_double_group)
+            );
+            t += &format!(
+                "true fault's weight   {:.3} on average\n",
+                m.true_weight_mean
+            );
+            t += &format!(
+                "magnitude RMSE        {:.2} % of range overall\n",
+                m.rmse_pct_overall
+            );
+            for (name, v) in &m.rmse_pct {
+                t += &format!("  {name:<20}{v:.2} %\n");
+            }
+            t += &format!(
+                "ambiguity groups      {}\n",
+                if m.ambiguity_groups.is_empty() {
+                    "none".to_string()
+                } else {
+                    m.ambiguity_groups
+                        .iter()
+                        .map(|g| format!("{{{}}}", g.join(", ")))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                }
+            );
+            t += &format!(
+                "training              {} plant calls{}\n",
+                m.training_calls,
+                if trained_here > 0 {
+                    " (trained here)"
+                } else {
+                    " (the model's)"
+                }
+            );
+            t += &format!(
+                "plant calls/diagnosis median {:.0}, p99 {:.0}\n",
+                m.plant_calls_per_diagnosis.median, m.plant_calls_per_diagnosis.p99
+            );
+            t += &format!(
+                "latency               p50 {:.4} ms, p99 {:.4} ms\n",
+                m.latency_ms.p50, m.latency_ms.p99
+            );
+            if m.plant_failures > 0 {
+                t += &format!("plant failures        {}\n", m.plant_failures);
+            }
+            t += &format!("wall time             {wall:.2} s\n");
+            emit(&t)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
