@@ -55,6 +55,11 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
                 rmse.insert(name.clone(), number(*v));
             }
             rmse.insert("overall".into(), number(m.rmse_pct_overall));
+            let by_count: Vec<_> = m
+                .rmse_pct_by_fault_count
+                .iter()
+                .map(|v| number(*v))
+                .collect();
             let out = json!({
                 "spec": spec.name,
                 "scenarios": m.scenarios,
@@ -70,6 +75,7 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
                 "top3_double_group": number(m.top3_double_group),
                 "true_weight_mean": number(m.true_weight_mean),
                 "rmse_pct": rmse,
+                "rmse_pct_by_fault_count": by_count,
                 "training_calls": m.training_calls,
                 "trained_here": trained_here > 0,
                 "plant_calls_per_diagnosis": {
@@ -106,9 +112,10 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
                 "true fault's weight   {:.3} on average\n",
                 m.true_weight_mean
             );
+            let r = &m.rmse_pct_by_fault_count;
             t += &format!(
-                "magnitude RMSE        {:.2} % of range overall\n",
-                m.rmse_pct_overall
+                "magnitude RMSE        {:.2} % of range overall (0/1/2/3 faults: {:.2}/{:.2}/{:.2}/{:.2} %)\n",
+                m.rmse_pct_overall, r[0], r[1], r[2], r[3]
             );
             for (name, v) in &m.rmse_pct {
                 t += &format!("  {name:<20}{v:.2} %\n");

@@ -2,13 +2,11 @@
 //! (optionally) refinement on the plant from several starts, one per fault hypothesis.
 
 use super::scenario::{self, fraction, from_fraction};
-use super::simulate::simulate;
 use super::train::{log_prior, softmax, DiagnosisModel};
 use crate::encoding::Component;
 use crate::learner::InverseModel;
 use crate::method::SolveContext;
 use crate::mlp::Mlp;
-use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 /// One explanation of the symptoms: which causes are faulty, and by how much.
@@ -127,10 +125,12 @@ impl Diagnoser {
         }
         let hypotheses = self.hypotheses(&probs, 12);
         let mut plant_calls = 0;
+        let refined = matches!(refine, Some((_, b)) if b > 0);
         let mut candidates: Vec<Candidate> = match refine {
             Some((ctx, budget)) if budget > 0 => {
-                let c = self.refine(ctx, budget, symptoms, &fractions, &presence, &hypotheses);
-                plant_calls = c.iter().map(|c| c.plant_calls).sum();
+                let (c, spent) =
+                    self.refine(ctx, budget, symptoms, &fractions, &presence, &hypotheses);
+                plant_calls = spent;
                 c
             }
             _ => {
@@ -148,7 +148,7 @@ impl Diagnoser {
         candidates.iter_mut().for_each(|c| c.weight /= total);
         // Without refinement the net's marginals (over every fault set, not only the
         // candidates reported); with it, the refined candidates' weights.
-        let health = if plant_calls == 0 {
+        let health = if !refined {
             presence
         } else {
             let mut h = vec![0.0; n];
@@ -209,8 +209,8 @@ impl Diagnoser {
     }
 
     /// Refinement: restarts from the net's top hypotheses, the single-cause hypotheses of
-    /// its most suspected causes, and the top hypothesis with each cause removed; each
-    /// fitted on the plant by Levenberg–Marquardt within its share of `budget`.
+    /// its most suspected causes, and the top hypothesis with each cause removed, fitted
+    /// on the plant within `budget` calls ([`super::refine`]).
     fn refine(
         &self,
         ctx: &mut SolveContext<'_>,
@@ -219,7 +219,7 @@ impl Diagnoser {
         fractions: &[f64],
         presence: &[f64],
         hypotheses: &[(f64, Vec<usize>)],
-    ) -> Vec<Candidate> {
+    ) -> (Vec<Candidate>, usize) {
         let n = self.causes.len();
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| presence[b].total_cmp(&presence[a]));
@@ -230,9 +230,11 @@ impl Diagnoser {
             }
         };
         let top = hypotheses.first().map(|h| h.1.clone()).unwrap_or_default();
-        push(vec![]);
         if !top.is_empty() {
             push(top.clone());
+        }
+        for (_, h) in hypotheses.iter().skip(1).take(3) {
+            push(h.clone());
         }
         for &i in order.iter().take(2) {
             push(vec![i]);
@@ -244,189 +246,30 @@ impl Diagnoser {
                 push(s);
             }
         }
-        for (_, h) in hypotheses.iter().skip(1).take(3) {
-            push(h.clone());
-        }
-        let mut left = budget;
-        let mut scored: Vec<(f64, Candidate)> = vec![];
-        let fitted = starts.iter().filter(|s| !s.is_empty()).count();
-        let mut remaining = fitted;
-        for faulty in &starts {
-            if faulty.is_empty() {
-                let residual = self.model.noise.chi2(symptoms, &self.model.nominal);
-                let mut c = self.candidate(&[], fractions);
-                c.residual = residual;
-                scored.push((log_prior(0, n) - 0.5 * residual, c));
-                continue;
-            }
-            // The net's favourite gets two shares of the budget, the others one each.
-            let shares = remaining + usize::from(remaining == fitted);
-            let share = (left * (1 + usize::from(remaining == fitted)) / shares.max(1))
-                .max(faulty.len() + 2);
-            remaining = remaining.saturating_sub(1);
-            if left < faulty.len() + 1 {
-                break;
-            }
-            let share = share.min(left);
-            let (c, occam) = self.fit(ctx, symptoms, faulty, fractions, share);
-            left -= c.plant_calls;
-            if c.residual.is_finite() {
-                scored.push((log_prior(faulty.len(), n) + occam - 0.5 * c.residual, c));
-            }
-        }
+        starts.retain(|s| !s.is_empty());
+        let healthy = self.model.noise.chi2(symptoms, &self.model.nominal);
+        let (mut scored, spent) = super::refine::refine(
+            ctx,
+            &self.causes,
+            &self.model.noise,
+            symptoms,
+            &starts,
+            fractions,
+            &order,
+            budget,
+        );
+        let mut c = self.candidate(&[], fractions);
+        c.residual = healthy;
+        scored.push((log_prior(0, n) - 0.5 * healthy, c));
         normalise(&mut scored);
         scored.sort_by(|a, b| b.1.weight.total_cmp(&a.1.weight));
-        scored.into_iter().map(|(_, c)| c).collect()
-    }
-
-    /// Levenberg–Marquardt on the noise-scaled residual over the causes `faulty` (signed
-    /// range fractions, kept in range), from the net's magnitudes; a finite-difference
-    /// Jacobian, then Broyden updates, within `budget` plant calls.
-    fn fit(
-        &self,
-        ctx: &mut SolveContext<'_>,
-        symptoms: &[f64],
-        faulty: &[usize],
-        fractions: &[f64],
-        budget: usize,
-    ) -> (Candidate, f64) {
-        let k = faulty.len();
-        let causes = &self.causes;
-        let bounds: Vec<(f64, f64)> = faulty
-            .iter()
-            .map(|&i| {
-                (
-                    fraction(&causes[i], causes[i].lo),
-                    fraction(&causes[i], causes[i].hi),
-                )
-            })
-            .collect();
-        let mut calls = 0;
-        let std = &self.model.noise.std;
-        let mut eval = |x: &[f64], calls: &mut usize| -> Option<DVector<f64>> {
-            let mut values = scenario::nominal(causes);
-            for (&i, &f) in faulty.iter().zip(x) {
-                values[i] = from_fraction(&causes[i], f);
-            }
-            let y = simulate(ctx, &values, Some(symptoms), calls).ok()?;
-            Some(DVector::from_iterator(
-                y.len(),
-                y.iter()
-                    .zip(symptoms)
-                    .zip(std)
-                    .map(|((a, b), s)| (a - b) / s),
-            ))
-        };
-        let mut x: Vec<f64> = faulty
-            .iter()
-            .map(|&i| start_fraction(&causes[i], fractions[i]))
-            .collect();
-        let mut best = eval(&x, &mut calls);
-        let mut jac: Option<DMatrix<f64>> = None;
-        let mut lambda = 1e-3;
-        let mut rejects = 0;
-        while let Some(r) = best.clone() {
-            if jac.is_none() || rejects >= 2 {
-                if calls + k + 1 > budget {
-                    break;
-                }
-                let mut j = DMatrix::zeros(r.len(), k);
-                let mut ok = true;
-                for c in 0..k {
-                    let h = if x[c] + 0.02 <= bounds[c].1 {
-                        0.02
-                    } else {
-                        -0.02
-                    };
-                    let mut xh = x.clone();
-                    xh[c] += h;
-                    match eval(&xh, &mut calls) {
-                        Some(rh) => j.set_column(c, &((rh - &r) / h)),
-                        None => ok = false,
-                    }
-                }
-                if !ok {
-                    break;
-                }
-                jac = Some(j);
-                rejects = 0;
-            }
-            if calls >= budget {
-                break;
-            }
-            let j = jac.as_ref().expect("a Jacobian");
-            let jtj = j.transpose() * j;
-            let g = j.transpose() * &r;
-            let mut a = jtj.clone();
-            for d in 0..k {
-                a[(d, d)] += lambda * (jtj[(d, d)] + 1e-6);
-            }
-            let Some(step) = a.lu().solve(&(-&g)) else {
-                break;
-            };
-            let trial: Vec<f64> = x
-                .iter()
-                .zip(step.iter())
-                .zip(&bounds)
-                .map(|((v, s), (lo, hi))| (v + s).clamp(*lo, *hi))
-                .collect();
-            let moved: Vec<f64> = trial.iter().zip(&x).map(|(t, v)| t - v).collect();
-            if moved.iter().map(|m| m * m).sum::<f64>() < 1e-12 {
-                break;
-            }
-            match eval(&trial, &mut calls) {
-                Some(rt) if rt.norm_squared() < r.norm_squared() => {
-                    // Broyden's update of the Jacobian along the step taken.
-                    let dx = DVector::from_vec(moved);
-                    let dr = &rt - &r;
-                    let jd = j * &dx;
-                    let upd = (dr - jd) * dx.transpose() / dx.norm_squared();
-                    jac = Some(j + upd);
-                    x = trial;
-                    best = Some(rt);
-                    lambda = (lambda / 3.0).max(1e-7);
-                    rejects = 0;
-                }
-                _ => {
-                    lambda *= 4.0;
-                    rejects += 1;
-                }
-            }
-            if calls >= budget {
-                break;
-            }
-        }
-        let mut values = scenario::nominal(causes);
-        for (&i, &f) in faulty.iter().zip(&x) {
-            values[i] = from_fraction(&causes[i], f);
-        }
-        // Laplace's Occam factor: a fault set pays, per magnitude it fits, the ratio of
-        // the magnitude's posterior spread to its prior's (uniform over [0.05, 1] of the
-        // range), so that an extra cause that only fits the noise does not win.
-        let occam = jac.map_or(0.0, |j| {
-            let jtj = j.transpose() * j;
-            nalgebra::SymmetricEigen::new(jtj)
-                .eigenvalues
-                .iter()
-                .map(|&l| {
-                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - 0.95_f64.ln()).min(0.0)
-                })
-                .sum()
-        });
-        let c = Candidate {
-            faulty: faulty.to_vec(),
-            causes: values,
-            weight: 0.0,
-            residual: best.map_or(f64::INFINITY, |r| r.norm_squared()),
-            plant_calls: calls,
-        };
-        (c, occam)
+        (scored.into_iter().map(|(_, c)| c).collect(), spent)
     }
 }
 
 /// Where a faulty cause starts: the net's magnitude, at least a tenth of the way to the
 /// end of the range it points to (a one-sided range points to its far end).
-fn start_fraction(c: &Component, f: f64) -> f64 {
+pub(crate) fn start_fraction(c: &Component, f: f64) -> f64 {
     let (lo, hi) = (fraction(c, c.lo), fraction(c, c.hi));
     let f = f.clamp(lo, hi);
     if f.abs() >= 0.05 {

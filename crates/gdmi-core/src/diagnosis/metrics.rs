@@ -59,6 +59,8 @@ pub struct ScenarioMetrics {
     /// range, by cause name, and over all causes (`overall`).
     pub rmse_pct: Vec<(String, f64)>,
     pub rmse_pct_overall: f64,
+    /// The overall RMSE among scenarios of 0, 1, 2 and 3 faults.
+    pub rmse_pct_by_fault_count: [f64; 4],
     /// Plant calls of the training that made the diagnoser.
     pub training_calls: usize,
     pub plant_calls_per_diagnosis: Spread,
@@ -139,6 +141,8 @@ fn summarise(
     let (mut doubles, mut top3, mut top3g) = (0, 0, 0);
     let mut true_weight = 0.0;
     let mut sq = vec![0.0; nc];
+    let mut sq_by_count = [0.0; 4];
+    let mut diagnosed_by_count = [0usize; 4];
     let mut calls = vec![];
     let mut latency = vec![];
     let mut counts = vec![vec![0usize; nc + 1]; nc + 1];
@@ -151,6 +155,7 @@ fn summarise(
             continue;
         };
         diagnosed += 1;
+        diagnosed_by_count[s.faulty.len().min(3)] += 1;
         calls.push(d.plant_calls as f64);
         latency.push(*ms);
         if s.faulty.is_empty() {
@@ -190,6 +195,7 @@ fn summarise(
             for (i, c) in causes.iter().enumerate() {
                 let e = fraction(c, top.causes[i]) - fraction(c, s.causes[i]);
                 sq[i] += e * e;
+                sq_by_count[s.faulty.len().min(3)] += e * e;
             }
         }
     }
@@ -227,6 +233,9 @@ fn summarise(
         },
         rmse_pct: rmse,
         rmse_pct_overall: overall,
+        rmse_pct_by_fault_count: std::array::from_fn(|k| {
+            100.0 * (sq_by_count[k] / (diagnosed_by_count[k].max(1) * nc) as f64).sqrt()
+        }),
         training_calls: model.training_calls,
         plant_calls_per_diagnosis: Spread {
             median: quantile(&calls, 0.5),

@@ -8,6 +8,7 @@
 pub mod diagnose;
 pub mod metrics;
 pub mod noise;
+mod refine;
 pub mod scenario;
 pub mod simulate;
 pub mod train;
