@@ -194,10 +194,7 @@ impl Diagnoser {
     fn candidate(&self, faulty: &[usize], fractions: &[f64]) -> Candidate {
         let mut causes = scenario::nominal(&self.causes);
         for &i in faulty {
-            causes[i] = from_fraction(
-                &self.causes[i],
-                start_fraction(&self.causes[i], fractions[i]),
-            );
+            causes[i] = from_fraction(&self.causes[i], net_fraction(&self.causes[i], fractions[i]));
         }
         Candidate {
             faulty: faulty.to_vec(),
@@ -264,6 +261,24 @@ impl Diagnoser {
         normalise(&mut scored);
         scored.sort_by(|a, b| b.1.weight.total_cmp(&a.1.weight));
         (scored.into_iter().map(|(_, c)| c).collect(), spent)
+    }
+}
+
+/// A faulty cause's magnitude as the net reads it, kept within the range and at least
+/// the smallest fault magnitude ([`scenario::MAGNITUDE`]) away from healthy.
+fn net_fraction(c: &Component, f: f64) -> f64 {
+    let (lo, hi) = (fraction(c, c.lo), fraction(c, c.hi));
+    let f = f.clamp(lo, hi);
+    let least = scenario::MAGNITUDE.0;
+    let up = if lo < 0.0 && hi > 0.0 {
+        f >= 0.0
+    } else {
+        hi > 0.0
+    };
+    if up {
+        f.max(least * hi)
+    } else {
+        f.min(least * lo)
     }
 }
 

@@ -1,0 +1,29 @@
+# Symptoms of a DTS200 three-tank machine with a leak in tank 2 (leak2 = 0.2), as its level
+# sensors read them (measurement noise as specs/three_tank_diagnosis.yaml declares, seed 3).
+y1_empty: 0.94
+y2_empty: -0.07
+y3_empty: 0.04
+y1_q1: 25.76
+y2_q1: 3.67
+y3_q1: 14.50
+y1_q1_rise: 9.54
+y2_q1_rise: 0.82
+y3_q1_rise: 4.20
+y1_q2: 3.85
+y2_q2: 3.96
+y3_q2: 3.94
+y1_q2_rise: 14.38
+y2_q2_rise: 8.17
+y3_q2_rise: 12.12
+y1_both: 19.36
+y2_both: 7.58
+y3_both: 13.32
+y1_both_rise: 9.75
+y2_both_rise: 4.53
+y3_both_rise: 6.69
+y1_low: 3.31
+y2_low: 1.31
+y3_low: 2.43
+y1_low_rise: 13.25
+y2_low_rise: 4.52
+y3_low_rise: 10.04

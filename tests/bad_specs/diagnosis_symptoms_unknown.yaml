@@ -1,0 +1,14 @@
+# expect: 14:24 `z` is not a symptom (goal component); expected x, y
+plant:
+  kind: arm
+  links: [1.0, 0.5]
+actions:
+  - {name: q1, unit: rad, range: [-pi, pi]}
+  - {name: q2, unit: rad, range: [-pi, pi]}
+goal:
+  - {name: x, unit: m, range: [-1.5, 1.5], tolerance: 0.01, noise: 0.01}
+  - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01, noise: 0.01}
+diagnosis:
+  symptoms:
+    worn:
+      {x: 1.0, y: 0.5, z: 0.2}

@@ -1,0 +1,231 @@
+//! End-to-end: `gdmi train`, `gdmi diagnose` and `gdmi evaluate --scenarios` on the
+//! built-in three-tank diagnosis spec, with a small training run so that the suite stays
+//! fast (the shipped spec trains on 9000 scenarios).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn gdmi(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("gdmi runs")
+}
+
+fn json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&out.stderr)))
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`.
+fn small_spec(dir: &Path) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();
+    let at = text.find("\ndiagnosis:").expect("a diagnosis block");
+    let small = format!(
+        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
+        &text[..at]
+    );
+    let path = dir.join("tank.yaml");
+    std::fs::write(&path, small).unwrap();
+    path
+}
+
+fn train(dir: &Path) -> (PathBuf, PathBuf) {
+    let spec = small_spec(dir);
+    let model = dir.join("tank.model.json");
+    let out = gdmi(&[
+        "train",
+        spec.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    // 400 scenarios, the healthy machine, three probes for each of the 11 causes.
+    assert_eq!(v["plant_calls"], 400 + 1 + 33);
+    (spec, model)
+}
+
+#[test]
+fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, model) = train(dir.path());
+    let out = gdmi(&[
+        "diagnose",
+        spec.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "--symptoms",
+        "specs/symptoms/three_tank_leak2.yaml",
+        "--refine-calls",
+        "30",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["detected"], true);
+    let candidates = v["candidates"].as_array().unwrap();
+    let weights: f64 = candidates
+        .iter()
+        .map(|c| c["weight"].as_f64().unwrap())
+        .sum();
+    assert!((weights - 1.0).abs() < 1e-9, "{weights}");
+    // The machine has leak2 = 0.2; refined on the plant, the top candidate finds it.
+    let top = &candidates[0];
+    let causes = top["causes"].as_object().unwrap();
+    assert_eq!(causes.keys().collect::<Vec<_>>(), vec!["leak2"], "{v:#}");
+    assert!(
+        (causes["leak2"].as_f64().unwrap() - 0.2).abs() < 0.02,
+        "{v:#}"
+    );
+    assert!(top["residual"].as_f64().unwrap() < 60.0, "{v:#}");
+    assert!(v["health"]["leak2"].as_f64().unwrap() > 0.5);
+    let calls = v["plant_calls"].as_u64().unwrap();
+    assert!((1..=30).contains(&calls), "{calls}");
+    assert!(v["ambiguity_groups"].is_array());
+
+    // Without refinement: no plant call, still a ranked answer, weights summing to 1.
+    let out = gdmi(&[
+        "diagnose",
+        spec.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "--symptoms",
+        "specs/symptoms/three_tank_leak2.yaml",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("fault detected") && text.contains("plant calls       0"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_symptom_files_and_wrong_models_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, model) = train(dir.path());
+    let (spec, model) = (spec.to_str().unwrap(), model.to_str().unwrap());
+    let bad = dir.path().join("bad.yaml");
+    std::fs::write(&bad, "y1_empty: 0.1\ny9_empty: 0.2\n").unwrap();
+    let out = gdmi(&[
+        "diagnose",
+        spec,
+        "--model",
+        model,
+        "--symptoms",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(
+        e.contains("bad.yaml:2:1") && e.contains("`y9_empty` is not a symptom"),
+        "{e}"
+    );
+    let csv = dir.path().join("bad.csv");
+    std::fs::write(&csv, "name,value\ny1_empty,abc\n").unwrap();
+    let out = gdmi(&[
+        "diagnose",
+        spec,
+        "--model",
+        model,
+        "--symptoms",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("bad.csv:2:1"), "{}", stderr(&out));
+    // The model of another spec, a spec that is not a diagnosis spec.
+    let out = gdmi(&[
+        "diagnose",
+        "specs/dc_motor_diagnosis.yaml",
+        "--model",
+        model,
+        "--symptoms",
+        "specs/symptoms/dc_motor_bearing_and_speed_sensor.csv",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("does not fit"), "{}", stderr(&out));
+    let out = gdmi(&["evaluate", "specs/arm2.yaml", "--scenarios", "5"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("not a diagnosis spec"),
+        "{}",
+        stderr(&out)
+    );
+    let out = gdmi(&["evaluate", spec, "--model", model, "--goals", "2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("a diagnosis model"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, model) = train(dir.path());
+    let run = |jobs: &str, csv: &Path| {
+        let out = gdmi(&[
+            "evaluate",
+            spec.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "--scenarios",
+            "60",
+            "--seed",
+            "3",
+            "--jobs",
+            jobs,
+            "--csv",
+            csv.to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let mut v = json(&out);
+        for k in ["latency_ms", "wall_seconds"] {
+            v.as_object_mut().unwrap().remove(k);
+        }
+        v
+    };
+    let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    let one = run("1", &a);
+    let two = run("2", &b);
+    assert_eq!(one, two);
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    for k in [
+        "detection_rate",
+        "false_alarm_rate",
+        "top1_single",
+        "top1_single_group",
+        "top3_double",
+    ] {
+        let x = one[k].as_f64().unwrap_or_else(|| panic!("{k}: {one:#}"));
+        assert!((0.0..=1.0).contains(&x), "{k} = {x}");
+    }
+    // Even a small diagnoser detects most faults and isolates most single ones.
+    assert!(one["detection_rate"].as_f64().unwrap() > 0.9, "{one:#}");
+    assert!(one["top1_single_group"].as_f64().unwrap() > 0.6, "{one:#}");
+    assert!(
+        one["rmse_pct"]["overall"].as_f64().unwrap() < 25.0,
+        "{one:#}"
+    );
+    assert!(one["rmse_pct"]["leak2"].is_number());
+    assert_eq!(one["training_calls"], 434);
+    assert_eq!(one["plant_calls_per_diagnosis"]["median"], 0.0);
+    let csv = std::fs::read_to_string(&a).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("true\\top,nominal,leak1,"), "{header}");
+    assert_eq!(csv.lines().count(), 1 + 1 + 11);
+}
