@@ -32,7 +32,7 @@ pub fn read_symptoms(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
     // name -> (value, place)
-    let mut given: Vec<(String, f64, Option<(usize, usize)>)> = vec![];
+    let mut given: Given = vec![];
     if csv {
         given = read_csv(&text).map_err(|(line, m)| err(Some((line, 1)), "", m))?;
     } else {

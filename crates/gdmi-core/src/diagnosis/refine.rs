@@ -199,6 +199,7 @@ impl Fit {
 /// and the plant calls spent (failed ones included). When all have converged and the
 /// best still misfits (χ² beyond its 0.999 quantile), its neighbours are tried, the
 /// causes in `suspects` (most suspected first) added or swapped in.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn refine(
     ctx: &mut SolveContext<'_>,
     causes: &[Component],

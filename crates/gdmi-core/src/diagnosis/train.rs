@@ -90,6 +90,9 @@ pub struct DiagnosisModel {
     pub seed: u64,
 }
 
+/// A simulated scenario: the causes and their noise-free symptoms.
+type Simulated = (Scenario, Vec<f64>);
+
 /// Simulates the training scenarios of `seed` and trains a diagnoser on them. Fails only
 /// when no plant can be built or the healthy machine cannot be simulated.
 pub fn train_diagnoser(
@@ -121,7 +124,7 @@ pub fn train_diagnoser(
 
     // The scenarios, simulated in parallel; scenario i from its own stream, so the data
     // set does not depend on the number of threads.
-    let simulated: Vec<(usize, Option<(Scenario, Vec<f64>)>)> = (0..settings.scenarios)
+    let simulated: Vec<(usize, Option<Simulated>)> = (0..settings.scenarios)
         .into_par_iter()
         .map_init(
             || Simulator::new(problem).ok(),
@@ -136,7 +139,7 @@ pub fn train_diagnoser(
         .collect();
     calls += simulated.iter().map(|(c, _)| c).sum::<usize>();
     let plant_failures = simulated.iter().filter(|(_, s)| s.is_none()).count();
-    let data: Vec<(Scenario, Vec<f64>)> = simulated.into_iter().filter_map(|(_, s)| s).collect();
+    let data: Vec<Simulated> = simulated.into_iter().filter_map(|(_, s)| s).collect();
 
     // Inputs standardised over the noisy training symptoms.
     let mut mean = vec![0.0; d];
