@@ -160,13 +160,16 @@ impl Diagnoser {
             h
         };
         let top: &[usize] = candidates.first().map_or(&[], |c| &c.faulty);
-        let ambiguity_groups = self
+        let mut ambiguity_groups: Vec<Vec<usize>> = self
             .model
             .groups
             .iter()
             .filter(|g| g.iter().any(|i| top.contains(i)))
             .cloned()
             .collect();
+        if refined {
+            self.residual_groups(&candidates, &mut ambiguity_groups);
+        }
         Diagnosis {
             detected: statistic > self.model.threshold,
             statistic,
@@ -176,6 +179,45 @@ impl Diagnoser {
             ambiguity_groups,
             health,
         }
+    }
+
+    /// Adds to `groups` the causes of refined candidates that explain the symptoms as
+    /// well as the top one (χ² within 1) while differing from it by faults of at least
+    /// the smallest fault magnitude: the symptoms cannot tell those fault sets apart
+    /// (on the three-tank, a tank-2 leak alone and with a clogged outflow pipe).
+    fn residual_groups(&self, candidates: &[Candidate], groups: &mut Vec<Vec<usize>>) {
+        let Some(top) = candidates.first() else {
+            return;
+        };
+        for c in &candidates[1..] {
+            let alike = (c.residual - top.residual).abs() < 1.0; // false for NaN
+            if !alike || c.faulty == top.faulty {
+                continue;
+            }
+            let differ = |a: &Candidate, b: &Candidate| {
+                a.faulty
+                    .iter()
+                    .filter(|i| !b.faulty.contains(i))
+                    .all(|&i| fraction(&self.causes[i], a.causes[i]).abs() >= scenario::MAGNITUDE.0)
+            };
+            if !(differ(c, top) && differ(top, c)) {
+                continue;
+            }
+            let mut g: Vec<usize> = top.faulty.iter().chain(&c.faulty).copied().collect();
+            // Merge with the groups it overlaps.
+            groups.retain(|h| {
+                if h.iter().any(|i| g.contains(i)) {
+                    g.extend(h);
+                    false
+                } else {
+                    true
+                }
+            });
+            g.sort_unstable();
+            g.dedup();
+            groups.push(g);
+        }
+        groups.sort();
     }
 
     /// The net's `count` most probable fault sets, with their log-probabilities, best
