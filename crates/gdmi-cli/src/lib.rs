@@ -7,6 +7,8 @@
 
 mod cli;
 mod compare;
+mod diagnose;
+mod diagnosis_eval;
 mod evaluate;
 mod experiment;
 mod fmu;
@@ -43,6 +45,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Train(args) => train::run(args),
         cli::Command::Compare(args) => compare::run(args),
         cli::Command::Experiment(command) => experiment::run(command),
+        cli::Command::Diagnose(args) => diagnose::run(args),
         cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),
         cli::Command::Fmu(cli::FmuCommand::Simulate(args)) => fmu::simulate(args),
     }

@@ -4,6 +4,7 @@
 //! ([`SpecError`]). Nothing downstream re-reads the file or re-checks what is here.
 
 mod constraints;
+mod diagnosis;
 pub mod error;
 mod fmu;
 mod load;
@@ -11,10 +12,13 @@ pub mod model;
 mod num;
 mod plants;
 mod raw;
+mod symptoms;
 pub mod yaml;
 
+pub use diagnosis::DiagnosisSpec;
 pub use error::SpecError;
 pub use fmu::FmuPlantInfo;
 pub use load::{load, load_str, PlantBinding, Spec};
 pub use model::{Model, TrainingInfo};
 pub use plants::DiagnosisPlantInfo;
+pub use symptoms::read_symptoms;

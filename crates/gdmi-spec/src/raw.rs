@@ -25,6 +25,7 @@ pub struct RawSpec {
     pub evaluation: RawEvaluation,
     /// Linear constraints on the actions (checked in `constraints.rs`).
     pub constraints: Option<Vec<crate::constraints::RawConstraint>>,
+    pub diagnosis: Option<crate::diagnosis::RawDiagnosis>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -159,6 +160,8 @@ pub struct RawGoalComponent {
     /// A one-sided component: the outcome at least (`min`) or at most (`max`) this.
     pub min: Option<Num>,
     pub max: Option<Num>,
+    /// Diagnosis specs: the measurement noise's standard deviation, in the unit.
+    pub noise: Option<Num>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
