@@ -3,8 +3,8 @@
 
 use crate::gdmi::{Gdmi, Memory};
 use crate::learner::InverseModel;
-use crate::method::SolveContext;
-use crate::plant::{check_finite, Plant};
+use crate::method::{counted_call, SolveContext};
+use crate::plant::Plant;
 use crate::problem::Problem;
 use crate::projector::Projector;
 use crate::rng::Rng;
@@ -129,19 +129,17 @@ pub fn train(
                     }
                     continue;
                 }
-                run.plant_calls += 1;
                 plant.reset();
-                let executed = plant
-                    .execute(&action, &mut outcome)
-                    .and_then(|()| check_finite(&outcome));
-                observer.on_call(&CallRecord {
-                    call: run.plant_calls,
-                    kind: crate::trace::CallKind::Probe,
-                    goal: &[],
-                    action: &action,
-                    outcome: executed.is_ok().then_some(&outcome[..]),
-                    error: f64::NAN,
-                });
+                let executed = counted_call(
+                    &mut *plant,
+                    &mut *observer,
+                    &mut run.plant_calls,
+                    crate::trace::CallKind::Probe,
+                    &[],
+                    &action,
+                    &mut outcome,
+                    |_| f64::NAN,
+                );
                 if executed.is_err() {
                     run.plant_failures += 1;
                     continue;

@@ -81,25 +81,53 @@ impl SolveContext<'_> {
         action: &[f64],
         outcome: &mut [f64],
     ) -> Result<f64, PlantError> {
-        *calls += 1;
-        let executed = self
-            .plant
-            .execute(action, outcome)
-            .and_then(|()| check_finite(outcome));
-        let error = match &executed {
-            Ok(()) => self.problem.error(goal, outcome),
-            Err(_) => f64::NAN,
-        };
-        self.observer.on_call(&CallRecord {
-            call: *calls,
+        let problem = self.problem;
+        counted_call(
+            &mut *self.plant,
+            &mut *self.observer,
+            calls,
             kind,
             goal,
             action,
-            outcome: executed.is_ok().then_some(&*outcome),
-            error,
-        });
-        executed.map(|()| error)
+            outcome,
+            |o| problem.error(goal, o),
+        )
     }
+}
+
+/// The one counted plant call of gdmi, shared by goals' runs ([`SolveContext::call`]) and
+/// training phases (a sample of a random action, with no goal): increments `calls`,
+/// executes `action`, refuses a non-finite outcome, and reports the call to the
+/// observer with `error` of the outcome (NaN when the call failed). Returns that error,
+/// or why the call failed (still a call).
+#[allow(clippy::too_many_arguments)]
+pub fn counted_call(
+    plant: &mut dyn Plant,
+    observer: &mut dyn Observer,
+    calls: &mut usize,
+    kind: CallKind,
+    goal: &[f64],
+    action: &[f64],
+    outcome: &mut [f64],
+    error: impl FnOnce(&[f64]) -> f64,
+) -> Result<f64, PlantError> {
+    *calls += 1;
+    let executed = plant
+        .execute(action, outcome)
+        .and_then(|()| check_finite(outcome));
+    let error = match &executed {
+        Ok(()) => error(outcome),
+        Err(_) => f64::NAN,
+    };
+    observer.on_call(&CallRecord {
+        call: *calls,
+        kind,
+        goal,
+        action,
+        outcome: executed.is_ok().then_some(&*outcome),
+        error,
+    });
+    executed.map(|()| error)
 }
 
 /// What a method's training phase works with: the problem, one plant, the learner to

@@ -18,10 +18,12 @@ pub use dls::{Dls, DlsSettings};
 pub use indirect::{Indirect, IndirectSettings};
 
 use crate::learner::InverseModel;
-use crate::method::{GoalOutcome, GoalResult, SolveContext, TrainContext, TrainingReport};
-use crate::plant::{check_finite, Plant};
+use crate::method::{
+    counted_call, GoalOutcome, GoalResult, SolveContext, TrainContext, TrainingReport,
+};
+use crate::plant::Plant;
 use crate::problem::Problem;
-use crate::trace::{CallKind, CallRecord};
+use crate::trace::CallKind;
 use rand::seq::SliceRandom;
 use rand::Rng as _;
 
@@ -133,19 +135,16 @@ fn sample_plant(ctx: &mut TrainContext<'_>) -> (Samples, TrainingReport) {
             continue;
         }
         ctx.plant.state(&mut state);
-        report.plant_calls += 1;
-        let executed = ctx
-            .plant
-            .execute(&action, &mut outcome)
-            .and_then(|()| check_finite(&outcome));
-        ctx.observer.on_call(&CallRecord {
-            call: report.plant_calls,
-            kind: CallKind::Probe,
-            goal: &[],
-            action: &action,
-            outcome: executed.is_ok().then_some(&outcome[..]),
-            error: f64::NAN,
-        });
+        let executed = counted_call(
+            &mut *ctx.plant,
+            &mut *ctx.observer,
+            &mut report.plant_calls,
+            CallKind::Probe,
+            &[],
+            &action,
+            &mut outcome,
+            |_| f64::NAN,
+        );
         if executed.is_err() {
             report.plant_failures += 1;
             continue;
