@@ -89,7 +89,9 @@ mod tests {
         let mut rng = rand::rngs::StdRng::seed_from_u64(3);
         let mut out = [0.0; 2];
         for _ in 0..2000 {
-            let q: Vec<f64> = (0..3).map(|_| rng.gen_range(-3.14..3.14)).collect();
+            let q: Vec<f64> = (0..3)
+                .map(|_| rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI))
+                .collect();
             arm.execute(&q, &mut out).unwrap();
             for k in 0..3 {
                 assert_eq!(
