@@ -27,6 +27,7 @@ pub mod projector;
 pub mod rng;
 pub mod sampler;
 pub mod script;
+pub mod script_plant;
 pub mod stats;
 pub mod trace;
 

@@ -11,8 +11,8 @@
 
 use crate::{DcMotor, Faults, Params};
 use gdmi_core::features::{Feature, Window};
-use gdmi_core::script::{fault_magnitude, Recording, Script, Scripted, Symptom};
-use gdmi_core::{Plant, PlantError, PlantFactory};
+use gdmi_core::script::{Recording, Script, Scripted, Symptom};
+use gdmi_core::script_plant::{FaultMachine, ScriptedDiagnosis};
 
 /// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
 pub const FAULTS: [&str; 9] = [
@@ -147,50 +147,45 @@ impl Scripted for Machine {
     }
 }
 
-/// Everything that defines the diagnosis plant: the motor, the experiment, the faults the
-/// actions set and the symptoms the outcome holds.
+/// The motor as a diagnosis plant ([`ScriptedDiagnosis`]): its faults, constants and
+/// initial state, and how a script runs on it.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Diagnosis {
-    pub params: Params,
-    pub script: Script,
-    /// Indices into [`FAULTS`], one per action component.
-    pub faults: Vec<usize>,
-    /// The outcome components.
-    pub symptoms: Vec<Symptom>,
-    /// Current [A] and speed [rad/s] at the start of the experiment.
-    pub initial: [f64; 2],
-}
+pub struct Motor;
 
-impl Diagnosis {
-    /// The default motor and experiment with the named faults and default symptoms;
-    /// `None` when a name is unknown.
-    pub fn named(faults: &[&str], symptoms: &[&str]) -> Option<Self> {
-        let all = default_symptoms();
-        Some(Diagnosis {
-            params: Params::default(),
-            script: default_script(),
-            faults: faults
-                .iter()
-                .map(|n| FAULTS.iter().position(|f| f == n))
-                .collect::<Option<_>>()?,
-            symptoms: symptoms
-                .iter()
-                .map(|n| all.iter().find(|s| s.name == *n).cloned())
-                .collect::<Option<_>>()?,
-            initial: [0.0, 0.0],
-        })
+/// Everything that defines the diagnosis plant: the motor, the experiment, the faults the
+/// actions set and the symptoms the outcome holds; the initial state is the current [A]
+/// and speed [rad/s] at the start of the experiment.
+pub type Diagnosis = ScriptedDiagnosis<Motor>;
+
+impl FaultMachine for Motor {
+    type Params = Params;
+    type Initial = [f64; 2];
+    type Faults = Faults;
+    const NAME: &'static str = "dc-motor";
+    const DESCRIPTION: &'static str = "DC motor";
+    const FAULTS: &'static [&'static str] = &FAULTS;
+    const SIGNALS: usize = SIGNALS.len();
+
+    fn default_script() -> Script {
+        default_script()
+    }
+    fn default_symptoms() -> Vec<Symptom> {
+        default_symptoms()
     }
 
-    /// Sets a constant or the initial state by its name in [`PARAMETERS`] (as the FMU's
-    /// parameter of that name would be set).
-    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+    /// Sets a constant or the initial state by its name in [`PARAMETERS`].
+    fn set_parameter(
+        p: &mut Params,
+        initial: &mut [f64; 2],
+        name: &str,
+        value: f64,
+    ) -> Result<(), String> {
         if !value.is_finite() {
             return Err(format!("`{name}` must be a finite number, found {value}"));
         }
-        let p = &mut self.params;
         let constant = match name {
             "I_0" | "w_0" => {
-                self.initial[usize::from(name == "w_0")] = value;
+                initial[usize::from(name == "w_0")] = value;
                 return Ok(());
             }
             "R" => &mut p.r,
@@ -214,67 +209,21 @@ impl Diagnosis {
         Ok(())
     }
 
-    /// Runs the experiment on the motor with `faults` and records its signals.
-    pub fn record(&self, faults: Faults, rec: &mut Recording) {
-        let mut m = Machine(DcMotor::new(self.params.clone(), faults));
-        m.0.set_state(self.initial[0], self.initial[1], 0.0);
+    fn set_fault(faults: &mut Faults, index: usize, value: f64) {
+        set_fault(faults, index, value);
+    }
+
+    fn record(
+        params: &Params,
+        initial: &[f64; 2],
+        faults: Faults,
+        script: &Script,
+        rec: &mut Recording,
+    ) {
+        let mut m = Machine(DcMotor::new(params.clone(), faults));
+        m.0.set_state(initial[0], initial[1], 0.0);
         let defaults = INPUTS.map(|(_, d, _)| d);
-        self.script.run(&mut m, &defaults, rec);
-    }
-
-    /// The faults of an action (magnitudes of the faults in `self.faults`).
-    pub fn faults_of(&self, action: &[f64]) -> Result<Faults, PlantError> {
-        let mut f = Faults::default();
-        for (&i, &v) in self.faults.iter().zip(action) {
-            set_fault(&mut f, i, fault_magnitude(FAULTS[i], v)?);
-        }
-        Ok(f)
-    }
-}
-
-/// One worker's diagnosis plant.
-pub struct DiagnosisPlant {
-    diagnosis: Diagnosis,
-    rec: Recording,
-}
-
-impl Plant for DiagnosisPlant {
-    fn action_dim(&self) -> usize {
-        self.diagnosis.faults.len()
-    }
-    fn outcome_dim(&self) -> usize {
-        self.diagnosis.symptoms.len()
-    }
-    fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
-        let faults = self.diagnosis.faults_of(action)?;
-        self.diagnosis.record(faults, &mut self.rec);
-        for (o, s) in outcome.iter_mut().zip(&self.diagnosis.symptoms) {
-            *o = self.rec.symptom(s);
-        }
-        Ok(())
-    }
-}
-
-impl PlantFactory for Diagnosis {
-    fn describe(&self) -> String {
-        format!(
-            "DC motor, {} faults, {} symptoms",
-            self.faults.len(),
-            self.symptoms.len()
-        )
-    }
-    fn fingerprint(&self) -> String {
-        let faults: Vec<&str> = self.faults.iter().map(|&i| FAULTS[i]).collect();
-        format!(
-            "dc-motor {:?} from {:?} {:?} faults {faults:?} symptoms {:?}",
-            self.params, self.initial, self.script, self.symptoms
-        )
-    }
-    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
-        Ok(Box::new(DiagnosisPlant {
-            diagnosis: self.clone(),
-            rec: Recording::new(SIGNALS.len()),
-        }))
+        script.run(&mut m, &defaults, rec);
     }
 }
 

@@ -1,4 +1,5 @@
 use super::*;
+use gdmi_core::PlantFactory;
 use nalgebra::DMatrix;
 
 /// Plausible noise levels of the current [A] and speed [rad/s] sensors, against which
@@ -6,16 +7,7 @@ use nalgebra::DMatrix;
 const NOISE: [f64; 2] = [0.02, 0.5];
 
 fn symptoms(d: &Diagnosis, faults: &[f64]) -> Vec<f64> {
-    let mut p = d.build().unwrap();
-    let mut o = vec![0.0; d.symptoms.len()];
-    p.execute(faults, &mut o).unwrap();
-    o
-}
-
-fn all() -> Diagnosis {
-    let names: Vec<String> = default_symptoms().into_iter().map(|s| s.name).collect();
-    let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    Diagnosis::named(&FAULTS, &names).unwrap()
+    d.outcome(faults).unwrap()
 }
 
 fn faults(list: &[(&str, f64)]) -> Vec<f64> {
@@ -43,7 +35,7 @@ fn apart(d: &Diagnosis, a: &[f64], b: &[f64], only: &[&str]) -> f64 {
 
 #[test]
 fn the_healthy_motor_settles_at_the_benchmarks_points() {
-    let d = all();
+    let d = Diagnosis::every();
     let s = symptoms(&d, &[0.0; 9]);
     let p = Params::default();
     let f = Faults::default();
@@ -70,7 +62,7 @@ fn the_healthy_motor_settles_at_the_benchmarks_points() {
 
 #[test]
 fn look_alike_faults_separate() {
-    let d = all();
+    let d = Diagnosis::every();
     let p = Params::default();
     let pick = |list: &[(&str, f64)]| symptoms(&d, &faults(list));
     // Coulomb and viscous friction that add the same current at 24 V, no load: apart
@@ -132,7 +124,7 @@ fn jacobian(d: &Diagnosis, base: &[f64]) -> DMatrix<f64> {
 
 #[test]
 fn the_experiment_identifies_every_fault() {
-    let d = all();
+    let d = Diagnosis::every();
     for base in [
         vec![0.0; 9],
         faults(&[("resistance", 0.5), ("load", 0.5)]),
@@ -147,7 +139,7 @@ fn the_experiment_identifies_every_fault() {
 
 #[test]
 fn actions_outside_the_fault_range_fail_the_call() {
-    let d = all();
+    let d = Diagnosis::every();
     let mut p = d.build().unwrap();
     let mut o = vec![0.0; d.symptoms.len()];
     let e = p.execute(&faults(&[("load", -0.5)]), &mut o).unwrap_err();

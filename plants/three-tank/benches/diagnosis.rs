@@ -3,15 +3,13 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gdmi_core::PlantFactory;
-use gdmi_three_tank::diagnosis::{default_symptoms, Diagnosis, FAULTS};
+use gdmi_three_tank::diagnosis::Diagnosis;
 
 fn simulation(c: &mut Criterion) {
-    let names: Vec<String> = default_symptoms().into_iter().map(|s| s.name).collect();
-    let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    let d = Diagnosis::named(&FAULTS, &names).expect("the default names");
+    let d = Diagnosis::every();
     let mut plant = d.build().expect("a plant");
     let action = [0.1, 0.2, 0.0, 0.3, 0.0, 0.0, 0.0, 0.25, 0.5, 0.0, 0.0];
-    let mut out = vec![0.0; names.len()];
+    let mut out = vec![0.0; d.symptoms.len()];
     c.bench_function(
         "three-tank diagnosis simulation (11 faults, 27 symptoms)",
         |b| b.iter(|| plant.execute(black_box(&action), &mut out).expect("runs")),

@@ -9,8 +9,8 @@
 
 use crate::{Faults, Params, ThreeTank};
 use gdmi_core::features::{Feature, Window};
-use gdmi_core::script::{fault_magnitude, Recording, Script, Scripted, Symptom};
-use gdmi_core::{Plant, PlantError, PlantFactory};
+use gdmi_core::script::{Recording, Script, Scripted, Symptom};
+use gdmi_core::script_plant::{FaultMachine, ScriptedDiagnosis};
 
 /// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
 pub const FAULTS: [&str; 11] = [
@@ -129,120 +129,70 @@ impl Scripted for Machine {
     }
 }
 
-/// Everything that defines the diagnosis plant: the machine, the experiment, the faults
-/// the actions set and the symptoms the outcome holds.
+/// The machine as a diagnosis plant ([`ScriptedDiagnosis`]): its faults and initial
+/// state, and how a script runs on it.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Diagnosis {
-    pub params: Params,
-    pub script: Script,
-    /// Indices into [`FAULTS`], one per action component.
-    pub faults: Vec<usize>,
-    /// The outcome components.
-    pub symptoms: Vec<Symptom>,
-    /// The levels at the start of the experiment [cm].
-    pub initial: [f64; 3],
-}
+pub struct Tank;
 
-impl Diagnosis {
-    /// The default machine and experiment with the named faults and default symptoms;
-    /// `None` when a name is unknown.
-    pub fn named(faults: &[&str], symptoms: &[&str]) -> Option<Self> {
-        let all = default_symptoms();
-        Some(Diagnosis {
-            params: Params::default(),
-            script: default_script(),
-            faults: faults
-                .iter()
-                .map(|n| FAULTS.iter().position(|f| f == n))
-                .collect::<Option<_>>()?,
-            symptoms: symptoms
-                .iter()
-                .map(|n| all.iter().find(|s| s.name == *n).cloned())
-                .collect::<Option<_>>()?,
-            initial: [0.0; 3],
-        })
+/// Everything that defines the diagnosis plant: the machine, the experiment, the faults
+/// the actions set and the symptoms the outcome holds; the initial state is the levels
+/// at the start of the experiment [cm].
+pub type Diagnosis = ScriptedDiagnosis<Tank>;
+
+impl FaultMachine for Tank {
+    type Params = Params;
+    type Initial = [f64; 3];
+    type Faults = Faults;
+    const NAME: &'static str = "three-tank";
+    const DESCRIPTION: &'static str = "three-tank machine";
+    const FAULTS: &'static [&'static str] = &FAULTS;
+    const SIGNALS: usize = SIGNALS.len();
+
+    fn default_script() -> Script {
+        default_script()
+    }
+    fn default_symptoms() -> Vec<Symptom> {
+        default_symptoms()
     }
 
-    /// Sets an initial level by its name in [`PARAMETERS`] (as the FMU's parameter of
-    /// that name would be set).
-    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+    /// Sets an initial level by its name in [`PARAMETERS`].
+    fn set_parameter(
+        params: &mut Params,
+        initial: &mut [f64; 3],
+        name: &str,
+        value: f64,
+    ) -> Result<(), String> {
         let Some(i) = PARAMETERS.iter().position(|p| *p == name) else {
             return Err(format!(
                 "the three-tank plant has no parameter `{name}`; expected one of {}",
                 PARAMETERS.join(", ")
             ));
         };
-        let height = self.params.height;
+        let height = params.height;
         if !(0.0..=height).contains(&value) {
             return Err(format!(
                 "`{name}` must be a level within [0, {height}] cm, found {value}"
             ));
         }
-        self.initial[i] = value;
+        initial[i] = value;
         Ok(())
     }
 
-    /// Runs the experiment on the machine with `faults` and records its signals.
-    pub fn record(&self, faults: Faults, rec: &mut Recording) {
-        let mut m = Machine(ThreeTank::new(self.params.clone(), faults));
-        m.0.set_levels(self.initial, 0.0);
+    fn set_fault(faults: &mut Faults, index: usize, value: f64) {
+        set_fault(faults, index, value);
+    }
+
+    fn record(
+        params: &Params,
+        initial: &[f64; 3],
+        faults: Faults,
+        script: &Script,
+        rec: &mut Recording,
+    ) {
+        let mut m = Machine(ThreeTank::new(params.clone(), faults));
+        m.0.set_levels(*initial, 0.0);
         let defaults = INPUTS.map(|(_, d, _)| d);
-        self.script.run(&mut m, &defaults, rec);
-    }
-
-    /// The faults of an action (magnitudes of the faults in `self.faults`).
-    pub fn faults_of(&self, action: &[f64]) -> Result<Faults, PlantError> {
-        let mut f = Faults::default();
-        for (&i, &v) in self.faults.iter().zip(action) {
-            set_fault(&mut f, i, fault_magnitude(FAULTS[i], v)?);
-        }
-        Ok(f)
-    }
-}
-
-/// One worker's diagnosis plant.
-pub struct DiagnosisPlant {
-    diagnosis: Diagnosis,
-    rec: Recording,
-}
-
-impl Plant for DiagnosisPlant {
-    fn action_dim(&self) -> usize {
-        self.diagnosis.faults.len()
-    }
-    fn outcome_dim(&self) -> usize {
-        self.diagnosis.symptoms.len()
-    }
-    fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
-        let faults = self.diagnosis.faults_of(action)?;
-        self.diagnosis.record(faults, &mut self.rec);
-        for (o, s) in outcome.iter_mut().zip(&self.diagnosis.symptoms) {
-            *o = self.rec.symptom(s);
-        }
-        Ok(())
-    }
-}
-
-impl PlantFactory for Diagnosis {
-    fn describe(&self) -> String {
-        format!(
-            "three-tank machine, {} faults, {} symptoms",
-            self.faults.len(),
-            self.symptoms.len()
-        )
-    }
-    fn fingerprint(&self) -> String {
-        let faults: Vec<&str> = self.faults.iter().map(|&i| FAULTS[i]).collect();
-        format!(
-            "three-tank {:?} from {:?} {:?} faults {faults:?} symptoms {:?}",
-            self.params, self.initial, self.script, self.symptoms
-        )
-    }
-    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
-        Ok(Box::new(DiagnosisPlant {
-            diagnosis: self.clone(),
-            rec: Recording::new(SIGNALS.len()),
-        }))
+        script.run(&mut m, &defaults, rec);
     }
 }
 

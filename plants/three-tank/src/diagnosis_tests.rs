@@ -1,4 +1,5 @@
 use super::*;
+use gdmi_core::PlantFactory;
 use nalgebra::DMatrix;
 
 /// A plausible level-sensor noise [cm] (DTS200 piezo-resistive sensors), against which
@@ -6,16 +7,7 @@ use nalgebra::DMatrix;
 const NOISE: f64 = 0.1;
 
 fn symptoms(d: &Diagnosis, faults: &[f64]) -> Vec<f64> {
-    let mut p = d.build().unwrap();
-    let mut o = vec![0.0; d.symptoms.len()];
-    p.execute(faults, &mut o).unwrap();
-    o
-}
-
-fn all() -> Diagnosis {
-    let names: Vec<String> = default_symptoms().into_iter().map(|s| s.name).collect();
-    let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    Diagnosis::named(&FAULTS, &names).unwrap()
+    d.outcome(faults).unwrap()
 }
 
 fn fault(name: &str, v: f64) -> Vec<f64> {
@@ -62,7 +54,7 @@ fn differences(d: &Diagnosis, a: &[f64], b: &[f64], suffixes: &[&str]) -> (f64, 
 
 #[test]
 fn a_sensor_bias_shifts_every_reading_of_its_sensor() {
-    let d = all();
+    let d = Diagnosis::every();
     let healthy = symptoms(&d, &[0.0; 11]);
     let s = symptoms(&d, &fault("bias1", 0.4));
     for (k, sym) in d.symptoms.iter().enumerate() {
@@ -73,7 +65,7 @@ fn a_sensor_bias_shifts_every_reading_of_its_sensor() {
 
 #[test]
 fn look_alike_faults_separate_in_the_transient() {
-    let d = all();
+    let d = Diagnosis::every();
     // A tank-2 leak and a pump-2 loss that give the same level in tank 2 at the
     // benchmark's operating point: all three levels agree within a few noise levels
     // there, but with pump 2 off (and during the rises) they differ by far more.
@@ -123,7 +115,7 @@ fn jacobian(d: &Diagnosis, base: &[f64]) -> DMatrix<f64> {
 
 #[test]
 fn the_experiment_identifies_every_fault_but_one_ambiguity_group() {
-    let d = all();
+    let d = Diagnosis::every();
     let leak2 = 1;
     let clog20 = 5;
     let points: [Vec<f64>; 3] = [
@@ -174,7 +166,7 @@ fn the_spec_ranges_keep_the_tanks_from_overflowing() {
     // Up to triple faults within the ranges of specs/three_tank_diagnosis.yaml: no level
     // reaches the tank height, so no symptom is cut off by an overflow.
     let hi = [0.5, 0.5, 0.5, 0.4, 0.4, 0.4, 0.5, 0.5, 1.0, 1.0, 1.0];
-    let d = all();
+    let d = Diagnosis::every();
     let mut rec = Recording::new(SIGNALS.len());
     let mut worst: f64 = 0.0;
     let mut check = |a: &[f64]| {
@@ -201,7 +193,7 @@ fn the_spec_ranges_keep_the_tanks_from_overflowing() {
 
 #[test]
 fn actions_outside_the_fault_range_fail_the_call() {
-    let d = all();
+    let d = Diagnosis::every();
     let mut p = d.build().unwrap();
     let mut o = vec![0.0; d.symptoms.len()];
     let e = p.execute(&fault("leak1", 1.5), &mut o).unwrap_err();

@@ -1,0 +1,204 @@
+//! A machine with faults as a diagnosis plant: fault magnitudes in, symptoms out.
+//!
+//! One plant call sets the faults an action names, runs a [`Script`] on the machine from
+//! its initial state and reads the named [`Symptom`]s off the recorded signals. What a
+//! machine brings (its faults, constants, initial state and how to run it) is a
+//! [`FaultMachine`]; [`ScriptedDiagnosis`] is the plant and its factory, the same for
+//! every machine.
+
+use crate::plant::{Plant, PlantError, PlantFactory};
+use crate::script::{fault_magnitude, Recording, Script, Symptom};
+use std::fmt::Debug;
+
+/// A simulated machine that faults can be set on and a script can drive.
+pub trait FaultMachine: 'static {
+    /// The machine's constants.
+    type Params: Debug + Clone + PartialEq + Default + Send + Sync;
+    /// The state at the start of an experiment (by default the machine's own).
+    type Initial: Debug + Clone + PartialEq + Default + Send + Sync;
+    /// The fault magnitudes (all 0 by default: the healthy machine).
+    type Faults: Default;
+    /// The name in fingerprints ("dc-motor").
+    const NAME: &'static str;
+    /// The machine in descriptions ("DC motor").
+    const DESCRIPTION: &'static str;
+    /// The faults by name, in the order of [`FaultMachine::set_fault`].
+    const FAULTS: &'static [&'static str];
+    /// The number of signals a run records.
+    const SIGNALS: usize;
+    /// The default experiment.
+    fn default_script() -> Script;
+    /// The default symptoms, each defined on the default experiment.
+    fn default_symptoms() -> Vec<Symptom>;
+    /// Sets a constant or the initial state by its name (as the FMU's parameter of that
+    /// name would be set).
+    fn set_parameter(
+        params: &mut Self::Params,
+        initial: &mut Self::Initial,
+        name: &str,
+        value: f64,
+    ) -> Result<(), String>;
+    /// Sets fault `index` of [`FaultMachine::FAULTS`] to `value`.
+    fn set_fault(faults: &mut Self::Faults, index: usize, value: f64);
+    /// Runs `script` on the machine with `faults` from `initial`, recording its signals.
+    fn record(
+        params: &Self::Params,
+        initial: &Self::Initial,
+        faults: Self::Faults,
+        script: &Script,
+        rec: &mut Recording,
+    );
+}
+
+/// Everything that defines the diagnosis plant: the machine, the experiment, the faults
+/// the actions set and the symptoms the outcome holds.
+pub struct ScriptedDiagnosis<M: FaultMachine> {
+    pub params: M::Params,
+    pub script: Script,
+    /// Indices into [`FaultMachine::FAULTS`], one per action component.
+    pub faults: Vec<usize>,
+    /// The outcome components.
+    pub symptoms: Vec<Symptom>,
+    /// The state at the start of the experiment.
+    pub initial: M::Initial,
+}
+
+// By hand, not derived: a derive would ask the same of `M`, which is only a name.
+impl<M: FaultMachine> Clone for ScriptedDiagnosis<M> {
+    fn clone(&self) -> Self {
+        ScriptedDiagnosis {
+            params: self.params.clone(),
+            script: self.script.clone(),
+            faults: self.faults.clone(),
+            symptoms: self.symptoms.clone(),
+            initial: self.initial.clone(),
+        }
+    }
+}
+
+impl<M: FaultMachine> PartialEq for ScriptedDiagnosis<M> {
+    fn eq(&self, o: &Self) -> bool {
+        self.params == o.params
+            && self.script == o.script
+            && self.faults == o.faults
+            && self.symptoms == o.symptoms
+            && self.initial == o.initial
+    }
+}
+
+impl<M: FaultMachine> Debug for ScriptedDiagnosis<M> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Diagnosis")
+            .field("params", &self.params)
+            .field("script", &self.script)
+            .field("faults", &self.faults)
+            .field("symptoms", &self.symptoms)
+            .field("initial", &self.initial)
+            .finish()
+    }
+}
+
+impl<M: FaultMachine> ScriptedDiagnosis<M> {
+    /// The default machine and experiment with the named faults and default symptoms;
+    /// `None` when a name is unknown.
+    pub fn named(faults: &[&str], symptoms: &[&str]) -> Option<Self> {
+        let all = M::default_symptoms();
+        Some(ScriptedDiagnosis {
+            params: M::Params::default(),
+            script: M::default_script(),
+            faults: faults
+                .iter()
+                .map(|n| M::FAULTS.iter().position(|f| f == n))
+                .collect::<Option<_>>()?,
+            symptoms: symptoms
+                .iter()
+                .map(|n| all.iter().find(|s| s.name == *n).cloned())
+                .collect::<Option<_>>()?,
+            initial: M::Initial::default(),
+        })
+    }
+
+    /// The default machine and experiment with every fault and every default symptom.
+    pub fn every() -> Self {
+        let all = M::default_symptoms();
+        let names: Vec<&str> = all.iter().map(|s| s.name.as_str()).collect();
+        Self::named(M::FAULTS, &names).expect("the machine's own names")
+    }
+
+    /// The outcome of one run on a fresh plant: the symptoms with the faults of `action`.
+    pub fn outcome(&self, action: &[f64]) -> Result<Vec<f64>, PlantError> {
+        let mut out = vec![0.0; self.symptoms.len()];
+        self.build()?.execute(action, &mut out)?;
+        Ok(out)
+    }
+
+    /// Sets a constant or the initial state by its name ([`FaultMachine::set_parameter`]).
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+        M::set_parameter(&mut self.params, &mut self.initial, name, value)
+    }
+
+    /// Runs the experiment on the machine with `faults` and records its signals.
+    pub fn record(&self, faults: M::Faults, rec: &mut Recording) {
+        M::record(&self.params, &self.initial, faults, &self.script, rec);
+    }
+
+    /// The faults of an action (magnitudes of the faults in `self.faults`).
+    pub fn faults_of(&self, action: &[f64]) -> Result<M::Faults, PlantError> {
+        let mut f = M::Faults::default();
+        for (&i, &v) in self.faults.iter().zip(action) {
+            M::set_fault(&mut f, i, fault_magnitude(M::FAULTS[i], v)?);
+        }
+        Ok(f)
+    }
+}
+
+/// One worker's diagnosis plant.
+pub struct DiagnosisPlant<M: FaultMachine> {
+    diagnosis: ScriptedDiagnosis<M>,
+    rec: Recording,
+}
+
+impl<M: FaultMachine> Plant for DiagnosisPlant<M> {
+    fn action_dim(&self) -> usize {
+        self.diagnosis.faults.len()
+    }
+    fn outcome_dim(&self) -> usize {
+        self.diagnosis.symptoms.len()
+    }
+    fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
+        let faults = self.diagnosis.faults_of(action)?;
+        self.diagnosis.record(faults, &mut self.rec);
+        for (o, s) in outcome.iter_mut().zip(&self.diagnosis.symptoms) {
+            *o = self.rec.symptom(s);
+        }
+        Ok(())
+    }
+}
+
+impl<M: FaultMachine> PlantFactory for ScriptedDiagnosis<M> {
+    fn describe(&self) -> String {
+        format!(
+            "{}, {} faults, {} symptoms",
+            M::DESCRIPTION,
+            self.faults.len(),
+            self.symptoms.len()
+        )
+    }
+    fn fingerprint(&self) -> String {
+        let faults: Vec<&str> = self.faults.iter().map(|&i| M::FAULTS[i]).collect();
+        format!(
+            "{} {:?} from {:?} {:?} faults {faults:?} symptoms {:?}",
+            M::NAME,
+            self.params,
+            self.initial,
+            self.script,
+            self.symptoms
+        )
+    }
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(DiagnosisPlant {
+            diagnosis: self.clone(),
+            rec: Recording::new(M::SIGNALS),
+        }))
+    }
+}
