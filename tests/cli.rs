@@ -1,30 +1,8 @@
 //! End-to-end: the `gdmi` binary on the shipped specs.
 
-use serde_json::Value;
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}):\n{}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
-
-fn spec(name: &str) -> String {
-    Path::new("specs").join(name).to_string_lossy().into_owned()
-}
+use common::{gdmi, json, spec};
 
 /// End-effector position of a planar arm at base (0, 0).
 fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {

@@ -1,36 +1,9 @@
 //! End-to-end: `gdmi compare` on the shipped specs.
 
+mod common;
+
+use common::{gdmi, json_ok as json, spec};
 use serde_json::Value;
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn json(out: &Output) -> Value {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}):\n{}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
-
-fn spec(name: &str) -> String {
-    Path::new("specs").join(name).to_string_lossy().into_owned()
-}
 
 fn method<'a>(v: &'a Value, name: &str) -> &'a Value {
     v["methods"]

@@ -1,25 +1,8 @@
 //! End-to-end: constraints and one-sided goals on the shipped arm specs.
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod common;
 
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}):\n{}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
+use common::{gdmi, json};
 
 /// The least distance from the links of the arm at `q` (links 1, 0.8, 0.6 from the
 /// origin) to the edge of the disc at (1.2, 0.6) of radius 0.3: the spec's clearance.

@@ -1,31 +1,10 @@
 //! End-to-end: `gdmi experiment aba|frozen|hidden` on the shipped arm specs (small trial
 //! counts; the figures in docs/experiments.md come from larger runs).
 
+mod common;
+
+use common::{gdmi, json_ok as json, stderr};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn json(out: &Output) -> Value {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout)
-        .unwrap_or_else(|e| panic!("not JSON ({e}):\n{}", String::from_utf8_lossy(&out.stdout)))
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 fn rate(v: &Value) -> f64 {
     let r = v["success_rate"].as_f64().expect("a success rate");

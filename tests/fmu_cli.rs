@@ -1,20 +1,9 @@
 //! End-to-end: `gdmi fmu info`, `gdmi fmu simulate`, and the FMU specs under `specs/`.
 
+mod common;
+
+use common::{gdmi_with_fmus as gdmi, text};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn gdmi(args: &[&str]) -> Output {
-    gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
 
 const TANK: &str = "target/fmus/three_tank.fmu";
 const MOTOR: &str = "target/fmus/dc_motor.fmu";

@@ -1,20 +1,9 @@
 //! End-to-end: amortized training, model files, and starting goals from a model.
 
+mod common;
+
+use common::{gdmi, json};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout)
-        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&out.stderr)))
-}
 
 #[test]
 fn a_trained_model_makes_goals_cheaper_and_is_refused_by_another_spec() {
