@@ -2,11 +2,10 @@
 //! reaching A does for B, and how much of A is forgotten on the way.
 
 use super::leg::{LegRecord, LegSummary, Watch};
+use super::trial::Trial;
 use super::{par_jobs, with_hidden, ExperimentSettings};
-use crate::evaluate::fresh_net;
-use crate::method::{Method, SolveContext};
+use crate::method::Method;
 use crate::problem::Problem;
-use crate::rng::stream;
 use serde::Serialize;
 
 /// The legs, in order.
@@ -71,41 +70,17 @@ pub fn aba(
         let (cell, trial) = (job / trials, job % trials);
         let problem = &problems[cell];
         let (a, b) = goals.of_trial(trial);
-        let mut rng = stream(settings.seed, trial as u64);
-        let mut net = fresh_net(problem, &mut rng);
-        let mut projector = problem.projector.clone();
+        let mut learner = Trial::new(problem, settings.seed, trial, settings.max_calls);
         [a, b, a]
             .iter()
             .map(|goal| {
                 let mut watch = Watch::default();
-                let mut ctx = SolveContext {
-                    problem,
-                    plant: &mut *plant,
-                    net: net.as_mut(),
-                    projector: &mut projector,
-                    rng: &mut rng,
-                    observer: &mut watch,
-                    max_calls: settings.max_calls,
-                };
-                let result = method.solve(&mut ctx, goal);
+                let result = learner.solve(method, &mut *plant, &mut watch, goal);
                 LegRecord::of(&result, &watch, window)
             })
             .collect()
     };
-    let failed = |_: usize, _: &crate::PlantError| -> Vec<LegRecord> {
-        vec![
-            LegRecord {
-                reached: false,
-                plant_calls: 0,
-                jolts: 0,
-                perturbations: 0,
-                longest_stall: 0,
-                first_error: f64::NAN,
-                cut_off: Some(super::CutOff::PlantFailed),
-            };
-            3
-        ]
-    };
+    let failed = |_: usize, _: &crate::PlantError| vec![LegRecord::plant_failed(); 3];
     let records = par_jobs(
         problem.plant.as_ref(),
         hidden.len() * trials,

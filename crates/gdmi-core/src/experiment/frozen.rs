@@ -12,9 +12,9 @@
 
 use super::fault::Jammed;
 use super::leg::{LegRecord, LegSummary, Watch};
+use super::trial::Trial;
 use super::{par_jobs, ExperimentSettings};
-use crate::evaluate::fresh_net;
-use crate::method::{Method, SolveContext};
+use crate::method::Method;
 use crate::plant::{check_finite, Plant, PlantError};
 use crate::problem::Problem;
 use crate::rng::{stream, Rng};
@@ -124,23 +124,10 @@ pub fn frozen(
     // One run of trial `trial`; with a jam (value, after), also the value it jammed at.
     let run_one = |trial: usize, plant: &mut dyn Plant, jam: Option<(Option<f64>, usize)>| {
         let goal = &draws[trial].1;
-        let mut rng = stream(settings.seed, trial as u64);
-        let mut net = fresh_net(problem, &mut rng);
-        let mut projector = problem.projector.clone();
+        let mut learner = Trial::new(problem, settings.seed, trial, settings.max_calls);
         let mut watch = Watch::default();
         plant.reset();
-        let mut solve = |plant: &mut dyn Plant| {
-            let mut ctx = SolveContext {
-                problem,
-                plant,
-                net: net.as_mut(),
-                projector: &mut projector,
-                rng: &mut rng,
-                observer: &mut watch,
-                max_calls: settings.max_calls,
-            };
-            method.solve(&mut ctx, goal)
-        };
+        let mut solve = |plant: &mut dyn Plant| learner.solve(method, plant, &mut watch, goal);
         let (result, value) = match jam {
             Some((value, after)) => {
                 let mut jammed = Jammed::new(plant, k, value, after);

@@ -3,12 +3,11 @@
 //! the same random goals, each from a fresh learner.
 
 use super::leg::{LegRecord, LegSummary, Watch};
+use super::trial::Trial;
 use super::{par_jobs, with_hidden, ExperimentSettings};
-use crate::evaluate::fresh_net;
-use crate::method::{Method, SolveContext};
+use crate::method::Method;
 use crate::plant::{Plant, PlantError};
 use crate::problem::Problem;
-use crate::rng::stream;
 use serde::Serialize;
 
 /// How a cell's learning rate was chosen.
@@ -64,31 +63,17 @@ pub fn hidden_sweep(
     let run = |job: usize, plant: &mut dyn Plant| -> LegRecord {
         let (cell, trial) = (job / trials, job % trials);
         let problem = &problems[cell];
-        let mut rng = stream(settings.seed, trial as u64);
-        let mut net = fresh_net(problem, &mut rng);
-        let mut projector = problem.projector.clone();
+        let mut learner = Trial::new(problem, settings.seed, trial, settings.max_calls);
         let mut watch = Watch::default();
-        let mut ctx = SolveContext {
-            problem,
+        let result = learner.solve(
+            cells[cell].method.as_ref(),
             plant,
-            net: net.as_mut(),
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut watch,
-            max_calls: settings.max_calls,
-        };
-        let result = cells[cell].method.solve(&mut ctx, &goals[trial]);
+            &mut watch,
+            &goals[trial],
+        );
         LegRecord::of(&result, &watch, window)
     };
-    let failed = |_: usize, _: &PlantError| LegRecord {
-        reached: false,
-        plant_calls: 0,
-        jolts: 0,
-        perturbations: 0,
-        longest_stall: 0,
-        first_error: f64::NAN,
-        cut_off: Some(super::CutOff::PlantFailed),
-    };
+    let failed = |_: usize, _: &PlantError| LegRecord::plant_failed();
     let records = par_jobs(
         problem.plant.as_ref(),
         cells.len() * trials,

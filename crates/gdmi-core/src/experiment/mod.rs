@@ -12,6 +12,7 @@ mod fault;
 mod frozen;
 mod hidden;
 mod leg;
+mod trial;
 
 pub use aba::{aba, AbaGoals, AbaHidden, AbaLeg, AbaReport, LEG_NAMES};
 pub use fault::Jammed;

@@ -1,0 +1,70 @@
+//! One trial's learner: its stream of the seed, a fresh network and its own projector,
+//! carried from leg to leg (a method that learns as it goes keeps what it learnt).
+
+use super::leg::{CutOff, LegRecord, Watch};
+use crate::evaluate::fresh_net;
+use crate::learner::InverseModel;
+use crate::method::{GoalResult, Method, SolveContext};
+use crate::plant::Plant;
+use crate::problem::Problem;
+use crate::projector::Projector;
+use crate::rng::{stream, Rng};
+
+/// The state of trial `trial` of an experiment on `problem`.
+pub(super) struct Trial<'a> {
+    problem: &'a Problem,
+    rng: Rng,
+    net: Box<dyn InverseModel>,
+    projector: Projector,
+    max_calls: usize,
+}
+
+impl<'a> Trial<'a> {
+    /// Trial `trial` from `seed`: its stream, then a fresh network drawn from it.
+    pub fn new(problem: &'a Problem, seed: u64, trial: usize, max_calls: usize) -> Self {
+        let mut rng = stream(seed, trial as u64);
+        let net = fresh_net(problem, &mut rng);
+        Trial {
+            problem,
+            rng,
+            net,
+            projector: problem.projector.clone(),
+            max_calls,
+        }
+    }
+
+    /// Solves one goal (one leg) with `method` on `plant`, reporting its calls to `watch`.
+    pub fn solve(
+        &mut self,
+        method: &dyn Method,
+        plant: &mut dyn Plant,
+        watch: &mut Watch,
+        goal: &[f64],
+    ) -> GoalResult {
+        let mut ctx = SolveContext {
+            problem: self.problem,
+            plant,
+            net: self.net.as_mut(),
+            projector: &mut self.projector,
+            rng: &mut self.rng,
+            observer: watch,
+            max_calls: self.max_calls,
+        };
+        method.solve(&mut ctx, goal)
+    }
+}
+
+impl LegRecord {
+    /// The record of a leg that never ran: its plant could not be built.
+    pub fn plant_failed() -> Self {
+        LegRecord {
+            reached: false,
+            plant_calls: 0,
+            jolts: 0,
+            perturbations: 0,
+            longest_stall: 0,
+            first_error: f64::NAN,
+            cut_off: Some(CutOff::PlantFailed),
+        }
+    }
+}
