@@ -31,13 +31,8 @@ pub fn arm_sequence(spec: &Spec, traces: &[Trace]) -> anyhow::Result<String> {
     let size = 360.0;
     let scale = size / (2.2 * reach);
     let panels = traces.len().max(1);
-    let mut svg = String::new();
     let (w, h) = (size * panels as f64, size + 30.0);
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let mut svg = svg_start(w, h);
     for (p, trace) in traces.iter().enumerate() {
         let ox = p as f64 * size + size / 2.0 - config.base[0] * scale;
         let oy = size / 2.0 + 20.0 + config.base[1] * scale;
@@ -195,12 +190,7 @@ pub fn line_chart(
     }
     let px = |x: f64| left + (x - x0) / (x1 - x0) * (w - left - right);
     let py = |y: f64| h - bottom - (ty(y) - y0) / (y1 - y0) * (h - top - bottom);
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let mut svg = svg_start(w, h);
     let _ = writeln!(
         svg,
         r#"<text x="{}" y="22" font-size="14">{}</text>"#,
@@ -299,6 +289,29 @@ fn tick(v: f64) -> String {
     } else {
         format!("{v:.3}")
     }
+}
+
+/// The start of a `w` × `h` SVG figure: its root element and a white background.
+pub(crate) fn svg_start(w: f64, h: f64) -> String {
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(svg, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    svg
+}
+
+/// The start of a `w` × `h` SVG figure ([`svg_start`]) with `title` centred at its top.
+pub(crate) fn svg_titled(w: f64, h: f64, title: &str) -> String {
+    let mut svg = svg_start(w, h);
+    let _ = writeln!(
+        svg,
+        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
+        w / 2.0,
+        xml(title)
+    );
+    svg
 }
 
 /// `s` with the characters XML reserves escaped, for SVG text.

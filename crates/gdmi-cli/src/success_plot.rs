@@ -2,6 +2,7 @@
 //! reached within x plant calls per goal, on a logarithmic x axis.
 
 use crate::compare::Row;
+use crate::plot::svg_titled;
 use std::fmt::Write;
 
 const COLOURS: [&str; 8] = [
@@ -19,18 +20,7 @@ pub fn cumulative_success(title: &str, rows: &[Row], max_calls: usize) -> String
     let x_max = (max_calls.max(10) as f64).log10();
     let tx = |calls: f64| left + pw * calls.max(1.0).log10() / x_max;
     let ty = |fraction: f64| top + ph * (1.0 - fraction);
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        svg,
-        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
-        w / 2.0,
-        crate::plot::xml(title)
-    );
+    let mut svg = svg_titled(w, h, title);
     // Axes, grid and ticks.
     for k in 0..=10 {
         let f = k as f64 / 10.0;

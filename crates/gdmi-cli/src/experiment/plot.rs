@@ -1,7 +1,7 @@
 //! The experiments' figure: grouped bars with standard-deviation whiskers (the seed's
 //! figure 7), as hand-written SVG.
 
-use crate::plot::xml;
+use crate::plot::{svg_titled, xml};
 use std::fmt::Write;
 
 const COLOURS: [&str; 6] = ["#1f6fd1", "#e07b00", "#1a9e3a", "#d22", "#7b3fb5", "#555"];
@@ -36,18 +36,7 @@ pub fn grouped_bars(
         .fold(0.0, f64::max);
     let y_max = nice_ceiling(top_value * 1.08);
     let ty = |v: f64| top + ph * (1.0 - (v / y_max).clamp(0.0, 1.0));
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        svg,
-        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
-        w / 2.0,
-        xml(title)
-    );
+    let mut svg = svg_titled(w, h, title);
     for k in 0..=5 {
         let v = y_max * k as f64 / 5.0;
         let y = ty(v);
