@@ -8,6 +8,7 @@
 
 use crate::plant::{Plant, PlantError, PlantFactory};
 use crate::script::{fault_magnitude, Recording, Script, Symptom};
+use nalgebra::DMatrix;
 use std::fmt::Debug;
 
 /// A simulated machine that faults can be set on and a script can drive.
@@ -130,6 +131,28 @@ impl<M: FaultMachine> ScriptedDiagnosis<M> {
         let mut out = vec![0.0; self.symptoms.len()];
         self.build()?.execute(action, &mut out)?;
         Ok(out)
+    }
+
+    /// The symptoms' sensitivity to the faults at `base`: forward differences of step `h`,
+    /// each row (symptom `s`) divided by `scale(s)`, its noise level say, so that a
+    /// diagnosability judgement (rank, singular values) is in units of what the sensors
+    /// can tell apart.
+    pub fn sensitivity(
+        &self,
+        base: &[f64],
+        h: f64,
+        scale: impl Fn(&Symptom) -> f64,
+    ) -> Result<DMatrix<f64>, PlantError> {
+        let s0 = self.outcome(base)?;
+        let mut j = DMatrix::zeros(s0.len(), base.len());
+        for k in 0..base.len() {
+            let mut a = base.to_vec();
+            a[k] += h;
+            for (i, s) in self.outcome(&a)?.iter().enumerate() {
+                j[(i, k)] = (s - s0[i]) / h / scale(&self.symptoms[i]);
+            }
+        }
+        Ok(j)
     }
 
     /// Sets a constant or the initial state by its name ([`FaultMachine::set_parameter`]).
@@ -334,5 +357,19 @@ mod tests {
         assert!(d.set_parameter("y_0", 1.0).unwrap_err().contains("y_0"));
         assert_eq!(d.describe(), "leaky integrator, 2 faults, 2 symptoms");
         assert_eq!(d.clone(), d);
+    }
+
+    #[test]
+    fn the_sensitivity_is_the_symptoms_change_per_fault_in_units_of_the_scale() {
+        let d = Diagnosis::every();
+        let j = d.sensitivity(&[0.5, 0.0], 1e-6, |_| 0.5).unwrap();
+        assert_eq!(j.shape(), (2, 2));
+        // At the start only the bias shows, one for one (twice in units of 0.5).
+        assert!(
+            j[(0, 0)].abs() < 1e-9 && (j[(0, 1)] - 2.0).abs() < 1e-6,
+            "{j}"
+        );
+        // At the end a stronger leak lowers the level.
+        assert!(j[(1, 0)] < -0.1 && (j[(1, 1)] - 2.0).abs() < 1e-6, "{j}");
     }
 }

@@ -109,17 +109,7 @@ fn look_alike_faults_separate() {
 
 /// The symptoms' Jacobian with respect to the faults at `base`, in noise levels.
 fn jacobian(d: &Diagnosis, base: &[f64]) -> DMatrix<f64> {
-    let h = 1e-5;
-    let s0 = symptoms(d, base);
-    let mut j = DMatrix::zeros(s0.len(), base.len());
-    for k in 0..base.len() {
-        let mut a = base.to_vec();
-        a[k] += h;
-        for (i, s) in symptoms(d, &a).iter().enumerate() {
-            j[(i, k)] = (s - s0[i]) / h / NOISE[d.symptoms[i].signal];
-        }
-    }
-    j
+    d.sensitivity(base, 1e-5, |s| NOISE[s.signal]).unwrap()
 }
 
 #[test]

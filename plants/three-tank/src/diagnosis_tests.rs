@@ -100,17 +100,7 @@ fn look_alike_faults_separate_in_the_transient() {
 
 /// The symptoms' Jacobian with respect to the faults at `base`, in units of [`NOISE`].
 fn jacobian(d: &Diagnosis, base: &[f64]) -> DMatrix<f64> {
-    let h = 1e-5;
-    let s0 = symptoms(d, base);
-    let mut j = DMatrix::zeros(s0.len(), base.len());
-    for k in 0..base.len() {
-        let mut a = base.to_vec();
-        a[k] += h;
-        for (i, s) in symptoms(d, &a).iter().enumerate() {
-            j[(i, k)] = (s - s0[i]) / h / NOISE;
-        }
-    }
-    j
+    d.sensitivity(base, 1e-5, |_| NOISE).unwrap()
 }
 
 #[test]
