@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{gdmi, json, spec};
+use common::{gdmi, json, spec, timeless};
 
 /// End-effector position of a planar arm at base (0, 0).
 fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {
@@ -170,10 +170,7 @@ fn evaluate_does_not_depend_on_the_number_of_jobs() {
             "--format",
             "json",
         ]);
-        assert_eq!(out.status.code(), Some(0));
-        let mut v = json(&out);
-        v.as_object_mut().unwrap().remove("wall_seconds");
-        v
+        timeless(&out)
     };
     let one = run("1");
     assert_eq!(one, run("2"));

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{gdmi_with_fmus as gdmi, text};
+use common::{gdmi_with_fmus as gdmi, text, timeless};
 use serde_json::Value;
 
 const SPECS: [(&str, &str); 2] = [
@@ -33,9 +33,7 @@ fn evaluate(spec: &str, jobs: &str) -> Value {
         "json",
     ]);
     assert_eq!(out.status.code(), Some(0), "{spec}: {}", text(&out.stderr));
-    let mut v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    v.as_object_mut().unwrap().remove("wall_seconds");
-    v
+    timeless(&out)
 }
 
 #[test]

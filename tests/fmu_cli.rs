@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{gdmi_with_fmus as gdmi, text};
+use common::{gdmi_with_fmus as gdmi, text, timeless};
 use serde_json::Value;
 
 const TANK: &str = "target/fmus/three_tank.fmu";
@@ -139,10 +139,7 @@ fn evaluate_on_an_fmu_spec_does_not_depend_on_the_jobs() {
             "--format",
             "json",
         ]);
-        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-        let mut v: Value = serde_json::from_slice(&out.stdout).unwrap();
-        v.as_object_mut().unwrap().remove("wall_seconds");
-        v
+        timeless(&out)
     };
     let one = run("1");
     assert_eq!(one["plant_failures"], 0);

@@ -43,6 +43,15 @@ pub fn json_ok(out: &Output) -> Value {
     json(out)
 }
 
+/// [`json_ok`] without the run's `wall_seconds`: what must be the same run to run.
+pub fn timeless(out: &Output) -> Value {
+    let mut v = json_ok(out);
+    v.as_object_mut()
+        .expect("a JSON object")
+        .remove("wall_seconds");
+    v
+}
+
 /// Output bytes as text.
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
