@@ -1,30 +1,8 @@
 //! End-to-end: the `gdmi` binary on the shipped specs.
 
-use serde_json::Value;
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}):\n{}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
-
-fn spec(name: &str) -> String {
-    Path::new("specs").join(name).to_string_lossy().into_owned()
-}
+use common::{gdmi, json, spec, timeless};
 
 /// End-effector position of a planar arm at base (0, 0).
 fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {
@@ -192,10 +170,7 @@ fn evaluate_does_not_depend_on_the_number_of_jobs() {
             "--format",
             "json",
         ]);
-        assert_eq!(out.status.code(), Some(0));
-        let mut v = json(&out);
-        v.as_object_mut().unwrap().remove("wall_seconds");
-        v
+        timeless(&out)
     };
     let one = run("1");
     assert_eq!(one, run("2"));
