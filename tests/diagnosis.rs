@@ -2,26 +2,10 @@
 //! built-in three-tank diagnosis spec, with a small training run so that the suite stays
 //! fast (the shipped spec trains on 9000 scenarios).
 
-use serde_json::Value;
+mod common;
+
+use common::{gdmi, json, stderr};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout)
-        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&out.stderr)))
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`.
 fn small_spec(dir: &Path) -> PathBuf {
