@@ -52,12 +52,18 @@ pub(crate) fn diagnoser(
     match model {
         Some(path) => {
             let m = Model::load_diagnosis(path, spec).map_err(anyhow::Error::msg)?;
-            Ok((Diagnoser::new(m, causes), 0))
+            Ok((
+                Diagnoser::new(m, causes).constrained(spec.problem.projector.clone()),
+                0,
+            ))
         }
         None => {
             let m = train_model(spec, 10_000, seed)?;
             let calls = m.training_calls;
-            Ok((Diagnoser::new(m, causes), calls))
+            Ok((
+                Diagnoser::new(m, causes).constrained(spec.problem.projector.clone()),
+                calls,
+            ))
         }
     }
 }

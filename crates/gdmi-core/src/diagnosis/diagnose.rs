@@ -7,6 +7,7 @@ use crate::encoding::Component;
 use crate::learner::InverseModel;
 use crate::method::SolveContext;
 use crate::mlp::Mlp;
+use crate::projector::Projector;
 use serde::Serialize;
 
 /// One explanation of the symptoms: which causes are faulty, and by how much.
@@ -68,6 +69,9 @@ pub struct Diagnoser {
     classes: Vec<Vec<usize>>,
     input: Vec<f64>,
     output: Vec<f64>,
+    /// The feasible set candidates are kept in (the cause ranges unless
+    /// [`Diagnoser::constrained`] gives the problem's constraints too).
+    projector: Projector,
 }
 
 impl Diagnoser {
@@ -76,7 +80,12 @@ impl Diagnoser {
         let mut rng = crate::rng::stream(0, 0);
         let mut net = Mlp::new(&model.net, &mut rng);
         net.set_params(&model.params);
+        let projector = Projector::bounds(
+            causes.iter().map(|c| c.lo).collect(),
+            causes.iter().map(|c| c.hi).collect(),
+        );
         Diagnoser {
+            projector,
             classes: scenario::hypotheses(causes.len(), model.max_faults),
             input: vec![0.0; model.net.inputs],
             output: vec![0.0; model.net.outputs],
@@ -84,6 +93,14 @@ impl Diagnoser {
             causes,
             net,
         }
+    }
+
+    /// The diagnoser with the problem's feasible set (`Problem::projector`, a fault budget
+    /// among its rows): the net's candidates are projected onto it, and refinement only
+    /// simulates feasible machines (its context's projector).
+    pub fn constrained(mut self, projector: Projector) -> Self {
+        self.projector = projector;
+        self
     }
 
     pub fn model(&self) -> &DiagnosisModel {
@@ -134,10 +151,14 @@ impl Diagnoser {
                 c
             }
             _ => {
+                let shown = self.model.settings.candidates.max(1);
                 let mut c: Vec<(f64, Candidate)> = hypotheses
                     .iter()
-                    .take(self.model.settings.candidates.max(1))
-                    .map(|(score, faulty)| (*score, self.candidate(faulty, &fractions)))
+                    .filter_map(|(score, faulty)| {
+                        let c = self.candidate(faulty, &fractions);
+                        self.feasible(c).map(|c| (*score, c))
+                    })
+                    .take(shown)
                     .collect();
                 normalise(&mut c);
                 c.into_iter().map(|(_, c)| c).collect()
@@ -230,6 +251,13 @@ impl Diagnoser {
             .take(count)
             .map(|c| (probs[c].max(1e-300).ln(), self.classes[c].clone()))
             .collect()
+    }
+
+    /// `c` with its causes projected onto the feasible set; `None` when the projection
+    /// fails (the candidate is dropped).
+    fn feasible(&mut self, mut c: Candidate) -> Option<Candidate> {
+        self.projector.project(&mut c.causes).ok()?;
+        Some(c)
     }
 
     /// The candidate `faulty` with the net's magnitudes, not simulated.

@@ -2,7 +2,7 @@
 //! noisy symptoms — detection, isolation, magnitudes, cost and latency.
 
 use super::diagnose::{Diagnoser, Diagnosis};
-use super::scenario::{fraction, Scenario};
+use super::scenario::{self, fraction, Scenario};
 use super::simulate::Simulator;
 use crate::problem::Problem;
 use crate::rng::stream;
@@ -87,12 +87,27 @@ pub fn evaluate_scenarios(
     let runs: Vec<(Scenario, Option<(Diagnosis, f64)>)> = (0..n)
         .into_par_iter()
         .map_init(
-            || (Simulator::new(problem).ok(), diagnoser.clone()),
+            || {
+                let diag = diagnoser.clone().constrained(problem.projector.clone());
+                (Simulator::new(problem).ok(), diag)
+            },
             |(sim, diag), i| {
                 let mut rng = stream(seed, i as u64);
-                let s = Scenario::sample(causes, &mut rng);
                 let Some(sim) = sim.as_mut() else {
-                    return (s, None);
+                    return (Scenario::sample(causes, &mut rng), None);
+                };
+                // A scenario that cannot be drawn feasible is a failed sample.
+                let s = match Scenario::sample_feasible(causes, sim.projector(), &mut rng) {
+                    Ok(s) => s,
+                    Err(_) => {
+                        done();
+                        let healthy = scenario::nominal(causes);
+                        let s = Scenario {
+                            causes: healthy,
+                            faulty: vec![],
+                        };
+                        return (s, None);
+                    }
                 };
                 let mut calls = 0;
                 let Ok(mut y) = sim.run(&s.causes, &mut calls) else {

@@ -14,6 +14,8 @@ pub mod simulate;
 pub mod train;
 
 #[cfg(test)]
+mod budget_tests;
+#[cfg(test)]
 mod tests;
 
 pub use diagnose::{Candidate, Diagnoser, Diagnosis};

@@ -1,6 +1,9 @@
 //! Refinement of fault hypotheses on the plant: Levenberg–Marquardt on the noise-scaled
 //! residual over each hypothesis's faulty causes, all hypotheses started, then the calls
-//! left spent on whichever currently explains the symptoms best.
+//! left spent on whichever currently explains the symptoms best. Every point simulated
+//! is first projected onto the feasible set (the ranges and any constraint rows, such as
+//! a fault budget), and the fit moves to the projected point: steps, finite-difference
+//! probes and starts alike stay feasible.
 
 use super::diagnose::{start_fraction, Candidate};
 use super::noise::NoiseModel;
@@ -20,6 +23,8 @@ struct Fit {
     faulty: Vec<usize>,
     bounds: Vec<(f64, f64)>,
     x: Vec<f64>,
+    /// Every cause's value at `x`, as simulated (projected onto the feasible set).
+    v: Vec<f64>,
     r: Option<DVector<f64>>,
     jac: Option<DMatrix<f64>>,
     lambda: f64,
@@ -37,21 +42,39 @@ struct Plant<'a, 'c> {
 }
 
 impl Plant<'_, '_> {
-    /// The noise-scaled residual at `x` for the causes `faulty`; one counted call.
-    fn residual(&mut self, faulty: &[usize], x: &[f64], calls: &mut usize) -> Option<DVector<f64>> {
+    /// The noise-scaled residual at `x` for the causes `faulty`; one counted call. The
+    /// machine is projected onto the feasible set first: `x` becomes the projected point's
+    /// fractions, and every cause's simulated value is returned with the residual.
+    fn residual(
+        &mut self,
+        faulty: &[usize],
+        x: &mut [f64],
+        calls: &mut usize,
+    ) -> Option<(DVector<f64>, Vec<f64>)> {
         if self.left == 0 {
             return None;
         }
         self.left -= 1;
-        let values = values(self.causes, faulty, x);
-        let y = simulate(self.ctx, &values, Some(self.symptoms), calls).ok()?;
-        Some(DVector::from_iterator(
+        let mut v = values(self.causes, faulty, x);
+        let y = simulate(self.ctx, &mut v, Some(self.symptoms), calls).ok()?;
+        for (slot, &i) in x.iter_mut().zip(faulty) {
+            *slot = fraction(&self.causes[i], v[i]);
+        }
+        let r = DVector::from_iterator(
             y.len(),
             y.iter()
                 .zip(self.symptoms)
                 .zip(self.std)
                 .map(|((a, b), s)| (a - b) / s),
-        ))
+        );
+        Some((r, v))
+    }
+
+    /// Whether the machine with the causes `faulty` at `x` is feasible as it is.
+    fn feasible(&self, faulty: &[usize], x: &[f64]) -> bool {
+        self.ctx
+            .projector
+            .contains(&values(self.causes, faulty, x), 0.0)
     }
 }
 
@@ -75,6 +98,7 @@ impl Fit {
                     )
                 })
                 .collect(),
+            v: values(causes, &faulty, &x),
             faulty,
             x,
             r: None,
@@ -84,6 +108,17 @@ impl Fit {
             calls: 0,
             done: false,
         }
+    }
+
+    /// The first call: the residual at the start, projected onto the feasible set.
+    fn start(&mut self, plant: &mut Plant<'_, '_>) {
+        let mut x = self.x.clone();
+        if let Some((r, v)) = plant.residual(&self.faulty, &mut x, &mut self.calls) {
+            self.x = x;
+            self.v = v;
+            self.r = Some(r);
+        }
+        self.done = self.r.is_none();
     }
 
     fn chi2(&self) -> f64 {
@@ -123,15 +158,28 @@ impl Fit {
             }
             let mut j = DMatrix::zeros(r.len(), k);
             for c in 0..k {
-                let h = if self.x[c] + STEP <= self.bounds[c].1 {
-                    STEP
-                } else {
-                    -STEP
+                // Forward, unless that leaves the range or the feasible set (then
+                // backward); a probe projected back divides by the step actually taken.
+                let step = |h: f64| {
+                    let mut xh = self.x.clone();
+                    xh[c] += h;
+                    xh
                 };
-                let mut xh = self.x.clone();
-                xh[c] += h;
-                match plant.residual(&self.faulty, &xh, &mut self.calls) {
-                    Some(rh) => j.set_column(c, &((rh - &r) / h)),
+                let up = self.x[c] + STEP <= self.bounds[c].1;
+                let mut xh = if up && plant.feasible(&self.faulty, &step(STEP)) {
+                    step(STEP)
+                } else if plant.feasible(&self.faulty, &step(-STEP)) {
+                    step(-STEP)
+                } else {
+                    step(if up { STEP } else { -STEP })
+                };
+                match plant.residual(&self.faulty, &mut xh, &mut self.calls) {
+                    Some((rh, _)) => {
+                        let h = xh[c] - self.x[c];
+                        if h.abs() > 1e-9 {
+                            j.set_column(c, &((rh - &r) / h));
+                        }
+                    }
                     None => {
                         self.done = true;
                         return;
@@ -152,26 +200,31 @@ impl Fit {
             self.done = true;
             return;
         };
-        let trial: Vec<f64> = self
+        let mut trial: Vec<f64> = self
             .x
             .iter()
             .zip(step.iter())
             .zip(&self.bounds)
             .map(|((v, s), (lo, hi))| (v + s).clamp(*lo, *hi))
             .collect();
-        let moved: Vec<f64> = trial.iter().zip(&self.x).map(|(t, v)| t - v).collect();
-        if moved.iter().map(|m| m * m).sum::<f64>() < 1e-10 {
+        let moved =
+            |trial: &[f64]| -> Vec<f64> { trial.iter().zip(&self.x).map(|(t, v)| t - v).collect() };
+        if moved(&trial).iter().map(|m| m * m).sum::<f64>() < 1e-10 {
             self.done = true;
             return;
         }
-        match plant.residual(&self.faulty, &trial, &mut self.calls) {
-            Some(rt) if rt.norm_squared() < r.norm_squared() => {
+        let result = plant.residual(&self.faulty, &mut trial, &mut self.calls);
+        // The step actually taken: the trial projected onto the feasible set.
+        let moved = moved(&trial);
+        match result {
+            Some((rt, v)) if rt.norm_squared() < r.norm_squared() && dx_nonzero(&moved) => {
                 let gain = r.norm_squared() - rt.norm_squared();
                 let dx = DVector::from_vec(moved);
                 let jd = &j * &dx;
                 let upd = (&rt - &r - jd) * dx.transpose() / dx.norm_squared();
                 self.jac = Some(j + upd);
                 self.x = trial;
+                self.v = v;
                 self.r = Some(rt);
                 self.lambda = (self.lambda / 3.0).max(1e-7);
                 self.rejects = 0;
@@ -230,8 +283,7 @@ pub(crate) fn refine(
             .map(|&i| start_fraction(&causes[i], fractions[i]))
             .collect();
         let mut fit = Fit::new(causes, faulty.clone(), x);
-        fit.r = plant.residual(&fit.faulty, &fit.x.clone(), &mut fit.calls);
-        fit.done = fit.r.is_none();
+        fit.start(&mut plant);
         if k == 0 {
             while !fit.done && plant.left > 0 && 2 * fit.calls < budget {
                 fit.iterate(&mut plant);
@@ -275,8 +327,7 @@ pub(crate) fn refine(
                     }
                 }
                 let mut fit = Fit::new(causes, faulty, x);
-                fit.r = plant.residual(&fit.faulty, &fit.x.clone(), &mut fit.calls);
-                fit.done = fit.r.is_none();
+                fit.start(&mut plant);
                 fits.push(fit);
             }
         }
@@ -288,8 +339,8 @@ pub(crate) fn refine(
         .map(|f| {
             let score = f.score(n);
             let c = Candidate {
-                causes: values(causes, &f.faulty, &f.x),
                 residual: f.chi2(),
+                causes: f.v,
                 plant_calls: f.calls,
                 faulty: f.faulty,
                 weight: 0.0,
@@ -298,6 +349,10 @@ pub(crate) fn refine(
         })
         .collect();
     (scored, spent)
+}
+
+fn dx_nonzero(dx: &[f64]) -> bool {
+    dx.iter().map(|m| m * m).sum::<f64>() >= 1e-14
 }
 
 /// Fault sets next to `set`: one of `suspects` added (up to three faults), then one of

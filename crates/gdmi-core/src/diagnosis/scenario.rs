@@ -1,8 +1,11 @@
 //! Fault scenarios: which causes are faulty and how much, drawn as `evaluate --scenarios`
 //! and training draw them (10 % nominal, 50 % single, 30 % double, 10 % triple faults;
-//! magnitudes uniform in [0.05, 1] of each cause's range).
+//! magnitudes uniform in [0.05, 1] of each cause's range). With linear constraints on the
+//! causes (a fault budget), scenarios are drawn from that mix conditioned on feasibility
+//! ([`Scenario::sample_feasible`]).
 
 use crate::encoding::Component;
+use crate::projector::{ProjectionError, Projector};
 use crate::rng::Rng;
 use rand::seq::index::sample;
 use rand::Rng as _;
@@ -76,6 +79,10 @@ fn hypotheses_count(n: usize, k: usize) -> usize {
     total
 }
 
+/// Draws of the faulty causes and magnitudes for a fault count before the sampler gives up
+/// on that count (its feasible share is then below about 1 in 500) and takes one fewer.
+pub const REJECTIONS: usize = 2000;
+
 /// One sampled machine: the values of every cause (physical units) and which are faulty.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -97,6 +104,53 @@ impl Scenario {
             acc += FAULT_COUNT_PRIOR[count];
         }
         Self::with_count(causes, count, rng)
+    }
+
+    /// Draws a scenario inside `projector`'s feasible set (the cause ranges and any
+    /// constraint rows, such as a fault budget): the fault count from the mix, then the
+    /// faulty causes and their magnitudes redrawn until the machine is feasible — the mix's
+    /// distribution conditioned on feasibility, so a budget makes multiple faults smaller,
+    /// never relabels them. A count with no feasible draw in [`REJECTIONS`] gives way to
+    /// one fewer; when even the healthy machine is infeasible, its projection is the
+    /// scenario (faulty: the causes it moves by at least the smallest magnitude). Without
+    /// constraint rows this is [`Scenario::sample`], draw for draw.
+    pub fn sample_feasible(
+        causes: &[Component],
+        projector: &mut Projector,
+        rng: &mut Rng,
+    ) -> Result<Self, ProjectionError> {
+        if projector.constraints().is_empty() {
+            return Ok(Self::sample(causes, rng));
+        }
+        let u: f64 = rng.gen();
+        let mut count = 0;
+        let mut acc = FAULT_COUNT_PRIOR[0];
+        while u >= acc && count < 3 {
+            count += 1;
+            acc += FAULT_COUNT_PRIOR[count];
+        }
+        for k in (0..=count.min(causes.len())).rev() {
+            let tries = if k == 0 { 1 } else { REJECTIONS };
+            for _ in 0..tries {
+                let s = Self::with_count(causes, k, rng);
+                if projector.contains(&s.causes, 0.0) {
+                    return Ok(s);
+                }
+            }
+        }
+        let mut values = nominal(causes);
+        projector.project(&mut values)?;
+        let faulty = causes
+            .iter()
+            .zip(&values)
+            .enumerate()
+            .filter(|(_, (c, &v))| fraction(c, v).abs() >= MAGNITUDE.0 * 0.5)
+            .map(|(i, _)| i)
+            .collect();
+        Ok(Scenario {
+            causes: values,
+            faulty,
+        })
     }
 
     /// Draws a scenario with exactly `count` faults (at most the number of causes).

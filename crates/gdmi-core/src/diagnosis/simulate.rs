@@ -1,4 +1,6 @@
-//! One plant per worker, run on a cause vector through the counted plant call.
+//! One plant per worker, run on a cause vector through the counted plant call. Every
+//! cause vector is projected onto the problem's feasible set (the cause ranges and any
+//! constraint rows, such as a fault budget) before it reaches the plant.
 
 use crate::learner::InverseModel;
 use crate::method::SolveContext;
@@ -46,21 +48,32 @@ impl<'p> Simulator<'p> {
         }
     }
 
-    /// The symptoms of the machine with cause values `causes` (physical units): one
-    /// counted call (added to `calls`) from the plant's initial condition.
+    /// The symptoms of the machine with cause values `causes` (physical units, projected
+    /// onto the feasible set first): one counted call (added to `calls`) from the plant's
+    /// initial condition.
     pub fn run(&mut self, causes: &[f64], calls: &mut usize) -> Result<Vec<f64>, PlantError> {
-        simulate(&mut self.context(1), causes, None, calls)
+        simulate(&mut self.context(1), &mut causes.to_vec(), None, calls)
+    }
+
+    /// This worker's projector onto the feasible set.
+    pub fn projector(&mut self) -> &mut Projector {
+        &mut self.projector
     }
 }
 
 /// One counted plant call on `causes` from the plant's initial condition; `observed`
-/// (when given) is the goal the call's error is measured against.
+/// (when given) is the goal the call's error is measured against. `causes` is first
+/// replaced by its projection onto the feasible set, so that every machine simulated is
+/// feasible; a projection that fails is a failed call (no plant call is made).
 pub fn simulate(
     ctx: &mut SolveContext<'_>,
-    causes: &[f64],
+    causes: &mut [f64],
     observed: Option<&[f64]>,
     calls: &mut usize,
 ) -> Result<Vec<f64>, PlantError> {
+    ctx.projector
+        .project(causes)
+        .map_err(|e| PlantError::Failed(e.to_string()))?;
     let mut out = vec![0.0; ctx.problem.goal_dim()];
     let goal = observed.map_or_else(|| vec![0.0; out.len()], <[f64]>::to_vec);
     ctx.plant.reset();

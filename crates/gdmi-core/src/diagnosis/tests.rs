@@ -7,10 +7,14 @@ use crate::mlp::MlpConfig;
 use crate::plant::{Plant, PlantError, PlantFactory};
 use crate::problem::{GoalComponent, Problem};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
+
+/// Every cause vector the machines of one problem were run on.
+pub(super) type Seen = Arc<Mutex<Vec<Vec<f64>>>>;
 
 struct Machine {
     calls: Arc<AtomicUsize>,
+    seen: Seen,
 }
 
 impl Plant for Machine {
@@ -22,6 +26,7 @@ impl Plant for Machine {
     }
     fn execute(&mut self, x: &[f64], y: &mut [f64]) -> Result<(), PlantError> {
         self.calls.fetch_add(1, Ordering::Relaxed);
+        self.seen.lock().unwrap().push(x.to_vec());
         let (a, b, c, d, e) = (x[0], x[1], x[2], x[3], x[4]);
         if a > 0.995 {
             return Err(PlantError::Failed("the tank ran dry".into()));
@@ -38,6 +43,7 @@ impl Plant for Machine {
 
 struct Factory {
     calls: Arc<AtomicUsize>,
+    seen: Seen,
 }
 
 impl PlantFactory for Factory {
@@ -47,12 +53,20 @@ impl PlantFactory for Factory {
     fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
         Ok(Box::new(Machine {
             calls: self.calls.clone(),
+            seen: self.seen.clone(),
         }))
     }
 }
 
 fn problem() -> (Problem, Arc<AtomicUsize>) {
+    let (p, calls, _) = recorded_problem();
+    (p, calls)
+}
+
+/// The synthetic problem, its call counter and the record of every cause vector run.
+pub(super) fn recorded_problem() -> (Problem, Arc<AtomicUsize>, Seen) {
     let calls = Arc::new(AtomicUsize::new(0));
+    let seen = Seen::default();
     let causes = vec![
         Component::linear("leak", "1", 0.0, 1.0),
         Component::linear("bias", "cm", -2.0, 2.0),
@@ -74,6 +88,7 @@ fn problem() -> (Problem, Arc<AtomicUsize>) {
     let p = Problem::new(
         Arc::new(Factory {
             calls: calls.clone(),
+            seen: seen.clone(),
         }),
         causes,
         symptoms,
@@ -81,14 +96,14 @@ fn problem() -> (Problem, Arc<AtomicUsize>) {
         false,
         0,
     );
-    (p, calls)
+    (p, calls, seen)
 }
 
-fn noise() -> NoiseModel {
+pub(super) fn noise() -> NoiseModel {
     NoiseModel { std: vec![0.03; 6] }
 }
 
-fn settings() -> DiagnosisSettings {
+pub(super) fn settings() -> DiagnosisSettings {
     DiagnosisSettings {
         scenarios: 1500,
         epochs: 20,

@@ -130,10 +130,14 @@ pub fn train_diagnoser(
             || Simulator::new(problem).ok(),
             |sim, i| {
                 let mut rng = stream(seed ^ TRAINING_SALT, i as u64);
-                let s = Scenario::sample(causes, &mut rng);
                 let mut c = 0;
-                let y = sim.as_mut().and_then(|sim| sim.run(&s.causes, &mut c).ok());
-                (c, y.map(|y| (s, y)))
+                let sim = sim.as_mut();
+                let y = sim.and_then(|sim| {
+                    let s = Scenario::sample_feasible(causes, sim.projector(), &mut rng).ok()?;
+                    let y = sim.run(&s.causes, &mut c).ok()?;
+                    Some((s, y))
+                });
+                (c, y)
             },
         )
         .collect();
