@@ -76,6 +76,10 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
                 "true_weight_mean": number(m.true_weight_mean),
                 "rmse_pct": rmse,
                 "rmse_pct_by_fault_count": by_count,
+                "rmse_pct_ambiguity_groups_as_groups": {
+                    "overall": number(m.rmse_pct_grouped_overall),
+                    "by_fault_count": m.rmse_pct_grouped_by_fault_count.iter().map(|v| number(*v)).collect::<Vec<_>>(),
+                },
                 "training_calls": m.training_calls,
                 "trained_here": trained_here > 0,
                 "plant_calls_per_diagnosis": {
@@ -120,6 +124,11 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
             for (name, v) in &m.rmse_pct {
                 t += &format!("  {name:<20}{v:.2} %\n");
             }
+            let g = &m.rmse_pct_grouped_by_fault_count;
+            t += &format!(
+                "  groups as groups    {:.2} % (0/1/2/3 faults: {:.2}/{:.2}/{:.2}/{:.2} %; ambiguity groups scored by their observable combination)\n",
+                m.rmse_pct_grouped_overall, g[0], g[1], g[2], g[3]
+            );
             t += &format!(
                 "ambiguity groups      {}\n",
                 if m.ambiguity_groups.is_empty() {

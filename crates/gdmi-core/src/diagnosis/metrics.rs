@@ -4,6 +4,7 @@
 use super::diagnose::{Diagnoser, Diagnosis};
 use super::scenario::{self, fraction, Scenario};
 use super::simulate::Simulator;
+use crate::encoding::Component;
 use crate::problem::Problem;
 use crate::rng::stream;
 use crate::stats::quantile;
@@ -61,6 +62,12 @@ pub struct ScenarioMetrics {
     pub rmse_pct_overall: f64,
     /// The overall RMSE among scenarios of 0, 1, 2 and 3 faults.
     pub rmse_pct_by_fault_count: [f64; 4],
+    /// A separate figure, not the RMSE above: the same RMSE with each ambiguity group the
+    /// diagnosis reports scored as a group — only the error in the combination the
+    /// symptoms show is counted ([`observable_error`]). On the three-tank, the
+    /// `{leak2, clog20}` pair, of which only `leak2 − 0.6·clog20` shows.
+    pub rmse_pct_grouped_overall: f64,
+    pub rmse_pct_grouped_by_fault_count: [f64; 4],
     /// Plant calls of the training that made the diagnoser.
     pub training_calls: usize,
     pub plant_calls_per_diagnosis: Spread,
@@ -157,6 +164,7 @@ fn summarise(
     let mut true_weight = 0.0;
     let mut sq = vec![0.0; nc];
     let mut sq_by_count = [0.0; 4];
+    let mut sq_grouped_by_count = [0.0; 4];
     let mut diagnosed_by_count = [0usize; 4];
     let mut calls = vec![];
     let mut latency = vec![];
@@ -207,11 +215,17 @@ fn summarise(
             counts[row][col] += 1;
         }
         if let Some(top) = d.candidates.first() {
-            for (i, c) in causes.iter().enumerate() {
-                let e = fraction(c, top.causes[i]) - fraction(c, s.causes[i]);
+            let mut e: Vec<f64> = causes
+                .iter()
+                .enumerate()
+                .map(|(i, c)| fraction(c, top.causes[i]) - fraction(c, s.causes[i]))
+                .collect();
+            for (i, e) in e.iter().enumerate() {
                 sq[i] += e * e;
                 sq_by_count[s.faulty.len().min(3)] += e * e;
             }
+            observable_error(causes, d, &mut e);
+            sq_grouped_by_count[s.faulty.len().min(3)] += e.iter().map(|e| e * e).sum::<f64>();
         }
     }
     let rate = |a: usize, b: usize| {
@@ -251,6 +265,11 @@ fn summarise(
         rmse_pct_by_fault_count: std::array::from_fn(|k| {
             100.0 * (sq_by_count[k] / (diagnosed_by_count[k].max(1) * nc) as f64).sqrt()
         }),
+        rmse_pct_grouped_overall: 100.0
+            * (sq_grouped_by_count.iter().sum::<f64>() / (diagnosed.max(1) * nc) as f64).sqrt(),
+        rmse_pct_grouped_by_fault_count: std::array::from_fn(|k| {
+            100.0 * (sq_grouped_by_count[k] / (diagnosed_by_count[k].max(1) * nc) as f64).sqrt()
+        }),
         training_calls: model.training_calls,
         plant_calls_per_diagnosis: Spread {
             median: quantile(&calls, 0.5),
@@ -266,5 +285,43 @@ fn summarise(
             .iter()
             .map(|g| g.iter().map(|&i| causes[i].name.clone()).collect())
             .collect(),
+    }
+}
+
+/// Scores the ambiguity groups of `d` as groups: `e` (the top candidate's error, signed
+/// range fractions) loses its component along each direction the symptoms cannot see —
+/// the difference between the top candidate and another candidate that fits as well (χ²
+/// within 1) and differs from it only by causes of one reported group. What is left is
+/// the error in the observable combination (on the three-tank, `leak2 − 0.6·clog20`).
+pub fn observable_error(causes: &[Component], d: &Diagnosis, e: &mut [f64]) {
+    let Some(top) = d.candidates.first() else {
+        return;
+    };
+    let frac =
+        |v: &[f64]| -> Vec<f64> { causes.iter().zip(v).map(|(c, &x)| fraction(c, x)).collect() };
+    let at = frac(&top.causes);
+    for g in &d.ambiguity_groups {
+        let alike = d.candidates.iter().skip(1).find(|c| {
+            c.residual <= top.residual + 1.0
+                && c.faulty
+                    .iter()
+                    .filter(|i| !top.faulty.contains(i))
+                    .chain(top.faulty.iter().filter(|i| !c.faulty.contains(i)))
+                    .all(|i| g.contains(i))
+        });
+        let Some(other) = alike else { continue };
+        let dir: Vec<f64> = frac(&other.causes)
+            .iter()
+            .zip(&at)
+            .map(|(a, b)| a - b)
+            .collect();
+        let norm2: f64 = dir.iter().map(|x| x * x).sum();
+        if norm2 < 1e-12 {
+            continue;
+        }
+        let along: f64 = e.iter().zip(&dir).map(|(a, b)| a * b).sum::<f64>() / norm2;
+        for (e, d) in e.iter_mut().zip(&dir) {
+            *e -= along * d;
+        }
     }
 }
