@@ -92,10 +92,21 @@ impl Fit {
             bounds: faulty
                 .iter()
                 .map(|&i| {
-                    (
+                    // A cause declared faulty is at least the smallest fault magnitude
+                    // away from healthy, as the scenario prior says, when its range lies
+                    // on one side of healthy (else either side is open to it).
+                    let (lo, hi) = (
                         fraction(&causes[i], causes[i].lo),
                         fraction(&causes[i], causes[i].hi),
-                    )
+                    );
+                    let least = scenario::MAGNITUDE.0;
+                    if lo >= 0.0 {
+                        (least * hi, hi)
+                    } else if hi <= 0.0 {
+                        (lo, least * lo)
+                    } else {
+                        (lo, hi)
+                    }
                 })
                 .collect(),
             v: values(causes, &faulty, &x),
