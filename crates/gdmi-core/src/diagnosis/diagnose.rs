@@ -303,8 +303,12 @@ impl Diagnoser {
         for (_, h) in hypotheses.iter().skip(1).take(3) {
             push(h.clone());
         }
-        for &i in order.iter().take(2) {
-            push(vec![i]);
+        // Single-cause restarts guard a multiple-fault favourite against a single fault
+        // it over-explains; a triple favourite's calls go to other multiple faults.
+        if top.len() < 3 {
+            for &i in order.iter().take(2) {
+                push(vec![i]);
+            }
         }
         if top.len() > 1 {
             for k in 0..top.len() {
