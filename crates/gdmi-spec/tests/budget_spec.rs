@@ -6,7 +6,9 @@ use gdmi_spec::{load, Spec};
 use std::path::Path;
 
 fn spec(name: &str) -> Spec {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../specs").join(name);
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../specs")
+        .join(name);
     load(&p).unwrap_or_else(|e| panic!("{e}"))
 }
 

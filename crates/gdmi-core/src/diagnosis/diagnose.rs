@@ -215,11 +215,14 @@ impl Diagnoser {
             if !alike || c.faulty == top.faulty {
                 continue;
             }
+            // Refinement keeps a faulty cause at least the smallest magnitude from
+            // healthy: one fitted onto that bound wanted less, and does not count.
+            let least = scenario::MAGNITUDE.0 * (1.0 + 1e-3);
             let differ = |a: &Candidate, b: &Candidate| {
                 a.faulty
                     .iter()
                     .filter(|i| !b.faulty.contains(i))
-                    .all(|&i| fraction(&self.causes[i], a.causes[i]).abs() >= scenario::MAGNITUDE.0)
+                    .all(|&i| fraction(&self.causes[i], a.causes[i]).abs() > least)
             };
             if !(differ(c, top) && differ(top, c)) {
                 continue;
