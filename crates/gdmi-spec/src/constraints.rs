@@ -32,8 +32,16 @@ impl Checker<'_> {
         }
         let lo: Vec<f64> = actions.iter().map(|c| c.lo).collect();
         let hi: Vec<f64> = actions.iter().map(|c| c.hi).collect();
-        let conflict = gdmi_core::projector::infeasible_subset(&lo, &hi, &rows)
-            .map_err(|e| self.err(&at, e.to_string()))?;
+        let conflict = gdmi_core::projector::infeasible_subset(&lo, &hi, &rows).map_err(|e| {
+            let all = (0..rows.len())
+                .map(|i| format!("constraints[{i}]"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            self.err(
+                &at,
+                format!("could not decide feasibility of {all}: {}", e.0),
+            )
+        })?;
         if let Some(conflict) = conflict {
             let named = conflict
                 .iter()
@@ -139,5 +147,29 @@ mod tests {
         assert_eq!(spec.goals[1], vec![1.0, 1.0, 0.2]);
         assert_eq!(spec.problem.goal[2].kind, gdmi_core::GoalKind::Min(0.05));
         assert_eq!(spec.problem.goal[2].tolerance, 0.0);
+    }
+
+    /// A row that misses the box by a hair (Σ ≤ −1e−7 on [0, 1]³) once stalled the
+    /// solver into "the feasibility check ended with NumericalError"; now it is an empty
+    /// set named at its row, and one that just touches the box (Σ ≤ 0) is accepted.
+    #[test]
+    fn a_set_on_the_edge_of_empty_is_decided() {
+        let spec = |bound: &str| {
+            format!(
+                "plant:\n  kind: arm\n  links: [1.0, 0.8, 0.6]\nactions:\n  - {{name: q1, range: [0, 1]}}\n  - {{name: q2, range: [0, 1]}}\n  - {{name: q3, range: [0, 1]}}\nconstraints:\n  - {{coefficients: [1, 1, 1], max: {bound}}}\ngoal:\n  - {{name: x, range: [-2.4, 2.4], tolerance: 0.01}}\n  - {{name: y, range: [-2.4, 2.4], tolerance: 0.01}}\ngoals:\n  - {{x: 1, y: 1}}\n"
+            )
+        };
+        let Err(err) = load_str(Path::new("c.yaml"), &spec("-1e-7")) else {
+            panic!("an empty set was accepted")
+        };
+        let text = err.to_string();
+        assert!(text.contains("c.yaml:9:5"), "{text}");
+        assert!(
+            text.contains("no action is feasible: constraints[0]"),
+            "{text}"
+        );
+        assert!(!text.contains("NumericalError"), "{text}");
+        let spec = load_str(Path::new("c.yaml"), &spec("0")).unwrap();
+        assert_eq!(spec.problem.projector.constraints().len(), 1);
     }
 }

@@ -63,9 +63,80 @@ pub(super) fn feasible(
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(true),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Ok(false),
-        status => Err(ProjectionError(format!(
-            "the feasibility check ended with {status:?}"
-        ))),
+        // A set on the edge of empty (a row that misses the box by 1e-7) can stall the
+        // interior point: decide it by how far the rows must be relaxed instead.
+        first => phase_one(lo, hi, constraints).map_err(|last| {
+            ProjectionError(format!(
+                "could not decide whether the rows can hold together within the action \
+                 ranges (the solver ended with {first:?}, then {last}); check the rows for \
+                 near-conflicts or badly scaled coefficients"
+            ))
+        }),
+    }
+}
+
+/// Phase one: the least slack `s ≥ 0` with every row relaxed by `s·(1 + |bound|)`
+/// (`c·x − s(1+|max|) ≤ max`, …) and the box kept hard. The set is taken as not empty
+/// when `s` is below the projector's own solver tolerance; an `Err` carries the status
+/// when even this LP does not solve.
+fn phase_one(lo: &[f64], hi: &[f64], constraints: &[LinearConstraint]) -> Result<bool, String> {
+    let n = lo.len();
+    let s = n;
+    let (mut rows, mut cols, mut vals, mut b) = (vec![], vec![], vec![], vec![]);
+    let mut row = |coefficients: &[f64], sign: f64, bound: f64, b: &mut Vec<f64>| {
+        let r = b.len();
+        for (j, &v) in coefficients.iter().enumerate() {
+            if v != 0.0 {
+                rows.push(r);
+                cols.push(j);
+                vals.push(sign * v);
+            }
+        }
+        rows.push(r);
+        cols.push(s);
+        vals.push(-(1.0 + bound.abs()));
+        b.push(sign * bound);
+    };
+    for c in constraints {
+        if let Some(max) = c.max {
+            row(&c.coefficients, 1.0, max, &mut b);
+        }
+        if let Some(min) = c.min {
+            row(&c.coefficients, -1.0, min, &mut b);
+        }
+    }
+    for j in 0..n {
+        for (sign, bound) in [(1.0, hi[j]), (-1.0, lo[j])] {
+            let r = b.len();
+            rows.push(r);
+            cols.push(j);
+            vals.push(sign);
+            b.push(sign * bound);
+        }
+    }
+    let r = b.len();
+    rows.push(r);
+    cols.push(s);
+    vals.push(-1.0);
+    b.push(0.0);
+    let m = b.len();
+    let a = CscMatrix::new_from_triplets(m, n + 1, rows, cols, vals);
+    let p = CscMatrix::zeros((n + 1, n + 1));
+    let mut q = vec![0.0; n + 1];
+    q[s] = 1.0;
+    let cones = [NonnegativeConeT(m)];
+    let settings = DefaultSettings {
+        verbose: false,
+        ..DefaultSettings::default()
+    };
+    let mut solver =
+        DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|e| e.to_string())?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved if solver.solution.x[s].is_finite() => {
+            Ok(solver.solution.x[s] <= 1e-10)
+        }
+        status => Err(format!("{status:?} on the relaxed rows")),
     }
 }
 
