@@ -85,13 +85,16 @@ impl Projector {
     }
 
     /// Replaces `action` by the nearest feasible point (Euclidean, in physical units). A
-    /// NaN component becomes the middle of its range first.
+    /// NaN component becomes the middle of its range first, and an infinite one its bound
+    /// (as the box's clamp does), so the QP only ever sees finite numbers. Errors when the
+    /// solver reports no solution or one that breaks a row by more than
+    /// [`FEASIBILITY_TOLERANCE`]: an infeasible action never reaches the plant.
     pub fn project(&mut self, action: &mut [f64]) -> Result<(), ProjectionError> {
         let set = &*self.set;
         for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
             *a = if a.is_nan() {
                 0.5 * (lo + hi)
-            } else if set.constraints.is_empty() {
+            } else if set.constraints.is_empty() || a.is_infinite() {
                 a.clamp(lo, hi)
             } else {
                 *a
@@ -117,7 +120,27 @@ impl Projector {
         for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
             *a = a.clamp(lo, hi);
         }
-        Ok(())
+        self.check(action)
+    }
+
+    /// `Ok` when the QP's (clamped) answer meets every row within
+    /// [`FEASIBILITY_TOLERANCE`]; a solver that stopped early (`AlmostSolved`) or a clamp
+    /// that pushed the point off a row is an error, naming the rows broken.
+    fn check(&self, action: &[f64]) -> Result<(), ProjectionError> {
+        if self.contains(action, FEASIBILITY_TOLERANCE) {
+            return Ok(());
+        }
+        let broken = self
+            .constraints()
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| !c.holds(action, FEASIBILITY_TOLERANCE))
+            .map(|(i, _)| format!("constraints[{i}]"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        Err(ProjectionError(format!(
+            "the QP's answer {action:?} breaks {broken} by more than the tolerance {FEASIBILITY_TOLERANCE:e}"
+        )))
     }
 
     /// Whether `action` lies in the feasible set: within `tol` of every bound, and within

@@ -66,23 +66,64 @@ fn a_min_row_and_an_equality_are_projections_too() {
         (a[0] - 0.5).abs() < 1e-6 && (a[1] - 0.5).abs() < 1e-6,
         "{a:?}"
     );
-    // On the line x − y = 2 the nearest point to (0, 0) is (1, −1), from either side.
+    // The line x − y = 2 is reached from either side: (0, 0) lies above it (x − y < 2)
+    // and (4, 0) below (x − y > 2); a point on it, (3, 1), stays.
     let mut p = Projector::new(
         vec![-10.0; 2],
         vec![10.0; 2],
         vec![LinearConstraint::equal(vec![1.0, -1.0], 2.0)],
     );
-    for start in [[0.0, 0.0], [3.0, -3.0 + 4.0]] {
+    for (start, want) in [
+        ([0.0, 0.0], [1.0, -1.0]),
+        ([4.0, 0.0], [3.0, 1.0]),
+        ([3.0, 1.0], [3.0, 1.0]),
+    ] {
         let mut a = start;
         p.project(&mut a).unwrap();
-        let want = half_space(&[-1.0, 1.0], -2.0, &start);
-        let want = if (start[0] - start[1] - 2.0) > 0.0 {
-            half_space(&[1.0, -1.0], 2.0, &start)
-        } else {
-            want
-        };
-        assert!((a[0] - want[0]).abs() < 1e-6 && (a[1] - want[1]).abs() < 1e-6);
+        assert!(
+            (a[0] - want[0]).abs() < 1e-6 && (a[1] - want[1]).abs() < 1e-6,
+            "{start:?} → {a:?}, expected {want:?}"
+        );
     }
+}
+
+#[test]
+fn infinite_components_are_clamped_before_the_qp() {
+    // x + y ≤ 1 on [−2, 2]²: +∞ in x is x = 2 first, then the projection of (2, 1).
+    let mut p = Projector::new(
+        vec![-2.0; 2],
+        vec![2.0; 2],
+        vec![LinearConstraint::at_most(vec![1.0, 1.0], 1.0)],
+    );
+    for (start, want) in [
+        ([f64::INFINITY, 1.0], [1.0, 0.0]),
+        ([f64::INFINITY, f64::INFINITY], [0.5, 0.5]),
+        ([f64::NEG_INFINITY, 0.5], [-2.0, 0.5]),
+    ] {
+        let mut a = start;
+        p.project(&mut a).unwrap();
+        assert!(
+            (a[0] - want[0]).abs() < 1e-6 && (a[1] - want[1]).abs() < 1e-6,
+            "{start:?} → {a:?}, expected {want:?}"
+        );
+        assert!(p.contains(&a, FEASIBILITY_TOLERANCE));
+    }
+}
+
+#[test]
+fn an_answer_off_the_rows_is_an_error_not_an_action() {
+    let p = Projector::new(
+        vec![0.0; 2],
+        vec![1.0; 2],
+        vec![
+            LinearConstraint::at_least(vec![1.0, 0.0], 0.0),
+            LinearConstraint::at_most(vec![1.0, 1.0], 1.0),
+        ],
+    );
+    assert!(p.check(&[0.5, 0.5 + 1e-9]).is_ok());
+    let err = p.check(&[0.5, 0.5 + 1e-4]).unwrap_err();
+    assert!(err.0.contains("breaks constraints[1] by"), "{err}");
+    assert!(!err.0.contains("constraints[0]"), "{err}");
 }
 
 #[test]
@@ -136,9 +177,33 @@ fn a_clone_builds_its_own_solver_and_agrees() {
     q.project(&mut b).unwrap();
     assert_eq!(p, q);
     assert!((a[0] - 0.5).abs() < 1e-7 && (a[1] - 0.5).abs() < 1e-7 && (a[2] - 0.3).abs() < 1e-7);
-    for (x, y) in a.iter().zip(&b) {
-        assert!((x - y).abs() < 1e-9);
+    assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+}
+
+/// `--jobs` invariance needs the reused solver to give, bit for bit, what a fresh one
+/// gives, whatever it solved before.
+#[test]
+fn a_reused_solver_is_bit_identical_to_a_fresh_one() {
+    let rows = vec![
+        LinearConstraint::at_most(vec![1.0, 1.0, 1.0], 1.5),
+        LinearConstraint::at_least(vec![1.0, -2.0, 0.5], -0.5),
+        LinearConstraint::equal(vec![0.0, 1.0, 1.0], 0.8),
+    ];
+    let mut reused = Projector::new(vec![0.0; 3], vec![1.0; 3], rows);
+    let mut rng = crate::rng::stream(9, 0);
+    let mut moved = 0;
+    for _ in 0..300 {
+        let a: Vec<f64> = (0..3).map(|_| rng.gen_range(-1.0..2.0)).collect();
+        let mut x = a.clone();
+        reused.project(&mut x).unwrap();
+        let mut fresh = reused.clone();
+        let mut y = a.clone();
+        fresh.project(&mut y).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&x), bits(&y), "{a:?}: {x:?} vs {y:?}");
+        moved += usize::from(x != a);
     }
+    assert!(moved > 250, "{moved}");
 }
 
 #[test]
