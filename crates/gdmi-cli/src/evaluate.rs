@@ -24,7 +24,12 @@ pub(crate) fn pool_and_goals(
     let goals = spec
         .sampler
         .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
-        .context("the plant failed while sampling goals")?;
+        .map_err(|e| match e {
+            gdmi_core::sampler::SampleError::Plant(e) => {
+                anyhow::Error::new(e).context("the plant failed while sampling goals")
+            }
+            e => anyhow::Error::new(e).context("cannot sample goals"),
+        })?;
     Ok((pool, goals))
 }
 

@@ -7,6 +7,26 @@ use crate::rng::Rng;
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
+/// Why goals could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum SampleError {
+    /// The plant failed on one of the random actions.
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+    /// Random feasible actions (almost) never met the one-sided components' bounds.
+    #[error(
+        "found {found} of {wanted} goals after {draws} random feasible actions: their \
+         outcomes almost never meet the goal's bounds ({bounds}); loosen the bounds or \
+         check that they are reachable"
+    )]
+    Exhausted {
+        found: usize,
+        wanted: usize,
+        draws: usize,
+        bounds: String,
+    },
+}
+
 /// How to draw random reachable goals.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum GoalSampler {
@@ -34,7 +54,7 @@ impl GoalSampler {
         problem: &Problem,
         n: usize,
         rng: &mut Rng,
-    ) -> Result<Vec<Vec<f64>>, PlantError> {
+    ) -> Result<Vec<Vec<f64>>, SampleError> {
         match self {
             GoalSampler::Actions => {
                 let mut plant = problem.plant.build()?;
@@ -61,11 +81,22 @@ impl GoalSampler {
                     } else {
                         misses += 1;
                         if misses > 1000 * (n + 1) {
-                            return Err(PlantError::Failed(format!(
-                                "found {} of {n} goals: random feasible actions almost never \
-                                 meet the goal's bounds",
-                                goals.len()
-                            )));
+                            let bounds = problem
+                                .goal
+                                .iter()
+                                .filter_map(|g| match g.kind {
+                                    GoalKind::Min(b) => Some(format!("{} ≥ {b}", g.component.name)),
+                                    GoalKind::Max(b) => Some(format!("{} ≤ {b}", g.component.name)),
+                                    GoalKind::Target => None,
+                                })
+                                .collect::<Vec<_>>()
+                                .join(", ");
+                            return Err(SampleError::Exhausted {
+                                found: goals.len(),
+                                wanted: n,
+                                draws: goals.len() + misses,
+                                bounds,
+                            });
                         }
                     }
                 }
@@ -200,6 +231,29 @@ mod tests {
         assert!((inner - 0.25).abs() < 0.015, "{inner}");
         let right = goals.iter().filter(|g| g[0] > 1.0).count() as f64 / goals.len() as f64;
         assert!((right - 0.5).abs() < 0.015, "{right}");
+    }
+
+    #[test]
+    fn unreachable_bounds_exhaust_sampling_with_their_own_error() {
+        // y = a² ≤ 1 on a ∈ [−1, 1]: `y ≥ 1.5` is within y's range but never met.
+        let mut p = problem();
+        p.goal[1].kind = GoalKind::Min(1.5);
+        p.goal[1].tolerance = 0.0;
+        let err = GoalSampler::Actions
+            .sample(&p, 3, &mut crate::rng::stream(2, 0))
+            .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                SampleError::Exhausted {
+                    found: 0,
+                    wanted: 3,
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("(y ≥ 1.5)"), "{err}");
     }
 
     #[test]

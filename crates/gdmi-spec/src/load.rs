@@ -387,6 +387,17 @@ impl Checker<'_> {
             (_, Some(t)) => self.non_negative(&at.key("tolerance"), t)?,
             (_, None) => 0.0,
         };
+        if let GoalKind::Min(v) | GoalKind::Max(v) = kind {
+            if v < c.lo || v > c.hi {
+                return Err(self.err(
+                    &at.key(if g.min.is_some() { "min" } else { "max" }),
+                    format!(
+                        "expected a bound within the component's range [{}, {}], found {v}",
+                        c.lo, c.hi
+                    ),
+                ));
+            }
+        }
         if kind != GoalKind::Target && c.period().is_some() {
             return Err(self.err(
                 &at.key(if g.min.is_some() { "min" } else { "max" }),
