@@ -88,6 +88,7 @@ impl Checker<'_> {
                 (plant.base.is_some(), "base"),
                 (plant.frozen.is_some(), "frozen"),
                 (plant.freeze.is_some(), "freeze"),
+                (plant.obstacles.is_some(), "obstacles"),
             ],
             "arm",
             m.kind,
