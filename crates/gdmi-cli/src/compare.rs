@@ -15,6 +15,8 @@ use std::time::Instant;
 pub struct Row {
     pub method: String,
     pub training_calls: usize,
+    /// The training phase's report (`None` without one).
+    pub training: Option<gdmi_core::TrainingReport>,
     pub results: Vec<GoalResult>,
     pub wall_seconds: f64,
 }
@@ -78,6 +80,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
             // As the user named it, overrides included (`gdmi[replay_steps=0]`).
             method: name.clone(),
             training_calls: run.training_calls(),
+            training: run.training,
             results: run.results,
             wall_seconds: start.elapsed().as_secs_f64(),
         });
@@ -112,6 +115,7 @@ fn row_json(row: &Row) -> Value {
     json!({
         "method": row.method,
         "training_calls": row.training_calls,
+        "training": row.training,
         "success_rate": row.success_rate(),
         "plant_calls": {
             "median": number(calls.median),

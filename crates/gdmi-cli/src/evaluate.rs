@@ -85,6 +85,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "seed": seed,
                 "max_calls": max_calls,
                 "training_calls": chosen.training_calls(),
+                "training": chosen.training,
                 "success_rate": s.success_rate,
                 "plant_calls": {
                     "median": number(s.plant_calls.median),

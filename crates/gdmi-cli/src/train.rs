@@ -75,6 +75,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
                 "goals": run.goals,
                 "reached": run.reached,
                 "plant_failures": run.plant_failures,
+                "projection_failures": run.projection_failures,
                 "curve": run.curve.iter().map(|&(c, e)| json!({"calls": c, "median_one_call_error": number(e)})).collect::<Vec<_>>(),
                 "final_median_one_call_error": number(last),
                 "model": args.out.display().to_string(),

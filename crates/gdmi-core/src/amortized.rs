@@ -11,7 +11,6 @@ use crate::rng::Rng;
 use crate::sampler::GoalSampler;
 use crate::stats::quantile;
 use crate::trace::{CallRecord, Observer};
-use rand::Rng as _;
 use serde::Serialize;
 
 /// How a training run went: its cost and its learning curve.
@@ -25,6 +24,8 @@ pub struct TrainingRun {
     pub reached: usize,
     /// Plant calls that failed (their pairs are not learned from).
     pub plant_failures: usize,
+    /// Random actions the projector could not make feasible (never executed).
+    pub projection_failures: usize,
     /// The learning curve: (training calls so far, median one-call error over the last
     /// `window` goals). A one-call error is the distance to its goal of the learner's
     /// first proposal for it — measured on the training goals themselves, at no extra cost.
@@ -114,21 +115,15 @@ pub fn train(
         // random action — a plant call, counted, and a pair to learn from.
         let goal = match sampler {
             GoalSampler::Actions => {
-                let mut action: Vec<f64> = problem
-                    .actions
-                    .components()
-                    .iter()
-                    .map(|c| rng.gen_range(c.lo..=c.hi))
-                    .collect();
-                if projector.project(&mut action).is_err() {
+                let Ok(action) = crate::sampler::feasible_action(problem, projector, rng) else {
                     // Not executed: nothing infeasible reaches the plant.
-                    run.plant_failures += 1;
+                    run.projection_failures += 1;
                     idle += 1;
                     if idle >= settings.calls.max(1) {
                         break; // projections keep failing: nothing can be learned
                     }
                     continue;
-                }
+                };
                 plant.reset();
                 let executed = counted_call(
                     &mut *plant,
@@ -249,6 +244,7 @@ impl crate::Method for GdmiAmortized {
         Some(crate::TrainingReport {
             plant_calls: run.plant_calls,
             plant_failures: run.plant_failures,
+            projection_failures: run.projection_failures,
         })
     }
 

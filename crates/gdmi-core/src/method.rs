@@ -151,6 +151,9 @@ pub struct TrainingReport {
     pub plant_calls: usize,
     /// Calls whose outcome was unusable (skipped as training samples).
     pub plant_failures: usize,
+    /// Random actions the projector could not make feasible: skipped, never executed, so
+    /// neither calls nor plant failures.
+    pub projection_failures: usize,
 }
 
 /// A way of finding an action for a goal.

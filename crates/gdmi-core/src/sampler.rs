@@ -63,7 +63,8 @@ impl GoalSampler {
                 let mut outcome = vec![0.0; problem.goal_dim()];
                 let mut misses = 0usize;
                 while goals.len() < n {
-                    let action = feasible_action(problem, &mut projector, rng)?;
+                    let action = feasible_action(problem, &mut projector, rng)
+                        .map_err(|e| PlantError::Failed(e.to_string()))?;
                     plant.reset();
                     plant.execute(&action, &mut outcome)?;
                     check_finite(&outcome)?;
@@ -131,12 +132,13 @@ impl GoalSampler {
 }
 
 /// A uniformly random action of the box that meets the constraints: drawn again while
-/// it does not, and after 20 draws the last one projected (a thin feasible set).
-fn feasible_action(
+/// it does not, and after 20 draws the last one projected (a thin feasible set). Without
+/// constraints the first draw is kept: one uniform draw per component.
+pub(crate) fn feasible_action(
     problem: &Problem,
     projector: &mut Projector,
     rng: &mut Rng,
-) -> Result<Vec<f64>, PlantError> {
+) -> Result<Vec<f64>, crate::projector::ProjectionError> {
     let draw = |rng: &mut Rng| -> Vec<f64> {
         problem
             .actions
@@ -152,9 +154,7 @@ fn feasible_action(
         }
         action = draw(rng);
     }
-    projector
-        .project(&mut action)
-        .map_err(|e| PlantError::Failed(e.to_string()))?;
+    projector.project(&mut action)?;
     Ok(action)
 }
 

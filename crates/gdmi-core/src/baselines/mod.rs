@@ -25,7 +25,6 @@ use crate::plant::Plant;
 use crate::problem::Problem;
 use crate::trace::CallKind;
 use rand::seq::SliceRandom;
-use rand::Rng as _;
 
 /// The bookkeeping of one goal's run shared by the baselines: every plant call counted,
 /// reported to the observer, and checked against the goal; the best outcome kept.
@@ -111,8 +110,10 @@ struct Samples {
     states: Vec<Vec<f64>>,
 }
 
-/// Executes `ctx.budget` uniformly random feasible actions, each a counted plant call
-/// reported as a probe; failed calls are counted and skipped.
+/// Executes `ctx.budget` uniformly random feasible actions (box draws that break a
+/// constraint are drawn again, as the goal sampler does, so samples do not pile up on the
+/// boundary), each a counted plant call reported as a probe; failed calls are counted and
+/// skipped, and so are failed projections (apart: they make no call).
 fn sample_plant(ctx: &mut TrainContext<'_>) -> (Samples, TrainingReport) {
     let problem = ctx.problem;
     let state_dim = state_width(problem, ctx.plant);
@@ -122,18 +123,14 @@ fn sample_plant(ctx: &mut TrainContext<'_>) -> (Samples, TrainingReport) {
         states: Vec::with_capacity(ctx.budget),
     };
     let mut report = TrainingReport::default();
-    let mut action = vec![0.0; problem.action_dim()];
     let mut outcome = vec![0.0; problem.goal_dim()];
     let mut state = vec![0.0; state_dim];
     for _ in 0..ctx.budget {
-        for (a, c) in action.iter_mut().zip(problem.actions.components()) {
-            *a = ctx.rng.gen_range(c.lo..=c.hi);
-        }
-        if ctx.projector.project(&mut action).is_err() {
+        let Ok(action) = crate::sampler::feasible_action(problem, ctx.projector, ctx.rng) else {
             // Not executed: nothing infeasible reaches the plant.
-            report.plant_failures += 1;
+            report.projection_failures += 1;
             continue;
-        }
+        };
         ctx.plant.state(&mut state);
         let executed = counted_call(
             &mut *ctx.plant,

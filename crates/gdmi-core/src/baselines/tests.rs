@@ -223,7 +223,8 @@ fn direct_learns_a_one_to_one_plant_and_spends_one_call_per_goal() {
         report,
         Some(TrainingReport {
             plant_calls: 400,
-            plant_failures: 0
+            plant_failures: 0,
+            projection_failures: 0
         })
     );
     for (goal, (r, _)) in GOALS.iter().zip(&runs) {
@@ -278,7 +279,8 @@ fn failed_training_calls_are_counted_and_skipped() {
         report,
         Some(TrainingReport {
             plant_calls: 200,
-            plant_failures: 50
+            plant_failures: 50,
+            projection_failures: 0
         })
     );
 }
@@ -308,4 +310,73 @@ fn compared_runs_do_not_depend_on_the_number_of_threads() {
             .collect();
         assert_eq!(results[0], results[1]);
     }
+}
+
+/// Trains `Direct` for `budget` calls on the linear plant with `projector`, returning
+/// the report and the probes' actions.
+fn train_with(projector: crate::Projector, budget: usize) -> (TrainingReport, Vec<Vec<f64>>) {
+    let mut p = problem(small(Shape::Linear), 0.05);
+    p.projector = projector;
+    let mut plant = p.plant.build().unwrap();
+    let mut projector = p.projector.clone();
+    let mut rng = stream(3, 0);
+    let mut net = fresh_net(&p, &mut rng);
+    let mut trace = Trace::default();
+    let report = Direct::default()
+        .train(&mut TrainContext {
+            problem: &p,
+            plant: plant.as_mut(),
+            net: net.as_mut(),
+            projector: &mut projector,
+            rng: &mut rng,
+            observer: &mut trace,
+            budget,
+        })
+        .unwrap();
+    (report, trace.rows.into_iter().map(|r| r.action).collect())
+}
+
+#[test]
+fn failed_projections_are_counted_apart_from_plant_failures() {
+    use crate::LinearConstraint;
+    // a + b ≥ 3 on [−1, 1]²: empty (the loader refuses it; a projector need not), so
+    // every projection fails and nothing reaches the plant.
+    let empty = crate::Projector::new(
+        vec![-1.0; 2],
+        vec![1.0; 2],
+        vec![LinearConstraint::at_least(vec![1.0, 1.0], 3.0)],
+    );
+    let (report, actions) = train_with(empty, 40);
+    assert_eq!(
+        report,
+        TrainingReport {
+            plant_calls: 0,
+            plant_failures: 0,
+            projection_failures: 40
+        }
+    );
+    assert!(actions.is_empty());
+}
+
+#[test]
+fn training_samples_are_uniform_over_the_feasible_set_not_piled_on_its_edge() {
+    use crate::LinearConstraint;
+    // a + b ≤ 0 on [−1, 1]²: half the box. Projected box draws put half the samples on
+    // the line a + b = 0; redrawn ones put (almost) none there, and a quarter of them in
+    // the triangle a + b ≤ −1 (area ½ of the feasible 2).
+    let half = crate::Projector::new(
+        vec![-1.0; 2],
+        vec![1.0; 2],
+        vec![LinearConstraint::at_most(vec![1.0, 1.0], 0.0)],
+    );
+    let (report, actions) = train_with(half, 400);
+    assert_eq!(report.plant_calls, 400);
+    assert!(actions.iter().all(|a| a[0] + a[1] <= 1e-7));
+    let on_edge = actions
+        .iter()
+        .filter(|a| (a[0] + a[1]).abs() < 1e-6)
+        .count();
+    assert!(on_edge <= 2, "{on_edge} of 400 on the edge");
+    let deep = actions.iter().filter(|a| a[0] + a[1] <= -1.0).count() as f64 / 400.0;
+    assert!((deep - 0.25).abs() < 0.07, "{deep}");
 }
