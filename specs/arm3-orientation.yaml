@@ -26,6 +26,8 @@ solver:
   method: gdmi
   max_calls: 2000
   seed: 1
+  # learning_rate, stuck, perturbation, patience and jolt tune `method: gdmi-paper`
+  # only; `gdmi` (the method here) keeps its own settings and ignores them.
   learning_rate: 0.2
   stuck: {absolute: 0.001, relative: 0.3}
   perturbation: 0.5

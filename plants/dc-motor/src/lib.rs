@@ -4,7 +4,9 @@
 //! and load torque M_L [N·m], the load optionally shaped in time by a [`LoadProfile`].
 //! Faults are magnitudes in [0, 1]: winding-resistance rise, Coulomb and viscous bearing
 //! friction rise, flux loss (demagnetisation), offset and gain errors of the current and
-//! speed sensors, and an extra load torque (a dragging brake, a jammed load). Plain Rust, no FMI: the FMU and the built-in plant both step this.
+//! speed sensors, and an extra load torque of fixed sign: an active load such as a hanging
+//! weight, which pulls the same way whichever way the shaft turns (not friction, which
+//! opposes the motion). Plain Rust, no FMI: the FMU and the built-in plant both step this.
 
 pub mod diagnosis;
 mod profile;
