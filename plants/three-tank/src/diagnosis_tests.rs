@@ -165,19 +165,22 @@ fn the_spec_ranges_keep_the_tanks_from_overflowing() {
             worst = worst.max(c.iter().cloned().fold(0.0, f64::max));
         }
     };
-    // The clogs, the faults that raise levels, at their largest, all three together.
-    let mut a = vec![0.0; 11];
-    a[3..6].copy_from_slice(&hi[3..6]);
-    check(&a);
-    // And every pair of faults at their largest.
+    // Every single, pair and triple of faults at their largest (i ≤ j ≤ k; repeats are
+    // the smaller sets).
+    let mut sets = 0;
     for i in 0..11 {
         for j in i..11 {
-            let mut a = vec![0.0; 11];
-            a[i] = hi[i];
-            a[j] = hi[j];
-            check(&a);
+            for k in j..11 {
+                let mut a = vec![0.0; 11];
+                for f in [i, j, k] {
+                    a[f] = hi[f];
+                }
+                check(&a);
+                sets += 1;
+            }
         }
     }
+    assert_eq!(sets, 286);
     assert!(worst < Params::default().height, "{worst}");
 }
 
