@@ -190,6 +190,29 @@ fn frozen_refuses_a_joint_the_arm_does_not_have() {
     }
 }
 
+/// A jammed joint would override the projector and send actions that break the rows:
+/// once 91.5 % of the controls reached on this spec, against 100 % from `evaluate`.
+#[test]
+fn frozen_refuses_a_spec_with_constraints() {
+    let out = gdmi(&[
+        "experiment",
+        "frozen",
+        "specs/arm3-obstacle.yaml",
+        "--joint",
+        "q2",
+        "--jam-angle",
+        "reaching",
+        "--trials",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("constrains its actions (`constraints:`)"),
+        "{}",
+        stderr(&out)
+    );
+}
+
 #[test]
 fn frozen_refuses_a_plant_that_is_not_an_arm() {
     gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");

@@ -66,6 +66,15 @@ pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
             spec.path.display()
         );
     }
+    if !spec.problem.projector.constraints().is_empty() {
+        bail!(
+            "{}: the spec constrains its actions (`constraints:`); a jammed joint holds its \
+             angle whatever the projector makes feasible, so the plant would see actions that \
+             break the rows, and the reachability test ignores them; `experiment frozen` takes \
+             specs without constraints",
+            spec.path.display()
+        );
+    }
     let at = args.at_call.map_or(FreezeAt::Halfway, FreezeAt::Call);
     let names: Vec<&str> = spec
         .problem

@@ -100,7 +100,7 @@ fn goal_json(spec: &Spec, goal: &[f64]) -> Value {
 /// One text row of a leg summary (the header is [`SUMMARY_HEADER`]).
 fn summary_row(s: &LegSummary) -> String {
     format!(
-        "{:>6.1} % {:>8.1} {:>8.1} {:>7.0} {:>9.3}   {:>3} ({}/{}/{}) {:>6} {:>7}   {}",
+        "{:>6.1} % {:>8.1} {:>8.1} {:>7.0} {:>9.3}   {:>3} ({}/{}) {:>6} {:>6} {:>7}   {}",
         100.0 * s.success_rate,
         s.mean_calls,
         s.std_calls,
@@ -121,8 +121,13 @@ fn summary_row(s: &LegSummary) -> String {
 }
 
 const SUMMARY_HEADER: &str =
-    " reached     mean      std  median 1st error   cut off (cycle/spiral/failed) jolted stalled   spiral calls median/max";
+    " reached     mean      std  median 1st error   cut off (cycle/spiral) failed jolted stalled   spiral calls median/max";
 
 fn cut_note(s: &LegSummary) -> Option<String> {
-    (s.cut_off > 0).then(|| format!("{} cut off", s.cut_off))
+    match (s.cut_off, s.plant_failures) {
+        (0, 0) => None,
+        (c, 0) => Some(format!("{c} cut off")),
+        (0, f) => Some(format!("{f} failed")),
+        (c, f) => Some(format!("{c} cut off, {f} failed")),
+    }
 }

@@ -1,7 +1,9 @@
 //! A joint that freezes mid-run (the seed's 4.3): on goals still reachable with the joint
 //! stuck, does the learner treat the changed plant as a new problem and solve it?
 //!
-//! Trial `i` draws a random action a* (uniform over the action box) and takes its outcome
+//! Trial `i` draws a random feasible action a* (as [`crate::GoalSampler::Actions`] does:
+//! uniform over the feasible set, one-sided goal components at their declared bounds,
+//! draws that miss a bound or that the plant fails on drawn again) and takes its outcome
 //! as the goal G. Two runs then start from the same learner and the same random stream: a
 //! control on the intact plant, and a run on which component K jams after C calls. Until
 //! the jam both runs are identical, call for call, so their difference is the fault's
@@ -16,10 +18,9 @@ use super::trial::Trial;
 use super::{par_jobs, ExperimentSettings};
 use crate::method::Method;
 use crate::plant::{check_finite, Plant, PlantError};
-use crate::problem::Problem;
+use crate::problem::{GoalKind, Problem};
 use crate::rng::{stream, Rng};
 use crate::stats::mean_std;
-use rand::Rng as _;
 use serde::Serialize;
 
 /// When the joint jams.
@@ -29,8 +30,9 @@ pub enum FreezeAt {
     /// After this many plant calls of the run (0: jammed from the start).
     Call(usize),
     /// Halfway through each trial's control run: after ⌊n/2⌋ calls, where n is the
-    /// plant calls the control spent; so the fault strikes mid-run on every goal that
-    /// takes the control at least two calls.
+    /// plant calls the control spent, and never before the first; so the fault strikes
+    /// mid-run on every goal that takes the control at least two calls, and a goal the
+    /// control reached in one call is not affected.
     Halfway,
 }
 
@@ -105,8 +107,8 @@ pub struct FrozenReport {
     pub runs: Vec<FrozenTrial>,
 }
 
-/// Runs the experiment. Fails only when the plant fails while the goals are drawn, or
-/// cannot be built.
+/// Runs the experiment. Fails only when the goals cannot be drawn (the plant fails on
+/// nearly every draw, or the bounds are almost never met), or the plant cannot be built.
 pub fn frozen(
     problem: &Problem,
     method: &dyn Method,
@@ -143,7 +145,7 @@ pub fn frozen(
         let (control, _) = run_one(trial, plant, None);
         let jam_after = match fault.at {
             FreezeAt::Call(c) => c,
-            FreezeAt::Halfway => control.plant_calls / 2,
+            FreezeAt::Halfway => (control.plant_calls / 2).max(1),
         };
         let given = match fault.angle {
             JamAngle::Reaching => Some(action[k]),
@@ -204,22 +206,46 @@ pub fn frozen(
 /// A random action and its outcome.
 type Draw = (Vec<f64>, Vec<f64>);
 
-/// `n` random actions, uniform over the action box, and their outcomes.
-fn draw(problem: &Problem, n: usize, rng: &mut Rng) -> Result<Vec<Draw>, PlantError> {
+/// `n` random feasible actions and their outcomes as goals, one-sided components at
+/// their bounds. A draw the plant fails on, or whose outcome misses a bound, is drawn
+/// again, up to `1000·(n + 1)` times in all.
+pub(super) fn draw(problem: &Problem, n: usize, rng: &mut Rng) -> Result<Vec<Draw>, PlantError> {
     let mut plant = problem.plant.build()?;
+    let mut projector = problem.projector.clone();
     let mut out = Vec::with_capacity(n);
-    for _ in 0..n {
-        let action: Vec<f64> = problem
-            .actions
-            .components()
-            .iter()
-            .map(|c| rng.gen_range(c.lo..=c.hi))
-            .collect();
+    let (mut misses, mut last) = (0usize, String::from("bounds missed"));
+    while out.len() < n {
+        if misses > 1000 * (n + 1) {
+            return Err(PlantError::Failed(format!(
+                "drew {} of {n} goals: {misses} random feasible actions failed or missed \
+                 the goal's bounds (last: {last})",
+                out.len()
+            )));
+        }
+        let action = crate::sampler::feasible_action(problem, &mut projector, rng)
+            .map_err(|e| PlantError::Failed(e.to_string()))?;
         let mut outcome = vec![0.0; problem.goal_dim()];
         plant.reset();
-        plant.execute(&action, &mut outcome)?;
-        check_finite(&outcome)?;
-        out.push((action, outcome));
+        if let Err(e) = plant
+            .execute(&action, &mut outcome)
+            .and_then(|()| check_finite(&outcome))
+        {
+            misses += 1;
+            last = e.to_string();
+            continue;
+        }
+        let mut met = true;
+        for (g, v) in problem.goal.iter().zip(&mut outcome) {
+            if let GoalKind::Min(bound) | GoalKind::Max(bound) = g.kind {
+                met &= g.reached(bound, *v);
+                *v = bound;
+            }
+        }
+        if met {
+            out.push((action, outcome));
+        } else {
+            misses += 1;
+        }
     }
     Ok(out)
 }

@@ -120,10 +120,12 @@ pub struct LegSummary {
     /// The same over every leg, a cut-off leg counting the calls it made (the cap).
     pub mean_calls_all: f64,
     pub std_calls_all: f64,
-    /// Legs cut off: limit cycles + spirals + plant failures.
+    /// Legs cut off by the call cap: limit cycles + spirals (failed legs are counted
+    /// apart, in `plant_failures`).
     pub cut_off: usize,
     pub limit_cycles: usize,
     pub spirals: usize,
+    /// Legs that failed: the plant failed, or an action could not be made feasible.
     pub plant_failures: usize,
     /// Legs that needed at least one jolt, and the mean jolts per leg.
     pub jolted: usize,
@@ -158,7 +160,7 @@ impl LegSummary {
             median_calls: Distribution::of(reached.iter().copied()).median,
             mean_calls_all,
             std_calls_all,
-            cut_off: legs.iter().filter(|l| l.cut_off.is_some()).count(),
+            cut_off: count(CutOff::LimitCycle) + count(CutOff::Spiral),
             limit_cycles: count(CutOff::LimitCycle),
             spirals: count(CutOff::Spiral),
             plant_failures: count(CutOff::PlantFailed),
