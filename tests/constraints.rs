@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{gdmi, json};
+use common::{gdmi, json, timeless};
 
 /// The least distance from the links of the arm at `q` (links 1, 0.8, 0.6 from the
 /// origin) to the edge of the disc at (1.2, 0.6) of radius 0.3: the spec's clearance.
@@ -77,5 +77,34 @@ fn sampled_obstacle_and_orientation_goals_are_reached() {
         let rate = v["success_rate"].as_f64().unwrap();
         assert!(rate >= 0.95, "{spec}: {rate}");
         assert_eq!(v["plant_failures"], 0);
+    }
+}
+
+/// Each worker builds its own QP solver and reuses it: the numbers must not depend on
+/// how goals fall to workers, bit for bit (the projections land in every plant call).
+#[test]
+fn constrained_evaluations_do_not_depend_on_the_number_of_threads() {
+    for method in ["gdmi", "direct"] {
+        let run = |jobs: &str| {
+            timeless(&gdmi(&[
+                "evaluate",
+                "specs/arm3-obstacle.yaml",
+                "--method",
+                method,
+                "--goals",
+                "12",
+                "--max-calls",
+                "300",
+                "--training-calls",
+                "300",
+                "--jobs",
+                jobs,
+                "--format",
+                "json",
+            ]))
+        };
+        let one = run("1");
+        assert_eq!(one, run("2"), "{method}");
+        assert_eq!(one["goals"], 12);
     }
 }
