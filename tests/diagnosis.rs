@@ -95,63 +95,50 @@ fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
     );
 }
 
+/// Runs `gdmi args`, which must exit 2 with every one of `needles` in its message.
+fn refused(args: &[&str], needles: &[&str]) {
+    let out = gdmi(args);
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    for n in needles {
+        assert!(e.contains(n), "expected `{n}` in: {e}");
+    }
+}
+
 #[test]
 fn bad_symptom_files_and_wrong_models_are_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
     let (spec, model) = train(dir.path());
     let (spec, model) = (spec.to_str().unwrap(), model.to_str().unwrap());
+    let diagnose = |spec: &str, symptoms: &str, needles: &[&str]| {
+        refused(
+            &["diagnose", spec, "--model", model, "--symptoms", symptoms],
+            needles,
+        )
+    };
     let bad = dir.path().join("bad.yaml");
     std::fs::write(&bad, "y1_empty: 0.1\ny9_empty: 0.2\n").unwrap();
-    let out = gdmi(&[
-        "diagnose",
+    diagnose(
         spec,
-        "--model",
-        model,
-        "--symptoms",
         bad.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let e = stderr(&out);
-    assert!(
-        e.contains("bad.yaml:2:1") && e.contains("`y9_empty` is not a symptom"),
-        "{e}"
+        &["bad.yaml:2:1", "`y9_empty` is not a symptom"],
     );
     let csv = dir.path().join("bad.csv");
     std::fs::write(&csv, "name,value\ny1_empty,abc\n").unwrap();
-    let out = gdmi(&[
-        "diagnose",
-        spec,
-        "--model",
-        model,
-        "--symptoms",
-        csv.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("bad.csv:2:1"), "{}", stderr(&out));
+    diagnose(spec, csv.to_str().unwrap(), &["bad.csv:2:1"]);
     // The model of another spec, a spec that is not a diagnosis spec.
-    let out = gdmi(&[
-        "diagnose",
+    diagnose(
         "specs/dc_motor_diagnosis.yaml",
-        "--model",
-        model,
-        "--symptoms",
         "specs/symptoms/dc_motor_bearing_and_speed_sensor.csv",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("does not fit"), "{}", stderr(&out));
-    let out = gdmi(&["evaluate", "specs/arm2.yaml", "--scenarios", "5"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("not a diagnosis spec"),
-        "{}",
-        stderr(&out)
+        &["does not fit"],
     );
-    let out = gdmi(&["evaluate", spec, "--model", model, "--goals", "2"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("a diagnosis model"),
-        "{}",
-        stderr(&out)
+    refused(
+        &["evaluate", "specs/arm2.yaml", "--scenarios", "5"],
+        &["not a diagnosis spec"],
+    );
+    refused(
+        &["evaluate", spec, "--model", model, "--goals", "2"],
+        &["a diagnosis model"],
     );
 }
 
