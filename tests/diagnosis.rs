@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{gdmi, json, stderr};
+use common::{gdmi, json_ok, stderr, text, timeless};
 use std::path::{Path, PathBuf};
 
 /// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`.
@@ -32,8 +32,7 @@ fn train(dir: &Path) -> (PathBuf, PathBuf) {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = json_ok(&out);
     // 400 scenarios, the healthy machine, three probes for each of the 11 causes.
     assert_eq!(v["plant_calls"], 400 + 1 + 33);
     (spec, model)
@@ -55,8 +54,7 @@ fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = json_ok(&out);
     assert_eq!(v["detected"], true);
     let candidates = v["candidates"].as_array().unwrap();
     let weights: f64 = candidates
@@ -88,7 +86,7 @@ fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
         "specs/symptoms/three_tank_leak2.yaml",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = text(&out.stdout);
     assert!(
         text.contains("fault detected") && text.contains("plant calls       0"),
         "{text}"
@@ -163,11 +161,8 @@ fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
             "--format",
             "json",
         ]);
-        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-        let mut v = json(&out);
-        for k in ["latency_ms", "wall_seconds"] {
-            v.as_object_mut().unwrap().remove(k);
-        }
+        let mut v = timeless(&out);
+        v.as_object_mut().unwrap().remove("latency_ms");
         v
     };
     let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));

@@ -2,37 +2,21 @@
 //! evaluated on budgeted scenarios reports its figures (the separate groups-as-groups RMSE
 //! included).
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod common;
 
-fn gdmi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gdmi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("gdmi runs")
-}
+use common::{gdmi, json_ok, stderr};
 
 const SPEC: &str = "specs/three_tank_diagnosis_budget.yaml";
 
 #[test]
 fn the_budget_spec_checks_trains_and_evaluates() {
     let out = gdmi(&["check", SPEC]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let dir = std::env::temp_dir().join(format!("gdmi-budget-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let model = dir.join("m.json");
+    assert!(out.status.success(), "{}", stderr(&out));
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.json");
     let model = model.to_str().unwrap();
     let out = gdmi(&["train", SPEC, "--out", model, "--calls", "150"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", stderr(&out));
     let out = gdmi(&[
         "evaluate",
         SPEC,
@@ -47,12 +31,7 @@ fn the_budget_spec_checks_trains_and_evaluates() {
         "--format",
         "json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_ok(&out);
     assert_eq!(v["scenarios"], 12);
     assert_eq!(v["plant_failures"], 0);
     let plain = v["rmse_pct"]["overall"].as_f64().unwrap();
@@ -61,5 +40,4 @@ fn the_budget_spec_checks_trains_and_evaluates() {
         .unwrap();
     // Scoring a group by its observable combination only removes error.
     assert!(grouped <= plain + 1e-9, "{grouped} vs {plain}");
-    std::fs::remove_dir_all(&dir).ok();
 }
