@@ -30,17 +30,7 @@ impl Checker<'_> {
         goal_names: &[&str],
     ) -> R<(PlantBinding, Arc<dyn PlantFactory>, usize)> {
         let at = FieldPath::root().key("plant");
-        self.foreign_fields(
-            &[
-                (plant.links.is_some(), "links"),
-                (plant.base.is_some(), "base"),
-                (plant.frozen.is_some(), "frozen"),
-                (plant.freeze.is_some(), "freeze"),
-                (plant.obstacles.is_some(), "obstacles"),
-            ],
-            "arm",
-            "fmu",
-        )?;
+        self.foreign_fields(&plant.arm_fields(), "arm", "fmu")?;
         let Some(rel) = &plant.path else {
             return Err(self.err(
                 &at,

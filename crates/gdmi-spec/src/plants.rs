@@ -82,17 +82,7 @@ impl Checker<'_> {
         goal_names: &[&str],
     ) -> R<(PlantBinding, Arc<dyn PlantFactory>, usize)> {
         let m = Machine::of(kind);
-        self.foreign_fields(
-            &[
-                (plant.links.is_some(), "links"),
-                (plant.base.is_some(), "base"),
-                (plant.frozen.is_some(), "frozen"),
-                (plant.freeze.is_some(), "freeze"),
-                (plant.obstacles.is_some(), "obstacles"),
-            ],
-            "arm",
-            m.kind,
-        )?;
+        self.foreign_fields(&plant.arm_fields(), "arm", m.kind)?;
         self.foreign_fields(
             &[
                 (plant.path.is_some(), "path"),

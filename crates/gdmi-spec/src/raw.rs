@@ -78,6 +78,20 @@ pub struct RawPlant {
     pub outcomes: Option<BTreeMap<String, RawOutcome>>,
 }
 
+impl RawPlant {
+    /// The fields only an arm plant takes, each with whether it is present: what the
+    /// other plant kinds refuse.
+    pub fn arm_fields(&self) -> [(bool, &'static str); 5] {
+        [
+            (self.links.is_some(), "links"),
+            (self.base.is_some(), "base"),
+            (self.frozen.is_some(), "frozen"),
+            (self.freeze.is_some(), "freeze"),
+            (self.obstacles.is_some(), "obstacles"),
+        ]
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RawFeature {
