@@ -161,7 +161,6 @@ fn arm_sides(
     spec: &gdmi_spec::Spec,
     results: &[gdmi_core::GoalResult],
 ) -> Option<(EvaluationSummary, EvaluationSummary)> {
-    #[allow(unreachable_patterns)] // other plant kinds have no base
     let arm = match &spec.plant {
         gdmi_spec::PlantBinding::Arm(arm) => arm,
         _ => return None,

@@ -43,7 +43,6 @@ pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
-    #[allow(unreachable_patterns)] // other plant kinds have no joints
     let arm = match &spec.plant {
         PlantBinding::Arm(arm) => arm,
         _ => bail!(
