@@ -31,6 +31,8 @@ struct Fit {
     rejects: usize,
     calls: usize,
     done: bool,
+    /// The χ² the last linearisation predicts at its bounded minimum (optimistic).
+    floor: Option<f64>,
 }
 
 struct Plant<'a, 'c> {
@@ -118,6 +120,7 @@ impl Fit {
             rejects: 0,
             calls: 0,
             done: false,
+            floor: None,
         }
     }
 
@@ -130,6 +133,16 @@ impl Fit {
             self.r = Some(r);
         }
         self.done = self.r.is_none();
+    }
+
+    /// The score the fit could still reach if its linear model holds: with the floor
+    /// for its χ² (unbounded before its first linearisation).
+    fn hope(&self, n: usize) -> f64 {
+        let Some(floor) = self.floor else {
+            return f64::INFINITY;
+        };
+        let chi2 = self.chi2();
+        self.score(n) + 0.5 * (chi2 - floor.min(chi2)).max(0.0)
     }
 
     fn chi2(&self) -> f64 {
@@ -151,6 +164,38 @@ impl Fit {
                 .sum()
         });
         log_prior(self.faulty.len(), n) + occam - 0.5 * self.chi2()
+    }
+
+    /// The damped Gauss–Newton step from `x`, over the causes free to move: one held at
+    /// a bound that the gradient pushes against stays there (an active bound), so that
+    /// the others still move rather than the clamped step stalling. `None` when nothing
+    /// can move.
+    fn step(&self, j: &DMatrix<f64>, r: &DVector<f64>, lambda: f64) -> Option<Vec<f64>> {
+        let g = j.transpose() * r;
+        let free: Vec<usize> = (0..self.x.len())
+            .filter(|&d| {
+                let (lo, hi) = self.bounds[d];
+                let at_lo = self.x[d] <= lo + 1e-12 && g[d] > 0.0;
+                let at_hi = self.x[d] >= hi - 1e-12 && g[d] < 0.0;
+                !(at_lo || at_hi)
+            })
+            .collect();
+        if free.is_empty() {
+            return None;
+        }
+        let jf = j.select_columns(&free);
+        let jtj = jf.transpose() * &jf;
+        let gf = jf.transpose() * r;
+        let mut a = jtj.clone();
+        for d in 0..free.len() {
+            a[(d, d)] += lambda * (jtj[(d, d)] + 1e-6);
+        }
+        let s = a.lu().solve(&(-gf))?;
+        let mut step = vec![0.0; self.x.len()];
+        for (slot, &d) in free.iter().enumerate() {
+            step[d] = s[slot];
+        }
+        Some(step)
     }
 
     /// One Levenberg–Marquardt iteration: a finite-difference Jacobian when there is
@@ -201,20 +246,24 @@ impl Fit {
             self.rejects = 0;
         }
         let j = self.jac.clone().expect("a Jacobian");
-        let jtj = j.transpose() * &j;
-        let g = j.transpose() * &r;
-        let mut a = jtj.clone();
-        for d in 0..k {
-            a[(d, d)] += self.lambda * (jtj[(d, d)] + 1e-6);
-        }
-        let Some(step) = a.lu().solve(&(-&g)) else {
+        // What the linear model promises at best: the undamped step's χ².
+        self.floor = self.step(&j, &r, 0.0).map(|s| {
+            let s: Vec<f64> = s
+                .iter()
+                .zip(&self.x)
+                .zip(&self.bounds)
+                .map(|((s, v), (lo, hi))| (v + s).clamp(*lo, *hi) - v)
+                .collect();
+            (&r + &j * DVector::from_vec(s)).norm_squared()
+        });
+        let Some(step) = self.step(&j, &r, self.lambda) else {
             self.done = true;
             return;
         };
         let mut trial: Vec<f64> = self
             .x
             .iter()
-            .zip(step.iter())
+            .zip(&step)
             .zip(&self.bounds)
             .map(|((v, s), (lo, hi))| (v + s).clamp(*lo, *hi))
             .collect();
@@ -258,10 +307,16 @@ impl Fit {
 /// Fits every hypothesis of `starts` (sets of faulty causes) from the net's magnitudes
 /// `fractions`: the first (the net's favourite) until it converges or has spent half the
 /// budget, each other one started (one call and an iteration), then the calls left go,
-/// one iteration at a time, to the unconverged hypothesis with the best score. Returns
-/// each simulated hypothesis's log score and candidate (weights still to normalise),
-/// and the plant calls spent (failed ones included). When all have converged and the
-/// best still misfits (χ² beyond its 0.999 quantile), its neighbours are tried, the
+/// one iteration at a time, to the unconverged hypothesis with the best score; one whose
+/// linear model cannot bring it within [`PRUNE`] of the best score is left where it is.
+/// Returns each simulated hypothesis's log score and candidate (weights still to
+/// normalise), and the plant calls spent (failed ones included).
+///
+/// When all have converged and the best still misfits (χ² beyond its 0.999 quantile),
+/// its neighbouring fault sets are screened ([`screen`]: one probe per cause it does not
+/// hold, then a linear prediction of each neighbour's fit) and tried best predicted
+/// first, each from its predicted magnitudes; the screening moves on to whichever fit
+/// becomes the best misfit. A budget too short to screen tries the neighbours with the
 /// causes in `suspects` (most suspected first) added or swapped in.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn refine(
@@ -306,44 +361,87 @@ pub(crate) fn refine(
     }
     let misfit = NoiseModel::threshold(symptoms.len(), 1e-3);
     let mut tried: Vec<Vec<usize>> = starts.to_vec();
+    // The neighbours of a screened misfit, best predicted first, and which fit it was.
+    let mut rescue: Option<(usize, Vec<Neighbour>)> = None;
+    let mut rescued: Vec<Vec<usize>> = vec![];
+    let mut screen_calls = 0;
     while plant.left > 0 {
+        let top = (0..fits.len()).max_by(|&a, &b| fits[a].score(n).total_cmp(&fits[b].score(n)));
+        if let Some(t) = top {
+            // A fit whose linear model cannot bring it near the best is left where it
+            // is: its weight would stay negligible.
+            let best = fits[t].score(n);
+            for f in fits.iter_mut().filter(|f| !f.done) {
+                if f.hope(n) < best - PRUNE {
+                    f.done = true;
+                }
+            }
+        }
+        let stuck = top.filter(|&t| fits[t].chi2() > misfit && fits.iter().all(|f| f.done));
+        if let Some(t) = stuck {
+            // The best explanation has converged and still misfits: screen its
+            // neighbours (once per fit) and start the most promising one untried.
+            if rescue.as_ref().map(|r| r.0) != Some(t) {
+                let ranked = screen(&mut plant, causes, &fits[t], &mut screen_calls);
+                rescue = ranked.map(|r| (t, r));
+            }
+            // A neighbour already fitted is tried again from the prediction when its fit
+            // misfits too (it may have started far off), but only once.
+            let open = |s: &Vec<usize>| {
+                !rescued.contains(s) && !fits.iter().any(|f| f.faulty == *s && f.chi2() <= misfit)
+            };
+            let next = rescue.as_mut().and_then(|(_, ranked)| {
+                let k = ranked.iter().position(|(s, _)| open(s))?;
+                Some(ranked.remove(k))
+            });
+            if let Some((faulty, x)) = next {
+                rescued.push(faulty.clone());
+                tried.push(faulty.clone());
+                let mut fit = Fit::new(causes, faulty, x);
+                fit.start(&mut plant);
+                match fits.iter().position(|f| f.faulty == fit.faulty) {
+                    Some(k) => {
+                        fit.calls += fits[k].calls;
+                        fits[k] = fit;
+                    }
+                    None => fits.push(fit),
+                }
+                continue;
+            }
+            // No screening (the budget is short of it) or none left: the neighbours in
+            // order of suspicion, from the misfit's magnitudes.
+            let top = &fits[t];
+            let next = neighbours(&top.faulty, n, suspects)
+                .into_iter()
+                .find(|s| !tried.contains(s))
+                .map(|faulty| {
+                    let x: Vec<f64> = faulty
+                        .iter()
+                        .map(|&i| match top.faulty.iter().position(|&j| j == i) {
+                            Some(p) => top.x[p],
+                            None => start_fraction(&causes[i], fractions[i]),
+                        })
+                        .collect();
+                    (faulty, x)
+                });
+            if let Some((faulty, x)) = next {
+                tried.push(faulty.clone());
+                let mut fit = Fit::new(causes, faulty, x);
+                fit.start(&mut plant);
+                fits.push(fit);
+                continue;
+            }
+        }
         let best = fits
             .iter_mut()
             .filter(|f| !f.done)
             .max_by(|a, b| a.score(n).total_cmp(&b.score(n)));
         match best {
             Some(f) => f.iterate(&mut plant),
-            None => {
-                // Everything converged but nothing explains the symptoms: try the
-                // neighbours of the best fit (one cause added, or one swapped for another).
-                let Some(top) = fits
-                    .iter()
-                    .max_by(|a, b| a.score(n).total_cmp(&b.score(n)))
-                    .filter(|f| f.chi2() > misfit)
-                else {
-                    break;
-                };
-                let next = neighbours(&top.faulty, n, suspects)
-                    .into_iter()
-                    .find(|s| !tried.contains(s));
-                let Some(faulty) = next else { break };
-                tried.push(faulty.clone());
-                let mut x: Vec<f64> = faulty
-                    .iter()
-                    .map(|&i| start_fraction(&causes[i], fractions[i]))
-                    .collect();
-                for (slot, &i) in faulty.iter().enumerate() {
-                    if let Some(p) = top.faulty.iter().position(|&j| j == i) {
-                        x[slot] = top.x[p];
-                    }
-                }
-                let mut fit = Fit::new(causes, faulty, x);
-                fit.start(&mut plant);
-                fits.push(fit);
-            }
+            None => break,
         }
     }
-    let spent = fits.iter().map(|f| f.calls).sum();
+    let spent = screen_calls + fits.iter().map(|f| f.calls).sum::<usize>();
     let scored = fits
         .into_iter()
         .filter(|f| f.r.is_some())
@@ -360,6 +458,139 @@ pub(crate) fn refine(
         })
         .collect();
     (scored, spent)
+}
+
+/// How far below the best score a fit's hope may fall before it is left (a weight
+/// ratio of e⁻⁸).
+const PRUNE: f64 = 8.0;
+
+/// A fault set to try and the range fractions of its causes to start from.
+type Neighbour = (Vec<usize>, Vec<f64>);
+
+/// Probe of a cause a misfit does not hold, as a fraction of its range: a secant over
+/// the magnitudes faults take rather than a tangent at healthy.
+const SCREEN_STEP: f64 = 0.1;
+
+/// Screens the neighbours of a converged misfit `top`: one probe of each cause it does not
+/// hold gives the whole Jacobian at its point (its own columns are the fit's), and the
+/// linearised residual predicts, without a call, how well each neighbouring fault set —
+/// one cause added, removed or swapped for another — could explain the symptoms, and from
+/// which magnitudes to start it. Returns the neighbours best predicted first (by fit and
+/// prior), or `None` when the budget cannot pay for the probes.
+fn screen(
+    plant: &mut Plant<'_, '_>,
+    causes: &[Component],
+    top: &Fit,
+    calls: &mut usize,
+) -> Option<Vec<Neighbour>> {
+    let n = causes.len();
+    let k = top.faulty.len();
+    let (r0, jac) = (top.r.as_ref()?, top.jac.as_ref()?);
+    if plant.left < n - k + 1 {
+        return None;
+    }
+    let base: Vec<f64> = causes
+        .iter()
+        .zip(&top.v)
+        .map(|(c, &v)| fraction(c, v))
+        .collect();
+    let mut cols: Vec<Option<DVector<f64>>> = vec![None; n];
+    for (slot, &i) in top.faulty.iter().enumerate() {
+        cols[i] = Some(jac.column(slot).into_owned());
+    }
+    for i in 0..n {
+        if cols[i].is_some() {
+            continue;
+        }
+        let mut set = top.faulty.clone();
+        set.push(i);
+        set.sort_unstable();
+        let hi = Fit::new(causes, vec![i], vec![0.0]).bounds[0].1;
+        let mut x: Vec<f64> = set
+            .iter()
+            .map(|&j| if j == i { SCREEN_STEP * hi } else { base[j] })
+            .collect();
+        let slot = set.iter().position(|&j| j == i).expect("the probed cause");
+        let (rh, _) = plant.residual(&set, &mut x, calls)?;
+        let h = x[slot] - base[i];
+        if h.abs() > 1e-9 {
+            cols[i] = Some((rh - r0) / h);
+        }
+    }
+    let mut ranked: Vec<(f64, Vec<usize>, Vec<f64>)> =
+        neighbours(&top.faulty, n, &(0..n).collect::<Vec<_>>())
+            .into_iter()
+            .chain((0..k).filter(|_| k > 1).map(|d| {
+                let mut s = top.faulty.clone();
+                s.remove(d);
+                s
+            }))
+            .filter_map(|set| {
+                let (x, chi2) = predict(causes, &cols, &base, r0, &top.faulty, &set)?;
+                Some((log_prior(set.len(), n) - 0.5 * chi2, set, x))
+            })
+            .collect();
+    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+    Some(ranked.into_iter().map(|(_, s, x)| (s, x)).collect())
+}
+
+/// The linearised fit of the fault set `set` from the point `base` (every cause's range
+/// fraction; `r0` its residual, `cols` the Jacobian's columns): the causes of `held` not
+/// in `set` return to healthy, those of `set` move to the bounded least-squares point.
+/// Returns their fractions and the predicted χ².
+fn predict(
+    causes: &[Component],
+    cols: &[Option<DVector<f64>>],
+    base: &[f64],
+    r0: &DVector<f64>,
+    held: &[usize],
+    set: &[usize],
+) -> Option<(Vec<f64>, f64)> {
+    let mut r = r0.clone();
+    for &i in held.iter().filter(|i| !set.contains(i)) {
+        r -= cols[i].as_ref()? * base[i];
+    }
+    let bounds = Fit::new(causes, set.to_vec(), vec![0.0; set.len()]).bounds;
+    let mut x: Vec<f64> = set.iter().map(|&i| base[i]).collect();
+    let mut free: Vec<usize> = (0..set.len()).collect();
+    // Least squares over the free causes; those it puts beyond a bound are held there and
+    // the rest solved again (at most once per cause).
+    for _ in 0..=set.len() {
+        let mut rf = r.clone();
+        for (slot, &i) in set.iter().enumerate() {
+            rf += cols[i].as_ref()? * (x[slot] - base[i]);
+        }
+        if free.is_empty() {
+            return Some((x, rf.norm_squared()));
+        }
+        let mut j = DMatrix::zeros(r.len(), free.len());
+        for (c, &slot) in free.iter().enumerate() {
+            j.set_column(c, cols[set[slot]].as_ref()?);
+        }
+        let mut a = j.transpose() * &j;
+        for d in 0..free.len() {
+            a[(d, d)] += 1e-6 * (a[(d, d)] + 1.0);
+        }
+        let step = a.lu().solve(&(-(j.transpose() * &rf)))?;
+        let mut clamped = vec![];
+        for (c, &slot) in free.iter().enumerate() {
+            let (lo, hi) = bounds[slot];
+            let v = x[slot] + step[c];
+            x[slot] = v.clamp(lo, hi);
+            if v < lo || v > hi {
+                clamped.push(slot);
+            }
+        }
+        if clamped.is_empty() {
+            let mut rf = r.clone();
+            for (slot, &i) in set.iter().enumerate() {
+                rf += cols[i].as_ref()? * (x[slot] - base[i]);
+            }
+            return Some((x, rf.norm_squared()));
+        }
+        free.retain(|s| !clamped.contains(s));
+    }
+    None
 }
 
 fn dx_nonzero(dx: &[f64]) -> bool {
@@ -391,4 +622,44 @@ fn neighbours(set: &[usize], n: usize, suspects: &[usize]) -> Vec<Vec<usize>> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit(name: &str) -> Component {
+        Component::linear(name, "1", 0.0, 1.0)
+    }
+
+    #[test]
+    fn the_linear_prediction_is_the_bounded_least_squares_point() {
+        let causes = [unit("a"), unit("b"), unit("c")];
+        let col = |v: [f64; 3]| Some(DVector::from_column_slice(&v));
+        let cols = vec![
+            col([1.0, 0.0, 1.0]),
+            col([0.0, 2.0, 0.0]),
+            col([0.0, 0.0, 1.0]),
+        ];
+        // At `base` (c at 0.5) the residual is r0. Swapping c for {a, b}: c back to
+        // healthy takes 0.5 off the last symptom, r = (-0.3, -0.4, -0.3), which a = 0.3
+        // and b = 0.2 explain exactly.
+        let base = [0.0, 0.0, 0.5];
+        let r0 = DVector::from_column_slice(&[-0.3, -0.4, 0.2]);
+        let (x, chi2) = predict(&causes, &cols, &base, &r0, &[2], &[0, 1]).unwrap();
+        assert!((x[0] - 0.3).abs() < 1e-6, "{x:?}");
+        assert!((x[1] - 0.2).abs() < 1e-6, "{x:?}");
+        assert!(chi2 < 1e-9, "{chi2}");
+        // A cause pushed past its bound is held there and the others solved again: a
+        // wants 1.5, stays at 1, and leaves (-2, 0, 1) unexplained.
+        let far = DVector::from_column_slice(&[-3.0, -0.4, 0.0]);
+        let (x, chi2) = predict(&causes, &cols, &[0.0; 3], &far, &[], &[0, 1]).unwrap();
+        assert_eq!(x[0], 1.0);
+        assert!((x[1] - 0.2).abs() < 1e-6, "{x:?}");
+        assert!((chi2 - (4.0 + 1.0)).abs() < 1e-6, "{chi2}");
+        // A faulty cause stays at least the smallest fault magnitude from healthy.
+        let none = DVector::from_column_slice(&[0.0, -0.4, 0.0]);
+        let (x, _) = predict(&causes, &cols, &[0.0; 3], &none, &[], &[0, 1]).unwrap();
+        assert!((x[0] - scenario::MAGNITUDE.0).abs() < 1e-12, "{x:?}");
+    }
 }

@@ -233,3 +233,51 @@ fn scenario_metrics_are_good_and_do_not_depend_on_the_thread_count() {
     let healthy_or_single = one.by_fault_count[0] + one.by_fault_count[1];
     assert!(total <= healthy_or_single && total + one.plant_failures >= healthy_or_single);
 }
+
+#[test]
+fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
+    // The machine has a leak and a raised resistance; refinement is started from the
+    // bias alone, with the suspects in the worst order. The favourite converges to a
+    // misfit; screening its neighbours (and then theirs) reaches {leak, R}.
+    let (p, calls) = problem();
+    let causes = p.actions.components().to_vec();
+    let mut sim = simulate::Simulator::new(&p).unwrap();
+    let mut n = 0;
+    let truth = [0.5, 0.0, 2.2, 0.0, 0.0];
+    let mut y = sim.run(&truth, &mut n).unwrap();
+    let noise = noise();
+    noise.perturb(&mut y, &mut crate::rng::stream(3, 0));
+    let mut fit = |budget: usize| {
+        let before = calls.load(Ordering::Relaxed);
+        let mut ctx = sim.context(budget);
+        let (scored, spent) = refine::refine(
+            &mut ctx,
+            &causes,
+            &noise,
+            &y,
+            &[vec![1]],
+            &[0.0; 5],
+            &[4, 3, 1, 0, 2],
+            budget,
+        );
+        assert_eq!(spent, calls.load(Ordering::Relaxed) - before);
+        assert!(spent <= budget, "{spent}");
+        let best = scored
+            .into_iter()
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap()
+            .1;
+        (best, spent)
+    };
+    let (best, spent) = fit(80);
+    assert_eq!(best.faulty, vec![0, 2], "{best:?}");
+    assert!((best.causes[0] - 0.5).abs() < 0.03, "{best:?}");
+    assert!((best.causes[2] - 2.2).abs() < 0.05, "{best:?}");
+    assert!(best.residual < 20.0, "{}", best.residual);
+    // It stops once the pair explains the symptoms: not every call is spent.
+    assert!(spent < 80, "{spent}");
+    // Too few calls to screen: the misfit stands.
+    let (short, _) = fit(8);
+    assert_ne!(short.faulty, vec![0, 2], "{short:?}");
+    assert!(short.residual > 50.0, "{}", short.residual);
+}
