@@ -198,6 +198,114 @@ impl Fit {
         Some(step)
     }
 
+    /// Moves a converged fit along a direction its symptoms cannot see (its Jacobian's
+    /// null direction: crossing the whole range along it changes χ² by less than 1, or
+    /// the Jacobian is that close to singular) to the middle of the segment the bounds
+    /// leave: every point of that segment explains the symptoms alike, and under the
+    /// uniform magnitude prior its middle is the posterior mean, the least expected
+    /// error. A finite-difference Jacobian only approximates the null direction, and the
+    /// other directions are sharp, so up to three Levenberg–Marquardt iterations bring
+    /// the moved point back onto the fit; it is kept if it fits within 1 of the old one.
+    fn centre(&mut self, plant: &mut Plant<'_, '_>) {
+        let Some(mut x) = self.jac.as_ref().and_then(|j| self.along_null(j)) else {
+            return;
+        };
+        let chi2 = self.chi2();
+        let faulty = self.faulty.clone();
+        let Some((r, v)) = plant.residual(&faulty, &mut x, &mut self.calls) else {
+            return;
+        };
+        let before = (
+            self.x.clone(),
+            self.v.clone(),
+            self.r.clone(),
+            self.jac.clone(),
+        );
+        (self.x, self.v, self.r) = (x, v, Some(r));
+        (self.done, self.lambda, self.rejects) = (false, 1e-3, 0);
+        for _ in 0..3 {
+            if self.done || self.chi2() <= chi2 + 1.0 {
+                break;
+            }
+            self.iterate(plant);
+        }
+        if self.chi2() > chi2 + 1.0 {
+            (self.x, self.v, self.r, self.jac) = before;
+        }
+        self.done = true;
+    }
+
+    /// The middle of the segment through `x` along the null direction of `j` that the
+    /// bounds leave ([`Fit::centre`]); `None` when `j` has no such direction or `x` is
+    /// already there.
+    fn along_null(&self, j: &DMatrix<f64>) -> Option<Vec<f64>> {
+        if self.x.len() < 2 {
+            return None;
+        }
+        let eigen = nalgebra::SymmetricEigen::new(j.transpose() * j);
+        let (k, &l) = eigen
+            .eigenvalues
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))?;
+        if l >= 1.0_f64.max(1e-4 * eigen.eigenvalues.max()) {
+            return None;
+        }
+        let v = eigen.eigenvectors.column(k);
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (d, &vd) in v.iter().enumerate() {
+            if vd.abs() < 1e-9 {
+                continue;
+            }
+            let (a, b) = (
+                (self.bounds[d].0 - self.x[d]) / vd,
+                (self.bounds[d].1 - self.x[d]) / vd,
+            );
+            lo = lo.max(a.min(b));
+            hi = hi.min(a.max(b));
+        }
+        let t = 0.5 * (lo + hi);
+        if !t.is_finite() || t.abs() < 1e-3 {
+            return None;
+        }
+        Some(
+            self.x
+                .iter()
+                .zip(v.iter())
+                .map(|(x, v)| x + t * v)
+                .collect(),
+        )
+    }
+
+    /// The finite-difference Jacobian at `x` (residual `r`): one probe per cause,
+    /// forward unless that leaves the range or the feasible set (then backward); a probe
+    /// projected back divides by the step actually taken. `None` when a call fails.
+    fn jacobian(&mut self, plant: &mut Plant<'_, '_>, r: &DVector<f64>) -> Option<DMatrix<f64>> {
+        let k = self.faulty.len();
+        let mut j = DMatrix::zeros(r.len(), k);
+        for c in 0..k {
+            let step = |h: f64| {
+                let mut xh = self.x.clone();
+                xh[c] += h;
+                xh
+            };
+            let up = self.x[c] + STEP <= self.bounds[c].1;
+            let mut xh = if up && plant.feasible(&self.faulty, &step(STEP)) {
+                step(STEP)
+            } else if plant.feasible(&self.faulty, &step(-STEP)) {
+                step(-STEP)
+            } else {
+                step(if up { STEP } else { -STEP })
+            };
+            let (rh, _) = plant.residual(&self.faulty, &mut xh, &mut self.calls)?;
+            let h = xh[c] - self.x[c];
+            if h.abs() > 1e-9 {
+                j.set_column(c, &((rh - r) / h));
+            }
+        }
+        Some(j)
+    }
+
     /// One Levenberg–Marquardt iteration: a finite-difference Jacobian when there is
     /// none (or after two rejected steps), then one trial step; Broyden's update of the
     /// Jacobian along each accepted step.
@@ -212,36 +320,10 @@ impl Fit {
                 self.done = true;
                 return;
             }
-            let mut j = DMatrix::zeros(r.len(), k);
-            for c in 0..k {
-                // Forward, unless that leaves the range or the feasible set (then
-                // backward); a probe projected back divides by the step actually taken.
-                let step = |h: f64| {
-                    let mut xh = self.x.clone();
-                    xh[c] += h;
-                    xh
-                };
-                let up = self.x[c] + STEP <= self.bounds[c].1;
-                let mut xh = if up && plant.feasible(&self.faulty, &step(STEP)) {
-                    step(STEP)
-                } else if plant.feasible(&self.faulty, &step(-STEP)) {
-                    step(-STEP)
-                } else {
-                    step(if up { STEP } else { -STEP })
-                };
-                match plant.residual(&self.faulty, &mut xh, &mut self.calls) {
-                    Some((rh, _)) => {
-                        let h = xh[c] - self.x[c];
-                        if h.abs() > 1e-9 {
-                            j.set_column(c, &((rh - &r) / h));
-                        }
-                    }
-                    None => {
-                        self.done = true;
-                        return;
-                    }
-                }
-            }
+            let Some(j) = self.jacobian(plant, &r) else {
+                self.done = true;
+                return;
+            };
             self.jac = Some(j);
             self.rejects = 0;
         }
@@ -312,7 +394,7 @@ impl Fit {
 /// Returns each simulated hypothesis's log score and candidate (weights still to
 /// normalise), and the plant calls spent (failed ones included).
 ///
-/// When all have converged and the best still misfits (χ² beyond its 0.999 quantile),
+/// When all have converged and the best still misfits (χ² beyond its 0.99 quantile),
 /// its neighbouring fault sets are screened ([`screen`]: one probe per cause it does not
 /// hold, then a linear prediction of each neighbour's fit) and tried best predicted
 /// first, each from its predicted magnitudes; the screening moves on to whichever fit
@@ -359,7 +441,7 @@ pub(crate) fn refine(
         }
         fits.push(fit);
     }
-    let misfit = NoiseModel::threshold(symptoms.len(), 1e-3);
+    let misfit = NoiseModel::threshold(symptoms.len(), MISFIT);
     let mut tried: Vec<Vec<usize>> = starts.to_vec();
     // The neighbours of a screened misfit, best predicted first, and which fit it was.
     let mut rescue: Option<(usize, Vec<Neighbour>)> = None;
@@ -441,6 +523,20 @@ pub(crate) fn refine(
             None => break,
         }
     }
+    // With calls left, each fit that matters (within PRUNE of the best) and has a
+    // direction the symptoms cannot see is moved to the middle of it.
+    let best = fits
+        .iter()
+        .map(|f| f.score(n))
+        .fold(f64::NEG_INFINITY, f64::max);
+    for f in fits.iter_mut() {
+        if plant.left == 0 {
+            break;
+        }
+        if f.score(n) >= best - PRUNE {
+            f.centre(&mut plant);
+        }
+    }
     let spent = screen_calls + fits.iter().map(|f| f.calls).sum::<usize>();
     let scored = fits
         .into_iter()
@@ -459,6 +555,10 @@ pub(crate) fn refine(
         .collect();
     (scored, spent)
 }
+
+/// The tail probability beyond which a fit's χ² is a misfit, one the noise alone would
+/// give once in a hundred diagnoses.
+const MISFIT: f64 = 1e-2;
 
 /// How far below the best score a fit's hope may fall before it is left (a weight
 /// ratio of e⁻⁸).

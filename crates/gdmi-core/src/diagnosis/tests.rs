@@ -281,3 +281,41 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
     assert_ne!(short.faulty, vec![0, 2], "{short:?}");
     assert!(short.residual > 50.0, "{}", short.residual);
 }
+
+#[test]
+fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
+    // clog and twin act alike: only their sum shows. Whatever the split of 0.6 between
+    // them, and wherever the fit starts on the line, it ends in the middle of the segment
+    // of the line within the fault bounds [0.05, 1]: 0.3 each, the posterior mean.
+    let (p, _) = problem();
+    let causes = p.actions.components().to_vec();
+    let mut sim = simulate::Simulator::new(&p).unwrap();
+    let noise = noise();
+    for (k, (clog, twin, start)) in [(0.55, 0.05, 0.5), (0.1, 0.5, 0.1), (0.3, 0.3, 0.45)]
+        .into_iter()
+        .enumerate()
+    {
+        let mut n = 0;
+        let mut y = sim.run(&[0.0, 0.0, 1.0, clog, twin], &mut n).unwrap();
+        noise.perturb(&mut y, &mut crate::rng::stream(4, k as u64));
+        let mut ctx = sim.context(40);
+        let fractions = [0.0, 0.0, 0.0, start, 0.6 - start];
+        let (scored, spent) = refine::refine(
+            &mut ctx,
+            &causes,
+            &noise,
+            &y,
+            &[vec![3, 4]],
+            &fractions,
+            &[3, 4, 0, 1, 2],
+            40,
+        );
+        let (_, fit) = scored.iter().find(|(_, c)| c.faulty == vec![3, 4]).unwrap();
+        let (c, t) = (fit.causes[3], fit.causes[4]);
+        assert!((c + t - 0.6).abs() < 0.03, "{c} + {t}");
+        assert!((c - t).abs() < 0.01, "{c}, {t}");
+        assert!((c - 0.3).abs() < 0.02 && (t - 0.3).abs() < 0.02, "{c}, {t}");
+        assert!(fit.residual < 20.0, "{}", fit.residual);
+        assert!(spent <= 40);
+    }
+}
