@@ -145,6 +145,7 @@ fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
     let dir = tempfile::tempdir().unwrap();
     let (spec, model) = train(dir.path());
     let run = |jobs: &str, csv: &Path| {
+        let rows = csv.with_extension("rows.csv");
         let out = gdmi(&[
             "evaluate",
             spec.to_str().unwrap(),
@@ -158,6 +159,8 @@ fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
             jobs,
             "--csv",
             csv.to_str().unwrap(),
+            "--scenario-csv",
+            rows.to_str().unwrap(),
             "--format",
             "json",
         ]);
@@ -194,4 +197,54 @@ fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
     let header = csv.lines().next().unwrap();
     assert!(header.starts_with("true\\top,nominal,leak1,"), "{header}");
     assert_eq!(csv.lines().count(), 1 + 1 + 11);
+
+    // One row per scenario, the same whatever --jobs (the wall time aside); their errors
+    // make up the reported RMSE, their fault sets the counts by number of faults.
+    let rows = |p: &Path| -> Vec<Vec<String>> {
+        let text = std::fs::read_to_string(p.with_extension("rows.csv")).unwrap();
+        text.lines()
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let (ra, rb) = (rows(&a), rows(&b));
+    let col = |name: &str| ra[0].iter().position(|h| h == name).unwrap();
+    let (latency, error, faults) = (col("latency_ms"), col("error_pct"), col("faults"));
+    assert_eq!(ra.len(), 1 + 60);
+    assert_eq!(ra[0].len(), 10 + 2 * 11);
+    assert_eq!(&ra[0][10..12], ["leak1", "leak1_top"]);
+    let strip = |r: &[Vec<String>]| -> Vec<Vec<String>> {
+        r.iter()
+            .map(|row| {
+                let mut row = row.clone();
+                row.remove(latency);
+                row
+            })
+            .collect()
+    };
+    assert_eq!(strip(&ra), strip(&rb));
+    let sq: f64 = ra[1..]
+        .iter()
+        .map(|r| r[error].parse::<f64>().unwrap().powi(2))
+        .sum();
+    let overall = one["rmse_pct"]["overall"].as_f64().unwrap();
+    assert!(
+        ((sq / 60.0).sqrt() - overall).abs() < 1e-9,
+        "{sq} {overall}"
+    );
+    let mut by_count = [0u64; 4];
+    for r in &ra[1..] {
+        let n = if r[faults].is_empty() {
+            0
+        } else {
+            r[faults].split('+').count()
+        };
+        by_count[n] += 1;
+    }
+    let want: Vec<u64> = one["by_fault_count"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(by_count.to_vec(), want);
 }

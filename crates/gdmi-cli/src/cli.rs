@@ -188,6 +188,10 @@ pub struct EvaluateArgs {
     /// With --scenarios: write the confusion matrix (true single cause × top cause) as CSV.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
+    /// With --scenarios: write one CSV row per scenario — its true causes, the top
+    /// candidate's, the weight of the true fault set, residual, plant calls, error.
+    #[arg(long, value_name = "FILE.csv")]
+    pub scenario_csv: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }

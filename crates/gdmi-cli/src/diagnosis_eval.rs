@@ -2,10 +2,11 @@
 //! noisy symptoms, and how well the diagnoser does on them.
 
 use crate::cli::{EvaluateArgs, Format};
-use crate::output::{csv_field, emit, write_atomic};
+use crate::output::{csv_field, csv_number, emit, write_atomic};
 use crate::solve::number;
 use anyhow::Context;
-use gdmi_core::diagnosis::evaluate_scenarios;
+use gdmi_core::diagnosis::scenario::fraction;
+use gdmi_core::diagnosis::{run_scenarios, summarise, ScenarioRun};
 use gdmi_spec::Spec;
 use serde_json::{json, Map};
 use std::process::ExitCode;
@@ -28,9 +29,13 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
     let (diagnoser, trained_here) =
         pool.install(|| crate::diagnose::diagnoser(spec, args.model.as_deref(), seed))?;
     let bar = crate::progress::bar(n, "scenarios");
-    let m = pool
-        .install(|| evaluate_scenarios(&spec.problem, &diagnoser, n, seed, refine, &|| bar.inc(1)));
+    let runs =
+        pool.install(|| run_scenarios(&spec.problem, &diagnoser, n, seed, refine, &|| bar.inc(1)));
     bar.finish_and_clear();
+    let m = summarise(&spec.problem, &diagnoser, &runs);
+    if let Some(path) = &args.scenario_csv {
+        write_atomic(path, scenario_rows(spec, &runs).as_bytes())?;
+    }
     let wall = start.elapsed().as_secs_f64();
     if let Some(path) = &args.csv {
         let c = &m.confusion;
@@ -166,4 +171,74 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// One CSV row per scenario: its index (the seed's stream), the true fault set and the
+/// top candidate's (cause names joined by `+`, empty for healthy), whether a fault was
+/// detected, the top candidate's weight and χ² residual, the weight the diagnosis gives
+/// the true fault set, the plant calls and wall time of the diagnosis, the scenario's
+/// magnitude error (RMSE over the causes, % of range), then each cause's true value and
+/// the top candidate's (physical units). A scenario whose symptoms could not be
+/// simulated has its diagnosis fields empty.
+fn scenario_rows(spec: &Spec, runs: &[ScenarioRun]) -> String {
+    let causes = spec.problem.actions.components();
+    let names = |set: &[usize]| {
+        set.iter()
+            .map(|&i| causes[i].name.as_str())
+            .collect::<Vec<_>>()
+            .join("+")
+    };
+    let mut csv = String::from(
+        "scenario,faults,detected,top,top_weight,top_residual,true_weight,plant_calls,latency_ms,error_pct",
+    );
+    for c in causes {
+        csv += &format!(
+            ",{},{}",
+            csv_field(&c.name),
+            csv_field(&format!("{}_top", c.name))
+        );
+    }
+    csv += "\n";
+    for (i, (s, run)) in runs.iter().enumerate() {
+        csv += &format!("{i},{}", csv_field(&names(&s.faulty)));
+        let top = run.as_ref().and_then(|(d, _)| d.candidates.first());
+        match run {
+            Some((d, ms)) => {
+                let true_weight = d
+                    .candidates
+                    .iter()
+                    .find(|c| c.faulty == s.faulty)
+                    .map_or(0.0, |c| c.weight);
+                let error = top.map_or(f64::NAN, |t| {
+                    let sq: f64 = causes
+                        .iter()
+                        .enumerate()
+                        .map(|(k, c)| (fraction(c, t.causes[k]) - fraction(c, s.causes[k])).powi(2))
+                        .sum();
+                    100.0 * (sq / causes.len() as f64).sqrt()
+                });
+                csv += &format!(
+                    ",{},{},{},{},{},{},{},{}",
+                    d.detected,
+                    csv_field(&top.map_or(String::new(), |t| names(&t.faulty))),
+                    csv_number(top.map_or(f64::NAN, |t| t.weight)),
+                    csv_number(top.map_or(f64::NAN, |t| t.residual)),
+                    csv_number(true_weight),
+                    d.plant_calls,
+                    csv_number(*ms),
+                    csv_number(error),
+                );
+            }
+            None => csv += ",,,,,,,,",
+        }
+        for (k, v) in s.causes.iter().enumerate() {
+            csv += &format!(
+                ",{},{}",
+                csv_number(*v),
+                csv_number(top.map_or(f64::NAN, |t| t.causes[k]))
+            );
+        }
+        csv += "\n";
+    }
+    csv
 }

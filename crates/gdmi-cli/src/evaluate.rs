@@ -41,8 +41,8 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     if let Some(n) = args.scenarios {
         return crate::diagnosis_eval::run(&spec, &args, n);
     }
-    if args.csv.is_some() || args.refine_calls.is_some() {
-        bail!("--csv and --refine-calls go with --scenarios (diagnosis specs)");
+    if args.csv.is_some() || args.scenario_csv.is_some() || args.refine_calls.is_some() {
+        bail!("--csv, --scenario-csv and --refine-calls go with --scenarios (diagnosis specs)");
     }
 
     let n = args.goals.unwrap_or(spec.evaluation_goals);

@@ -90,8 +90,26 @@ pub fn evaluate_scenarios(
     refine_calls: usize,
     done: &(dyn Fn() + Sync),
 ) -> ScenarioMetrics {
+    let runs = run_scenarios(problem, diagnoser, n, seed, refine_calls, done);
+    summarise(problem, diagnoser, &runs)
+}
+
+/// One sampled scenario and what the diagnoser made of it, with the diagnosis's wall
+/// time [ms]; no diagnosis when the scenario's symptoms could not be simulated.
+pub type ScenarioRun = (Scenario, Option<(Diagnosis, f64)>);
+
+/// The scenarios of [`evaluate_scenarios`] one by one, in order, before they are summed
+/// up ([`summarise`]).
+pub fn run_scenarios(
+    problem: &Problem,
+    diagnoser: &Diagnoser,
+    n: usize,
+    seed: u64,
+    refine_calls: usize,
+    done: &(dyn Fn() + Sync),
+) -> Vec<ScenarioRun> {
     let causes = problem.actions.components();
-    let runs: Vec<(Scenario, Option<(Diagnosis, f64)>)> = (0..n)
+    (0..n)
         .into_par_iter()
         .map_init(
             || {
@@ -134,14 +152,14 @@ pub fn evaluate_scenarios(
                 (s, Some((d, ms)))
             },
         )
-        .collect();
-    summarise(problem, diagnoser, &runs)
+        .collect()
 }
 
-fn summarise(
+/// The figures of [`evaluate_scenarios`] over the scenarios `runs` ([`run_scenarios`]).
+pub fn summarise(
     problem: &Problem,
     diagnoser: &Diagnoser,
-    runs: &[(Scenario, Option<(Diagnosis, f64)>)],
+    runs: &[ScenarioRun],
 ) -> ScenarioMetrics {
     let causes = problem.actions.components();
     let nc = causes.len();

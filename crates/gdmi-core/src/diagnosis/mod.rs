@@ -19,7 +19,7 @@ mod budget_tests;
 mod tests;
 
 pub use diagnose::{Candidate, Diagnoser, Diagnosis};
-pub use metrics::{evaluate_scenarios, ScenarioMetrics};
+pub use metrics::{evaluate_scenarios, run_scenarios, summarise, ScenarioMetrics, ScenarioRun};
 pub use noise::NoiseModel;
 pub use scenario::Scenario;
 pub use train::{train_diagnoser, DiagnosisModel, DiagnosisSettings};
