@@ -141,3 +141,97 @@ fn constants_and_initial_states_set_alike_on_both() {
         &[&[], &[("leak3", 0.3)]],
     );
 }
+
+/// The three-tank's magnitude RMSE has a floor no diagnoser can go below: a tank-2 leak
+/// ℓ2 and a clogged outflow pipe c20 show only through `az20·(1 − c20) + ℓ2`, so when both
+/// are faulty the symptoms look like one of them alone (a priori far likelier), and the
+/// other's magnitude is lost. This integrates, over the scenario prior of
+/// `evaluate --scenarios` and the spec's ranges, the squared error of the sparse answer
+/// (the likelier of "one alone" and "both", as the diagnosis reports it; "both" in the
+/// middle of the segment the symptoms allow) and of the best possible answer, the
+/// posterior mean — among the doubles and triples that hold the pair or could be taken
+/// for it — and turns it into a share of the overall RMSE (% of range over 11 causes).
+#[test]
+fn the_leak2_clog20_pair_sets_a_floor_under_the_three_tank_rmse() {
+    use gdmi_core::diagnosis::scenario::{FAULT_COUNT_PRIOR, MAGNITUDE};
+    let s = spec("three_tank_diagnosis.yaml");
+    let causes = s.problem.actions.components();
+    let n = causes.len();
+    let span = |name: &str| causes.iter().find(|c| c.name == name).unwrap().span();
+    // In range fractions, (ℓ, c) and (ℓ + r·t, c + t) give the same symptoms.
+    let r = gdmi_three_tank::Params::default().az20 * span("clog20") / span("leak2");
+    assert!((r - 0.48).abs() < 1e-12, "{r}");
+    let (lo, hi) = MAGNITUDE;
+    let width = hi - lo;
+    let choose = |n: usize, k: usize| (0..k).fold(1.0, |a, i| a * (n - i) as f64 / (i + 1) as f64);
+    const GRID: usize = 160;
+    let grid = |i: usize| lo + width * (i as f64 + 0.5) / GRID as f64;
+    let (mut sparse, mut best) = (0.0, 0.0);
+    // k = 2: the pair alone, or one of them alone; k = 3: the same beside a third fault
+    // (n − 2 choices), which is identified and does not matter.
+    for k in [2usize, 3] {
+        let contexts = if k == 2 { 1.0 } else { (n - 2) as f64 };
+        // Prior mass of one specific fault set of each size, per unit of magnitude.
+        let one = FAULT_COUNT_PRIOR[k - 1] / choose(n, k - 1) / width;
+        let both = FAULT_COUNT_PRIOR[k] / choose(n, k) / (width * width);
+        // Squared error (ℓ, c) of each answer for the truth (l, c) seen as z = l − r·c.
+        let errors = |l: f64, c: f64| -> (f64, f64) {
+            let z = l - r * c;
+            // The posterior over the segment: ℓ alone at z, c alone at −z/r (its density
+            // in z is 1/r), both along c ∈ [lo, hi] with ℓ = z + r·c in range.
+            let alone_l = if (lo..=hi).contains(&z) { one } else { 0.0 };
+            let alone_c = if (lo..=hi).contains(&(-z / r)) {
+                one / r
+            } else {
+                0.0
+            };
+            let (mut wb, mut lb, mut cb) = (0.0, 0.0, 0.0);
+            for i in 0..GRID {
+                let cc = grid(i);
+                let ll = z + r * cc;
+                if (lo..=hi).contains(&ll) {
+                    let w = both * width / GRID as f64;
+                    wb += w;
+                    lb += w * ll;
+                    cb += w * cc;
+                }
+            }
+            let total = alone_l + alone_c + wb;
+            let mean = (
+                (alone_l * z + lb) / total,
+                (alone_c * (-z / r) + cb) / total,
+            );
+            let sparse = if alone_l >= alone_c.max(wb) {
+                (z, 0.0)
+            } else if alone_c >= wb {
+                (0.0, -z / r)
+            } else {
+                (lb / wb, cb / wb)
+            };
+            let e = |(a, b): (f64, f64)| (a - l).powi(2) + (b - c).powi(2);
+            (e(sparse), e(mean))
+        };
+        // Expectation over the truths: ℓ alone, c alone, both (probability masses).
+        for i in 0..GRID {
+            let x = grid(i);
+            for (l, c) in [(x, 0.0), (0.0, x)] {
+                let (s, b) = errors(l, c);
+                let mass = contexts * one * width / GRID as f64;
+                sparse += mass * s;
+                best += mass * b;
+            }
+            for j in 0..GRID {
+                let (s, b) = errors(x, grid(j));
+                let mass = contexts * both * (width / GRID as f64).powi(2);
+                sparse += mass * s;
+                best += mass * b;
+            }
+        }
+    }
+    let pct = |sq: f64| 100.0 * (sq / n as f64).sqrt();
+    let (sparse, best) = (pct(sparse), pct(best));
+    println!("RMSE floor from the leak2/clog20 pair: {sparse:.3} % (sparse answer), {best:.3} % (posterior mean)");
+    // The floor sits close under the 2 % target, and no estimate does much better.
+    assert!((1.6..1.95).contains(&sparse), "{sparse}");
+    assert!(best <= sparse && best > 0.9 * sparse, "{best} {sparse}");
+}
