@@ -211,6 +211,7 @@ fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
     let (latency, error, faults) = (col("latency_ms"), col("error_pct"), col("faults"));
     assert_eq!(ra.len(), 1 + 60);
     assert_eq!(ra[0].len(), 10 + 2 * 11);
+    assert!(ra.iter().all(|r| r.len() == ra[0].len()));
     assert_eq!(&ra[0][10..12], ["leak1", "leak1_top"]);
     let strip = |r: &[Vec<String>]| -> Vec<Vec<String>> {
         r.iter()

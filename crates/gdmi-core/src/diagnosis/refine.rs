@@ -200,8 +200,8 @@ impl Fit {
 
     /// Moves a converged fit along a direction its symptoms cannot see (its Jacobian's
     /// null direction: crossing the whole range along it changes χ² by less than 1, or
-    /// the Jacobian is that close to singular) to the middle of the segment the bounds
-    /// leave: every point of that segment explains the symptoms alike, and under the
+    /// the Jacobian is that close to singular and the move's predicted χ² stays below
+    /// [`MOVE_CHI2`]) to the middle of the segment the bounds leave: every point of that segment explains the symptoms alike, and under the
     /// uniform magnitude prior its middle is the posterior mean, the least expected
     /// error. A finite-difference Jacobian only approximates the null direction, and the
     /// other directions are sharp, so up to three Levenberg–Marquardt iterations bring
@@ -239,7 +239,8 @@ impl Fit {
     /// bounds leave ([`Fit::centre`]); `None` when `j` has no such direction or `x` is
     /// already there.
     fn along_null(&self, j: &DMatrix<f64>) -> Option<Vec<f64>> {
-        if self.x.len() < 2 {
+        // A column of zeros is a probe that could not move, not a cause without effect.
+        if self.x.len() < 2 || j.column_iter().any(|c| c.norm() == 0.0) {
             return None;
         }
         let eigen = nalgebra::SymmetricEigen::new(j.transpose() * j);
@@ -265,7 +266,9 @@ impl Fit {
             hi = hi.min(a.max(b));
         }
         let t = 0.5 * (lo + hi);
-        if !t.is_finite() || t.abs() < 1e-3 {
+        // Nor a move the linear model says the symptoms would see by more than a few
+        // noise units in all (the LM iterations after it could not take that back).
+        if !t.is_finite() || t.abs() < 1e-3 || l * t * t > MOVE_CHI2 {
             return None;
         }
         Some(
@@ -328,16 +331,10 @@ impl Fit {
             self.rejects = 0;
         }
         let j = self.jac.clone().expect("a Jacobian");
-        // What the linear model promises at best: the undamped step's χ².
-        self.floor = self.step(&j, &r, 0.0).map(|s| {
-            let s: Vec<f64> = s
-                .iter()
-                .zip(&self.x)
-                .zip(&self.bounds)
-                .map(|((s, v), (lo, hi))| (v + s).clamp(*lo, *hi) - v)
-                .collect();
-            (&r + &j * DVector::from_vec(s)).norm_squared()
-        });
+        // What the linear model promises at best within the bounds (solved by an active
+        // set: clamping the undamped step instead can land far above the present χ²
+        // when two causes nearly act alike).
+        self.floor = bounded_least_squares(&j, &r, &self.x, &self.bounds).map(|(_, c)| c);
         let Some(step) = self.step(&j, &r, self.lambda) else {
             self.done = true;
             return;
@@ -446,6 +443,7 @@ pub(crate) fn refine(
     // The neighbours of a screened misfit, best predicted first, and which fit it was.
     let mut rescue: Option<(usize, Vec<Neighbour>)> = None;
     let mut rescued: Vec<Vec<usize>> = vec![];
+    let mut screened: Vec<Vec<usize>> = vec![];
     let mut screen_calls = 0;
     while plant.left > 0 {
         let top = (0..fits.len()).max_by(|&a, &b| fits[a].score(n).total_cmp(&fits[b].score(n)));
@@ -463,12 +461,14 @@ pub(crate) fn refine(
         if let Some(t) = stuck {
             // The best explanation has converged and still misfits: screen its
             // neighbours (once per fit) and start the most promising one untried.
-            if rescue.as_ref().map(|r| r.0) != Some(t) {
+            if rescue.as_ref().map(|r| r.0) != Some(t) && !screened.contains(&fits[t].faulty) {
+                screened.push(fits[t].faulty.clone());
                 let ranked = screen(&mut plant, causes, &fits[t], &mut screen_calls);
                 rescue = ranked.map(|r| (t, r));
             }
             // A neighbour already fitted is tried again from the prediction when its fit
-            // misfits too (it may have started far off), but only once.
+            // misfits too (it may have started far off), but only once; the better of
+            // the two fits is reported.
             let open = |s: &Vec<usize>| {
                 !rescued.contains(s) && !fits.iter().any(|f| f.faulty == *s && f.chi2() <= misfit)
             };
@@ -481,13 +481,7 @@ pub(crate) fn refine(
                 tried.push(faulty.clone());
                 let mut fit = Fit::new(causes, faulty, x);
                 fit.start(&mut plant);
-                match fits.iter().position(|f| f.faulty == fit.faulty) {
-                    Some(k) => {
-                        fit.calls += fits[k].calls;
-                        fits[k] = fit;
-                    }
-                    None => fits.push(fit),
-                }
+                fits.push(fit);
                 continue;
             }
             // No screening (the budget is short of it) or none left: the neighbours in
@@ -538,9 +532,23 @@ pub(crate) fn refine(
         }
     }
     let spent = screen_calls + fits.iter().map(|f| f.calls).sum::<usize>();
-    let scored = fits
+    // A fault set fitted twice (a screening restart) is reported once, at its better fit,
+    // with the calls of both.
+    let mut kept: Vec<Fit> = vec![];
+    for f in fits.into_iter().filter(|f| f.r.is_some()) {
+        match kept.iter_mut().find(|k| k.faulty == f.faulty) {
+            Some(k) => {
+                let calls = k.calls + f.calls;
+                if f.score(n) > k.score(n) {
+                    *k = f;
+                }
+                k.calls = calls;
+            }
+            None => kept.push(f),
+        }
+    }
+    let scored = kept
         .into_iter()
-        .filter(|f| f.r.is_some())
         .map(|f| {
             let score = f.score(n);
             let c = Candidate {
@@ -563,6 +571,11 @@ const MISFIT: f64 = 1e-2;
 /// How far below the best score a fit's hope may fall before it is left (a weight
 /// ratio of e⁻⁸).
 const PRUNE: f64 = 8.0;
+
+/// The most χ² the linear model may predict for a move along a null direction
+/// ([`Fit::centre`]): a Jacobian updated along the way only approximates that direction,
+/// so the test is loose and a check call decides.
+const MOVE_CHI2: f64 = 100.0;
 
 /// A fault set to try and the range fractions of its causes to start from.
 type Neighbour = (Vec<usize>, Vec<f64>);
@@ -605,16 +618,31 @@ fn screen(
         let mut set = top.faulty.clone();
         set.push(i);
         set.sort_unstable();
-        let hi = Fit::new(causes, vec![i], vec![0.0]).bounds[0].1;
+        // Towards the end of the range away from healthy (the far end of a two-sided one).
+        let (lo, hi) = (
+            fraction(&causes[i], causes[i].lo),
+            fraction(&causes[i], causes[i].hi),
+        );
+        let end = if hi > 0.0 { hi } else { lo };
         let mut x: Vec<f64> = set
             .iter()
-            .map(|&j| if j == i { SCREEN_STEP * hi } else { base[j] })
+            .map(|&j| if j == i { SCREEN_STEP * end } else { base[j] })
             .collect();
-        let slot = set.iter().position(|&j| j == i).expect("the probed cause");
         let (rh, _) = plant.residual(&set, &mut x, calls)?;
-        let h = x[slot] - base[i];
+        // A probe projected back onto the feasible set (a fault budget) may have moved
+        // the held causes too: their share, from their known columns, is taken out.
+        let mut rest = rh - r0;
+        let mut h = 0.0;
+        for (slot, &j) in set.iter().enumerate() {
+            let moved = x[slot] - base[j];
+            if j == i {
+                h = moved;
+            } else if let Some(col) = &cols[j] {
+                rest -= col * moved;
+            }
+        }
         if h.abs() > 1e-9 {
-            cols[i] = Some((rh - r0) / h);
+            cols[i] = Some(rest / h);
         }
     }
     let mut ranked: Vec<(f64, Vec<usize>, Vec<f64>)> =
@@ -636,8 +664,10 @@ fn screen(
 
 /// The linearised fit of the fault set `set` from the point `base` (every cause's range
 /// fraction; `r0` its residual, `cols` the Jacobian's columns): the causes of `held` not
-/// in `set` return to healthy, those of `set` move to the bounded least-squares point.
-/// Returns their fractions and the predicted χ².
+/// in `set` return to healthy, those of `set` move to the least-squares point, a cause
+/// that leaves its bounds held there and the others solved again (an active-set
+/// approximation of bounded least squares: a cause once held is not released). Returns
+/// their fractions and the predicted χ².
 fn predict(
     causes: &[Component],
     cols: &[Option<DVector<f64>>],
@@ -651,27 +681,40 @@ fn predict(
         r -= cols[i].as_ref()? * base[i];
     }
     let bounds = Fit::new(causes, set.to_vec(), vec![0.0; set.len()]).bounds;
-    let mut x: Vec<f64> = set.iter().map(|&i| base[i]).collect();
-    let mut free: Vec<usize> = (0..set.len()).collect();
-    // Least squares over the free causes; those it puts beyond a bound are held there and
-    // the rest solved again (at most once per cause).
-    for _ in 0..=set.len() {
-        let mut rf = r.clone();
-        for (slot, &i) in set.iter().enumerate() {
-            rf += cols[i].as_ref()? * (x[slot] - base[i]);
-        }
+    let mut j = DMatrix::zeros(r.len(), set.len());
+    for (c, &i) in set.iter().enumerate() {
+        j.set_column(c, cols[i].as_ref()?);
+    }
+    let x0: Vec<f64> = set.iter().map(|&i| base[i]).collect();
+    bounded_least_squares(&j, &r, &x0, &bounds)
+}
+
+/// `min ‖r + J·(x − x0)‖²` over `x` within `bounds`, by an active set: the least-squares
+/// point over the free causes, a cause it puts beyond a bound held there and the others
+/// solved again (a cause once held is not released: an approximation). Returns `x` and
+/// the χ² there.
+fn bounded_least_squares(
+    j: &DMatrix<f64>,
+    r: &DVector<f64>,
+    x0: &[f64],
+    bounds: &[(f64, f64)],
+) -> Option<(Vec<f64>, f64)> {
+    let k = x0.len();
+    let mut x = x0.to_vec();
+    let at = |x: &[f64]| -> DVector<f64> {
+        r + j * DVector::from_iterator(k, x.iter().zip(x0).map(|(a, b)| a - b))
+    };
+    let mut free: Vec<usize> = (0..k).collect();
+    for _ in 0..=k {
         if free.is_empty() {
-            return Some((x, rf.norm_squared()));
+            break;
         }
-        let mut j = DMatrix::zeros(r.len(), free.len());
-        for (c, &slot) in free.iter().enumerate() {
-            j.set_column(c, cols[set[slot]].as_ref()?);
-        }
-        let mut a = j.transpose() * &j;
+        let jf = j.select_columns(&free);
+        let mut a = jf.transpose() * &jf;
         for d in 0..free.len() {
             a[(d, d)] += 1e-6 * (a[(d, d)] + 1.0);
         }
-        let step = a.lu().solve(&(-(j.transpose() * &rf)))?;
+        let step = a.lu().solve(&(-(jf.transpose() * at(&x))))?;
         let mut clamped = vec![];
         for (c, &slot) in free.iter().enumerate() {
             let (lo, hi) = bounds[slot];
@@ -682,15 +725,12 @@ fn predict(
             }
         }
         if clamped.is_empty() {
-            let mut rf = r.clone();
-            for (slot, &i) in set.iter().enumerate() {
-                rf += cols[i].as_ref()? * (x[slot] - base[i]);
-            }
-            return Some((x, rf.norm_squared()));
+            break;
         }
         free.retain(|s| !clamped.contains(s));
     }
-    None
+    let chi2 = at(&x).norm_squared();
+    Some((x, chi2))
 }
 
 fn dx_nonzero(dx: &[f64]) -> bool {
@@ -761,5 +801,28 @@ mod tests {
         let none = DVector::from_column_slice(&[0.0, -0.4, 0.0]);
         let (x, _) = predict(&causes, &cols, &[0.0; 3], &none, &[], &[0, 1]).unwrap();
         assert!((x[0] - scenario::MAGNITUDE.0).abs() < 1e-12, "{x:?}");
+    }
+
+    #[test]
+    fn the_floor_of_a_nearly_singular_pair_is_what_the_bounds_allow() {
+        // Two causes that act almost alike (the second a hair stronger), their sum off by
+        // 0.35: the undamped step runs far along the direction the symptoms hardly see,
+        // and clamping it coordinate by coordinate would land far above the present χ²;
+        // within the bounds the sum is reached exactly.
+        let j = DMatrix::from_row_slice(3, 2, &[100.0, 100.1, 50.0, 50.05, 80.0, 80.08]);
+        let x0 = [0.2, 0.2];
+        let target = DVector::from_column_slice(&[100.0, 50.0, 80.0]) * 0.35;
+        let r = -target;
+        let chi2 = r.norm_squared();
+        let bounds = [(0.05, 1.0), (0.05, 1.0)];
+        let (x, floor) = bounded_least_squares(&j, &r, &x0, &bounds).unwrap();
+        assert!(floor < 1e-2 * chi2, "{floor} of {chi2}");
+        assert!(
+            x.iter()
+                .zip(&bounds)
+                .all(|(v, (lo, hi))| (*lo..=*hi).contains(v)),
+            "{x:?}"
+        );
+        assert!((x[0] + x[1] - 0.75).abs() < 0.02, "{x:?}");
     }
 }

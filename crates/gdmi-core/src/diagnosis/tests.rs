@@ -262,24 +262,25 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
         );
         assert_eq!(spent, calls.load(Ordering::Relaxed) - before);
         assert!(spent <= budget, "{spent}");
+        let sets = scored.len();
         let best = scored
             .into_iter()
             .max_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap()
             .1;
-        (best, spent)
+        (best, spent, sets)
     };
-    let (best, spent) = fit(80);
+    let (best, spent, sets) = fit(80);
     assert_eq!(best.faulty, vec![0, 2], "{best:?}");
     assert!((best.causes[0] - 0.5).abs() < 0.03, "{best:?}");
     assert!((best.causes[2] - 2.2).abs() < 0.05, "{best:?}");
     assert!(best.residual < 20.0, "{}", best.residual);
     // It stops once the pair explains the symptoms: not every call is spent.
     assert!(spent < 80, "{spent}");
-    // Too few calls to screen: the misfit stands.
-    let (short, _) = fit(8);
-    assert_ne!(short.faulty, vec![0, 2], "{short:?}");
-    assert!(short.residual > 50.0, "{}", short.residual);
+    // Screened, not searched: the favourite, the neighbour the first screening predicted
+    // best, then the pair from the second — three fault sets fitted in all (trying the
+    // neighbours in order of suspicion instead fits more than ten).
+    assert_eq!(sets, 3);
 }
 
 #[test]
@@ -287,7 +288,7 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
     // clog and twin act alike: only their sum shows. Whatever the split of 0.6 between
     // them, and wherever the fit starts on the line, it ends in the middle of the segment
     // of the line within the fault bounds [0.05, 1]: 0.3 each, the posterior mean.
-    let (p, _) = problem();
+    let (p, calls) = problem();
     let causes = p.actions.components().to_vec();
     let mut sim = simulate::Simulator::new(&p).unwrap();
     let noise = noise();
@@ -298,6 +299,7 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
         let mut n = 0;
         let mut y = sim.run(&[0.0, 0.0, 1.0, clog, twin], &mut n).unwrap();
         noise.perturb(&mut y, &mut crate::rng::stream(4, k as u64));
+        let before = calls.load(Ordering::Relaxed);
         let mut ctx = sim.context(40);
         let fractions = [0.0, 0.0, 0.0, start, 0.6 - start];
         let (scored, spent) = refine::refine(
@@ -317,5 +319,6 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
         assert!((c - 0.3).abs() < 0.02 && (t - 0.3).abs() < 0.02, "{c}, {t}");
         assert!(fit.residual < 20.0, "{}", fit.residual);
         assert!(spent <= 40);
+        assert_eq!(spent, calls.load(Ordering::Relaxed) - before);
     }
 }
