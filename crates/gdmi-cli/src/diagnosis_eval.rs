@@ -5,7 +5,7 @@ use crate::cli::{EvaluateArgs, Format};
 use crate::output::{csv_field, csv_number, emit, write_atomic};
 use crate::solve::number;
 use anyhow::Context;
-use gdmi_core::diagnosis::scenario::fraction;
+use gdmi_core::diagnosis::metrics::{top_error, true_set_weight};
 use gdmi_core::diagnosis::{run_scenarios, summarise, ScenarioRun};
 use gdmi_spec::Spec;
 use serde_json::{json, Map};
@@ -204,17 +204,9 @@ fn scenario_rows(spec: &Spec, runs: &[ScenarioRun]) -> String {
         let top = run.as_ref().and_then(|(d, _)| d.candidates.first());
         match run {
             Some((d, ms)) => {
-                let true_weight = d
-                    .candidates
-                    .iter()
-                    .find(|c| c.faulty == s.faulty)
-                    .map_or(0.0, |c| c.weight);
-                let error = top.map_or(f64::NAN, |t| {
-                    let sq: f64 = causes
-                        .iter()
-                        .enumerate()
-                        .map(|(k, c)| (fraction(c, t.causes[k]) - fraction(c, s.causes[k])).powi(2))
-                        .sum();
+                let true_weight = true_set_weight(s, d);
+                let error = top_error(causes, s, d).map_or(f64::NAN, |e| {
+                    let sq: f64 = e.iter().map(|e| e * e).sum();
                     100.0 * (sq / causes.len() as f64).sqrt()
                 });
                 csv += &format!(

@@ -8,6 +8,7 @@ use crate::load::{Checker, PlantBinding, R};
 use crate::raw::{PlantKind, RawPlant};
 use gdmi_core::features::Feature;
 use gdmi_core::script::{Script, Symptom};
+use gdmi_core::script_plant::{FaultMachine, ScriptedDiagnosis};
 use gdmi_core::{Component, PlantFactory};
 use gdmi_dc_motor::diagnosis as motor;
 use gdmi_three_tank::diagnosis as tank;
@@ -96,33 +97,23 @@ impl Checker<'_> {
         let faults = self.diagnosis_faults(&m, actions)?;
         let script = self.diagnosis_script(&m, plant)?;
         let symptoms = self.diagnosis_symptoms(&m, plant, goal_names, &script)?;
-        let factory: Arc<dyn PlantFactory> = match kind {
-            PlantKind::DcMotor => {
-                let mut d = motor::Diagnosis {
-                    params: Default::default(),
-                    script: script.clone(),
-                    faults: faults.clone(),
-                    symptoms: symptoms.clone(),
-                    initial: [0.0; 2],
-                };
-                self.diagnosis_set(plant, m.kind, &motor::PARAMETERS, |n, v| {
-                    d.set_parameter(n, v)
-                })?;
-                Arc::new(d)
-            }
-            _ => {
-                let mut d = tank::Diagnosis {
-                    params: Default::default(),
-                    script: script.clone(),
-                    faults: faults.clone(),
-                    symptoms: symptoms.clone(),
-                    initial: [0.0; 3],
-                };
-                self.diagnosis_set(plant, m.kind, &tank::PARAMETERS, |n, v| {
-                    d.set_parameter(n, v)
-                })?;
-                Arc::new(d)
-            }
+        let factory = match kind {
+            PlantKind::DcMotor => self.scripted::<motor::Motor>(
+                plant,
+                m.kind,
+                &motor::PARAMETERS,
+                &script,
+                &faults,
+                &symptoms,
+            )?,
+            _ => self.scripted::<tank::Tank>(
+                plant,
+                m.kind,
+                &tank::PARAMETERS,
+                &script,
+                &faults,
+                &symptoms,
+            )?,
         };
         let info = DiagnosisPlantInfo {
             kind: m.kind.to_string(),
@@ -134,6 +125,28 @@ impl Checker<'_> {
     }
 
     /// `set`: the machine's constants and initial state, by the FMU's parameter names.
+    /// The diagnosis plant of machine `M`: the spec's experiment, faults and symptoms, and
+    /// its `set:` values among `known`.
+    fn scripted<M: FaultMachine>(
+        &self,
+        plant: &RawPlant,
+        kind: &str,
+        known: &[&str],
+        script: &Script,
+        faults: &[usize],
+        symptoms: &[Symptom],
+    ) -> R<Arc<dyn PlantFactory>> {
+        let mut d = ScriptedDiagnosis::<M> {
+            params: Default::default(),
+            script: script.clone(),
+            faults: faults.to_vec(),
+            symptoms: symptoms.to_vec(),
+            initial: Default::default(),
+        };
+        self.diagnosis_set(plant, kind, known, |n, v| d.set_parameter(n, v))?;
+        Ok(Arc::new(d))
+    }
+
     fn diagnosis_set(
         &self,
         plant: &RawPlant,

@@ -207,11 +207,7 @@ pub fn summarise(
             detected += usize::from(d.detected);
         }
         let sets: Vec<&[usize]> = d.candidates.iter().map(|c| c.faulty.as_slice()).collect();
-        true_weight += d
-            .candidates
-            .iter()
-            .find(|c| c.faulty == s.faulty)
-            .map_or(0.0, |c| c.weight);
+        true_weight += true_set_weight(s, d);
         match s.faulty.len() {
             1 => {
                 singles += 1;
@@ -232,12 +228,7 @@ pub fn summarise(
             let col = d.top_cause().map_or(0, |i| i + 1);
             counts[row][col] += 1;
         }
-        if let Some(top) = d.candidates.first() {
-            let mut e: Vec<f64> = causes
-                .iter()
-                .enumerate()
-                .map(|(i, c)| fraction(c, top.causes[i]) - fraction(c, s.causes[i]))
-                .collect();
+        if let Some(mut e) = top_error(causes, s, d) {
             for (i, e) in e.iter().enumerate() {
                 sq[i] += e * e;
                 sq_by_count[s.faulty.len().min(3)] += e * e;
@@ -304,6 +295,28 @@ pub fn summarise(
             .map(|g| g.iter().map(|&i| causes[i].name.clone()).collect())
             .collect(),
     }
+}
+
+/// The top candidate's error on each cause of scenario `s` (signed range fractions,
+/// the unit of `rmse_pct`); `None` when the diagnosis has no candidate.
+pub fn top_error(causes: &[Component], s: &Scenario, d: &Diagnosis) -> Option<Vec<f64>> {
+    let top = d.candidates.first()?;
+    Some(
+        causes
+            .iter()
+            .enumerate()
+            .map(|(i, c)| fraction(c, top.causes[i]) - fraction(c, s.causes[i]))
+            .collect(),
+    )
+}
+
+/// The weight diagnosis `d` gives the true fault set of `s` (0 when it is not a
+/// candidate).
+pub fn true_set_weight(s: &Scenario, d: &Diagnosis) -> f64 {
+    d.candidates
+        .iter()
+        .find(|c| c.faulty == s.faulty)
+        .map_or(0.0, |c| c.weight)
 }
 
 /// Scores the ambiguity groups of `d` as groups: `e` (the top candidate's error, signed

@@ -80,6 +80,29 @@ impl Plant<'_, '_> {
     }
 }
 
+/// The range fractions each cause of `faulty` may take: a cause declared faulty is at
+/// least the smallest fault magnitude away from healthy, as the scenario prior says, when
+/// its range lies on one side of healthy (else either side is open to it).
+fn fault_bounds(causes: &[Component], faulty: &[usize]) -> Vec<(f64, f64)> {
+    faulty
+        .iter()
+        .map(|&i| {
+            let (lo, hi) = (
+                fraction(&causes[i], causes[i].lo),
+                fraction(&causes[i], causes[i].hi),
+            );
+            let least = scenario::MAGNITUDE.0;
+            if lo >= 0.0 {
+                (least * hi, hi)
+            } else if hi <= 0.0 {
+                (lo, least * lo)
+            } else {
+                (lo, hi)
+            }
+        })
+        .collect()
+}
+
 fn values(causes: &[Component], faulty: &[usize], x: &[f64]) -> Vec<f64> {
     let mut v = scenario::nominal(causes);
     for (&i, &f) in faulty.iter().zip(x) {
@@ -91,26 +114,7 @@ fn values(causes: &[Component], faulty: &[usize], x: &[f64]) -> Vec<f64> {
 impl Fit {
     fn new(causes: &[Component], faulty: Vec<usize>, x: Vec<f64>) -> Self {
         Fit {
-            bounds: faulty
-                .iter()
-                .map(|&i| {
-                    // A cause declared faulty is at least the smallest fault magnitude
-                    // away from healthy, as the scenario prior says, when its range lies
-                    // on one side of healthy (else either side is open to it).
-                    let (lo, hi) = (
-                        fraction(&causes[i], causes[i].lo),
-                        fraction(&causes[i], causes[i].hi),
-                    );
-                    let least = scenario::MAGNITUDE.0;
-                    if lo >= 0.0 {
-                        (least * hi, hi)
-                    } else if hi <= 0.0 {
-                        (lo, least * lo)
-                    } else {
-                        (lo, hi)
-                    }
-                })
-                .collect(),
+            bounds: fault_bounds(causes, &faulty),
             v: values(causes, &faulty, &x),
             faulty,
             x,
@@ -440,8 +444,8 @@ pub(crate) fn refine(
     }
     let misfit = NoiseModel::threshold(symptoms.len(), MISFIT);
     let mut tried: Vec<Vec<usize>> = starts.to_vec();
-    // The neighbours of a screened misfit, best predicted first, and which fit it was.
-    let mut rescue: Option<(usize, Vec<Neighbour>)> = None;
+    // The neighbours of the last misfit screened, best predicted first.
+    let mut ranked: Option<Vec<Neighbour>> = None;
     let mut rescued: Vec<Vec<usize>> = vec![];
     let mut screened: Vec<Vec<usize>> = vec![];
     let mut screen_calls = 0;
@@ -460,11 +464,10 @@ pub(crate) fn refine(
         let stuck = top.filter(|&t| fits[t].chi2() > misfit && fits.iter().all(|f| f.done));
         if let Some(t) = stuck {
             // The best explanation has converged and still misfits: screen its
-            // neighbours (once per fit) and start the most promising one untried.
-            if rescue.as_ref().map(|r| r.0) != Some(t) && !screened.contains(&fits[t].faulty) {
+            // neighbours (once per fault set) and start the most promising one untried.
+            if !screened.contains(&fits[t].faulty) {
                 screened.push(fits[t].faulty.clone());
-                let ranked = screen(&mut plant, causes, &fits[t], &mut screen_calls);
-                rescue = ranked.map(|r| (t, r));
+                ranked = screen(&mut plant, causes, &fits[t], &mut screen_calls);
             }
             // A neighbour already fitted is tried again from the prediction when its fit
             // misfits too (it may have started far off), but only once; the better of
@@ -472,34 +475,29 @@ pub(crate) fn refine(
             let open = |s: &Vec<usize>| {
                 !rescued.contains(s) && !fits.iter().any(|f| f.faulty == *s && f.chi2() <= misfit)
             };
-            let next = rescue.as_mut().and_then(|(_, ranked)| {
+            let predicted = ranked.as_mut().and_then(|ranked| {
                 let k = ranked.iter().position(|(s, _)| open(s))?;
                 Some(ranked.remove(k))
             });
-            if let Some((faulty, x)) = next {
+            if let Some((faulty, _)) = &predicted {
                 rescued.push(faulty.clone());
-                tried.push(faulty.clone());
-                let mut fit = Fit::new(causes, faulty, x);
-                fit.start(&mut plant);
-                fits.push(fit);
-                continue;
             }
             // No screening (the budget is short of it) or none left: the neighbours in
             // order of suspicion, from the misfit's magnitudes.
-            let top = &fits[t];
-            let next = neighbours(&top.faulty, n, suspects)
-                .into_iter()
-                .find(|s| !tried.contains(s))
-                .map(|faulty| {
-                    let x: Vec<f64> = faulty
-                        .iter()
-                        .map(|&i| match top.faulty.iter().position(|&j| j == i) {
-                            Some(p) => top.x[p],
-                            None => start_fraction(&causes[i], fractions[i]),
-                        })
-                        .collect();
-                    (faulty, x)
-                });
+            let next = predicted.or_else(|| {
+                let top = &fits[t];
+                let faulty = neighbours(&top.faulty, n, suspects)
+                    .into_iter()
+                    .find(|s| !tried.contains(s))?;
+                let x = faulty
+                    .iter()
+                    .map(|&i| match top.faulty.iter().position(|&j| j == i) {
+                        Some(p) => top.x[p],
+                        None => start_fraction(&causes[i], fractions[i]),
+                    })
+                    .collect();
+                Some((faulty, x))
+            });
             if let Some((faulty, x)) = next {
                 tried.push(faulty.clone());
                 let mut fit = Fit::new(causes, faulty, x);
@@ -680,7 +678,7 @@ fn predict(
     for &i in held.iter().filter(|i| !set.contains(i)) {
         r -= cols[i].as_ref()? * base[i];
     }
-    let bounds = Fit::new(causes, set.to_vec(), vec![0.0; set.len()]).bounds;
+    let bounds = fault_bounds(causes, set);
     let mut j = DMatrix::zeros(r.len(), set.len());
     for (c, &i) in set.iter().enumerate() {
         j.set_column(c, cols[i].as_ref()?);

@@ -83,6 +83,18 @@ fn hypotheses_count(n: usize, k: usize) -> usize {
 /// on that count (its feasible share is then below about 1 in 500) and takes one fewer.
 pub const REJECTIONS: usize = 2000;
 
+/// A fault count drawn from [`FAULT_COUNT_PRIOR`] (one uniform draw).
+fn fault_count(rng: &mut Rng) -> usize {
+    let u: f64 = rng.gen();
+    let mut count = 0;
+    let mut acc = FAULT_COUNT_PRIOR[0];
+    while u >= acc && count < 3 {
+        count += 1;
+        acc += FAULT_COUNT_PRIOR[count];
+    }
+    count
+}
+
 /// One sampled machine: the values of every cause (physical units) and which are faulty.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -96,13 +108,7 @@ impl Scenario {
     /// causes), distinct faulty causes, and for each a magnitude in [`MAGNITUDE`] toward
     /// one end of its range (either end, at random, when healthy lies inside it).
     pub fn sample(causes: &[Component], rng: &mut Rng) -> Self {
-        let u: f64 = rng.gen();
-        let mut count = 0;
-        let mut acc = FAULT_COUNT_PRIOR[0];
-        while u >= acc && count < 3 {
-            count += 1;
-            acc += FAULT_COUNT_PRIOR[count];
-        }
+        let count = fault_count(rng);
         Self::with_count(causes, count, rng)
     }
 
@@ -122,13 +128,7 @@ impl Scenario {
         if projector.constraints().is_empty() {
             return Ok(Self::sample(causes, rng));
         }
-        let u: f64 = rng.gen();
-        let mut count = 0;
-        let mut acc = FAULT_COUNT_PRIOR[0];
-        while u >= acc && count < 3 {
-            count += 1;
-            acc += FAULT_COUNT_PRIOR[count];
-        }
+        let count = fault_count(rng);
         for k in (0..=count.min(causes.len())).rev() {
             let tries = if k == 0 { 1 } else { REJECTIONS };
             for _ in 0..tries {
