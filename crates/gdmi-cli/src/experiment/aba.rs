@@ -1,6 +1,6 @@
 //! `gdmi experiment aba`: A, B, then A again, one network per trial.
 
-use super::plot::{grouped_bars, Bar};
+use super::plot::{grouped_bars, Bar, CALLS_LABEL};
 use super::{
     cut_note, goal_json, goal_text, print_json, setup, summary_row, write_plot, Setup,
     SUMMARY_HEADER,
@@ -9,7 +9,6 @@ use crate::cli::{AbaArgs, Format};
 use crate::output::emit;
 use anyhow::{bail, Context};
 use gdmi_core::experiment::{aba, AbaGoals, LEG_NAMES};
-use gdmi_core::rng;
 use serde_json::json;
 use std::process::ExitCode;
 
@@ -25,15 +24,8 @@ pub fn run(args: AbaArgs) -> anyhow::Result<ExitCode> {
         Err(code) => return Ok(code),
     };
     let goals = if args.random_goals {
-        let g = spec
-            .sampler
-            .sample(
-                &spec.problem,
-                2 * settings.trials,
-                &mut rng::stream(settings.seed, u64::MAX),
-            )
-            .context("the plant failed while sampling goals")?;
-        AbaGoals::PerTrial(g.chunks(2).map(|p| (p[0].clone(), p[1].clone())).collect())
+        AbaGoals::random(&spec.sampler, &spec.problem, &settings)
+            .context("the plant failed while sampling goals")?
     } else {
         if spec.goals.len() < 2 {
             bail!(
@@ -81,11 +73,7 @@ pub fn run(args: AbaArgs) -> anyhow::Result<ExitCode> {
             .map(|h| {
                 h.legs
                     .iter()
-                    .map(|l| Bar {
-                        mean: l.summary.mean_calls,
-                        std: l.summary.std_calls,
-                        note: cut_note(&l.summary),
-                    })
+                    .map(|l| Bar::calls(&l.summary, cut_note(&l.summary)))
                     .collect()
             })
             .collect();
@@ -94,7 +82,7 @@ pub fn run(args: AbaArgs) -> anyhow::Result<ExitCode> {
                 "{}: A, B, then A again — {} ({} trials per width)",
                 spec.name, c.method, settings.trials
             ),
-            "plant calls to reach the goal (mean ± std)",
+            CALLS_LABEL,
             &groups,
             &series,
             &bars,

@@ -1,7 +1,7 @@
 //! `gdmi experiment frozen`: a joint of an arm jams mid-run, beside a control run.
 
-use super::plot::{grouped_bars, Bar};
-use super::{print_json, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use super::plot::{grouped_bars, Bar, CALLS_LABEL};
+use super::{print_report, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, FrozenArgs, JamAngleArg};
 use crate::output::emit;
 use anyhow::{bail, Context};
@@ -129,10 +129,8 @@ pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
     };
     let counted = settings.trials - report.unreachable;
     write_plot(c, || {
-        let bar = |s: &LegSummary| Bar {
-            mean: s.mean_calls,
-            std: s.std_calls,
-            note: Some(format!("{:.1} % reached", 100.0 * s.success_rate)),
+        let bar = |s: &LegSummary| {
+            Bar::calls(s, Some(format!("{:.1} % reached", 100.0 * s.success_rate)))
         };
         // The trials the jam struck, apart, when it missed some.
         let mut groups = vec![format!("goals still reachable ({counted})")];
@@ -149,7 +147,7 @@ pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
                 "{}: joint {name} jams {at_text} — {} ({} goals)",
                 spec.name, c.method, settings.trials
             ),
-            "plant calls to reach the goal (mean ± std)",
+            CALLS_LABEL,
             &groups,
             &["control (no fault)".to_string(), format!("{name} jammed")],
             &bars,
@@ -160,28 +158,27 @@ pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
         )
     })?;
     match c.format {
-        Format::Json => print_json(&json!({
-            "experiment": "frozen",
-            "spec": spec.name,
-            "method": c.method,
-            "trials": settings.trials,
-            "seed": settings.seed,
-            "max_calls": settings.max_calls,
-            "stall_window": settings.stall_window,
-            "joint": name,
-            "at_call": match at { FreezeAt::Call(c) => json!(c), FreezeAt::Halfway => json!("halfway") },
-            "jam_angle": match angle { JamAngle::WhereItIs => "current", JamAngle::Reaching => "reaching" },
-            "unreachable": report.unreachable,
-            "control": report.control,
-            "frozen": report.frozen,
-            "affected": report.affected,
-            "affected_control": report.affected_control,
-            "affected_frozen": report.affected_frozen,
-            "extra_calls": {
-                "mean": crate::solve::number(report.extra_calls_mean),
-                "std": crate::solve::number(report.extra_calls_std),
-            },
-        }))?,
+        Format::Json => print_report(
+            "frozen",
+            &spec,
+            c,
+            &settings,
+            json!({
+                "joint": name,
+                "at_call": match at { FreezeAt::Call(c) => json!(c), FreezeAt::Halfway => json!("halfway") },
+                "jam_angle": match angle { JamAngle::WhereItIs => "current", JamAngle::Reaching => "reaching" },
+                "unreachable": report.unreachable,
+                "control": report.control,
+                "frozen": report.frozen,
+                "affected": report.affected,
+                "affected_control": report.affected_control,
+                "affected_frozen": report.affected_frozen,
+                "extra_calls": {
+                    "mean": crate::solve::number(report.extra_calls_mean),
+                    "std": crate::solve::number(report.extra_calls_std),
+                },
+            }),
+        )?,
         Format::Text => {
             let mut out = format!(
                 "{} — joint {name} jams {at_text}, method {}, {} goals, seed {}, cap {} calls\n",

@@ -1,12 +1,11 @@
 //! `gdmi experiment hidden`: success and plant calls against hidden units.
 
-use super::plot::{grouped_bars, Bar};
-use super::{learning_method, print_json, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use super::plot::{grouped_bars, Bar, CALLS_LABEL};
+use super::{learning_method, print_report, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, HiddenArgs};
 use crate::output::emit;
 use anyhow::Context;
 use gdmi_core::experiment::{hidden_sweep, RateRule, SweepCell};
-use gdmi_core::rng;
 use gdmi_spec::Spec;
 use serde_json::json;
 use std::process::ExitCode;
@@ -56,10 +55,7 @@ pub fn run(args: HiddenArgs) -> anyhow::Result<ExitCode> {
     let mut cells = vec![];
     for rule in [RateRule::Fixed, RateRule::Scaled] {
         for &h in &args.hidden {
-            let lr = match rule {
-                RateRule::Fixed => rate,
-                RateRule::Scaled => rate * reference as f64 / h as f64,
-            };
+            let lr = rule.learning_rate(rate, reference, h);
             cells.push(SweepCell {
                 hidden: h,
                 rule,
@@ -70,11 +66,7 @@ pub fn run(args: HiddenArgs) -> anyhow::Result<ExitCode> {
     }
     let goals = spec
         .sampler
-        .sample(
-            &spec.problem,
-            settings.trials,
-            &mut rng::stream(settings.seed, u64::MAX),
-        )
+        .sample(&spec.problem, settings.trials, &mut settings.goal_rng())
         .context("the plant failed while sampling goals")?;
     let bar = crate::progress::bar(cells.len() * settings.trials, "trials");
     let report =
@@ -93,11 +85,7 @@ pub fn run(args: HiddenArgs) -> anyhow::Result<ExitCode> {
                     .iter()
                     .map(|&j| {
                         let s = &report.cells[j].summary;
-                        Bar {
-                            mean: s.mean_calls,
-                            std: s.std_calls,
-                            note: Some(format!("{:.1} %", 100.0 * s.success_rate)),
-                        }
+                        Bar::calls(s, Some(format!("{:.1} %", 100.0 * s.success_rate)))
                     })
                     .collect()
             })
@@ -107,7 +95,7 @@ pub fn run(args: HiddenArgs) -> anyhow::Result<ExitCode> {
                 "{}: plant calls against hidden units — {} ({} goals)",
                 spec.name, c.method, settings.trials
             ),
-            "plant calls to reach the goal (mean ± std)",
+            CALLS_LABEL,
             &groups,
             &series,
             &bars,
@@ -118,18 +106,17 @@ pub fn run(args: HiddenArgs) -> anyhow::Result<ExitCode> {
         )
     })?;
     match c.format {
-        Format::Json => print_json(&json!({
-            "experiment": "hidden",
-            "spec": spec.name,
-            "method": c.method,
-            "trials": settings.trials,
-            "seed": settings.seed,
-            "max_calls": settings.max_calls,
-            "stall_window": settings.stall_window,
-            "learning_rate": rate,
-            "reference_hidden": reference,
-            "cells": report.cells,
-        }))?,
+        Format::Json => print_report(
+            "hidden",
+            &spec,
+            c,
+            &settings,
+            json!({
+                "learning_rate": rate,
+                "reference_hidden": reference,
+                "cells": report.cells,
+            }),
+        )?,
         Format::Text => {
             let mut out = format!(
                 "{} — hidden units, method {}, {} random goals, seed {}, cap {} calls; scaled rate = {rate} × {reference}/width\n",

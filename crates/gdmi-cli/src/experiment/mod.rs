@@ -78,6 +78,29 @@ fn print_json(v: &Value) -> anyhow::Result<()> {
     emit(&format!("{}\n", serde_json::to_string_pretty(v)?))
 }
 
+/// Prints the JSON report of `experiment`: what it ran, then the fields of `results`.
+fn print_report(
+    experiment: &str,
+    spec: &Spec,
+    c: &ExperimentArgs,
+    settings: &ExperimentSettings,
+    results: Value,
+) -> anyhow::Result<()> {
+    let mut report = json!({
+        "experiment": experiment,
+        "spec": spec.name,
+        "method": c.method,
+        "trials": settings.trials,
+        "seed": settings.seed,
+        "max_calls": settings.max_calls,
+        "stall_window": settings.stall_window,
+    });
+    if let (Value::Object(m), Value::Object(r)) = (&mut report, results) {
+        m.extend(r);
+    }
+    print_json(&report)
+}
+
 /// A goal as `x 1.2, y 1.1`.
 fn goal_text(spec: &Spec, goal: &[f64]) -> String {
     spec.problem

@@ -2,6 +2,7 @@
 //! figure 7), as hand-written SVG.
 
 use crate::plot::{svg_titled, xml};
+use gdmi_core::experiment::LegSummary;
 use std::fmt::Write;
 
 const COLOURS: [&str; 6] = ["#1f6fd1", "#e07b00", "#1a9e3a", "#d22", "#7b3fb5", "#555"];
@@ -12,6 +13,20 @@ pub struct Bar {
     pub mean: f64,
     pub std: f64,
     pub note: Option<String>,
+}
+
+/// The y label of the bars [`Bar::calls`] makes.
+pub const CALLS_LABEL: &str = "plant calls to reach the goal (mean ± std)";
+
+impl Bar {
+    /// The plant calls of the legs of `s` that reached their goal.
+    pub fn calls(s: &LegSummary, note: Option<String>) -> Bar {
+        Bar {
+            mean: s.mean_calls,
+            std: s.std_calls,
+            note,
+        }
+    }
 }
 
 /// Bars in groups: `bars[g][s]` is series `s` of group `g`. Every bar is a

@@ -3,9 +3,10 @@
 
 use super::leg::{LegRecord, LegSummary, Watch};
 use super::trial::Trial;
-use super::{par_jobs, with_hidden, ExperimentSettings};
+use super::{par_grid, with_hidden, ExperimentSettings};
 use crate::method::Method;
 use crate::problem::Problem;
+use crate::sampler::{GoalSampler, SampleError};
 use serde::Serialize;
 
 /// The legs, in order.
@@ -22,6 +23,18 @@ pub enum AbaGoals {
 }
 
 impl AbaGoals {
+    /// A fresh (A, B) for every trial, drawn from `sampler` on the goals' stream.
+    pub fn random(
+        sampler: &GoalSampler,
+        problem: &Problem,
+        settings: &ExperimentSettings,
+    ) -> Result<Self, SampleError> {
+        let g = sampler.sample(problem, 2 * settings.trials, &mut settings.goal_rng())?;
+        Ok(AbaGoals::PerTrial(
+            g.chunks(2).map(|p| (p[0].clone(), p[1].clone())).collect(),
+        ))
+    }
+
     fn of_trial(&self, trial: usize) -> (&[f64], &[f64]) {
         match self {
             AbaGoals::Fixed { a, b } => (a, b),
@@ -66,8 +79,7 @@ pub fn aba(
     let problems: Vec<Problem> = hidden.iter().map(|&h| with_hidden(problem, h)).collect();
     let trials = settings.trials;
     let window = settings.stall_window;
-    let run = |job: usize, plant: &mut dyn crate::Plant| -> Vec<LegRecord> {
-        let (cell, trial) = (job / trials, job % trials);
+    let run = |cell: usize, trial: usize, plant: &mut dyn crate::Plant| -> Vec<LegRecord> {
         let problem = &problems[cell];
         let (a, b) = goals.of_trial(trial);
         let mut learner = Trial::new(problem, settings.seed, trial, settings.max_calls);
@@ -80,19 +92,19 @@ pub fn aba(
             })
             .collect()
     };
-    let failed = |_: usize, _: &crate::PlantError| vec![LegRecord::plant_failed(); 3];
-    let records = par_jobs(
+    let failed = |_: &crate::PlantError| vec![LegRecord::plant_failed(); 3];
+    let records = par_grid(
         problem.plant.as_ref(),
-        hidden.len() * trials,
+        hidden.len(),
+        trials,
         &run,
         &failed,
         done,
     );
     let hidden = hidden
         .iter()
-        .enumerate()
-        .map(|(cell, &h)| {
-            let rows = &records[cell * trials..(cell + 1) * trials];
+        .zip(&records)
+        .map(|(&h, rows)| {
             let legs = LEG_NAMES
                 .iter()
                 .enumerate()

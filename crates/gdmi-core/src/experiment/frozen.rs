@@ -19,7 +19,7 @@ use super::{par_jobs, ExperimentSettings};
 use crate::method::Method;
 use crate::plant::{check_finite, Plant, PlantError};
 use crate::problem::{GoalKind, Problem};
-use crate::rng::{stream, Rng};
+use crate::rng::Rng;
 use crate::stats::mean_std;
 use serde::Serialize;
 
@@ -116,11 +116,7 @@ pub fn frozen(
     settings: &ExperimentSettings,
     done: &(dyn Fn() + Sync),
 ) -> Result<FrozenReport, PlantError> {
-    let draws = draw(
-        problem,
-        settings.trials,
-        &mut stream(settings.seed, u64::MAX),
-    )?;
+    let draws = draw(problem, settings.trials, &mut settings.goal_rng())?;
     let window = settings.stall_window;
     let k = fault.component;
     // One run of trial `trial`; with a jam (value, after), also the value it jammed at.

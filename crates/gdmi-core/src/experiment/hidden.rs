@@ -4,7 +4,7 @@
 
 use super::leg::{LegRecord, LegSummary, Watch};
 use super::trial::Trial;
-use super::{par_jobs, with_hidden, ExperimentSettings};
+use super::{par_grid, with_hidden, ExperimentSettings};
 use crate::method::Method;
 use crate::plant::{Plant, PlantError};
 use crate::problem::Problem;
@@ -20,6 +20,17 @@ pub enum RateRule {
     /// units into each output, so one SGD step moves the output more; scaling the rate
     /// by the inverse width keeps that step about the same size.
     Scaled,
+}
+
+impl RateRule {
+    /// The learning rate of a layer of `hidden` units under this rule, from the method's
+    /// `rate` and the width `reference` it was set for.
+    pub fn learning_rate(self, rate: f64, reference: usize, hidden: usize) -> f64 {
+        match self {
+            RateRule::Fixed => rate,
+            RateRule::Scaled => rate * reference as f64 / hidden as f64,
+        }
+    }
 }
 
 /// One cell of the sweep: a width, a rate, and the method configured with that rate.
@@ -60,8 +71,7 @@ pub fn hidden_sweep(
         .iter()
         .map(|c| with_hidden(problem, c.hidden))
         .collect();
-    let run = |job: usize, plant: &mut dyn Plant| -> LegRecord {
-        let (cell, trial) = (job / trials, job % trials);
+    let run = |cell: usize, trial: usize, plant: &mut dyn Plant| -> LegRecord {
         let problem = &problems[cell];
         let mut learner = Trial::new(problem, settings.seed, trial, settings.max_calls);
         let mut watch = Watch::default();
@@ -73,19 +83,20 @@ pub fn hidden_sweep(
         );
         LegRecord::of(&result, &watch, window)
     };
-    let failed = |_: usize, _: &PlantError| LegRecord::plant_failed();
-    let records = par_jobs(
+    let failed = |_: &PlantError| LegRecord::plant_failed();
+    let records = par_grid(
         problem.plant.as_ref(),
-        cells.len() * trials,
+        cells.len(),
+        trials,
         &run,
         &failed,
         done,
     );
     let cells = cells
         .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let legs: Vec<&LegRecord> = records[i * trials..(i + 1) * trials].iter().collect();
+        .zip(&records)
+        .map(|(c, rows)| {
+            let legs: Vec<&LegRecord> = rows.iter().collect();
             SweepRow {
                 hidden: c.hidden,
                 rate: c.rule,

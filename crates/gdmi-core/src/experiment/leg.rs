@@ -101,6 +101,19 @@ impl LegRecord {
         }
     }
 
+    /// The record of a leg that never ran: its plant could not be built.
+    pub fn plant_failed() -> Self {
+        LegRecord {
+            reached: false,
+            plant_calls: 0,
+            jolts: 0,
+            perturbations: 0,
+            longest_stall: 0,
+            first_error: f64::NAN,
+            cut_off: Some(CutOff::PlantFailed),
+        }
+    }
+
     /// Whether the leg had a stretch of `stall_window` calls without a better error.
     pub fn stalled(&self, stall_window: usize) -> bool {
         self.longest_stall >= stall_window

@@ -22,6 +22,7 @@ pub use leg::{CutOff, LegRecord, LegSummary, Watch};
 
 use crate::plant::{Plant, PlantError, PlantFactory};
 use crate::problem::Problem;
+use crate::rng::{stream, Rng};
 use rayon::prelude::*;
 
 /// What every experiment takes.
@@ -37,6 +38,14 @@ pub struct ExperimentSettings {
     /// limit cycle, one still improving a spiral; a leg with a stretch of this many calls
     /// without a better error has stalled.
     pub stall_window: usize,
+}
+
+impl ExperimentSettings {
+    /// The stream random goals are drawn from: `stream(seed, u64::MAX)`, apart from every
+    /// trial's `stream(seed, trial)`.
+    pub fn goal_rng(&self) -> Rng {
+        stream(self.seed, u64::MAX)
+    }
 }
 
 /// `problem` with one hidden layer of `hidden` units (the seed's net has one).
@@ -72,6 +81,29 @@ fn par_jobs<R: Send>(
                 r
             },
         )
+        .collect()
+}
+
+/// [`par_jobs`] over a grid of `cells` × `trials` jobs: `run(cell, trial, plant)`, the
+/// results back as one row of `trials` per cell.
+fn par_grid<R: Send>(
+    factory: &dyn PlantFactory,
+    cells: usize,
+    trials: usize,
+    run: &(dyn Fn(usize, usize, &mut dyn Plant) -> R + Sync),
+    failed: &(dyn Fn(&PlantError) -> R + Sync),
+    done: &(dyn Fn() + Sync),
+) -> Vec<Vec<R>> {
+    let records = par_jobs(
+        factory,
+        cells * trials,
+        &|job, plant| run(job / trials, job % trials, plant),
+        &|_, e| failed(e),
+        done,
+    );
+    let mut records = records.into_iter();
+    (0..cells)
+        .map(|_| records.by_ref().take(trials).collect())
         .collect()
 }
 

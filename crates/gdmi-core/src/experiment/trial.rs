@@ -1,7 +1,7 @@
 //! One trial's learner: its stream of the seed, a fresh network and its own projector,
 //! carried from leg to leg (a method that learns as it goes keeps what it learnt).
 
-use super::leg::{CutOff, LegRecord, Watch};
+use super::leg::Watch;
 use crate::evaluate::fresh_net;
 use crate::learner::InverseModel;
 use crate::method::{GoalResult, Method, SolveContext};
@@ -51,20 +51,5 @@ impl<'a> Trial<'a> {
             max_calls: self.max_calls,
         };
         method.solve(&mut ctx, goal)
-    }
-}
-
-impl LegRecord {
-    /// The record of a leg that never ran: its plant could not be built.
-    pub fn plant_failed() -> Self {
-        LegRecord {
-            reached: false,
-            plant_calls: 0,
-            jolts: 0,
-            perturbations: 0,
-            longest_stall: 0,
-            first_error: f64::NAN,
-            cut_off: Some(CutOff::PlantFailed),
-        }
     }
 }
