@@ -20,13 +20,7 @@ impl ArmConfig {
         point: [f64; 2],
         tolerance: f64,
     ) -> Option<bool> {
-        let full = |&(lo, hi): &(f64, f64)| hi - lo >= std::f64::consts::TAU - 1e-9;
-        let others_free = self
-            .frozen
-            .iter()
-            .enumerate()
-            .all(|(i, f)| i == joint || f.is_none());
-        if joint >= self.links.len() || !self.limits.iter().all(full) || !others_free {
+        if !self.judges_jams_of(joint) {
             return None;
         }
         let l = &self.links;
@@ -51,6 +45,19 @@ impl ArmConfig {
         let longest = rest.iter().cloned().fold(0.0, f64::max);
         let inner = (2.0 * longest - total).max(0.0);
         Some(r >= inner - tolerance && r <= total + tolerance)
+    }
+
+    /// Whether [`ArmConfig::reaches_with_jammed`] can tell which points a jam of `joint`
+    /// leaves in reach: the arm has that joint, every joint turns the full circle, and no
+    /// other joint is frozen.
+    pub fn judges_jams_of(&self, joint: usize) -> bool {
+        let full = |&(lo, hi): &(f64, f64)| hi - lo >= std::f64::consts::TAU - 1e-9;
+        let others_free = self
+            .frozen
+            .iter()
+            .enumerate()
+            .all(|(i, f)| i == joint || f.is_none());
+        joint < self.links.len() && self.limits.iter().all(full) && others_free
     }
 }
 

@@ -75,12 +75,6 @@ pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let at = args.at_call.map_or(FreezeAt::Halfway, FreezeAt::Call);
-    let names: Vec<&str> = spec
-        .problem
-        .goal
-        .iter()
-        .map(|g| g.component.name.as_str())
-        .collect();
     let tolerance = spec
         .problem
         .goal
@@ -94,7 +88,8 @@ pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
     let angle = match args.jam_angle {
         JamAngleArg::Reaching => JamAngle::Reaching,
         JamAngleArg::Current => {
-            if names != ["x", "y"] || arm.reaches_with_jammed(k, 0.0, [0.0, 0.0], 0.0).is_none() {
+            let goal = spec.problem.goal.iter().map(|g| g.component.name.as_str());
+            if !goal.eq(["x", "y"]) || !arm.judges_jams_of(k) {
                 bail!(
                     "{}: with --jam-angle current the experiment must tell which goals a jam \
                      leaves reachable, which it can for goals x, y of an arm whose joints all \
