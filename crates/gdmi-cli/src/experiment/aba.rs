@@ -2,8 +2,7 @@
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
 use super::{
-    cut_note, goal_json, goal_text, print_json, setup, summary_row, write_plot, Setup,
-    SUMMARY_HEADER,
+    cut_note, goal_json, goal_text, print_json, summary_row, write_plot, Setup, SUMMARY_HEADER,
 };
 use crate::cli::{AbaArgs, Format};
 use crate::output::emit;
@@ -12,17 +11,16 @@ use gdmi_core::experiment::{aba, AbaGoals, LEG_NAMES};
 use serde_json::json;
 use std::process::ExitCode;
 
-pub fn run(args: AbaArgs) -> anyhow::Result<ExitCode> {
-    let c = &args.common;
-    let Setup {
+pub fn run(
+    args: AbaArgs,
+    Setup {
         spec,
         method,
         settings,
         pool,
-    } = match setup(c)? {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
-    };
+    }: Setup,
+) -> anyhow::Result<ExitCode> {
+    let c = &args.common;
     let goals = if args.random_goals {
         AbaGoals::random(&spec.sampler, &spec.problem, &settings)
             .context("the plant failed while sampling goals")?

@@ -1,7 +1,7 @@
 //! `gdmi experiment frozen`: a joint of an arm jams mid-run, beside a control run.
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{print_report, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use super::{print_report, summary_row, write_plot, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, FrozenArgs, JamAngleArg};
 use crate::output::emit;
 use anyhow::{bail, Context};
@@ -32,17 +32,16 @@ fn joint_index(spec: &Spec, joint: &str) -> anyhow::Result<usize> {
     }
 }
 
-pub fn run(args: FrozenArgs) -> anyhow::Result<ExitCode> {
-    let c = &args.common;
-    let Setup {
+pub fn run(
+    args: FrozenArgs,
+    Setup {
         spec,
         method,
         settings,
         pool,
-    } = match setup(c)? {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
-    };
+    }: Setup,
+) -> anyhow::Result<ExitCode> {
+    let c = &args.common;
     let arm = match &spec.plant {
         PlantBinding::Arm(arm) => arm,
         _ => bail!(

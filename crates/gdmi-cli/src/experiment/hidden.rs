@@ -1,7 +1,7 @@
 //! `gdmi experiment hidden`: success and plant calls against hidden units.
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{learning_method, print_report, setup, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use super::{learning_method, print_report, summary_row, write_plot, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, HiddenArgs};
 use crate::output::emit;
 use anyhow::Context;
@@ -39,17 +39,16 @@ fn rate_variants(spec: &Spec, name: &str) -> anyhow::Result<(f64, impl Fn(f64) -
     Ok((rate, variant))
 }
 
-pub fn run(args: HiddenArgs) -> anyhow::Result<ExitCode> {
-    let c = &args.common;
-    let Setup {
+pub fn run(
+    args: HiddenArgs,
+    Setup {
         spec,
         settings,
         pool,
         ..
-    } = match setup(c)? {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
-    };
+    }: Setup,
+) -> anyhow::Result<ExitCode> {
+    let c = &args.common;
     let (rate, variant) = rate_variants(&spec, &c.method)?;
     let reference = spec.problem.learner.hidden.first().copied().unwrap_or(30);
     let mut cells = vec![];

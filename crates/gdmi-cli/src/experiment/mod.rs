@@ -17,9 +17,22 @@ use std::process::ExitCode;
 
 pub fn run(command: ExperimentCommand) -> anyhow::Result<ExitCode> {
     match command {
-        ExperimentCommand::Aba(args) => aba::run(args),
-        ExperimentCommand::Frozen(args) => frozen::run(args),
-        ExperimentCommand::Hidden(args) => hidden::run(args),
+        ExperimentCommand::Aba(args) => with_setup(args, |a| &a.common, aba::run),
+        ExperimentCommand::Frozen(args) => with_setup(args, |a| &a.common, frozen::run),
+        ExperimentCommand::Hidden(args) => with_setup(args, |a| &a.common, hidden::run),
+    }
+}
+
+/// Runs an experiment on its [`Setup`], or returns the exit code of a spec that did not
+/// load.
+fn with_setup<A>(
+    args: A,
+    common: impl Fn(&A) -> &ExperimentArgs,
+    run: impl FnOnce(A, Setup) -> anyhow::Result<ExitCode>,
+) -> anyhow::Result<ExitCode> {
+    match setup(common(&args))? {
+        Ok(s) => run(args, s),
+        Err(code) => Ok(code),
     }
 }
 
