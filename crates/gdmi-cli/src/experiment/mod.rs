@@ -126,11 +126,13 @@ fn goal_text(spec: &Spec, goal: &[f64]) -> String {
 }
 
 fn goal_json(spec: &Spec, goal: &[f64]) -> Value {
-    let mut m = serde_json::Map::new();
-    for (g, v) in spec.problem.goal.iter().zip(goal) {
-        m.insert(g.component.name.clone(), json!(v));
-    }
-    Value::Object(m)
+    let names: Vec<String> = spec
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.component.name.clone())
+        .collect();
+    crate::solve::named(&names, goal)
 }
 
 /// One text row of a leg summary (the header is [`SUMMARY_HEADER`]).
