@@ -17,9 +17,22 @@ use std::process::ExitCode;
 
 pub fn run(command: ExperimentCommand) -> anyhow::Result<ExitCode> {
     match command {
-        ExperimentCommand::Aba(args) => aba::run(args),
-        ExperimentCommand::Frozen(args) => frozen::run(args),
-        ExperimentCommand::Hidden(args) => hidden::run(args),
+        ExperimentCommand::Aba(args) => with_setup(args, |a| &a.common, aba::run),
+        ExperimentCommand::Frozen(args) => with_setup(args, |a| &a.common, frozen::run),
+        ExperimentCommand::Hidden(args) => with_setup(args, |a| &a.common, hidden::run),
+    }
+}
+
+/// Runs an experiment on its [`Setup`], or returns the exit code of a spec that did not
+/// load.
+fn with_setup<A>(
+    args: A,
+    common: impl Fn(&A) -> &ExperimentArgs,
+    run: impl FnOnce(A, Setup) -> anyhow::Result<ExitCode>,
+) -> anyhow::Result<ExitCode> {
+    match setup(common(&args))? {
+        Ok(s) => run(args, s),
+        Err(code) => Ok(code),
     }
 }
 
@@ -78,6 +91,29 @@ fn print_json(v: &Value) -> anyhow::Result<()> {
     emit(&format!("{}\n", serde_json::to_string_pretty(v)?))
 }
 
+/// Prints the JSON report of `experiment`: what it ran, then the fields of `results`.
+fn print_report(
+    experiment: &str,
+    spec: &Spec,
+    c: &ExperimentArgs,
+    settings: &ExperimentSettings,
+    results: Value,
+) -> anyhow::Result<()> {
+    let mut report = json!({
+        "experiment": experiment,
+        "spec": spec.name,
+        "method": c.method,
+        "trials": settings.trials,
+        "seed": settings.seed,
+        "max_calls": settings.max_calls,
+        "stall_window": settings.stall_window,
+    });
+    if let (Value::Object(m), Value::Object(r)) = (&mut report, results) {
+        m.extend(r);
+    }
+    print_json(&report)
+}
+
 /// A goal as `x 1.2, y 1.1`.
 fn goal_text(spec: &Spec, goal: &[f64]) -> String {
     spec.problem
@@ -90,11 +126,13 @@ fn goal_text(spec: &Spec, goal: &[f64]) -> String {
 }
 
 fn goal_json(spec: &Spec, goal: &[f64]) -> Value {
-    let mut m = serde_json::Map::new();
-    for (g, v) in spec.problem.goal.iter().zip(goal) {
-        m.insert(g.component.name.clone(), json!(v));
-    }
-    Value::Object(m)
+    let names: Vec<String> = spec
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.component.name.clone())
+        .collect();
+    crate::solve::named(&names, goal)
 }
 
 /// One text row of a leg summary (the header is [`SUMMARY_HEADER`]).
