@@ -16,6 +16,16 @@ pub enum GoalKind {
     Max(f64),
 }
 
+impl GoalKind {
+    /// The bound a one-sided component declares; `None` for a target.
+    pub fn bound(self) -> Option<f64> {
+        match self {
+            GoalKind::Target => None,
+            GoalKind::Min(bound) | GoalKind::Max(bound) => Some(bound),
+        }
+    }
+}
+
 /// A goal component: the outcome component it reads, what it asks, and the tolerance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalComponent {

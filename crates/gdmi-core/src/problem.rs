@@ -102,6 +102,20 @@ impl Problem {
             .sqrt()
     }
 
+    /// The goal an `outcome` stands for: the outcome with every one-sided component at
+    /// its declared bound; and whether the outcome meets those bounds.
+    pub fn goal_at(&self, outcome: &[f64]) -> (Vec<f64>, bool) {
+        let mut goal = outcome.to_vec();
+        let mut met = true;
+        for (g, v) in self.goal.iter().zip(&mut goal) {
+            if let Some(bound) = g.kind.bound() {
+                met &= g.reached(bound, *v);
+                *v = bound;
+            }
+        }
+        (goal, met)
+    }
+
     /// What the methods ask the learner for and steer towards: the goal, with each
     /// one-sided bound moved a little inside its side (see [`GoalComponent::aim`]).
     pub fn aim(&self, goal: &[f64]) -> Vec<f64> {

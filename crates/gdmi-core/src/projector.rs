@@ -28,6 +28,15 @@ pub struct FeasibleSet {
     pub constraints: Vec<LinearConstraint>,
 }
 
+impl FeasibleSet {
+    /// Clamps every (non-NaN) component of `action` into its range.
+    fn clamp(&self, action: &mut [f64]) {
+        for ((a, &lo), &hi) in action.iter_mut().zip(&self.lo).zip(&self.hi) {
+            *a = a.clamp(lo, hi);
+        }
+    }
+}
+
 /// The feasible set of actions and the projection onto it. Cloning gives a projector
 /// with its own (not yet built) solver: clone one per worker.
 #[derive(Debug)]
@@ -92,21 +101,18 @@ impl Projector {
     pub fn project(&mut self, action: &mut [f64]) -> Result<(), ProjectionError> {
         let set = &*self.set;
         for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
-            *a = if a.is_nan() {
-                0.5 * (lo + hi)
-            } else if set.constraints.is_empty() || a.is_infinite() {
-                a.clamp(lo, hi)
-            } else {
-                *a
-            };
+            if a.is_nan() {
+                *a = 0.5 * (lo + hi);
+            } else if a.is_infinite() {
+                *a = a.clamp(lo, hi);
+            }
         }
         if set.constraints.is_empty() {
+            set.clamp(action);
             return Ok(());
         }
         let wanted = action.to_vec();
-        for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
-            *a = a.clamp(lo, hi);
-        }
+        set.clamp(action);
         if set.constraints.iter().all(|c| c.holds(action, 0.0)) {
             return Ok(());
         }
@@ -117,9 +123,7 @@ impl Projector {
         let qp = self.qp.as_mut().expect("built above");
         qp.project(action)?;
         // The interior point sits within the solver's tolerance of the box; put it on it.
-        for ((a, &lo), &hi) in action.iter_mut().zip(&set.lo).zip(&set.hi) {
-            *a = a.clamp(lo, hi);
-        }
+        set.clamp(action);
         self.check(action)
     }
 

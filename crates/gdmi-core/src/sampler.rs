@@ -68,37 +68,19 @@ impl GoalSampler {
                     plant.reset();
                     plant.execute(&action, &mut outcome)?;
                     check_finite(&outcome)?;
-                    let mut goal = outcome.clone();
-                    let mut met = true;
-                    for (g, (value, &got)) in problem.goal.iter().zip(goal.iter_mut().zip(&outcome))
-                    {
-                        if let GoalKind::Min(bound) | GoalKind::Max(bound) = g.kind {
-                            met &= g.reached(bound, got);
-                            *value = bound;
-                        }
-                    }
+                    let (goal, met) = problem.goal_at(&outcome);
                     if met {
                         goals.push(goal);
-                    } else {
-                        misses += 1;
-                        if misses > 1000 * (n + 1) {
-                            let bounds = problem
-                                .goal
-                                .iter()
-                                .filter_map(|g| match g.kind {
-                                    GoalKind::Min(b) => Some(format!("{} ≥ {b}", g.component.name)),
-                                    GoalKind::Max(b) => Some(format!("{} ≤ {b}", g.component.name)),
-                                    GoalKind::Target => None,
-                                })
-                                .collect::<Vec<_>>()
-                                .join(", ");
-                            return Err(SampleError::Exhausted {
-                                found: goals.len(),
-                                wanted: n,
-                                draws: goals.len() + misses,
-                                bounds,
-                            });
-                        }
+                        continue;
+                    }
+                    misses += 1;
+                    if misses > 1000 * (n + 1) {
+                        return Err(SampleError::Exhausted {
+                            found: goals.len(),
+                            wanted: n,
+                            draws: goals.len() + misses,
+                            bounds: bounds(problem),
+                        });
                     }
                 }
                 Ok(goals)
@@ -120,15 +102,30 @@ impl GoalSampler {
                     problem
                         .goal
                         .iter()
-                        .map(|g| match g.kind {
-                            GoalKind::Min(bound) | GoalKind::Max(bound) => bound,
-                            GoalKind::Target => rng.gen_range(g.component.lo..=g.component.hi),
+                        .map(|g| {
+                            g.kind
+                                .bound()
+                                .unwrap_or_else(|| rng.gen_range(g.component.lo..=g.component.hi))
                         })
                         .collect()
                 })
                 .collect()),
         }
     }
+}
+
+/// The one-sided components' bounds, as `name ≥ bound`, `name ≤ bound`.
+fn bounds(problem: &Problem) -> String {
+    problem
+        .goal
+        .iter()
+        .filter_map(|g| match g.kind {
+            GoalKind::Min(b) => Some(format!("{} ≥ {b}", g.component.name)),
+            GoalKind::Max(b) => Some(format!("{} ≤ {b}", g.component.name)),
+            GoalKind::Target => None,
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A uniformly random action of the box that meets the constraints: drawn again while

@@ -8,7 +8,7 @@ use gdmi_core::rng::stream;
 use gdmi_core::{
     Activation, Component, Direct, Dls, Encoding, Gdmi, GdmiPaper, GoalComponent, GoalKind,
     GoalOutcome, GoalSampler, Indirect, LinearConstraint, Method, MlpConfig, Plant, PlantError,
-    PlantFactory, Problem, Trace, TrainContext,
+    PlantFactory, Problem, Trace, TrainContext, TrainingReport,
 };
 use std::sync::Arc;
 
@@ -95,6 +95,31 @@ fn methods() -> Vec<Box<dyn Method>> {
     ]
 }
 
+/// Runs `method`'s training phase with at most `budget` plant calls, traced: its report,
+/// the trained learner's parameters (`None` without a training phase) and its calls.
+fn train_traced(
+    p: &Problem,
+    method: &mut dyn Method,
+    budget: usize,
+) -> (Option<TrainingReport>, Option<Vec<f64>>, Trace) {
+    let mut plant = p.plant.build().unwrap();
+    let mut projector = p.projector.clone();
+    let mut rng = stream(5, 0);
+    let mut net = fresh_net(p, &mut rng);
+    let mut training = Trace::default();
+    let report = method.train(&mut TrainContext {
+        problem: p,
+        plant: plant.as_mut(),
+        net: net.as_mut(),
+        projector: &mut projector,
+        rng: &mut rng,
+        observer: &mut training,
+        budget,
+    });
+    let trained = report.is_some().then(|| net.params());
+    (report, trained, training)
+}
+
 /// The feasible set's slack for the interior-point solutions of the QP.
 const TOL: f64 = 1e-6;
 
@@ -134,21 +159,7 @@ fn no_method_ever_executes_an_infeasible_action() {
         for mut method in methods() {
             let name = method.name().to_string();
             // The training phase, traced.
-            let mut plant = p.plant.build().unwrap();
-            let mut projector = p.projector.clone();
-            let mut rng = stream(5, 0);
-            let mut net = fresh_net(&p, &mut rng);
-            let mut training = Trace::default();
-            let report = method.train(&mut TrainContext {
-                problem: &p,
-                plant: plant.as_mut(),
-                net: net.as_mut(),
-                projector: &mut projector,
-                rng: &mut rng,
-                observer: &mut training,
-                budget: 300,
-            });
-            let trained = report.is_some().then(|| net.params());
+            let (report, trained, training) = train_traced(&p, method.as_mut(), 300);
             let mut on_rows = assert_feasible(&p, &name, "training", &training);
             if let Some(report) = report {
                 assert_eq!(report.plant_calls, training.rows.len(), "{name}");
@@ -214,20 +225,7 @@ fn a_projection_that_does_not_solve_ends_the_goal_without_a_plant_call() {
     let goal = vec![vec![1.0, 1.0, 0.0]];
     for mut method in methods() {
         let name = method.name().to_string();
-        let mut plant = p.plant.build().unwrap();
-        let mut projector = p.projector.clone();
-        let mut rng = stream(5, 0);
-        let mut net = fresh_net(&p, &mut rng);
-        let mut training = Trace::default();
-        let report = method.train(&mut TrainContext {
-            problem: &p,
-            plant: plant.as_mut(),
-            net: net.as_mut(),
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut training,
-            budget: 50,
-        });
+        let (report, _, training) = train_traced(&p, method.as_mut(), 50);
         assert!(
             training.rows.is_empty(),
             "{name} executed {:?}",

@@ -33,21 +33,14 @@ impl Checker<'_> {
         let lo: Vec<f64> = actions.iter().map(|c| c.lo).collect();
         let hi: Vec<f64> = actions.iter().map(|c| c.hi).collect();
         let conflict = gdmi_core::projector::infeasible_subset(&lo, &hi, &rows).map_err(|e| {
-            let all = (0..rows.len())
-                .map(|i| format!("constraints[{i}]"))
-                .collect::<Vec<_>>()
-                .join(", ");
+            let all = named(0..rows.len());
             self.err(
                 &at,
                 format!("could not decide feasibility of {all}: {}", e.0),
             )
         })?;
         if let Some(conflict) = conflict {
-            let named = conflict
-                .iter()
-                .map(|i| format!("constraints[{i}]"))
-                .collect::<Vec<_>>()
-                .join(", ");
+            let named = named(conflict.iter().copied());
             let first = conflict.first().copied().unwrap_or(0);
             return Err(self.err(
                 &at.index(first),
@@ -119,6 +112,14 @@ impl Checker<'_> {
             }),
         }
     }
+}
+
+/// `constraints[i], constraints[j], …` for the rows `indices`.
+fn named(indices: impl Iterator<Item = usize>) -> String {
+    indices
+        .map(|i| format!("constraints[{i}]"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[cfg(test)]

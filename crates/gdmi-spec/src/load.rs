@@ -387,22 +387,23 @@ impl Checker<'_> {
             (_, Some(t)) => self.non_negative(&at.key("tolerance"), t)?,
             (_, None) => 0.0,
         };
-        if let GoalKind::Min(v) | GoalKind::Max(v) = kind {
+        if let Some(v) = kind.bound() {
+            let bound_at = at.key(if g.min.is_some() { "min" } else { "max" });
             if v < c.lo || v > c.hi {
                 return Err(self.err(
-                    &at.key(if g.min.is_some() { "min" } else { "max" }),
+                    &bound_at,
                     format!(
                         "expected a bound within the component's range [{}, {}], found {v}",
                         c.lo, c.hi
                     ),
                 ));
             }
-        }
-        if kind != GoalKind::Target && c.period().is_some() {
-            return Err(self.err(
-                &at.key(if g.min.is_some() { "min" } else { "max" }),
-                "an angle has no `min:` or `max:` (it wraps); give it a target with a tolerance",
-            ));
+            if c.period().is_some() {
+                return Err(self.err(
+                    &bound_at,
+                    "an angle has no `min:` or `max:` (it wraps); give it a target with a tolerance",
+                ));
+            }
         }
         Ok(GoalComponent {
             component: c,
@@ -757,11 +758,13 @@ impl Checker<'_> {
                 names
                     .iter()
                     .zip(&problem.goal)
-                    .map(|(n, c)| match (g.get(*n), c.kind) {
-                        (Some(&v), _) => self.finite(&gi.key(n), v),
+                    .map(|(n, c)| match g.get(*n) {
+                        Some(&v) => self.finite(&gi.key(n), v),
                         // A one-sided component left out keeps its declared bound.
-                        (None, gdmi_core::GoalKind::Min(b) | gdmi_core::GoalKind::Max(b)) => Ok(b),
-                        (None, _) => Err(self.err(&gi, format!("missing goal component `{n}`"))),
+                        None => c
+                            .kind
+                            .bound()
+                            .ok_or_else(|| self.err(&gi, format!("missing goal component `{n}`"))),
                     })
                     .collect()
             })

@@ -82,45 +82,23 @@ pub(super) fn feasible(
 fn phase_one(lo: &[f64], hi: &[f64], constraints: &[LinearConstraint]) -> Result<bool, String> {
     let n = lo.len();
     let s = n;
-    let (mut rows, mut cols, mut vals, mut b) = (vec![], vec![], vec![], vec![]);
-    let mut row = |coefficients: &[f64], sign: f64, bound: f64, b: &mut Vec<f64>| {
-        let r = b.len();
-        for (j, &v) in coefficients.iter().enumerate() {
-            if v != 0.0 {
-                rows.push(r);
-                cols.push(j);
-                vals.push(sign * v);
-            }
-        }
-        rows.push(r);
-        cols.push(s);
-        vals.push(-(1.0 + bound.abs()));
-        b.push(sign * bound);
-    };
+    let mut t = Triplets::default();
     for c in constraints {
-        if let Some(max) = c.max {
-            row(&c.coefficients, 1.0, max, &mut b);
-        }
-        if let Some(min) = c.min {
-            row(&c.coefficients, -1.0, min, &mut b);
+        for (sign, bound) in [(1.0, c.max), (-1.0, c.min)] {
+            if let Some(bound) = bound {
+                let slack = (s, -(1.0 + bound.abs()));
+                t.row(signed(c, sign).chain([slack]), sign * bound);
+            }
         }
     }
     for j in 0..n {
         for (sign, bound) in [(1.0, hi[j]), (-1.0, lo[j])] {
-            let r = b.len();
-            rows.push(r);
-            cols.push(j);
-            vals.push(sign);
-            b.push(sign * bound);
+            t.row([(j, sign)], sign * bound);
         }
     }
-    let r = b.len();
-    rows.push(r);
-    cols.push(s);
-    vals.push(-1.0);
-    b.push(0.0);
-    let m = b.len();
-    let a = CscMatrix::new_from_triplets(m, n + 1, rows, cols, vals);
+    t.row([(s, -1.0)], 0.0);
+    let m = t.b.len();
+    let a = CscMatrix::new_from_triplets(m, n + 1, t.rows, t.cols, t.vals);
     let p = CscMatrix::zeros((n + 1, n + 1));
     let mut q = vec![0.0; n + 1];
     q[s] = 1.0;
@@ -130,7 +108,7 @@ fn phase_one(lo: &[f64], hi: &[f64], constraints: &[LinearConstraint]) -> Result
         ..DefaultSettings::default()
     };
     let mut solver =
-        DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|e| e.to_string())?;
+        DefaultSolver::new(&p, &q, &a, &t.b, &cones, settings).map_err(|e| e.to_string())?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved if solver.solution.x[s].is_finite() => {
@@ -149,30 +127,12 @@ fn build(
     q: &[f64],
 ) -> Result<DefaultSolver<f64>, ProjectionError> {
     let n = lo.len();
-    let (mut rows, mut cols, mut vals, mut b) = (vec![], vec![], vec![], vec![]);
-    let mut row = |coefficients: &[(usize, f64)], bound: f64, b: &mut Vec<f64>| {
-        let r = b.len();
-        for &(j, v) in coefficients {
-            if v != 0.0 {
-                rows.push(r);
-                cols.push(j);
-                vals.push(v);
-            }
-        }
-        b.push(bound);
-    };
-    let dense = |c: &LinearConstraint, sign: f64| -> Vec<(usize, f64)> {
-        c.coefficients
-            .iter()
-            .enumerate()
-            .map(|(j, &v)| (j, sign * v))
-            .collect()
-    };
+    let mut t = Triplets::default();
     let mut zeros = 0;
     for c in constraints {
         if let (Some(min), Some(max)) = (c.min, c.max) {
             if min == max {
-                row(&dense(c, 1.0), max, &mut b);
+                t.row(signed(c, 1.0), max);
                 zeros += 1;
             }
         }
@@ -182,18 +142,18 @@ fn build(
             continue;
         }
         if let Some(max) = c.max {
-            row(&dense(c, 1.0), max, &mut b);
+            t.row(signed(c, 1.0), max);
         }
         if let Some(min) = c.min {
-            row(&dense(c, -1.0), -min, &mut b);
+            t.row(signed(c, -1.0), -min);
         }
     }
     for j in 0..n {
-        row(&[(j, 1.0)], hi[j], &mut b);
-        row(&[(j, -1.0)], -lo[j], &mut b);
+        t.row([(j, 1.0)], hi[j]);
+        t.row([(j, -1.0)], -lo[j]);
     }
-    let m = b.len();
-    let a = CscMatrix::new_from_triplets(m, n, rows, cols, vals);
+    let m = t.b.len();
+    let a = CscMatrix::new_from_triplets(m, n, t.rows, t.cols, t.vals);
     let p = CscMatrix::identity(n);
     let mut cones: Vec<SupportedConeT<f64>> = vec![];
     if zeros > 0 {
@@ -210,5 +170,38 @@ fn build(
         tol_ktratio: 1e-9,
         ..DefaultSettings::default()
     };
-    DefaultSolver::new(&p, q, &a, &b, &cones, settings).map_err(|e| ProjectionError(e.to_string()))
+    DefaultSolver::new(&p, q, &a, &t.b, &cones, settings)
+        .map_err(|e| ProjectionError(e.to_string()))
+}
+
+/// The entries `(column, sign·coefficient)` of `c`'s row.
+fn signed(c: &LinearConstraint, sign: f64) -> impl Iterator<Item = (usize, f64)> + '_ {
+    c.coefficients
+        .iter()
+        .enumerate()
+        .map(move |(j, &v)| (j, sign * v))
+}
+
+/// A sparse constraint matrix `A` by its triplets, and the right-hand side `b`, row by row.
+#[derive(Default)]
+struct Triplets {
+    rows: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<f64>,
+    b: Vec<f64>,
+}
+
+impl Triplets {
+    /// Appends the row `entries · x` (`(column, value)`, zeros left out) with bound `bound`.
+    fn row(&mut self, entries: impl IntoIterator<Item = (usize, f64)>, bound: f64) {
+        let r = self.b.len();
+        for (j, v) in entries {
+            if v != 0.0 {
+                self.rows.push(r);
+                self.cols.push(j);
+                self.vals.push(v);
+            }
+        }
+        self.b.push(bound);
+    }
 }
