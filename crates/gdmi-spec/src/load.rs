@@ -606,32 +606,21 @@ impl Checker<'_> {
         }
         let g = FieldPath::root().key("goal");
         let n_links = config.links.len();
+        let joints: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
         config.outputs = goal_names
             .iter()
             .enumerate()
             .map(|(i, n)| {
-                // `<joint>_x`, `<joint>_y`: the position of the joint an action turns.
-                let joint_output = || {
-                    let (joint, axis) = n.rsplit_once('_')?;
-                    let j = actions.iter().position(|c| c.name == joint)?;
-                    match axis {
-                        "x" => Some(ArmOutput::JointX(j)),
-                        "y" => Some(ArmOutput::JointY(j)),
-                        _ => None,
-                    }
-                };
-                let output = ArmOutput::from_name(n, n_links)
-                    .or_else(joint_output)
-                    .ok_or_else(|| {
-                        self.err(
-                            &g.index(i).key("name"),
-                            format!(
-                                "an arm has no outcome `{n}`; expected one of {}, or \
-                                 `<joint>_x`/`<joint>_y` for a joint named by its action",
-                                ArmOutput::NAMES.join(", ")
-                            ),
-                        )
-                    })?;
+                let output = ArmOutput::from_name(n, n_links, &joints).ok_or_else(|| {
+                    self.err(
+                        &g.index(i).key("name"),
+                        format!(
+                            "an arm has no outcome `{n}`; expected one of {}, or \
+                             `<joint>_x`/`<joint>_y` for a joint named by its action",
+                            ArmOutput::NAMES.join(", ")
+                        ),
+                    )
+                })?;
                 if output == ArmOutput::Clearance && config.obstacles.is_empty() {
                     return Err(self.err(
                         &g.index(i).key("name"),

@@ -36,10 +36,12 @@ impl ArmOutput {
     pub const NAMES: [&'static str; 6] =
         ["x", "y", "orientation", "elbow_x", "elbow_y", "clearance"];
 
-    /// The output called `name` on an arm of `links` links.
-    pub fn from_name(name: &str, links: usize) -> Option<Self> {
+    /// The output called `name` on an arm of `links` links whose joints are turned by the
+    /// actions named `joints`, in order: one of [`ArmOutput::NAMES`], or `<joint>_x`,
+    /// `<joint>_y` for the position of the joint an action turns.
+    pub fn from_name(name: &str, links: usize, joints: &[&str]) -> Option<Self> {
         let elbow = links.saturating_sub(1);
-        match name {
+        let named = match name {
             "x" => Some(ArmOutput::X),
             "y" => Some(ArmOutput::Y),
             "orientation" => Some(ArmOutput::Orientation),
@@ -47,7 +49,16 @@ impl ArmOutput {
             "elbow_y" => Some(ArmOutput::JointY(elbow)),
             "clearance" => Some(ArmOutput::Clearance),
             _ => None,
-        }
+        };
+        named.or_else(|| {
+            let (joint, axis) = name.rsplit_once('_')?;
+            let j = joints.iter().position(|&n| n == joint)?;
+            match axis {
+                "x" => Some(ArmOutput::JointX(j)),
+                "y" => Some(ArmOutput::JointY(j)),
+                _ => None,
+            }
+        })
     }
 }
 
@@ -341,11 +352,30 @@ mod tests {
     }
 
     #[test]
+    fn joint_outputs_are_named_by_their_actions() {
+        let joints = ["q1", "q2", "q3"];
+        assert_eq!(
+            ArmOutput::from_name("q1_y", 3, &joints),
+            Some(ArmOutput::JointY(0))
+        );
+        assert_eq!(
+            ArmOutput::from_name("q3_x", 3, &joints),
+            Some(ArmOutput::JointX(2))
+        );
+        assert_eq!(
+            ArmOutput::from_name("elbow_x", 3, &joints),
+            Some(ArmOutput::JointX(2))
+        );
+        assert_eq!(ArmOutput::from_name("q7_x", 3, &joints), None);
+        assert_eq!(ArmOutput::from_name("q1_z", 3, &joints), None);
+    }
+
+    #[test]
     fn elbow_and_clearance_outputs() {
         let mut config = ArmConfig::planar(vec![1.0, 1.0]);
         config.outputs = vec![
-            ArmOutput::from_name("elbow_x", 2).unwrap(),
-            ArmOutput::from_name("elbow_y", 2).unwrap(),
+            ArmOutput::from_name("elbow_x", 2, &[]).unwrap(),
+            ArmOutput::from_name("elbow_y", 2, &[]).unwrap(),
             ArmOutput::Clearance,
             ArmOutput::JointX(0),
         ];
