@@ -387,22 +387,23 @@ impl Checker<'_> {
             (_, Some(t)) => self.non_negative(&at.key("tolerance"), t)?,
             (_, None) => 0.0,
         };
-        if let GoalKind::Min(v) | GoalKind::Max(v) = kind {
+        if let Some(v) = kind.bound() {
+            let bound_at = at.key(if g.min.is_some() { "min" } else { "max" });
             if v < c.lo || v > c.hi {
                 return Err(self.err(
-                    &at.key(if g.min.is_some() { "min" } else { "max" }),
+                    &bound_at,
                     format!(
                         "expected a bound within the component's range [{}, {}], found {v}",
                         c.lo, c.hi
                     ),
                 ));
             }
-        }
-        if kind != GoalKind::Target && c.period().is_some() {
-            return Err(self.err(
-                &at.key(if g.min.is_some() { "min" } else { "max" }),
-                "an angle has no `min:` or `max:` (it wraps); give it a target with a tolerance",
-            ));
+            if c.period().is_some() {
+                return Err(self.err(
+                    &bound_at,
+                    "an angle has no `min:` or `max:` (it wraps); give it a target with a tolerance",
+                ));
+            }
         }
         Ok(GoalComponent {
             component: c,
@@ -605,32 +606,21 @@ impl Checker<'_> {
         }
         let g = FieldPath::root().key("goal");
         let n_links = config.links.len();
+        let joints: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
         config.outputs = goal_names
             .iter()
             .enumerate()
             .map(|(i, n)| {
-                // `<joint>_x`, `<joint>_y`: the position of the joint an action turns.
-                let joint_output = || {
-                    let (joint, axis) = n.rsplit_once('_')?;
-                    let j = actions.iter().position(|c| c.name == joint)?;
-                    match axis {
-                        "x" => Some(ArmOutput::JointX(j)),
-                        "y" => Some(ArmOutput::JointY(j)),
-                        _ => None,
-                    }
-                };
-                let output = ArmOutput::from_name(n, n_links)
-                    .or_else(joint_output)
-                    .ok_or_else(|| {
-                        self.err(
-                            &g.index(i).key("name"),
-                            format!(
-                                "an arm has no outcome `{n}`; expected one of {}, or \
-                                 `<joint>_x`/`<joint>_y` for a joint named by its action",
-                                ArmOutput::NAMES.join(", ")
-                            ),
-                        )
-                    })?;
+                let output = ArmOutput::from_name(n, n_links, &joints).ok_or_else(|| {
+                    self.err(
+                        &g.index(i).key("name"),
+                        format!(
+                            "an arm has no outcome `{n}`; expected one of {}, or \
+                             `<joint>_x`/`<joint>_y` for a joint named by its action",
+                            ArmOutput::NAMES.join(", ")
+                        ),
+                    )
+                })?;
                 if output == ArmOutput::Clearance && config.obstacles.is_empty() {
                     return Err(self.err(
                         &g.index(i).key("name"),
@@ -757,11 +747,13 @@ impl Checker<'_> {
                 names
                     .iter()
                     .zip(&problem.goal)
-                    .map(|(n, c)| match (g.get(*n), c.kind) {
-                        (Some(&v), _) => self.finite(&gi.key(n), v),
+                    .map(|(n, c)| match g.get(*n) {
+                        Some(&v) => self.finite(&gi.key(n), v),
                         // A one-sided component left out keeps its declared bound.
-                        (None, gdmi_core::GoalKind::Min(b) | gdmi_core::GoalKind::Max(b)) => Ok(b),
-                        (None, _) => Err(self.err(&gi, format!("missing goal component `{n}`"))),
+                        None => c
+                            .kind
+                            .bound()
+                            .ok_or_else(|| self.err(&gi, format!("missing goal component `{n}`"))),
                     })
                     .collect()
             })
