@@ -149,13 +149,7 @@ pub fn train(
                 net.train(&input, &action_code, trainer.settings.learning_rate);
                 // The goal to practise on: this outcome, with one-sided components at
                 // their declared bounds.
-                let mut goal = outcome.clone();
-                for (g, v) in problem.goal.iter().zip(&mut goal) {
-                    if let crate::GoalKind::Min(b) | crate::GoalKind::Max(b) = g.kind {
-                        *v = b;
-                    }
-                }
-                goal
+                problem.goal_at(&outcome).0
             }
             other => match other.sample(problem, 1, rng) {
                 Ok(mut g) => g.remove(0),

@@ -18,7 +18,7 @@ use super::trial::Trial;
 use super::{par_jobs, ExperimentSettings};
 use crate::method::Method;
 use crate::plant::{check_finite, Plant, PlantError};
-use crate::problem::{GoalKind, Problem};
+use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::stats::mean_std;
 use serde::Serialize;
@@ -230,15 +230,9 @@ pub(super) fn draw(problem: &Problem, n: usize, rng: &mut Rng) -> Result<Vec<Dra
             last = e.to_string();
             continue;
         }
-        let mut met = true;
-        for (g, v) in problem.goal.iter().zip(&mut outcome) {
-            if let GoalKind::Min(bound) | GoalKind::Max(bound) = g.kind {
-                met &= g.reached(bound, *v);
-                *v = bound;
-            }
-        }
+        let (goal, met) = problem.goal_at(&outcome);
         if met {
-            out.push((action, outcome));
+            out.push((action, goal));
         } else {
             misses += 1;
         }
