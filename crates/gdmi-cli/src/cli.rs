@@ -98,6 +98,18 @@ pub struct FmuSimulateArgs {
     /// Write the CSV here (default: standard output).
     #[arg(long, value_name = "FILE.csv")]
     pub output: Option<PathBuf>,
+    /// Variables to record, by name, any type FMPy records (default: FMPy's choice: the
+    /// outputs, else the continuous states, else the first variables).
+    #[arg(
+        long = "output-variables",
+        value_name = "A,B,...",
+        value_delimiter = ','
+    )]
+    pub output_variables: Option<Vec<String>>,
+    /// Input signals in FMPy's CSV format (`"time","u",...`): reals interpolated
+    /// linearly, discrete inputs held, a repeated time stamp an event.
+    #[arg(long = "input-file", value_name = "FILE.csv")]
+    pub input_file: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -3,7 +3,9 @@
 
 use crate::cli::{FmuInfoArgs, FmuSimulateArgs};
 use crate::output::{emit, write_atomic};
-use gdmi_fmu::{settable, to_csv, Experiment, Fmu, Runner};
+use gdmi_fmu::{
+    to_csv, Experiment, Fmu, Input, Recording, ResetPolicy, Runner, Setup, StartValue, ValueKind,
+};
 use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -27,34 +29,87 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     macro_rules! say {
         ($($t:tt)*) => { let _ = writeln!(out, $($t)*); };
     }
+    let sources = fmu.unpacked_dir().join("sources");
+    let mut platforms: Vec<String> = vec![];
+    if sources.is_dir() {
+        platforms.push("c-code".into());
+    }
+    platforms.extend(
+        listing(&fmu.unpacked_dir().join("binaries"))
+            .split(", ")
+            .filter(|p| *p != "-")
+            .map(|p| fmpy_platform(p).to_string()),
+    );
+    let fmi_type: Vec<&str> = [
+        (d.model_exchange.is_some(), "Model Exchange"),
+        (d.co_simulation.is_some(), "Co-Simulation"),
+        (d.scheduled_execution.is_some(), "Scheduled Execution"),
+    ]
+    .iter()
+    .filter(|(has, _)| *has)
+    .map(|(_, n)| *n)
+    .collect();
     say!("Model Info\n");
     say!("  FMI Version        {}", d.fmi_version_text);
-    say!("  Interfaces         {}", d.interfaces().join(", "));
+    say!("  FMI Type           {}", fmi_type.join(", "));
     say!("  Model Name         {}", d.model_name);
     say!(
         "  Description        {}",
         d.description.as_deref().unwrap_or("-")
     );
+    say!("  Platforms          {}", platforms.join(", "));
+    say!("  Continuous States  {}", d.derivatives.len());
+    say!("  Event Indicators   {}", d.event_indicators);
+    say!("  Variables          {}", d.variables.len());
     say!(
         "  Generation Tool    {}",
         d.generation_tool.as_deref().unwrap_or("-")
     );
+    say!(
+        "  Generation Date    {}",
+        d.generation_date.as_deref().unwrap_or("-")
+    );
+    say!("  Interfaces         {}", d.interfaces().join(", "));
     say!("  Token / GUID       {}", d.token);
     say!(
-        "  Platforms          {}",
-        listing(&fmu.unpacked_dir().join("binaries"))
+        "  Binary             {} ({})",
+        fmu.binary.relative.display(),
+        if fmu.binary.missing.is_empty() {
+            "every FMI function gdmi may call is there".to_string()
+        } else {
+            format!(
+                "lacks {}",
+                fmu.binary
+                    .missing
+                    .iter()
+                    .copied()
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
     );
     say!(
         "  Resources          {}",
         listing(&fmu.unpacked_dir().join("resources"))
     );
-    say!(
-        "  Default Experiment start {}, stop {}, step {}, tolerance {}",
-        opt(de.start),
-        opt(de.stop),
-        opt(de.step),
-        opt(de.tolerance)
-    );
+    say!("\nDefault Experiment\n");
+    for (label, x) in [
+        ("Start Time", de.start),
+        ("Stop Time", de.stop),
+        ("Step Size", de.step),
+        ("Tolerance", de.tolerance),
+    ] {
+        if let Some(x) = x {
+            say!("  {label:<18} {x}");
+        }
+    }
+    if let Some(h) = d.fixed_internal_step {
+        say!("  {:<18} {h}", "Fixed Step Size");
+    }
+    let _ = opt;
+    for w in &d.warnings {
+        say!("\nwarning: modelDescription.xml {w}");
+    }
     say!("\nVariables\n");
     let rows: Vec<[String; 7]> = d
         .variables
@@ -102,6 +157,18 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// FMPy's name of a platform folder (FMI 3.0's `x86_64-linux` is its `linux64`).
+fn fmpy_platform(folder: &str) -> &str {
+    match folder {
+        "x86_64-linux" => "linux64",
+        "x86-linux" => "linux32",
+        "x86_64-windows" => "win64",
+        "x86-windows" => "win32",
+        "x86_64-darwin" => "darwin64",
+        other => other,
+    }
+}
+
 /// The entries of a folder of the unpacked FMU, sorted, or `-`.
 fn listing(dir: &std::path::Path) -> String {
     let mut names: Vec<String> = std::fs::read_dir(dir)
@@ -130,21 +197,16 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
         eprintln!("error: {message}");
         Ok(ExitCode::from(2))
     };
+    for w in &d.warnings {
+        eprintln!("warning: {}: modelDescription.xml {w}", args.fmu.display());
+    }
     let mut start_values = vec![];
     for sv in &args.start_values {
         let Some((name, value)) = sv.split_once('=') else {
             return bad(format!("--start-values `{sv}`: expected NAME=VALUE"));
         };
-        let value = match value.trim().parse::<f64>() {
-            Ok(v) if v.is_finite() => v,
-            _ => {
-                return bad(format!(
-                    "--start-values `{sv}`: `{value}` is not a finite number"
-                ))
-            }
-        };
-        match settable(d, name.trim()) {
-            Ok(v) => start_values.push((v.value_reference, value)),
+        match start_value(d, name.trim(), value.trim()) {
+            Ok(v) => start_values.push(v),
             Err(e) => return bad(format!("--start-values `{sv}`: {e}")),
         }
     }
@@ -156,14 +218,56 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
     if let Err(w) = experiment.check_step(d) {
         eprintln!("warning: {w}");
     }
-    let outputs: Vec<_> = d
-        .variables
-        .iter()
-        .filter(|v| v.causality == "output" && v.is_real())
-        .collect();
-    let record: Vec<u32> = outputs.iter().map(|v| v.value_reference).collect();
-    let names: Vec<&str> = outputs.iter().map(|v| v.name.as_str()).collect();
-    let trace = match Runner::new(fmu.clone()).run(&experiment, &start_values, &record, None) {
+    let recording = match Recording::new(d, args.output_variables.as_deref()) {
+        Ok(r) => r,
+        Err(e) => return bad(format!("--output-variables: {e}")),
+    };
+    if recording.columns.is_empty() {
+        return bad(format!(
+            "{}: nothing would be recorded: the FMU declares no output, no continuous state, and none of its first variables is a number FMPy records; name variables with --output-variables",
+            args.fmu.display()
+        ));
+    }
+    if let Some(f) = recording
+        .getters(d.fmi_version)
+        .into_iter()
+        .find(|f| !fmu.has_function(f))
+    {
+        return bad(format!(
+            "{}: the library has no {f}, which the recorded variables need",
+            args.fmu.display()
+        ));
+    }
+    let input = match &args.input_file {
+        None => None,
+        Some(path) => {
+            let text = match std::fs::read_to_string(path) {
+                Ok(t) => t,
+                Err(e) => return bad(format!("{}: cannot read: {e}", path.display())),
+            };
+            match Input::parse(&text, d) {
+                Ok(i) => {
+                    for m in &i.missing {
+                        eprintln!(
+                            "warning: {}: no column for input `{m}`; it keeps its start value",
+                            path.display()
+                        );
+                    }
+                    Some(i)
+                }
+                Err(e) => return bad(format!("{}:{e}", path.display())),
+            }
+        }
+    };
+    let mut runner = Runner::with_policy(fmu.clone(), ResetPolicy::Fresh);
+    let trace = match runner.run_setup(&Setup {
+        experiment: &experiment,
+        start_values: &start_values,
+        schedules: &[],
+        input: input.as_ref(),
+        recording: &recording,
+        limit: None,
+    }) {
         Ok(t) => t,
         Err(e) => {
             eprintln!(
@@ -173,10 +277,62 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
             return Ok(ExitCode::from(1));
         }
     };
-    let csv = to_csv(&trace, &names);
+    let csv = to_csv(&trace, &recording.columns);
     match &args.output {
         Some(path) => write_atomic(path, csv.as_bytes())?,
         None => emit(&csv)?,
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A start value from the command line, as FMPy's `apply_start_values` takes it: any
+/// variable that may be set when instantiated or in initialization mode; Booleans as
+/// `true`/`false` (or 1/0), arrays as their values separated by spaces.
+fn start_value(d: &gdmi_fmu::Description, name: &str, text: &str) -> Result<StartValue, String> {
+    let Some(index) = d.index_of(name) else {
+        return Err(format!(
+            "the FMU has no variable `{name}`; the closest names are {}",
+            d.closest_names(name, 3).join(", ")
+        ));
+    };
+    let v = &d.variables[index];
+    let Some(kind) = v.kind.filter(|k| k.is_numeric()) else {
+        return Err(format!(
+            "`{name}` is of type {}; gdmi sets numbers and Booleans",
+            v.type_name
+        ));
+    };
+    if !(v.settable_when_instantiated() || v.settable_in_initialization()) {
+        return Err(format!(
+            "`{name}` (causality `{}`, variability `{}`, initial `{}`) can be set neither when instantiated nor in initialization mode",
+            v.causality,
+            v.variability,
+            v.initial().unwrap_or("none")
+        ));
+    }
+    let values = text
+        .split_whitespace()
+        .map(|t| {
+            let x = match (kind, t.to_ascii_lowercase().as_str()) {
+                (ValueKind::Boolean, "true") => 1.0,
+                (ValueKind::Boolean, "false") => 0.0,
+                _ => t
+                    .parse::<f64>()
+                    .map_err(|_| format!("`{t}` is not a number"))?,
+            };
+            kind.check_settable(x).map(|()| x)
+        })
+        .collect::<Result<Vec<f64>, String>>()?;
+    let width = gdmi_fmu::simulate::width(d, v).map_err(|e| e.to_string())?;
+    if values.len() != width {
+        return Err(format!(
+            "`{name}` takes {width} value{}, found {}",
+            if width == 1 { "" } else { "s" },
+            values.len()
+        ));
+    }
+    Ok(StartValue {
+        variable: index,
+        values,
+    })
 }

@@ -5,6 +5,13 @@
 //! Exit codes: 0 success; 1 the run worked but a goal was not reached; 2 bad input
 //! (a malformed spec, a bad flag, an unreadable or unwritable file).
 
+/// gdmi's own standard output, kept apart from whatever an FMU prints (see
+/// [`output::guard_stdout`]); shadows `std::println!` in every module of this crate.
+macro_rules! println {
+    () => { $crate::output::print_stdout("\n") };
+    ($($arg:tt)*) => { $crate::output::print_stdout(&format!("{}\n", format_args!($($arg)*))) };
+}
+
 mod cli;
 mod compare;
 mod diagnose;
@@ -27,12 +34,20 @@ pub use cli::Cli;
 /// Runs the command line and maps its outcome to an exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(cli) {
+    output::guard_stdout();
+    let code = match run(cli) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
         }
+    };
+    match output::stdout_failure() {
+        Some(e) if code == ExitCode::SUCCESS => {
+            eprintln!("error: cannot write to standard output: {e}");
+            ExitCode::from(1)
+        }
+        _ => code,
     }
 }
 
@@ -55,6 +70,11 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 fn check(path: &std::path::Path) -> anyhow::Result<ExitCode> {
     match gdmi_spec::load(path) {
         Ok(spec) => {
+            if let gdmi_spec::PlantBinding::Fmu(info) = &spec.plant {
+                for w in &info.warnings {
+                    eprintln!("warning: {}: modelDescription.xml {w}", info.path.display());
+                }
+            }
             println!(
                 "{}: ok — {} ({} actions, {} goal components, {} goals)",
                 path.display(),

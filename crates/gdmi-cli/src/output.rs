@@ -31,10 +31,71 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
     result.with_context(|| format!("cannot write {}", path.display()))
 }
 
+/// gdmi's standard output once [`guard_stdout`] has moved file descriptor 1 aside.
+static STDOUT: std::sync::OnceLock<std::sync::Mutex<std::fs::File>> = std::sync::OnceLock::new();
+/// The first error writing to standard output (other than a closed pipe).
+static STDOUT_FAILURE: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
+/// Keeps what FMUs print out of gdmi's output. An FMU's library writes to the process's
+/// standard output (`printf`, "Instantiating a system with 6 unknowns."), which would
+/// land inside the CSV or JSON gdmi writes there. So gdmi keeps a private copy of file
+/// descriptor 1 for its own output and points descriptor 1 at standard error, where
+/// whatever else the process prints now goes.
+pub fn guard_stdout() {
+    #[cfg(unix)]
+    {
+        use std::os::fd::FromRawFd;
+        // SAFETY: plain descriptor calls on descriptors this process owns; the copy is
+        // owned by the `File` from then on.
+        unsafe {
+            let fd = libc::fcntl(1, libc::F_DUPFD_CLOEXEC, 3);
+            if fd < 0 {
+                return;
+            }
+            if libc::dup2(2, 1) < 0 {
+                libc::close(fd);
+                return;
+            }
+            let _ = STDOUT.set(std::sync::Mutex::new(std::fs::File::from_raw_fd(fd)));
+        }
+    }
+}
+
+fn write_stdout(text: &str) -> std::io::Result<()> {
+    match STDOUT.get() {
+        Some(f) => {
+            let mut f = f.lock().unwrap_or_else(|p| p.into_inner());
+            f.write_all(text.as_bytes())
+        }
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes()).and_then(|()| out.flush())
+        }
+    }
+}
+
+/// What `println!` does in this crate: writes to gdmi's standard output; a closed pipe
+/// is not an error, any other failure is kept for [`stdout_failure`].
+pub fn print_stdout(text: &str) {
+    if let Err(e) = write_stdout(text) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            let mut f = STDOUT_FAILURE.lock().unwrap_or_else(|p| p.into_inner());
+            f.get_or_insert_with(|| e.to_string());
+        }
+    }
+}
+
+/// The first failure to write to standard output, if any.
+pub fn stdout_failure() -> Option<String> {
+    STDOUT_FAILURE
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .clone()
+}
+
 /// Writes `text` to standard output; a closed pipe (`gdmi ... | head`) is not an error.
 pub fn emit(text: &str) -> anyhow::Result<()> {
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+    match write_stdout(text) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
             Err(anyhow::Error::new(e).context("cannot write to standard output"))
         }

@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gdmi_core::PlantFactory;
-use gdmi_fmu::{Experiment, Feature, Fmu, FmuBinding, FmuPlantFactory, Outcome};
+use gdmi_fmu::{Experiment, Feature, Fmu, FmuBinding, FmuPlantFactory, Outcome, ResetMode};
 use std::sync::Arc;
 
 fn factory(
@@ -29,6 +29,8 @@ fn factory(
             .collect(),
         time_limit: None,
         schedules: vec![],
+        input: None,
+        reset: ResetMode::Auto,
     })
     .expect("binds")
 }

@@ -2,6 +2,7 @@
 //! whose strict parser refuses some valid files): version, names, interfaces, default
 //! experiment and the variables.
 
+use crate::value::ValueKind;
 use std::fmt;
 
 /// The FMI major version of an FMU.
@@ -48,12 +49,65 @@ pub struct VariableInfo {
     pub max: Option<f64>,
     pub unit: Option<String>,
     pub description: Option<String>,
+    /// The kind of its values (`None` for a type element gdmi does not know).
+    pub kind: Option<ValueKind>,
+    /// FMI 3.0 array dimensions (empty for a scalar).
+    pub dimensions: Vec<Dimension>,
+    /// The state this variable is the derivative of: its value reference (FMI 3.0) or
+    /// its 1-based index among the variables (FMI 2.0), as the file writes it.
+    pub derivative: Option<u32>,
+    /// The line of the file the variable is declared on, for messages.
+    pub line: u32,
+}
+
+/// One dimension of an array variable: a fixed size, or the value reference of the
+/// structural parameter that holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Dimension {
+    Fixed(usize),
+    Variable(u32),
 }
 
 impl VariableInfo {
-    /// A real-valued variable of 64 bits: what gdmi can bind.
+    /// A real-valued variable of 64 bits.
     pub fn is_real(&self) -> bool {
-        self.type_name == "Real" || self.type_name == "Float64"
+        self.kind == Some(ValueKind::Float64)
+    }
+
+    /// A scalar number or Boolean: what specs can bind.
+    pub fn is_numeric(&self) -> bool {
+        self.kind.is_some_and(ValueKind::is_numeric)
+    }
+
+    /// `initial` as written, else the standard's default for its causality and
+    /// variability (FMPy's table).
+    pub fn initial(&self) -> Option<&str> {
+        if let Some(i) = self.initial.as_deref() {
+            return Some(i);
+        }
+        Some(match (self.variability.as_str(), self.causality.as_str()) {
+            ("constant", "output" | "local") => "exact",
+            ("fixed" | "tunable", "parameter" | "structuralParameter") => "exact",
+            ("fixed" | "tunable", "calculatedParameter" | "local") => "calculated",
+            ("discrete" | "continuous", "input") => "exact",
+            ("discrete" | "continuous", "output" | "local") => "calculated",
+            _ => return None,
+        })
+    }
+
+    /// FMPy's `settable_in_instantiated`: a start value may be set before
+    /// initialisation.
+    pub fn settable_when_instantiated(&self) -> bool {
+        self.causality == "input"
+            || (self.variability != "constant"
+                && matches!(self.initial(), Some("approx" | "exact")))
+    }
+
+    /// FMPy's `settable_in_initialization_mode`.
+    pub fn settable_in_initialization(&self) -> bool {
+        self.causality == "input"
+            || (self.causality != "parameter" && self.variability == "tunable")
+            || (self.variability != "constant" && self.initial() == Some("exact"))
     }
 
     /// The declared `[min, max]`, open ends infinite.
@@ -83,7 +137,21 @@ pub struct Description {
     pub default_experiment: DefaultExperiment,
     /// FMI 3.0 co-simulation `fixedInternalStepSize`: the FMU's own step, when declared.
     pub fixed_internal_step: Option<f64>,
+    /// Co-simulation `canHandleVariableCommunicationStepSize`: a last, shorter step to
+    /// the stop time (and steps to input events) are allowed.
+    pub variable_step: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess` (of the co-simulation interface).
+    pub once_per_process: bool,
+    pub generation_date: Option<String>,
+    /// `numberOfEventIndicators` (FMI 2.0), or the `EventIndicator`s of the model
+    /// structure (FMI 3.0).
+    pub event_indicators: usize,
+    /// The derivatives the model structure lists, as variable indices, in its order:
+    /// their count is the number of continuous states.
+    pub derivatives: Vec<usize>,
     pub variables: Vec<VariableInfo>,
+    /// Rules of the standard the file breaks that gdmi can live with; said as warnings.
+    pub warnings: Vec<String>,
 }
 
 /// Why a model description could not be read.
@@ -110,9 +178,21 @@ const FMI3_TYPES: [&str; 15] = [
 ];
 
 impl Description {
+    /// Reads a model description from the bytes of the file: UTF-8 (with or without a
+    /// byte-order mark), or ISO-8859-1 / Windows-1252 when its declaration says so, as
+    /// vendor tools write them.
+    pub fn parse_bytes(bytes: &[u8]) -> Result<Self, DescriptionError> {
+        Self::parse(&decode(bytes)?)
+    }
+
     /// Reads a model description from its XML text.
     pub fn parse(xml: &str) -> Result<Self, DescriptionError> {
-        let doc = roxmltree::Document::parse(xml).map_err(|e| DescriptionError(e.to_string()))?;
+        let opts = roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        };
+        let doc = roxmltree::Document::parse_with_options(xml, opts)
+            .map_err(|e| DescriptionError(e.to_string()))?;
         let root = doc.root_element();
         if root.tag_name().name() != "fmiModelDescription" {
             return Err(DescriptionError(format!(
@@ -120,7 +200,11 @@ impl Description {
                 root.tag_name().name()
             )));
         }
-        let version_text = root.attribute("fmiVersion").unwrap_or_default().to_string();
+        let version_text = root
+            .attribute("fmiVersion")
+            .unwrap_or_default()
+            .trim()
+            .to_string();
         let fmi_version = if version_text == "2.0" {
             FmiVersion::V2
         } else if version_text.starts_with("3.") {
@@ -130,12 +214,14 @@ impl Description {
                 "FMI version `{version_text}` is not supported (2.0 and 3.0 are)"
             )));
         };
+        let mut warnings = vec![];
         let attr = |n: &str| root.attribute(n).map(str::to_string);
         let child = |name: &str| root.children().find(|c| c.has_tag_name(name));
         let identifier = |name: &str| {
             child(name).map(|c| {
                 c.attribute("modelIdentifier")
                     .unwrap_or_default()
+                    .trim()
                     .to_string()
             })
         };
@@ -143,14 +229,17 @@ impl Description {
             |node: Option<roxmltree::Node>, a: &str| -> Result<Option<f64>, DescriptionError> {
                 match node.and_then(|n| n.attribute(a)) {
                     None => Ok(None),
-                    Some(t) => t
-                        .trim()
-                        .parse::<f64>()
+                    Some(t) => parse_real(t)
                         .map(Some)
-                        .map_err(|_| DescriptionError(format!("{a}=\"{t}\" is not a number"))),
+                        .ok_or_else(|| DescriptionError(format!("{a}=\"{t}\" is not a number"))),
                 }
             };
-        let fixed_internal_step = number(child("CoSimulation"), "fixedInternalStepSize")?;
+        let flag = |node: Option<roxmltree::Node>, a: &str| {
+            node.and_then(|n| n.attribute(a))
+                .is_some_and(|t| t.trim() == "true" || t.trim() == "1")
+        };
+        let cs = child("CoSimulation");
+        let fixed_internal_step = number(cs, "fixedInternalStepSize")?;
         let de = child("DefaultExperiment");
         let default_experiment = DefaultExperiment {
             start: number(de, "startTime")?,
@@ -161,10 +250,61 @@ impl Description {
         let variables = match child("ModelVariables") {
             None => vec![],
             Some(mv) => match fmi_version {
-                FmiVersion::V2 => fmi2_variables(mv)?,
+                FmiVersion::V2 => fmi2_variables(mv, &mut warnings)?,
                 FmiVersion::V3 => fmi3_variables(mv)?,
             },
         };
+        let structure = child("ModelStructure");
+        let (derivatives, event_indicators) = match fmi_version {
+            FmiVersion::V2 => {
+                let indices = structure
+                    .and_then(|s| s.children().find(|c| c.has_tag_name("Derivatives")))
+                    .map(|d| {
+                        d.children()
+                            .filter(|c| c.has_tag_name("Unknown"))
+                            .filter_map(|u| u.attribute("index")?.trim().parse::<usize>().ok())
+                            .filter_map(|i| i.checked_sub(1))
+                            .collect::<Vec<_>>()
+                    })
+                    .unwrap_or_default();
+                let n = root
+                    .attribute("numberOfEventIndicators")
+                    .and_then(|t| t.trim().parse().ok())
+                    .unwrap_or(0);
+                (indices, n)
+            }
+            FmiVersion::V3 => {
+                let refs = |tag: &str| -> Vec<u32> {
+                    structure
+                        .map(|s| {
+                            s.children()
+                                .filter(|c| c.has_tag_name(tag))
+                                .filter_map(|c| c.attribute("valueReference")?.trim().parse().ok())
+                                .collect()
+                        })
+                        .unwrap_or_default()
+                };
+                let indices = refs("ContinuousStateDerivative")
+                    .into_iter()
+                    .filter_map(|vr| variables.iter().position(|v| v.value_reference == vr))
+                    .collect();
+                (indices, refs("EventIndicator").len())
+            }
+        };
+        for &i in &derivatives {
+            if i >= variables.len() {
+                warnings.push(format!(
+                    "the model structure lists a derivative at index {} of {} variables; it is ignored",
+                    i + 1,
+                    variables.len()
+                ));
+            }
+        }
+        let derivatives = derivatives
+            .into_iter()
+            .filter(|&i| i < variables.len())
+            .collect();
+        check_semantics(fmi_version, &variables, &mut warnings);
         let token = match fmi_version {
             FmiVersion::V2 => attr("guid"),
             FmiVersion::V3 => attr("instantiationToken"),
@@ -176,16 +316,26 @@ impl Description {
             model_name: attr("modelName").unwrap_or_default(),
             description: attr("description"),
             generation_tool: attr("generationTool"),
+            generation_date: attr("generationDateAndTime"),
             token,
             co_simulation: identifier("CoSimulation"),
             model_exchange: identifier("ModelExchange"),
             scheduled_execution: identifier("ScheduledExecution"),
             default_experiment,
             fixed_internal_step,
+            variable_step: flag(cs, "canHandleVariableCommunicationStepSize"),
+            once_per_process: flag(cs, "canBeInstantiatedOnlyOncePerProcess"),
+            event_indicators,
+            derivatives,
             variables,
+            warnings,
         })
     }
 
+    /// The index of the variable called `name`.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.variables.iter().position(|v| v.name == name)
+    }
     /// The variable called `name`.
     pub fn variable(&self, name: &str) -> Option<&VariableInfo> {
         self.variables.iter().find(|v| v.name == name)
@@ -223,6 +373,60 @@ impl Description {
     }
 }
 
+/// A real as vendors write it: `1.`, `1e+030`, ` 2 `, `INF`; Rust's parser takes all but
+/// the spellings of infinity C libraries print.
+fn parse_real(t: &str) -> Option<f64> {
+    let t = t.trim();
+    t.parse::<f64>()
+        .ok()
+        .or_else(|| match t.to_ascii_lowercase().as_str() {
+            "1.#inf" | "inf" | "+inf" => Some(f64::INFINITY),
+            "-1.#inf" | "-inf" => Some(f64::NEG_INFINITY),
+            _ => None,
+        })
+}
+
+/// The text of a model description file, decoded as [`Description::parse_bytes`] does.
+pub fn decoded(bytes: &[u8]) -> Result<String, DescriptionError> {
+    decode(bytes)
+}
+
+/// The text of a model description: UTF-8, or the bytes mapped one to one onto
+/// characters when the declaration names ISO-8859-1 (Latin-1) or Windows-1252.
+fn decode(bytes: &[u8]) -> Result<String, DescriptionError> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(200)]).to_lowercase();
+    let declared = head
+        .strip_prefix("<?xml")
+        .and_then(|h| h.split("?>").next())
+        .and_then(|decl| decl.split("encoding").nth(1))
+        .map(|rest| {
+            rest.trim_start_matches([' ', '='])
+                .trim_start_matches(['"', '\''])
+                .split(['"', '\''])
+                .next()
+                .unwrap_or_default()
+                .trim()
+                .to_string()
+        });
+    match declared.as_deref() {
+        Some("iso-8859-1" | "latin1" | "latin-1" | "iso_8859-1" | "windows-1252" | "cp1252") => {
+            Ok(bytes.iter().map(|&b| char::from(b)).collect())
+        }
+        Some(e) if !e.is_empty() && e != "utf-8" && e != "utf8" && e != "us-ascii" => {
+            Err(DescriptionError(format!(
+                "the file is declared in encoding `{e}`; gdmi reads UTF-8 and ISO-8859-1"
+            )))
+        }
+        _ => String::from_utf8(bytes.to_vec()).map_err(|e| {
+            DescriptionError(format!(
+                "the file is not valid UTF-8 (at byte {}) and its declaration names no other encoding",
+                e.utf8_error().valid_up_to()
+            ))
+        }),
+    }
+}
+
 fn value_reference(node: roxmltree::Node, name: &str) -> Result<u32, DescriptionError> {
     node.attribute("valueReference")
         .and_then(|t| t.trim().parse().ok())
@@ -230,8 +434,7 @@ fn value_reference(node: roxmltree::Node, name: &str) -> Result<u32, Description
 }
 
 fn bound(node: roxmltree::Node, attribute: &str) -> Option<f64> {
-    node.attribute(attribute)
-        .and_then(|t| t.trim().parse().ok())
+    node.attribute(attribute).and_then(parse_real)
 }
 
 /// One variable: `var` carries name, reference, causality, variability, initial and
@@ -241,28 +444,53 @@ fn variable_info(
     var: roxmltree::Node,
     ty: roxmltree::Node,
     default_variability: &str,
+    fmi2: bool,
 ) -> Result<VariableInfo, DescriptionError> {
     let name = var.attribute("name").unwrap_or_default().to_string();
-    let text = |n: roxmltree::Node, a: &str| n.attribute(a).map(str::to_string);
+    let text = |n: roxmltree::Node, a: &str| n.attribute(a).map(|t| t.trim().to_string());
+    let dimensions = var
+        .children()
+        .filter(|c| c.has_tag_name("Dimension"))
+        .map(|d| {
+            if let Some(n) = d.attribute("start").and_then(|t| t.trim().parse().ok()) {
+                Ok(Dimension::Fixed(n))
+            } else if let Some(vr) = d
+                .attribute("valueReference")
+                .and_then(|t| t.trim().parse().ok())
+            {
+                Ok(Dimension::Variable(vr))
+            } else {
+                Err(DescriptionError(format!(
+                    "variable `{name}` has a <Dimension> with neither start nor valueReference"
+                )))
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(VariableInfo {
         value_reference: value_reference(var, &name)?,
-        causality: var.attribute("causality").unwrap_or("local").to_string(),
-        variability: var
-            .attribute("variability")
-            .unwrap_or(default_variability)
-            .to_string(),
+        causality: text(var, "causality").unwrap_or_else(|| "local".into()),
+        variability: text(var, "variability").unwrap_or_else(|| default_variability.into()),
         initial: text(var, "initial"),
         type_name: ty.tag_name().name().to_string(),
-        start: text(ty, "start"),
+        kind: ValueKind::from_element(ty.tag_name().name(), fmi2),
+        start: ty.attribute("start").map(str::to_string),
         min: bound(ty, "min"),
         max: bound(ty, "max"),
         unit: text(ty, "unit"),
-        description: text(var, "description"),
+        description: var.attribute("description").map(str::to_string),
+        derivative: ty
+            .attribute("derivative")
+            .and_then(|t| t.trim().parse().ok()),
+        dimensions,
+        line: var.document().text_pos_at(var.range().start).row,
         name,
     })
 }
 
-fn fmi2_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionError> {
+fn fmi2_variables(
+    mv: roxmltree::Node,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<VariableInfo>, DescriptionError> {
     mv.children()
         .filter(|c| c.has_tag_name("ScalarVariable"))
         .map(|sv| {
@@ -279,7 +507,20 @@ fn fmi2_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionE
                         sv.attribute("name").unwrap_or_default()
                     ))
                 })?;
-            variable_info(sv, ty, "continuous")
+            // FMI 2.0: Real variables are continuous by default, the others discrete.
+            let default = if ty.has_tag_name("Real") {
+                "continuous"
+            } else {
+                "discrete"
+            };
+            let v = variable_info(sv, ty, default, true)?;
+            if v.causality == "independent" && v.start.is_some() {
+                warnings.push(format!(
+                    "line {}: the independent variable `{}` has a start value, which the standard forbids; it is ignored",
+                    v.line, v.name
+                ));
+            }
+            Ok(v)
         })
         .collect()
 }
@@ -289,11 +530,51 @@ fn fmi3_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionE
         .filter(|c| c.is_element() && FMI3_TYPES.contains(&c.tag_name().name()))
         .map(|v| {
             let float = v.tag_name().name().starts_with("Float");
-            variable_info(v, v, if float { "continuous" } else { "discrete" })
+            variable_info(v, v, if float { "continuous" } else { "discrete" }, false)
         })
         .collect()
 }
 
+/// Rules of the standard a vendor file may break without harm to gdmi: each becomes a
+/// warning, and gdmi goes on.
+fn check_semantics(version: FmiVersion, variables: &[VariableInfo], warnings: &mut Vec<String>) {
+    let mut seen = std::collections::HashMap::new();
+    for v in variables {
+        if let Some(first) = seen.insert(v.name.as_str(), v.line) {
+            warnings.push(format!(
+                "line {}: a second variable is called `{}` (the first is on line {first}); gdmi uses the first",
+                v.line, v.name
+            ));
+        }
+        if v.causality == "input" && v.start.is_none() && version == FmiVersion::V2 {
+            warnings.push(format!(
+                "line {}: input `{}` has no start value, which FMI 2.0 requires",
+                v.line, v.name
+            ));
+        }
+        if v.kind.is_none() {
+            warnings.push(format!(
+                "line {}: variable `{}` has type element <{}>, which FMI {version} does not define; gdmi cannot read it",
+                v.line, v.name, v.type_name
+            ));
+        }
+    }
+    // The same value reference on variables of one type is an alias: legal; of
+    // variables whose types differ, FMI 3.0 forbids it (FMI 2.0 allows it).
+    if version == FmiVersion::V3 {
+        let mut by_vr: std::collections::HashMap<u32, &VariableInfo> = Default::default();
+        for v in variables {
+            if let Some(other) = by_vr.insert(v.value_reference, v) {
+                if other.type_name != v.type_name {
+                    warnings.push(format!(
+                        "line {}: `{}` ({}) shares value reference {} with `{}` ({}), which FMI 3.0 forbids",
+                        v.line, v.name, v.type_name, v.value_reference, other.name, other.type_name
+                    ));
+                }
+            }
+        }
+    }
+}
 /// Levenshtein distance, for suggestions.
 fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
@@ -362,6 +643,33 @@ pub fn reduced_for_fmi_crate(xml: &str, version: FmiVersion) -> String {
     }
     out.push_str(&xml[at..]);
     out
+}
+
+/// The least model description the `fmi` crate needs to instantiate an FMU: version,
+/// name, GUID or token, and the co-simulation model identifier. Given to the crate when
+/// it refuses a vendor's file even with [`reduced_for_fmi_crate`]'s cuts: gdmi reads
+/// everything else itself and calls the crate only by value reference.
+pub fn minimal_for_fmi_crate(d: &Description) -> String {
+    let esc = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+            .replace('"', "&quot;")
+    };
+    let id = esc(d.co_simulation.as_deref().unwrap_or_default());
+    match d.fmi_version {
+        FmiVersion::V2 => format!(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{}\">\n  <CoSimulation modelIdentifier=\"{id}\"/>\n  <ModelVariables/>\n  <ModelStructure/>\n</fmiModelDescription>\n",
+            esc(&d.model_name),
+            esc(&d.token)
+        ),
+        FmiVersion::V3 => format!(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"{}\" modelName=\"{}\" instantiationToken=\"{}\">\n  <CoSimulation modelIdentifier=\"{id}\"/>\n  <ModelVariables/>\n  <ModelStructure/>\n</fmiModelDescription>\n",
+            esc(&d.fmi_version_text),
+            esc(&d.model_name),
+            esc(&d.token)
+        ),
+    }
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
 //! One FMU, unpacked and imported once: shared by every worker, which each make their
 //! own instance of it.
 
-use crate::description::{reduced_for_fmi_crate, Description, FmiVersion};
+use crate::binary::{self, Binary};
+use crate::description::{minimal_for_fmi_crate, reduced_for_fmi_crate, Description, FmiVersion};
 use crate::logs;
 use fmi::schema::traits::FmiModelDescription as _;
 use fmi::traits::FmiImport;
@@ -26,8 +27,14 @@ pub struct Fmu {
     pub description: Description,
     pub(crate) import: Import,
     /// The `fmi` crate refused the model description as written, and was given it with
-    /// the parts it cannot read removed (see [`reduced_for_fmi_crate`]).
+    /// the parts it cannot read removed (see [`reduced_for_fmi_crate`]), or only what
+    /// instantiation needs ([`minimal_for_fmi_crate`]).
     pub reduced_description: bool,
+    /// The co-simulation library, loaded and checked.
+    pub binary: Binary,
+    /// Held around every instance's life when the FMU can be instantiated only once per
+    /// process, so that workers take turns.
+    pub(crate) exclusive: std::sync::Mutex<()>,
 }
 
 impl Fmu {
@@ -48,9 +55,10 @@ impl Fmu {
         archive
             .extract(dir.path())
             .map_err(|e| err(format!("cannot unpack: {e}")))?;
-        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
+        let bytes = std::fs::read(dir.path().join("modelDescription.xml"))
             .map_err(|e| err(format!("no readable modelDescription.xml: {e}")))?;
-        let description = Description::parse(&xml).map_err(|e| err(e.to_string()))?;
+        let description = Description::parse_bytes(&bytes).map_err(|e| err(e.to_string()))?;
+        let xml = crate::description::decoded(&bytes).map_err(|e| err(e.to_string()))?;
         if description.co_simulation.is_none() {
             return Err(err(format!(
                 "the FMU offers no co-simulation interface (it offers: {})",
@@ -69,8 +77,14 @@ impl Fmu {
         let (xml, reduced_description) = if accepted(&xml) {
             (xml, false)
         } else {
-            (reduced_for_fmi_crate(&xml, description.fmi_version), true)
+            let reduced = reduced_for_fmi_crate(&xml, description.fmi_version);
+            if accepted(&reduced) {
+                (reduced, true)
+            } else {
+                (minimal_for_fmi_crate(&description), true)
+            }
         };
+        let binary = binary::load(dir.path(), &description).map_err(err)?;
         if description.fmi_version == FmiVersion::V3 {
             link_resources_without_separator(dir.path());
         }
@@ -88,11 +102,19 @@ impl Fmu {
             description,
             import,
             reduced_description,
+            binary,
+            exclusive: std::sync::Mutex::new(()),
         })
     }
 }
 
 impl Fmu {
+    /// Whether the library has the FMI function `name` (every function gdmi cannot do
+    /// without was checked when the FMU was opened).
+    pub fn has_function(&self, name: &str) -> bool {
+        !self.binary.missing.contains(name)
+    }
+
     /// The folder the FMU was unpacked into.
     pub fn unpacked_dir(&self) -> &Path {
         match &self.import {

@@ -2,24 +2,35 @@
 //!
 //! An [`Fmu`] is unpacked and imported once and shared by every worker; each worker makes
 //! its own [`Instance`] (the `fmi` crate's instances are not `Send`) and reuses it with
-//! a reset between rollouts. A rollout sets parameters and inputs before initialisation,
-//! steps from start to stop in communication steps and records output [`Trace`]s; the
+//! a reset between rollouts once a reset has been seen to work ([`reset`]). A rollout
+//! runs as FMPy's `simulateCS` runs one (`docs/fmu.md`), records output [`Trace`]s; the
 //! outcome components are [`Feature`]s of those traces. A rollout that fails — an error
 //! status, a non-finite output, a wall-clock limit — is a `PlantError` carrying what the
 //! FMU logged, never a panic.
 
+mod binary;
 pub mod description;
 mod import;
+pub mod input;
 mod instance;
 mod logs;
 pub mod plant;
+pub mod reset;
 pub mod simulate;
+pub mod value;
 
-pub use description::{Description, FmiVersion, VariableInfo};
+pub use binary::platform_folder;
+pub use description::{Description, Dimension, FmiVersion, VariableInfo};
 pub use features::{Direction, Feature, Window};
 /// Features of traces are gdmi-core's, shared with the built-in diagnosis plants.
 pub use gdmi_core::features;
 pub use import::{Fmu, FmuError};
-pub use instance::{CallError, Instance};
+pub use input::{Input, InputError};
+pub use instance::{CallError, Instance, Step};
 pub use plant::{readable, schedulable, settable, BindError, FmuBinding, FmuPlantFactory, Outcome};
-pub use simulate::{python_float, to_csv, Experiment, RunError, Runner, Schedule, Trace};
+pub use reset::{ResetCheck, ResetMode};
+pub use simulate::{
+    to_csv, Column, Experiment, RecordError, Recording, ResetPolicy, RunError, Runner, Schedule,
+    Setup, StartValue, Trace,
+};
+pub use value::{python_float, ValueKind};

@@ -4,7 +4,10 @@
 use crate::description::{Description, VariableInfo};
 use crate::features::Feature;
 use crate::import::Fmu;
-use crate::simulate::{Experiment, RunError, Runner, Schedule};
+use crate::input::Input;
+use crate::reset::{ResetCheck, ResetMode};
+use crate::simulate::{Experiment, Recording, RunError, Runner, Schedule, Setup, StartValue};
+use crate::value::ValueKind;
 use gdmi_core::{plant::check_finite, Plant, PlantError, PlantFactory};
 use std::sync::Arc;
 use std::time::Duration;
@@ -14,8 +17,16 @@ use std::time::Duration;
 pub enum BindError {
     #[error("the FMU has no variable `{name}`; the closest names are {}", .closest.join(", "))]
     Unknown { name: String, closest: Vec<String> },
-    #[error("`{name}` is of type {type_name}; gdmi binds real variables (Real, Float64)")]
-    NotReal { name: String, type_name: String },
+    #[error("`{name}` is of type {type_name}; gdmi binds numbers and Booleans (Real, Integer, Boolean, Enumeration; FMI 3.0's floats, integers and Boolean)")]
+    NotNumeric { name: String, type_name: String },
+    #[error("`{name}` is an array variable; gdmi binds scalars")]
+    Array { name: String },
+    #[error("the FMU's library has no {function}, which `{name}` ({kind}) needs")]
+    MissingFunction {
+        name: String,
+        kind: ValueKind,
+        function: &'static str,
+    },
     #[error("`{name}` has causality `{causality}` and variability `{variability}`: it cannot be set; actions and fixed values set parameters (fixed or tunable) and inputs")]
     NotSettable {
         name: String,
@@ -37,10 +48,15 @@ fn find<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, BindErro
             .map(str::to_string)
             .collect(),
     })?;
-    if !v.is_real() {
-        return Err(BindError::NotReal {
+    if !v.is_numeric() {
+        return Err(BindError::NotNumeric {
             name: name.to_string(),
             type_name: v.type_name.clone(),
+        });
+    }
+    if !v.dimensions.is_empty() {
+        return Err(BindError::Array {
+            name: name.to_string(),
         });
     }
     Ok(v)
@@ -53,7 +69,7 @@ pub fn settable<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, 
         "input" => true,
         "parameter" => matches!(v.variability.as_str(), "fixed" | "tunable"),
         _ => false,
-    };
+    } && (v.settable_when_instantiated() || v.settable_in_initialization());
     if ok {
         Ok(v)
     } else {
@@ -81,7 +97,7 @@ pub fn readable<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, 
 /// The variable `name`, if it may follow a schedule during a run (an input).
 pub fn schedulable<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, BindError> {
     let v = settable(d, name)?;
-    if v.causality == "input" {
+    if v.causality == "input" && v.is_real() {
         Ok(v)
     } else {
         Err(BindError::NotAnInput {
@@ -113,31 +129,61 @@ pub struct FmuBinding {
     pub schedules: Vec<(String, Vec<(f64, f64)>)>,
     /// Wall-clock limit of one run.
     pub time_limit: Option<Duration>,
+    /// Inputs driven from a file, as FMPy drives them.
+    pub input: Option<Arc<Input>>,
+    /// How each rollout gets a clean instance.
+    pub reset: ResetMode,
 }
 
 /// Makes one FMU plant per worker, all sharing one import.
 pub struct FmuPlantFactory {
     binding: FmuBinding,
-    fixed: Vec<(u32, f64)>,
-    actions: Vec<u32>,
-    /// Recorded value references; outcome `i` reads column `columns[i]`.
-    record: Vec<u32>,
+    /// Variable indices of the fixed values and of the actions.
+    fixed: Vec<StartValue>,
+    actions: Vec<usize>,
+    /// What a rollout records; outcome `i` reads column `columns[i]`.
+    recording: Recording,
     columns: Vec<usize>,
     schedules: Vec<Schedule>,
+    reset: ResetCheck,
 }
 
 impl FmuPlantFactory {
     pub fn new(binding: FmuBinding) -> Result<Self, BindError> {
-        let d = &binding.fmu.description;
+        let fmu = binding.fmu.clone();
+        let d = &fmu.description;
+        let index = |v: &VariableInfo| d.index_of(&v.name).expect("found by name");
+        let needs = |v: &VariableInfo, get: bool| -> Result<(), BindError> {
+            let kind = v.kind.unwrap_or(ValueKind::Float64);
+            match crate::binary::accessor(d.fmi_version, kind, get) {
+                Some(f) if fmu.has_function(f) => Ok(()),
+                f => Err(BindError::MissingFunction {
+                    name: v.name.clone(),
+                    kind,
+                    function: f.unwrap_or("a getter or setter"),
+                }),
+            }
+        };
         let fixed = binding
             .fixed
             .iter()
-            .map(|(n, x)| Ok((settable(d, n)?.value_reference, *x)))
+            .map(|(n, x)| {
+                let v = settable(d, n)?;
+                needs(v, false)?;
+                Ok(StartValue {
+                    variable: index(v),
+                    values: vec![*x],
+                })
+            })
             .collect::<Result<Vec<_>, BindError>>()?;
         let actions = binding
             .actions
             .iter()
-            .map(|n| Ok(settable(d, n)?.value_reference))
+            .map(|n| {
+                let v = settable(d, n)?;
+                needs(v, false)?;
+                Ok(index(v))
+            })
             .collect::<Result<Vec<_>, BindError>>()?;
         let schedules = binding
             .schedules
@@ -149,27 +195,55 @@ impl FmuPlantFactory {
                 })
             })
             .collect::<Result<Vec<_>, BindError>>()?;
-        let mut record: Vec<u32> = vec![];
-        let mut columns = vec![];
+        let mut names: Vec<String> = vec![];
         for o in &binding.outcomes {
-            let vr = readable(d, &o.variable)?.value_reference;
-            let col = match record.iter().position(|&r| r == vr) {
-                Some(c) => c,
-                None => {
-                    record.push(vr);
-                    record.len() - 1
-                }
-            };
-            columns.push(col);
+            let v = readable(d, &o.variable)?;
+            needs(v, true)?;
+            if !names.contains(&v.name) {
+                names.push(v.name.clone());
+            }
         }
+        let recording = Recording::new(d, Some(&names)).map_err(|e| BindError::Unknown {
+            name: e.to_string(),
+            closest: vec![],
+        })?;
+        let columns = binding
+            .outcomes
+            .iter()
+            .map(|o| {
+                recording
+                    .columns
+                    .iter()
+                    .position(|c| c.name == o.variable)
+                    .expect("recorded above")
+            })
+            .collect();
+        let reset = crate::reset::choose(
+            &fmu,
+            binding.reset,
+            &Setup {
+                experiment: &binding.experiment,
+                start_values: &fixed,
+                schedules: &schedules,
+                input: binding.input.as_deref(),
+                recording: &recording,
+                limit: binding.time_limit,
+            },
+        );
         Ok(FmuPlantFactory {
             binding,
             fixed,
             actions,
-            record,
+            recording,
             columns,
             schedules,
+            reset,
         })
+    }
+
+    /// The reset policy chosen when the plant was opened, and why.
+    pub fn reset(&self) -> &ResetCheck {
+        &self.reset
     }
 
     pub fn binding(&self) -> &FmuBinding {
@@ -179,6 +253,11 @@ impl FmuPlantFactory {
 
 impl PlantFactory for FmuPlantFactory {
     fn describe(&self) -> String {
+        format!("{}; {}", self.fingerprint(), self.reset.summary())
+    }
+
+    /// The FMU and its run, without the reset policy (which changes no outcome).
+    fn fingerprint(&self) -> String {
         let d = &self.binding.fmu.description;
         let e = &self.binding.experiment;
         format!(
@@ -189,17 +268,39 @@ impl PlantFactory for FmuPlantFactory {
 
     fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
         Ok(Box::new(FmuPlant {
-            runner: Runner::new(self.binding.fmu.clone()),
+            runner: Runner::with_policy(self.binding.fmu.clone(), self.reset.policy),
             experiment: self.binding.experiment,
-            fixed: self.fixed.clone(),
             actions: self.actions.clone(),
-            record: self.record.clone(),
+            kinds: self
+                .actions
+                .iter()
+                .map(|&i| {
+                    self.binding.fmu.description.variables[i]
+                        .kind
+                        .unwrap_or(ValueKind::Float64)
+                })
+                .collect(),
+            recording: self.recording.clone(),
             columns: self.columns.clone(),
             schedules: self.schedules.clone(),
+            input: self.binding.input.clone(),
             features: self.binding.outcomes.iter().map(|o| o.feature).collect(),
             limit: self.binding.time_limit,
-            start_values: Vec::new(),
+            start_values: self.fixed.clone(),
+            fixed: self.fixed.len(),
         }))
+    }
+}
+
+/// An action's value as it is set: an integer variable gets the nearest whole number
+/// (halves away from zero), a Boolean true from 0.5 on; both clamped into their type.
+pub fn rounded(kind: ValueKind, x: f64) -> f64 {
+    if kind == ValueKind::Boolean {
+        f64::from(u8::from(x >= 0.5))
+    } else if let Some((lo, hi)) = kind.integer_range() {
+        x.round().clamp(lo, hi)
+    } else {
+        x
     }
 }
 
@@ -207,14 +308,18 @@ impl PlantFactory for FmuPlantFactory {
 pub struct FmuPlant {
     runner: Runner,
     experiment: Experiment,
-    fixed: Vec<(u32, f64)>,
-    actions: Vec<u32>,
-    record: Vec<u32>,
+    /// Variable indices of the actions, and their kinds.
+    actions: Vec<usize>,
+    kinds: Vec<ValueKind>,
+    recording: Recording,
     columns: Vec<usize>,
     schedules: Vec<Schedule>,
+    input: Option<Arc<Input>>,
     features: Vec<Feature>,
     limit: Option<Duration>,
-    start_values: Vec<(u32, f64)>,
+    /// The fixed values, then one per action.
+    start_values: Vec<StartValue>,
+    fixed: usize,
 }
 
 // The `fmi` crate's instances hold raw pointers and are not `Send`. The standard lets an
@@ -241,19 +346,24 @@ impl Plant for FmuPlant {
                 outcome.len()
             )));
         }
-        self.start_values.clear();
-        self.start_values.extend_from_slice(&self.fixed);
+        self.start_values.truncate(self.fixed);
         self.start_values
-            .extend(self.actions.iter().copied().zip(action.iter().copied()));
+            .extend(self.actions.iter().zip(&self.kinds).zip(action).map(
+                |((&variable, &kind), &x)| StartValue {
+                    variable,
+                    values: vec![rounded(kind, x)],
+                },
+            ));
         let trace = self
             .runner
-            .run_scheduled(
-                &self.experiment,
-                &self.start_values,
-                &self.schedules,
-                &self.record,
-                self.limit,
-            )
+            .run_setup(&Setup {
+                experiment: &self.experiment,
+                start_values: &self.start_values,
+                schedules: &self.schedules,
+                input: self.input.as_deref(),
+                recording: &self.recording,
+                limit: self.limit,
+            })
             .map_err(|e| match e {
                 RunError::Timeout { limit, .. } => PlantError::Timeout {
                     seconds: limit.as_secs_f64(),

@@ -2,9 +2,11 @@
 //! stop, outputs recorded at every communication point — the way FMPy's `simulate_fmu`
 //! does it, so that both give the same numbers on the same FMU.
 
-use crate::description::Description;
+use crate::description::{Description, Dimension, FmiVersion, VariableInfo};
 use crate::import::Fmu;
-use crate::instance::{CallError, Instance};
+use crate::input::{isclose, Input};
+use crate::instance::{CallError, Instance, Step};
+use crate::value::{format_g, python_float, ValueKind};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -107,12 +109,8 @@ fn auto_interval(t: f64) -> f64 {
     }
 }
 
-/// Python's `math.isclose` with its default relative tolerance (FMPy's loop uses it).
-fn isclose(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
-}
-
-/// Recorded signals: `time` and one column per recorded variable.
+/// Recorded signals: `time` and one column per recorded variable (an array variable's
+/// column holds its `width` values per row, one row after another).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trace {
     pub time: Vec<f64>,
@@ -132,6 +130,8 @@ pub enum RunError {
     },
     #[error("the run exceeded its wall-clock limit of {} s (at t = {time})", .limit.as_secs_f64())]
     Timeout { limit: Duration, time: f64 },
+    #[error("the start values of {} could not be set: the FMU allows setting them neither when instantiated nor in initialization mode", .0.join(", "))]
+    NotSet(Vec<String>),
 }
 
 impl From<CallError> for RunError {
@@ -161,10 +161,245 @@ impl Schedule {
     }
 }
 
-/// Runs an FMU again and again on one instance, resetting it in between (and making a
-/// new one when a reset fails).
+/// Why variables cannot be recorded.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RecordError {
+    #[error("the FMU has no variable `{name}`; the closest names are {}", .closest.join(", "))]
+    Unknown { name: String, closest: Vec<String> },
+    #[error(
+        "`{name}` is of type {type_name}, which FMPy does not record (numbers and Booleans are)"
+    )]
+    NotRecordable { name: String, type_name: String },
+    #[error("`{name}` is an array whose size is held by value reference {vr}, which no variable of the FMU has")]
+    NoSize { name: String, vr: u32 },
+    #[error("nothing would be recorded: {0}")]
+    Nothing(String),
+}
+
+/// One recorded column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub kind: ValueKind,
+    /// Values per row: 1 for a scalar, the product of an array's dimensions.
+    pub width: usize,
+}
+
+/// Variables read at each communication point, in FMPy's column order: grouped by type
+/// (FMI 2.0: Real, Integer with Enumeration, Boolean; FMI 3.0: Float32, Float64, Int8,
+/// UInt8, ..., Int64 with Enumeration, UInt64, Boolean), in the model's order within a
+/// type. `time` is never a column of its own.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    pub columns: Vec<Column>,
+    /// One getter call per type: its kind, value references and the columns it fills.
+    groups: Vec<(ValueKind, Vec<u32>, Vec<usize>)>,
+}
+
+/// The number of values of variable `v`: the product of its dimensions, each fixed or
+/// held by a structural parameter's start value.
+pub fn width(d: &Description, v: &VariableInfo) -> Result<usize, RecordError> {
+    let mut n = 1usize;
+    for dim in &v.dimensions {
+        let size = match *dim {
+            Dimension::Fixed(k) => k,
+            Dimension::Variable(vr) => d
+                .variables
+                .iter()
+                .find(|p| p.value_reference == vr)
+                .and_then(|p| p.start.as_deref())
+                .and_then(|s| s.trim().parse::<usize>().ok())
+                .ok_or_else(|| RecordError::NoSize {
+                    name: v.name.clone(),
+                    vr,
+                })?,
+        };
+        n = n.saturating_mul(size);
+    }
+    Ok(n)
+}
+
+impl Recording {
+    /// FMPy's default outputs: every variable of causality `output`; when there are
+    /// none, the first five continuous states (the derivatives' state variables), else
+    /// the first five variables of the model (FMPy's rule for local variables compares
+    /// the variability with `local`, which never holds, so it never applies; nor here).
+    pub fn default_names(d: &Description) -> Vec<String> {
+        let outputs: Vec<String> = d
+            .variables
+            .iter()
+            .filter(|v| v.causality == "output")
+            .map(|v| v.name.clone())
+            .collect();
+        if !outputs.is_empty() {
+            return outputs;
+        }
+        let states: Vec<String> = d
+            .derivatives
+            .iter()
+            .filter_map(|&i| {
+                let der = &d.variables[i];
+                let state = der.derivative?;
+                match d.fmi_version {
+                    FmiVersion::V2 => d.variables.get((state as usize).checked_sub(1)?),
+                    FmiVersion::V3 => d.variables.iter().find(|v| v.value_reference == state),
+                }
+                .map(|v| v.name.clone())
+            })
+            .take(5)
+            .collect();
+        if !states.is_empty() {
+            return states;
+        }
+        d.variables.iter().take(5).map(|v| v.name.clone()).collect()
+    }
+
+    /// The variables called `names` (FMPy's default outputs when `None`), as FMPy's
+    /// recorder orders them. A variable FMPy cannot record (String, Binary, Clock) is
+    /// an error when named, and left out of the defaults, as FMPy leaves it out.
+    pub fn new(d: &Description, names: Option<&[String]>) -> Result<Self, RecordError> {
+        let fmi2 = d.fmi_version == FmiVersion::V2;
+        let defaults;
+        let wanted: &[String] = match names {
+            Some(n) => {
+                for name in n {
+                    let Some(v) = d.variable(name) else {
+                        return Err(RecordError::Unknown {
+                            name: name.clone(),
+                            closest: d
+                                .closest_names(name, 3)
+                                .into_iter()
+                                .map(str::to_string)
+                                .collect(),
+                        });
+                    };
+                    if v.kind.and_then(|k| k.record_order(fmi2)).is_none() && name != "time" {
+                        return Err(RecordError::NotRecordable {
+                            name: name.clone(),
+                            type_name: v.type_name.clone(),
+                        });
+                    }
+                }
+                n
+            }
+            None => {
+                defaults = Self::default_names(d);
+                &defaults
+            }
+        };
+        let mut chosen: Vec<(usize, usize, Column, u32)> = vec![];
+        for (i, v) in d.variables.iter().enumerate() {
+            if v.name == "time" || !wanted.contains(&v.name) {
+                continue;
+            }
+            // The first variable of a name is the one FMPy's lookup by name finds.
+            if d.index_of(&v.name) != Some(i) {
+                continue;
+            }
+            let Some(kind) = v.kind else { continue };
+            let Some(order) = kind.record_order(fmi2) else {
+                continue;
+            };
+            chosen.push((
+                order,
+                i,
+                Column {
+                    name: v.name.clone(),
+                    kind,
+                    width: width(d, v)?,
+                },
+                v.value_reference,
+            ));
+        }
+        chosen.sort_by_key(|c| (c.0, c.1));
+        let mut groups: Vec<(ValueKind, Vec<u32>, Vec<usize>)> = vec![];
+        let mut columns = vec![];
+        for (order, _, col, vr) in chosen {
+            let kind = col.kind.recorded_as(fmi2);
+            match groups.last_mut() {
+                Some(g) if g.0.record_order(fmi2) == Some(order) => {
+                    g.1.push(vr);
+                    g.2.push(columns.len());
+                }
+                _ => groups.push((kind, vec![vr], vec![columns.len()])),
+            }
+            columns.push(col);
+        }
+        Ok(Recording { columns, groups })
+    }
+
+    /// Exactly the given real variables by value reference, in this order (the plants'
+    /// outcomes).
+    pub fn reals(d: &Description, vrs: &[u32]) -> Self {
+        let columns = vrs
+            .iter()
+            .map(|vr| Column {
+                name: d
+                    .variables
+                    .iter()
+                    .find(|v| v.value_reference == *vr && v.is_real())
+                    .map_or_else(|| format!("#{vr}"), |v| v.name.clone()),
+                kind: ValueKind::Float64,
+                width: 1,
+            })
+            .collect();
+        Recording {
+            columns,
+            groups: if vrs.is_empty() {
+                vec![]
+            } else {
+                vec![(ValueKind::Float64, vrs.to_vec(), (0..vrs.len()).collect())]
+            },
+        }
+    }
+
+    /// The named columns, in order.
+    pub fn names(&self) -> Vec<&str> {
+        self.columns.iter().map(|c| c.name.as_str()).collect()
+    }
+
+    /// The FMI functions this recording calls.
+    pub fn getters(&self, version: FmiVersion) -> Vec<&'static str> {
+        self.groups
+            .iter()
+            .filter_map(|g| crate::binary::accessor(version, g.0, true))
+            .collect()
+    }
+}
+
+/// A start value: the variable (by index in the model description) and its values (one,
+/// or an array's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartValue {
+    pub variable: usize,
+    pub values: Vec<f64>,
+}
+
+/// Everything a run needs besides the FMU.
+#[derive(Debug, Clone, Copy)]
+pub struct Setup<'a> {
+    pub experiment: &'a Experiment,
+    pub start_values: &'a [StartValue],
+    pub schedules: &'a [Schedule],
+    pub input: Option<&'a Input>,
+    pub recording: &'a Recording,
+    pub limit: Option<Duration>,
+}
+
+/// How a runner gets a clean instance for each run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResetPolicy {
+    /// One instance, reset between runs (after the reset was seen to work).
+    Reuse,
+    /// A new instance for every run (free, then instantiate).
+    Fresh,
+}
+
+/// Runs an FMU again and again, resetting one instance between runs or making a new one
+/// for each (see [`ResetPolicy`]; a reset that fails also gets a new instance).
 pub struct Runner {
     fmu: Arc<Fmu>,
+    policy: ResetPolicy,
     instance: Option<Instance>,
     /// The instance has run since it was made or reset.
     used: bool,
@@ -172,8 +407,18 @@ pub struct Runner {
 
 impl Runner {
     pub fn new(fmu: Arc<Fmu>) -> Self {
+        Self::with_policy(fmu, ResetPolicy::Reuse)
+    }
+
+    pub fn with_policy(fmu: Arc<Fmu>, policy: ResetPolicy) -> Self {
+        let policy = if fmu.description.once_per_process || !fmu.has_function(reset_name(&fmu)) {
+            ResetPolicy::Fresh
+        } else {
+            policy
+        };
         Runner {
             fmu,
+            policy,
             instance: None,
             used: false,
         }
@@ -183,15 +428,18 @@ impl Runner {
         &self.fmu
     }
 
-    /// A fresh instance, reset or made anew.
+    pub fn policy(&self) -> ResetPolicy {
+        self.policy
+    }
+
+    /// A clean instance: reset, or made anew.
     fn fresh(&mut self) -> Result<&mut Instance, CallError> {
         if self.used {
             self.used = false;
-            let reset = match self.instance.as_mut() {
-                Some(i) => i.reset().is_ok(),
-                None => false,
-            };
+            let reset = self.policy == ResetPolicy::Reuse
+                && self.instance.as_mut().is_some_and(|i| i.reset().is_ok());
             if !reset {
+                // Free the old instance before the new one exists.
                 self.instance = None;
             }
         }
@@ -202,9 +450,8 @@ impl Runner {
         Ok(self.instance.as_mut().expect("made above"))
     }
 
-    /// One run: `start_values` (value reference, value) are set before initialisation
-    /// (parameters, and inputs held for the whole run); `record` are read at every
-    /// communication point and must be finite.
+    /// One run: `start_values` real (value reference, value) pairs; `record` real value
+    /// references, read at every communication point and required to be finite.
     pub fn run(
         &mut self,
         experiment: &Experiment,
@@ -215,9 +462,7 @@ impl Runner {
         self.run_scheduled(experiment, start_values, &[], record, limit)
     }
 
-    /// [`run`](Self::run), with inputs that follow `schedules` (set before
-    /// initialisation when they have begun by the start time, then before the step from
-    /// each communication point where their value changes).
+    /// [`run`](Self::run), with inputs that follow `schedules`.
     pub fn run_scheduled(
         &mut self,
         experiment: &Experiment,
@@ -226,50 +471,139 @@ impl Runner {
         record: &[u32],
         limit: Option<Duration>,
     ) -> Result<Trace, RunError> {
-        let began = Instant::now();
-        let names: Vec<String> = record
+        let d = &self.fmu.description;
+        let start_values: Vec<StartValue> = start_values
             .iter()
-            .map(|vr| {
-                self.fmu
-                    .description
+            .map(|&(vr, x)| StartValue {
+                variable: d
                     .variables
                     .iter()
-                    .find(|v| v.value_reference == *vr)
-                    .map_or_else(|| format!("#{vr}"), |v| v.name.clone())
+                    .position(|v| v.value_reference == vr && v.is_real())
+                    .unwrap_or(usize::MAX),
+                values: vec![x],
             })
             .collect();
-        let e = *experiment;
+        let recording = Recording::reals(d, record);
+        self.run_setup(&Setup {
+            experiment,
+            start_values: &start_values,
+            schedules,
+            input: None,
+            recording: &recording,
+            limit,
+        })
+    }
+
+    /// One run as FMPy's `simulateCS` makes it: instantiate (or reset) → FMI 2.0
+    /// setupExperiment → the start values settable when instantiated →
+    /// enterInitializationMode (FMI 3.0 with the experiment) → the rest of the start
+    /// values → inputs at the start time → exitInitializationMode; then communication
+    /// steps from start to stop, inputs applied before each, the recording read after
+    /// initialisation and after each step. A last, shorter step to the stop time (and
+    /// steps to input events) only when the FMU can handle variable communication
+    /// steps; an FMU that asks to terminate ends the run where it got to.
+    pub fn run_setup(&mut self, s: &Setup) -> Result<Trace, RunError> {
+        let fmu = self.fmu.clone();
+        let _turn = if fmu.description.once_per_process {
+            Some(fmu.exclusive.lock().unwrap_or_else(|p| p.into_inner()))
+        } else {
+            None
+        };
+        let result = self.run_inner(s);
+        if self.policy == ResetPolicy::Fresh || result.is_err() {
+            // A failed run leaves an instance in an unknown state: start anew.
+            self.instance = None;
+            self.used = false;
+        }
+        result
+    }
+
+    fn run_inner(&mut self, s: &Setup) -> Result<Trace, RunError> {
+        let began = Instant::now();
+        let fmu = self.fmu.clone();
+        let d = &fmu.description;
+        let e = *s.experiment;
         // What the FMU logged before this run explains nothing in it.
         crate::logs::drain();
         let inst = self.fresh()?;
-        let (vrs, values): (Vec<u32>, Vec<f64>) = start_values.iter().copied().unzip();
-        inst.set_reals(&vrs, &values)?;
-        let mut applied: Vec<Option<f64>> = schedules.iter().map(|s| s.value_at(e.start)).collect();
-        for (s, v) in schedules.iter().zip(&applied) {
+        inst.setup_experiment(e.tolerance, e.start, Some(e.stop))?;
+        let mut set = vec![false; s.start_values.len()];
+        let apply = |inst: &mut Instance,
+                     set: &mut [bool],
+                     when: fn(&VariableInfo) -> bool|
+         -> Result<(), RunError> {
+            for (sv, done) in s.start_values.iter().zip(set.iter_mut()) {
+                let Some(v) = d.variables.get(sv.variable) else {
+                    continue;
+                };
+                if !*done && when(v) {
+                    let kind = v.kind.unwrap_or(ValueKind::Float64);
+                    inst.set(kind, &[v.value_reference], &sv.values)?;
+                    *done = true;
+                }
+            }
+            Ok(())
+        };
+        apply(inst, &mut set, VariableInfo::settable_when_instantiated)?;
+        inst.enter_initialization(e.tolerance, e.start, Some(e.stop))?;
+        apply(inst, &mut set, VariableInfo::settable_in_initialization)?;
+        let not_set: Vec<String> = s
+            .start_values
+            .iter()
+            .zip(&set)
+            .filter(|(_, done)| !**done)
+            .map(|(sv, _)| {
+                d.variables
+                    .get(sv.variable)
+                    .map_or_else(|| format!("#{}", sv.variable), |v| v.name.clone())
+            })
+            .collect();
+        if !not_set.is_empty() {
+            return Err(RunError::NotSet(not_set));
+        }
+        let mut applied: Vec<Option<f64>> =
+            s.schedules.iter().map(|sc| sc.value_at(e.start)).collect();
+        for (sc, v) in s.schedules.iter().zip(&applied) {
             if let Some(v) = v {
-                inst.set_reals(&[s.vr], &[*v])?;
+                inst.set_reals(&[sc.vr], &[*v])?;
             }
         }
-        inst.enter_initialization(e.tolerance, e.start, Some(e.stop))?;
+        if let Some(input) = s.input {
+            apply_input(inst, input, e.start, false)?;
+        }
         inst.exit_initialization()?;
+        let rows = e.steps() + 1;
         let mut trace = Trace {
-            time: Vec::with_capacity(e.steps() + 1),
-            columns: vec![Vec::with_capacity(e.steps() + 1); record.len()],
+            time: Vec::with_capacity(rows),
+            columns: s
+                .recording
+                .columns
+                .iter()
+                .map(|c| Vec::with_capacity(rows * c.width))
+                .collect(),
         };
-        let mut row = vec![0.0; record.len()];
+        let mut buffer: Vec<f64> = vec![];
         let mut sample = |inst: &mut Instance, time: f64, trace: &mut Trace| {
-            inst.get_reals(record, &mut row)?;
-            if let Some(i) = row.iter().position(|v| !v.is_finite()) {
-                return Err(RunError::NonFinite {
-                    variable: names[i].clone(),
-                    time,
-                    value: row[i],
-                });
+            for (kind, vrs, cols) in &s.recording.groups {
+                let n: usize = cols.iter().map(|&c| s.recording.columns[c].width).sum();
+                buffer.resize(n, 0.0);
+                inst.get(*kind, vrs, &mut buffer)?;
+                let mut at = 0;
+                for &c in cols {
+                    let w = s.recording.columns[c].width;
+                    let values = &buffer[at..at + w];
+                    if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+                        return Err(RunError::NonFinite {
+                            variable: s.recording.columns[c].name.clone(),
+                            time,
+                            value: *x,
+                        });
+                    }
+                    trace.columns[c].extend_from_slice(values);
+                    at += w;
+                }
             }
             trace.time.push(time);
-            for (c, &v) in trace.columns.iter_mut().zip(&row) {
-                c.push(v);
-            }
             Ok(())
         };
         let mut time = e.start;
@@ -279,27 +613,46 @@ impl Runner {
             if time > e.stop || isclose(time, e.stop) {
                 break;
             }
-            if let Some(limit) = limit {
+            if let Some(limit) = s.limit {
                 if began.elapsed() > limit {
                     return Err(RunError::Timeout { limit, time });
                 }
             }
             let regular = e.start + (n + 1) as f64 * e.step;
             let mut next = regular;
-            if next > e.stop && !isclose(next, e.stop) {
-                next = e.stop;
+            if d.variable_step {
+                if let Some(event) = s.input.and_then(|i| i.next_event(time)) {
+                    if next > event && !isclose(next, event) {
+                        next = event;
+                    }
+                }
             }
-            for (s, last) in schedules.iter().zip(applied.iter_mut()) {
-                let now = s.value_at(time);
+            if next > e.stop && !isclose(next, e.stop) {
+                if d.variable_step {
+                    next = e.stop;
+                } else {
+                    break;
+                }
+            }
+            for (sc, last) in s.schedules.iter().zip(applied.iter_mut()) {
+                let now = sc.value_at(time);
                 if now != *last {
                     if let Some(v) = now {
-                        inst.set_reals(&[s.vr], &[v])?;
+                        inst.set_reals(&[sc.vr], &[v])?;
                     }
                     *last = now;
                 }
             }
-            inst.do_step(time, next - time)?;
-            time = next;
+            if let Some(input) = s.input {
+                apply_input(inst, input, time, true)?;
+            }
+            match inst.do_step(time, next - time)? {
+                Step::Done => time = next,
+                Step::Terminated { time: t } => {
+                    sample(inst, t, &mut trace)?;
+                    break;
+                }
+            }
             sample(inst, time, &mut trace)?;
             if isclose(time, regular) {
                 n += 1;
@@ -310,96 +663,60 @@ impl Runner {
     }
 }
 
-/// A number the way Python's `repr` writes a float (FMPy's CSV): shortest round-trip
-/// digits, fixed notation for exponents from −4 to 15, otherwise `1.5e-05`, `2e+16`.
-pub fn python_float(x: f64) -> String {
-    if x.is_nan() {
-        return "nan".into();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    if x == 0.0 {
-        return if x.is_sign_negative() {
-            "-0.0".into()
-        } else {
-            "0.0".into()
-        };
-    }
-    let sci = format!("{x:e}");
-    let (mantissa, exp) = sci.split_once('e').expect("{:e} has an exponent");
-    let exp: i32 = exp.parse().expect("an integer exponent");
-    let (sign, mantissa) = match mantissa.strip_prefix('-') {
-        Some(m) => ("-", m),
-        None => ("", mantissa),
-    };
-    let digits: String = mantissa.chars().filter(|c| *c != '.').collect();
-    if (-4..16).contains(&exp) {
-        let point = exp + 1;
-        let text = if point <= 0 {
-            format!("0.{}{digits}", "0".repeat((-point) as usize))
-        } else if point as usize >= digits.len() {
-            format!("{digits}{}.0", "0".repeat(point as usize - digits.len()))
-        } else {
-            format!(
-                "{}.{}",
-                &digits[..point as usize],
-                &digits[point as usize..]
-            )
-        };
-        format!("{sign}{text}")
-    } else {
-        let rest = if digits.len() > 1 {
-            format!(".{}", &digits[1..])
-        } else {
-            String::new()
-        };
-        let esign = if exp < 0 { '-' } else { '+' };
-        format!("{sign}{}{rest}e{esign}{:02}", &digits[..1], exp.abs())
+fn reset_name(fmu: &Fmu) -> &'static str {
+    match fmu.description.fmi_version {
+        FmiVersion::V2 => "fmi2Reset",
+        FmiVersion::V3 => "fmi3Reset",
     }
 }
 
+/// Sets every signal of `input` to its value at `time` (FMPy's `Input.apply`).
+fn apply_input(
+    inst: &mut Instance,
+    input: &Input,
+    time: f64,
+    after_event: bool,
+) -> Result<(), CallError> {
+    for sig in &input.signals {
+        let x = input.value(sig, time, after_event);
+        inst.set(sig.kind, &[sig.vr], &[x])?;
+    }
+    Ok(())
+}
+
 /// A trace as FMPy's `write_csv` writes it: a quoted header `"time","<name>",...`, then
-/// one row per communication point.
-pub fn to_csv(trace: &Trace, names: &[&str]) -> String {
+/// one row per communication point; scalars as NumPy's `str` writes them, arrays as
+/// their elements in `%.16g` separated by spaces.
+pub fn to_csv(trace: &Trace, columns: &[Column]) -> String {
     let mut out = String::from("\"time\"");
-    for n in names {
-        out.push_str(&format!(",\"{n}\""));
+    for c in columns {
+        out.push_str(&format!(",\"{}\"", c.name));
     }
     out.push('\n');
     for (i, t) in trace.time.iter().enumerate() {
         out.push_str(&python_float(*t));
-        for c in &trace.columns {
+        for (c, col) in trace.columns.iter().zip(columns) {
             out.push(',');
-            out.push_str(&python_float(c[i]));
+            let values = &col_values(c, col.width, i);
+            if col.width == 1 {
+                out.push_str(&col.kind.csv_scalar(values[0]));
+            } else {
+                let cells: Vec<String> = values.iter().map(|&x| format_g(x, 16)).collect();
+                out.push_str(&cells.join(" "));
+            }
         }
         out.push('\n');
     }
     out
 }
 
+fn col_values(c: &[f64], width: usize, row: usize) -> &[f64] {
+    &c[row * width..(row + 1) * width]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn floats_are_written_as_python_writes_them() {
-        for (x, want) in [
-            (0.0, "0.0"),
-            (1500.0, "1500.0"),
-            (0.1, "0.1"),
-            (-2.5, "-2.5"),
-            (1e-5, "1e-05"),
-            (0.0001, "0.0001"),
-            (1.5e-7, "1.5e-07"),
-            (1e16, "1e+16"),
-            (123456789012345.6, "123456789012345.6"),
-            (26.472015689_f64, "26.472015689"),
-            (2.5e20, "2.5e+20"),
-        ] {
-            assert_eq!(python_float(x), want, "{x:e}");
-        }
-    }
 
     #[test]
     fn defaults_follow_fmpy() {

@@ -52,6 +52,8 @@ fn tank_binding(fmu: Arc<Fmu>, limit: Option<Duration>) -> FmuBinding {
         ],
         time_limit: limit,
         schedules: vec![],
+        input: None,
+        reset: ResetMode::Auto,
     }
 }
 
@@ -341,6 +343,8 @@ fn a_diverging_model_is_a_failed_call_not_a_panic() {
         }],
         time_limit: None,
         schedules: vec![],
+        input: None,
+        reset: ResetMode::Auto,
     })
     .unwrap();
     let mut plant = factory.build().unwrap();

@@ -3,10 +3,11 @@
 
 use crate::error::FieldPath;
 use crate::load::{Checker, PlantBinding, R};
-use crate::raw::{RawDirection, RawFeature, RawOutcome, RawPlant};
+use crate::raw::{RawDirection, RawEncoding, RawFeature, RawOutcome, RawPlant, RawReset};
 use gdmi_core::{Component, PlantFactory};
 use gdmi_fmu::{
-    Description, Direction, Experiment, Feature, Fmu, FmuBinding, FmuPlantFactory, Outcome, Window,
+    Description, Direction, Experiment, Feature, Fmu, FmuBinding, FmuPlantFactory, Input, Outcome,
+    ResetMode, ValueKind, Window,
 };
 use std::sync::Arc;
 use std::time::Duration;
@@ -20,6 +21,8 @@ pub struct FmuPlantInfo {
     pub path: std::path::PathBuf,
     pub description: gdmi_fmu::Description,
     pub experiment: Experiment,
+    /// What the model description breaks of the standard, said as warnings.
+    pub warnings: Vec<String>,
 }
 
 impl Checker<'_> {
@@ -27,6 +30,7 @@ impl Checker<'_> {
         &self,
         plant: &RawPlant,
         actions: &[Component],
+        encodings: &[Option<RawEncoding>],
         goal_names: &[&str],
     ) -> R<(PlantBinding, Arc<dyn PlantFactory>, usize)> {
         let at = FieldPath::root().key("plant");
@@ -46,13 +50,48 @@ impl Checker<'_> {
         let d = &fmu.description;
         let (experiment, time_limit) = self.fmu_experiment(plant, d)?;
         let fixed = self.fmu_fixed(plant, d)?;
-        let action_vars = self.fmu_actions(plant, d, actions, &fixed)?;
+        let action_vars = self.fmu_actions(plant, d, actions, encodings, &fixed)?;
         let schedules = self.fmu_schedules(plant, d, &action_vars, &fixed, &experiment)?;
         let outcomes = self.fmu_outcomes(plant, d, goal_names, &experiment)?;
+        let input = match &plant.input_file {
+            None => None,
+            Some(rel) => {
+                let file = self
+                    .file
+                    .parent()
+                    .unwrap_or_else(|| std::path::Path::new("."))
+                    .join(rel);
+                let place = at.key("input_file");
+                let text = std::fs::read_to_string(&file).map_err(|e| {
+                    self.err(&place, format!("{}: cannot read: {e}", file.display()))
+                })?;
+                let input = Input::parse(&text, d)
+                    .map_err(|e| self.err(&place, format!("{}:{e}", file.display())))?;
+                if let Some(s) = input.signals.iter().find(|s| {
+                    action_vars.contains(&s.name) || fixed.iter().any(|(n, _)| *n == s.name)
+                }) {
+                    return Err(self.err(
+                        &place,
+                        format!(
+                            "{}: column `{}` drives a variable an action or `set` already sets",
+                            file.display(),
+                            s.name
+                        ),
+                    ));
+                }
+                Some(Arc::new(input))
+            }
+        };
+        let reset = match plant.reset {
+            None | Some(RawReset::Auto) => ResetMode::Auto,
+            Some(RawReset::Reuse) => ResetMode::Reuse,
+            Some(RawReset::Fresh) => ResetMode::Fresh,
+        };
         let info = FmuPlantInfo {
             path,
             description: d.clone(),
             experiment,
+            warnings: d.warnings.clone(),
         };
         let factory = FmuPlantFactory::new(FmuBinding {
             fmu: Arc::new(fmu),
@@ -62,6 +101,8 @@ impl Checker<'_> {
             outcomes,
             time_limit,
             schedules,
+            input,
+            reset,
         })
         .map_err(|e| self.err(&at, e.to_string()))?;
         Ok((PlantBinding::Fmu(Box::new(info)), Arc::new(factory), 0))
@@ -116,6 +157,10 @@ impl Checker<'_> {
             let f = at.key(name);
             let var = gdmi_fmu::settable(d, name).map_err(|e| self.err_key(&f, e.to_string()))?;
             let x = self.finite(&f, v)?;
+            if let Some(kind) = var.kind {
+                kind.check_settable(x)
+                    .map_err(|e| self.err(&f, format!("`{name}` is {kind}: {e}")))?;
+            }
             let (lo, hi) = var.bounds();
             if !(lo..=hi).contains(&x) {
                 return Err(self.err(
@@ -155,6 +200,7 @@ impl Checker<'_> {
         plant: &RawPlant,
         d: &Description,
         actions: &[Component],
+        encodings: &[Option<RawEncoding>],
         fixed: &[(String, f64)],
     ) -> R<Vec<String>> {
         let at = FieldPath::root().key("plant");
@@ -173,6 +219,38 @@ impl Checker<'_> {
                 ),
             };
             let v = gdmi_fmu::settable(d, &var).map_err(|e| self.err(&place, e.to_string()))?;
+            let kind = v.kind.unwrap_or(ValueKind::Float64);
+            let e_at = FieldPath::root().key("actions").index(i).key("encoding");
+            match (encodings.get(i).copied().flatten(), kind) {
+                (Some(RawEncoding::Boolean), ValueKind::Boolean) => {}
+                (Some(RawEncoding::Integer), k) if k.is_integer() => {}
+                (Some(RawEncoding::Integer | RawEncoding::Boolean), k) => {
+                    let want = if k == ValueKind::Boolean {
+                        "boolean"
+                    } else if k.is_integer() {
+                        "integer"
+                    } else {
+                        "linear, log, angle or sincos"
+                    };
+                    return Err(self.err(
+                        &e_at,
+                        format!("`{var}` is {k}: its action takes `encoding: {want}`"),
+                    ));
+                }
+                (_, ValueKind::Boolean) => {
+                    return Err(self.err(
+                        &place,
+                        format!("`{var}` is Boolean: declare the action `encoding: boolean` (range [0, 1]; at or above 0.5 sets true)"),
+                    ))
+                }
+                (_, k) if k.is_integer() => {
+                    return Err(self.err(
+                        &place,
+                        format!("`{var}` is {k}: declare the action `encoding: integer` (rounded to the nearest whole number before it is set)"),
+                    ))
+                }
+                _ => {}
+            }
             let (lo, hi) = v.bounds();
             if c.lo < lo || c.hi > hi {
                 return Err(self.err(

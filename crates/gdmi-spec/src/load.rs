@@ -335,12 +335,22 @@ impl Checker<'_> {
             return Err(self.err(&at.key("name"), "expected a non-empty name"));
         }
         let (lo, hi) = self.range(&at.key("range"), range)?;
-        let encoding = match encoding.unwrap_or(RawEncoding::Linear) {
+        let raw_encoding = encoding.unwrap_or(RawEncoding::Linear);
+        let encoding = match raw_encoding {
             RawEncoding::Linear => Encoding::Linear,
             RawEncoding::Angle => Encoding::Angle,
             RawEncoding::Sincos => Encoding::Sincos,
             RawEncoding::Log => Encoding::Log,
+            // The network codes them linearly; an FMU plant rounds them before it sets
+            // the variable (`fmu.rs`).
+            RawEncoding::Integer | RawEncoding::Boolean => Encoding::Linear,
         };
+        if raw_encoding == RawEncoding::Boolean && (lo < 0.0 || hi > 1.0) {
+            return Err(self.err(
+                &at.key("range"),
+                format!("a boolean encoding takes a range within [0, 1], found [{lo}, {hi}]"),
+            ));
+        }
         if encoding == Encoding::Log && lo <= 0.0 {
             return Err(self.err(
                 &at.key("range"),
@@ -453,10 +463,48 @@ impl Checker<'_> {
         let goal_names: Vec<&str> = goal.iter().map(|g| g.component.name.as_str()).collect();
         self.unique(&at, &goal_names)?;
 
+        // Rounded encodings only mean something to an FMU's discrete variables.
+        if raw.plant.kind != PlantKind::Fmu {
+            let rounded = |e: Option<RawEncoding>| {
+                matches!(e, Some(RawEncoding::Integer | RawEncoding::Boolean))
+            };
+            let place = raw
+                .actions
+                .iter()
+                .position(|a| rounded(a.encoding))
+                .map(|i| root.key("actions").index(i))
+                .or_else(|| {
+                    raw.goal
+                        .iter()
+                        .position(|g| rounded(g.encoding))
+                        .map(|i| root.key("goal").index(i))
+                });
+            if let Some(place) = place {
+                return Err(self.err(
+                    &place.key("encoding"),
+                    "encodings `integer` and `boolean` set an FMU's Integer and Boolean variables; this plant has none",
+                ));
+            }
+        }
+        if let Some(i) = raw.goal.iter().position(|g| {
+            matches!(
+                g.encoding,
+                Some(RawEncoding::Integer | RawEncoding::Boolean)
+            )
+        }) {
+            return Err(self.err(
+                &root.key("goal").index(i).key("encoding"),
+                "encodings `integer` and `boolean` are for actions (an outcome is read as a number; code it `linear`)",
+            ));
+        }
+
         // The plant, checked against the components.
         let (binding, factory, state_dim) = match raw.plant.kind {
             PlantKind::Arm => self.arm(&raw.plant, &actions, &goal_names)?,
-            PlantKind::Fmu => self.fmu(&raw.plant, &actions, &goal_names)?,
+            PlantKind::Fmu => {
+                let encodings: Vec<_> = raw.actions.iter().map(|a| a.encoding).collect();
+                self.fmu(&raw.plant, &actions, &encodings, &goal_names)?
+            }
             PlantKind::ThreeTank | PlantKind::DcMotor => {
                 self.diagnosis_plant(raw.plant.kind, &raw.plant, &actions, &goal_names)?
             }
@@ -514,6 +562,8 @@ impl Checker<'_> {
                 (plant.stop_time.is_some(), "stop_time"),
                 (plant.step.is_some(), "step"),
                 (plant.timeout.is_some(), "timeout"),
+                (plant.reset.is_some(), "reset"),
+                (plant.input_file.is_some(), "input_file"),
                 (plant.set.is_some(), "set"),
                 (plant.schedule.is_some(), "schedule"),
                 (plant.bind.is_some(), "bind"),

@@ -89,6 +89,8 @@ impl Checker<'_> {
                 (plant.path.is_some(), "path"),
                 (plant.start_time.is_some(), "start_time"),
                 (plant.timeout.is_some(), "timeout"),
+                (plant.reset.is_some(), "reset"),
+                (plant.input_file.is_some(), "input_file"),
                 (plant.bind.is_some(), "bind"),
             ],
             "fmu",

@@ -65,6 +65,11 @@ pub struct RawPlant {
     pub step: Option<Num>,
     /// fmu: wall-clock limit of one rollout [s].
     pub timeout: Option<Num>,
+    /// fmu: how each rollout gets a clean instance: `auto` (reuse one when a reset is
+    /// seen to work), `reuse`, `fresh`.
+    pub reset: Option<RawReset>,
+    /// fmu: input signals from a CSV file in FMPy's format, relative to the spec.
+    pub input_file: Option<String>,
     /// fmu: values set before initialisation on every rollout (parameters, inputs).
     /// three-tank, dc-motor: constants and initial state, by the FMU's parameter names.
     pub set: Option<BTreeMap<String, Num>>,
@@ -149,6 +154,19 @@ pub enum RawEncoding {
     Angle,
     Sincos,
     Log,
+    /// Linear for the network, rounded to the nearest whole number (halves away from
+    /// zero) before the plant gets it: an FMU's Integer or Enumeration variable.
+    Integer,
+    /// `integer` on the range [0, 1]: an FMU's Boolean variable.
+    Boolean,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawReset {
+    Auto,
+    Reuse,
+    Fresh,
 }
 
 #[derive(Debug, Deserialize)]

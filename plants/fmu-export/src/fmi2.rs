@@ -158,6 +158,22 @@ pub unsafe fn set_real<M: Model>(
     })
 }
 
+/// `fmi2GetInteger`: the integer variables the model answers for ([`Model::integer`]).
+///
+/// # Safety
+/// As [`instance`]; `vr` and `value` point at `n` elements.
+pub unsafe fn get_integer<M: Model>(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *mut c_int,
+) -> c_int {
+    with::<M>(c, |s| match (slice(vr, n), slice_mut(value, n)) {
+        (Some(vr), Some(value)) => s.get_integer("fmi2GetInteger", vr, value),
+        _ => s.fail(Status::Error, "fmi2GetInteger: null array"),
+    })
+}
+
 /// `fmi2GetRealStatus`: the last successful time is the present time.
 ///
 /// # Safety
@@ -287,8 +303,16 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 f::set_real::<M>(c, vr, n, value)
             }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: *mut c_void,
+                vr: *const u32,
+                n: usize,
+                value: *mut c_int,
+            ) -> c_int {
+                f::get_integer::<M>(c, vr, n, value)
+            }
             $crate::no_variables_exports!(
-                fmi2GetInteger,
                 fmi2GetBoolean,
                 fmi2GetString,
                 fmi2SetInteger,

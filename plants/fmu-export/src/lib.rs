@@ -208,6 +208,26 @@ fn fnv1a(text: &str, seed: u64) -> u64 {
     })
 }
 
+/// Ways a model's FMU misbehaves on purpose, as FMUs exported by other tools do, so that
+/// importers can be tested against them. None by default.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Quirks {
+    /// Values set while instantiated but before the experiment is set up
+    /// (`fmi2SetupExperiment`; FMI 3.0: `fmi3EnterInitializationMode`) are thrown away
+    /// when it is: parameters and inputs go back to their start values (as a 20-sim 4.6
+    /// export does). Values set afterwards are kept.
+    pub discard_before_setup: bool,
+    /// A reset returns OK and lets the importer set up and initialise again, but the model
+    /// is stuck from then on: initialisation and steps return OK without computing
+    /// anything, so the outputs keep the values the run before the reset ended with and
+    /// time stays at the start time.
+    pub lying_reset: bool,
+    /// Prints `Instantiating a system with N unknowns.` (N: the variables in the table)
+    /// to the process's stdout on instantiation and `step at t=<t>` on every step, as a C
+    /// FMU printing with `printf` would.
+    pub prints_stdout: bool,
+}
+
 /// A model an FMU can wrap: the physics behind the variable table.
 ///
 /// `values` holds every variable by value reference; the slave has already written the
@@ -215,7 +235,8 @@ fn fnv1a(text: &str, seed: u64) -> u64 {
 pub trait Model: Sized + 'static {
     fn info() -> &'static ModelInfo;
     /// A fresh model; `resources` is the FMU's unpacked `resources/` folder as the
-    /// importer gave it (FMI 3.0), or `None`.
+    /// importer gave it (FMI 3.0) or as the path of the URI it gave (FMI 2.0), ending
+    /// with a separator, or `None`.
     fn new(resources: Option<&str>) -> Result<Self, String>;
     /// Takes the parameters and start inputs at the end of initialisation and computes
     /// the outputs at the start time. It must build the model's whole state from
@@ -223,6 +244,18 @@ pub trait Model: Sized + 'static {
     fn initialize(&mut self, values: &mut [f64], start_time: f64) -> Result<(), String>;
     /// Advances from `t` by `h` with the inputs of `values` held, then writes the outputs.
     fn step(&mut self, values: &mut [f64], t: f64, h: f64) -> Result<(), String>;
+    /// How this instance misbehaves on purpose (asked once, after [`Model::new`]).
+    fn quirks(&self) -> Quirks {
+        Quirks::default()
+    }
+    /// The value of the integer variable with value reference `vr`, for a model whose
+    /// (hand-written) model description declares integer variables: FMI 2.0's
+    /// `fmi2GetInteger` answers with it. Value references are per type in FMI 2.0, so
+    /// `vr` may also name a real variable. `None` (the default): no such variable.
+    fn integer(&self, vr: u32) -> Option<i32> {
+        let _ = vr;
+        None
+    }
 }
 
 /// Reads a file of the FMU's resources. `resources` is used as the standard says, the
