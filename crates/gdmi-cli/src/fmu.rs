@@ -218,6 +218,9 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
     if let Err(w) = experiment.check_step(d) {
         eprintln!("warning: {w}");
     }
+    if let Err(e) = experiment.check_effort(d) {
+        return bad(format!("{}: {e}", args.fmu.display()));
+    }
     let recording = match Recording::new(d, args.output_variables.as_deref()) {
         Ok(r) => r,
         Err(e) => return bad(format!("--output-variables: {e}")),

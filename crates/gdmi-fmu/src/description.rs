@@ -525,14 +525,34 @@ fn fmi2_variables(
         .collect()
 }
 
+/// FMI 3.0 variables, then the `<Alias>`es of each (as FMPy lists them: after all the
+/// variables, each a copy of its variable under its own name and description).
 fn fmi3_variables(mv: roxmltree::Node) -> Result<Vec<VariableInfo>, DescriptionError> {
-    mv.children()
+    let nodes: Vec<roxmltree::Node> = mv
+        .children()
         .filter(|c| c.is_element() && FMI3_TYPES.contains(&c.tag_name().name()))
-        .map(|v| {
+        .collect();
+    let mut variables = nodes
+        .iter()
+        .map(|&v| {
             let float = v.tag_name().name().starts_with("Float");
             variable_info(v, v, if float { "continuous" } else { "discrete" }, false)
         })
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut aliases = vec![];
+    for (node, v) in nodes.iter().zip(&variables) {
+        for a in node.children().filter(|c| c.has_tag_name("Alias")) {
+            let mut alias = v.clone();
+            alias.name = a.attribute("name").unwrap_or_default().to_string();
+            if let Some(d) = a.attribute("description") {
+                alias.description = Some(d.to_string());
+            }
+            alias.line = a.document().text_pos_at(a.range().start).row;
+            aliases.push(alias);
+        }
+    }
+    variables.extend(aliases);
+    Ok(variables)
 }
 
 /// Rules of the standard a vendor file may break without harm to gdmi: each becomes a

@@ -60,12 +60,17 @@ impl Fmu {
         let description = Description::parse_bytes(&bytes).map_err(|e| err(e.to_string()))?;
         let xml = crate::description::decoded(&bytes).map_err(|e| err(e.to_string()))?;
         if description.co_simulation.is_none() {
+            let offers = description.interfaces().join(", ");
+            let why = if description.scheduled_execution.is_some() {
+                "; its clocks must be activated by the importer (scheduled execution), which gdmi does not do"
+            } else if description.model_exchange.is_some() {
+                "; gdmi runs co-simulation FMUs, whose own solver steps them (model exchange needs the importer's)"
+            } else {
+                ""
+            };
             return Err(err(format!(
-                "the FMU offers no co-simulation interface (it offers: {})",
-                match description.interfaces().join(", ") {
-                    s if s.is_empty() => "none".to_string(),
-                    s => s,
-                }
+                "the FMU offers no co-simulation interface (it offers: {}){why}",
+                if offers.is_empty() { "none".to_string() } else { offers }
             )));
         }
         // What the `fmi` crate's strict parser accepts: the file, or the file without

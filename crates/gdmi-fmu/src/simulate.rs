@@ -82,11 +82,33 @@ impl Experiment {
         }
     }
 
+    /// Refuses a run that would take the FMU more than [`MAX_INTERNAL_STEPS`] of its
+    /// declared fixed internal steps: it would not end in any time a user waits for
+    /// (the Reference FMU Roberts' default experiment, 1e8 s at 1e-3 s, takes 1e11).
+    pub fn check_effort(&self, d: &Description) -> Result<(), String> {
+        let Some(h) = d.fixed_internal_step.filter(|h| *h > 0.0) else {
+            return Ok(());
+        };
+        let n = (self.stop - self.start) / h;
+        if n > MAX_INTERNAL_STEPS {
+            Err(format!(
+                "the run from {} to {} s takes {n:.3e} of the FMU's fixed internal steps of {h} s (more than {MAX_INTERNAL_STEPS:e}); it would not end: give a shorter stop time",
+                self.start, self.stop
+            ))
+        } else {
+            Ok(())
+        }
+    }
+
     /// Number of communication steps of a run.
     pub fn steps(&self) -> usize {
         ((self.stop - self.start) / self.step * (1.0 + 1e-9)).ceil() as usize
     }
 }
+
+/// The most fixed internal steps of the FMU a run may take (see
+/// [`Experiment::check_effort`]).
+pub const MAX_INTERNAL_STEPS: f64 = 1e9;
 
 /// FMPy's `auto_interval`: a round interval giving 500 to 1000 points.
 fn auto_interval(t: f64) -> f64 {

@@ -139,6 +139,14 @@ impl Checker<'_> {
         experiment
             .check_step(d)
             .map_err(|e| self.err(&at.key("step"), e))?;
+        experiment.check_effort(d).map_err(|e| {
+            let field = if plant.stop_time.is_some() {
+                "stop_time"
+            } else {
+                "path"
+            };
+            self.err(&at.key(field), e)
+        })?;
         let time_limit = plant
             .timeout
             .map(|v| {
