@@ -70,7 +70,11 @@ impl Fmu {
             };
             return Err(err(format!(
                 "the FMU offers no co-simulation interface (it offers: {}){why}",
-                if offers.is_empty() { "none".to_string() } else { offers }
+                if offers.is_empty() {
+                    "none".to_string()
+                } else {
+                    offers
+                }
             )));
         }
         // What the `fmi` crate's strict parser accepts: the file, or the file without

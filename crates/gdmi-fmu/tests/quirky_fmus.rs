@@ -54,7 +54,11 @@ fn start_values_are_set_after_setup_experiment_so_an_fmu_that_discards_early_one
     let factory = FmuPlantFactory::new(binding(fmu, ResetMode::Auto)).unwrap();
     let got = rollouts(&factory, &[2.0, 0.5]);
     for (g, k) in got.iter().zip([2.0, 0.5]) {
-        assert!((g - truth(k)).abs() < 1e-12, "k = {k}: {g} against {}", truth(k));
+        assert!(
+            (g - truth(k)).abs() < 1e-12,
+            "k = {k}: {g} against {}",
+            truth(k)
+        );
     }
     // Had k and x0 been set before fmi2SetupExperiment, the FMU would have run its
     // start values (k = 1, x0 = 1): x(2) = e^-2.
@@ -71,7 +75,11 @@ fn a_reset_that_lies_is_caught_and_every_rollout_gets_a_new_instance() {
         why.contains("fmi2Reset returned OK, but the run after it differed"),
         "{why}"
     );
-    assert!(factory.describe().contains("reset: fresh"), "{}", factory.describe());
+    assert!(
+        factory.describe().contains("reset: fresh"),
+        "{}",
+        factory.describe()
+    );
     let ks = [2.0, 0.5, 1.0];
     for (g, k) in rollouts(&factory, &ks).iter().zip(ks) {
         assert!((g - truth(k)).abs() < 1e-12, "k = {k}: {g}");
@@ -126,7 +134,9 @@ fn an_fmu_instantiated_only_once_per_process_runs_one_rollout_at_a_time_on_new_i
 
 #[test]
 fn a_missing_fmi_function_is_named_when_the_fmu_is_opened() {
-    let e = Fmu::open(&quirky().missing_function).err().expect("refused");
+    let e = Fmu::open(&quirky().missing_function)
+        .err()
+        .expect("refused");
     let m = e.to_string();
     assert!(
         m.contains("binaries/x86_64-linux/quirky.so lacks FMI 3.0 functions")
@@ -136,7 +146,11 @@ fn a_missing_fmi_function_is_named_when_the_fmu_is_opened() {
 }
 
 /// A copy of the clean FMU with its entries renamed or replaced.
-fn repacked(dir: &Path, name: &str, edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>) -> PathBuf {
+fn repacked(
+    dir: &Path,
+    name: &str,
+    edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>,
+) -> PathBuf {
     let mut z = zip::ZipArchive::new(std::fs::File::open(&quirky().clean).unwrap()).unwrap();
     let out = dir.join(name);
     let mut w = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
@@ -145,7 +159,8 @@ fn repacked(dir: &Path, name: &str, edit: impl Fn(&str, Vec<u8>) -> Option<(Stri
         let mut bytes = vec![];
         std::io::Read::read_to_end(&mut f, &mut bytes).unwrap();
         if let Some((n, b)) = edit(f.name(), bytes) {
-            w.start_file(n, zip::write::SimpleFileOptions::default()).unwrap();
+            w.start_file(n, zip::write::SimpleFileOptions::default())
+                .unwrap();
             w.write_all(&b).unwrap();
         }
     }
@@ -158,7 +173,10 @@ fn binaries_that_cannot_load_say_what_is_missing() {
     let dir = tempfile::tempdir().unwrap();
     // A binary for another platform only.
     let other = repacked(dir.path(), "win.fmu", |n, b| {
-        Some((n.replace("binaries/linux64/quirky.so", "binaries/win64/quirky.dll"), b))
+        Some((
+            n.replace("binaries/linux64/quirky.so", "binaries/win64/quirky.dll"),
+            b,
+        ))
     });
     let m = Fmu::open(&other).err().unwrap().to_string();
     assert!(
@@ -178,22 +196,52 @@ fn binaries_that_cannot_load_say_what_is_missing() {
     // A library that needs a system library that is not installed: built here from C,
     // linked against a stub library that is then removed.
     let c = dir.path().join("needs.c");
-    std::fs::write(&c, "int gdmi_absent(void);\nint fmi2GetVersion(void) { return gdmi_absent(); }\n").unwrap();
-    std::fs::write(dir.path().join("absent.c"), "int gdmi_absent(void) { return 0; }\n").unwrap();
+    std::fs::write(
+        &c,
+        "int gdmi_absent(void);\nint fmi2GetVersion(void) { return gdmi_absent(); }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("absent.c"),
+        "int gdmi_absent(void) { return 0; }\n",
+    )
+    .unwrap();
     let cc = |args: &[&str]| {
         let out = std::process::Command::new("cc")
             .current_dir(dir.path())
             .args(args)
             .output()
             .expect("a C compiler (cc) runs");
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     };
-    cc(&["-shared", "-fPIC", "-o", "libgdmi_absent.so.3", "-Wl,-soname,libgdmi_absent.so.3", "absent.c"]);
-    cc(&["-shared", "-fPIC", "-o", "needs.so", "needs.c", "-L.", "-l:libgdmi_absent.so.3"]);
+    cc(&[
+        "-shared",
+        "-fPIC",
+        "-o",
+        "libgdmi_absent.so.3",
+        "-Wl,-soname,libgdmi_absent.so.3",
+        "absent.c",
+    ]);
+    cc(&[
+        "-shared",
+        "-fPIC",
+        "-o",
+        "needs.so",
+        "needs.c",
+        "-L.",
+        "-l:libgdmi_absent.so.3",
+    ]);
     let needs = std::fs::read(dir.path().join("needs.so")).unwrap();
     std::fs::remove_file(dir.path().join("libgdmi_absent.so.3")).unwrap();
     let broken = repacked(dir.path(), "needs.fmu", |n, b| {
-        Some((n.to_string(), if n.ends_with(".so") { needs.clone() } else { b }))
+        Some((
+            n.to_string(),
+            if n.ends_with(".so") { needs.clone() } else { b },
+        ))
     });
     let m = Fmu::open(&broken).err().unwrap().to_string();
     assert!(
@@ -208,24 +256,39 @@ fn a_vendor_style_model_description_loads_and_runs() {
     let d = &fmu.description;
     assert!(d.variables.len() > 720, "{}", d.variables.len());
     let k = d.variable("k").unwrap();
-    assert!(k.description.as_deref().unwrap_or_default().contains('°'), "Latin-1 decoded");
+    assert!(
+        k.description.as_deref().unwrap_or_default().contains('°'),
+        "Latin-1 decoded"
+    );
     assert_eq!(k.max, Some(1e30), "`1e+030`");
-    assert!(d.description.as_deref().unwrap_or_default().contains('<') || d
-        .variables
-        .iter()
-        .any(|v| v.description.as_deref().unwrap_or_default().contains('<')), "`&lt;` decoded");
+    assert!(
+        d.description.as_deref().unwrap_or_default().contains('<')
+            || d.variables.iter().any(|v| v
+                .description
+                .as_deref()
+                .unwrap_or_default()
+                .contains('<')),
+        "`&lt;` decoded"
+    );
     for alias in ["x[1]", "a@b", "alias_719"] {
         assert_eq!(d.variable(alias).unwrap().value_reference, 3, "{alias}");
     }
     let steps = d.variable("steps").unwrap();
-    assert_eq!((steps.kind, steps.value_reference), (Some(ValueKind::Int32), 1));
+    assert_eq!(
+        (steps.kind, steps.value_reference),
+        (Some(ValueKind::Int32), 1)
+    );
     assert_eq!(d.variable("time").unwrap().causality, "independent");
     // The outputs FMPy records by default, then a run recording an alias and the
     // Integer that shares k's value reference.
     assert_eq!(Recording::default_names(d), vec!["x".to_string()]);
     let names: Vec<String> = ["x", "x[1]", "steps"].map(String::from).to_vec();
     let recording = Recording::new(d, Some(&names)).unwrap();
-    assert_eq!(recording.names(), vec!["x[1]", "x", "steps"], "FMPy's order: Reals, then Integers");
+    assert_eq!(
+        recording.names(),
+        vec!["x[1]", "x", "steps"],
+        "FMPy's order: Reals, then Integers"
+    );
     let e = Experiment::with_defaults(d, None, None, None).unwrap();
     let k_index = d.index_of("k").unwrap();
     let trace = Runner::new(fmu.clone())
@@ -243,7 +306,10 @@ fn a_vendor_style_model_description_loads_and_runs() {
         .unwrap();
     let last = trace.time.len() - 1;
     assert_eq!(trace.time[last], 2.0);
-    assert_eq!(trace.columns[0], trace.columns[1], "an alias reads its variable");
+    assert_eq!(
+        trace.columns[0], trace.columns[1],
+        "an alias reads its variable"
+    );
     assert!((trace.columns[1][last] - (-1f64).exp()).abs() < 1e-12);
     assert_eq!(trace.columns[2][last], 20.0, "20 steps counted");
 }
