@@ -191,9 +191,9 @@ impl Input {
             for s in signals.iter().filter(|s| !s.continuous) {
                 let v = d.variable(&s.name).expect("checked above");
                 if matches!(v.variability.as_str(), "discrete" | "tunable") {
-                    for k in 1..s.values.len() {
-                        if s.values[k] != s.values[k - 1] {
-                            events.push(time[k]);
+                    for (w, &t) in s.values.windows(2).zip(&time[1..]) {
+                        if w[1] != w[0] {
+                            events.push(t);
                         }
                     }
                 }
