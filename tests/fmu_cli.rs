@@ -18,8 +18,10 @@ fn fmu_info_shows_the_model_and_its_variables() {
         "Interfaces         CoSimulation",
         "Model Name         dc_motor",
         "Generation Tool    gdmi-fmu-export",
-        "Default Experiment start 0, stop 1, step 0.001",
-        "Platforms          x86_64-linux",
+        "Start Time         0",
+        "Stop Time          1",
+        "Step Size          0.001",
+        "Platforms          linux64",
         "Resources          load_profile.csv",
     ] {
         assert!(s.contains(want), "missing `{want}` in\n{s}");

@@ -18,32 +18,46 @@ fn open(path: &std::path::Path) -> Result<Fmu, ExitCode> {
 }
 
 pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
-    let fmu = match open(&args.fmu) {
-        Ok(f) => f,
-        Err(code) => return Ok(code),
+    let unpacked = match gdmi_fmu::Unpacked::new(&args.fmu) {
+        Ok(u) => u,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(2));
+        }
     };
-    let d = &fmu.description;
+    // A co-simulation FMU is opened for real: its library loaded and checked (exit 2
+    // when that fails); another FMU is described from its model description alone.
+    let fmu = if unpacked.description.co_simulation.is_some() {
+        match open(&args.fmu) {
+            Ok(f) => Some(f),
+            Err(code) => return Ok(code),
+        }
+    } else {
+        None
+    };
+    let d = &unpacked.description;
+    let dir = unpacked.dir.path();
     let de = d.default_experiment;
     let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| v.to_string());
     let mut out = String::new();
     macro_rules! say {
         ($($t:tt)*) => { let _ = writeln!(out, $($t)*); };
     }
-    let sources = fmu.unpacked_dir().join("sources");
+    let sources = dir.join("sources");
     let mut platforms: Vec<String> = vec![];
     if sources.is_dir() {
         platforms.push("c-code".into());
     }
     platforms.extend(
-        listing(&fmu.unpacked_dir().join("binaries"))
+        listing(&dir.join("binaries"))
             .split(", ")
             .filter(|p| *p != "-")
             .map(|p| fmpy_platform(p).to_string()),
     );
+    // FMPy's wording, which names model exchange and co-simulation only.
     let fmi_type: Vec<&str> = [
         (d.model_exchange.is_some(), "Model Exchange"),
         (d.co_simulation.is_some(), "Co-Simulation"),
-        (d.scheduled_execution.is_some(), "Scheduled Execution"),
     ]
     .iter()
     .filter(|(has, _)| *has)
@@ -58,7 +72,7 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
         d.description.as_deref().unwrap_or("-")
     );
     say!("  Platforms          {}", platforms.join(", "));
-    say!("  Continuous States  {}", d.derivatives.len());
+    say!("  Continuous States  {}", d.continuous_states());
     say!("  Event Indicators   {}", d.event_indicators);
     say!("  Variables          {}", d.variables.len());
     say!(
@@ -71,27 +85,31 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     );
     say!("  Interfaces         {}", d.interfaces().join(", "));
     say!("  Token / GUID       {}", d.token);
-    say!(
-        "  Binary             {} ({})",
-        fmu.binary.relative.display(),
-        if fmu.binary.missing.is_empty() {
-            "every FMI function gdmi may call is there".to_string()
-        } else {
-            format!(
-                "lacks {}",
-                fmu.binary
-                    .missing
-                    .iter()
-                    .copied()
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
+    match &fmu {
+        Some(fmu) => {
+            say!(
+                "  Binary             {} ({})",
+                fmu.binary.relative.display(),
+                if fmu.binary.missing.is_empty() {
+                    "every FMI function gdmi may call is there".to_string()
+                } else {
+                    format!(
+                        "lacks {}",
+                        fmu.binary
+                            .missing
+                            .iter()
+                            .copied()
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                }
+            );
         }
-    );
-    say!(
-        "  Resources          {}",
-        listing(&fmu.unpacked_dir().join("resources"))
-    );
+        None => {
+            say!("  Binary             - (no co-simulation interface: gdmi cannot run it)");
+        }
+    }
+    say!("  Resources          {}", listing(&dir.join("resources")));
     say!("\nDefault Experiment\n");
     for (label, x) in [
         ("Start Time", de.start),
@@ -307,7 +325,7 @@ fn start_value(d: &gdmi_fmu::Description, name: &str, text: &str) -> Result<Star
     };
     if !(v.settable_when_instantiated() || v.settable_in_initialization()) {
         return Err(format!(
-            "`{name}` (causality `{}`, variability `{}`, initial `{}`) can be set neither when instantiated nor in initialization mode",
+            "`{name}` (causality `{}`, variability `{}`, initial `{}`) cannot be set, neither when instantiated nor in initialization mode",
             v.causality,
             v.variability,
             v.initial().unwrap_or("none")

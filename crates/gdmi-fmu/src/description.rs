@@ -332,6 +332,15 @@ impl Description {
         })
     }
 
+    /// The number of continuous states, as `fmpy info` counts them: the values of every
+    /// derivative the model structure lists (an array derivative counts each element).
+    pub fn continuous_states(&self) -> usize {
+        self.derivatives
+            .iter()
+            .map(|&i| crate::simulate::width(self, &self.variables[i]).unwrap_or(1))
+            .sum()
+    }
+
     /// The index of the variable called `name`.
     pub fn index_of(&self, name: &str) -> Option<usize> {
         self.variables.iter().position(|v| v.name == name)

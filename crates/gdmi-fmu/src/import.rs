@@ -15,6 +15,43 @@ pub enum FmuError {
     Open { path: PathBuf, message: String },
 }
 
+/// An FMU unpacked and its model description read, nothing loaded: what `gdmi fmu
+/// info` shows of any FMU, co-simulation or not.
+pub struct Unpacked {
+    pub dir: tempfile::TempDir,
+    pub description: Description,
+    /// The model description's text, decoded.
+    pub xml: String,
+}
+
+impl Unpacked {
+    pub fn new(path: &Path) -> Result<Self, FmuError> {
+        let err = |message: String| FmuError::Open {
+            path: path.to_path_buf(),
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(|e| err(format!("cannot open: {e}")))?;
+        let mut archive = zip::ZipArchive::new(file)
+            .map_err(|e| err(format!("not an FMU (zip) archive: {e}")))?;
+        let dir = tempfile::Builder::new()
+            .prefix("gdmi-fmu")
+            .tempdir()
+            .map_err(|e| err(format!("cannot make a temporary folder: {e}")))?;
+        archive
+            .extract(dir.path())
+            .map_err(|e| err(format!("cannot unpack: {e}")))?;
+        let bytes = std::fs::read(dir.path().join("modelDescription.xml"))
+            .map_err(|e| err(format!("no readable modelDescription.xml: {e}")))?;
+        let description = Description::parse_bytes(&bytes).map_err(|e| err(e.to_string()))?;
+        let xml = crate::description::decoded(&bytes).map_err(|e| err(e.to_string()))?;
+        Ok(Unpacked {
+            dir,
+            description,
+            xml,
+        })
+    }
+}
+
 /// The `fmi` crate's import of one FMI version.
 pub(crate) enum Import {
     V2(fmi::fmi2::import::Fmi2Import),
@@ -45,20 +82,11 @@ impl Fmu {
             path: path.to_path_buf(),
             message,
         };
-        let file = std::fs::File::open(path).map_err(|e| err(format!("cannot open: {e}")))?;
-        let mut archive = zip::ZipArchive::new(file)
-            .map_err(|e| err(format!("not an FMU (zip) archive: {e}")))?;
-        let dir = tempfile::Builder::new()
-            .prefix("gdmi-fmu")
-            .tempdir()
-            .map_err(|e| err(format!("cannot make a temporary folder: {e}")))?;
-        archive
-            .extract(dir.path())
-            .map_err(|e| err(format!("cannot unpack: {e}")))?;
-        let bytes = std::fs::read(dir.path().join("modelDescription.xml"))
-            .map_err(|e| err(format!("no readable modelDescription.xml: {e}")))?;
-        let description = Description::parse_bytes(&bytes).map_err(|e| err(e.to_string()))?;
-        let xml = crate::description::decoded(&bytes).map_err(|e| err(e.to_string()))?;
+        let Unpacked {
+            dir,
+            description,
+            xml,
+        } = Unpacked::new(path)?;
         if description.co_simulation.is_none() {
             let offers = description.interfaces().join(", ");
             let why = if description.scheduled_execution.is_some() {

@@ -24,7 +24,7 @@ pub use description::{Description, Dimension, FmiVersion, VariableInfo};
 pub use features::{Direction, Feature, Window};
 /// Features of traces are gdmi-core's, shared with the built-in diagnosis plants.
 pub use gdmi_core::features;
-pub use import::{Fmu, FmuError};
+pub use import::{Fmu, FmuError, Unpacked};
 pub use input::{Input, InputError};
 pub use instance::{CallError, Instance, Step};
 pub use plant::{readable, schedulable, settable, BindError, FmuBinding, FmuPlantFactory, Outcome};

@@ -531,7 +531,19 @@ impl Runner {
         } else {
             None
         };
-        let result = self.run_inner(s);
+        // The `fmi` crate panics on a status outside the standard's (`unreachable!`): on
+        // a user's FMU that is a failed run, not a panic of gdmi's.
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.run_inner(s)))
+            .unwrap_or_else(|panic| {
+                let what = panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_default();
+                Err(RunError::Call(CallError(format!(
+                    "the FMU returned what the FMI bindings cannot take ({what}); the instance is dropped"
+                ))))
+            });
         if self.policy == ResetPolicy::Fresh || result.is_err() {
             // A failed run leaves an instance in an unknown state: start anew.
             self.instance = None;

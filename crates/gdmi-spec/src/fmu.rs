@@ -122,31 +122,26 @@ impl Checker<'_> {
             .step
             .map(|v| self.positive(&at.key("step"), v))
             .transpose()?;
+        // A run that is wrong as a whole is the stop time's fault when the spec gives
+        // one, else the FMU's default experiment's.
+        let whole = at.key(if plant.stop_time.is_some() {
+            "stop_time"
+        } else {
+            "path"
+        });
         let experiment = Experiment::with_defaults(
             d,
             time("start_time", plant.start_time)?,
             time("stop_time", plant.stop_time)?,
             step,
         )
-        .map_err(|e| {
-            let field = if plant.stop_time.is_some() {
-                "stop_time"
-            } else {
-                "path"
-            };
-            self.err(&at.key(field), e)
-        })?;
+        .map_err(|e| self.err(&whole, e))?;
         experiment
             .check_step(d)
             .map_err(|e| self.err(&at.key("step"), e))?;
-        experiment.check_effort(d).map_err(|e| {
-            let field = if plant.stop_time.is_some() {
-                "stop_time"
-            } else {
-                "path"
-            };
-            self.err(&at.key(field), e)
-        })?;
+        experiment
+            .check_effort(d)
+            .map_err(|e| self.err(&whole, e))?;
         let time_limit = plant
             .timeout
             .map(|v| {
