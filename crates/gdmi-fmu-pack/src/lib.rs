@@ -174,7 +174,7 @@ pub struct QuirkyFmus {
     /// every `fmi3*` function is missing from the library.
     pub missing_function: PathBuf,
     /// Clean, under the vendor-style ISO-8859-1 description of
-    /// [`gdmi_quirky_fmu::vendor_model_description`].
+    /// [`gdmi_quirky::vendor_model_description`].
     pub vendor: PathBuf,
 }
 
@@ -184,7 +184,7 @@ const QUIRKY_PACKAGE: &str = "gdmi-quirky-fmu";
 /// Builds `gdmi-quirky-fmu` and writes its variants into `out` as `<variant>.fmu`
 /// (`clean.fmu`, `lying_reset.fmu`, ...).
 pub fn pack_quirky(out: &Path, release: bool) -> Result<QuirkyFmus, PackError> {
-    use gdmi_quirky_fmu::{self as q, Quirks};
+    use gdmi_quirky::{self as q, Quirks};
     let library = library(&build(&[QUIRKY_PACKAGE], release)?, QUIRKY_PACKAGE);
     let binary = std::fs::read(&library).map_err(|source| PackError::Io {
         path: library.clone(),
