@@ -180,3 +180,112 @@ fn integer_and_boolean_actions_are_rounded_before_they_are_set() {
         stderr(&out)
     );
 }
+
+/// A copy of the clean quirky FMU whose model description has `from` replaced by `to`.
+fn with_description(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
+    use std::io::{Read, Write};
+    let mut z = zip::ZipArchive::new(std::fs::File::open(&quirky().clean).unwrap()).unwrap();
+    let out = dir.join(name);
+    let mut w = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
+    for i in 0..z.len() {
+        let mut f = z.by_index(i).unwrap();
+        let mut bytes = vec![];
+        f.read_to_end(&mut bytes).unwrap();
+        if f.name() == "modelDescription.xml" {
+            let text = String::from_utf8(bytes).unwrap();
+            assert!(text.contains(from), "{text}");
+            bytes = text.replace(from, to).into_bytes();
+        }
+        w.start_file(f.name(), zip::write::SimpleFileOptions::default())
+            .unwrap();
+        w.write_all(&bytes).unwrap();
+    }
+    w.finish().unwrap();
+    out
+}
+
+#[test]
+fn a_last_shorter_step_only_when_the_fmu_can_handle_variable_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let last_time = |fmu: &Path| {
+        let out = gdmi(&[
+            "fmu",
+            "simulate",
+            &fmu.display().to_string(),
+            "--stop-time",
+            "0.25",
+            "--output-interval",
+            "0.1",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let csv = text(&out.stdout);
+        let last = csv.lines().last().unwrap().to_string();
+        last.split(',').next().unwrap().to_string()
+    };
+    assert_eq!(
+        last_time(&quirky().clean),
+        "0.25",
+        "it declares the capability"
+    );
+    let fixed = with_description(
+        dir.path(),
+        "fixed.fmu",
+        "canHandleVariableCommunicationStepSize=\"true\"",
+        "canHandleVariableCommunicationStepSize=\"false\"",
+    );
+    assert_eq!(
+        last_time(&fixed),
+        "0.2",
+        "FMPy ends at the last regular point"
+    );
+}
+
+#[test]
+fn a_spec_input_file_drives_the_fmu_and_a_bad_one_is_refused_at_its_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = reference("fmi2/Feedthrough.fmu");
+    std::fs::write(
+        dir.path().join("ramp.csv"),
+        "\"time\",\"Float64_continuous_input\"\n0,0\n1,2\n",
+    )
+    .unwrap();
+    let spec = dir.path().join("feed.yaml");
+    let write = |input: &str| {
+        std::fs::write(
+            &spec,
+            format!(
+                "plant:\n  kind: fmu\n  path: {}\n  stop_time: 0.5\n  step: 0.1\n  input_file: {input}\n  outcomes:\n    ramp: {{variable: Float64_continuous_output, feature: final}}\nactions:\n  - {{name: Float64_discrete_input, range: [-10, 10]}}\ngoal:\n  - {{name: Float64_discrete_output, range: [-10, 10], tolerance: 0.01}}\n  - {{name: ramp, range: [-5, 5], tolerance: 0.01}}\nsolver: {{max_calls: 50}}\n",
+                fmu.display()
+            ),
+        )
+        .unwrap();
+        spec.display().to_string()
+    };
+    let s = write("ramp.csv");
+    let out = gdmi(&[
+        "solve", &s, "--goal", "4,0.8", "--format", "json", "--seed", "1",
+    ]);
+    let v = json_ok(&out);
+    let r = &v["results"][0];
+    assert_eq!(r["reached"], true, "{v}");
+    let ramp = r["outcome"]["ramp"].as_f64().unwrap();
+    assert!(
+        (ramp - 0.8).abs() < 1e-9,
+        "the input at the last step's start, 0.4 s: {ramp}"
+    );
+    std::fs::write(
+        dir.path().join("bad.csv"),
+        "\"time\",\"Float64_continuous_inptu\"\n0,0\n",
+    )
+    .unwrap();
+    let s = write("bad.csv");
+    let out = gdmi(&["check", &s]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(
+        e.contains("plant.input_file")
+            && e.contains("bad.csv:line 1")
+            && e.contains("closest names are Float64_continuous_input"),
+        "{e}"
+    );
+}
