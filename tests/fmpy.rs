@@ -7,21 +7,11 @@
 //! target/fmpy-venv/bin/pip install fmpy` is found without the variable. Without FMPy
 //! this test fails: it is never skipped.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn python() -> PathBuf {
-    if let Some(p) = std::env::var_os("GDMI_FMPY_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmpy-venv/bin/python");
-    assert!(
-        local.exists(),
-        "FMPy is needed: set GDMI_FMPY_PYTHON to a Python that has it, or run\n  \
-         python3 -m venv target/fmpy-venv && target/fmpy-venv/bin/pip install fmpy"
-    );
-    local
-}
+use common::fmpy_python;
+use std::path::Path;
+use std::process::Command;
 
 /// FMPy simulates `fmu` with these settings and writes its CSV to `out`; prints the
 /// problems `validate_fmu` finds, one per line, after a marker line.
@@ -97,7 +87,7 @@ const CASES: [Case; 4] = [
 fn gdmi_and_fmpy_simulate_the_project_fmus_alike_and_fmpy_validates_them() {
     let fmus = gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");
     let dir = tempfile::tempdir().unwrap();
-    let python = python();
+    let python = fmpy_python();
     for (k, case) in CASES.iter().enumerate() {
         let fmu = fmus.iter().find(|p| p.ends_with(case.fmu)).unwrap();
         let ours = dir.path().join(format!("gdmi{k}.csv"));

@@ -4,17 +4,11 @@
 
 mod common;
 
-use common::{gdmi, json_ok, stderr, text};
+use common::{gdmi, json_ok, reference, stderr, text};
 use std::path::{Path, PathBuf};
 
 fn quirky() -> &'static gdmi_fmu_pack::QuirkyFmus {
     gdmi_fmu_pack::quirky_for_tests().expect("the quirky FMUs build")
-}
-
-fn reference(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/fmus/reference")
-        .join(rel)
 }
 
 /// A spec on the quirky FMU at `fmu`: the decay rate `k` for x(2 s).
@@ -183,24 +177,16 @@ fn integer_and_boolean_actions_are_rounded_before_they_are_set() {
 
 /// A copy of the clean quirky FMU whose model description has `from` replaced by `to`.
 fn with_description(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
-    use std::io::{Read, Write};
-    let mut z = zip::ZipArchive::new(std::fs::File::open(&quirky().clean).unwrap()).unwrap();
     let out = dir.join(name);
-    let mut w = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
-    for i in 0..z.len() {
-        let mut f = z.by_index(i).unwrap();
-        let mut bytes = vec![];
-        f.read_to_end(&mut bytes).unwrap();
-        if f.name() == "modelDescription.xml" {
-            let text = String::from_utf8(bytes).unwrap();
-            assert!(text.contains(from), "{text}");
-            bytes = text.replace(from, to).into_bytes();
+    gdmi_fmu_pack::repacked(&quirky().clean, &out, |entry, bytes| {
+        if entry != "modelDescription.xml" {
+            return Some((entry.to_string(), bytes));
         }
-        w.start_file(f.name(), zip::write::SimpleFileOptions::default())
-            .unwrap();
-        w.write_all(&bytes).unwrap();
-    }
-    w.finish().unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        assert!(text.contains(from), "{text}");
+        Some((entry.to_string(), text.replace(from, to).into_bytes()))
+    })
+    .unwrap();
     out
 }
 

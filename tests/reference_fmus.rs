@@ -10,35 +10,12 @@
 //! else `target/fmpy-venv/bin/python`. Without it this test fails: it is never skipped.
 //! FMPy is never run on Clocks or Roberts (it hangs on Roberts' default experiment).
 
+mod common;
+
+use common::{fmpy_python, reference};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn python() -> PathBuf {
-    if let Some(p) = std::env::var_os("GDMI_FMPY_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmpy-venv/bin/python");
-    assert!(
-        local.exists(),
-        "FMPy is needed: set GDMI_FMPY_PYTHON to a Python that has it, or run\n  \
-         python3 -m venv target/fmpy-venv && target/fmpy-venv/bin/pip install fmpy"
-    );
-    local
-}
-
-/// A Reference FMU by its path under the corpus, e.g. `fmi2/VanDerPol.fmu`.
-fn reference(name: &str) -> PathBuf {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/fmus/reference")
-        .join(name);
-    assert!(
-        path.exists(),
-        "{} is missing: the Reference FMUs belong in ../shared/fmus/reference/ beside the clone",
-        path.display()
-    );
-    path
-}
 
 fn spec(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -331,7 +308,7 @@ fn agree(cases: &[Run]) -> Vec<Csv> {
             c.fmpy_settings(&input)
         ]));
     }
-    let out = Command::new(python())
+    let out = Command::new(fmpy_python())
         .args(["-c", FMPY_SIMULATE])
         .arg(Value::Array(jobs).to_string())
         .output()
@@ -685,7 +662,7 @@ fn info_agrees(fmus: &[&str]) {
         .iter()
         .map(|f| reference(f).display().to_string())
         .collect();
-    let out = Command::new(python())
+    let out = Command::new(fmpy_python())
         .args(["-c", FMPY_INFO])
         .args(&paths)
         .output()
@@ -937,7 +914,7 @@ fn an_input_value_the_fmu_refuses_fails_the_run_as_in_fmpy() {
             dir.path().join("fmpy.csv").display().to_string(),
             {"input": input.display().to_string()}
         ]]);
-        let out = Command::new(python())
+        let out = Command::new(fmpy_python())
             .args(["-c", FMPY_SIMULATE])
             .arg(job.to_string())
             .output()

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use serde_json::Value;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// Runs the `gdmi` binary with `args` in the repository root (where `specs/` is).
@@ -65,4 +65,32 @@ pub fn stderr(out: &Output) -> String {
 /// The path of a shipped spec, relative to the repository root.
 pub fn spec(name: &str) -> String {
     Path::new("specs").join(name).to_string_lossy().into_owned()
+}
+
+/// The Python that has FMPy: `GDMI_FMPY_PYTHON`, else `target/fmpy-venv/bin/python`.
+/// The FMPy cross-checks fail without it; they are never skipped.
+pub fn fmpy_python() -> PathBuf {
+    if let Some(p) = std::env::var_os("GDMI_FMPY_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmpy-venv/bin/python");
+    assert!(
+        local.exists(),
+        "FMPy is needed: set GDMI_FMPY_PYTHON to a Python that has it, or run\n  \
+         python3 -m venv target/fmpy-venv && target/fmpy-venv/bin/pip install fmpy"
+    );
+    local
+}
+
+/// A Reference FMU by its path under the corpus, e.g. `fmi2/VanDerPol.fmu`.
+pub fn reference(name: &str) -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/fmus/reference")
+        .join(name);
+    assert!(
+        path.exists(),
+        "{} is missing: the Reference FMUs belong in ../shared/fmus/reference/ beside the clone",
+        path.display()
+    );
+    path
 }

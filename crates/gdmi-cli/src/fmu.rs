@@ -3,9 +3,7 @@
 
 use crate::cli::{FmuInfoArgs, FmuSimulateArgs};
 use crate::output::{emit, write_atomic};
-use gdmi_fmu::{
-    to_csv, Experiment, Fmu, Input, Recording, ResetPolicy, Runner, Setup, StartValue, ValueKind,
-};
+use gdmi_fmu::{to_csv, Experiment, Fmu, Input, Recording, ResetPolicy, Runner, Setup, StartValue};
 use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -38,7 +36,6 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     let d = &unpacked.description;
     let dir = unpacked.dir.path();
     let de = d.default_experiment;
-    let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| v.to_string());
     let mut out = String::new();
     macro_rules! say {
         ($($t:tt)*) => { let _ = writeln!(out, $($t)*); };
@@ -124,7 +121,6 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     if let Some(h) = d.fixed_internal_step {
         say!("  {:<18} {h}", "Fixed Step Size");
     }
-    let _ = opt;
     for w in &d.warnings {
         say!("\nwarning: modelDescription.xml {w}");
     }
@@ -223,7 +219,7 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
         let Some((name, value)) = sv.split_once('=') else {
             return bad(format!("--start-values `{sv}`: expected NAME=VALUE"));
         };
-        match start_value(d, name.trim(), value.trim()) {
+        match StartValue::parse(d, name.trim(), value.trim()) {
             Ok(v) => start_values.push(v),
             Err(e) => return bad(format!("--start-values `{sv}`: {e}")),
         }
@@ -249,11 +245,7 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
             args.fmu.display()
         ));
     }
-    if let Some(f) = recording
-        .getters(d.fmi_version)
-        .into_iter()
-        .find(|f| !fmu.has_function(f))
-    {
+    if let Some(f) = recording.missing_getter(&fmu) {
         return bad(format!(
             "{}: the library has no {f}, which the recorded variables need",
             args.fmu.display()
@@ -304,56 +296,4 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
         None => emit(&csv)?,
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// A start value from the command line, as FMPy's `apply_start_values` takes it: any
-/// variable that may be set when instantiated or in initialization mode; Booleans as
-/// `true`/`false` (or 1/0), arrays as their values separated by spaces.
-fn start_value(d: &gdmi_fmu::Description, name: &str, text: &str) -> Result<StartValue, String> {
-    let Some(index) = d.index_of(name) else {
-        return Err(format!(
-            "the FMU has no variable `{name}`; the closest names are {}",
-            d.closest_names(name, 3).join(", ")
-        ));
-    };
-    let v = &d.variables[index];
-    let Some(kind) = v.kind.filter(|k| k.is_numeric()) else {
-        return Err(format!(
-            "`{name}` is of type {}; gdmi sets numbers and Booleans",
-            v.type_name
-        ));
-    };
-    if !(v.settable_when_instantiated() || v.settable_in_initialization()) {
-        return Err(format!(
-            "`{name}` (causality `{}`, variability `{}`, initial `{}`) cannot be set, neither when instantiated nor in initialization mode",
-            v.causality,
-            v.variability,
-            v.initial().unwrap_or("none")
-        ));
-    }
-    let values = text
-        .split_whitespace()
-        .map(|t| {
-            let x = match (kind, t.to_ascii_lowercase().as_str()) {
-                (ValueKind::Boolean, "true") => 1.0,
-                (ValueKind::Boolean, "false") => 0.0,
-                _ => t
-                    .parse::<f64>()
-                    .map_err(|_| format!("`{t}` is not a number"))?,
-            };
-            kind.check_settable(x).map(|()| x)
-        })
-        .collect::<Result<Vec<f64>, String>>()?;
-    let width = gdmi_fmu::simulate::width(d, v).map_err(|e| e.to_string())?;
-    if values.len() != width {
-        return Err(format!(
-            "`{name}` takes {width} value{}, found {}",
-            if width == 1 { "" } else { "s" },
-            values.len()
-        ));
-    }
-    Ok(StartValue {
-        variable: index,
-        values,
-    })
 }

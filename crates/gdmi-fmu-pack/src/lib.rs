@@ -321,6 +321,35 @@ pub fn zip_fmu(fmu: &FmuSource, library: &Path, path: &Path) -> Result<(), PackE
 
 /// Writes an archive of `entries` (name, bytes; files only, no folder entries), beside
 /// `path` first and renamed, so a reader never sees half an archive.
+/// A copy of the FMU `src` written to `out`, each entry passed through `edit` (its name
+/// and bytes in; the entry to write, or `None` to leave it out): for tests that need an
+/// FMU broken in one way.
+pub fn repacked(
+    src: &Path,
+    out: &Path,
+    edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>,
+) -> Result<(), PackError> {
+    use std::io::Read;
+    let io = |source| PackError::Io {
+        path: src.to_path_buf(),
+        source,
+    };
+    let zip_err = |source| PackError::Zip {
+        path: src.to_path_buf(),
+        source,
+    };
+    let mut z = zip::ZipArchive::new(std::fs::File::open(src).map_err(io)?).map_err(zip_err)?;
+    let mut entries = vec![];
+    for i in 0..z.len() {
+        let mut f = z.by_index(i).map_err(zip_err)?;
+        let mut bytes = vec![];
+        f.read_to_end(&mut bytes).map_err(io)?;
+        let name = f.name().to_string();
+        entries.extend(edit(&name, bytes));
+    }
+    write_archive(out, &entries)
+}
+
 fn write_archive(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), PackError> {
     let io = |p: &Path| {
         let p = p.to_path_buf();

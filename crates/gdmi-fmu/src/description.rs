@@ -178,13 +178,6 @@ const FMI3_TYPES: [&str; 15] = [
 ];
 
 impl Description {
-    /// Reads a model description from the bytes of the file: UTF-8 (with or without a
-    /// byte-order mark), or ISO-8859-1 / Windows-1252 when its declaration says so, as
-    /// vendor tools write them.
-    pub fn parse_bytes(bytes: &[u8]) -> Result<Self, DescriptionError> {
-        Self::parse(&decode(bytes)?)
-    }
-
     /// Reads a model description from its XML text.
     pub fn parse(xml: &str) -> Result<Self, DescriptionError> {
         let opts = roxmltree::ParsingOptions {
@@ -395,14 +388,24 @@ fn parse_real(t: &str) -> Option<f64> {
         })
 }
 
-/// The text of a model description file, decoded as [`Description::parse_bytes`] does.
-pub fn decoded(bytes: &[u8]) -> Result<String, DescriptionError> {
-    decode(bytes)
+/// A Windows-1252 byte: Latin-1 but for 0x80–0x9F, which hold punctuation and letters
+/// (the five bytes the code page leaves undefined keep their Latin-1 meaning).
+fn windows_1252(b: u8) -> char {
+    const HIGH: [char; 32] = [
+        '€', '\u{81}', '‚', 'ƒ', '„', '…', '†', '‡', 'ˆ', '‰', 'Š', '‹', 'Œ', '\u{8d}', 'Ž',
+        '\u{8f}', '\u{90}', '‘', '’', '“', '”', '•', '–', '—', '˜', '™', 'š', '›', 'œ', '\u{9d}',
+        'ž', 'Ÿ',
+    ];
+    match b {
+        0x80..=0x9f => HIGH[usize::from(b - 0x80)],
+        _ => char::from(b),
+    }
 }
 
-/// The text of a model description: UTF-8, or the bytes mapped one to one onto
+/// The text of a model description file, as vendor tools write them: UTF-8 (with or
+/// without a byte-order mark), or the bytes mapped one to one onto
 /// characters when the declaration names ISO-8859-1 (Latin-1) or Windows-1252.
-fn decode(bytes: &[u8]) -> Result<String, DescriptionError> {
+pub fn decode(bytes: &[u8]) -> Result<String, DescriptionError> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let head = String::from_utf8_lossy(&bytes[..bytes.len().min(200)]).to_lowercase();
     let declared = head
@@ -419,12 +422,13 @@ fn decode(bytes: &[u8]) -> Result<String, DescriptionError> {
                 .to_string()
         });
     match declared.as_deref() {
-        Some("iso-8859-1" | "latin1" | "latin-1" | "iso_8859-1" | "windows-1252" | "cp1252") => {
+        Some("iso-8859-1" | "latin1" | "latin-1" | "iso_8859-1") => {
             Ok(bytes.iter().map(|&b| char::from(b)).collect())
         }
+        Some("windows-1252" | "cp1252") => Ok(bytes.iter().map(|&b| windows_1252(b)).collect()),
         Some(e) if !e.is_empty() && e != "utf-8" && e != "utf8" && e != "us-ascii" => {
             Err(DescriptionError(format!(
-                "the file is declared in encoding `{e}`; gdmi reads UTF-8 and ISO-8859-1"
+                "the file is declared in encoding `{e}`; gdmi reads UTF-8, ISO-8859-1 and Windows-1252"
             )))
         }
         _ => String::from_utf8(bytes.to_vec()).map_err(|e| {
@@ -790,6 +794,31 @@ mod tests {
                 .as_deref(),
             Some("V")
         );
+    }
+
+    #[test]
+    fn latin_1_and_windows_1252_files_are_decoded_by_their_declaration() {
+        let file = |enc: &str, byte: u8| {
+            let mut b = format!("<?xml version=\"1.0\" encoding=\"{enc}\"?>\n<a d=\"").into_bytes();
+            b.push(byte);
+            b.extend_from_slice(b"\"/>");
+            b
+        };
+        assert!(decode(&file("ISO-8859-1", 0xb0))
+            .unwrap()
+            .contains("d=\"°\""));
+        assert!(decode(&file("windows-1252", 0x80))
+            .unwrap()
+            .contains("d=\"€\""));
+        assert!(decode(&file("windows-1252", 0xe9))
+            .unwrap()
+            .contains("d=\"é\""));
+        assert!(decode(&file("UTF-8", 0xb0)).is_err(), "not UTF-8");
+        assert!(decode(&file("Shift_JIS", b'x'))
+            .unwrap_err()
+            .0
+            .contains("`shift_jis`"));
+        assert_eq!(decode(b"\xEF\xBB\xBF<a/>").unwrap(), "<a/>", "a BOM");
     }
 
     #[test]

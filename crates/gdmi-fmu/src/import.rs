@@ -42,8 +42,8 @@ impl Unpacked {
             .map_err(|e| err(format!("cannot unpack: {e}")))?;
         let bytes = std::fs::read(dir.path().join("modelDescription.xml"))
             .map_err(|e| err(format!("no readable modelDescription.xml: {e}")))?;
-        let description = Description::parse_bytes(&bytes).map_err(|e| err(e.to_string()))?;
-        let xml = crate::description::decoded(&bytes).map_err(|e| err(e.to_string()))?;
+        let xml = crate::description::decode(&bytes).map_err(|e| err(e.to_string()))?;
+        let description = Description::parse(&xml).map_err(|e| err(e.to_string()))?;
         Ok(Unpacked {
             dir,
             description,

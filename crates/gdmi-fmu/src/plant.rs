@@ -37,6 +37,10 @@ pub enum BindError {
     NotReadable { name: String, causality: String },
     #[error("`{name}` has causality `{causality}`: only inputs follow a schedule")]
     NotAnInput { name: String, causality: String },
+    #[error("`{name}` is of type {type_name}; a schedule drives real inputs (an input file drives any type)")]
+    ScheduleNotReal { name: String, type_name: String },
+    #[error("{0}")]
+    Record(#[from] crate::simulate::RecordError),
 }
 
 fn find<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, BindError> {
@@ -97,13 +101,18 @@ pub fn readable<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, 
 /// The variable `name`, if it may follow a schedule during a run (an input).
 pub fn schedulable<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, BindError> {
     let v = settable(d, name)?;
-    if v.causality == "input" && v.is_real() {
-        Ok(v)
-    } else {
+    if v.causality != "input" {
         Err(BindError::NotAnInput {
             name: name.to_string(),
             causality: v.causality.clone(),
         })
+    } else if !v.is_real() {
+        Err(BindError::ScheduleNotReal {
+            name: name.to_string(),
+            type_name: v.type_name.clone(),
+        })
+    } else {
+        Ok(v)
     }
 }
 
@@ -203,10 +212,7 @@ impl FmuPlantFactory {
                 names.push(v.name.clone());
             }
         }
-        let recording = Recording::new(d, Some(&names)).map_err(|e| BindError::Unknown {
-            name: e.to_string(),
-            closest: vec![],
-        })?;
+        let recording = Recording::new(d, Some(&names))?;
         let columns = binding
             .outcomes
             .iter()

@@ -40,7 +40,7 @@ impl ResetCheck {
     }
 }
 
-fn first_difference(fmu: &Fmu, a: &Trace, b: &Trace, names: &[&str]) -> Option<String> {
+fn first_difference(a: &Trace, b: &Trace, names: &[&str]) -> Option<String> {
     if a.time.len() != b.time.len() {
         return Some(format!(
             "the first run recorded {} points, the second {}",
@@ -69,31 +69,40 @@ fn first_difference(fmu: &Fmu, a: &Trace, b: &Trace, names: &[&str]) -> Option<S
             ));
         }
     }
-    let _ = fmu;
     None
+}
+
+/// The FMI function that resets an instance of `fmu`.
+pub(crate) fn reset_function(fmu: &Fmu) -> &'static str {
+    match fmu.description.fmi_version {
+        FmiVersion::V2 => "fmi2Reset",
+        FmiVersion::V3 => "fmi3Reset",
+    }
+}
+
+/// Why every run of `fmu` must have a new instance whatever a spec asks, if it must:
+/// the FMU allows only one instance per process, or its library cannot reset.
+pub(crate) fn forced_fresh(fmu: &Fmu) -> Option<String> {
+    if fmu.description.once_per_process {
+        return Some(
+            "the FMU can be instantiated only once per process: a new instance for every rollout, one rollout at a time".into(),
+        );
+    }
+    let reset = reset_function(fmu);
+    (!fmu.has_function(reset))
+        .then(|| format!("the library has no {reset}: a new instance for every rollout"))
 }
 
 /// Chooses the reset policy for `fmu` under `mode`; with `Auto`, runs `setup` twice
 /// around a reset (two plant runs that no count sees: they are part of opening it).
 pub fn choose(fmu: &Arc<Fmu>, mode: ResetMode, setup: &Setup) -> ResetCheck {
-    let d = &fmu.description;
-    let reset = match d.fmi_version {
-        FmiVersion::V2 => "fmi2Reset",
-        FmiVersion::V3 => "fmi3Reset",
-    };
+    let reset = reset_function(fmu);
     let fresh = |reason: String| ResetCheck {
         policy: ResetPolicy::Fresh,
         reason,
     };
-    if d.once_per_process {
-        return fresh(
-            "the FMU can be instantiated only once per process: a new instance for every rollout, one rollout at a time".into(),
-        );
-    }
-    if !fmu.has_function(reset) {
-        return fresh(format!(
-            "the library has no {reset}: a new instance for every rollout"
-        ));
+    if let Some(reason) = forced_fresh(fmu) {
+        return fresh(reason);
     }
     match mode {
         ResetMode::Fresh => fresh("as the spec asks: a new instance for every rollout".into()),
@@ -121,7 +130,7 @@ pub fn choose(fmu: &Arc<Fmu>, mode: ResetMode, setup: &Setup) -> ResetCheck {
                     ))
                 }
             };
-            match first_difference(fmu, &first, &second, &setup.recording.names()) {
+            match first_difference(&first, &second, &setup.recording.names()) {
                 Some(diff) => fresh(format!(
                     "{reset} returned OK, but the run after it differed from the first ({diff}): a new instance for every rollout"
                 )),

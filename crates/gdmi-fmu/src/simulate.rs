@@ -152,7 +152,7 @@ pub enum RunError {
     },
     #[error("the run exceeded its wall-clock limit of {} s (at t = {time})", .limit.as_secs_f64())]
     Timeout { limit: Duration, time: f64 },
-    #[error("the start values of {} could not be set: the FMU allows setting them neither when instantiated nor in initialization mode", .0.join(", "))]
+    #[error("the start values of {} could not be set: the FMU has no such variable, or allows setting it neither when instantiated nor in initialization mode", .0.join(", "))]
     NotSet(Vec<String>),
 }
 
@@ -380,12 +380,12 @@ impl Recording {
         self.columns.iter().map(|c| c.name.as_str()).collect()
     }
 
-    /// The FMI functions this recording calls.
-    pub fn getters(&self, version: FmiVersion) -> Vec<&'static str> {
+    /// A getter this recording calls that the FMU's library lacks, if any.
+    pub fn missing_getter(&self, fmu: &Fmu) -> Option<&'static str> {
         self.groups
             .iter()
-            .filter_map(|g| crate::binary::accessor(version, g.0, true))
-            .collect()
+            .filter_map(|g| crate::binary::accessor(fmu.description.fmi_version, g.0, true))
+            .find(|f| !fmu.has_function(f))
     }
 }
 
@@ -395,6 +395,60 @@ impl Recording {
 pub struct StartValue {
     pub variable: usize,
     pub values: Vec<f64>,
+}
+
+impl StartValue {
+    /// A start value given as text, as FMPy's `apply_start_values` takes one: any
+    /// variable that may be set when instantiated or in initialization mode; Booleans
+    /// as `true`/`false` (or 1/0), arrays as their values separated by spaces.
+    pub fn parse(d: &Description, name: &str, text: &str) -> Result<Self, String> {
+        let Some(index) = d.index_of(name) else {
+            return Err(format!(
+                "the FMU has no variable `{name}`; the closest names are {}",
+                d.closest_names(name, 3).join(", ")
+            ));
+        };
+        let v = &d.variables[index];
+        let Some(kind) = v.kind.filter(|k| k.is_numeric()) else {
+            return Err(format!(
+                "`{name}` is of type {}; gdmi sets numbers and Booleans",
+                v.type_name
+            ));
+        };
+        if !(v.settable_when_instantiated() || v.settable_in_initialization()) {
+            return Err(format!(
+                "`{name}` (causality `{}`, variability `{}`, initial `{}`) cannot be set, neither when instantiated nor in initialization mode",
+                v.causality,
+                v.variability,
+                v.initial().unwrap_or("none")
+            ));
+        }
+        let values = text
+            .split_whitespace()
+            .map(|t| {
+                let x = match (kind, t.to_ascii_lowercase().as_str()) {
+                    (ValueKind::Boolean, "true") => 1.0,
+                    (ValueKind::Boolean, "false") => 0.0,
+                    _ => t
+                        .parse::<f64>()
+                        .map_err(|_| format!("`{t}` is not a number"))?,
+                };
+                kind.check_settable(x).map(|()| x)
+            })
+            .collect::<Result<Vec<f64>, String>>()?;
+        let width = width(d, v).map_err(|e| e.to_string())?;
+        if values.len() != width {
+            return Err(format!(
+                "`{name}` takes {width} value{}, found {}",
+                if width == 1 { "" } else { "s" },
+                values.len()
+            ));
+        }
+        Ok(StartValue {
+            variable: index,
+            values,
+        })
+    }
 }
 
 /// Everything a run needs besides the FMU.
@@ -433,7 +487,7 @@ impl Runner {
     }
 
     pub fn with_policy(fmu: Arc<Fmu>, policy: ResetPolicy) -> Self {
-        let policy = if fmu.description.once_per_process || !fmu.has_function(reset_name(&fmu)) {
+        let policy = if crate::reset::forced_fresh(&fmu).is_some() {
             ResetPolicy::Fresh
         } else {
             policy
@@ -494,17 +548,26 @@ impl Runner {
         limit: Option<Duration>,
     ) -> Result<Trace, RunError> {
         let d = &self.fmu.description;
+        let mut unknown = vec![];
         let start_values: Vec<StartValue> = start_values
             .iter()
-            .map(|&(vr, x)| StartValue {
-                variable: d
+            .filter_map(|&(vr, x)| {
+                let variable = d
                     .variables
                     .iter()
-                    .position(|v| v.value_reference == vr && v.is_real())
-                    .unwrap_or(usize::MAX),
-                values: vec![x],
+                    .position(|v| v.value_reference == vr && v.is_real());
+                if variable.is_none() {
+                    unknown.push(format!("value reference {vr} (no Real variable has it)"));
+                }
+                Some(StartValue {
+                    variable: variable?,
+                    values: vec![x],
+                })
             })
             .collect();
+        if !unknown.is_empty() {
+            return Err(RunError::NotSet(unknown));
+        }
         let recording = Recording::reals(d, record);
         self.run_setup(&Setup {
             experiment,
@@ -694,13 +757,6 @@ impl Runner {
         }
         inst.terminate()?;
         Ok(trace)
-    }
-}
-
-fn reset_name(fmu: &Fmu) -> &'static str {
-    match fmu.description.fmi_version {
-        FmiVersion::V2 => "fmi2Reset",
-        FmiVersion::V3 => "fmi3Reset",
     }
 }
 

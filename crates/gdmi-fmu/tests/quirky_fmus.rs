@@ -3,7 +3,6 @@
 
 use gdmi_core::PlantFactory;
 use gdmi_fmu::*;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -151,20 +150,8 @@ fn repacked(
     name: &str,
     edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>,
 ) -> PathBuf {
-    let mut z = zip::ZipArchive::new(std::fs::File::open(&quirky().clean).unwrap()).unwrap();
     let out = dir.join(name);
-    let mut w = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
-    for i in 0..z.len() {
-        let mut f = z.by_index(i).unwrap();
-        let mut bytes = vec![];
-        std::io::Read::read_to_end(&mut f, &mut bytes).unwrap();
-        if let Some((n, b)) = edit(f.name(), bytes) {
-            w.start_file(n, zip::write::SimpleFileOptions::default())
-                .unwrap();
-            w.write_all(&b).unwrap();
-        }
-    }
-    w.finish().unwrap();
+    gdmi_fmu_pack::repacked(&quirky().clean, &out, edit).unwrap();
     out
 }
 

@@ -463,39 +463,21 @@ impl Checker<'_> {
         let goal_names: Vec<&str> = goal.iter().map(|g| g.component.name.as_str()).collect();
         self.unique(&at, &goal_names)?;
 
-        // Rounded encodings only mean something to an FMU's discrete variables.
-        if raw.plant.kind != PlantKind::Fmu {
-            let rounded = |e: Option<RawEncoding>| {
-                matches!(e, Some(RawEncoding::Integer | RawEncoding::Boolean))
-            };
-            let place = raw
-                .actions
-                .iter()
-                .position(|a| rounded(a.encoding))
-                .map(|i| root.key("actions").index(i))
-                .or_else(|| {
-                    raw.goal
-                        .iter()
-                        .position(|g| rounded(g.encoding))
-                        .map(|i| root.key("goal").index(i))
-                });
-            if let Some(place) = place {
-                return Err(self.err(
-                    &place.key("encoding"),
-                    "encodings `integer` and `boolean` set an FMU's Integer and Boolean variables; this plant has none",
-                ));
-            }
-        }
-        if let Some(i) = raw.goal.iter().position(|g| {
-            matches!(
-                g.encoding,
-                Some(RawEncoding::Integer | RawEncoding::Boolean)
-            )
-        }) {
+        // Rounded encodings set an FMU's discrete variables: actions of FMU plants only.
+        let rounded = |e: Option<RawEncoding>| e.is_some_and(RawEncoding::is_rounded);
+        if let Some(i) = raw.goal.iter().position(|g| rounded(g.encoding)) {
             return Err(self.err(
                 &root.key("goal").index(i).key("encoding"),
                 "encodings `integer` and `boolean` are for actions (an outcome is read as a number; code it `linear`)",
             ));
+        }
+        if raw.plant.kind != PlantKind::Fmu {
+            if let Some(i) = raw.actions.iter().position(|a| rounded(a.encoding)) {
+                return Err(self.err(
+                    &root.key("actions").index(i).key("encoding"),
+                    "encodings `integer` and `boolean` set an FMU's Integer and Boolean variables; this plant has none",
+                ));
+            }
         }
 
         // The plant, checked against the components.

@@ -161,6 +161,13 @@ pub enum RawEncoding {
     Boolean,
 }
 
+impl RawEncoding {
+    /// `integer` or `boolean`: rounded before an FMU gets the value.
+    pub fn is_rounded(self) -> bool {
+        matches!(self, RawEncoding::Integer | RawEncoding::Boolean)
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RawReset {
