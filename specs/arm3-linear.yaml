@@ -28,11 +28,12 @@ solver:
   method: gdmi-paper
   max_calls: 2000
   seed: 1
-  learning_rate: 0.2
-  stuck: {absolute: 0.001, relative: 0.3}
-  perturbation: 0.5
-  patience: 100
-  jolt: 0.5
+  settings:                 # the seed loop's (these are its defaults)
+    learning_rate: 0.2
+    stuck: {absolute: 0.001, relative: 0.3}
+    perturbation: 0.5
+    patience: 100
+    jolt: 0.5
 
 goals:                      # A, B, then A again (the seed's 4.2)
   - {x: 1.2, y: 1.1}

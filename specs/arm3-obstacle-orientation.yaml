@@ -34,13 +34,6 @@ solver:
   method: gdmi
   max_calls: 2000
   seed: 1
-  # learning_rate, stuck, perturbation, patience and jolt tune `method: gdmi-paper`
-  # only; `gdmi` (the method here) keeps its own settings and ignores them.
-  learning_rate: 0.2
-  stuck: {absolute: 0.001, relative: 0.3}
-  perturbation: 0.5
-  patience: 100
-  jolt: 0.5
 
 goals:
   - {x: 1.595, y: 1.561, orientation: 0.3}

@@ -31,13 +31,6 @@ solver:
   method: gdmi
   max_calls: 2000
   seed: 1
-  # learning_rate, stuck, perturbation, patience and jolt tune `method: gdmi-paper`
-  # only; `gdmi` (the method here) keeps its own settings and ignores them.
-  learning_rate: 0.2
-  stuck: {absolute: 0.001, relative: 0.3}
-  perturbation: 0.5
-  patience: 100
-  jolt: 0.5
 
 goals:                      # beside the disc, and behind it (the links must go round)
   - {x: 1.2, y: 1.1}

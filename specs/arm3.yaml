@@ -24,15 +24,10 @@ learner:
   activation: tanh
   output: linear
 
-solver:                     # learning_rate … jolt: the settings of gdmi-paper
+solver:
   method: gdmi               # the default; `--method gdmi-paper` runs the seed's loop
   max_calls: 2000
   seed: 1
-  learning_rate: 0.2
-  stuck: {absolute: 0.001, relative: 0.3}
-  perturbation: 0.5
-  patience: 100
-  jolt: 0.5
 
 goals:                      # A, B, then A again (the seed's 4.2)
   - {x: 1.2, y: 1.1}

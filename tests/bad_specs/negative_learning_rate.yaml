@@ -9,4 +9,6 @@ goal:
   - {name: x, unit: m, range: [-1.5, 1.5], tolerance: 0.01}
   - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01}
 solver:
-  learning_rate: -0.2
+  method: gdmi-paper
+  settings:
+    learning_rate: -0.2

@@ -135,6 +135,10 @@ pub struct SolveArgs {
     /// The method (default: the spec's `solver.method`).
     #[arg(long)]
     pub method: Option<String>,
+    /// A setting of the method, `key=value` (JSON value); repeat for several. Settings
+    /// of another method are refused.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
     /// Seed of every random choice (default: the spec's `solver.seed`).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -178,6 +182,10 @@ pub struct EvaluateArgs {
     /// The method (default: the spec's `solver.method`).
     #[arg(long)]
     pub method: Option<String>,
+    /// A setting of the method, `key=value` (JSON value); repeat for several. Settings
+    /// of another method are refused.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
     /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
     #[arg(long, value_parser = at_least_one())]
     pub max_calls: Option<usize>,
@@ -315,6 +323,10 @@ pub struct ExperimentArgs {
     /// gdmi-paper (default) or gdmi, optionally with overrides (`gdmi-paper[jolt=1]`).
     #[arg(long, default_value = "gdmi-paper")]
     pub method: String,
+    /// A setting of the method, `key=value` (JSON value); repeat for several. Settings
+    /// of another method are refused.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     pub jobs: Option<usize>,

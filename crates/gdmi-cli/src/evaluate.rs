@@ -50,6 +50,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let chosen = crate::choose_method(
         &spec,
         args.method.as_deref(),
+        &args.sets,
         args.model.as_deref(),
         seed,
         args.training_calls,
@@ -94,8 +95,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                     "mean": number(s.plant_calls.mean),
                 },
                 "error": {"median": number(s.error.median), "p90": number(s.error.p90)},
-                "perturbations": {"mean": s.perturbations_mean},
-                "jolts": {"mean": s.jolts_mean},
+                "extras": s.extras_mean.iter().map(|(k, v)| (k.to_string(), json!({"mean": v}))).collect::<serde_json::Map<_, _>>(),
                 "plant_failures": s.plant_failures,
                 "reached_within": within(&results),
                 "wall_seconds": wall,
@@ -126,10 +126,14 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "error           median {:.5}, p90 {:.5}",
                 s.error.median, s.error.p90
             );
-            println!(
-                "per goal        {:.1} perturbations, {:.2} jolts on average",
-                s.perturbations_mean, s.jolts_mean
-            );
+            if !s.extras_mean.is_empty() {
+                let extras: Vec<String> = s
+                    .extras_mean
+                    .iter()
+                    .map(|(k, v)| format!("{v:.2} {}", k.replace('_', " ")))
+                    .collect();
+                println!("per goal        {} on average", extras.join(", "));
+            }
             if let Some((front, behind)) = &sides {
                 for (name, r) in [("front", front), ("behind", behind)] {
                     println!(

@@ -115,6 +115,7 @@ impl Chosen {
 pub(crate) fn choose_method(
     spec: &gdmi_spec::Spec,
     method: Option<&str>,
+    sets: &[String],
     model: Option<&std::path::Path>,
     seed: u64,
     training_calls: usize,
@@ -123,13 +124,11 @@ pub(crate) fn choose_method(
         Some(path) => Some(gdmi_spec::Model::load(path, spec).map_err(anyhow::Error::msg)?),
         None => None,
     };
-    let default = if model.is_some() {
-        "gdmi"
-    } else {
-        spec.method.as_str()
-    };
-    let name = method.unwrap_or(default).to_string();
-    let mut m = spec.method_named(&name).map_err(anyhow::Error::msg)?;
+    // A model was trained by gdmi's amortized training: its goals run gdmi.
+    let method = method.or(model.as_ref().map(|_| "gdmi"));
+    let settings = spec.method(method, sets).map_err(anyhow::Error::msg)?;
+    let name = method.unwrap_or(settings.name()).to_string();
+    let mut m = settings.build(&spec.sampler);
     let (start, training) = match model {
         Some(model) => (Some(model.params), None),
         None => {

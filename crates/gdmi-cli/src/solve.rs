@@ -36,6 +36,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     let chosen = crate::choose_method(
         &spec,
         args.method.as_deref(),
+        &args.sets,
         args.model.as_deref(),
         seed,
         args.training_calls,
@@ -126,8 +127,7 @@ fn result_json(spec: &Spec, r: &GoalResult) -> Value {
         "error": number(r.error),
         "action": named(&action_n, &r.action),
         "outcome": named(&goal_n, &r.reached_outcome),
-        "perturbations": r.perturbations,
-        "jolts": r.jolts,
+        "extras": r.extras,
         "status": status(&r.outcome),
     });
     if let GoalOutcome::PlantFailed { message } | GoalOutcome::ProjectionFailed { message } =
@@ -202,10 +202,13 @@ fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
                 fmt_named(&goal_n, &r.reached_outcome, &goal_u)
             );
         }
-        println!(
-            "  error {:.5}, {} perturbations, {} jolts",
-            r.error, r.perturbations, r.jolts
-        );
+        let extras: Vec<String> = r
+            .extras
+            .0
+            .iter()
+            .map(|(k, v)| format!(", {v} {}", k.replace('_', " ")))
+            .collect();
+        println!("  error {:.5}{}", r.error, extras.concat());
     }
     let reached = results.iter().filter(|r| r.reached()).count();
     println!("{reached} of {} goals reached", results.len());

@@ -8,7 +8,7 @@ use gdmi_core::evaluate::fresh_net;
 use gdmi_core::rng::stream;
 use gdmi_core::{
     Activation, Component, Direct, Dls, GdmiPaper, GoalComponent, GoalSampler, Indirect, Method,
-    MlpConfig, NoObserver, Plant, PlantError, PlantFactory, Problem, SolveContext, TrainContext,
+    MlpConfig, NoObserver, Plant, PlantError, PlantFactory, Problem, Setup, TrainContext,
 };
 use std::sync::Arc;
 
@@ -100,15 +100,15 @@ fn per_goal(c: &mut Criterion) {
         let mut rng = stream(1, u64::MAX - 1);
         let mut net = fresh_net(&problem, &mut rng);
         let trained = method
-            .train(&mut TrainContext {
-                problem: &problem,
-                plant: &mut plant,
-                net: net.as_mut(),
-                projector: &mut projector,
-                rng: &mut rng,
-                observer: &mut NoObserver,
-                budget: 2000,
-            })
+            .train(&mut TrainContext::new(
+                &problem,
+                &mut plant,
+                net.as_mut(),
+                &mut projector,
+                &mut rng,
+                &mut NoObserver,
+                2000,
+            ))
             .map(|_| net.params());
         let mut i = 0;
         group.bench_function(name, |b| {
@@ -119,8 +119,9 @@ fn per_goal(c: &mut Criterion) {
                 if let Some(p) = &trained {
                     net.set_params(p);
                 }
-                method.solve(
-                    &mut SolveContext {
+                gdmi_core::run::solve(
+                    method.as_ref(),
+                    Setup {
                         problem: &problem,
                         plant: &mut plant,
                         net: net.as_mut(),

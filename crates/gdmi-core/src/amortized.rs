@@ -1,13 +1,14 @@
 //! Amortized GDMI: one learner trained on a stream of goals (the seed's on-line learning,
 //! across goals), so that later goals start from a learner that already knows the plant.
 
-use crate::gdmi::{Gdmi, Memory};
+use crate::gdmi::{Gdmi, GdmiRun, Memory};
 use crate::learner::InverseModel;
-use crate::method::{counted_call, SolveContext};
+use crate::methods::{at_least_one, non_negative, positive, SettingsError, Validate};
 use crate::plant::Plant;
 use crate::problem::Problem;
 use crate::projector::Projector;
 use crate::rng::Rng;
+use crate::run::{drive, CountedPlant, Run, Setup, Solver};
 use crate::sampler::GoalSampler;
 use crate::stats::quantile;
 use crate::trace::{CallRecord, Observer};
@@ -64,6 +65,15 @@ impl Default for TrainingSettings {
             restart_noise: 0.2,
             patience: 30,
         }
+    }
+}
+
+impl Validate for TrainingSettings {
+    fn validate(&self) -> Result<(), SettingsError> {
+        at_least_one("train.calls_per_goal", self.calls_per_goal)?;
+        at_least_one("train.window", self.window)?;
+        positive("train.learning_rate", self.learning_rate)?;
+        non_negative("train.restart_noise", self.restart_noise)
     }
 }
 
@@ -125,16 +135,15 @@ pub fn train(
                     continue;
                 };
                 plant.reset();
-                let executed = counted_call(
-                    &mut *plant,
-                    &mut *observer,
-                    &mut run.plant_calls,
+                let mut counted = CountedPlant::new(&mut *plant, &mut *observer);
+                let executed = counted.execute(
                     crate::trace::CallKind::Probe,
                     &[],
                     &action,
                     &mut outcome,
                     |_| f64::NAN,
                 );
+                run.plant_calls += counted.calls();
                 if executed.is_err() {
                     run.plant_failures += 1;
                     continue;
@@ -168,7 +177,7 @@ pub fn train(
             .calls_per_goal
             .min(settings.calls - run.plant_calls);
         let result = {
-            let mut ctx = SolveContext {
+            let setup = Setup {
                 problem,
                 plant: &mut *plant,
                 net: &mut *net,
@@ -177,7 +186,9 @@ pub fn train(
                 observer: &mut watch,
                 max_calls: cap,
             };
-            trainer.solve_with_memory(&mut ctx, &goal, &mut memory)
+            let mut goal_run = Run::new(setup, &goal);
+            let mut solver = GdmiRun::new(&trainer.settings, &mut goal_run, &mut memory);
+            drive(goal_run, &mut solver)
         };
         run.plant_calls += result.plant_calls;
         if result.plant_calls == 0 {
@@ -242,8 +253,8 @@ impl crate::Method for GdmiAmortized {
         })
     }
 
-    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> crate::GoalResult {
-        crate::Method::solve(&self.gdmi, ctx, goal)
+    fn start<'m>(&'m self, run: &mut Run<'_>) -> Box<dyn Solver + 'm> {
+        self.gdmi.start(run)
     }
 }
 

@@ -43,15 +43,15 @@ pub fn train_method(
     let mut projector = problem.projector.clone();
     let mut rng = stream(seed, TRAINING_STREAM);
     let mut net = fresh_net(problem, &mut rng);
-    let training = method.train(&mut TrainContext {
+    let training = method.train(&mut TrainContext::new(
         problem,
-        plant: plant.as_mut(),
-        net: net.as_mut(),
-        projector: &mut projector,
-        rng: &mut rng,
-        observer: &mut NoObserver,
-        budget: training_calls,
-    });
+        plant.as_mut(),
+        net.as_mut(),
+        &mut projector,
+        &mut rng,
+        &mut NoObserver,
+        training_calls,
+    ));
     // Learners are `Send` but not `Sync`: goals copy the trained weights, not the net.
     let trained = training.is_some().then(|| net.params());
     Ok((training, trained))

@@ -3,11 +3,12 @@
 //! goal `i` draws from its own stream of the run's seed.
 
 use crate::learner::InverseModel;
-use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
+use crate::method::{Extras, GoalOutcome, GoalResult, Method};
 use crate::mlp::Mlp;
 use crate::plant::Plant;
 use crate::problem::Problem;
 use crate::rng::{stream, Rng};
+use crate::run::{solve, Setup};
 use crate::stats::Distribution;
 use crate::trace::Observer;
 use rayon::prelude::*;
@@ -60,7 +61,7 @@ pub fn solve_sequence<O: Observer>(
             rng = stream(seed, i as u64);
             net = start_net(problem, &mut rng, start);
         }
-        let mut ctx = SolveContext {
+        let setup = Setup {
             problem,
             plant: plant.as_mut(),
             net: net.as_mut(),
@@ -69,7 +70,7 @@ pub fn solve_sequence<O: Observer>(
             observer: &mut observers[i],
             max_calls,
         };
-        results.push(method.solve(&mut ctx, goal));
+        results.push(solve(method, setup, goal));
     }
     results
 }
@@ -128,7 +129,7 @@ fn solve_one(
     plant.reset();
     let mut rng = stream(seed, index as u64);
     let mut net = start_net(problem, &mut rng, start);
-    let mut ctx = SolveContext {
+    let setup = Setup {
         problem,
         plant,
         net: net.as_mut(),
@@ -137,7 +138,7 @@ fn solve_one(
         observer: &mut crate::trace::NoObserver,
         max_calls,
     };
-    method.solve(&mut ctx, goal)
+    solve(method, setup, goal)
 }
 
 fn unbuilt(goal: &[f64], message: &str) -> GoalResult {
@@ -150,8 +151,7 @@ fn unbuilt(goal: &[f64], message: &str) -> GoalResult {
         error: f64::NAN,
         action: vec![],
         reached_outcome: vec![],
-        perturbations: 0,
-        jolts: 0,
+        extras: Extras::default(),
     }
 }
 
@@ -164,8 +164,8 @@ pub struct EvaluationSummary {
     pub plant_calls: Distribution,
     /// Best distance to the goal, over all goals.
     pub error: Distribution,
-    pub perturbations_mean: f64,
-    pub jolts_mean: f64,
+    /// The mean over all goals of each of the method's own counters, by name.
+    pub extras_mean: Vec<(&'static str, f64)>,
     pub plant_failures: usize,
 }
 
@@ -177,12 +177,32 @@ impl EvaluationSummary {
             success_rate: results.iter().filter(|r| r.reached()).count() as f64 / n,
             plant_calls: Distribution::of(results.iter().map(|r| r.plant_calls as f64)),
             error: Distribution::of(results.iter().map(|r| r.error)),
-            perturbations_mean: results.iter().map(|r| r.perturbations as f64).sum::<f64>() / n,
-            jolts_mean: results.iter().map(|r| r.jolts as f64).sum::<f64>() / n,
+            extras_mean: extras_mean(results),
             plant_failures: results
                 .iter()
                 .filter(|r| matches!(r.outcome, GoalOutcome::PlantFailed { .. }))
                 .count(),
         }
     }
+}
+
+/// The mean over `results` of each counter any of them reports, in the order first seen
+/// (a result without a counter counts 0 for it).
+fn extras_mean(results: &[GoalResult]) -> Vec<(&'static str, f64)> {
+    let mut names: Vec<&'static str> = vec![];
+    for r in results {
+        for (name, _) in &r.extras.0 {
+            if !names.contains(name) {
+                names.push(name);
+            }
+        }
+    }
+    let n = results.len().max(1) as f64;
+    names
+        .into_iter()
+        .map(|name| {
+            let total: usize = results.iter().map(|r| r.extras.get(name)).sum();
+            (name, total as f64 / n)
+        })
+        .collect()
 }

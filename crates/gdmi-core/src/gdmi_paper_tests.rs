@@ -4,11 +4,13 @@ use super::*;
 use crate::encoding::Component;
 use crate::learner::InverseModel;
 use crate::mlp::{Activation, MlpConfig};
-use crate::plant::{Plant, PlantFactory};
+use crate::plant::PlantFactory;
 use crate::problem::{GoalComponent, Problem};
 use crate::rng::stream;
+use crate::run::{solve as solve_with, Setup};
 use crate::trace::{CallKind, Trace};
 use crate::Projector;
+use crate::{GoalOutcome, GoalResult, Plant, PlantError};
 use std::sync::Arc;
 
 /// outcome = M · action, optionally failing at a given call.
@@ -124,7 +126,7 @@ fn solve(
     let mut trace = Trace::default();
     let mut projector: Projector = problem.projector.clone();
     let mut rng = stream(1, 0);
-    let mut ctx = SolveContext {
+    let setup = Setup {
         problem,
         plant,
         net,
@@ -133,7 +135,7 @@ fn solve(
         observer: &mut trace,
         max_calls,
     };
-    let r = GdmiPaper { settings }.solve(&mut ctx, goal);
+    let r = solve_with(&GdmiPaper { settings }, setup, goal);
     (r, trace)
 }
 
@@ -197,7 +199,7 @@ fn a_stuck_learner_is_perturbed_and_the_perturbation_is_not_trained_on() {
         };
         assert_eq!(*k, want, "call {}: {kinds:?}", i + 1);
     }
-    assert_eq!(r.perturbations, 4);
+    assert_eq!(r.extras.get("perturbations"), 4);
     // Stuck iterations train nothing; the perturbed ones do.
     assert_eq!(net.taught.len(), 4);
     for (_, target) in &net.taught {
@@ -229,14 +231,14 @@ fn patience_jolts_a_run_that_stops_improving() {
         .filter(|r| r.kind == CallKind::Jolt)
         .count();
     assert!(jolts > 0, "no jolt in 200 calls with patience 5");
-    assert_eq!(jolts, r.jolts);
+    assert_eq!(jolts, r.extras.get("jolts"));
     assert_eq!(
         trace
             .rows
             .iter()
             .filter(|r| r.kind == CallKind::Perturbed)
             .count(),
-        r.perturbations
+        r.extras.get("perturbations")
     );
 }
 

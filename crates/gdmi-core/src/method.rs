@@ -1,12 +1,14 @@
-//! A method solves one goal on a plant, counting its plant calls. GDMI and every baseline
-//! stand behind this one face, so that comparisons count identically.
+//! A method solves goals on a plant through the executor ([`crate::run`]), which counts
+//! its plant calls. GDMI and every baseline stand behind this one face, so that
+//! comparisons count identically.
 
 use crate::learner::InverseModel;
-use crate::plant::{check_finite, Plant, PlantError};
+use crate::plant::Plant;
 use crate::problem::Problem;
 use crate::projector::Projector;
 use crate::rng::Rng;
-use crate::trace::{CallKind, CallRecord, Observer};
+use crate::run::{CountedPlant, Run, Solver};
+use crate::trace::Observer;
 use serde::Serialize;
 
 /// How a goal's run ended.
@@ -45,8 +47,34 @@ pub struct GoalResult {
     pub action: Vec<f64>,
     /// The best outcome reached (physical units).
     pub reached_outcome: Vec<f64>,
-    pub perturbations: usize,
-    pub jolts: usize,
+    /// The method's own counters (the seed loop's perturbations and jolts, gdmi's secant
+    /// steps and restarts, ...), each under its own name.
+    pub extras: Extras,
+}
+
+/// A method's own counters for one goal, by name, in the order the method lists them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Extras(pub Vec<(&'static str, usize)>);
+
+impl Extras {
+    /// The counter called `name` (0 when the method has none of that name).
+    pub fn get(&self, name: &str) -> usize {
+        self.0
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(0, |(_, v)| *v)
+    }
+}
+
+impl Serialize for Extras {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
 }
 
 impl GoalResult {
@@ -55,93 +83,60 @@ impl GoalResult {
     }
 }
 
-/// What a method works with for one goal: the problem, a plant, the learner it starts
-/// from (fresh, or carried over from earlier goals), a generator, and an observer.
-pub struct SolveContext<'a> {
-    pub problem: &'a Problem,
-    pub plant: &'a mut dyn Plant,
-    pub net: &'a mut dyn InverseModel,
-    /// This worker's projector (projections may keep solver state between calls).
-    pub projector: &'a mut Projector,
-    pub rng: &'a mut Rng,
-    pub observer: &'a mut dyn Observer,
-    /// The most plant calls this goal may use.
-    pub max_calls: usize,
-}
-
-impl SolveContext<'_> {
-    /// One counted plant call, the same for every method: increments `calls`, executes
-    /// `action`, refuses a non-finite outcome, and reports the call to the observer.
-    /// Returns the outcome's distance to `goal`, or why the call failed (still a call).
-    pub fn call(
-        &mut self,
-        calls: &mut usize,
-        kind: CallKind,
-        goal: &[f64],
-        action: &[f64],
-        outcome: &mut [f64],
-    ) -> Result<f64, PlantError> {
-        let problem = self.problem;
-        counted_call(
-            &mut *self.plant,
-            &mut *self.observer,
-            calls,
-            kind,
-            goal,
-            action,
-            outcome,
-            |o| problem.error(goal, o),
-        )
-    }
-}
-
-/// The one counted plant call of gdmi, shared by goals' runs ([`SolveContext::call`]) and
-/// training phases (a sample of a random action, with no goal): increments `calls`,
-/// executes `action`, refuses a non-finite outcome, and reports the call to the
-/// observer with `error` of the outcome (NaN when the call failed). Returns that error,
-/// or why the call failed (still a call).
-#[allow(clippy::too_many_arguments)]
-pub fn counted_call(
-    plant: &mut dyn Plant,
-    observer: &mut dyn Observer,
-    calls: &mut usize,
-    kind: CallKind,
-    goal: &[f64],
-    action: &[f64],
-    outcome: &mut [f64],
-    error: impl FnOnce(&[f64]) -> f64,
-) -> Result<f64, PlantError> {
-    *calls += 1;
-    let executed = plant
-        .execute(action, outcome)
-        .and_then(|()| check_finite(outcome));
-    let error = match &executed {
-        Ok(()) => error(outcome),
-        Err(_) => f64::NAN,
-    };
-    observer.on_call(&CallRecord {
-        call: *calls,
-        kind,
-        goal,
-        action,
-        outcome: executed.is_ok().then_some(&*outcome),
-        error,
-    });
-    executed.map(|()| error)
-}
-
 /// What a method's training phase works with: the problem, one plant, the learner to
 /// train (per-goal runs start from a copy of it), a generator, an observer of the phase's
 /// plant calls, and the most plant calls it may make.
 pub struct TrainContext<'a> {
     pub problem: &'a Problem,
-    pub plant: &'a mut dyn Plant,
+    /// The plant and the phase's observer: reached through [`TrainContext::counted`]
+    /// (every call counted) or, inside core, through goal runs of the executor.
+    pub(crate) plant: &'a mut dyn Plant,
+    pub(crate) observer: &'a mut dyn Observer,
     pub net: &'a mut dyn InverseModel,
     pub projector: &'a mut Projector,
     pub rng: &'a mut Rng,
-    pub observer: &'a mut dyn Observer,
     /// The most plant calls training may use.
     pub budget: usize,
+}
+
+impl<'a> TrainContext<'a> {
+    pub fn new(
+        problem: &'a Problem,
+        plant: &'a mut dyn Plant,
+        net: &'a mut dyn InverseModel,
+        projector: &'a mut Projector,
+        rng: &'a mut Rng,
+        observer: &'a mut dyn Observer,
+        budget: usize,
+    ) -> Self {
+        TrainContext {
+            problem,
+            plant,
+            observer,
+            net,
+            projector,
+            rng,
+            budget,
+        }
+    }
+
+    /// The plant behind a fresh counter, and the learner, projector and generator
+    /// beside it.
+    pub fn split(
+        &mut self,
+    ) -> (
+        CountedPlant<'_>,
+        &mut dyn InverseModel,
+        &mut Projector,
+        &mut Rng,
+    ) {
+        (
+            CountedPlant::new(&mut *self.plant, &mut *self.observer),
+            &mut *self.net,
+            &mut *self.projector,
+            &mut *self.rng,
+        )
+    }
 }
 
 /// What a training phase cost, counted apart from any goal's calls.
@@ -169,6 +164,6 @@ pub trait Method: Send + Sync {
         None
     }
 
-    /// Solves `goal` (physical units), spending at most `ctx.max_calls` plant calls.
-    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult;
+    /// The method's state for one goal's run; [`crate::run::drive`] steps it.
+    fn start<'m>(&'m self, run: &mut Run<'_>) -> Box<dyn Solver + 'm>;
 }

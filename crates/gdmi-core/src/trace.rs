@@ -12,6 +12,10 @@ pub enum CallKind {
     Perturbed,
     /// A larger perturbation after `patience` calls without a better error.
     Jolt,
+    /// A step of a local model of the plant (gdmi's secant model, a least-squares step).
+    Step,
+    /// The start of a fresh attempt after a run stalled (gdmi's restarts).
+    Restart,
     /// A call made to learn about the plant rather than to reach this goal (training
     /// samples of the baselines, finite-difference probes).
     Probe,
@@ -23,6 +27,8 @@ impl CallKind {
             CallKind::Proposed => "proposed",
             CallKind::Perturbed => "perturbed",
             CallKind::Jolt => "jolt",
+            CallKind::Step => "step",
+            CallKind::Restart => "restart",
             CallKind::Probe => "probe",
         }
     }
@@ -45,7 +51,12 @@ pub struct CallRecord<'a> {
 /// Sees a run as it goes (argmin's observer idea): traces, progress bars and plots are
 /// observers, so the loop itself never prints.
 pub trait Observer {
+    /// A goal's run begins (physical units; not called for training phases).
+    fn on_start(&mut self, _goal: &[f64]) {}
+    /// One plant call, as it happens.
     fn on_call(&mut self, _record: &CallRecord<'_>) {}
+    /// A goal's run ended with `result`.
+    fn on_finish(&mut self, _result: &crate::method::GoalResult) {}
 }
 
 /// Observes nothing.
@@ -83,7 +94,13 @@ impl Observer for Trace {
 }
 
 impl<O: Observer + ?Sized> Observer for &mut O {
+    fn on_start(&mut self, goal: &[f64]) {
+        (**self).on_start(goal)
+    }
     fn on_call(&mut self, r: &CallRecord<'_>) {
         (**self).on_call(r)
+    }
+    fn on_finish(&mut self, result: &crate::method::GoalResult) {
+        (**self).on_finish(result)
     }
 }

@@ -107,15 +107,15 @@ fn train_traced(
     let mut rng = stream(5, 0);
     let mut net = fresh_net(p, &mut rng);
     let mut training = Trace::default();
-    let report = method.train(&mut TrainContext {
-        problem: p,
-        plant: plant.as_mut(),
-        net: net.as_mut(),
-        projector: &mut projector,
-        rng: &mut rng,
-        observer: &mut training,
+    let report = method.train(&mut TrainContext::new(
+        p,
+        plant.as_mut(),
+        net.as_mut(),
+        &mut projector,
+        &mut rng,
+        &mut training,
         budget,
-    });
+    ));
     let trained = report.is_some().then(|| net.params());
     (report, trained, training)
 }

@@ -12,6 +12,7 @@ pub mod model;
 mod num;
 mod plants;
 mod raw;
+mod solver;
 mod symptoms;
 pub mod yaml;
 

@@ -6,8 +6,8 @@ use crate::raw::*;
 use crate::yaml::{self, Locator};
 use gdmi_arm::{ArmConfig, ArmFactory, ArmOutput, RuntimeFreeze};
 use gdmi_core::{
-    Activation, Component, Direct, Dls, Encoding, GdmiPaper, GoalComponent, GoalSampler, Indirect,
-    Method, MlpConfig, PaperSettings, Problem, StuckThreshold,
+    Activation, Component, Encoding, GoalComponent, GoalSampler, Method, MethodSettings, MlpConfig,
+    Problem, SettingsError,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -28,9 +28,8 @@ pub struct Spec {
     pub description: String,
     pub problem: Problem,
     pub plant: PlantBinding,
-    /// The method named in the spec (`solver.method`).
-    pub method: String,
-    pub paper: PaperSettings,
+    /// The method named in the spec (`solver.method`) with its settings.
+    pub method: MethodSettings,
     pub max_calls: usize,
     pub seed: u64,
     /// The spec's own goals (may be empty when it only declares how to sample them).
@@ -41,53 +40,21 @@ pub struct Spec {
     pub diagnosis: Option<crate::DiagnosisSpec>,
 }
 
-/// The methods a spec or a command line may name.
-pub const METHODS: [&str; 6] = [
-    "gdmi",
-    "gdmi-amortized",
-    "gdmi-paper",
-    "direct",
-    "indirect",
-    "dls",
-];
-
 impl Spec {
-    /// The method called `name`, configured from this spec. A name may carry setting
-    /// overrides for ablations, `gdmi[replay_steps=0;learned_steps=false]`: keys are the
-    /// fields of the method's settings (`GdmiSettings`, `PaperSettings`; for
-    /// `gdmi-amortized` also `train.<field>` of `TrainingSettings`), values JSON.
-    pub fn method_named(&self, name: &str) -> Result<Box<dyn Method>, String> {
-        let (base, overrides) = split_overrides(name)?;
-        let unsupported = || {
-            if overrides.is_empty() {
-                Ok(())
-            } else {
-                Err(format!("method `{base}` takes no setting overrides"))
-            }
-        };
-        match base {
-            "gdmi" => Ok(Box::new(gdmi_core::Gdmi {
-                settings: with_overrides(gdmi_core::GdmiSettings::default(), &overrides, "")?,
-            })),
-            "gdmi-amortized" => Ok(Box::new(gdmi_core::amortized::GdmiAmortized {
-                gdmi: gdmi_core::Gdmi {
-                    settings: with_overrides(gdmi_core::GdmiSettings::default(), &overrides, "")?,
-                },
-                sampler: self.sampler.clone(),
-                settings: with_overrides(Default::default(), &overrides, "train.")?,
-            })),
-            "gdmi-paper" => Ok(Box::new(GdmiPaper {
-                settings: with_overrides(self.paper.clone(), &overrides, "")?,
-            })),
-            // The baselines take their defaults: the spec's solver settings are GDMI's.
-            "direct" => unsupported().map(|()| Box::new(Direct::default()) as Box<dyn Method>),
-            "indirect" => unsupported().map(|()| Box::new(Indirect::default()) as Box<dyn Method>),
-            "dls" => unsupported().map(|()| Box::new(Dls::default()) as Box<dyn Method>),
-            other => Err(format!(
-                "unknown method `{other}`, expected one of {}",
-                METHODS.join(", ")
-            )),
-        }
+    /// The spec's method, or the one `choice` names (`name` or `name[key=value;...]`),
+    /// with the settings `sets` (`key=value`, JSON values) applied: the spec's own
+    /// settings when the name is the spec's method, else the named method's defaults.
+    pub fn method(
+        &self,
+        choice: Option<&str>,
+        sets: &[String],
+    ) -> Result<MethodSettings, SettingsError> {
+        crate::solver::choose(&self.method, choice, sets)
+    }
+
+    /// The method `text` names, ready to run (see [`Spec::method`]).
+    pub fn method_named(&self, text: &str) -> Result<Box<dyn Method>, SettingsError> {
+        Ok(self.method(Some(text), &[])?.build(&self.sampler))
     }
 
     /// Parses a goal given on the command line, `v1,v2,...` in the order of `goal:`.
@@ -108,120 +75,6 @@ impl Spec {
                 names.join(",")
             )),
         }
-    }
-}
-
-/// `key=value` setting overrides of a method name.
-type Overrides = Vec<(String, String)>;
-
-/// Splits `gdmi[a=1;b=true]` into `gdmi` and its `key=value` overrides.
-fn split_overrides(name: &str) -> Result<(&str, Overrides), String> {
-    let Some((base, rest)) = name.split_once('[') else {
-        return Ok((name, vec![]));
-    };
-    let inner = rest
-        .strip_suffix(']')
-        .ok_or_else(|| format!("method `{name}`: expected `name[key=value;...]`"))?;
-    let overrides = inner
-        .split(';')
-        .filter(|kv| !kv.trim().is_empty())
-        .map(|kv| match kv.split_once('=') {
-            Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
-            None => Err(format!("method `{name}`: `{kv}` is not `key=value`")),
-        })
-        .collect::<Result<_, _>>()?;
-    Ok((base, overrides))
-}
-
-/// `settings` with the overrides whose key starts with `prefix` applied (the rest are
-/// for another part of the method; a key no part knows is an error).
-fn with_overrides<T: serde::Serialize + serde::de::DeserializeOwned + Check>(
-    settings: T,
-    overrides: &[(String, String)],
-    prefix: &str,
-) -> Result<T, String> {
-    let mut value = serde_json::to_value(&settings).map_err(|e| e.to_string())?;
-    let fields: Vec<String> = value
-        .as_object()
-        .map(|m| m.keys().cloned().collect())
-        .unwrap_or_default();
-    for (key, raw) in overrides {
-        let Some(field) = key.strip_prefix(prefix) else {
-            continue;
-        };
-        if prefix.is_empty() && key.contains('.') {
-            continue; // for another part (`train.…`)
-        }
-        if !fields.iter().any(|f| f == field) {
-            return Err(format!(
-                "setting `{key}` is not one of {}",
-                fields
-                    .iter()
-                    .map(|f| format!("{prefix}{f}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-        }
-        let v: serde_json::Value = serde_json::from_str(raw)
-            .map_err(|_| format!("setting `{key}`: `{raw}` is not a JSON value"))?;
-        if v.as_f64().is_some_and(|x| x < 0.0) {
-            return Err(format!(
-                "setting `{key}`: expected a value of at least 0, found {raw}"
-            ));
-        }
-        value[field] = v;
-    }
-    let settings: T =
-        serde_json::from_value(value).map_err(|e| format!("setting overrides: {e}"))?;
-    settings.check()?;
-    Ok(settings)
-}
-
-/// Settings that overrides may change, checked once they are applied.
-trait Check {
-    fn check(&self) -> Result<(), String>;
-}
-
-fn positive(name: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "setting `{name}`: expected a number greater than 0, found {v}"
-        ))
-    }
-}
-
-fn at_least_one(name: &str, v: usize) -> Result<(), String> {
-    if v >= 1 {
-        Ok(())
-    } else {
-        Err(format!("setting `{name}`: expected at least 1"))
-    }
-}
-
-impl Check for gdmi_core::GdmiSettings {
-    fn check(&self) -> Result<(), String> {
-        positive("learning_rate", self.learning_rate)?;
-        positive("trust", self.trust)?;
-        positive("probe", self.probe)?;
-        positive("damping", self.damping)
-    }
-}
-
-impl Check for gdmi_core::amortized::TrainingSettings {
-    fn check(&self) -> Result<(), String> {
-        at_least_one("train.calls_per_goal", self.calls_per_goal)?;
-        at_least_one("train.window", self.window)?;
-        positive("train.learning_rate", self.learning_rate)
-    }
-}
-
-impl Check for PaperSettings {
-    fn check(&self) -> Result<(), String> {
-        positive("learning_rate", self.learning_rate)?;
-        positive("perturbation", self.perturbation)?;
-        positive("jolt", self.jolt)
     }
 }
 
@@ -494,7 +347,11 @@ impl Checker<'_> {
 
         let constraints = self.constraints(&raw.constraints, &actions)?;
         let learner = self.learner(&raw.learner)?;
-        let (method, paper, max_calls, seed) = self.solver(&raw.solver)?;
+        let crate::solver::Solver {
+            method,
+            max_calls,
+            seed,
+        } = self.solver(&raw.solver)?;
         let problem = Problem::new(
             factory,
             actions,
@@ -520,7 +377,6 @@ impl Checker<'_> {
             problem,
             plant: binding,
             method,
-            paper,
             max_calls,
             seed,
             goals,
@@ -704,47 +560,6 @@ impl Checker<'_> {
         })
     }
 
-    fn solver(&self, raw: &RawSolver) -> R<(String, PaperSettings, usize, u64)> {
-        let at = FieldPath::root().key("solver");
-        let method = raw.method.clone().unwrap_or_else(|| "gdmi".to_string());
-        if !METHODS.contains(&method.as_str()) {
-            return Err(self.err(
-                &at.key("method"),
-                format!(
-                    "unknown method `{method}`, expected one of {}",
-                    METHODS.join(", ")
-                ),
-            ));
-        }
-        let mut s = PaperSettings::default();
-        if let Some(v) = raw.learning_rate {
-            s.learning_rate = self.positive(&at.key("learning_rate"), v)?;
-        }
-        if let Some(st) = &raw.stuck {
-            s.stuck = StuckThreshold {
-                absolute: self.non_negative(&at.key("stuck").key("absolute"), st.absolute)?,
-                relative: self.non_negative(&at.key("stuck").key("relative"), st.relative)?,
-            };
-        }
-        if let Some(v) = raw.perturbation {
-            s.perturbation = self.positive(&at.key("perturbation"), v)?;
-        }
-        if let Some(v) = raw.patience {
-            s.patience = v;
-        }
-        if let Some(v) = raw.jolt {
-            s.jolt = self.positive(&at.key("jolt"), v)?;
-        }
-        let max_calls = raw.max_calls.unwrap_or(2000);
-        if max_calls == 0 {
-            return Err(self.err(
-                &at.key("max_calls"),
-                "expected a plant-call cap of at least 1",
-            ));
-        }
-        Ok((method, s, max_calls, raw.seed.unwrap_or(1)))
-    }
-
     fn goals(
         &self,
         raw: &Option<Vec<std::collections::BTreeMap<String, Num>>>,
@@ -884,8 +699,11 @@ mod tests {
         assert_eq!(spec.problem.learner.hidden, vec![30]);
         assert_eq!(spec.problem.learner.inputs, 2);
         assert_eq!(spec.problem.learner.outputs, 2);
-        assert_eq!(spec.method, "gdmi", "the default method is the best one");
-        assert_eq!(spec.paper, PaperSettings::default());
+        assert_eq!(
+            spec.method,
+            gdmi_core::MethodSettings::defaults("gdmi").unwrap(),
+            "the default method is the best one, with its own defaults"
+        );
         assert!(spec.goals.is_empty());
         assert_eq!(spec.sampler, GoalSampler::Actions);
         assert!((spec.problem.actions.components()[0].lo + std::f64::consts::PI).abs() < 1e-15);
@@ -937,21 +755,62 @@ mod tests {
         ] {
             assert!(spec.method_named(name).is_ok(), "{name}");
         }
-        let err = |name: &str| spec.method_named(name).err().unwrap_or_default();
+        let err = |name: &str| {
+            spec.method_named(name)
+                .err()
+                .map(|e| e.to_string())
+                .unwrap_or_default()
+        };
         assert!(
-            err("gdmi[replay=0]").contains("not one of"),
+            err("gdmi[replay=0]").contains("no setting `replay`"),
             "{}",
             err("gdmi[replay=0]")
         );
         assert!(err("gdmi[replay_steps=0").contains("expected `name[key=value;...]`"));
         assert!(err("gdmi[replay_steps]").contains("not `key=value`"));
         assert!(err("gdmi[learned_steps=maybe]").contains("not a JSON value"));
-        assert!(err("gdmi[trust=-1]").contains("at least 0"));
-        assert!(err("gdmi[replay_steps=true]").contains("setting overrides"));
-        assert!(err("dls[damping=1]").contains("takes no setting overrides"));
+        assert!(err("gdmi[trust=-1]").contains("greater than 0"));
+        assert!(err("gdmi[replay_steps=true]").contains("setting `replay_steps`"));
+        assert!(err("dls[damping_up=1]").contains("greater than 1"));
+        assert!(spec.method_named("dls[damping=0.01]").is_ok());
         assert!(err("gdmi-amortized[train.nope=1]").contains("train.calls"));
         assert!(err("gdmi-amortized[train.window=0]").contains("at least 1"));
         assert!(err("gdmi[learning_rate=0]").contains("greater than 0"));
+    }
+
+    #[test]
+    fn solver_settings_are_checked_against_the_chosen_method() {
+        let with = |solver: &str| format!("{ARM2}solver:\n{solver}");
+        let spec = load_str(
+            Path::new("a.yaml"),
+            &with("  method: gdmi-paper\n  settings: {learning_rate: 0.1, stuck: {absolute: 0.0, relative: 0.5}}\n"),
+        )
+        .unwrap();
+        match &spec.method {
+            gdmi_core::MethodSettings::GdmiPaper(s) => {
+                assert_eq!((s.learning_rate, s.stuck.relative), (0.1, 0.5))
+            }
+            other => panic!("{other:?}"),
+        }
+        // The spec's settings serve its own method; another method takes its defaults.
+        assert_eq!(
+            spec.method(Some("gdmi"), &[]).unwrap(),
+            gdmi_core::MethodSettings::defaults("gdmi").unwrap()
+        );
+        let e = bad(&with("  method: gdmi\n  settings: {jolt: 0.5}\n"));
+        assert_eq!(e.field, "solver.settings.jolt");
+        assert!(e.message.contains("no setting `jolt`"), "{e}");
+        let e = bad(&with("  perturbation: 0.5\n"));
+        assert_eq!(e.field, "solver.perturbation");
+        assert!(e.message.contains("solver.settings"), "{e}");
+        let e = bad(&with(
+            "  method: gdmi-amortized\n  settings: {train: {window: 0}}\n",
+        ));
+        assert_eq!(e.field, "solver.settings.train.window");
+        // --set on the command line, refused when the method has no such setting.
+        let m = spec.method(None, &["patience=7".into()]).unwrap();
+        assert!(matches!(m, gdmi_core::MethodSettings::GdmiPaper(s) if s.patience == 7));
+        assert!(spec.method(Some("dls"), &["patience=7".into()]).is_err());
     }
 
     #[test]

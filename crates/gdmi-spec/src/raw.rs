@@ -234,18 +234,28 @@ pub struct RawSolver {
     pub method: Option<String>,
     pub max_calls: Option<usize>,
     pub seed: Option<u64>,
-    pub learning_rate: Option<Num>,
-    pub stuck: Option<RawStuck>,
-    pub perturbation: Option<Num>,
-    pub patience: Option<usize>,
-    pub jolt: Option<Num>,
+    /// The method's settings, checked against `method` by the method itself.
+    pub settings: Option<serde_yaml::Mapping>,
+    // The seed loop's settings, once fields of `solver:` itself: read only to say
+    // where they go now.
+    pub learning_rate: Option<serde_yaml::Value>,
+    pub stuck: Option<serde_yaml::Value>,
+    pub perturbation: Option<serde_yaml::Value>,
+    pub patience: Option<serde_yaml::Value>,
+    pub jolt: Option<serde_yaml::Value>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawStuck {
-    pub absolute: Num,
-    pub relative: Num,
+impl RawSolver {
+    /// Which of the old fields are present, in the order of `solver::MOVED`.
+    pub fn moved(&self) -> [bool; 5] {
+        [
+            self.learning_rate.is_some(),
+            self.stuck.is_some(),
+            self.perturbation.is_some(),
+            self.patience.is_some(),
+            self.jolt.is_some(),
+        ]
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

@@ -6,7 +6,7 @@ use gdmi_arm::{Arm, ArmConfig, ArmFactory};
 use gdmi_core::gdmi_paper::PaperRun;
 use gdmi_core::{
     Activation, Component, Encoding, GoalComponent, MlpConfig, NoObserver, PaperSettings, Plant,
-    Problem, SolveContext,
+    Problem, Run, Setup, Solver,
 };
 use rand::Rng;
 use std::f64::consts::PI;
@@ -68,7 +68,7 @@ fn paper_iteration(c: &mut Criterion) {
                 let phi = goal_rng.gen_range(-PI..PI);
                 let goal = [r * phi.cos(), r * phi.sin()];
                 let mut net = gdmi_core::evaluate::fresh_net(&problem, &mut rng);
-                let mut ctx = SolveContext {
+                let setup = Setup {
                     problem: &problem,
                     plant: plant.as_mut(),
                     net: net.as_mut(),
@@ -77,11 +77,12 @@ fn paper_iteration(c: &mut Criterion) {
                     observer: &mut NoObserver,
                     max_calls: usize::MAX,
                 };
-                let mut run = PaperRun::new(&mut ctx, &goal);
+                let mut run = Run::new(setup, &goal);
+                let mut paper = PaperRun::new(&settings, &mut run);
                 let start = Instant::now();
                 while done < iters {
                     done += 1;
-                    if run.step(&settings, &mut ctx).is_some() {
+                    if paper.step(&mut run).is_err() || run.is_over() {
                         break;
                     }
                 }
@@ -95,7 +96,6 @@ fn paper_iteration(c: &mut Criterion) {
 /// The `gdmi` method's cost per plant call (its whole loop — replay training, secant
 /// algebra, projections — divided by the calls it made), from fresh nets on random goals.
 fn gdmi_iteration(c: &mut Criterion) {
-    use gdmi_core::Method;
     let problem = arm3_problem();
     let method = gdmi_core::Gdmi::default();
     let mut plant = problem.plant.build().expect("arm");
@@ -111,7 +111,7 @@ fn gdmi_iteration(c: &mut Criterion) {
                 let phi = goal_rng.gen_range(-PI..PI);
                 let goal = [r * phi.cos(), r * phi.sin()];
                 let mut net = gdmi_core::evaluate::fresh_net(&problem, &mut rng);
-                let mut ctx = SolveContext {
+                let setup = Setup {
                     problem: &problem,
                     plant: plant.as_mut(),
                     net: net.as_mut(),
@@ -121,7 +121,7 @@ fn gdmi_iteration(c: &mut Criterion) {
                     max_calls: (iters - done) as usize,
                 };
                 let start = Instant::now();
-                let result = method.solve(&mut ctx, &goal);
+                let result = gdmi_core::run::solve(&method, setup, &goal);
                 elapsed += start.elapsed();
                 done += result.plant_calls as u64;
             }

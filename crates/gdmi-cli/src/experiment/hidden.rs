@@ -1,43 +1,13 @@
 //! `gdmi experiment hidden`: success and plant calls against hidden units.
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{learning_method, print_report, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use super::{learning_settings, print_report, summary_row, write_plot, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, HiddenArgs};
 use crate::output::emit;
 use anyhow::Context;
 use gdmi_core::experiment::{hidden_sweep, RateRule, SweepCell};
-use gdmi_spec::Spec;
 use serde_json::json;
 use std::process::ExitCode;
-
-/// The method's learning rate (its override, else the spec's or the method's default),
-/// and its name with the rate replaced by `rate`.
-fn rate_variants(spec: &Spec, name: &str) -> anyhow::Result<(f64, impl Fn(f64) -> String)> {
-    let (base, inner) = match name.split_once('[') {
-        Some((b, rest)) => (b.trim().to_string(), rest.trim_end_matches(']').to_string()),
-        None => (name.trim().to_string(), String::new()),
-    };
-    let mut rate = if base == "gdmi-paper" {
-        spec.paper.learning_rate
-    } else {
-        gdmi_core::GdmiSettings::default().learning_rate
-    };
-    let mut others = vec![];
-    for kv in inner.split(';').filter(|kv| !kv.trim().is_empty()) {
-        match kv.split_once('=') {
-            Some((k, v)) if k.trim() == "learning_rate" => {
-                rate = v.trim().parse().context("learning_rate override")?;
-            }
-            _ => others.push(kv.trim().to_string()),
-        }
-    }
-    let variant = move |r: f64| {
-        let mut kv = others.clone();
-        kv.push(format!("learning_rate={r}"));
-        format!("{base}[{}]", kv.join(";"))
-    };
-    Ok((rate, variant))
-}
 
 pub fn run(
     args: HiddenArgs,
@@ -49,7 +19,14 @@ pub fn run(
     }: Setup,
 ) -> anyhow::Result<ExitCode> {
     let c = &args.common;
-    let (rate, variant) = rate_variants(&spec, &c.method)?;
+    let chosen = learning_settings(&spec, &c.method, &c.sets)?;
+    let rate = chosen.learning_rate().unwrap_or(f64::NAN);
+    let variant = |lr: f64| -> anyhow::Result<Box<dyn gdmi_core::Method>> {
+        let mut m = chosen.clone();
+        m.set_value("learning_rate", serde_json::json!(lr))
+            .map_err(anyhow::Error::msg)?;
+        Ok(m.build(&spec.sampler))
+    };
     let reference = spec.problem.learner.hidden.first().copied().unwrap_or(30);
     let mut cells = vec![];
     for rule in [RateRule::Fixed, RateRule::Scaled] {
@@ -59,7 +36,7 @@ pub fn run(
                 hidden: h,
                 rule,
                 learning_rate: lr,
-                method: learning_method(&spec, &variant(lr))?,
+                method: variant(lr)?,
             });
         }
     }

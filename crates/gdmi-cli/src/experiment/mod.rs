@@ -10,7 +10,7 @@ use crate::cli::{ExperimentArgs, ExperimentCommand};
 use crate::output::{emit, write_atomic};
 use anyhow::{bail, Context};
 use gdmi_core::experiment::{ExperimentSettings, LegSummary};
-use gdmi_core::Method;
+use gdmi_core::{Method, MethodSettings};
 use gdmi_spec::Spec;
 use serde_json::{json, Value};
 use std::process::ExitCode;
@@ -49,7 +49,7 @@ fn setup(c: &ExperimentArgs) -> anyhow::Result<Result<Setup, ExitCode>> {
         Ok(s) => s,
         Err(code) => return Ok(Err(code)),
     };
-    let method = learning_method(&spec, &c.method)?;
+    let method = learning_settings(&spec, &c.method, &c.sets)?.build(&spec.sampler);
     let settings = ExperimentSettings {
         trials: c.trials,
         seed: c.seed.unwrap_or(spec.seed),
@@ -69,15 +69,19 @@ fn setup(c: &ExperimentArgs) -> anyhow::Result<Result<Setup, ExitCode>> {
 }
 
 /// The experiments are about methods that learn as they go, from the spec's network.
-fn learning_method(spec: &Spec, name: &str) -> anyhow::Result<Box<dyn Method>> {
-    let base = name.split('[').next().unwrap_or(name).trim();
-    if !matches!(base, "gdmi" | "gdmi-paper") {
+pub(crate) fn learning_settings(
+    spec: &Spec,
+    name: &str,
+    sets: &[String],
+) -> anyhow::Result<MethodSettings> {
+    let settings = spec.method(Some(name), sets).map_err(anyhow::Error::msg)?;
+    if !settings.learns_as_it_goes() {
         bail!(
             "--method {name}: the experiments run the methods that learn as they go, \
-             gdmi-paper or gdmi (optionally with overrides)"
+             gdmi-paper or gdmi (optionally with --set)"
         );
     }
-    spec.method_named(name).map_err(anyhow::Error::msg)
+    Ok(settings)
 }
 
 fn write_plot(c: &ExperimentArgs, svg: impl FnOnce() -> String) -> anyhow::Result<()> {

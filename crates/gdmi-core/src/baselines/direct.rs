@@ -7,8 +7,10 @@
 //! Untrained, it executes what a fresh net says; `gdmi solve`, `evaluate` and
 //! `compare` always run its training phase first (`--training-calls`).
 
-use super::{fit, join, sample_plant, state_width, Tally};
-use crate::method::{GoalOutcome, GoalResult, Method, SolveContext, TrainContext, TrainingReport};
+use super::{fit, join, sample_plant, state_width};
+use crate::method::{Method, TrainContext, TrainingReport};
+use crate::methods::{at_least_one, positive, SettingsError, Validate};
+use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +28,13 @@ impl Default for DirectSettings {
             epochs: 60,
             learning_rate: 0.02,
         }
+    }
+}
+
+impl Validate for DirectSettings {
+    fn validate(&self) -> Result<(), SettingsError> {
+        at_least_one("epochs", self.epochs)?;
+        positive("learning_rate", self.learning_rate)
     }
 }
 
@@ -63,25 +72,29 @@ impl Method for Direct {
         Some(report)
     }
 
-    /// A = project(net(G, S)), executed once.
-    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult {
-        let problem = ctx.problem;
-        let mut tally = Tally::new(problem, goal);
-        let goal_code = problem.aim_code(goal);
-        let mut state = vec![0.0; state_width(problem, ctx.plant)];
-        ctx.plant.state(&mut state);
-        let mut input = vec![0.0; ctx.net.input_dim()];
+    fn start<'m>(&'m self, _run: &mut Run<'_>) -> Box<dyn Solver + 'm> {
+        Box::new(DirectRun)
+    }
+}
+
+/// One goal: A = project(net(G, S)), executed once.
+struct DirectRun;
+
+impl Solver for DirectRun {
+    fn step(&mut self, run: &mut Run<'_>) -> Result<(), Ended> {
+        let problem = run.problem;
+        let goal_code = problem.aim_code(run.goal());
+        let mut state = vec![0.0; state_width(problem, run.state_dim())];
+        run.state(&mut state);
+        let mut input = vec![0.0; run.net.input_dim()];
         join(&mut input, &goal_code, &state);
         let mut code = vec![0.0; problem.actions.width()];
-        ctx.net.predict(&input, &mut code);
+        run.net.predict(&input, &mut code);
         let mut action = vec![0.0; problem.action_dim()];
         problem.actions.decode(&code, &mut action);
-        if let Err(e) = ctx.projector.project(&mut action) {
-            return tally.finish(e.into(), 0);
-        }
-        let outcome = tally
-            .call(ctx, &action, CallKind::Proposed)
-            .unwrap_or(GoalOutcome::Exhausted);
-        tally.finish(outcome, 0)
+        run.project(&mut action)?;
+        run.execute(CallKind::Proposed, &action)?;
+        // One call is all it has.
+        Err(run.give_up())
     }
 }

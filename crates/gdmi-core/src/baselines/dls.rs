@@ -10,11 +10,13 @@
 //! a bound and push outward held fixed, so that joint limits do not slow it to a crawl.
 //! When the damping grows without an improvement, the steps become tiny, or progress
 //! stays below 1 % a step, the run restarts from a uniformly random action (restarts are
-//! reported as the result's `jolts`).
+//! reported as the result's `restarts`).
 
-use super::Tally;
 use crate::encoding::Component;
-use crate::method::{GoalOutcome, GoalResult, Method, SolveContext};
+use crate::method::{Extras, Method};
+use crate::methods::{at_least_one, non_negative, positive, SettingsError, Validate};
+use crate::numerics::{bounded_gauss_newton_step, difference_probe};
+use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use nalgebra::{DMatrix, DVector};
 use rand::Rng as _;
@@ -61,6 +63,40 @@ impl Default for DlsSettings {
     }
 }
 
+impl Validate for DlsSettings {
+    fn validate(&self) -> Result<(), SettingsError> {
+        positive("fd_step", self.fd_step)?;
+        positive("damping", self.damping)?;
+        above_one("damping_up", self.damping_up)?;
+        above_one("damping_down", self.damping_down)?;
+        positive("max_step", self.max_step)?;
+        at_least_one("rejections", self.rejections)?;
+        non_negative("min_step", self.min_step)?;
+        if !(0.0..1.0).contains(&self.min_improvement) {
+            return Err(SettingsError::new(
+                "min_improvement",
+                format!(
+                    "setting `min_improvement`: expected a fraction in [0, 1), found {}",
+                    self.min_improvement
+                ),
+            ));
+        }
+        at_least_one("slow_steps", self.slow_steps)
+    }
+}
+
+/// `key` must be a factor greater than 1.
+fn above_one(key: &str, v: f64) -> Result<(), SettingsError> {
+    if v.is_finite() && v > 1.0 {
+        Ok(())
+    } else {
+        Err(SettingsError::new(
+            key,
+            format!("setting `{key}`: expected a factor greater than 1, found {v}"),
+        ))
+    }
+}
+
 /// The `dls` method.
 #[derive(Debug, Clone, Default)]
 pub struct Dls {
@@ -72,19 +108,33 @@ impl Method for Dls {
         "dls"
     }
 
-    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult {
-        let mut run = DlsRun::new(ctx, goal);
-        let end = run.run(&self.settings, ctx);
-        let restarts = run.restarts;
-        run.tally.finish(end, restarts)
+    fn start<'m>(&'m self, run: &mut Run<'_>) -> Box<dyn Solver + 'm> {
+        let n = run.problem.action_dim();
+        Box::new(DlsRun {
+            settings: &self.settings,
+            n,
+            x: DVector::zeros(n),
+            action: vec![0.0; n],
+            r: DVector::zeros(run.problem.goal_dim()),
+            restarts: 0,
+        })
     }
 }
 
-/// Why an inner search gave up: restart from a random action.
-struct Stall;
+/// How a descent ended: the run is over, or it stalled (restart from a random action).
+enum Stop {
+    Ended,
+    Stall,
+}
 
-struct DlsRun {
-    tally: Tally,
+impl From<Ended> for Stop {
+    fn from(_: Ended) -> Self {
+        Stop::Ended
+    }
+}
+
+struct DlsRun<'s> {
+    settings: &'s DlsSettings,
     n: usize,
     /// The current point (normalised, feasible), its action and residual.
     x: DVector<f64>,
@@ -93,46 +143,29 @@ struct DlsRun {
     restarts: usize,
 }
 
-/// Ends the run when a call ends it.
-macro_rules! call {
-    ($run:expr, $ctx:expr, $x:expr, $kind:expr) => {
-        match $run.evaluate($ctx, $x, $kind) {
-            Ok(r) => r,
-            Err(end) => return Ok(end),
-        }
-    };
-}
-
-impl DlsRun {
-    fn new(ctx: &mut SolveContext<'_>, goal: &[f64]) -> Self {
-        let n = ctx.problem.action_dim();
-        DlsRun {
-            tally: Tally::new(ctx.problem, goal),
-            n,
-            x: DVector::zeros(n),
-            action: vec![0.0; n],
-            r: DVector::zeros(ctx.problem.goal_dim()),
-            restarts: 0,
-        }
-    }
-
-    fn run(&mut self, s: &DlsSettings, ctx: &mut SolveContext<'_>) -> GoalOutcome {
-        loop {
-            match self.descend(s, ctx) {
-                Ok(end) => return end,
-                Err(Stall) => self.restarts += 1,
+impl Solver for DlsRun<'_> {
+    /// One descent from a uniformly random start, until the run ends or it stalls.
+    fn step(&mut self, run: &mut Run<'_>) -> Result<(), Ended> {
+        match self.descend(run) {
+            Err(Stop::Ended) => Err(Ended),
+            Err(Stop::Stall) => {
+                self.restarts += 1;
+                Ok(())
             }
         }
     }
 
-    /// One descent from a uniformly random start, until the run ends or it stalls.
-    fn descend(
-        &mut self,
-        s: &DlsSettings,
-        ctx: &mut SolveContext<'_>,
-    ) -> Result<GoalOutcome, Stall> {
-        let start = DVector::from_fn(self.n, |_, _| ctx.rng.gen_range(-1.0..=1.0));
-        let (x, r) = call!(self, ctx, &start, CallKind::Proposed);
+    fn extras(&self) -> Extras {
+        Extras(vec![("restarts", self.restarts)])
+    }
+}
+
+impl DlsRun<'_> {
+    /// One descent; it ends only by a stall or with the run.
+    fn descend(&mut self, run: &mut Run<'_>) -> Result<std::convert::Infallible, Stop> {
+        let s = self.settings;
+        let start = DVector::from_fn(self.n, |_, _| run.rng.gen_range(-1.0..=1.0));
+        let (x, r) = self.evaluate(run, &start, CallKind::Proposed)?;
         self.x = x;
         self.r = r;
         let m = self.r.len();
@@ -143,13 +176,8 @@ impl DlsRun {
             // The Jacobian, by forward differences (backward at the upper bound).
             let mut jac = DMatrix::zeros(m, self.n);
             for j in 0..self.n {
-                let mut probe = self.x.clone();
-                probe[j] += if probe[j] + s.fd_step > 1.0 {
-                    -s.fd_step
-                } else {
-                    s.fd_step
-                };
-                let (probe, r) = call!(self, ctx, &probe, CallKind::Probe);
+                let probe = DVector::from_vec(difference_probe(self.x.as_slice(), j, s.fd_step));
+                let (probe, r) = self.evaluate(run, &probe, CallKind::Probe)?;
                 let h = probe[j] - self.x[j];
                 if h != 0.0 {
                     jac.set_column(j, &((r - &self.r) / h));
@@ -161,26 +189,28 @@ impl DlsRun {
             let cost = self.r.norm_squared();
             let mut rejected = 0;
             loop {
-                let Some(mut step) = damped_step(&jtj, &gradient, lambda * scale, &self.x) else {
+                let Some(mut step) =
+                    bounded_gauss_newton_step(&jtj, &gradient, lambda * scale, &self.x)
+                else {
                     // Not positive definite (an overflowing Jacobian): damp harder, and
                     // count it as a rejection so that the run always moves on.
                     lambda *= s.damping_up;
                     rejected += 1;
                     if rejected >= s.rejections {
-                        return Err(Stall);
+                        return Err(Stop::Stall);
                     }
                     continue;
                 };
                 let len = step.norm();
                 if len.is_nan() || len < s.min_step {
-                    return Err(Stall);
+                    return Err(Stop::Stall);
                 }
                 if len > radius {
                     step *= radius / len;
                 }
                 let predicted = cost - (&self.r + &jac * &step).norm_squared();
                 let trial = &self.x + step;
-                let (x, r) = call!(self, ctx, &trial, CallKind::Proposed);
+                let (x, r) = self.evaluate(run, &trial, CallKind::Proposed)?;
                 let new_cost = r.norm_squared();
                 if new_cost < cost {
                     slow = if new_cost > (1.0 - s.min_improvement) * cost {
@@ -204,28 +234,28 @@ impl DlsRun {
                 radius = 0.5 * radius.min(len);
                 rejected += 1;
                 if rejected >= s.rejections {
-                    return Err(Stall);
+                    return Err(Stop::Stall);
                 }
             }
             if slow >= s.slow_steps {
-                return Err(Stall);
+                return Err(Stop::Stall);
             }
         }
     }
 
     /// Executes the point `x` (normalised) after projecting it into the feasible set;
-    /// returns the feasible point and its residual in tolerances, or how the run ended.
+    /// returns the feasible point and its residual in tolerances.
     fn evaluate(
         &mut self,
-        ctx: &mut SolveContext<'_>,
+        run: &mut Run<'_>,
         x: &DVector<f64>,
         kind: CallKind,
-    ) -> Result<(DVector<f64>, DVector<f64>), GoalOutcome> {
-        let components = ctx.problem.actions.components();
+    ) -> Result<(DVector<f64>, DVector<f64>), Ended> {
+        let components = run.problem.actions.components();
         for ((a, c), &u) in self.action.iter_mut().zip(components).zip(x.iter()) {
             *a = from_unit(c, u);
         }
-        ctx.projector.project(&mut self.action)?;
+        run.project(&mut self.action)?;
         let feasible = DVector::from_iterator(
             self.n,
             self.action
@@ -233,61 +263,20 @@ impl DlsRun {
                 .zip(components)
                 .map(|(&a, c)| to_unit(c, a)),
         );
-        let action = self.action.clone();
-        if let Some(end) = self.tally.call(ctx, &action, kind) {
-            return Err(end);
+        run.execute(kind, &self.action)?;
+        if run.is_over() {
+            return Err(Ended);
         }
-        let goal = &self.tally.goal;
+        let goal = run.goal();
         let r = DVector::from_iterator(
             goal.len(),
-            self.tally
-                .outcome()
+            run.outcome()
                 .iter()
                 .zip(goal)
-                .zip(&ctx.problem.goal)
+                .zip(&run.problem.goal)
                 .map(|((&o, &g), c)| c.scaled_residual(g, o)),
         );
         Ok((feasible, r))
-    }
-}
-
-/// The damped Gauss–Newton step `−(JᵀJ + μI)⁻¹ Jᵀr`, with the components that sit on
-/// a bound of the box and would leave it held fixed (an active set): the projection
-/// would cancel their part of the step, and the others must make up for it.
-fn damped_step(
-    jtj: &DMatrix<f64>,
-    gradient: &DVector<f64>,
-    mu: f64,
-    x: &DVector<f64>,
-) -> Option<DVector<f64>> {
-    let n = x.len();
-    let mut held = vec![false; n];
-    loop {
-        let mut damped = jtj.clone();
-        let mut g = gradient.clone();
-        for j in 0..n {
-            if held[j] {
-                damped.row_mut(j).fill(0.0);
-                damped.column_mut(j).fill(0.0);
-                damped[(j, j)] = 1.0;
-                g[j] = 0.0;
-            } else {
-                damped[(j, j)] += mu;
-            }
-        }
-        let step = -damped.cholesky()?.solve(&g);
-        let mut changed = false;
-        for j in 0..n {
-            let leaves =
-                (x[j] >= 1.0 - 1e-12 && step[j] > 0.0) || (x[j] <= -1.0 + 1e-12 && step[j] < 0.0);
-            if leaves && !held[j] {
-                held[j] = true;
-                changed = true;
-            }
-        }
-        if !changed || held.iter().all(|&h| h) {
-            return Some(step);
-        }
     }
 }
 

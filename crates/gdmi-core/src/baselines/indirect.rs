@@ -8,11 +8,13 @@
 //! (`f(a) + G′ − f(A)`), for a few model-only steps before the next plant call. The
 //! forward model also takes one SGD step on each real pair (A, G′). Every call counts.
 
-use super::{code_tolerance, fit, join, sample_plant, state_width, Tally};
+use super::{code_tolerance, fit, join, sample_plant, state_width};
 use crate::learner::InverseModel;
-use crate::method::{GoalResult, Method, SolveContext, TrainContext, TrainingReport};
+use crate::method::{Method, TrainContext, TrainingReport};
+use crate::methods::{positive, SettingsError, Validate};
 use crate::mlp::{Mlp, MlpConfig};
 use crate::problem::Problem;
+use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
@@ -47,6 +49,14 @@ impl Default for IndirectSettings {
     }
 }
 
+impl Validate for IndirectSettings {
+    fn validate(&self) -> Result<(), SettingsError> {
+        positive("forward_learning_rate", self.forward_learning_rate)?;
+        positive("inverse_learning_rate", self.inverse_learning_rate)?;
+        positive("online_learning_rate", self.online_learning_rate)
+    }
+}
+
 /// The `indirect` method; after [`Method::train`] it holds the learned forward model.
 /// Untrained, each goal starts from a fresh forward model that learns only from the
 /// goal's own calls, which seldom suffices: `gdmi solve`, `evaluate` and `compare`
@@ -58,6 +68,7 @@ pub struct Indirect {
 }
 
 impl Indirect {
+    /// The method with `settings`, untrained.
     pub fn new(settings: IndirectSettings) -> Self {
         Indirect {
             settings,
@@ -143,7 +154,7 @@ impl Method for Indirect {
         let s = &self.settings;
         let problem = ctx.problem;
         let (samples, report) = sample_plant(ctx);
-        let state_dim = state_width(problem, ctx.plant);
+        let state_dim = state_width(problem, ctx.plant.state_dim());
         let mut forward = Mlp::new(&forward_config(problem, state_dim), ctx.rng);
         let forward_inputs: Vec<Vec<f64>> = samples
             .actions
@@ -188,70 +199,108 @@ impl Method for Indirect {
         Some(report)
     }
 
-    fn solve(&self, ctx: &mut SolveContext<'_>, goal: &[f64]) -> GoalResult {
-        let s = &self.settings;
-        let problem = ctx.problem;
-        let state_dim = state_width(problem, ctx.plant);
-        let mut forward = match &self.forward {
-            Some(f) => f.clone(),
-            None => Mlp::new(&forward_config(problem, state_dim), ctx.rng),
+    fn start<'m>(&'m self, run: &mut Run<'_>) -> Box<dyn Solver + 'm> {
+        let problem = run.problem;
+        let state_dim = if problem.state_input {
+            run.state_dim()
+        } else {
+            0
         };
-        let mut tally = Tally::new(problem, goal);
-        let mut teacher = Teacher::new(&forward, problem.actions.width());
-        let goal_code = problem.aim_code(goal);
-        let enough = 0.5 * code_tolerance(problem, goal);
-        let mut state = vec![0.0; state_dim];
-        let mut input = vec![0.0; ctx.net.input_dim()];
-        let mut code = vec![0.0; problem.actions.width()];
-        let mut action = vec![0.0; problem.action_dim()];
-        let mut executed = vec![0.0; forward.config().inputs];
-        let mut predicted = vec![0.0; problem.goal_codec.width()];
-        let mut reached_code = vec![0.0; problem.goal_codec.width()];
-        let mut bias = vec![0.0; problem.goal_codec.width()];
-        loop {
-            ctx.plant.state(&mut state);
-            join(&mut input, &goal_code, &state);
-            ctx.net.predict(&input, &mut code);
-            problem.actions.canonical(&mut code);
-            problem.actions.decode(&code, &mut action);
-            if let Err(e) = ctx.projector.project(&mut action) {
-                return tally.finish(e.into(), 0);
-            }
-            problem.actions.encode(&action, &mut code);
-            join(&mut executed, &code, &state);
-            if let Some(end) = tally.call(ctx, &action, CallKind::Proposed) {
-                return tally.finish(end, 0);
-            }
-            problem
-                .goal_codec
-                .encode(tally.outcome(), &mut reached_code);
-            for _ in 0..s.online_forward_steps {
-                forward.train(&executed, &reached_code, s.forward_learning_rate);
-            }
-            // The model, shifted to agree with the plant at the executed action.
-            forward.predict(&executed, &mut predicted);
-            for ((b, g), y) in bias.iter_mut().zip(&reached_code).zip(&predicted) {
-                *b = g - y;
-            }
-            let mut last = f64::INFINITY;
-            for _ in 0..s.inner_steps {
-                let error = teacher.step(
-                    &problem.actions,
-                    ctx.net,
-                    &mut forward,
-                    &input,
-                    &state,
-                    &goal_code,
-                    &bias,
-                    s.online_learning_rate,
-                );
-                // Done when the model says the goal is reached, or when the model's
-                // error has stopped falling (pinned at a bound of the action box).
-                if error < enough || error > (1.0 - 1e-6) * last {
-                    break;
-                }
-                last = error;
-            }
+        let forward = match &self.forward {
+            Some(f) => f.clone(),
+            None => Mlp::new(&forward_config(problem, state_dim), run.rng),
+        };
+        let teacher = Teacher::new(&forward, problem.actions.width());
+        let wg = problem.goal_codec.width();
+        Box::new(IndirectRun {
+            settings: &self.settings,
+            goal_code: problem.aim_code(run.goal()),
+            enough: 0.5 * code_tolerance(problem, run.goal()),
+            state: vec![0.0; state_dim],
+            input: vec![0.0; run.net.input_dim()],
+            code: vec![0.0; problem.actions.width()],
+            action: vec![0.0; problem.action_dim()],
+            executed: vec![0.0; forward.config().inputs],
+            predicted: vec![0.0; wg],
+            reached_code: vec![0.0; wg],
+            bias: vec![0.0; wg],
+            forward,
+            teacher,
+        })
+    }
+}
+
+/// One goal's online phase: its own copy of the forward model and the teacher's buffers.
+struct IndirectRun<'s> {
+    settings: &'s IndirectSettings,
+    forward: Mlp,
+    teacher: Teacher,
+    goal_code: Vec<f64>,
+    /// The model's error (network units) that counts as the goal reached.
+    enough: f64,
+    state: Vec<f64>,
+    input: Vec<f64>,
+    code: Vec<f64>,
+    action: Vec<f64>,
+    executed: Vec<f64>,
+    predicted: Vec<f64>,
+    reached_code: Vec<f64>,
+    bias: Vec<f64>,
+}
+
+impl Solver for IndirectRun<'_> {
+    /// Execute `A = net(G)`, learn from its outcome, then model-only teacher steps.
+    fn step(&mut self, run: &mut Run<'_>) -> Result<(), Ended> {
+        let s = self.settings;
+        let problem = run.problem;
+        run.state(&mut self.state);
+        join(&mut self.input, &self.goal_code, &self.state);
+        run.net.predict(&self.input, &mut self.code);
+        problem.actions.canonical(&mut self.code);
+        problem.actions.decode(&self.code, &mut self.action);
+        run.project(&mut self.action)?;
+        problem.actions.encode(&self.action, &mut self.code);
+        join(&mut self.executed, &self.code, &self.state);
+        run.execute(CallKind::Proposed, &self.action)?;
+        if run.is_over() {
+            return Err(Ended);
         }
+        problem
+            .goal_codec
+            .encode(run.outcome(), &mut self.reached_code);
+        for _ in 0..s.online_forward_steps {
+            self.forward
+                .train(&self.executed, &self.reached_code, s.forward_learning_rate);
+        }
+        // The model, shifted to agree with the plant at the executed action.
+        self.forward.predict(&self.executed, &mut self.predicted);
+        for ((b, g), y) in self
+            .bias
+            .iter_mut()
+            .zip(&self.reached_code)
+            .zip(&self.predicted)
+        {
+            *b = g - y;
+        }
+        let mut last = f64::INFINITY;
+        for _ in 0..s.inner_steps {
+            let error = self.teacher.step(
+                &problem.actions,
+                run.net,
+                &mut self.forward,
+                &self.input,
+                &self.state,
+                &self.goal_code,
+                &self.bias,
+                s.online_learning_rate,
+            );
+            // Done when the model says the goal is reached, or when the model's error
+            // has stopped falling (pinned at a bound of the action box).
+            if error < self.enough || error > (1.0 - 1e-6) * last {
+                break;
+            }
+            last = error;
+        }
+        Ok(())
     }
 }

@@ -18,87 +18,10 @@ pub use dls::{Dls, DlsSettings};
 pub use indirect::{Indirect, IndirectSettings};
 
 use crate::learner::InverseModel;
-use crate::method::{
-    counted_call, GoalOutcome, GoalResult, SolveContext, TrainContext, TrainingReport,
-};
-use crate::plant::Plant;
+use crate::method::{TrainContext, TrainingReport};
 use crate::problem::Problem;
 use crate::trace::CallKind;
 use rand::seq::SliceRandom;
-
-/// The bookkeeping of one goal's run shared by the baselines: every plant call counted,
-/// reported to the observer, and checked against the goal; the best outcome kept.
-struct Tally {
-    goal: Vec<f64>,
-    calls: usize,
-    outcome: Vec<f64>,
-    best_error: f64,
-    best_action: Vec<f64>,
-    best_outcome: Vec<f64>,
-}
-
-impl Tally {
-    fn new(problem: &Problem, goal: &[f64]) -> Self {
-        Tally {
-            goal: goal.to_vec(),
-            calls: 0,
-            outcome: vec![0.0; problem.goal_dim()],
-            best_error: f64::INFINITY,
-            best_action: vec![f64::NAN; problem.action_dim()],
-            best_outcome: vec![f64::NAN; problem.goal_dim()],
-        }
-    }
-
-    /// One plant call on the feasible `action`. Returns how the run ends when this call
-    /// ends it: the goal reached, the plant failed, or the cap spent. Otherwise the
-    /// outcome is in [`Tally::outcome`].
-    fn call(
-        &mut self,
-        ctx: &mut SolveContext<'_>,
-        action: &[f64],
-        kind: CallKind,
-    ) -> Option<GoalOutcome> {
-        let error = match ctx.call(&mut self.calls, kind, &self.goal, action, &mut self.outcome) {
-            Ok(error) => error,
-            Err(e) => {
-                return Some(GoalOutcome::PlantFailed {
-                    message: e.to_string(),
-                })
-            }
-        };
-        let reached = ctx.problem.reached(&self.goal, &self.outcome);
-        if reached || error < self.best_error {
-            self.best_error = error;
-            self.best_action.copy_from_slice(action);
-            self.best_outcome.copy_from_slice(&self.outcome);
-        }
-        if reached {
-            Some(GoalOutcome::Reached)
-        } else if self.calls >= ctx.max_calls {
-            Some(GoalOutcome::Exhausted)
-        } else {
-            None
-        }
-    }
-
-    /// The outcome of the last successful call.
-    fn outcome(&self) -> &[f64] {
-        &self.outcome
-    }
-
-    fn finish(self, outcome: GoalOutcome, jolts: usize) -> GoalResult {
-        GoalResult {
-            goal: self.goal,
-            outcome,
-            plant_calls: self.calls,
-            error: self.best_error,
-            action: self.best_action,
-            reached_outcome: self.best_outcome,
-            perturbations: 0,
-            jolts,
-        }
-    }
-}
 
 /// The training samples of a learned baseline, in network units.
 struct Samples {
@@ -116,32 +39,25 @@ struct Samples {
 /// skipped, and so are failed projections (apart: they make no call).
 fn sample_plant(ctx: &mut TrainContext<'_>) -> (Samples, TrainingReport) {
     let problem = ctx.problem;
-    let state_dim = state_width(problem, ctx.plant);
+    let budget = ctx.budget;
+    let (mut plant, _, projector, rng) = ctx.split();
+    let state_dim = state_width(problem, plant.state_dim());
     let mut samples = Samples {
-        actions: Vec::with_capacity(ctx.budget),
-        outcomes: Vec::with_capacity(ctx.budget),
-        states: Vec::with_capacity(ctx.budget),
+        actions: Vec::with_capacity(budget),
+        outcomes: Vec::with_capacity(budget),
+        states: Vec::with_capacity(budget),
     };
     let mut report = TrainingReport::default();
     let mut outcome = vec![0.0; problem.goal_dim()];
     let mut state = vec![0.0; state_dim];
-    for _ in 0..ctx.budget {
-        let Ok(action) = crate::sampler::feasible_action(problem, ctx.projector, ctx.rng) else {
+    for _ in 0..budget {
+        let Ok(action) = crate::sampler::feasible_action(problem, projector, rng) else {
             // Not executed: nothing infeasible reaches the plant.
             report.projection_failures += 1;
             continue;
         };
-        ctx.plant.state(&mut state);
-        let executed = counted_call(
-            &mut *ctx.plant,
-            &mut *ctx.observer,
-            &mut report.plant_calls,
-            CallKind::Probe,
-            &[],
-            &action,
-            &mut outcome,
-            |_| f64::NAN,
-        );
+        plant.state(&mut state);
+        let executed = plant.execute(CallKind::Probe, &[], &action, &mut outcome, |_| f64::NAN);
         if executed.is_err() {
             report.plant_failures += 1;
             continue;
@@ -154,13 +70,15 @@ fn sample_plant(ctx: &mut TrainContext<'_>) -> (Samples, TrainingReport) {
         samples.outcomes.push(g);
         samples.states.push(state.clone());
     }
+    report.plant_calls = plant.calls();
     (samples, report)
 }
 
-/// Width of the state S the learners see beside their input (0 without a state input).
-fn state_width(problem: &Problem, plant: &dyn Plant) -> usize {
+/// Width of the state S the learners see beside their input (0 without a state input),
+/// for a plant whose state is `state_dim` wide.
+fn state_width(problem: &Problem, state_dim: usize) -> usize {
     if problem.state_input {
-        plant.state_dim()
+        state_dim
     } else {
         0
     }

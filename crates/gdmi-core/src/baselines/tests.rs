@@ -6,10 +6,12 @@ use crate::encoding::Component;
 use crate::evaluate::fresh_net;
 use crate::method::Method;
 use crate::mlp::{Activation, MlpConfig};
-use crate::plant::{PlantError, PlantFactory};
+use crate::plant::PlantFactory;
 use crate::problem::GoalComponent;
 use crate::rng::stream;
+use crate::run::{solve as solve_with, Setup};
 use crate::trace::{CallKind, Trace};
+use crate::{GoalOutcome, GoalResult, Plant, PlantError, TrainContext, TrainingReport};
 use std::sync::Arc;
 
 /// Small plants: `Linear` is outcome = M·action (one answer per goal); `Square` is
@@ -109,15 +111,15 @@ fn run_all(
     let mut net = fresh_net(problem, &mut rng);
     let mut training_trace = Trace::default();
     let report = budget.and_then(|budget| {
-        method.train(&mut TrainContext {
+        method.train(&mut TrainContext::new(
             problem,
-            plant: plant.as_mut(),
-            net: net.as_mut(),
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut training_trace,
+            plant.as_mut(),
+            net.as_mut(),
+            &mut projector,
+            &mut rng,
+            &mut training_trace,
             budget,
-        })
+        ))
     });
     if let Some(r) = report {
         assert_eq!(training_trace.rows.len(), r.plant_calls);
@@ -131,8 +133,9 @@ fn run_all(
         .map(|goal| {
             let mut net = net.box_clone();
             let mut trace = Trace::default();
-            let result = method.solve(
-                &mut SolveContext {
+            let result = solve_with(
+                &*method,
+                Setup {
                     problem,
                     plant: plant.as_mut(),
                     net: net.as_mut(),
@@ -200,7 +203,7 @@ fn dls_stops_at_the_cap_on_an_unreachable_goal_and_restarts() {
     assert_eq!(r.outcome, GoalOutcome::Exhausted);
     assert_eq!(r.plant_calls, 60);
     assert_eq!(trace.rows.len(), 60);
-    assert!(r.jolts >= 1, "no restart in 60 calls");
+    assert!(r.extras.get("restarts") >= 1, "no restart in 60 calls");
     assert!((r.error - 0.5).abs() < 0.01, "{}", r.error);
 }
 
@@ -323,15 +326,15 @@ fn train_with(projector: crate::Projector, budget: usize) -> (TrainingReport, Ve
     let mut net = fresh_net(&p, &mut rng);
     let mut trace = Trace::default();
     let report = Direct::default()
-        .train(&mut TrainContext {
-            problem: &p,
-            plant: plant.as_mut(),
-            net: net.as_mut(),
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut trace,
+        .train(&mut TrainContext::new(
+            &p,
+            plant.as_mut(),
+            net.as_mut(),
+            &mut projector,
+            &mut rng,
+            &mut trace,
             budget,
-        })
+        ))
         .unwrap();
     (report, trace.rows.into_iter().map(|r| r.action).collect())
 }

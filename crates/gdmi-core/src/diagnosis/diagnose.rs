@@ -2,10 +2,10 @@
 //! (optionally) refinement on the plant from several starts, one per fault hypothesis.
 
 use super::scenario::{self, fraction, from_fraction};
+use super::simulate::SolveContext;
 use super::train::{log_prior, softmax, DiagnosisModel};
 use crate::encoding::Component;
 use crate::learner::InverseModel;
-use crate::method::SolveContext;
 use crate::mlp::Mlp;
 use crate::projector::Projector;
 use serde::Serialize;

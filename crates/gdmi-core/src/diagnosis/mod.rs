@@ -3,7 +3,7 @@
 //! ([`train_diagnoser`]); [`Diagnoser::diagnose`] turns observed symptoms into ranked
 //! fault candidates, ambiguity groups, per-cause fault probabilities and a detection
 //! verdict; [`evaluate_scenarios`] scores it on sampled scenarios. Every simulation is a
-//! counted plant call ([`crate::SolveContext::call`]).
+//! counted plant call ([`simulate::SolveContext::call`]).
 
 pub mod diagnose;
 pub mod metrics;

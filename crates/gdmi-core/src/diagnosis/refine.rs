@@ -9,9 +9,9 @@ use super::diagnose::{start_fraction, Candidate};
 use super::noise::NoiseModel;
 use super::scenario::{self, fraction, from_fraction};
 use super::simulate::simulate;
+use super::simulate::SolveContext;
 use super::train::log_prior;
 use crate::encoding::Component;
-use crate::method::SolveContext;
 use nalgebra::{DMatrix, DVector};
 
 /// Finite-difference step, as a fraction of a cause's range.

@@ -3,13 +3,43 @@
 //! constraint rows, such as a fault budget) before it reaches the plant.
 
 use crate::learner::InverseModel;
-use crate::method::SolveContext;
 use crate::mlp::Mlp;
 use crate::plant::{Plant, PlantError};
 use crate::problem::Problem;
 use crate::projector::Projector;
 use crate::rng::Rng;
-use crate::trace::{CallKind, NoObserver};
+use crate::run::CountedPlant;
+use crate::trace::{CallKind, NoObserver, Observer};
+
+/// What a diagnosis works with: the problem, a plant, a projector (and, unused by the
+/// fit, a learner and a generator).
+pub struct SolveContext<'a> {
+    pub problem: &'a Problem,
+    pub plant: &'a mut dyn Plant,
+    pub net: &'a mut dyn InverseModel,
+    pub projector: &'a mut Projector,
+    pub rng: &'a mut Rng,
+    pub observer: &'a mut dyn Observer,
+    pub max_calls: usize,
+}
+
+impl SolveContext<'_> {
+    /// One counted plant call (added to `calls`), reported to the observer.
+    pub fn call(
+        &mut self,
+        calls: &mut usize,
+        kind: CallKind,
+        goal: &[f64],
+        action: &[f64],
+        outcome: &mut [f64],
+    ) -> Result<f64, PlantError> {
+        let problem = self.problem;
+        let mut counted = CountedPlant::new(&mut *self.plant, &mut *self.observer);
+        let r = counted.execute(kind, goal, action, outcome, |o| problem.error(goal, o));
+        *calls += counted.calls();
+        r
+    }
+}
 
 /// A plant with what [`SolveContext::call`] needs beside it, so that every simulation of
 /// a diagnosis is one counted plant call like any method's.

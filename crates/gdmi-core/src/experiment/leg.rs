@@ -64,7 +64,9 @@ impl Observer for Watch {
 pub struct LegRecord {
     pub reached: bool,
     pub plant_calls: usize,
+    /// The run's answers to a lack of progress: the seed loop's jolts, gdmi's restarts.
     pub jolts: usize,
+    /// The seed loop's perturbations A → A* (0 for methods without them).
     pub perturbations: usize,
     /// The longest stretch of calls without a better error.
     pub longest_stall: usize,
@@ -93,8 +95,8 @@ impl LegRecord {
         LegRecord {
             reached: result.reached(),
             plant_calls: result.plant_calls,
-            jolts: result.jolts,
-            perturbations: result.perturbations,
+            jolts: result.extras.get("jolts") + result.extras.get("restarts"),
+            perturbations: result.extras.get("perturbations"),
             longest_stall: watch.longest_stall,
             first_error: watch.first,
             cut_off,

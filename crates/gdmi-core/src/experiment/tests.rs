@@ -304,8 +304,7 @@ fn a_cut_off_leg_is_a_limit_cycle_when_it_stopped_improving() {
             error: 0.0,
             action: vec![],
             reached_outcome: vec![],
-            perturbations: 0,
-            jolts: 1,
+            extras: crate::method::Extras(vec![("jolts", 1)]),
         };
         LegRecord::of(&result, &w, 10)
     };

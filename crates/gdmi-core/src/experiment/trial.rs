@@ -4,11 +4,12 @@
 use super::leg::Watch;
 use crate::evaluate::fresh_net;
 use crate::learner::InverseModel;
-use crate::method::{GoalResult, Method, SolveContext};
+use crate::method::{GoalResult, Method};
 use crate::plant::Plant;
 use crate::problem::Problem;
 use crate::projector::Projector;
 use crate::rng::{stream, Rng};
+use crate::run::{solve, Setup};
 
 /// The state of trial `trial` of an experiment on `problem`.
 pub(super) struct Trial<'a> {
@@ -41,7 +42,7 @@ impl<'a> Trial<'a> {
         watch: &mut Watch,
         goal: &[f64],
     ) -> GoalResult {
-        let mut ctx = SolveContext {
+        let setup = Setup {
             problem: self.problem,
             plant,
             net: self.net.as_mut(),
@@ -50,6 +51,6 @@ impl<'a> Trial<'a> {
             observer: watch,
             max_calls: self.max_calls,
         };
-        method.solve(&mut ctx, goal)
+        solve(method, setup, goal)
     }
 }

@@ -3,10 +3,12 @@
 use super::*;
 use crate::encoding::{Component, Encoding};
 use crate::mlp::{Activation, MlpConfig};
-use crate::plant::{Plant, PlantError, PlantFactory};
+use crate::plant::PlantFactory;
 use crate::problem::{GoalComponent, Problem};
 use crate::rng::stream;
+use crate::run::{solve as solve_with, Setup};
 use crate::trace::Trace;
+use crate::{GoalOutcome, Plant, PlantError};
 use std::sync::Arc;
 
 /// A two-link arm (links 1 and 0.7), written out here so that core's tests need no
@@ -111,8 +113,9 @@ fn every_call_is_observed_counted_and_feasible() {
     let mut net = crate::evaluate::fresh_net(&p, &mut rng);
     let mut trace = Trace::default();
     let mut projector = p.projector.clone();
-    let r = Gdmi::default().solve(
-        &mut SolveContext {
+    let r = solve_with(
+        &Gdmi::default(),
+        Setup {
             problem: &p,
             plant: &mut plant,
             net: net.as_mut(),

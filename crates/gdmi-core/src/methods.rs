@@ -1,0 +1,379 @@
+//! The methods users choose by name, each with its typed settings: one enum arm per
+//! method, checked by the settings' own `validate` beside their definition, built into a
+//! [`Method`] here. A new method is one file and one arm.
+//!
+//! Settings are set by name, `key=value` with a JSON value (`gdmi-paper` with
+//! `learning_rate=0.1`; `gdmi-amortized` also takes `train.<field>`); a name may carry
+//! them, `gdmi[replay_steps=0;learned_steps=false]`, for ablations in one argument.
+
+use crate::amortized::{GdmiAmortized, TrainingSettings};
+use crate::baselines::{Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings};
+use crate::gdmi::{Gdmi, GdmiSettings};
+use crate::gdmi_paper::{GdmiPaper, PaperSettings};
+use crate::method::Method;
+use crate::sampler::GoalSampler;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use thiserror::Error;
+
+/// A setting that is not one of the method's, or a value it cannot take.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{message}")]
+pub struct SettingsError {
+    /// The setting at fault (`learning_rate`, `train.window`), empty for the method name.
+    pub key: String,
+    pub message: String,
+}
+
+impl SettingsError {
+    pub fn new(key: &str, message: impl Into<String>) -> Self {
+        SettingsError {
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Settings a method checks before any work: each value within what it can take.
+pub trait Validate {
+    fn validate(&self) -> Result<(), SettingsError>;
+}
+
+/// `key` must be a finite number greater than 0.
+pub fn positive(key: &str, v: f64) -> Result<(), SettingsError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SettingsError::new(
+            key,
+            format!("setting `{key}`: expected a number greater than 0, found {v}"),
+        ))
+    }
+}
+
+/// `key` must be a finite number of at least 0.
+pub fn non_negative(key: &str, v: f64) -> Result<(), SettingsError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(SettingsError::new(
+            key,
+            format!("setting `{key}`: expected a number of at least 0, found {v}"),
+        ))
+    }
+}
+
+/// `key` must be at least 1.
+pub fn at_least_one(key: &str, v: usize) -> Result<(), SettingsError> {
+    if v >= 1 {
+        Ok(())
+    } else {
+        Err(SettingsError::new(
+            key,
+            format!("setting `{key}`: expected at least 1"),
+        ))
+    }
+}
+
+/// A method and its settings.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MethodSettings {
+    /// The seed's loop.
+    GdmiPaper(PaperSettings),
+    Gdmi(GdmiSettings),
+    /// `gdmi` behind an amortized training phase on goals from the spec's sampler.
+    GdmiAmortized {
+        gdmi: GdmiSettings,
+        train: TrainingSettings,
+    },
+    Direct(DirectSettings),
+    Indirect(IndirectSettings),
+    Dls(DlsSettings),
+}
+
+impl MethodSettings {
+    /// The names users select methods by, the default first.
+    pub const NAMES: [&'static str; 6] = [
+        "gdmi",
+        "gdmi-amortized",
+        "gdmi-paper",
+        "direct",
+        "indirect",
+        "dls",
+    ];
+
+    /// The method called `name` with its default settings.
+    pub fn defaults(name: &str) -> Result<Self, SettingsError> {
+        Ok(match name {
+            "gdmi" => MethodSettings::Gdmi(GdmiSettings::default()),
+            "gdmi-amortized" => MethodSettings::GdmiAmortized {
+                gdmi: GdmiSettings::default(),
+                train: TrainingSettings::default(),
+            },
+            "gdmi-paper" => MethodSettings::GdmiPaper(PaperSettings::default()),
+            "direct" => MethodSettings::Direct(DirectSettings::default()),
+            "indirect" => MethodSettings::Indirect(IndirectSettings::default()),
+            "dls" => MethodSettings::Dls(DlsSettings::default()),
+            other => {
+                return Err(SettingsError::new(
+                    "",
+                    format!(
+                        "unknown method `{other}`, expected one of {}",
+                        Self::NAMES.join(", ")
+                    ),
+                ))
+            }
+        })
+    }
+
+    /// `name` or `name[key=value;...]`: the method with its defaults, then the settings.
+    pub fn parse(text: &str) -> Result<Self, SettingsError> {
+        let (name, sets) = split_settings(text)?;
+        let mut settings = Self::defaults(name)?;
+        for (key, value) in sets {
+            settings.set(key, value)?;
+        }
+        Ok(settings)
+    }
+
+    /// The method's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            MethodSettings::GdmiPaper(_) => "gdmi-paper",
+            MethodSettings::Gdmi(_) => "gdmi",
+            MethodSettings::GdmiAmortized { .. } => "gdmi-amortized",
+            MethodSettings::Direct(_) => "direct",
+            MethodSettings::Indirect(_) => "indirect",
+            MethodSettings::Dls(_) => "dls",
+        }
+    }
+
+    /// Sets `key` to `value` (JSON text: `0.1`, `false`, `null`), checking the result.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), SettingsError> {
+        let v: serde_json::Value = serde_json::from_str(value).map_err(|_| {
+            SettingsError::new(
+                key,
+                format!("setting `{key}`: `{value}` is not a JSON value"),
+            )
+        })?;
+        self.set_value(key, v)
+    }
+
+    /// Sets `key` to the JSON value `v`, checking the result.
+    pub fn set_value(&mut self, key: &str, v: serde_json::Value) -> Result<(), SettingsError> {
+        let name = self.name();
+        let set = match self {
+            MethodSettings::GdmiPaper(s) => set_field(s, key, v, ""),
+            MethodSettings::Gdmi(s) => set_field(s, key, v, ""),
+            MethodSettings::Direct(s) => set_field(s, key, v, ""),
+            MethodSettings::Indirect(s) => set_field(s, key, v, ""),
+            MethodSettings::Dls(s) => set_field(s, key, v, ""),
+            MethodSettings::GdmiAmortized { gdmi, train } => {
+                let set = match key.strip_prefix("train.") {
+                    Some(field) => set_field(train, field, v, "train."),
+                    None => set_field(gdmi, key, v, ""),
+                };
+                match set {
+                    Err(SetError::Unknown(_)) => {
+                        let mut fields = field_names(gdmi, "");
+                        fields.extend(field_names(train, "train."));
+                        Err(SetError::Unknown(fields))
+                    }
+                    other => other,
+                }
+            }
+        };
+        match set {
+            Ok(()) => self.validate(),
+            Err(SetError::Bad(e)) => Err(e),
+            Err(SetError::Unknown(fields)) => Err(SettingsError::new(
+                key,
+                format!(
+                    "method `{name}` has no setting `{key}`; its settings are {}",
+                    fields.join(", ")
+                ),
+            )),
+        }
+    }
+
+    /// Checks every setting.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        match self {
+            MethodSettings::GdmiPaper(s) => s.validate(),
+            MethodSettings::Gdmi(s) => s.validate(),
+            MethodSettings::GdmiAmortized { gdmi, train } => {
+                gdmi.validate()?;
+                train.validate()
+            }
+            MethodSettings::Direct(s) => s.validate(),
+            MethodSettings::Indirect(s) => s.validate(),
+            MethodSettings::Dls(s) => s.validate(),
+        }
+    }
+
+    /// The learner's step size, for methods with one on-line rate.
+    pub fn learning_rate(&self) -> Option<f64> {
+        match self {
+            MethodSettings::GdmiPaper(s) => Some(s.learning_rate),
+            MethodSettings::Gdmi(s) => Some(s.learning_rate),
+            MethodSettings::GdmiAmortized { gdmi, .. } => Some(gdmi.learning_rate),
+            MethodSettings::Direct(_) | MethodSettings::Indirect(_) | MethodSettings::Dls(_) => {
+                None
+            }
+        }
+    }
+
+    /// Whether the method learns as it goes, goal after goal, from its own calls (the
+    /// seed's experiments are about those).
+    pub fn learns_as_it_goes(&self) -> bool {
+        match self {
+            MethodSettings::GdmiPaper(_) | MethodSettings::Gdmi(_) => true,
+            MethodSettings::GdmiAmortized { .. }
+            | MethodSettings::Direct(_)
+            | MethodSettings::Indirect(_)
+            | MethodSettings::Dls(_) => false,
+        }
+    }
+
+    /// The method, ready to run; `sampler` draws the training goals of `gdmi-amortized`.
+    pub fn build(&self, sampler: &GoalSampler) -> Box<dyn Method> {
+        match self {
+            MethodSettings::GdmiPaper(s) => Box::new(GdmiPaper {
+                settings: s.clone(),
+            }),
+            MethodSettings::Gdmi(s) => Box::new(Gdmi {
+                settings: s.clone(),
+            }),
+            MethodSettings::GdmiAmortized { gdmi, train } => Box::new(GdmiAmortized {
+                gdmi: Gdmi {
+                    settings: gdmi.clone(),
+                },
+                sampler: sampler.clone(),
+                settings: train.clone(),
+            }),
+            MethodSettings::Direct(s) => Box::new(Direct {
+                settings: s.clone(),
+            }),
+            MethodSettings::Indirect(s) => Box::new(Indirect::new(s.clone())),
+            MethodSettings::Dls(s) => Box::new(Dls {
+                settings: s.clone(),
+            }),
+        }
+    }
+}
+
+/// Splits `gdmi[a=1;b=true]` into `gdmi` and its `key=value` settings.
+pub fn split_settings(text: &str) -> Result<(&str, Vec<(&str, &str)>), SettingsError> {
+    let Some((name, rest)) = text.split_once('[') else {
+        return Ok((text.trim(), vec![]));
+    };
+    let inner = rest.strip_suffix(']').ok_or_else(|| {
+        SettingsError::new(
+            "",
+            format!("method `{text}`: expected `name[key=value;...]`"),
+        )
+    })?;
+    let sets = inner
+        .split(';')
+        .filter(|kv| !kv.trim().is_empty())
+        .map(|kv| {
+            split_setting(kv).map_err(|e| SettingsError::new("", format!("method `{text}`: {e}")))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok((name.trim(), sets))
+}
+
+/// Splits `key=value`.
+pub fn split_setting(kv: &str) -> Result<(&str, &str), SettingsError> {
+    match kv.split_once('=') {
+        Some((k, v)) => Ok((k.trim(), v.trim())),
+        None => Err(SettingsError::new(
+            kv.trim(),
+            format!("`{}` is not `key=value`", kv.trim()),
+        )),
+    }
+}
+
+/// The field names of `settings`, each after `prefix`.
+fn field_names<T: Serialize>(settings: &T, prefix: &str) -> Vec<String> {
+    match serde_json::to_value(settings) {
+        Ok(serde_json::Value::Object(m)) => m.keys().map(|k| format!("{prefix}{k}")).collect(),
+        _ => vec![],
+    }
+}
+
+/// Why a setting could not be set.
+enum SetError {
+    /// The settings have no such field; these are theirs.
+    Unknown(Vec<String>),
+    /// The value does not fit the field.
+    Bad(SettingsError),
+}
+
+/// Sets field `field` of `settings` to `v` (reported as `prefix` + `field`).
+fn set_field<T: Serialize + DeserializeOwned>(
+    settings: &mut T,
+    field: &str,
+    v: serde_json::Value,
+    prefix: &str,
+) -> Result<(), SetError> {
+    let key = format!("{prefix}{field}");
+    let bad = |e: serde_json::Error| {
+        SetError::Bad(SettingsError::new(&key, format!("setting `{key}`: {e}")))
+    };
+    let mut value = serde_json::to_value(&*settings).map_err(bad)?;
+    match value.as_object_mut() {
+        Some(map) if map.contains_key(field) => {
+            map.insert(field.to_string(), v);
+        }
+        _ => return Err(SetError::Unknown(field_names(settings, prefix))),
+    }
+    *settings = serde_json::from_value(value).map_err(bad)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_parses_to_its_method_and_back() {
+        for name in MethodSettings::NAMES {
+            let m = MethodSettings::parse(name).unwrap();
+            assert_eq!(m.name(), name);
+            assert_eq!(m.build(&GoalSampler::Actions).name(), name);
+            m.validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn settings_are_typed_per_method_and_checked() {
+        let m = MethodSettings::parse("gdmi[replay_steps=0;learned_steps=false]").unwrap();
+        match &m {
+            MethodSettings::Gdmi(s) => assert!(s.replay_steps == 0 && !s.learned_steps),
+            other => panic!("{other:?}"),
+        }
+        // A setting of another method is an error that lists this one's.
+        let e = MethodSettings::parse("gdmi[jolt=0.5]").unwrap_err();
+        assert!(e.message.contains("no setting `jolt`") && e.message.contains("replay_steps"));
+        assert_eq!(e.key, "jolt");
+        // A value out of range, a wrong type, and a name no method has.
+        let e = MethodSettings::parse("gdmi-paper[learning_rate=-1]").unwrap_err();
+        assert!(e.message.contains("greater than 0"), "{e}");
+        assert!(MethodSettings::parse("dls[fd_step=true]").is_err());
+        assert!(MethodSettings::parse("dls[damping_up=0.5]").is_err());
+        assert!(MethodSettings::parse("direct[epochs=0]").is_err());
+        assert!(MethodSettings::parse("indirect[inner_steps=0]").is_ok());
+        let e = MethodSettings::parse("newton").unwrap_err();
+        assert!(e.message.contains("expected one of gdmi"));
+        // gdmi-amortized takes gdmi's settings and its training's under `train.`.
+        let m = MethodSettings::parse("gdmi-amortized[train.window=5;probe=0.01]").unwrap();
+        match &m {
+            MethodSettings::GdmiAmortized { gdmi, train } => {
+                assert_eq!((train.window, gdmi.probe), (5, 0.01))
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(MethodSettings::parse("gdmi-amortized[train.nope=1]").is_err());
+    }
+}
