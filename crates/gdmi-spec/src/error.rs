@@ -72,3 +72,17 @@ impl fmt::Display for SpecError {
 }
 
 impl std::error::Error for SpecError {}
+
+/// A goal given on the command line that does not fit the spec's goal components.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "goal `{text}`: expected {} finite numbers separated by commas ({})",
+    names.len(),
+    names.join(",")
+)]
+pub struct GoalError {
+    /// The goal as given.
+    pub text: String,
+    /// The goal components, in order.
+    pub names: Vec<String>,
+}

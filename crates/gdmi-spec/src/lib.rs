@@ -3,22 +3,25 @@
 //! Every error names the file, the line and column, the field, and what was expected
 //! ([`SpecError`]). Nothing downstream re-reads the file or re-checks what is here.
 
+mod components;
 mod constraints;
 mod diagnosis;
 pub mod error;
-mod fmu;
+mod evaluation;
+mod goals;
+mod learner;
 mod load;
 pub mod model;
 mod num;
 mod plants;
 mod raw;
+mod solver;
 mod symptoms;
 pub mod yaml;
 
 pub use diagnosis::DiagnosisSpec;
-pub use error::SpecError;
-pub use fmu::FmuPlantInfo;
-pub use load::{load, load_str, PlantBinding, Spec};
+pub use error::{GoalError, SpecError};
+pub use load::{load, load_str, Spec};
 pub use model::{Model, TrainingInfo};
-pub use plants::DiagnosisPlantInfo;
+pub use plants::{DiagnosisPlantInfo, FmuPlantInfo, PlantBinding};
 pub use symptoms::read_symptoms;

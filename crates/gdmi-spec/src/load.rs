@@ -1,25 +1,14 @@
-//! From the spec as written to a ready problem: every check, in one pass.
+//! From the spec as written to a ready problem: every check, in one pass. Each part of
+//! the spec is checked in its own file (components, plants, constraints, learner, solver,
+//! goals, evaluation, diagnosis); this one reads the file and puts the parts together.
 
 use crate::error::{FieldPath, SpecError};
 use crate::num::{Num, Pair};
-use crate::raw::*;
+use crate::plants::{Bound, Components, PlantBinding, RawPlant};
+use crate::raw::{RawEncoding, RawSpec};
 use crate::yaml::{self, Locator};
-use gdmi_arm::{ArmConfig, ArmFactory, ArmOutput, RuntimeFreeze};
-use gdmi_core::{
-    Activation, Component, Direct, Dls, Encoding, GdmiPaper, GoalComponent, GoalSampler, Indirect,
-    Method, MlpConfig, PaperSettings, Problem, StuckThreshold,
-};
+use gdmi_core::{GoalSampler, PaperSettings, Problem};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-
-/// What the plant of a spec is, beyond the problem's plant factory (for drawing it).
-#[derive(Debug, Clone)]
-pub enum PlantBinding {
-    Arm(ArmConfig),
-    Fmu(Box<crate::fmu::FmuPlantInfo>),
-    /// A built-in diagnosis plant (three-tank, dc-motor).
-    Diagnosis(Box<crate::plants::DiagnosisPlantInfo>),
-}
 
 /// A checked spec, ready to run.
 pub struct Spec {
@@ -41,190 +30,6 @@ pub struct Spec {
     pub diagnosis: Option<crate::DiagnosisSpec>,
 }
 
-/// The methods a spec or a command line may name.
-pub const METHODS: [&str; 6] = [
-    "gdmi",
-    "gdmi-amortized",
-    "gdmi-paper",
-    "direct",
-    "indirect",
-    "dls",
-];
-
-impl Spec {
-    /// The method called `name`, configured from this spec. A name may carry setting
-    /// overrides for ablations, `gdmi[replay_steps=0;learned_steps=false]`: keys are the
-    /// fields of the method's settings (`GdmiSettings`, `PaperSettings`; for
-    /// `gdmi-amortized` also `train.<field>` of `TrainingSettings`), values JSON.
-    pub fn method_named(&self, name: &str) -> Result<Box<dyn Method>, String> {
-        let (base, overrides) = split_overrides(name)?;
-        let unsupported = || {
-            if overrides.is_empty() {
-                Ok(())
-            } else {
-                Err(format!("method `{base}` takes no setting overrides"))
-            }
-        };
-        match base {
-            "gdmi" => Ok(Box::new(gdmi_core::Gdmi {
-                settings: with_overrides(gdmi_core::GdmiSettings::default(), &overrides, "")?,
-            })),
-            "gdmi-amortized" => Ok(Box::new(gdmi_core::amortized::GdmiAmortized {
-                gdmi: gdmi_core::Gdmi {
-                    settings: with_overrides(gdmi_core::GdmiSettings::default(), &overrides, "")?,
-                },
-                sampler: self.sampler.clone(),
-                settings: with_overrides(Default::default(), &overrides, "train.")?,
-            })),
-            "gdmi-paper" => Ok(Box::new(GdmiPaper {
-                settings: with_overrides(self.paper.clone(), &overrides, "")?,
-            })),
-            // The baselines take their defaults: the spec's solver settings are GDMI's.
-            "direct" => unsupported().map(|()| Box::new(Direct::default()) as Box<dyn Method>),
-            "indirect" => unsupported().map(|()| Box::new(Indirect::default()) as Box<dyn Method>),
-            "dls" => unsupported().map(|()| Box::new(Dls::default()) as Box<dyn Method>),
-            other => Err(format!(
-                "unknown method `{other}`, expected one of {}",
-                METHODS.join(", ")
-            )),
-        }
-    }
-
-    /// Parses a goal given on the command line, `v1,v2,...` in the order of `goal:`.
-    pub fn parse_goal(&self, text: &str) -> Result<Vec<f64>, String> {
-        let names: Vec<&str> = self
-            .problem
-            .goal
-            .iter()
-            .map(|g| g.component.name.as_str())
-            .collect();
-        let values: Result<Vec<f64>, _> =
-            text.split(',').map(|v| v.trim().parse::<f64>()).collect();
-        match values {
-            Ok(v) if v.len() == names.len() && v.iter().all(|x| x.is_finite()) => Ok(v),
-            _ => Err(format!(
-                "goal `{text}`: expected {} finite numbers separated by commas ({})",
-                names.len(),
-                names.join(",")
-            )),
-        }
-    }
-}
-
-/// `key=value` setting overrides of a method name.
-type Overrides = Vec<(String, String)>;
-
-/// Splits `gdmi[a=1;b=true]` into `gdmi` and its `key=value` overrides.
-fn split_overrides(name: &str) -> Result<(&str, Overrides), String> {
-    let Some((base, rest)) = name.split_once('[') else {
-        return Ok((name, vec![]));
-    };
-    let inner = rest
-        .strip_suffix(']')
-        .ok_or_else(|| format!("method `{name}`: expected `name[key=value;...]`"))?;
-    let overrides = inner
-        .split(';')
-        .filter(|kv| !kv.trim().is_empty())
-        .map(|kv| match kv.split_once('=') {
-            Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
-            None => Err(format!("method `{name}`: `{kv}` is not `key=value`")),
-        })
-        .collect::<Result<_, _>>()?;
-    Ok((base, overrides))
-}
-
-/// `settings` with the overrides whose key starts with `prefix` applied (the rest are
-/// for another part of the method; a key no part knows is an error).
-fn with_overrides<T: serde::Serialize + serde::de::DeserializeOwned + Check>(
-    settings: T,
-    overrides: &[(String, String)],
-    prefix: &str,
-) -> Result<T, String> {
-    let mut value = serde_json::to_value(&settings).map_err(|e| e.to_string())?;
-    let fields: Vec<String> = value
-        .as_object()
-        .map(|m| m.keys().cloned().collect())
-        .unwrap_or_default();
-    for (key, raw) in overrides {
-        let Some(field) = key.strip_prefix(prefix) else {
-            continue;
-        };
-        if prefix.is_empty() && key.contains('.') {
-            continue; // for another part (`train.…`)
-        }
-        if !fields.iter().any(|f| f == field) {
-            return Err(format!(
-                "setting `{key}` is not one of {}",
-                fields
-                    .iter()
-                    .map(|f| format!("{prefix}{f}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-        }
-        let v: serde_json::Value = serde_json::from_str(raw)
-            .map_err(|_| format!("setting `{key}`: `{raw}` is not a JSON value"))?;
-        if v.as_f64().is_some_and(|x| x < 0.0) {
-            return Err(format!(
-                "setting `{key}`: expected a value of at least 0, found {raw}"
-            ));
-        }
-        value[field] = v;
-    }
-    let settings: T =
-        serde_json::from_value(value).map_err(|e| format!("setting overrides: {e}"))?;
-    settings.check()?;
-    Ok(settings)
-}
-
-/// Settings that overrides may change, checked once they are applied.
-trait Check {
-    fn check(&self) -> Result<(), String>;
-}
-
-fn positive(name: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "setting `{name}`: expected a number greater than 0, found {v}"
-        ))
-    }
-}
-
-fn at_least_one(name: &str, v: usize) -> Result<(), String> {
-    if v >= 1 {
-        Ok(())
-    } else {
-        Err(format!("setting `{name}`: expected at least 1"))
-    }
-}
-
-impl Check for gdmi_core::GdmiSettings {
-    fn check(&self) -> Result<(), String> {
-        positive("learning_rate", self.learning_rate)?;
-        positive("trust", self.trust)?;
-        positive("probe", self.probe)?;
-        positive("damping", self.damping)
-    }
-}
-
-impl Check for gdmi_core::amortized::TrainingSettings {
-    fn check(&self) -> Result<(), String> {
-        at_least_one("train.calls_per_goal", self.calls_per_goal)?;
-        at_least_one("train.window", self.window)?;
-        positive("train.learning_rate", self.learning_rate)
-    }
-}
-
-impl Check for PaperSettings {
-    fn check(&self) -> Result<(), String> {
-        positive("learning_rate", self.learning_rate)?;
-        positive("perturbation", self.perturbation)?;
-        positive("jolt", self.jolt)
-    }
-}
-
 /// Reads and checks the spec at `path`.
 pub fn load(path: &Path) -> Result<Spec, SpecError> {
     let text = std::fs::read_to_string(path).map_err(|e| SpecError {
@@ -240,11 +45,12 @@ pub fn load(path: &Path) -> Result<Spec, SpecError> {
 /// the spec's folder).
 pub fn load_str(path: &Path, text: &str) -> Result<Spec, SpecError> {
     let (raw, locator): (RawSpec, Locator) = yaml::read(path, text)?;
+    let plant = raw.plant.kind.read(path, text)?;
     Checker {
         file: path,
         locator: &locator,
     }
-    .spec(raw)
+    .spec(raw, plant)
 }
 
 pub(crate) struct Checker<'a> {
@@ -261,18 +67,6 @@ impl Checker<'_> {
             position: self.locator.position(at),
             field: at.to_string(),
             message: message.into(),
-        }
-    }
-
-    /// Refuses the plant fields (present, name) that belong to kind `of`, in a plant
-    /// of kind `not_of`.
-    pub(crate) fn foreign_fields(&self, fields: &[(bool, &str)], of: &str, not_of: &str) -> R<()> {
-        match fields.iter().find(|(present, _)| *present) {
-            Some((_, field)) => Err(self.err_key(
-                &FieldPath::root().key("plant").key(field),
-                format!("`{field}` is a field of `kind: {of}`, not of `kind: {not_of}`"),
-            )),
-            None => Ok(()),
         }
     }
 
@@ -301,7 +95,7 @@ impl Checker<'_> {
         }
     }
 
-    fn non_negative(&self, at: &FieldPath, v: Num) -> R<f64> {
+    pub(crate) fn non_negative(&self, at: &FieldPath, v: Num) -> R<f64> {
         let x = self.finite(at, v)?;
         if x >= 0.0 {
             Ok(x)
@@ -323,118 +117,7 @@ impl Checker<'_> {
         }
     }
 
-    fn component(
-        &self,
-        at: &FieldPath,
-        name: &str,
-        unit: &str,
-        range: Pair,
-        encoding: Option<RawEncoding>,
-    ) -> R<Component> {
-        if name.trim().is_empty() {
-            return Err(self.err(&at.key("name"), "expected a non-empty name"));
-        }
-        let (lo, hi) = self.range(&at.key("range"), range)?;
-        let raw_encoding = encoding.unwrap_or(RawEncoding::Linear);
-        let encoding = match raw_encoding {
-            RawEncoding::Linear => Encoding::Linear,
-            RawEncoding::Angle => Encoding::Angle,
-            RawEncoding::Sincos => Encoding::Sincos,
-            RawEncoding::Log => Encoding::Log,
-            // The network codes them linearly; an FMU plant rounds them before it sets
-            // the variable (`fmu.rs`).
-            RawEncoding::Integer | RawEncoding::Boolean => Encoding::Linear,
-        };
-        if raw_encoding == RawEncoding::Boolean && (lo < 0.0 || hi > 1.0) {
-            return Err(self.err(
-                &at.key("range"),
-                format!("a boolean encoding takes a range within [0, 1], found [{lo}, {hi}]"),
-            ));
-        }
-        if encoding == Encoding::Log && lo <= 0.0 {
-            return Err(self.err(
-                &at.key("range"),
-                format!("a log encoding needs a range above 0, found lower end {lo}"),
-            ));
-        }
-        Ok(Component {
-            name: name.to_string(),
-            unit: unit.to_string(),
-            lo,
-            hi,
-            encoding,
-        })
-    }
-
-    /// A target (`tolerance:`) or a one-sided component (`min:` or `max:`, with an
-    /// optional slack `tolerance:`).
-    fn goal_component(
-        &self,
-        at: &FieldPath,
-        g: &RawGoalComponent,
-        c: Component,
-    ) -> R<GoalComponent> {
-        use gdmi_core::GoalKind;
-        let kind = match (g.min, g.max) {
-            (Some(_), Some(_)) => {
-                return Err(self.err(
-                    &at.key("max"),
-                    "a goal component is `min:` or `max:`, not both (give two components)",
-                ))
-            }
-            (Some(v), None) => GoalKind::Min(self.finite(&at.key("min"), v)?),
-            (None, Some(v)) => GoalKind::Max(self.finite(&at.key("max"), v)?),
-            (None, None) => GoalKind::Target,
-        };
-        let tolerance = match (kind, g.tolerance) {
-            (GoalKind::Target, Some(t)) => self.positive(&at.key("tolerance"), t)?,
-            (GoalKind::Target, None) => {
-                return Err(self.err(
-                    at,
-                    "missing field `tolerance` (a target needs one; `min:` or `max:` make a one-sided component)",
-                ))
-            }
-            (_, Some(t)) => self.non_negative(&at.key("tolerance"), t)?,
-            (_, None) => 0.0,
-        };
-        if let Some(v) = kind.bound() {
-            let bound_at = at.key(if g.min.is_some() { "min" } else { "max" });
-            if v < c.lo || v > c.hi {
-                return Err(self.err(
-                    &bound_at,
-                    format!(
-                        "expected a bound within the component's range [{}, {}], found {v}",
-                        c.lo, c.hi
-                    ),
-                ));
-            }
-            if c.period().is_some() {
-                return Err(self.err(
-                    &bound_at,
-                    "an angle has no `min:` or `max:` (it wraps); give it a target with a tolerance",
-                ));
-            }
-        }
-        Ok(GoalComponent {
-            component: c,
-            tolerance,
-            kind,
-        })
-    }
-
-    fn unique(&self, at: &FieldPath, names: &[&str]) -> R<()> {
-        for (i, n) in names.iter().enumerate() {
-            if names[..i].contains(n) {
-                return Err(self.err(
-                    &at.index(i).key("name"),
-                    format!("the name `{n}` is used twice; component names must be unique"),
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    fn spec(&self, raw: RawSpec) -> R<Spec> {
+    fn spec(&self, raw: RawSpec, plant: RawPlant) -> R<Spec> {
         let root = FieldPath::root();
         // Actions.
         let at = root.key("actions");
@@ -471,7 +154,7 @@ impl Checker<'_> {
                 "encodings `integer` and `boolean` are for actions (an outcome is read as a number; code it `linear`)",
             ));
         }
-        if raw.plant.kind != PlantKind::Fmu {
+        if !raw.plant.kind.rounded_actions() {
             if let Some(i) = raw.actions.iter().position(|a| rounded(a.encoding)) {
                 return Err(self.err(
                     &root.key("actions").index(i).key("encoding"),
@@ -481,16 +164,19 @@ impl Checker<'_> {
         }
 
         // The plant, checked against the components.
-        let (binding, factory, state_dim) = match raw.plant.kind {
-            PlantKind::Arm => self.arm(&raw.plant, &actions, &goal_names)?,
-            PlantKind::Fmu => {
-                let encodings: Vec<_> = raw.actions.iter().map(|a| a.encoding).collect();
-                self.fmu(&raw.plant, &actions, &encodings, &goal_names)?
-            }
-            PlantKind::ThreeTank | PlantKind::DcMotor => {
-                self.diagnosis_plant(raw.plant.kind, &raw.plant, &actions, &goal_names)?
-            }
-        };
+        let encodings: Vec<_> = raw.actions.iter().map(|a| a.encoding).collect();
+        let Bound {
+            binding,
+            factory,
+            state_dim,
+        } = plant.bind(
+            self,
+            &Components {
+                actions: &actions,
+                encodings: &encodings,
+                goal_names: &goal_names,
+            },
+        )?;
 
         let constraints = self.constraints(&raw.constraints, &actions)?;
         let learner = self.learner(&raw.learner)?;
@@ -529,464 +215,8 @@ impl Checker<'_> {
             diagnosis,
         })
     }
-
-    fn arm(
-        &self,
-        plant: &RawPlant,
-        actions: &[Component],
-        goal_names: &[&str],
-    ) -> R<(PlantBinding, Arc<dyn gdmi_core::PlantFactory>, usize)> {
-        let at = FieldPath::root().key("plant");
-        self.foreign_fields(
-            &[
-                (plant.path.is_some(), "path"),
-                (plant.start_time.is_some(), "start_time"),
-                (plant.stop_time.is_some(), "stop_time"),
-                (plant.step.is_some(), "step"),
-                (plant.timeout.is_some(), "timeout"),
-                (plant.reset.is_some(), "reset"),
-                (plant.input_file.is_some(), "input_file"),
-                (plant.set.is_some(), "set"),
-                (plant.schedule.is_some(), "schedule"),
-                (plant.bind.is_some(), "bind"),
-                (plant.outcomes.is_some(), "outcomes"),
-            ],
-            "fmu",
-            "arm",
-        )?;
-        let links_at = at.key("links");
-        let Some(raw_links) = &plant.links else {
-            return Err(self.err(&at, "an arm needs `links`: the link lengths, base first"));
-        };
-        if raw_links.is_empty() {
-            return Err(self.err(&links_at, "expected at least one link length"));
-        }
-        let links = raw_links
-            .iter()
-            .enumerate()
-            .map(|(i, &l)| self.positive(&links_at.index(i), l))
-            .collect::<R<Vec<_>>>()?;
-        if actions.len() != links.len() {
-            return Err(self.err(
-                &FieldPath::root().key("actions"),
-                format!(
-                    "the arm has {} links, so it takes {} joint angles; found {} action components",
-                    links.len(),
-                    links.len(),
-                    actions.len()
-                ),
-            ));
-        }
-        let mut config = ArmConfig::planar(links);
-        config.limits = actions.iter().map(|c| (c.lo, c.hi)).collect();
-        if let Some(base) = plant.base {
-            let b = at.key("base");
-            config.base = [
-                self.finite(&b.index(0), base.0)?,
-                self.finite(&b.index(1), base.1)?,
-            ];
-        }
-        // `is_key`: the name is a mapping key (`frozen: {q3: 0}`), not a value.
-        let names = actions
-            .iter()
-            .map(|c| c.name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ");
-        let joint = |name: &str, at: &FieldPath, is_key: bool| -> R<usize> {
-            actions.iter().position(|c| c.name == name).ok_or_else(|| {
-                let message =
-                    format!("no action component is called `{name}`; expected one of {names}");
-                if is_key {
-                    self.err_key(at, message)
-                } else {
-                    self.err(at, message)
-                }
-            })
-        };
-        if let Some(frozen) = &plant.frozen {
-            for (name, &angle) in frozen {
-                let f = at.key("frozen").key(name);
-                let i = joint(name, &f, true)?;
-                config.frozen[i] = Some(self.finite(&f, angle)?);
-            }
-        }
-        if let Some(freeze) = &plant.freeze {
-            let f = at.key("freeze");
-            let i = joint(&freeze.joint, &f.key("joint"), false)?;
-            if freeze.after_calls == 0 {
-                return Err(self.err(
-                    &f.key("after_calls"),
-                    "expected a number of plant calls of at least 1",
-                ));
-            }
-            config.runtime_freeze = Some(RuntimeFreeze {
-                joint: i,
-                after_calls: freeze.after_calls,
-            });
-        }
-        if let Some(obstacles) = &plant.obstacles {
-            for (i, o) in obstacles.iter().enumerate() {
-                let oi = at.key("obstacles").index(i);
-                config.obstacles.push(gdmi_arm::Obstacle {
-                    center: [
-                        self.finite(&oi.key("center").index(0), o.center.0)?,
-                        self.finite(&oi.key("center").index(1), o.center.1)?,
-                    ],
-                    radius: self.positive(&oi.key("radius"), o.radius)?,
-                });
-            }
-        }
-        let g = FieldPath::root().key("goal");
-        let n_links = config.links.len();
-        let joints: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
-        config.outputs = goal_names
-            .iter()
-            .enumerate()
-            .map(|(i, n)| {
-                let output = ArmOutput::from_name(n, n_links, &joints).ok_or_else(|| {
-                    self.err(
-                        &g.index(i).key("name"),
-                        format!(
-                            "an arm has no outcome `{n}`; expected one of {}, or \
-                             `<joint>_x`/`<joint>_y` for a joint named by its action",
-                            ArmOutput::NAMES.join(", ")
-                        ),
-                    )
-                })?;
-                if output == ArmOutput::Clearance && config.obstacles.is_empty() {
-                    return Err(self.err(
-                        &g.index(i).key("name"),
-                        "`clearance` measures the distance to obstacles, but the plant \
-                         declares none; add `obstacles: [{center: [x, y], radius: r}]` to \
-                         the plant",
-                    ));
-                }
-                Ok(output)
-            })
-            .collect::<R<Vec<_>>>()?;
-        let state_dim = config.links.len();
-        Ok((
-            PlantBinding::Arm(config.clone()),
-            Arc::new(ArmFactory { config }),
-            state_dim,
-        ))
-    }
-
-    fn learner(&self, raw: &RawLearner) -> R<MlpConfig> {
-        let at = FieldPath::root().key("learner");
-        match raw.kind.unwrap_or(LearnerKind::Mlp) {
-            LearnerKind::Mlp => {}
-        }
-        let hidden = raw.hidden.clone().unwrap_or_else(|| vec![30]);
-        if let Some(i) = hidden.iter().position(|&h| h == 0) {
-            return Err(self.err(
-                &at.key("hidden").index(i),
-                "expected a layer size of at least 1",
-            ));
-        }
-        let act = |a: Option<RawActivation>, default| match a {
-            None => default,
-            Some(RawActivation::Tanh) => Activation::Tanh,
-            Some(RawActivation::Sigmoid) => Activation::Sigmoid,
-            Some(RawActivation::Linear) => Activation::Linear,
-        };
-        let init_scale = match raw.init_scale {
-            Some(v) => self.positive(&at.key("init_scale"), v)?,
-            None => 1.0,
-        };
-        Ok(MlpConfig {
-            inputs: 0,
-            outputs: 0,
-            hidden,
-            hidden_activation: act(raw.activation, Activation::Tanh),
-            output_activation: act(raw.output, Activation::Linear),
-            init_scale,
-        })
-    }
-
-    fn solver(&self, raw: &RawSolver) -> R<(String, PaperSettings, usize, u64)> {
-        let at = FieldPath::root().key("solver");
-        let method = raw.method.clone().unwrap_or_else(|| "gdmi".to_string());
-        if !METHODS.contains(&method.as_str()) {
-            return Err(self.err(
-                &at.key("method"),
-                format!(
-                    "unknown method `{method}`, expected one of {}",
-                    METHODS.join(", ")
-                ),
-            ));
-        }
-        let mut s = PaperSettings::default();
-        if let Some(v) = raw.learning_rate {
-            s.learning_rate = self.positive(&at.key("learning_rate"), v)?;
-        }
-        if let Some(st) = &raw.stuck {
-            s.stuck = StuckThreshold {
-                absolute: self.non_negative(&at.key("stuck").key("absolute"), st.absolute)?,
-                relative: self.non_negative(&at.key("stuck").key("relative"), st.relative)?,
-            };
-        }
-        if let Some(v) = raw.perturbation {
-            s.perturbation = self.positive(&at.key("perturbation"), v)?;
-        }
-        if let Some(v) = raw.patience {
-            s.patience = v;
-        }
-        if let Some(v) = raw.jolt {
-            s.jolt = self.positive(&at.key("jolt"), v)?;
-        }
-        let max_calls = raw.max_calls.unwrap_or(2000);
-        if max_calls == 0 {
-            return Err(self.err(
-                &at.key("max_calls"),
-                "expected a plant-call cap of at least 1",
-            ));
-        }
-        Ok((method, s, max_calls, raw.seed.unwrap_or(1)))
-    }
-
-    fn goals(
-        &self,
-        raw: &Option<Vec<std::collections::BTreeMap<String, Num>>>,
-        problem: &Problem,
-    ) -> R<Vec<Vec<f64>>> {
-        let at = FieldPath::root().key("goals");
-        let Some(list) = raw else { return Ok(vec![]) };
-        if list.is_empty() {
-            return Err(self.err(
-                &at,
-                "the goal list is empty; give at least one goal, or leave `goals` out",
-            ));
-        }
-        let names: Vec<&str> = problem
-            .goal
-            .iter()
-            .map(|g| g.component.name.as_str())
-            .collect();
-        list.iter()
-            .enumerate()
-            .map(|(i, g)| {
-                let gi = at.index(i);
-                if let Some(extra) = g.keys().find(|k| !names.contains(&k.as_str())) {
-                    return Err(self.err_key(
-                        &gi.key(extra),
-                        format!(
-                            "`{extra}` is not a goal component; expected {}",
-                            names.join(", ")
-                        ),
-                    ));
-                }
-                names
-                    .iter()
-                    .zip(&problem.goal)
-                    .map(|(n, c)| match g.get(*n) {
-                        Some(&v) => self.finite(&gi.key(n), v),
-                        // A one-sided component left out keeps its declared bound.
-                        None => c
-                            .kind
-                            .bound()
-                            .ok_or_else(|| self.err(&gi, format!("missing goal component `{n}`"))),
-                    })
-                    .collect()
-            })
-            .collect()
-    }
-
-    fn evaluation(
-        &self,
-        raw: &RawEvaluation,
-        binding: &PlantBinding,
-        problem: &Problem,
-    ) -> R<(usize, GoalSampler)> {
-        let at = FieldPath::root().key("evaluation");
-        let n = raw.goals.unwrap_or(100);
-        if n == 0 {
-            return Err(self.err(&at.key("goals"), "expected at least 1 evaluation goal"));
-        }
-        let Some(sample) = &raw.sample else {
-            return Ok((n, GoalSampler::Actions));
-        };
-        let at = at.key("sample");
-        let sampler = match sample.kind {
-            SampleKind::Actions => GoalSampler::Actions,
-            SampleKind::Box => GoalSampler::Box,
-            SampleKind::Disk => {
-                if problem.goal_dim() != 2 {
-                    return Err(self.err(
-                        &at.key("kind"),
-                        format!(
-                            "a disk needs a 2-D goal, but the goal has {} components",
-                            problem.goal_dim()
-                        ),
-                    ));
-                }
-                // An arm gives the defaults: its base and its workspace.
-                let arm = match binding {
-                    PlantBinding::Arm(arm) => Some(arm),
-                    PlantBinding::Fmu(_) | PlantBinding::Diagnosis(_) => None,
-                };
-                let needs = |field: &str| {
-                    self.err(
-                        &at,
-                        format!("a disk around an FMU plant needs its `{field}`"),
-                    )
-                };
-                let center = match (sample.center, arm) {
-                    (Some(c), _) => [
-                        self.finite(&at.key("center").index(0), c.0)?,
-                        self.finite(&at.key("center").index(1), c.1)?,
-                    ],
-                    (None, Some(arm)) => arm.base,
-                    (None, None) => return Err(needs("center")),
-                };
-                let (r_min, r_max) = match (sample.radius, arm) {
-                    (Some(r), _) => {
-                        let (lo, hi) = self.range(&at.key("radius"), r)?;
-                        if lo < 0.0 {
-                            return Err(self.err(
-                                &at.key("radius").index(0),
-                                "expected a radius of at least 0",
-                            ));
-                        }
-                        (lo, hi)
-                    }
-                    (None, Some(arm)) => (arm.inner_radius(), arm.reach()),
-                    (None, None) => return Err(needs("radius")),
-                };
-                GoalSampler::Disk {
-                    center,
-                    r_min,
-                    r_max,
-                }
-            }
-        };
-        Ok((n, sampler))
-    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    const ARM2: &str = "plant: {kind: arm, links: [1.0, 0.5]}\nactions:\n  - {name: q1, unit: rad, range: [-pi, pi]}\n  - {name: q2, unit: rad, range: [-pi, pi]}\ngoal:\n  - {name: x, unit: m, range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y, unit: m, range: [-1.5, 1.5], tolerance: 0.01}\n";
-
-    fn bad(text: &str) -> SpecError {
-        match load_str(Path::new("bad.yaml"), text) {
-            Ok(_) => panic!("accepted:\n{text}"),
-            Err(e) => e,
-        }
-    }
-
-    #[test]
-    fn a_minimal_spec_gets_the_defaults() {
-        let spec = load_str(Path::new("dir/arm2.yaml"), ARM2).unwrap();
-        assert_eq!(spec.name, "arm2");
-        assert_eq!(spec.problem.learner.hidden, vec![30]);
-        assert_eq!(spec.problem.learner.inputs, 2);
-        assert_eq!(spec.problem.learner.outputs, 2);
-        assert_eq!(spec.method, "gdmi", "the default method is the best one");
-        assert_eq!(spec.paper, PaperSettings::default());
-        assert!(spec.goals.is_empty());
-        assert_eq!(spec.sampler, GoalSampler::Actions);
-        assert!((spec.problem.actions.components()[0].lo + std::f64::consts::PI).abs() < 1e-15);
-    }
-
-    #[test]
-    fn semantic_errors_point_at_the_field() {
-        let e = bad(&ARM2.replace(
-            "range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y",
-            "range: [1.5, -1.5], tolerance: 0.01}\n  - {name: y",
-        ));
-        assert_eq!(e.field, "goal[0].range");
-        assert_eq!(e.position, Some((6, 31)));
-        assert!(e.message.contains("lo < hi"), "{e}");
-        let e = bad(&ARM2.replace("links: [1.0, 0.5]", "links: [1.0, 0.5, 0.2]"));
-        assert_eq!(e.field, "actions");
-        assert!(e.message.contains("3 links"), "{e}");
-        let e = bad(&ARM2.replace("name: y", "name: z"));
-        assert_eq!(e.field, "goal[1].name");
-        assert!(
-            e.message.contains("expected one of x, y, orientation"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    fn goals_are_read_by_component_name() {
-        let spec = load_str(
-            Path::new("a.yaml"),
-            &format!("{ARM2}goals:\n  - {{y: 0.5, x: 1.0}}\n"),
-        )
-        .unwrap();
-        assert_eq!(spec.goals, vec![vec![1.0, 0.5]]);
-        let e = bad(&format!("{ARM2}goals:\n  - {{x: 1.0}}\n"));
-        assert!(e.message.contains("missing goal component `y`"), "{e}");
-        assert_eq!(e.position, Some((9, 5)));
-    }
-
-    #[test]
-    fn methods_take_setting_overrides_for_ablations() {
-        let spec = load_str(Path::new("a.yaml"), ARM2).unwrap();
-        for name in [
-            "gdmi",
-            "gdmi[replay_steps=0]",
-            "gdmi[learned_steps=false; patience=1000]",
-            "gdmi-amortized[train.replay_steps=8;trust=0.25]",
-            "gdmi-paper[learning_rate=0.5]",
-            "dls",
-        ] {
-            assert!(spec.method_named(name).is_ok(), "{name}");
-        }
-        let err = |name: &str| spec.method_named(name).err().unwrap_or_default();
-        assert!(
-            err("gdmi[replay=0]").contains("not one of"),
-            "{}",
-            err("gdmi[replay=0]")
-        );
-        assert!(err("gdmi[replay_steps=0").contains("expected `name[key=value;...]`"));
-        assert!(err("gdmi[replay_steps]").contains("not `key=value`"));
-        assert!(err("gdmi[learned_steps=maybe]").contains("not a JSON value"));
-        assert!(err("gdmi[trust=-1]").contains("at least 0"));
-        assert!(err("gdmi[replay_steps=true]").contains("setting overrides"));
-        assert!(err("dls[damping=1]").contains("takes no setting overrides"));
-        assert!(err("gdmi-amortized[train.nope=1]").contains("train.calls"));
-        assert!(err("gdmi-amortized[train.window=0]").contains("at least 1"));
-        assert!(err("gdmi[learning_rate=0]").contains("greater than 0"));
-    }
-
-    #[test]
-    fn command_line_goals_are_checked() {
-        let spec = load_str(Path::new("a.yaml"), ARM2).unwrap();
-        assert_eq!(spec.parse_goal("1, -0.5"), Ok(vec![1.0, -0.5]));
-        assert!(spec.parse_goal("1").is_err());
-        assert!(spec.parse_goal("1,nan").is_err());
-        assert!(spec.parse_goal("a,b").is_err());
-    }
-}
-
-#[cfg(test)]
-mod plant_tests {
-    use super::*;
-
-    #[test]
-    fn frozen_joints_and_the_state_input_reach_the_plant_and_learner() {
-        let text = "plant: {kind: arm, links: [1.0, 0.5], frozen: {q2: pi/2}, freeze: {joint: q1, after_calls: 2}}\nactions:\n  - {name: q1, range: [-pi, pi]}\n  - {name: q2, range: [-pi, pi]}\ngoal:\n  - {name: x, range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y, range: [-1.5, 1.5], tolerance: 0.01}\nlearner: {hidden: [8, 4], state_input: true}\n";
-        let spec = load_str(Path::new("f.yaml"), text).unwrap();
-        assert_eq!(
-            spec.problem.learner.inputs, 4,
-            "goal (2) + joint angles (2)"
-        );
-        assert_eq!(spec.problem.learner.hidden, vec![8, 4]);
-        let mut arm = spec.problem.plant.build().unwrap();
-        let mut o = [0.0; 2];
-        arm.execute(&[0.0, -1.0], &mut o).unwrap();
-        assert!(
-            (o[0] - 1.0).abs() < 1e-12 && (o[1] - 0.5).abs() < 1e-12,
-            "q2 held at pi/2: {o:?}"
-        );
-        arm.execute(&[0.3, 0.0], &mut o).unwrap();
-        let second = o;
-        arm.execute(&[-1.0, 0.0], &mut o).unwrap();
-        assert_eq!(o, second, "q1 froze after two calls");
-    }
-}
+#[path = "load_tests.rs"]
+mod tests;

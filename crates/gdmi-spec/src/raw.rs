@@ -2,9 +2,11 @@
 //! fields. Nothing here is checked beyond types; `load` checks the rest.
 //!
 //! Tagged enums are avoided on purpose: serde buffers their contents and loses the line
-//! and column of errors inside them, so `kind` is a plain field beside the others.
+//! and column of errors inside them. So `plant:` is read twice: here for its `kind`, then
+//! by that kind's module as its own closed struct (`plants/`).
 
 use crate::num::{Num, Pair};
+use crate::plants::PlantKind;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -13,7 +15,7 @@ use std::collections::BTreeMap;
 pub struct RawSpec {
     pub name: Option<String>,
     pub description: Option<String>,
-    pub plant: RawPlant,
+    pub plant: PlantHead,
     pub actions: Vec<RawComponent>,
     pub goal: Vec<RawGoalComponent>,
     #[serde(default)]
@@ -28,123 +30,12 @@ pub struct RawSpec {
     pub diagnosis: Option<crate::diagnosis::RawDiagnosis>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PlantKind {
-    Arm,
-    Fmu,
-    /// The built-in three-tank diagnosis plant (faults in, symptoms out).
-    #[serde(rename = "three-tank")]
-    ThreeTank,
-    /// The built-in DC-motor diagnosis plant.
-    #[serde(rename = "dc-motor")]
-    DcMotor,
-}
-
+/// `plant:` as far as the spec as a whole reads it: its `kind`. The kind's own module
+/// reads the rest of the subtree (`plants/`), closed to the fields of other kinds.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawPlant {
+#[serde(rename = "Plant")]
+pub struct PlantHead {
     pub kind: PlantKind,
-    /// arm: link lengths, base first.
-    pub links: Option<Vec<Num>>,
-    /// arm: position of the base.
-    pub base: Option<Pair>,
-    /// arm: joints frozen from the start, by action name.
-    pub frozen: Option<BTreeMap<String, Num>>,
-    /// arm: a joint that freezes during a run.
-    pub freeze: Option<RawFreeze>,
-    /// arm: discs the `clearance` outcome measures the distance to.
-    pub obstacles: Option<Vec<RawObstacle>>,
-    /// fmu: the FMU file, relative to the spec's folder.
-    pub path: Option<String>,
-    /// fmu: start and stop time and communication step [s] (default: the FMU's default
-    /// experiment, as FMPy takes it). three-tank, dc-motor: stop time and step of the
-    /// scripted experiment (default: the built-in experiment's).
-    pub start_time: Option<Num>,
-    pub stop_time: Option<Num>,
-    pub step: Option<Num>,
-    /// fmu: wall-clock limit of one rollout [s].
-    pub timeout: Option<Num>,
-    /// fmu: how each rollout gets a clean instance: `auto` (reuse one when a reset is
-    /// seen to work), `reuse`, `fresh`.
-    pub reset: Option<RawReset>,
-    /// fmu: input signals from a CSV file in FMPy's format, relative to the spec.
-    pub input_file: Option<String>,
-    /// fmu: values set before initialisation on every rollout (parameters, inputs).
-    /// three-tank, dc-motor: constants and initial state, by the FMU's parameter names.
-    pub set: Option<BTreeMap<String, Num>>,
-    /// fmu, three-tank, dc-motor: inputs that follow a piecewise-constant schedule,
-    /// `[[time, value], ...]` (three-tank, dc-motor: default, the built-in experiment).
-    pub schedule: Option<BTreeMap<String, Vec<Pair>>>,
-    /// fmu: the FMU variable each action component sets (default: its own name).
-    pub bind: Option<BTreeMap<String, String>>,
-    /// fmu: what each goal component reads (default: the final value of the variable of
-    /// its own name). three-tank, dc-motor: symptoms beyond the built-in ones.
-    pub outcomes: Option<BTreeMap<String, RawOutcome>>,
-}
-
-impl RawPlant {
-    /// The fields only an arm plant takes, each with whether it is present: what the
-    /// other plant kinds refuse.
-    pub fn arm_fields(&self) -> [(bool, &'static str); 5] {
-        [
-            (self.links.is_some(), "links"),
-            (self.base.is_some(), "base"),
-            (self.frozen.is_some(), "frozen"),
-            (self.freeze.is_some(), "freeze"),
-            (self.obstacles.is_some(), "obstacles"),
-        ]
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RawFeature {
-    Final,
-    At,
-    Mean,
-    Min,
-    Max,
-    Rms,
-    Integral,
-    Crossing,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RawDirection {
-    Up,
-    Down,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawOutcome {
-    /// The FMU variable (default: the goal component's name).
-    pub variable: Option<String>,
-    /// Default `final`.
-    pub feature: Option<RawFeature>,
-    /// at: the time [s].
-    pub time: Option<Num>,
-    /// mean, min, max, rms, integral, crossing: the window [from, to] in s.
-    pub window: Option<Pair>,
-    /// crossing: the level, and which way (default up).
-    pub threshold: Option<Num>,
-    pub direction: Option<RawDirection>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawObstacle {
-    pub center: Pair,
-    pub radius: Num,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawFreeze {
-    pub joint: String,
-    pub after_calls: usize,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -166,14 +57,6 @@ impl RawEncoding {
     pub fn is_rounded(self) -> bool {
         matches!(self, RawEncoding::Integer | RawEncoding::Boolean)
     }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RawReset {
-    Auto,
-    Reuse,
-    Fresh,
 }
 
 #[derive(Debug, Deserialize)]

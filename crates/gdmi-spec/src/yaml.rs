@@ -244,6 +244,12 @@ pub fn read<T: DeserializeOwned>(file: &Path, text: &str) -> Result<(T, Locator)
     Ok((value, Locator { root: builder.root }))
 }
 
+/// Reads `text` (the contents of `file`) again as `T`, once [`read`] has found it well
+/// formed: a second typed view of the same document, with serde's places and fields.
+pub fn read_again<T: DeserializeOwned>(file: &Path, text: &str) -> Result<T, SpecError> {
+    serde_yaml::from_str(text).map_err(|e| from_serde(file, &e))
+}
+
 /// Turns serde's message `path: what at line L column C` into our form.
 fn from_serde(file: &Path, e: &serde_yaml::Error) -> SpecError {
     let mut message = e.to_string();

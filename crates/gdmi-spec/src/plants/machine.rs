@@ -1,18 +1,39 @@
-//! The built-in diagnosis plants, `kind: three-tank` and `kind: dc-motor`: every action
-//! names a fault of the machine, every goal component a symptom (a built-in one, or one
-//! defined under `outcomes` in the FMU plant's vocabulary), and the scripted experiment
-//! (`stop_time`, `step`, `schedule`) defaults to the machine's own.
+//! The built-in diagnosis plants (`kind: three-tank`, `kind: dc-motor`, one module each):
+//! every action names a fault of the machine, every goal component a symptom (a built-in
+//! one, or one defined under `outcomes` in the FMU plant's vocabulary), and the scripted
+//! experiment (`stop_time`, `step`, `schedule`) defaults to the machine's own.
 
+use super::outcome::{RawOutcome, Run};
+use super::{Bound, Components, PlantBinding};
 use crate::error::FieldPath;
-use crate::load::{Checker, PlantBinding, R};
-use crate::raw::{PlantKind, RawPlant};
+use crate::load::{Checker, R};
+use crate::num::{Num, Pair};
 use gdmi_core::features::Feature;
 use gdmi_core::script::{Script, Symptom};
 use gdmi_core::script_plant::{FaultMachine, ScriptedDiagnosis};
 use gdmi_core::{Component, PlantFactory};
-use gdmi_dc_motor::diagnosis as motor;
-use gdmi_three_tank::diagnosis as tank;
+use serde::de::IgnoredAny;
+use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::sync::Arc;
+
+/// `plant:` of a built-in diagnosis plant.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawMachine {
+    #[serde(rename = "kind")]
+    _kind: IgnoredAny,
+    /// Stop time and step of the scripted experiment [s] (default: the machine's).
+    pub stop_time: Option<Num>,
+    pub step: Option<Num>,
+    /// Constants and initial state, by the FMU's parameter names.
+    pub set: Option<BTreeMap<String, Num>>,
+    /// Inputs that follow a piecewise-constant schedule, `[[time, value], ...]`
+    /// (default: the machine's experiment).
+    pub schedule: Option<BTreeMap<String, Vec<Pair>>>,
+    /// Symptoms beyond the built-in ones.
+    pub outcomes: Option<BTreeMap<String, RawOutcome>>,
+}
 
 /// What a spec says a built-in diagnosis plant is, kept for describing it.
 #[derive(Debug, Clone)]
@@ -27,37 +48,15 @@ pub struct DiagnosisPlantInfo {
     pub script: Script,
 }
 
-/// A machine's names and defaults, whichever kind.
-struct Machine {
-    kind: &'static str,
-    faults: &'static [&'static str],
-    inputs: &'static [(&'static str, f64, (f64, f64))],
-    signals: &'static [&'static str],
-    script: Script,
-    symptoms: Vec<Symptom>,
-}
-
-impl Machine {
-    fn of(kind: PlantKind) -> Machine {
-        match kind {
-            PlantKind::DcMotor => Machine {
-                kind: "dc-motor",
-                faults: &motor::FAULTS,
-                inputs: &motor::INPUTS,
-                signals: &motor::SIGNALS,
-                script: motor::default_script(),
-                symptoms: motor::default_symptoms(),
-            },
-            _ => Machine {
-                kind: "three-tank",
-                faults: &tank::FAULTS,
-                inputs: &tank::INPUTS,
-                signals: &tank::SIGNALS,
-                script: tank::default_script(),
-                symptoms: tank::default_symptoms(),
-            },
-        }
-    }
+/// A machine's names and defaults.
+pub(crate) struct Machine {
+    pub kind: &'static str,
+    pub faults: &'static [&'static str],
+    pub parameters: &'static [&'static str],
+    pub inputs: &'static [(&'static str, f64, (f64, f64))],
+    pub signals: &'static [&'static str],
+    pub script: Script,
+    pub symptoms: Vec<Symptom>,
 }
 
 /// The window a feature reads, when it has one, or its instant.
@@ -75,65 +74,37 @@ fn span(f: &Feature) -> Option<(Option<f64>, Option<f64>)> {
 }
 
 impl Checker<'_> {
-    pub(crate) fn diagnosis_plant(
+    /// The diagnosis plant of machine `M`, described by `m`.
+    pub(crate) fn machine<M: FaultMachine>(
         &self,
-        kind: PlantKind,
-        plant: &RawPlant,
-        actions: &[Component],
-        goal_names: &[&str],
-    ) -> R<(PlantBinding, Arc<dyn PlantFactory>, usize)> {
-        let m = Machine::of(kind);
-        self.foreign_fields(&plant.arm_fields(), "arm", m.kind)?;
-        self.foreign_fields(
-            &[
-                (plant.path.is_some(), "path"),
-                (plant.start_time.is_some(), "start_time"),
-                (plant.timeout.is_some(), "timeout"),
-                (plant.reset.is_some(), "reset"),
-                (plant.input_file.is_some(), "input_file"),
-                (plant.bind.is_some(), "bind"),
-            ],
-            "fmu",
-            m.kind,
-        )?;
-        let faults = self.diagnosis_faults(&m, actions)?;
+        plant: &RawMachine,
+        m: Machine,
+        parts: &Components,
+    ) -> R<Bound> {
+        let faults = self.diagnosis_faults(&m, parts.actions)?;
         let script = self.diagnosis_script(&m, plant)?;
-        let symptoms = self.diagnosis_symptoms(&m, plant, goal_names, &script)?;
-        let factory = match kind {
-            PlantKind::DcMotor => self.scripted::<motor::Motor>(
-                plant,
-                m.kind,
-                &motor::PARAMETERS,
-                &script,
-                &faults,
-                &symptoms,
-            )?,
-            _ => self.scripted::<tank::Tank>(
-                plant,
-                m.kind,
-                &tank::PARAMETERS,
-                &script,
-                &faults,
-                &symptoms,
-            )?,
-        };
+        let symptoms = self.diagnosis_symptoms(&m, plant, parts.goal_names, &script)?;
+        let factory = self.scripted::<M>(plant, &m, &script, &faults, &symptoms)?;
         let info = DiagnosisPlantInfo {
             kind: m.kind.to_string(),
             faults: faults.iter().map(|&i| m.faults[i].to_string()).collect(),
             symptoms,
             script,
         };
-        Ok((PlantBinding::Diagnosis(Box::new(info)), factory, 0))
+        Ok(Bound {
+            binding: PlantBinding::Diagnosis(Box::new(info)),
+            factory,
+            state_dim: 0,
+        })
     }
 
-    /// `set`: the machine's constants and initial state, by the FMU's parameter names.
     /// The diagnosis plant of machine `M`: the spec's experiment, faults and symptoms, and
-    /// its `set:` values among `known`.
+    /// its `set:` values (the machine's constants and initial state, by the FMU's
+    /// parameter names).
     fn scripted<M: FaultMachine>(
         &self,
-        plant: &RawPlant,
-        kind: &str,
-        known: &[&str],
+        plant: &RawMachine,
+        m: &Machine,
         script: &Script,
         faults: &[usize],
         symptoms: &[Symptom],
@@ -145,17 +116,17 @@ impl Checker<'_> {
             symptoms: symptoms.to_vec(),
             initial: Default::default(),
         };
-        self.diagnosis_set(plant, kind, known, |n, v| d.set_parameter(n, v))?;
+        self.diagnosis_set(plant, m, |n, v| d.set_parameter(n, v))?;
         Ok(Arc::new(d))
     }
 
-    fn diagnosis_set(
+    fn diagnosis_set<E: std::fmt::Display>(
         &self,
-        plant: &RawPlant,
-        kind: &str,
-        known: &[&str],
-        mut set: impl FnMut(&str, f64) -> Result<(), String>,
+        plant: &RawMachine,
+        m: &Machine,
+        mut set: impl FnMut(&str, f64) -> Result<(), E>,
     ) -> R<()> {
+        let (kind, known) = (m.kind, m.parameters);
         let at = FieldPath::root().key("plant").key("set");
         for (name, &v) in plant.set.iter().flatten() {
             let f = at.key(name);
@@ -169,7 +140,7 @@ impl Checker<'_> {
                 ));
             }
             let x = self.finite(&f, v)?;
-            set(name, x).map_err(|e| self.err(&f, e))?;
+            set(name, x).map_err(|e| self.err(&f, e.to_string()))?;
         }
         Ok(())
     }
@@ -207,7 +178,7 @@ impl Checker<'_> {
     }
 
     /// `stop_time`, `step` and `schedule`, each defaulting to the machine's experiment.
-    fn diagnosis_script(&self, m: &Machine, plant: &RawPlant) -> R<Script> {
+    fn diagnosis_script(&self, m: &Machine, plant: &RawMachine) -> R<Script> {
         let at = FieldPath::root().key("plant");
         let mut script = m.script.clone();
         if let Some(v) = plant.stop_time {
@@ -291,7 +262,7 @@ impl Checker<'_> {
     fn diagnosis_symptoms(
         &self,
         m: &Machine,
-        plant: &RawPlant,
+        plant: &RawMachine,
         goal_names: &[&str],
         script: &Script,
     ) -> R<Vec<Symptom>> {
@@ -307,11 +278,9 @@ impl Checker<'_> {
                 ));
             }
         }
-        let experiment = gdmi_fmu::Experiment {
+        let run = Run {
             start: 0.0,
             stop: script.stop,
-            step: script.step,
-            tolerance: None,
         };
         let known: Vec<&str> = m.symptoms.iter().map(|s| s.name.as_str()).collect();
         let mut out = vec![];
@@ -333,7 +302,7 @@ impl Checker<'_> {
                         ),
                     ));
                 };
-                let feature = self.feature(&o_at, raw, &experiment)?;
+                let feature = self.feature(&o_at, raw, &run)?;
                 out.push(Symptom {
                     name: name.to_string(),
                     signal,
@@ -370,5 +339,5 @@ impl Checker<'_> {
 }
 
 #[cfg(test)]
-#[path = "plants_tests.rs"]
+#[path = "machine_tests.rs"]
 mod tests;

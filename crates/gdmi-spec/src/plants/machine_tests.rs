@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::load_str;
+use gdmi_three_tank::diagnosis as tank;
 use std::path::Path;
 
 fn load(text: &str) -> crate::Spec {

@@ -1,0 +1,229 @@
+//! The `kind: fmu` plant: the FMU opened at load time and every binding checked against
+//! its model description (`fmu_variables.rs`), with errors at the field of the spec that
+//! names the variable.
+
+use super::outcome::{RawOutcome, Run};
+use super::{Bound, Components, Kind, PlantBinding};
+use crate::error::FieldPath;
+use crate::load::{Checker, R};
+use crate::num::{Num, Pair};
+use gdmi_fmu::{Description, Experiment, Fmu, FmuBinding, FmuPlantFactory, Input, ResetMode};
+use serde::de::IgnoredAny;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// `plant:` of `kind: fmu`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFmu {
+    #[serde(rename = "kind")]
+    _kind: IgnoredAny,
+    /// The FMU file, relative to the spec's folder.
+    pub path: Option<String>,
+    /// Start and stop time and communication step [s] (default: the FMU's default
+    /// experiment, as FMPy takes it).
+    pub start_time: Option<Num>,
+    pub stop_time: Option<Num>,
+    pub step: Option<Num>,
+    /// Wall-clock limit of one rollout [s].
+    pub timeout: Option<Num>,
+    /// How each rollout gets a clean instance: `auto` (reuse one when a reset is seen to
+    /// work), `reuse`, `fresh`.
+    pub reset: Option<RawReset>,
+    /// Input signals from a CSV file in FMPy's format, relative to the spec.
+    pub input_file: Option<String>,
+    /// Values set before initialisation on every rollout (parameters, inputs).
+    pub set: Option<BTreeMap<String, Num>>,
+    /// Inputs that follow a piecewise-constant schedule, `[[time, value], ...]`.
+    pub schedule: Option<BTreeMap<String, Vec<Pair>>>,
+    /// The FMU variable each action component sets (default: its own name).
+    pub bind: Option<BTreeMap<String, String>>,
+    /// What each goal component reads (default: the final value of the variable of its
+    /// own name).
+    pub outcomes: Option<BTreeMap<String, RawOutcome>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum RawReset {
+    Auto,
+    Reuse,
+    Fresh,
+}
+
+/// What a spec says an FMU plant is, kept for describing it.
+#[derive(Debug, Clone)]
+pub struct FmuPlantInfo {
+    pub path: std::path::PathBuf,
+    pub description: gdmi_fmu::Description,
+    pub experiment: Experiment,
+    /// What the model description breaks of the standard, said as warnings.
+    pub warnings: Vec<String>,
+}
+
+impl Kind for RawFmu {
+    const ROUNDED_ACTIONS: bool = true;
+
+    fn bind(self, c: &Checker, parts: &Components) -> R<Bound> {
+        c.fmu(&self, parts)
+    }
+}
+
+/// The time span features of an FMU's run may read.
+pub(crate) fn run(e: &Experiment) -> Run {
+    Run {
+        start: e.start,
+        stop: e.stop,
+    }
+}
+
+impl Checker<'_> {
+    fn fmu(&self, plant: &RawFmu, parts: &Components) -> R<Bound> {
+        let at = FieldPath::root().key("plant");
+        let Some(rel) = &plant.path else {
+            return Err(self.err(
+                &at,
+                "an fmu plant needs `path`: the FMU file, relative to the spec",
+            ));
+        };
+        let path = self
+            .file
+            .parent()
+            .unwrap_or_else(|| std::path::Path::new("."))
+            .join(rel);
+        let fmu = Fmu::open(&path).map_err(|e| self.err(&at.key("path"), e.to_string()))?;
+        let d = &fmu.description;
+        let (experiment, time_limit) = self.fmu_experiment(plant, d)?;
+        let fixed = self.fmu_fixed(plant, d)?;
+        let action_vars = self.fmu_actions(plant, d, parts.actions, parts.encodings, &fixed)?;
+        let schedules = self.fmu_schedules(plant, d, &action_vars, &fixed, &experiment)?;
+        let outcomes = self.fmu_outcomes(plant, d, parts.goal_names, &experiment)?;
+        let input = match &plant.input_file {
+            None => None,
+            Some(rel) => {
+                let file = self
+                    .file
+                    .parent()
+                    .unwrap_or_else(|| std::path::Path::new("."))
+                    .join(rel);
+                let place = at.key("input_file");
+                let text = std::fs::read_to_string(&file).map_err(|e| {
+                    self.err(&place, format!("{}: cannot read: {e}", file.display()))
+                })?;
+                let input = Input::parse(&text, d)
+                    .map_err(|e| self.err(&place, format!("{}:{e}", file.display())))?;
+                if let Some(s) = input.signals.iter().find(|s| {
+                    action_vars.contains(&s.name) || fixed.iter().any(|(n, _)| *n == s.name)
+                }) {
+                    return Err(self.err(
+                        &place,
+                        format!(
+                            "{}: column `{}` drives a variable an action or `set` already sets",
+                            file.display(),
+                            s.name
+                        ),
+                    ));
+                }
+                Some(Arc::new(input))
+            }
+        };
+        let reset = match plant.reset {
+            None | Some(RawReset::Auto) => ResetMode::Auto,
+            Some(RawReset::Reuse) => ResetMode::Reuse,
+            Some(RawReset::Fresh) => ResetMode::Fresh,
+        };
+        let info = FmuPlantInfo {
+            path,
+            description: d.clone(),
+            experiment,
+            warnings: d.warnings.clone(),
+        };
+        let factory = FmuPlantFactory::new(FmuBinding {
+            fmu: Arc::new(fmu),
+            experiment,
+            fixed,
+            actions: action_vars,
+            outcomes,
+            time_limit,
+            schedules,
+            input,
+            reset,
+        })
+        .map_err(|e| self.err(&at, e.to_string()))?;
+        Ok(Bound {
+            binding: PlantBinding::Fmu(Box::new(info)),
+            factory: Arc::new(factory),
+            state_dim: 0,
+        })
+    }
+
+    /// Start, stop, communication step (defaults as FMPy takes them) and time limit.
+    fn fmu_experiment(&self, plant: &RawFmu, d: &Description) -> R<(Experiment, Option<Duration>)> {
+        let at = FieldPath::root().key("plant");
+        let time = |field: &str, v: Option<Num>| -> R<Option<f64>> {
+            v.map(|v| self.finite(&at.key(field), v)).transpose()
+        };
+        let step = plant
+            .step
+            .map(|v| self.positive(&at.key("step"), v))
+            .transpose()?;
+        // A run that is wrong as a whole is the stop time's fault when the spec gives
+        // one, else the FMU's default experiment's.
+        let whole = at.key(if plant.stop_time.is_some() {
+            "stop_time"
+        } else {
+            "path"
+        });
+        let experiment = Experiment::with_defaults(
+            d,
+            time("start_time", plant.start_time)?,
+            time("stop_time", plant.stop_time)?,
+            step,
+        )
+        .map_err(|e| self.err(&whole, e))?;
+        experiment
+            .check_step(d)
+            .map_err(|e| self.err(&at.key("step"), e))?;
+        experiment
+            .check_effort(d)
+            .map_err(|e| self.err(&whole, e))?;
+        let time_limit = plant
+            .timeout
+            .map(|v| {
+                self.positive(&at.key("timeout"), v)
+                    .map(Duration::from_secs_f64)
+            })
+            .transpose()?;
+        Ok((experiment, time_limit))
+    }
+
+    /// `set`: values fixed before initialisation, within their declared bounds.
+    fn fmu_fixed(&self, plant: &RawFmu, d: &Description) -> R<Vec<(String, f64)>> {
+        let at = FieldPath::root().key("plant").key("set");
+        let mut fixed = vec![];
+        for (name, &v) in plant.set.iter().flatten() {
+            let f = at.key(name);
+            let var = gdmi_fmu::settable(d, name).map_err(|e| self.err_key(&f, e.to_string()))?;
+            let x = self.finite(&f, v)?;
+            if let Some(kind) = var.kind {
+                kind.check_settable(x)
+                    .map_err(|e| self.err(&f, format!("`{name}` is {kind}: {e}")))?;
+            }
+            let (lo, hi) = var.bounds();
+            if !(lo..=hi).contains(&x) {
+                return Err(self.err(
+                    &f,
+                    format!("{x} is outside the range [{lo}, {hi}] the FMU declares for `{name}`"),
+                ));
+            }
+            fixed.push((name.clone(), x));
+        }
+        Ok(fixed)
+    }
+}
+
+#[cfg(test)]
+#[path = "fmu_tests.rs"]
+mod tests;

@@ -1,0 +1,196 @@
+//! The plant kinds a spec may name (`plant: {kind: ...}`), one module each, and the
+//! registry below: the only list of them. A kind is its raw struct — the `plant:` fields
+//! it takes, closed to all others — and its binding ([`Kind::bind`]): raw fields, checked
+//! against the actions and goal, become a plant factory.
+//!
+//! Adding a kind: write its module (a `Deserialize` raw struct with a `kind` field and
+//! `deny_unknown_fields`, implementing [`Kind`]), add its line to `registry!`, and, if
+//! the CLI is to see more of it than its factory, a [`PlantBinding`] variant.
+
+mod arm;
+mod dc_motor;
+mod fields;
+mod fmu;
+mod fmu_variables;
+mod machine;
+mod outcome;
+mod three_tank;
+
+pub use fmu::FmuPlantInfo;
+pub use machine::DiagnosisPlantInfo;
+
+use crate::error::SpecError;
+use crate::load::{Checker, R};
+use crate::raw::RawEncoding;
+use gdmi_arm::ArmConfig;
+use gdmi_core::{Component, PlantFactory};
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
+use std::sync::Arc;
+
+/// What the plant of a spec is, beyond the problem's plant factory (for drawing it).
+#[derive(Debug, Clone)]
+pub enum PlantBinding {
+    Arm(ArmConfig),
+    Fmu(Box<FmuPlantInfo>),
+    /// A built-in diagnosis plant (three-tank, dc-motor).
+    Diagnosis(Box<DiagnosisPlantInfo>),
+}
+
+impl PlantBinding {
+    /// The arm, when the plant is one (it gives the defaults of a disk of goals).
+    pub fn arm(&self) -> Option<&ArmConfig> {
+        match self {
+            PlantBinding::Arm(arm) => Some(arm),
+            PlantBinding::Fmu(_) | PlantBinding::Diagnosis(_) => None,
+        }
+    }
+}
+
+/// The checked components a plant binds to.
+pub(crate) struct Components<'a> {
+    pub actions: &'a [Component],
+    /// Each action's encoding as written (an FMU rounds `integer` and `boolean` ones).
+    pub encodings: &'a [Option<RawEncoding>],
+    pub goal_names: &'a [&'a str],
+}
+
+/// A plant bound to a spec's components.
+pub(crate) struct Bound {
+    pub binding: PlantBinding,
+    pub factory: Arc<dyn PlantFactory>,
+    /// The width of the plant's state S (0 when it reports none).
+    pub state_dim: usize,
+}
+
+/// One plant kind: the `plant:` fields it takes, and how they bind.
+pub(crate) trait Kind: DeserializeOwned {
+    /// Whether actions may be coded `integer` or `boolean` (an FMU's discrete variables).
+    const ROUNDED_ACTIONS: bool = false;
+
+    /// Checks the fields against the components and builds the plant.
+    fn bind(self, c: &Checker, parts: &Components) -> R<Bound>;
+}
+
+/// The `plant:` subtree read as the raw struct of one kind (the rest of the spec is read
+/// elsewhere): serde keeps the line, column and field of its errors.
+#[derive(Deserialize)]
+struct PlantOnly<K> {
+    plant: K,
+}
+
+/// The kinds: variant, name in specs, raw struct. Everything that goes over all kinds
+/// is generated from this list, so no `match` over kinds can forget one.
+macro_rules! registry {
+    ($($variant:ident => $name:literal, $raw:ty;)*) => {
+        /// A plant kind, as `plant.kind` names it.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+        pub(crate) enum PlantKind {
+            $(#[serde(rename = $name)] $variant,)*
+        }
+
+        /// A kind's `plant:` fields as written.
+        pub(crate) enum RawPlant {
+            $($variant($raw),)*
+        }
+
+        impl PlantKind {
+            pub(crate) const ALL: &'static [PlantKind] = &[$(PlantKind::$variant),*];
+
+            /// The name specs give the kind.
+            pub(crate) fn name(self) -> &'static str {
+                match self {
+                    $(PlantKind::$variant => $name,)*
+                }
+            }
+
+            /// The fields the kind takes, `kind` among them.
+            fn fields(self) -> &'static [&'static str] {
+                match self {
+                    $(PlantKind::$variant => fields::of::<$raw>(),)*
+                }
+            }
+
+            pub(crate) fn rounded_actions(self) -> bool {
+                match self {
+                    $(PlantKind::$variant => <$raw as Kind>::ROUNDED_ACTIONS,)*
+                }
+            }
+
+            /// Reads the spec's `plant:` subtree as this kind's fields.
+            pub(crate) fn read(self, file: &std::path::Path, text: &str) -> Result<RawPlant, SpecError> {
+                match self {
+                    $(PlantKind::$variant => read::<$raw>(self, file, text).map(RawPlant::$variant),)*
+                }
+            }
+        }
+
+        impl RawPlant {
+            pub(crate) fn bind(self, c: &Checker, parts: &Components) -> R<Bound> {
+                match self {
+                    $(RawPlant::$variant(raw) => raw.bind(c, parts),)*
+                }
+            }
+        }
+    };
+}
+
+registry! {
+    Arm => "arm", arm::RawArm;
+    Fmu => "fmu", fmu::RawFmu;
+    ThreeTank => "three-tank", three_tank::RawThreeTank;
+    DcMotor => "dc-motor", dc_motor::RawDcMotor;
+}
+
+/// Reads the `plant:` subtree as `K`; a field `K` does not take but another kind does is
+/// said to be that kind's.
+fn read<K: Kind>(kind: PlantKind, file: &std::path::Path, text: &str) -> Result<K, SpecError> {
+    crate::yaml::read_again::<PlantOnly<K>>(file, text)
+        .map(|p| p.plant)
+        .map_err(|mut e| {
+            if let Some(note) = foreign_field(kind, &e) {
+                e.message.push_str(&note);
+            }
+            e
+        })
+}
+
+/// ` (`links` is a field of `kind: arm`, not of `kind: fmu`)` when `e` is serde's
+/// unknown field of the plant and the field belongs to other kinds.
+fn foreign_field(kind: PlantKind, e: &SpecError) -> Option<String> {
+    if e.field != "plant" {
+        return None;
+    }
+    let name = e
+        .message
+        .strip_prefix("unknown field `")?
+        .split('`')
+        .next()?;
+    let owners: Vec<String> = PlantKind::ALL
+        .iter()
+        .filter(|k| **k != kind && k.fields().contains(&name))
+        .map(|k| format!("`kind: {}`", k.name()))
+        .collect();
+    (!owners.is_empty()).then(|| {
+        format!(
+            " (`{name}` is a field of {}, not of `kind: {}`)",
+            owners.join(", "),
+            kind.name()
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kind_has_its_own_fields_and_kind() {
+        for k in PlantKind::ALL {
+            assert!(k.fields().contains(&"kind"), "{}", k.name());
+            assert!(k.fields().len() > 1, "{}", k.name());
+        }
+        assert!(PlantKind::Arm.fields().contains(&"links"));
+        assert!(!PlantKind::Fmu.fields().contains(&"links"));
+    }
+}
