@@ -1,6 +1,7 @@
 //! The one error type of specs: it names the file, the place, the field and what was
 //! expected, so that a user can fix the spec without reading our code.
 
+use crate::model::{FORMAT, VERSION};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -85,4 +86,62 @@ pub struct GoalError {
     pub text: String,
     /// The goal components, in order.
     pub names: Vec<String>,
+}
+
+/// Why a model file cannot serve a spec.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error("{}: cannot read the model: {source}", path.display())]
+    Unreadable {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}:{line}:{column}: not a gdmi model file: {source}", path.display())]
+    NotAModel {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        source: serde_json::Error,
+    },
+    #[error("{}: a `{format}` file of version {version}; this gdmi reads `{FORMAT}` version {VERSION}", path.display())]
+    Format {
+        path: PathBuf,
+        format: String,
+        version: u32,
+    },
+    #[error("{}: the model was trained on spec `{trained_on}` and does not fit {}: {}", path.display(), spec.display(), differences.join("; "))]
+    Mismatch {
+        path: PathBuf,
+        trained_on: String,
+        spec: PathBuf,
+        differences: Vec<String>,
+    },
+    #[error("{}: a model for solving goals, not a diagnosis model; train one with `gdmi train {}`", path.display(), spec.display())]
+    NotDiagnosis { path: PathBuf, spec: PathBuf },
+    #[error("{}: a diagnosis model, but {} has no `diagnosis:` block", path.display(), spec.display())]
+    NoDiagnosisBlock { path: PathBuf, spec: PathBuf },
+    #[error("{}: trained under the noise {trained:?}, but {} declares {declared:?}; train again", path.display(), spec.display())]
+    Noise {
+        path: PathBuf,
+        trained: Vec<f64>,
+        spec: PathBuf,
+        declared: Vec<f64>,
+    },
+    #[error("{}: the diagnoser's shape does not fit {} ({causes} causes, {symptoms} symptoms)", path.display(), spec.display())]
+    Shape {
+        path: PathBuf,
+        spec: PathBuf,
+        causes: usize,
+        symptoms: usize,
+    },
+    #[error("{}: parameter {index} is not a finite number", path.display())]
+    NonFinite { path: PathBuf, index: usize },
+    #[error("{}: a diagnosis model; run it with `gdmi diagnose {} --model {}`", path.display(), spec.display(), path.display())]
+    IsDiagnosis { path: PathBuf, spec: PathBuf },
+    #[error("{}: the model holds {found} parameters, the learner has {want}", path.display())]
+    ParamCount {
+        path: PathBuf,
+        found: usize,
+        want: usize,
+    },
 }

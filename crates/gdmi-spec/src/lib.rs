@@ -20,7 +20,7 @@ mod symptoms;
 pub mod yaml;
 
 pub use diagnosis::DiagnosisSpec;
-pub use error::{GoalError, SpecError};
+pub use error::{GoalError, ModelError, SpecError};
 pub use load::{load, load_str, Spec};
 pub use model::{Model, TrainingInfo};
 pub use plants::{DiagnosisPlantInfo, FmuPlantInfo, PlantBinding};

@@ -11,6 +11,7 @@
 //! not a signature. Loading a model against a spec whose fingerprint differs is refused
 //! with the fields that differ.
 
+use crate::error::ModelError;
 use crate::Spec;
 use gdmi_core::Component;
 use serde::{Deserialize, Serialize};
@@ -174,30 +175,27 @@ impl Model {
     pub fn load_diagnosis(
         path: &Path,
         spec: &Spec,
-    ) -> Result<gdmi_core::diagnosis::DiagnosisModel, String> {
+    ) -> Result<gdmi_core::diagnosis::DiagnosisModel, ModelError> {
         let model = Self::read(path, spec)?;
         let Some(d) = model.diagnosis else {
-            return Err(format!(
-                "{}: a model for solving goals, not a diagnosis model; train one with `gdmi train {}`",
-                path.display(),
-                spec.path.display()
-            ));
+            return Err(ModelError::NotDiagnosis {
+                path: path.to_path_buf(),
+                spec: spec.path.clone(),
+            });
         };
         let Some(here) = &spec.diagnosis else {
-            return Err(format!(
-                "{}: a diagnosis model, but {} has no `diagnosis:` block",
-                path.display(),
-                spec.path.display()
-            ));
+            return Err(ModelError::NoDiagnosisBlock {
+                path: path.to_path_buf(),
+                spec: spec.path.clone(),
+            });
         };
         if d.noise != here.noise {
-            return Err(format!(
-                "{}: trained under the noise {:?}, but {} declares {:?}; train again",
-                path.display(),
-                d.noise.std,
-                spec.path.display(),
-                here.noise.std
-            ));
+            return Err(ModelError::Noise {
+                path: path.to_path_buf(),
+                trained: d.noise.std.clone(),
+                spec: spec.path.clone(),
+                declared: here.noise.std.clone(),
+            });
         }
         let n = spec.problem.action_dim();
         let classes = gdmi_core::diagnosis::scenario::hypotheses(n, d.max_faults).len();
@@ -211,17 +209,18 @@ impl Model {
             || d.nominal.len() != d_in
             || d.groups.iter().flatten().any(|&i| i >= n)
         {
-            return Err(format!(
-                "{}: the diagnoser's shape does not fit {} ({n} causes, {d_in} symptoms)",
-                path.display(),
-                spec.path.display()
-            ));
+            return Err(ModelError::Shape {
+                path: path.to_path_buf(),
+                spec: spec.path.clone(),
+                causes: n,
+                symptoms: d_in,
+            });
         }
-        if let Some(i) = d.params.iter().position(|p| !p.is_finite()) {
-            return Err(format!(
-                "{}: parameter {i} is not a finite number",
-                path.display()
-            ));
+        if let Some(index) = d.params.iter().position(|p| !p.is_finite()) {
+            return Err(ModelError::NonFinite {
+                path: path.to_path_buf(),
+                index,
+            });
         }
         Ok(d)
     }
@@ -231,64 +230,60 @@ impl Model {
     }
 
     /// Reads the model at `path` and checks that it was trained on `spec`'s problem.
-    pub fn load(path: &Path, spec: &Spec) -> Result<Model, String> {
+    pub fn load(path: &Path, spec: &Spec) -> Result<Model, ModelError> {
         let model = Self::read(path, spec)?;
         if model.diagnosis.is_some() {
-            return Err(format!(
-                "{}: a diagnosis model; run it with `gdmi diagnose {} --model {}`",
-                path.display(),
-                spec.path.display(),
-                path.display()
-            ));
+            return Err(ModelError::IsDiagnosis {
+                path: path.to_path_buf(),
+                spec: spec.path.clone(),
+            });
         }
         let want = gdmi_core::Mlp::new(&spec.problem.learner, &mut gdmi_core::rng::stream(0, 0))
             .param_count();
         if model.params.len() != want {
-            return Err(format!(
-                "{}: the model holds {} parameters, the learner has {want}",
-                path.display(),
-                model.params.len()
-            ));
+            return Err(ModelError::ParamCount {
+                path: path.to_path_buf(),
+                found: model.params.len(),
+                want,
+            });
         }
-        if let Some(i) = model.params.iter().position(|p| !p.is_finite()) {
-            return Err(format!(
-                "{}: parameter {i} is not a finite number",
-                path.display()
-            ));
+        if let Some(index) = model.params.iter().position(|p| !p.is_finite()) {
+            return Err(ModelError::NonFinite {
+                path: path.to_path_buf(),
+                index,
+            });
         }
         Ok(model)
     }
 
     /// Reads a model file and checks its format and fingerprint against `spec`.
-    fn read(path: &Path, spec: &Spec) -> Result<Model, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read the model: {e}", path.display()))?;
-        let model: Model = serde_json::from_str(&text).map_err(|e| {
-            format!(
-                "{}:{}:{}: not a gdmi model file: {e}",
-                path.display(),
-                e.line(),
-                e.column()
-            )
+    fn read(path: &Path, spec: &Spec) -> Result<Model, ModelError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Unreadable {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let model: Model = serde_json::from_str(&text).map_err(|e| ModelError::NotAModel {
+            path: path.to_path_buf(),
+            line: e.line(),
+            column: e.column(),
+            source: e,
         })?;
         if model.format != FORMAT || model.version != VERSION {
-            return Err(format!(
-                "{}: a `{}` file of version {}; this gdmi reads `{FORMAT}` version {VERSION}",
-                path.display(),
-                model.format,
-                model.version
-            ));
+            return Err(ModelError::Format {
+                path: path.to_path_buf(),
+                format: model.format,
+                version: model.version,
+            });
         }
         let here = Fingerprint::of(spec);
         let diff = model.fingerprint.differences(&here);
         if !diff.is_empty() {
-            return Err(format!(
-                "{}: the model was trained on spec `{}` and does not fit {}: {}",
-                path.display(),
-                model.spec,
-                spec.path.display(),
-                diff.join("; ")
-            ));
+            return Err(ModelError::Mismatch {
+                path: path.to_path_buf(),
+                trained_on: model.spec,
+                spec: spec.path.clone(),
+                differences: diff,
+            });
         }
         Ok(model)
     }
@@ -325,16 +320,16 @@ mod tests {
         assert_eq!(Model::load(&path, &s).unwrap(), model);
 
         let other = spec(&SPEC.replace("links: [1.0, 0.5]", "links: [1.0, 0.6]"));
-        let e = Model::load(&path, &other).unwrap_err();
+        let e = Model::load(&path, &other).unwrap_err().to_string();
         assert!(e.contains("the plant") && e.contains("0.6"), "{e}");
         let other = spec(&SPEC.replace("hidden: [4]", "hidden: [5]"));
-        let e = Model::load(&path, &other).unwrap_err();
+        let e = Model::load(&path, &other).unwrap_err().to_string();
         assert!(e.contains("the learner"), "{e}");
         let other = spec(&SPEC.replace(
             "{name: q2, range: [-pi, pi]}",
             "{name: q2, range: [-pi, pi], encoding: angle}",
         ));
-        let e = Model::load(&path, &other).unwrap_err();
+        let e = Model::load(&path, &other).unwrap_err().to_string();
         assert!(e.contains("the actions") && e.contains("angle"), "{e}");
         // Tolerances do not matter to a learner.
         let looser = spec(&SPEC.replace("tolerance: 0.01", "tolerance: 0.05"));
@@ -349,15 +344,23 @@ mod tests {
         std::fs::write(&path, "{\"format\": \"gdmi-model\"").unwrap();
         assert!(Model::load(&path, &s)
             .unwrap_err()
+            .to_string()
             .contains("not a gdmi model file"));
         let mut m = Model::new(&s, vec![0.0; 3], info());
         std::fs::write(&path, m.to_json()).unwrap();
-        assert!(Model::load(&path, &s).unwrap_err().contains("parameters"));
+        assert!(Model::load(&path, &s)
+            .unwrap_err()
+            .to_string()
+            .contains("parameters"));
         m.version = 9;
         std::fs::write(&path, m.to_json()).unwrap();
-        assert!(Model::load(&path, &s).unwrap_err().contains("version"));
+        assert!(Model::load(&path, &s)
+            .unwrap_err()
+            .to_string()
+            .contains("version"));
         assert!(Model::load(&dir.path().join("none.json"), &s)
             .unwrap_err()
+            .to_string()
             .contains("cannot read"));
     }
 }

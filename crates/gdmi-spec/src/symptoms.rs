@@ -159,12 +159,12 @@ mod tests {
 
     const SPEC: &str = "plant: {kind: arm, links: [1.0, 0.5]}\nactions:\n  - {name: q1, range: [-pi, pi]}\n  - {name: q2, range: [-pi, pi]}\ngoal:\n  - {name: x, range: [-1.5, 1.5], tolerance: 0.01, noise: 0.01}\n  - {name: y, range: [-1.5, 1.5], tolerance: 0.01, noise: 0.01}\ndiagnosis: {scenarios: 10}\n";
 
-    fn read(name: &str, text: &str) -> Result<Vec<f64>, String> {
+    fn read(name: &str, text: &str) -> Result<Vec<f64>, SpecError> {
         let dir = tempfile::tempdir().unwrap();
         let spec = crate::load_str(&dir.path().join("s.yaml"), SPEC).unwrap();
         let path = dir.path().join(name);
         std::fs::write(&path, text).unwrap();
-        read_symptoms(&path, &spec).map_err(|e| e.to_string())
+        read_symptoms(&path, &spec)
     }
 
     #[test]
@@ -182,26 +182,26 @@ mod tests {
 
     #[test]
     fn bad_symptom_files_say_where_and_what() {
-        let e = read("a.yaml", "x: 1.5\nz: 2\n").unwrap_err();
+        let e = read("a.yaml", "x: 1.5\nz: 2\n").unwrap_err().to_string();
         assert!(
             e.contains("a.yaml:2:1") && e.contains("`z` is not a symptom") && e.contains("x, y"),
             "{e}"
         );
-        let e = read("a.yaml", "x: 1.5\n").unwrap_err();
+        let e = read("a.yaml", "x: 1.5\n").unwrap_err().to_string();
         assert!(e.contains("missing symptom `y`"), "{e}");
-        let e = read("a.csv", "x,y\n1.5,abc\n").unwrap_err();
+        let e = read("a.csv", "x,y\n1.5,abc\n").unwrap_err().to_string();
         assert!(
             e.contains("a.csv:2:1") && e.contains("expected a number, found `abc`"),
             "{e}"
         );
-        let e = read("a.csv", "x,y\n1,2\n3,4\n").unwrap_err();
+        let e = read("a.csv", "x,y\n1,2\n3,4\n").unwrap_err().to_string();
         assert!(
             e.contains("a.csv:3:1") && e.contains("one row of values"),
             "{e}"
         );
-        let e = read("a.yaml", "x: [1\n").unwrap_err();
+        let e = read("a.yaml", "x: [1\n").unwrap_err().to_string();
         assert!(e.contains("a.yaml:"), "{e}");
-        let e = read("a.csv", "x,.nan\ny,1\n").unwrap_err();
+        let e = read("a.csv", "x,.nan\ny,1\n").unwrap_err().to_string();
         assert!(
             e.contains("finite") || e.contains("expected a number"),
             "{e}"
