@@ -23,5 +23,5 @@ pub use diagnosis::DiagnosisSpec;
 pub use error::{GoalError, ModelError, SpecError};
 pub use load::{load, load_str, Spec};
 pub use model::{Model, TrainingInfo};
-pub use plants::{DiagnosisPlantInfo, FmuPlantInfo, PlantBinding};
+pub use plants::{DiagnosisPlantInfo, FmuPlantInfo, LinearPlant, PlantBinding};
 pub use symptoms::read_symptoms;

@@ -4,19 +4,22 @@
 //! against the actions and goal, become a plant factory.
 //!
 //! Adding a kind: write its module (a `Deserialize` raw struct with a `kind` field and
-//! `deny_unknown_fields`, implementing [`Kind`]), add its line to `registry!`, and, if
-//! the CLI is to see more of it than its factory, a [`PlantBinding`] variant.
+//! `deny_unknown_fields`, implementing [`Kind`]), declare it (`mod`) and add its line to
+//! `registry!` below; the compiler then knows it everywhere. A [`PlantBinding`] variant
+//! is needed only if the CLI is to see more of the plant than its factory.
 
 mod arm;
 mod dc_motor;
 mod fields;
 mod fmu;
 mod fmu_variables;
+mod linear;
 mod machine;
 mod outcome;
 mod three_tank;
 
 pub use fmu::FmuPlantInfo;
+pub use linear::LinearPlant;
 pub use machine::DiagnosisPlantInfo;
 
 use crate::error::SpecError;
@@ -35,6 +38,7 @@ pub enum PlantBinding {
     Fmu(Box<FmuPlantInfo>),
     /// A built-in diagnosis plant (three-tank, dc-motor).
     Diagnosis(Box<DiagnosisPlantInfo>),
+    Linear(Box<LinearPlant>),
 }
 
 impl PlantBinding {
@@ -42,7 +46,7 @@ impl PlantBinding {
     pub fn arm(&self) -> Option<&ArmConfig> {
         match self {
             PlantBinding::Arm(arm) => Some(arm),
-            PlantBinding::Fmu(_) | PlantBinding::Diagnosis(_) => None,
+            PlantBinding::Fmu(_) | PlantBinding::Diagnosis(_) | PlantBinding::Linear(_) => None,
         }
     }
 }
@@ -140,6 +144,7 @@ registry! {
     Fmu => "fmu", fmu::RawFmu;
     ThreeTank => "three-tank", three_tank::RawThreeTank;
     DcMotor => "dc-motor", dc_motor::RawDcMotor;
+    Linear => "linear", linear::RawLinear;
 }
 
 /// Reads the `plant:` subtree as `K`; a field `K` does not take but another kind does is
@@ -192,5 +197,6 @@ mod tests {
         }
         assert!(PlantKind::Arm.fields().contains(&"links"));
         assert!(!PlantKind::Fmu.fields().contains(&"links"));
+        assert!(PlantKind::Linear.fields().contains(&"matrix"));
     }
 }
