@@ -33,7 +33,7 @@ pub struct RawSpec {
 /// `plant:` as far as the spec as a whole reads it: its `kind`. The kind's own module
 /// reads the rest of the subtree (`plants/`), closed to the fields of other kinds.
 #[derive(Debug, Deserialize)]
-#[serde(rename = "Plant")]
+#[serde(expecting = "a mapping of the plant's fields (`kind` and that kind's own)")]
 pub struct PlantHead {
     pub kind: PlantKind,
 }
