@@ -304,3 +304,43 @@ fn every_method_runs_with_the_state_presented_to_the_learner() {
         }
     }
 }
+
+#[test]
+fn a_linear_plant_is_checked_and_its_goals_are_solved() {
+    let out = gdmi(&["check", &spec("linear.yaml")]);
+    let stdout = common::text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    assert!(
+        stdout.contains(
+            "ok — linear plant y = Mx + b, M 2×3 (3 actions, 2 goal components, 3 goals)"
+        ),
+        "{stdout}"
+    );
+
+    let out = gdmi(&["solve", &spec("linear.yaml"), "--format", "json"]);
+    let v = json(&out);
+    assert_eq!(out.status.code(), Some(0), "{v}");
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 3);
+    let (m, b) = ([[1.0, 0.5, -0.3], [0.2, -1.0, 0.8]], [0.1, -0.2]);
+    for r in results {
+        assert_eq!(r["reached"], true, "{r}");
+        let calls = r["plant_calls"].as_u64().unwrap();
+        assert!((1..=500).contains(&calls), "{calls} plant calls: {r}");
+        let u: Vec<f64> = ["u1", "u2", "u3"]
+            .iter()
+            .map(|n| r["action"][n].as_f64().unwrap())
+            .collect();
+        assert!(u.iter().all(|x| (-1.0..=1.0).contains(x)), "{u:?}");
+        for (i, y) in ["y1", "y2"].iter().enumerate() {
+            // The reported outcome is M u + b of the reported action, within tolerance.
+            let want: f64 = m[i].iter().zip(&u).map(|(a, x)| a * x).sum::<f64>() + b[i];
+            let outcome = r["outcome"][y].as_f64().unwrap();
+            assert!((outcome - want).abs() < 1e-9, "{y}: {outcome} vs {want}");
+            assert!(
+                (outcome - r["goal"][y].as_f64().unwrap()).abs() <= 0.01,
+                "{r}"
+            );
+        }
+    }
+}
