@@ -10,10 +10,28 @@
 //! ```
 
 use crate::error::{FieldPath, SpecError};
-use crate::load::{Checker, R};
+use crate::load::{Checker, Spec, R};
 use crate::raw::RawSolver;
 use gdmi_core::methods::split_setting;
-use gdmi_core::{MethodSettings, SettingsError};
+use gdmi_core::{Method, MethodSettings, SettingsError};
+
+impl Spec {
+    /// The spec's method, or the one `choice` names (`name` or `name[key=value;...]`),
+    /// with the settings `sets` (`key=value`, JSON values) applied: the spec's own
+    /// settings when the name is the spec's method, else the named method's defaults.
+    pub fn method(
+        &self,
+        choice: Option<&str>,
+        sets: &[String],
+    ) -> Result<MethodSettings, SettingsError> {
+        choose(&self.method, choice, sets)
+    }
+
+    /// The method `text` names, ready to run (see [`Spec::method`]).
+    pub fn method_named(&self, text: &str) -> Result<Box<dyn Method>, SettingsError> {
+        Ok(self.method(Some(text), &[])?.build(&self.sampler))
+    }
+}
 
 /// What `solver:` declares, checked.
 pub(crate) struct Solver {
