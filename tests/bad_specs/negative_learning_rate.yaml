@@ -1,4 +1,4 @@
-# expect: 12:18 solver.learning_rate: expected a number greater than 0, found -0.2
+# expect: 14:20 solver.settings.learning_rate: setting `learning_rate`: expected a number greater than 0, found -0.2
 plant:
   kind: arm
   links: [1.0, 0.5]
