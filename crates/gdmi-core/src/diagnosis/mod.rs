@@ -20,6 +20,7 @@ mod tests;
 
 pub use diagnose::{Candidate, Diagnoser, Diagnosis};
 pub use metrics::{evaluate_scenarios, run_scenarios, summarise, ScenarioMetrics, ScenarioRun};
+pub use metrics::{scenario_records, CauseValues, ScenarioRecord};
 pub use noise::NoiseModel;
 pub use scenario::Scenario;
 pub use train::{train_diagnoser, DiagnosisModel, DiagnosisSettings};

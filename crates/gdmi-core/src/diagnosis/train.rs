@@ -62,6 +62,39 @@ impl Default for DiagnosisSettings {
     }
 }
 
+/// The training budget [plant calls] when the user gives none (`gdmi diagnose` and
+/// `gdmi evaluate --scenarios` without a model).
+pub const DEFAULT_TRAINING_CALLS: usize = 10_000;
+
+/// A training budget that leaves no plant call for a fault scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("a budget of {calls} plant calls leaves no fault scenario to train on: the healthy machine and the sensitivity probes take {overhead}")]
+pub struct BudgetTooSmall {
+    pub calls: usize,
+    pub overhead: usize,
+}
+
+impl DiagnosisSettings {
+    /// Plant calls training spends besides the scenarios on a machine of `causes`
+    /// causes: the healthy machine and three sensitivity probes per cause.
+    pub fn overhead(causes: usize) -> usize {
+        1 + 3 * causes
+    }
+
+    /// These settings with no more scenarios than a budget of `calls` plant calls pays
+    /// for on a machine of `causes` causes.
+    pub fn within_budget(&self, calls: usize, causes: usize) -> Result<Self, BudgetTooSmall> {
+        let overhead = Self::overhead(causes);
+        if calls <= overhead {
+            return Err(BudgetTooSmall { calls, overhead });
+        }
+        Ok(DiagnosisSettings {
+            scenarios: self.scenarios.min(calls - overhead),
+            ..self.clone()
+        })
+    }
+}
+
 /// A trained diagnoser: everything `diagnose` needs besides the plant, saved in model
 /// files. Causes are the problem's action components, symptoms its goal components.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
