@@ -2,8 +2,8 @@
 //! crate would cost more build time than it saves.
 
 use anyhow::bail;
-use gdmi_arm::Arm;
 use gdmi_core::{CallKind, Trace};
+use gdmi_spec::Arm;
 use gdmi_spec::{PlantBinding, Spec};
 use std::fmt::Write;
 

@@ -18,6 +18,9 @@ pub mod yaml;
 pub use diagnosis::DiagnosisSpec;
 pub use error::SpecError;
 pub use fmu::FmuPlantInfo;
+/// The arm of a `kind: arm` spec ([`PlantBinding::Arm`]), for those that draw it or
+/// reason about its joints: the binary reaches the arm through the spec, not directly.
+pub use gdmi_arm::{Arm, ArmConfig};
 pub use load::{load, load_str, PlantBinding, Spec};
 pub use model::{Model, TrainingInfo};
 pub use plants::DiagnosisPlantInfo;
