@@ -118,6 +118,45 @@ pub enum Format {
     Json,
 }
 
+/// Flags of every command that runs a spec.
+#[derive(Debug, Args)]
+pub struct RunFlags {
+    /// Seed of every random choice: goals, scenarios, training, learners (default: the
+    /// spec's `solver.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// The plant-call cap of the commands that solve goals.
+#[derive(Debug, Args)]
+pub struct CapFlags {
+    /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
+    #[arg(long, value_parser = at_least_one())]
+    pub max_calls: Option<usize>,
+}
+
+/// The worker threads of the commands that run in parallel.
+#[derive(Debug, Args)]
+pub struct JobsFlags {
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+}
+
+/// What the goals of `solve` and `evaluate` start from.
+#[derive(Debug, Args)]
+pub struct StartFlags {
+    /// Start every goal from a trained model (`gdmi train`) instead of a fresh learner.
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<PathBuf>,
+    /// Plant calls a method with a training phase (direct, indirect, gdmi-amortized)
+    /// spends on it before the goals; reported apart from the goals' calls.
+    #[arg(long, default_value_t = 2000)]
+    pub training_calls: usize,
+}
+
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     /// The spec file (YAML).
@@ -135,12 +174,10 @@ pub struct SolveArgs {
     /// The method (default: the spec's `solver.method`).
     #[arg(long)]
     pub method: Option<String>,
-    /// Seed of every random choice (default: the spec's `solver.seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
-    #[arg(long, value_parser = at_least_one())]
-    pub max_calls: Option<usize>,
+    #[command(flatten)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    pub cap: CapFlags,
     /// One learner walks all the goals in order instead of a fresh one per goal
     /// (the seed's A→B→A setting).
     #[arg(long)]
@@ -148,18 +185,11 @@ pub struct SolveArgs {
     /// Write one CSV row per plant call.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
-    /// Start from a trained model (`gdmi train`) instead of a fresh learner.
-    #[arg(long, value_name = "MODEL")]
-    pub model: Option<PathBuf>,
-    /// Plant calls a method with a training phase (direct, indirect, gdmi-amortized)
-    /// spends on it before the goals; reported apart from the goals' calls.
-    #[arg(long, default_value_t = 2000)]
-    pub training_calls: usize,
+    #[command(flatten)]
+    pub start: StartFlags,
     /// Draw the arm's learning sequence as SVG (the seed's figure 6).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
 }
 
 #[derive(Debug, Args)]
@@ -169,43 +199,38 @@ pub struct EvaluateArgs {
     /// Number of random goals (default: the spec's `evaluation.goals`).
     #[arg(long, value_parser = at_least_one())]
     pub goals: Option<usize>,
-    /// Seed of the goals and of every run (default: the spec's `solver.seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long)]
-    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    pub jobs: JobsFlags,
     /// The method (default: the spec's `solver.method`).
     #[arg(long)]
     pub method: Option<String>,
-    /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
-    #[arg(long, value_parser = at_least_one())]
-    pub max_calls: Option<usize>,
-    /// Start every goal from a trained model (`gdmi train`) instead of a fresh learner;
-    /// with --scenarios, the diagnosis model (default: train one first, with --seed).
-    #[arg(long, value_name = "MODEL")]
-    pub model: Option<PathBuf>,
-    /// Plant calls a method with a training phase (direct, indirect, gdmi-amortized)
-    /// spends on it before the goals; reported apart from the goals' calls.
-    #[arg(long, default_value_t = 2000)]
-    pub training_calls: usize,
+    #[command(flatten)]
+    pub cap: CapFlags,
+    #[command(flatten)]
+    pub start: StartFlags,
     /// Diagnosis specs: diagnose this many sampled fault scenarios (10 % healthy, 50 %
     /// single, 30 % double, 10 % triple faults) under the spec's measurement noise.
-    #[arg(long, value_parser = at_least_one())]
+    /// With --model, the diagnosis model (default: train one first). The goals' flags
+    /// (--goals, --method, --max-calls) do not go with it.
+    #[arg(
+        long,
+        value_parser = at_least_one(),
+        conflicts_with_all = ["goals", "method", "max_calls"]
+    )]
     pub scenarios: Option<usize>,
     /// With --scenarios: plant calls each diagnosis may spend refining (default: the
     /// spec's `diagnosis.refine_calls`).
-    #[arg(long)]
+    #[arg(long, requires = "scenarios")]
     pub refine_calls: Option<usize>,
     /// With --scenarios: write the confusion matrix (true single cause × top cause) as CSV.
-    #[arg(long, value_name = "FILE.csv")]
+    #[arg(long, value_name = "FILE.csv", requires = "scenarios")]
     pub csv: Option<PathBuf>,
     /// With --scenarios: write one CSV row per scenario — its true causes, the top
     /// candidate's, the weight of the true fault set, residual, plant calls, error.
-    #[arg(long, value_name = "FILE.csv")]
+    #[arg(long, value_name = "FILE.csv", requires = "scenarios")]
     pub scenario_csv: Option<PathBuf>,
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
 }
 
 #[derive(Debug, Args)]
@@ -224,11 +249,8 @@ pub struct DiagnoseArgs {
     /// `diagnosis.refine_calls`; 0 = the trained net alone, no plant call).
     #[arg(long)]
     pub refine_calls: Option<usize>,
-    /// Seed of the training when no --model is given (default: the spec's `solver.seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
+    #[command(flatten)]
+    pub run: RunFlags,
 }
 
 #[derive(Debug, Args)]
@@ -238,17 +260,14 @@ pub struct TrainArgs {
     /// Training budget in plant calls.
     #[arg(long, default_value_t = 10_000, value_parser = at_least_one())]
     pub calls: usize,
-    /// Seed of the training goals and the learner (default: the spec's `solver.seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
+    #[command(flatten)]
+    pub run: RunFlags,
     /// Where to write the model (JSON; written atomically).
     #[arg(long, value_name = "MODEL")]
     pub out: PathBuf,
     /// Draw the learning curve (median one-call error against training calls) as SVG.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
 }
 
 #[derive(Debug, Args)]
@@ -265,20 +284,15 @@ pub struct CompareArgs {
     /// Number of random goals (default: the spec's `evaluation.goals`).
     #[arg(long, value_parser = at_least_one())]
     pub goals: Option<usize>,
-    /// Seed of the goals, of training and of every run (default: the spec's `solver.seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long)]
-    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    pub jobs: JobsFlags,
     /// Plant calls each learned baseline may spend on training before any goal.
     #[arg(long, default_value_t = 2000)]
     pub training_calls: usize,
-    /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
-    #[arg(long, value_parser = at_least_one())]
-    pub max_calls: Option<usize>,
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
+    #[command(flatten)]
+    pub cap: CapFlags,
     /// Draw the fraction of goals reached against plant calls per goal, one curve per
     /// method (SVG).
     #[arg(long, value_name = "FILE.svg")]
@@ -301,7 +315,7 @@ pub enum ExperimentCommand {
     Hidden(HiddenArgs),
 }
 
-/// What every experiment takes.
+/// What every experiment takes. A leg that spends the plant-call cap is cut off.
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
     /// The spec file (YAML).
@@ -309,25 +323,19 @@ pub struct ExperimentArgs {
     /// Trials per cell (per hidden width, ...).
     #[arg(long, default_value_t = 100, value_parser = at_least_one())]
     pub trials: usize,
-    /// Seed of the goals and of every trial (default: the spec's `solver.seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
+    #[command(flatten)]
+    pub run: RunFlags,
     /// gdmi-paper (default) or gdmi, optionally with overrides (`gdmi-paper[jolt=1]`).
     #[arg(long, default_value = "gdmi-paper")]
     pub method: String,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long)]
-    pub jobs: Option<usize>,
-    /// Plant-call cap per goal (per leg); a leg that spends it is cut off (default: the
-    /// spec's `solver.max_calls`).
-    #[arg(long, value_parser = at_least_one())]
-    pub max_calls: Option<usize>,
+    #[command(flatten)]
+    pub jobs: JobsFlags,
+    #[command(flatten)]
+    pub cap: CapFlags,
     /// A cut-off leg with no better error in its last N calls is a limit cycle (else a
     /// spiral); a leg with N calls in a row without a better error has stalled.
     #[arg(long, default_value_t = 100, value_parser = at_least_one())]
     pub stall_window: usize,
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
     /// Draw the experiment's figure (SVG, written atomically).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,

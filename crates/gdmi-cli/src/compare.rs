@@ -3,6 +3,7 @@
 
 use crate::cli::{CompareArgs, Format};
 use crate::output::{csv_field, csv_number, write_atomic};
+use crate::resolve::{Overrides, RunArgs};
 use crate::solve::number;
 use anyhow::{bail, Context};
 use gdmi_core::{train_and_solve, Distribution, GoalResult, Method};
@@ -37,10 +38,14 @@ impl Row {
 }
 
 pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
-    let spec = match crate::load_spec(&args.spec) {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
+    let overrides = Overrides {
+        max_calls: args.cap.max_calls,
+        goals: args.goals,
+        jobs: args.jobs.jobs,
+        ..Overrides::default()
     };
+    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
+    let (spec, n, seed, max_calls) = (&run.spec, run.goals, run.seed, run.max_calls);
     let mut methods: Vec<Box<dyn Method>> = Vec::new();
     for (i, name) in args.methods.iter().enumerate() {
         if args.methods[..i].contains(name) {
@@ -51,14 +56,8 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     if methods.is_empty() {
         bail!("--methods: name at least one method");
     }
-    let n = args.goals.unwrap_or(spec.evaluation_goals);
-    let seed = args.seed.unwrap_or(spec.seed);
-    let max_calls = args.max_calls.unwrap_or(spec.max_calls);
-    if n == 0 || max_calls == 0 {
-        bail!("--goals and --max-calls must be at least 1");
-    }
     // The same goals as `gdmi evaluate` with this seed, for every method.
-    let (pool, goals) = crate::evaluate::pool_and_goals(&spec, args.jobs, n, seed)?;
+    let (pool, goals) = crate::evaluate::pool_and_goals(&run)?;
     let bar = crate::progress::bar(n * methods.len(), "goal runs");
     let mut rows = Vec::with_capacity(methods.len());
     for (method, name) in methods.iter_mut().zip(&args.methods) {
@@ -88,14 +87,14 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     bar.finish_and_clear();
 
     if let Some(path) = &args.csv {
-        write_atomic(path, goals_csv(&spec, &rows).as_bytes())?;
+        write_atomic(path, goals_csv(spec, &rows).as_bytes())?;
     }
     if let Some(path) = &args.plot {
         let title = format!("{} — {n} goals, seed {seed}", spec.name);
         let svg = crate::success_plot::cumulative_success(&title, &rows, max_calls);
         write_atomic(path, svg.as_bytes())?;
     }
-    match args.format {
+    match run.format {
         Format::Json => {
             let out = json!({
                 "goals": n,
@@ -105,7 +104,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
             });
             println!("{}", serde_json::to_string_pretty(&out)?);
         }
-        Format::Text => print_table(&spec, n, seed, max_calls, &rows),
+        Format::Text => print_table(spec, n, seed, max_calls, &rows),
     }
     Ok(ExitCode::SUCCESS)
 }

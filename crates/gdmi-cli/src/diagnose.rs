@@ -3,46 +3,29 @@
 
 use crate::cli::{DiagnoseArgs, Format, TrainArgs};
 use crate::output::{emit, write_atomic};
+use crate::resolve::{diagnosis_part, AsIs, Overrides, RunArgs};
 use crate::solve::number;
 use anyhow::{bail, Context};
+use gdmi_core::diagnosis::train::DEFAULT_TRAINING_CALLS;
 use gdmi_core::diagnosis::{
-    simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel, DiagnosisSettings,
+    simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel,
 };
-use gdmi_spec::{DiagnosisSpec, Model, Spec};
+use gdmi_spec::{Model, Spec};
 use serde_json::{json, Map, Value};
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// The diagnosis part of `spec`, or an error saying the spec is not a diagnosis spec.
-pub(crate) fn part(spec: &Spec) -> anyhow::Result<&DiagnosisSpec> {
-    spec.diagnosis.as_ref().with_context(|| {
-        format!(
-            "{} is not a diagnosis spec (it has no `diagnosis:` block)",
-            spec.path.display()
-        )
-    })
-}
-
 /// Trains a diagnoser on `spec` within `calls` plant calls, from `seed`.
 pub(crate) fn train_model(spec: &Spec, calls: usize, seed: u64) -> anyhow::Result<DiagnosisModel> {
-    let d = part(spec)?;
-    let overhead = 1 + 3 * spec.problem.action_dim();
-    if calls <= overhead {
-        bail!(
-            "a budget of {calls} plant calls leaves no fault scenario to train on: the healthy machine and the sensitivity probes take {overhead}"
-        );
-    }
-    let settings = DiagnosisSettings {
-        scenarios: d.settings.scenarios.min(calls - overhead),
-        ..d.settings.clone()
-    };
+    let d = diagnosis_part(spec)?;
+    let settings = d.settings.within_budget(calls, spec.problem.action_dim())?;
     train_diagnoser(&spec.problem, &d.noise, &settings, seed)
         .map_err(|e| anyhow::anyhow!("the plant failed on the healthy machine: {e}"))
 }
 
-/// The diagnoser a command runs: the model file's, or one trained here (the default
-/// budget, 10 000 plant calls). Returns it and the plant calls trained here.
+/// The diagnoser a command runs: the model file's, or one trained here (within
+/// [`DEFAULT_TRAINING_CALLS`]). Returns it and the plant calls trained here.
 pub(crate) fn diagnoser(
     spec: &Spec,
     model: Option<&Path>,
@@ -58,7 +41,7 @@ pub(crate) fn diagnoser(
             ))
         }
         None => {
-            let m = train_model(spec, 10_000, seed)?;
+            let m = train_model(spec, DEFAULT_TRAINING_CALLS, seed)?;
             let calls = m.training_calls;
             Ok((
                 Diagnoser::new(m, causes).constrained(spec.problem.projector.clone()),
@@ -69,11 +52,11 @@ pub(crate) fn diagnoser(
 }
 
 /// `gdmi train` on a diagnosis spec.
-pub fn train(spec: &Spec, args: &TrainArgs) -> anyhow::Result<ExitCode> {
+pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     if args.plot.is_some() {
         bail!("--plot draws a goal-directed learning curve; a diagnosis spec has none");
     }
-    let seed = args.seed.unwrap_or(spec.seed);
+    let (spec, seed) = (&run.spec, run.seed);
     let start = Instant::now();
     let model = train_model(spec, args.calls, seed)?;
     let wall = start.elapsed().as_secs_f64();
@@ -85,7 +68,7 @@ pub fn train(spec: &Spec, args: &TrainArgs) -> anyhow::Result<ExitCode> {
         .collect();
     let file = Model::diagnosis(spec, model.clone());
     write_atomic(&args.out, file.to_json().as_bytes())?;
-    match args.format {
+    match run.format {
         Format::Json => {
             let out = json!({
                 "spec": spec.name,
@@ -122,28 +105,26 @@ pub fn train(spec: &Spec, args: &TrainArgs) -> anyhow::Result<ExitCode> {
 
 /// `gdmi diagnose SPEC --symptoms FILE`.
 pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
-    let spec = match crate::load_spec(&args.spec) {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
+    let overrides = Overrides {
+        refine_calls: args.refine_calls,
+        ..Overrides::default()
     };
-    let d = part(&spec)?;
+    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
+    let (spec, d) = (&run.spec, run.diagnosis()?);
     let sets: Vec<(String, Vec<f64>)> = match &args.symptoms {
-        Some(path) => match gdmi_spec::read_symptoms(path, &spec) {
-            Ok(v) => vec![(path.display().to_string(), v)],
-            Err(e) => {
-                eprintln!("{e}");
-                return Ok(ExitCode::from(2));
-            }
-        },
+        Some(path) => {
+            let symptoms =
+                gdmi_spec::read_symptoms(path, spec).map_err(|e| AsIs(e.to_string()))?;
+            vec![(path.display().to_string(), symptoms)]
+        }
         None if d.symptoms.is_empty() => bail!(
             "no symptoms to diagnose: give --symptoms FILE, or list sets under `diagnosis.symptoms` in {}",
             spec.path.display()
         ),
         None => d.symptoms.clone(),
     };
-    let refine = args.refine_calls.unwrap_or(d.refine_calls);
-    let seed = args.seed.unwrap_or(spec.seed);
-    let (mut diagnoser, trained) = diagnoser(&spec, args.model.as_deref(), seed)?;
+    let (refine, seed) = (run.refine_calls, run.seed);
+    let (mut diagnoser, trained) = diagnoser(spec, args.model.as_deref(), seed)?;
     let mut sim = if refine > 0 {
         Some(Simulator::new(&spec.problem).context("cannot build the plant")?)
     } else {
@@ -162,12 +143,12 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
         let ms = start.elapsed().as_secs_f64() * 1e3;
         results.push((name, diagnosis, ms));
     }
-    match args.format {
+    match run.format {
         Format::Json => {
             let mut all: Vec<Value> = results
                 .iter()
                 .map(|(name, d, ms)| {
-                    let mut v = diagnosis_json(&spec, d);
+                    let mut v = diagnosis_json(spec, d);
                     v["symptoms"] = json!(name);
                     v["latency_ms"] = json!(ms);
                     v["training_calls"] = json!(trained);
@@ -187,7 +168,7 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
                 t += &format!("(no --model: trained a diagnoser first, {trained} plant calls)\n");
             }
             for (name, d, ms) in &results {
-                t += &diagnosis_text(&spec, name, d, *ms);
+                t += &diagnosis_text(spec, name, d, *ms);
             }
             emit(&t)?;
         }

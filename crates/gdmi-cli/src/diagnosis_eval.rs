@@ -2,39 +2,29 @@
 //! noisy symptoms, and how well the diagnoser does on them.
 
 use crate::cli::{EvaluateArgs, Format};
-use crate::output::{csv_field, csv_number, emit, write_atomic};
+use crate::output::{csv_field, emit, write_atomic};
+use crate::resolve::RunArgs;
 use crate::solve::number;
-use anyhow::Context;
-use gdmi_core::diagnosis::metrics::{top_error, true_set_weight};
-use gdmi_core::diagnosis::{run_scenarios, summarise, ScenarioRun};
-use gdmi_spec::Spec;
+use gdmi_core::diagnosis::{run_scenarios, scenario_records, summarise};
 use serde_json::{json, Map};
 use std::process::ExitCode;
 use std::time::Instant;
 
-pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCode> {
-    let d = crate::diagnose::part(spec)?;
-    if args.method.is_some() || args.max_calls.is_some() || args.goals.is_some() {
-        anyhow::bail!(
-            "--method, --max-calls and --goals are for goals; with --scenarios use --refine-calls"
-        );
-    }
-    let seed = args.seed.unwrap_or(spec.seed);
-    let refine = args.refine_calls.unwrap_or(d.refine_calls);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .context("cannot start the worker threads")?;
+pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCode> {
+    let (spec, d) = (&run.spec, run.diagnosis()?);
+    let (seed, refine) = (run.seed, run.refine_calls);
+    let pool = run.pool()?;
     let start = Instant::now();
     let (diagnoser, trained_here) =
-        pool.install(|| crate::diagnose::diagnoser(spec, args.model.as_deref(), seed))?;
+        pool.install(|| crate::diagnose::diagnoser(spec, args.start.model.as_deref(), seed))?;
     let bar = crate::progress::bar(n, "scenarios");
     let runs =
         pool.install(|| run_scenarios(&spec.problem, &diagnoser, n, seed, refine, &|| bar.inc(1)));
     bar.finish_and_clear();
     let m = summarise(&spec.problem, &diagnoser, &runs);
     if let Some(path) = &args.scenario_csv {
-        write_atomic(path, scenario_rows(spec, &runs).as_bytes())?;
+        let records = scenario_records(spec.problem.actions.components(), &runs);
+        write_atomic(path, crate::csv::to_csv(&records)?.as_bytes())?;
     }
     let wall = start.elapsed().as_secs_f64();
     if let Some(path) = &args.csv {
@@ -53,7 +43,7 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
         }
         write_atomic(path, csv.as_bytes())?;
     }
-    match args.format {
+    match run.format {
         Format::Json => {
             let mut rmse = Map::new();
             for (name, v) in &m.rmse_pct {
@@ -173,64 +163,53 @@ pub fn run(spec: &Spec, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCod
     Ok(ExitCode::SUCCESS)
 }
 
-/// One CSV row per scenario: its index (the seed's stream), the true fault set and the
-/// top candidate's (cause names joined by `+`, empty for healthy), whether a fault was
-/// detected, the top candidate's weight and χ² residual, the weight the diagnosis gives
-/// the true fault set, the plant calls and wall time of the diagnosis, the scenario's
-/// magnitude error (RMSE over the causes, % of range), then each cause's true value and
-/// the top candidate's (physical units). A scenario whose symptoms could not be
-/// simulated has its diagnosis fields empty.
-fn scenario_rows(spec: &Spec, runs: &[ScenarioRun]) -> String {
-    let causes = spec.problem.actions.components();
-    let names = |set: &[usize]| {
-        set.iter()
-            .map(|&i| causes[i].name.as_str())
-            .collect::<Vec<_>>()
-            .join("+")
-    };
-    let mut csv = String::from(
-        "scenario,faults,detected,top,top_weight,top_residual,true_weight,plant_calls,latency_ms,error_pct",
-    );
-    for c in causes {
-        csv += &format!(
-            ",{},{}",
-            csv_field(&c.name),
-            csv_field(&format!("{}_top", c.name))
+#[cfg(test)]
+mod tests {
+    use gdmi_core::diagnosis::{CauseValues, ScenarioRecord};
+
+    /// The columns of `--scenario-csv` and their number format: a change here is a
+    /// change of the file users read.
+    #[test]
+    fn scenario_csv_keeps_its_columns_and_number_format() {
+        let diagnosed = ScenarioRecord {
+            scenario: 0,
+            faults: "leak1+clog,x".into(),
+            detected: Some(true),
+            top: Some("leak1".into()),
+            top_weight: Some(0.75),
+            top_residual: Some(f64::NAN),
+            true_weight: Some(1.0),
+            plant_calls: Some(12),
+            latency_ms: Some(0.125),
+            error_pct: Some(1e-7),
+            causes: CauseValues(vec![
+                ("leak1".into(), 0.5, Some(0.25)),
+                ("clog,x".into(), -2.0, None),
+            ]),
+        };
+        let failed = ScenarioRecord {
+            scenario: 1,
+            faults: String::new(),
+            detected: None,
+            top: None,
+            top_weight: None,
+            top_residual: None,
+            true_weight: None,
+            plant_calls: None,
+            latency_ms: None,
+            error_pct: None,
+            causes: CauseValues(vec![
+                ("leak1".into(), 0.0, None),
+                ("clog,x".into(), 3.5, None),
+            ]),
+        };
+        let csv = crate::csv::to_csv(&[diagnosed, failed]).unwrap();
+        assert_eq!(
+            csv,
+            "scenario,faults,detected,top,top_weight,top_residual,true_weight,plant_calls,\
+             latency_ms,error_pct,leak1,leak1_top,\"clog,x\",\"clog,x_top\"\n\
+             0,\"leak1+clog,x\",true,leak1,0.75,,1,12,0.125,0.0000001,0.5,0.25,-2,\n\
+             1,,,,,,,,,,0,,3.5,\n"
         );
     }
-    csv += "\n";
-    for (i, (s, run)) in runs.iter().enumerate() {
-        csv += &format!("{i},{}", csv_field(&names(&s.faulty)));
-        let top = run.as_ref().and_then(|(d, _)| d.candidates.first());
-        match run {
-            Some((d, ms)) => {
-                let true_weight = true_set_weight(s, d);
-                let error = top_error(causes, s, d).map_or(f64::NAN, |e| {
-                    let sq: f64 = e.iter().map(|e| e * e).sum();
-                    100.0 * (sq / causes.len() as f64).sqrt()
-                });
-                csv += &format!(
-                    ",{},{},{},{},{},{},{},{}",
-                    d.detected,
-                    csv_field(&top.map_or(String::new(), |t| names(&t.faulty))),
-                    csv_number(top.map_or(f64::NAN, |t| t.weight)),
-                    csv_number(top.map_or(f64::NAN, |t| t.residual)),
-                    csv_number(true_weight),
-                    d.plant_calls,
-                    csv_number(*ms),
-                    csv_number(error),
-                );
-            }
-            None => csv += ",,,,,,,,",
-        }
-        for (k, v) in s.causes.iter().enumerate() {
-            csv += &format!(
-                ",{},{}",
-                csv_number(*v),
-                csv_number(top.map_or(f64::NAN, |t| t.causes[k]))
-            );
-        }
-        csv += "\n";
-    }
-    csv
 }

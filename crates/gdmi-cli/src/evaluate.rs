@@ -1,29 +1,26 @@
 //! `gdmi evaluate`: many random reachable goals, each from a fresh learner, in parallel.
 
 use crate::cli::{EvaluateArgs, Format};
+use crate::resolve::{Overrides, RunArgs};
 use crate::solve::number;
-use anyhow::{bail, Context};
 use gdmi_core::{evaluate, rng, EvaluationSummary};
 use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// The worker pool (`jobs` threads, default one per core) and the `n` random goals of
-/// `seed` that `evaluate` and `compare` solve: drawn from their own stream of the seed,
-/// apart from the per-goal streams, so every method of a comparison gets the same ones.
-pub(crate) fn pool_and_goals(
-    spec: &gdmi_spec::Spec,
-    jobs: Option<usize>,
-    n: usize,
-    seed: u64,
-) -> anyhow::Result<(rayon::ThreadPool, Vec<Vec<f64>>)> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
-        .build()
-        .context("cannot start the worker threads")?;
+/// The worker pool and the random goals of the seed that `evaluate` and `compare` solve:
+/// drawn from their own stream of the seed, apart from the per-goal streams, so every
+/// method of a comparison gets the same ones.
+pub(crate) fn pool_and_goals(run: &RunArgs) -> anyhow::Result<(rayon::ThreadPool, Vec<Vec<f64>>)> {
+    let pool = run.pool()?;
+    let spec = &run.spec;
     let goals = spec
         .sampler
-        .sample(&spec.problem, n, &mut rng::stream(seed, u64::MAX))
+        .sample(
+            &spec.problem,
+            run.goals,
+            &mut rng::stream(run.seed, u64::MAX),
+        )
         .map_err(|e| match e {
             gdmi_core::sampler::SampleError::Plant(e) => {
                 anyhow::Error::new(e).context("the plant failed while sampling goals")
@@ -34,32 +31,26 @@ pub(crate) fn pool_and_goals(
 }
 
 pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
-    let spec = match crate::load_spec(&args.spec) {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
+    let overrides = Overrides {
+        max_calls: args.cap.max_calls,
+        goals: args.goals,
+        refine_calls: args.refine_calls,
+        jobs: args.jobs.jobs,
     };
+    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
     if let Some(n) = args.scenarios {
-        return crate::diagnosis_eval::run(&spec, &args, n);
+        return crate::diagnosis_eval::run(&run, &args, n);
     }
-    if args.csv.is_some() || args.scenario_csv.is_some() || args.refine_calls.is_some() {
-        bail!("--csv, --scenario-csv and --refine-calls go with --scenarios (diagnosis specs)");
-    }
-
-    let n = args.goals.unwrap_or(spec.evaluation_goals);
-    let seed = args.seed.unwrap_or(spec.seed);
+    let (spec, n, seed, max_calls) = (&run.spec, run.goals, run.seed, run.max_calls);
     let chosen = crate::choose_method(
-        &spec,
+        spec,
         args.method.as_deref(),
-        args.model.as_deref(),
+        args.start.model.as_deref(),
         seed,
-        args.training_calls,
+        args.start.training_calls,
     )?;
     let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
-    let max_calls = args.max_calls.unwrap_or(spec.max_calls);
-    if n == 0 || max_calls == 0 {
-        bail!("--goals and --max-calls must be at least 1");
-    }
-    let (pool, goals) = pool_and_goals(&spec, args.jobs, n, seed)?;
+    let (pool, goals) = pool_and_goals(&run)?;
     let bar = crate::progress::bar(n, "goals");
     let start = Instant::now();
     let results = pool.install(|| {
@@ -76,8 +67,8 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     let s = EvaluationSummary::of(&results);
-    let sides = arm_sides(&spec, &results);
-    match args.format {
+    let sides = arm_sides(spec, &results);
+    match run.format {
         Format::Json => {
             let mut out = json!({
                 "method": method_name,

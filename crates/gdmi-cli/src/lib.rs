@@ -14,6 +14,7 @@ macro_rules! println {
 
 mod cli;
 mod compare;
+mod csv;
 mod diagnose;
 mod diagnosis_eval;
 mod evaluate;
@@ -22,6 +23,7 @@ mod fmu;
 mod output;
 mod plot;
 mod progress;
+mod resolve;
 mod solve;
 mod success_plot;
 mod train;
@@ -38,7 +40,10 @@ pub fn main() -> ExitCode {
     let code = match run(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            match e.downcast_ref::<resolve::AsIs>() {
+                Some(message) => eprintln!("{message}"),
+                None => eprintln!("error: {e:#}"),
+            }
             ExitCode::from(2)
         }
     };
@@ -68,28 +73,21 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 
 /// `gdmi check SPEC`: load and validate; the spec's own message on failure.
 fn check(path: &std::path::Path) -> anyhow::Result<ExitCode> {
-    match gdmi_spec::load(path) {
-        Ok(spec) => {
-            if let gdmi_spec::PlantBinding::Fmu(info) = &spec.plant {
-                for w in &info.warnings {
-                    eprintln!("warning: {}: modelDescription.xml {w}", info.path.display());
-                }
-            }
-            println!(
-                "{}: ok — {} ({} actions, {} goal components, {} goals)",
-                path.display(),
-                spec.problem.plant.describe(),
-                spec.problem.action_dim(),
-                spec.problem.goal_dim(),
-                spec.goals.len()
-            );
-            Ok(ExitCode::SUCCESS)
-        }
-        Err(e) => {
-            eprintln!("{e}");
-            Ok(ExitCode::from(2))
+    let spec = resolve::load_spec(path)?;
+    if let gdmi_spec::PlantBinding::Fmu(info) = &spec.plant {
+        for w in &info.warnings {
+            eprintln!("warning: {}: modelDescription.xml {w}", info.path.display());
         }
     }
+    println!(
+        "{}: ok — {} ({} actions, {} goal components, {} goals)",
+        path.display(),
+        spec.problem.plant.describe(),
+        spec.problem.action_dim(),
+        spec.problem.goal_dim(),
+        spec.goals.len()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The method a command runs, and what its goals start from.
@@ -144,13 +142,5 @@ pub(crate) fn choose_method(
         method: m,
         start,
         training,
-    })
-}
-
-/// Loads a spec, printing its error and giving exit code 2 when it is malformed.
-pub(crate) fn load_spec(path: &std::path::Path) -> Result<gdmi_spec::Spec, ExitCode> {
-    gdmi_spec::load(path).map_err(|e| {
-        eprintln!("{e}");
-        ExitCode::from(2)
     })
 }

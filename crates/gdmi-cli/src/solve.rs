@@ -3,7 +3,8 @@
 
 use crate::cli::{Format, SolveArgs};
 use crate::output::{csv_field, csv_number, write_atomic};
-use anyhow::{bail, Context};
+use crate::resolve::{Overrides, RunArgs};
+use anyhow::Context;
 use gdmi_core::evaluate::solve_sequence;
 use gdmi_core::{GoalOutcome, GoalResult, Trace};
 use gdmi_spec::Spec;
@@ -11,40 +12,21 @@ use serde_json::{json, Map, Value};
 use std::process::ExitCode;
 
 pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
-    let spec = match crate::load_spec(&args.spec) {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
+    let overrides = Overrides {
+        max_calls: args.cap.max_calls,
+        ..Overrides::default()
     };
-
-    let goals = if args.goals.is_empty() {
-        spec.goals.clone()
-    } else {
-        args.goals
-            .iter()
-            .map(|g| spec.parse_goal(g))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(anyhow::Error::msg)?
-    };
-    if goals.is_empty() {
-        bail!(
-            "{}: the spec declares no goals; give one with --goal {}",
-            args.spec.display(),
-            goal_names(&spec).join(",")
-        );
-    }
-    let seed = args.seed.unwrap_or(spec.seed);
+    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
+    let goals = run.solve_goals(&args.goals)?;
+    let (spec, seed, max_calls) = (&run.spec, run.seed, run.max_calls);
     let chosen = crate::choose_method(
-        &spec,
+        spec,
         args.method.as_deref(),
-        args.model.as_deref(),
+        args.start.model.as_deref(),
         seed,
-        args.training_calls,
+        args.start.training_calls,
     )?;
     let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
-    let max_calls = args.max_calls.unwrap_or(spec.max_calls);
-    if max_calls == 0 {
-        bail!("--max-calls must be at least 1");
-    }
     let mut traces = vec![Trace::default(); goals.len()];
     let results = solve_sequence(
         &spec.problem,
@@ -58,24 +40,24 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     );
 
     if let Some(path) = &args.trace {
-        write_atomic(path, trace_csv(&spec, &traces).as_bytes())?;
+        write_atomic(path, trace_csv(spec, &traces).as_bytes())?;
     }
     if let Some(path) = &args.plot {
-        let svg = crate::plot::arm_sequence(&spec, &traces)
+        let svg = crate::plot::arm_sequence(spec, &traces)
             .with_context(|| format!("cannot draw {}", path.display()))?;
         write_atomic(path, svg.as_bytes())?;
     }
-    match args.format {
+    match run.format {
         Format::Json => {
             let out = json!({
                 "method": method_name,
                 "seed": seed,
                 "training_calls": chosen.training_calls(),
-                "results": results.iter().map(|r| result_json(&spec, r)).collect::<Vec<_>>(),
+                "results": results.iter().map(|r| result_json(spec, r)).collect::<Vec<_>>(),
             });
             println!("{}", serde_json::to_string_pretty(&out)?);
         }
-        Format::Text => print_text(&spec, &method_name, seed, &results),
+        Format::Text => print_text(spec, &method_name, seed, &results),
     }
     Ok(if results.iter().all(GoalResult::reached) {
         ExitCode::SUCCESS

@@ -3,8 +3,9 @@
 
 use crate::cli::{Format, TrainArgs};
 use crate::output::write_atomic;
+use crate::resolve::{Overrides, RunArgs};
 use crate::solve::number;
-use anyhow::{bail, Context};
+use anyhow::Context;
 use gdmi_core::amortized::{self, TrainingSettings};
 use gdmi_core::Gdmi;
 use gdmi_spec::{Model, TrainingInfo};
@@ -13,17 +14,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
-    let spec = match crate::load_spec(&args.spec) {
-        Ok(s) => s,
-        Err(code) => return Ok(code),
-    };
-    if args.calls == 0 {
-        bail!("--calls must be at least 1");
+    let resolved = RunArgs::resolve(&args.spec, &args.run, Overrides::default())?;
+    if resolved.spec.diagnosis.is_some() {
+        return crate::diagnose::train(&resolved, &args);
     }
-    if spec.diagnosis.is_some() {
-        return crate::diagnose::train(&spec, &args);
-    }
-    let seed = args.seed.unwrap_or(spec.seed);
+    let (spec, seed, format) = (&resolved.spec, resolved.seed, resolved.format);
     let gdmi = Gdmi::default();
     let settings = TrainingSettings {
         calls: args.calls,
@@ -43,7 +38,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let model = Model::new(
-        &spec,
+        spec,
         params,
         TrainingInfo {
             method: "gdmi".into(),
@@ -66,7 +61,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         write_atomic(path, svg.as_bytes())?;
     }
     let last = run.curve.last().map_or(f64::NAN, |p| p.1);
-    match args.format {
+    match format {
         Format::Json => {
             let out = json!({
                 "spec": spec.name,

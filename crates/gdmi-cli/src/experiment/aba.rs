@@ -90,7 +90,7 @@ pub fn run(
             ),
         )
     })?;
-    match c.format {
+    match c.run.format {
         Format::Json => {
             let hidden = serde_json::to_value(&report.hidden)?;
             print_json(&json!({

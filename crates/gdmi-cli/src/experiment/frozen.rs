@@ -151,7 +151,7 @@ pub fn run(
             ),
         )
     })?;
-    match c.format {
+    match c.run.format {
         Format::Json => print_report(
             "frozen",
             &spec,

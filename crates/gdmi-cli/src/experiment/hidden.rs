@@ -104,7 +104,7 @@ pub fn run(
             ),
         )
     })?;
-    match c.format {
+    match c.run.format {
         Format::Json => print_report(
             "hidden",
             &spec,

@@ -8,7 +8,8 @@ mod plot;
 
 use crate::cli::{ExperimentArgs, ExperimentCommand};
 use crate::output::{emit, write_atomic};
-use anyhow::{bail, Context};
+use crate::resolve::{Overrides, RunArgs};
+use anyhow::bail;
 use gdmi_core::experiment::{ExperimentSettings, LegSummary};
 use gdmi_core::Method;
 use gdmi_spec::Spec;
@@ -23,17 +24,14 @@ pub fn run(command: ExperimentCommand) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// Runs an experiment on its [`Setup`], or returns the exit code of a spec that did not
-/// load.
+/// Runs an experiment on its [`Setup`].
 fn with_setup<A>(
     args: A,
     common: impl Fn(&A) -> &ExperimentArgs,
     run: impl FnOnce(A, Setup) -> anyhow::Result<ExitCode>,
 ) -> anyhow::Result<ExitCode> {
-    match setup(common(&args))? {
-        Ok(s) => run(args, s),
-        Err(code) => Ok(code),
-    }
+    let s = setup(common(&args))?;
+    run(args, s)
 }
 
 /// What every experiment has once its flags are checked.
@@ -44,28 +42,27 @@ struct Setup {
     pool: rayon::ThreadPool,
 }
 
-fn setup(c: &ExperimentArgs) -> anyhow::Result<Result<Setup, ExitCode>> {
-    let spec = match crate::load_spec(&c.spec) {
-        Ok(s) => s,
-        Err(code) => return Ok(Err(code)),
+fn setup(c: &ExperimentArgs) -> anyhow::Result<Setup> {
+    let overrides = Overrides {
+        max_calls: c.cap.max_calls,
+        jobs: c.jobs.jobs,
+        ..Overrides::default()
     };
-    let method = learning_method(&spec, &c.method)?;
+    let run = RunArgs::resolve(&c.spec, &c.run, overrides)?;
+    let method = learning_method(&run.spec, &c.method)?;
     let settings = ExperimentSettings {
         trials: c.trials,
-        seed: c.seed.unwrap_or(spec.seed),
-        max_calls: c.max_calls.unwrap_or(spec.max_calls),
+        seed: run.seed,
+        max_calls: run.max_calls,
         stall_window: c.stall_window,
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(c.jobs.unwrap_or(0))
-        .build()
-        .context("cannot start the worker threads")?;
-    Ok(Ok(Setup {
-        spec,
+    let pool = run.pool()?;
+    Ok(Setup {
+        spec: run.spec,
         method,
         settings,
         pool,
-    }))
+    })
 }
 
 /// The experiments are about methods that learn as they go, from the spec's network.

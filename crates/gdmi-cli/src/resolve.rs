@@ -1,0 +1,129 @@
+//! Raw flags resolved once against the loaded spec (ripgrep's low and high arguments):
+//! every value a flag leaves out is taken from the spec here and nowhere else, so a
+//! command works with checked [`RunArgs`] only.
+//!
+//! Counts are checked once each: a flag's by clap (`at_least_one`), a spec field's by
+//! gdmi-spec when the spec loads.
+
+use crate::cli::{Format, RunFlags};
+use anyhow::Context;
+use gdmi_spec::{DiagnosisSpec, Spec};
+use std::path::Path;
+
+/// An error whose message is already what the user should read (a spec's
+/// `FILE:LINE:COL: message`): printed as it is, without `error: `, and exit code 2.
+#[derive(Debug)]
+pub struct AsIs(pub String);
+
+impl std::fmt::Display for AsIs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for AsIs {}
+
+/// Loads and checks a spec; its error is printed as gdmi-spec words it.
+pub fn load_spec(path: &Path) -> anyhow::Result<Spec> {
+    gdmi_spec::load(path).map_err(|e| AsIs(e.to_string()).into())
+}
+
+/// The flags of a command that default to a value of the spec; `None` where the command
+/// has no such flag or the user gave none.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Overrides {
+    /// `--max-calls`: plant-call cap per goal.
+    pub max_calls: Option<usize>,
+    /// `--goals`: number of random goals.
+    pub goals: Option<usize>,
+    /// `--refine-calls`: plant calls a diagnosis may spend refining.
+    pub refine_calls: Option<usize>,
+    /// `--jobs`: worker threads.
+    pub jobs: Option<usize>,
+}
+
+/// A command's arguments once resolved against its spec.
+pub struct RunArgs {
+    pub spec: Spec,
+    /// `--seed`, else the spec's `solver.seed`.
+    pub seed: u64,
+    pub format: Format,
+    /// `--max-calls`, else the spec's `solver.max_calls`.
+    pub max_calls: usize,
+    /// `--goals`, else the spec's `evaluation.goals`.
+    pub goals: usize,
+    /// `--refine-calls`, else the spec's `diagnosis.refine_calls` (0 without a
+    /// `diagnosis:` block).
+    pub refine_calls: usize,
+    /// `--jobs` (`None`: one worker per core).
+    pub jobs: Option<usize>,
+}
+
+impl RunArgs {
+    /// Loads the spec at `path` and fills every flag left out from it.
+    pub fn resolve(path: &Path, run: &RunFlags, o: Overrides) -> anyhow::Result<RunArgs> {
+        let spec = load_spec(path)?;
+        let spec_refine = spec.diagnosis.as_ref().map_or(0, |d| d.refine_calls);
+        Ok(RunArgs {
+            seed: run.seed.unwrap_or(spec.seed),
+            format: run.format,
+            max_calls: o.max_calls.unwrap_or(spec.max_calls),
+            goals: o.goals.unwrap_or(spec.evaluation_goals),
+            refine_calls: o.refine_calls.unwrap_or(spec_refine),
+            jobs: o.jobs,
+            spec,
+        })
+    }
+
+    /// The worker pool: `jobs` threads, else one per core.
+    pub fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(self.jobs.unwrap_or(0))
+            .build()
+            .context("cannot start the worker threads")
+    }
+
+    /// The diagnosis part of the spec, or an error saying it is not a diagnosis spec.
+    pub fn diagnosis(&self) -> anyhow::Result<&DiagnosisSpec> {
+        diagnosis_part(&self.spec)
+    }
+
+    /// The goals of `gdmi solve`: the `--goal` flags parsed in the order of the spec's
+    /// goal components, else the spec's own goals; an error when there are none.
+    pub fn solve_goals(&self, flags: &[String]) -> anyhow::Result<Vec<Vec<f64>>> {
+        let spec = &self.spec;
+        let goals = if flags.is_empty() {
+            spec.goals.clone()
+        } else {
+            flags
+                .iter()
+                .map(|g| spec.parse_goal(g))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(anyhow::Error::msg)?
+        };
+        if goals.is_empty() {
+            let names: Vec<&str> = spec
+                .problem
+                .goal
+                .iter()
+                .map(|g| g.component.name.as_str())
+                .collect();
+            anyhow::bail!(
+                "{}: the spec declares no goals; give one with --goal {}",
+                spec.path.display(),
+                names.join(",")
+            );
+        }
+        Ok(goals)
+    }
+}
+
+/// The diagnosis part of `spec`, or an error saying the spec is not a diagnosis spec.
+pub fn diagnosis_part(spec: &Spec) -> anyhow::Result<&DiagnosisSpec> {
+    spec.diagnosis.as_ref().with_context(|| {
+        format!(
+            "{} is not a diagnosis spec (it has no `diagnosis:` block)",
+            spec.path.display()
+        )
+    })
+}
