@@ -104,8 +104,9 @@ struct Row {
 }
 
 impl Row {
-    fn push(&mut self, key: String, value: &(impl Serialize + ?Sized)) -> Result<(), CsvError> {
-        self.header.push(csv_field(&key));
+    /// A column: its name as a header cell (quoted when it must be), and its value.
+    fn push(&mut self, name: String, value: &(impl Serialize + ?Sized)) -> Result<(), CsvError> {
+        self.header.push(name);
         self.cells.push(value.serialize(Cell)?);
         Ok(())
     }
@@ -162,7 +163,7 @@ impl ser::SerializeStruct for &mut Row {
         key: &'static str,
         value: &T,
     ) -> Result<(), CsvError> {
-        self.push(key.to_string(), value)
+        self.push(csv_field(key), value)
     }
 
     fn end(self) -> Result<(), CsvError> {
@@ -170,7 +171,7 @@ impl ser::SerializeStruct for &mut Row {
     }
 }
 
-/// A record written as a map: keys are column names.
+/// A record written as a map: keys are column names (written as cells, so quoted).
 struct RowMap<'a> {
     row: &'a mut Row,
     key: Option<String>,
@@ -199,7 +200,7 @@ impl ser::SerializeMap for RowMap<'_> {
 }
 
 /// Serializes one cell to its text: numbers as [`csv_number`] (integers exactly), text
-/// as it is (quoted by [`Row::push`] or here), `None` empty.
+/// quoted when it must be, `None` empty.
 struct Cell;
 
 fn not_a_cell() -> CsvError {
