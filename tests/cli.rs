@@ -238,11 +238,22 @@ fn evaluate_arm3_reaches_most_goals() {
 
 #[test]
 fn bad_flags_and_goals_exit_2() {
-    let cases: [&[&str]; 4] = [
+    let cases: [&[&str]; 7] = [
         &["solve", "specs/arm3.yaml", "--goal", "1,2,3"],
         &["solve", "specs/arm3.yaml", "--method", "newton"],
         &["evaluate", "specs/arm3.yaml", "--goals", "0"],
         &["solve", "specs/arm3.yaml", "--trace", "/no/such/dir/t.csv"],
+        // Flags that do not go together, refused by clap before the spec is read.
+        &["evaluate", "specs/arm3.yaml", "--scenario-csv", "rows.csv"],
+        &["evaluate", "specs/arm3.yaml", "--refine-calls", "5"],
+        &[
+            "evaluate",
+            "specs/three_tank_diagnosis.yaml",
+            "--scenarios",
+            "5",
+            "--max-calls",
+            "9",
+        ],
     ];
     for args in cases {
         let out = gdmi(args);
