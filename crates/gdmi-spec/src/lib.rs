@@ -21,6 +21,9 @@ pub mod yaml;
 
 pub use diagnosis::DiagnosisSpec;
 pub use error::{GoalError, ModelError, SpecError};
+/// The arm of a `kind: arm` spec ([`PlantBinding::Arm`]), for those that draw it or
+/// reason about its joints: the binary reaches the arm through the spec, not directly.
+pub use gdmi_arm::{Arm, ArmConfig};
 pub use load::{load, load_str, Spec};
 pub use model::{Model, TrainingInfo};
 pub use plants::{DiagnosisPlantInfo, FmuPlantInfo, LinearPlant, PlantBinding};
