@@ -39,10 +39,13 @@ fn solve_arm2_reaches_its_goals_with_a_closed_form_elbow() {
             "error",
             "action",
             "outcome",
-            "perturbations",
-            "jolts",
+            "extras",
         ] {
             assert!(r.get(key).is_some(), "missing {key} in {r}");
+        }
+        // The seed loop's own counters, under their own names.
+        for key in ["perturbations", "jolts"] {
+            assert!(r["extras"][key].is_u64(), "missing extras.{key} in {r}");
         }
         assert_eq!(r["reached"], true);
         let (gx, gy) = (
@@ -125,9 +128,12 @@ fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
     let jolts = rows.iter().filter(|r| r[1] == "jolt").count() as u64;
     let want_p: u64 = results
         .iter()
-        .map(|r| r["perturbations"].as_u64().unwrap())
+        .map(|r| r["extras"]["perturbations"].as_u64().unwrap())
         .sum();
-    let want_j: u64 = results.iter().map(|r| r["jolts"].as_u64().unwrap()).sum();
+    let want_j: u64 = results
+        .iter()
+        .map(|r| r["extras"]["jolts"].as_u64().unwrap())
+        .sum();
     assert_eq!((perturbed, jolts), (want_p, want_j));
     let mut expected_call = 0;
     for row in &rows {
@@ -207,8 +213,7 @@ fn evaluate_arm3_reaches_most_goals() {
         "success_rate",
         "plant_calls",
         "error",
-        "perturbations",
-        "jolts",
+        "extras",
         "wall_seconds",
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
@@ -221,7 +226,8 @@ fn evaluate_arm3_reaches_most_goals() {
     assert!((0.75..=1.0).contains(&rate), "success rate {rate}");
     let median = v["plant_calls"]["median"].as_f64().unwrap();
     assert!(median > 1.0 && median < 2000.0, "median calls {median}");
-    assert!(v["perturbations"]["mean"].as_f64().unwrap() > 0.0);
+    assert!(v["extras"]["perturbations"]["mean"].as_f64().unwrap() > 0.0);
+    assert!(v["extras"]["jolts"]["mean"].is_number());
     let within: Vec<f64> = ["1", "3", "10", "25", "50"]
         .iter()
         .map(|k| v["reached_within"][k].as_f64().unwrap())
@@ -353,5 +359,53 @@ fn a_linear_plant_is_checked_and_its_goals_are_solved() {
                 "{r}"
             );
         }
+    }
+}
+
+#[test]
+fn each_method_reports_its_own_counters_and_takes_only_its_own_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = dir.path().join("trace.csv");
+    // gdmi counts secant steps and restarts, each a kind of call in the trace.
+    let out = gdmi(&[
+        "solve",
+        &spec("arm3.yaml"),
+        "--method",
+        "gdmi",
+        "--set",
+        "learned_steps=false",
+        "--goal",
+        "1.0,-1.2",
+        "--goal",
+        "-0.5,0.4",
+        "--trace",
+        trace.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let v = json(&out);
+    let results = v["results"].as_array().unwrap();
+    let sum = |key: &str| -> u64 {
+        results
+            .iter()
+            .map(|r| r["extras"][key].as_u64().unwrap())
+            .sum()
+    };
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let kinds: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap()).collect();
+    let count = |kind: &str| kinds.iter().filter(|k| **k == kind).count() as u64;
+    assert!(sum("secant_steps") > 0, "learned steps off: every step is a secant step");
+    assert_eq!(count("step"), sum("secant_steps"));
+    assert_eq!(count("restart"), sum("restarts"));
+    assert_eq!(count("perturbed") + count("jolt"), 0, "gdmi has no seed-loop perturbations");
+    assert!(results.iter().all(|r| r["extras"].get("perturbations").is_none()));
+    // A setting of another method, or a value the method cannot take: exit 2, named.
+    for (set, says) in [
+        ("jolt=0.5", "has no setting `jolt`"),
+        ("trust=-1", "greater than 0"),
+    ] {
+        let out = gdmi(&["solve", &spec("arm3.yaml"), "--method", "gdmi", "--set", set]);
+        assert_eq!(out.status.code(), Some(2), "{set}");
+        assert!(stderr(&out).contains(says), "{set}: {}", stderr(&out));
     }
 }
