@@ -15,22 +15,21 @@ pub mod diagnosis;
 pub mod encoding;
 pub mod evaluate;
 pub mod experiment;
-pub mod features;
 pub mod gdmi;
 pub mod gdmi_paper;
 pub mod goal;
 pub mod learner;
 pub mod method;
 pub mod mlp;
-pub mod plant;
 pub mod problem;
 pub mod projector;
 pub mod rng;
 pub mod sampler;
-pub mod script;
-pub mod script_plant;
 pub mod stats;
 pub mod trace;
+
+/// The plant vocabulary, from gdmi-plant (the physics crates depend on it alone).
+pub use gdmi_plant::{features, plant, script, script_plant};
 
 pub use baselines::{Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings};
 pub use codec::Codec;

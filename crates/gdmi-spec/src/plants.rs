@@ -8,7 +8,7 @@ use crate::load::{Checker, PlantBinding, R};
 use crate::raw::{PlantKind, RawPlant};
 use gdmi_core::features::Feature;
 use gdmi_core::script::{Script, Symptom};
-use gdmi_core::script_plant::{FaultMachine, ScriptedDiagnosis};
+use gdmi_core::script_plant::{FaultMachine, ParameterError, ScriptedDiagnosis};
 use gdmi_core::{Component, PlantFactory};
 use gdmi_dc_motor::diagnosis as motor;
 use gdmi_three_tank::diagnosis as tank;
@@ -154,7 +154,7 @@ impl Checker<'_> {
         plant: &RawPlant,
         kind: &str,
         known: &[&str],
-        mut set: impl FnMut(&str, f64) -> Result<(), String>,
+        mut set: impl FnMut(&str, f64) -> Result<(), ParameterError>,
     ) -> R<()> {
         let at = FieldPath::root().key("plant").key("set");
         for (name, &v) in plant.set.iter().flatten() {
@@ -169,7 +169,7 @@ impl Checker<'_> {
                 ));
             }
             let x = self.finite(&f, v)?;
-            set(name, x).map_err(|e| self.err(&f, e))?;
+            set(name, x).map_err(|e| self.err(&f, e.to_string()))?;
         }
         Ok(())
     }
@@ -282,7 +282,9 @@ impl Checker<'_> {
         for steps in &mut script.inputs {
             steps.retain(|&(t, _)| t <= script.stop);
         }
-        script.check(&names).map_err(|e| self.err(&at, e))?;
+        script
+            .check(&names)
+            .map_err(|e| self.err(&at, e.to_string()))?;
         Ok(script)
     }
 

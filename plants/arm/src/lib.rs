@@ -9,7 +9,7 @@ mod obstacles;
 
 pub use obstacles::{clearance, segment_distance, Obstacle};
 
-use gdmi_core::{Plant, PlantError, PlantFactory};
+use gdmi_plant::{Plant, PlantError, PlantFactory};
 
 mod reach;
 

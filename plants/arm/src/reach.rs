@@ -64,7 +64,7 @@ impl ArmConfig {
 #[cfg(test)]
 mod tests {
     use crate::{Arm, ArmConfig};
-    use gdmi_core::Plant;
+    use gdmi_plant::Plant;
     use rand::{Rng, SeedableRng};
 
     #[test]

@@ -2,8 +2,8 @@
 //! steps of 0.1 ms, 1001 recorded points) and its 18 symptoms.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use gdmi_core::PlantFactory;
 use gdmi_dc_motor::diagnosis::Diagnosis;
+use gdmi_plant::PlantFactory;
 
 fn simulation(c: &mut Criterion) {
     let d = Diagnosis::every();

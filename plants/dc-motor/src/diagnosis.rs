@@ -10,9 +10,9 @@
 //! at rest, sensor gains scale with the reading.
 
 use crate::{DcMotor, Faults, Params};
-use gdmi_core::features::{Feature, Window};
-use gdmi_core::script::{Recording, Script, Scripted, Symptom};
-use gdmi_core::script_plant::{FaultMachine, ScriptedDiagnosis};
+use gdmi_plant::features::{Feature, Window};
+use gdmi_plant::script::{Recording, Script, Scripted, Symptom};
+use gdmi_plant::script_plant::{FaultMachine, ParameterError, ScriptedDiagnosis};
 
 /// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
 pub const FAULTS: [&str; 9] = [
@@ -179,9 +179,14 @@ impl FaultMachine for Motor {
         initial: &mut [f64; 2],
         name: &str,
         value: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), ParameterError> {
+        let out_of_range = |expected: &str| ParameterError::OutOfRange {
+            name: name.into(),
+            expected: expected.into(),
+            value,
+        };
         if !value.is_finite() {
-            return Err(format!("`{name}` must be a finite number, found {value}"));
+            return Err(out_of_range("a finite number"));
         }
         let constant = match name {
             "I_0" | "w_0" => {
@@ -196,14 +201,15 @@ impl FaultMachine for Motor {
             "M_F1" => &mut p.m_f1,
             "M_F0" => &mut p.m_f0,
             _ => {
-                return Err(format!(
-                    "the dc-motor plant has no parameter `{name}`; expected one of {}",
-                    PARAMETERS.join(", ")
-                ))
+                return Err(ParameterError::Unknown {
+                    machine: Self::NAME,
+                    name: name.into(),
+                    expected: &PARAMETERS,
+                })
             }
         };
         if value <= 0.0 {
-            return Err(format!("`{name}` must be above 0, found {value}"));
+            return Err(out_of_range("above 0"));
         }
         *constant = value;
         Ok(())

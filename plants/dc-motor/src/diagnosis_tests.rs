@@ -1,5 +1,5 @@
 use super::*;
-use gdmi_core::PlantFactory;
+use gdmi_plant::PlantFactory;
 use nalgebra::DMatrix;
 
 /// Plausible noise levels of the current [A] and speed [rad/s] sensors, against which
@@ -109,7 +109,8 @@ fn look_alike_faults_separate() {
 
 /// The symptoms' Jacobian with respect to the faults at `base`, in noise levels.
 fn jacobian(d: &Diagnosis, base: &[f64]) -> DMatrix<f64> {
-    d.sensitivity(base, 1e-5, |s| NOISE[s.signal]).unwrap()
+    let j = d.sensitivity(base, 1e-5, |s| NOISE[s.signal]).unwrap();
+    DMatrix::from_fn(j.len(), base.len(), |i, k| j[i][k])
 }
 
 #[test]

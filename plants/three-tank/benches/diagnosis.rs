@@ -2,7 +2,7 @@
 //! (3200 RK4 steps of 1 s, 321 recorded points) and its 27 symptoms.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use gdmi_core::PlantFactory;
+use gdmi_plant::PlantFactory;
 use gdmi_three_tank::diagnosis::Diagnosis;
 
 fn simulation(c: &mut Criterion) {

@@ -8,9 +8,9 @@
 //! same at every level (and shows on its own in the empty tank at the start).
 
 use crate::{Faults, Params, ThreeTank};
-use gdmi_core::features::{Feature, Window};
-use gdmi_core::script::{Recording, Script, Scripted, Symptom};
-use gdmi_core::script_plant::{FaultMachine, ScriptedDiagnosis};
+use gdmi_plant::features::{Feature, Window};
+use gdmi_plant::script::{Recording, Script, Scripted, Symptom};
+use gdmi_plant::script_plant::{FaultMachine, ParameterError, ScriptedDiagnosis};
 
 /// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
 pub const FAULTS: [&str; 11] = [
@@ -161,18 +161,21 @@ impl FaultMachine for Tank {
         initial: &mut [f64; 3],
         name: &str,
         value: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), ParameterError> {
         let Some(i) = PARAMETERS.iter().position(|p| *p == name) else {
-            return Err(format!(
-                "the three-tank plant has no parameter `{name}`; expected one of {}",
-                PARAMETERS.join(", ")
-            ));
+            return Err(ParameterError::Unknown {
+                machine: Self::NAME,
+                name: name.into(),
+                expected: &PARAMETERS,
+            });
         };
         let height = params.height;
         if !(0.0..=height).contains(&value) {
-            return Err(format!(
-                "`{name}` must be a level within [0, {height}] cm, found {value}"
-            ));
+            return Err(ParameterError::OutOfRange {
+                name: name.into(),
+                expected: format!("a level within [0, {height}] cm"),
+                value,
+            });
         }
         initial[i] = value;
         Ok(())

@@ -1,5 +1,5 @@
 use super::*;
-use gdmi_core::PlantFactory;
+use gdmi_plant::PlantFactory;
 use nalgebra::DMatrix;
 
 /// A plausible level-sensor noise [cm] (DTS200 piezo-resistive sensors), against which
@@ -100,7 +100,8 @@ fn look_alike_faults_separate_in_the_transient() {
 
 /// The symptoms' Jacobian with respect to the faults at `base`, in units of [`NOISE`].
 fn jacobian(d: &Diagnosis, base: &[f64]) -> DMatrix<f64> {
-    d.sensitivity(base, 1e-5, |_| NOISE).unwrap()
+    let j = d.sensitivity(base, 1e-5, |_| NOISE).unwrap();
+    DMatrix::from_fn(j.len(), base.len(), |i, k| j[i][k])
 }
 
 #[test]

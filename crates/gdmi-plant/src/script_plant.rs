@@ -8,8 +8,28 @@
 
 use crate::plant::{Plant, PlantError, PlantFactory};
 use crate::script::{fault_magnitude, Recording, Script, Symptom};
-use nalgebra::DMatrix;
 use std::fmt::Debug;
+use thiserror::Error;
+
+/// Why a machine's constant or initial state cannot be set.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ParameterError {
+    /// The machine has no parameter of that name.
+    #[error("the {machine} plant has no parameter `{name}`; expected one of {}", .expected.join(", "))]
+    Unknown {
+        /// The machine's name ([`FaultMachine::NAME`]).
+        machine: &'static str,
+        name: String,
+        expected: &'static [&'static str],
+    },
+    /// A value the parameter cannot take; `expected` says what it can ("above 0").
+    #[error("`{name}` must be {expected}, found {value}")]
+    OutOfRange {
+        name: String,
+        expected: String,
+        value: f64,
+    },
+}
 
 /// A simulated machine that faults can be set on and a script can drive.
 pub trait FaultMachine: 'static {
@@ -38,7 +58,7 @@ pub trait FaultMachine: 'static {
         initial: &mut Self::Initial,
         name: &str,
         value: f64,
-    ) -> Result<(), String>;
+    ) -> Result<(), ParameterError>;
     /// Sets fault `index` of [`FaultMachine::FAULTS`] to `value`.
     fn set_fault(faults: &mut Self::Faults, index: usize, value: f64);
     /// Runs `script` on the machine with `faults` from `initial`, recording its signals.
@@ -136,27 +156,27 @@ impl<M: FaultMachine> ScriptedDiagnosis<M> {
     /// The symptoms' sensitivity to the faults at `base`: forward differences of step `h`,
     /// each row (symptom `s`) divided by `scale(s)`, its noise level say, so that a
     /// diagnosability judgement (rank, singular values) is in units of what the sensors
-    /// can tell apart.
+    /// can tell apart. One row per symptom, one column per fault of the action.
     pub fn sensitivity(
         &self,
         base: &[f64],
         h: f64,
         scale: impl Fn(&Symptom) -> f64,
-    ) -> Result<DMatrix<f64>, PlantError> {
+    ) -> Result<Vec<Vec<f64>>, PlantError> {
         let s0 = self.outcome(base)?;
-        let mut j = DMatrix::zeros(s0.len(), base.len());
+        let mut j = vec![vec![0.0; base.len()]; s0.len()];
         for k in 0..base.len() {
             let mut a = base.to_vec();
             a[k] += h;
             for (i, s) in self.outcome(&a)?.iter().enumerate() {
-                j[(i, k)] = (s - s0[i]) / h / scale(&self.symptoms[i]);
+                j[i][k] = (s - s0[i]) / h / scale(&self.symptoms[i]);
             }
         }
         Ok(j)
     }
 
     /// Sets a constant or the initial state by its name ([`FaultMachine::set_parameter`]).
-    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), ParameterError> {
         M::set_parameter(&mut self.params, &mut self.initial, name, value)
     }
 
@@ -287,10 +307,16 @@ mod tests {
             initial: &mut [f64; 1],
             name: &str,
             value: f64,
-        ) -> Result<(), String> {
+        ) -> Result<(), ParameterError> {
             match name {
                 "x_0" => initial[0] = value,
-                _ => return Err(format!("no parameter `{name}`")),
+                _ => {
+                    return Err(ParameterError::Unknown {
+                        machine: "leaky",
+                        name: name.into(),
+                        expected: &["x_0"],
+                    })
+                }
             }
             Ok(())
         }
@@ -354,7 +380,11 @@ mod tests {
         d.set_parameter("x_0", 2.0).unwrap();
         assert_eq!(d.outcome(&[0.0, 0.0]).unwrap()[0], 2.0);
         assert_ne!(d.fingerprint(), before);
-        assert!(d.set_parameter("y_0", 1.0).unwrap_err().contains("y_0"));
+        let e = d.set_parameter("y_0", 1.0).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "the leaky plant has no parameter `y_0`; expected one of x_0"
+        );
         assert_eq!(d.describe(), "leaky integrator, 2 faults, 2 symptoms");
         assert_eq!(d.clone(), d);
     }
@@ -363,13 +393,13 @@ mod tests {
     fn the_sensitivity_is_the_symptoms_change_per_fault_in_units_of_the_scale() {
         let d = Diagnosis::every();
         let j = d.sensitivity(&[0.5, 0.0], 1e-6, |_| 0.5).unwrap();
-        assert_eq!(j.shape(), (2, 2));
+        assert_eq!((j.len(), j[0].len()), (2, 2));
         // At the start only the bias shows, one for one (twice in units of 0.5).
         assert!(
-            j[(0, 0)].abs() < 1e-9 && (j[(0, 1)] - 2.0).abs() < 1e-6,
-            "{j}"
+            j[0][0].abs() < 1e-9 && (j[0][1] - 2.0).abs() < 1e-6,
+            "{j:?}"
         );
         // At the end a stronger leak lowers the level.
-        assert!(j[(1, 0)] < -0.1 && (j[(1, 1)] - 2.0).abs() < 1e-6, "{j}");
+        assert!(j[1][0] < -0.1 && (j[1][1] - 2.0).abs() < 1e-6, "{j:?}");
     }
 }

@@ -8,6 +8,7 @@
 
 use crate::features::Feature;
 use crate::plant::PlantError;
+use thiserror::Error;
 
 /// A simulator that a script can drive: inputs set between steps, signals read after.
 pub trait Scripted {
@@ -32,40 +33,56 @@ pub struct Script {
     pub inputs: Vec<Vec<(f64, f64)>>,
 }
 
+/// Why a script cannot run: what is wrong with its times or schedules.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ScriptError {
+    #[error("the stop time must be a finite time after 0, found {stop}")]
+    StopTime { stop: f64 },
+    #[error("the communication step must be above 0 and at most the stop time, found {step}")]
+    Step { step: f64 },
+    #[error(
+        "expected a schedule for each of the {} inputs ({}), found {found}",
+        .inputs.len(),
+        .inputs.join(", ")
+    )]
+    Schedules { inputs: Vec<String>, found: usize },
+    #[error("input `{input}`: expected finite times and values")]
+    NotFinite { input: String },
+    #[error(
+        "input `{input}`: the step at {time} s is out of order or outside the run (0 to {stop} s)"
+    )]
+    OutOfOrder { input: String, time: f64, stop: f64 },
+}
+
 impl Script {
     /// Checks the times and values; `names` are the inputs' names, for the message.
-    pub fn check(&self, names: &[&str]) -> Result<(), String> {
+    pub fn check(&self, names: &[&str]) -> Result<(), ScriptError> {
         if !(self.stop.is_finite() && self.stop > 0.0) {
-            return Err(format!(
-                "the stop time must be a finite time after 0, found {}",
-                self.stop
-            ));
+            return Err(ScriptError::StopTime { stop: self.stop });
         }
         if !(self.step.is_finite() && self.step > 0.0 && self.step <= self.stop) {
-            return Err(format!(
-                "the communication step must be above 0 and at most the stop time, found {}",
-                self.step
-            ));
+            return Err(ScriptError::Step { step: self.step });
         }
         if self.inputs.len() != names.len() {
-            return Err(format!(
-                "expected a schedule for each of the {} inputs ({}), found {}",
-                names.len(),
-                names.join(", "),
-                self.inputs.len()
-            ));
+            return Err(ScriptError::Schedules {
+                inputs: names.iter().map(|n| n.to_string()).collect(),
+                found: self.inputs.len(),
+            });
         }
         for (steps, name) in self.inputs.iter().zip(names) {
             let mut last = 0.0;
             for &(t, v) in steps {
                 if !(t.is_finite() && v.is_finite()) {
-                    return Err(format!("input `{name}`: expected finite times and values"));
+                    return Err(ScriptError::NotFinite {
+                        input: name.to_string(),
+                    });
                 }
                 if t < last || t > self.stop {
-                    return Err(format!(
-                        "input `{name}`: the step at {t} s is out of order or outside the run (0 to {} s)",
-                        self.stop
-                    ));
+                    return Err(ScriptError::OutOfOrder {
+                        input: name.to_string(),
+                        time: t,
+                        stop: self.stop,
+                    });
                 }
                 last = t;
             }
@@ -259,7 +276,7 @@ mod tests {
             inputs: vec![vec![(0.0, 1.0)]],
         };
         assert!(ok.check(&["u"]).is_ok());
-        let bad = |s: Script| s.check(&["u"]).unwrap_err();
+        let bad = |s: Script| s.check(&["u"]).unwrap_err().to_string();
         assert!(bad(Script {
             stop: 0.0,
             ..ok.clone()
