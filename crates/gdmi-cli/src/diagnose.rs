@@ -5,7 +5,7 @@ use crate::cli::{DiagnoseArgs, Format, TrainArgs};
 use crate::output::{emit, write_atomic};
 use crate::solve::number;
 use anyhow::{bail, Context};
-use gdmi_core::diagnosis::{
+use gdmi_diagnosis::{
     simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel, DiagnosisSettings,
 };
 use gdmi_spec::{DiagnosisSpec, Model, Spec};
@@ -153,10 +153,7 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
     for (name, y) in &sets {
         let start = Instant::now();
         let diagnosis = match sim.as_mut() {
-            Some(sim) => {
-                let mut ctx = sim.context(refine);
-                diagnoser.diagnose(y, Some((&mut ctx, refine)))
-            }
+            Some(sim) => diagnoser.diagnose(y, Some((sim, refine))),
             None => diagnoser.diagnose(y, None),
         };
         let ms = start.elapsed().as_secs_f64() * 1e3;

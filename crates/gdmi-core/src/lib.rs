@@ -11,7 +11,6 @@ pub mod amortized;
 pub mod baselines;
 pub mod codec;
 pub mod compare;
-pub mod diagnosis;
 pub mod encoding;
 pub mod evaluate;
 pub mod experiment;

@@ -5,7 +5,7 @@
 //! the latency depends on the net's shape, not on how well it was trained.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use gdmi_core::diagnosis::{
+use gdmi_diagnosis::{
     simulate::Simulator, train_diagnoser, Diagnoser, DiagnosisSettings, Scenario,
 };
 use std::path::Path;

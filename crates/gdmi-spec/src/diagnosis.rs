@@ -6,8 +6,8 @@
 use crate::error::FieldPath;
 use crate::load::{Checker, R};
 use crate::num::Num;
-use gdmi_core::diagnosis::{DiagnosisSettings, NoiseModel};
 use gdmi_core::GoalComponent;
+use gdmi_diagnosis::{DiagnosisSettings, NoiseModel};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 

@@ -52,7 +52,7 @@ pub struct Model {
     pub params: Vec<f64>,
     /// A diagnosis spec's trained diagnoser (then `params` is empty).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub diagnosis: Option<gdmi_core::diagnosis::DiagnosisModel>,
+    pub diagnosis: Option<gdmi_diagnosis::DiagnosisModel>,
 }
 
 fn component(c: &Component) -> String {
@@ -155,7 +155,7 @@ impl Model {
     }
 
     /// A model holding the diagnoser trained on the diagnosis spec `spec`.
-    pub fn diagnosis(spec: &Spec, diagnoser: gdmi_core::diagnosis::DiagnosisModel) -> Self {
+    pub fn diagnosis(spec: &Spec, diagnoser: gdmi_diagnosis::DiagnosisModel) -> Self {
         let training = TrainingInfo {
             method: "gdmi-diagnosis".into(),
             seed: diagnoser.seed,
@@ -174,7 +174,7 @@ impl Model {
     pub fn load_diagnosis(
         path: &Path,
         spec: &Spec,
-    ) -> Result<gdmi_core::diagnosis::DiagnosisModel, String> {
+    ) -> Result<gdmi_diagnosis::DiagnosisModel, String> {
         let model = Self::read(path, spec)?;
         let Some(d) = model.diagnosis else {
             return Err(format!(
@@ -200,7 +200,7 @@ impl Model {
             ));
         }
         let n = spec.problem.action_dim();
-        let classes = gdmi_core::diagnosis::scenario::hypotheses(n, d.max_faults).len();
+        let classes = gdmi_diagnosis::scenario::hypotheses(n, d.max_faults).len();
         let want = gdmi_core::Mlp::new(&d.net, &mut gdmi_core::rng::stream(0, 0)).param_count();
         let d_in = spec.problem.goal_dim();
         if d.net.inputs != d_in

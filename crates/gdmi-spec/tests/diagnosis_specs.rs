@@ -153,7 +153,7 @@ fn constants_and_initial_states_set_alike_on_both() {
 /// for it — and turns it into a share of the overall RMSE (% of range over 11 causes).
 #[test]
 fn the_leak2_clog20_pair_sets_a_floor_under_the_three_tank_rmse() {
-    use gdmi_core::diagnosis::scenario::{FAULT_COUNT_PRIOR, MAGNITUDE};
+    use gdmi_diagnosis::scenario::{FAULT_COUNT_PRIOR, MAGNITUDE};
     let s = spec("three_tank_diagnosis.yaml");
     let causes = s.problem.actions.components();
     let n = causes.len();

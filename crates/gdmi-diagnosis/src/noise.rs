@@ -1,7 +1,7 @@
 //! Measurement noise on observed symptoms, and the test of symptoms against the healthy
 //! machine's that decides whether a fault was detected at all.
 
-use crate::rng::Rng;
+use gdmi_core::rng::Rng;
 use rand_distr::{Distribution as _, StandardNormal};
 use serde::{Deserialize, Serialize};
 
@@ -128,7 +128,7 @@ mod tests {
         };
         let clean = [1.0, 20.0, -3.0, 0.2, 7.0, 0.0];
         let t = NoiseModel::threshold(clean.len(), 0.01);
-        let mut rng = crate::rng::stream(3, 0);
+        let mut rng = gdmi_core::rng::stream(3, 0);
         let n = 20_000;
         let alarms = (0..n)
             .filter(|_| {

@@ -4,10 +4,10 @@
 use super::diagnose::{Diagnoser, Diagnosis};
 use super::scenario::{self, fraction, Scenario};
 use super::simulate::Simulator;
-use crate::encoding::Component;
-use crate::problem::Problem;
-use crate::rng::stream;
-use crate::stats::quantile;
+use gdmi_core::encoding::Component;
+use gdmi_core::problem::Problem;
+use gdmi_core::rng::stream;
+use gdmi_core::stats::quantile;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -142,8 +142,7 @@ pub fn run_scenarios(
                 diag.model().noise.perturb(&mut y, &mut rng);
                 let start = Instant::now();
                 let d = if refine_calls > 0 {
-                    let mut ctx = sim.context(refine_calls);
-                    diag.diagnose(&y, Some((&mut ctx, refine_calls)))
+                    diag.diagnose(&y, Some((sim, refine_calls)))
                 } else {
                     diag.diagnose(&y, None)
                 };

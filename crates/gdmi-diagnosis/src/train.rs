@@ -6,11 +6,11 @@
 use super::noise::NoiseModel;
 use super::scenario::{self, Scenario, FAULT_COUNT_PRIOR};
 use super::simulate::Simulator;
-use crate::learner::InverseModel;
-use crate::mlp::{Activation, Mlp, MlpConfig};
-use crate::plant::PlantError;
-use crate::problem::Problem;
-use crate::rng::{stream, Rng};
+use gdmi_core::learner::InverseModel;
+use gdmi_core::mlp::{Activation, Mlp, MlpConfig};
+use gdmi_core::problem::Problem;
+use gdmi_core::rng::{stream, Rng};
+use gdmi_plant::PlantError;
 use rand::seq::SliceRandom;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -210,7 +210,11 @@ pub fn train_diagnoser(
 /// (regression outputs), and the scenario's fault set among `classes` (a softmax over
 /// the class outputs). A scenario with more faults than the classes hold (none with the
 /// default mix) is learned as its first `max_faults` faults.
-fn target(causes: &[crate::Component], classes: &[Vec<usize>], s: &Scenario) -> (Vec<f64>, usize) {
+fn target(
+    causes: &[gdmi_core::Component],
+    classes: &[Vec<usize>],
+    s: &Scenario,
+) -> (Vec<f64>, usize) {
     let t: Vec<f64> = causes
         .iter()
         .zip(&s.causes)

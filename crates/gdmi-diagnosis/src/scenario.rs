@@ -4,9 +4,9 @@
 //! causes (a fault budget), scenarios are drawn from that mix conditioned on feasibility
 //! ([`Scenario::sample_feasible`]).
 
-use crate::encoding::Component;
-use crate::projector::{ProjectionError, Projector};
-use crate::rng::Rng;
+use gdmi_core::encoding::Component;
+use gdmi_core::projector::{ProjectionError, Projector};
+use gdmi_core::rng::Rng;
 use rand::seq::index::sample;
 use rand::Rng as _;
 
@@ -203,7 +203,7 @@ mod tests {
             Component::linear("R", "ohm", 1.0, 3.0),
             Component::linear("clog", "1", 0.0, 0.6),
         ];
-        let mut rng = crate::rng::stream(11, 0);
+        let mut rng = gdmi_core::rng::stream(11, 0);
         let n = 20_000;
         let mut counts = [0usize; 4];
         let mut negative_bias = 0;

@@ -2,10 +2,10 @@
 //! symptoms, one pair of causes (`clog`, `twin`) that act identically on every symptom.
 
 use super::*;
-use crate::encoding::Component;
-use crate::mlp::MlpConfig;
-use crate::plant::{Plant, PlantError, PlantFactory};
-use crate::problem::{GoalComponent, Problem};
+use gdmi_core::encoding::Component;
+use gdmi_core::mlp::MlpConfig;
+use gdmi_core::problem::{GoalComponent, Problem};
+use gdmi_plant::{Plant, PlantError, PlantFactory};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -81,8 +81,8 @@ pub(super) fn recorded_problem() -> (Problem, Arc<AtomicUsize>, Seen) {
         inputs: 0,
         outputs: 0,
         hidden: vec![4],
-        hidden_activation: crate::Activation::Tanh,
-        output_activation: crate::Activation::Linear,
+        hidden_activation: gdmi_core::Activation::Tanh,
+        output_activation: gdmi_core::Activation::Linear,
         init_scale: 1.0,
     };
     let p = Problem::new(
@@ -142,14 +142,13 @@ fn a_single_fault_is_detected_isolated_and_sized() {
     let mut n = 0;
     let truth = [0.0, 0.0, 2.2, 0.0, 0.0]; // R raised from 1 to 2.2 ohm
     let mut y = sim.run(&truth, &mut n).unwrap();
-    noise().perturb(&mut y, &mut crate::rng::stream(1, 1));
+    noise().perturb(&mut y, &mut gdmi_core::rng::stream(1, 1));
     let plain = d.diagnose(&y, None);
     assert!(plain.detected);
     assert_eq!(plain.candidates[0].faulty, vec![2]);
     assert_eq!(plain.plant_calls, 0);
     let before = calls.load(Ordering::Relaxed);
-    let mut ctx = sim.context(30);
-    let refined = d.diagnose(&y, Some((&mut ctx, 30)));
+    let refined = d.diagnose(&y, Some((&mut sim, 30)));
     let spent = calls.load(Ordering::Relaxed) - before;
     assert_eq!(refined.plant_calls, spent);
     assert!(spent <= 30, "{spent}");
@@ -165,7 +164,7 @@ fn a_single_fault_is_detected_isolated_and_sized() {
 
     // The healthy machine is not reported as faulty.
     let mut y = sim.run(&[0.0, 0.0, 1.0, 0.0, 0.0], &mut n).unwrap();
-    noise().perturb(&mut y, &mut crate::rng::stream(1, 2));
+    noise().perturb(&mut y, &mut gdmi_core::rng::stream(1, 2));
     assert!(!d.diagnose(&y, None).detected);
 }
 
@@ -175,9 +174,8 @@ fn twin_causes_are_reported_as_an_ambiguity_group() {
     let mut sim = simulate::Simulator::new(&p).unwrap();
     let mut n = 0;
     let mut y = sim.run(&[0.0, 0.0, 1.0, 0.6, 0.0], &mut n).unwrap();
-    noise().perturb(&mut y, &mut crate::rng::stream(2, 0));
-    let mut ctx = sim.context(40);
-    let r = d.diagnose(&y, Some((&mut ctx, 40)));
+    noise().perturb(&mut y, &mut gdmi_core::rng::stream(2, 0));
+    let r = d.diagnose(&y, Some((&mut sim, 40)));
     let top = &r.candidates[0].faulty;
     assert!(top == &vec![3] || top == &vec![4], "{top:?}");
     assert_eq!(r.ambiguity_groups, vec![vec![3, 4]]);
@@ -246,12 +244,11 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
     let truth = [0.5, 0.0, 2.2, 0.0, 0.0];
     let mut y = sim.run(&truth, &mut n).unwrap();
     let noise = noise();
-    noise.perturb(&mut y, &mut crate::rng::stream(3, 0));
+    noise.perturb(&mut y, &mut gdmi_core::rng::stream(3, 0));
     let mut fit = |budget: usize| {
         let before = calls.load(Ordering::Relaxed);
-        let mut ctx = sim.context(budget);
         let (scored, spent) = refine::refine(
-            &mut ctx,
+            &mut sim,
             &causes,
             &noise,
             &y,
@@ -298,12 +295,11 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
     {
         let mut n = 0;
         let mut y = sim.run(&[0.0, 0.0, 1.0, clog, twin], &mut n).unwrap();
-        noise.perturb(&mut y, &mut crate::rng::stream(4, k as u64));
+        noise.perturb(&mut y, &mut gdmi_core::rng::stream(4, k as u64));
         let before = calls.load(Ordering::Relaxed);
-        let mut ctx = sim.context(40);
         let fractions = [0.0, 0.0, 0.0, start, 0.6 - start];
         let (scored, spent) = refine::refine(
-            &mut ctx,
+            &mut sim,
             &causes,
             &noise,
             &y,

@@ -5,8 +5,8 @@
 use super::scenario::{fraction, FAULT_COUNT_PRIOR, MAGNITUDE};
 use super::tests::{noise, recorded_problem, settings, Seen};
 use super::*;
-use crate::problem::Problem;
-use crate::projector::{LinearConstraint, FEASIBILITY_TOLERANCE};
+use gdmi_core::problem::Problem;
+use gdmi_core::projector::{LinearConstraint, FEASIBILITY_TOLERANCE};
 
 /// The synthetic machine with `leak + clog + twin ≤ 0.8` (of ranges [0, 1] each).
 fn budgeted() -> (Problem, Seen) {
@@ -31,7 +31,7 @@ fn budgeted_scenarios_keep_the_mix_and_lie_in_the_budget() {
     let (p, _) = budgeted();
     let causes = p.actions.components();
     let mut projector = p.projector.clone();
-    let mut rng = crate::rng::stream(3, 0);
+    let mut rng = gdmi_core::rng::stream(3, 0);
     let n = 6000;
     let mut counts = [0usize; 4];
     let mut triple_sum = 0.0;
@@ -73,10 +73,9 @@ fn no_infeasible_machine_reaches_the_plant_in_training_refinement_or_evaluation(
     let mut n = 0;
     let truth = [0.45, 0.0, 1.0, 0.35, 0.0];
     let mut y = sim.run(&truth, &mut n).unwrap();
-    noise().perturb(&mut y, &mut crate::rng::stream(4, 0));
+    noise().perturb(&mut y, &mut gdmi_core::rng::stream(4, 0));
     let plain = d.diagnose(&y, None);
-    let mut ctx = sim.context(40);
-    let refined = d.diagnose(&y, Some((&mut ctx, 40)));
+    let refined = d.diagnose(&y, Some((&mut sim, 40)));
     assert_all_feasible(&p, &seen, "refinement");
     for c in plain.candidates.iter().chain(&refined.candidates) {
         assert!(

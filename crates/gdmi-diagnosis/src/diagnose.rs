@@ -2,12 +2,12 @@
 //! (optionally) refinement on the plant from several starts, one per fault hypothesis.
 
 use super::scenario::{self, fraction, from_fraction};
+use super::simulate::Simulator;
 use super::train::{log_prior, softmax, DiagnosisModel};
-use crate::encoding::Component;
-use crate::learner::InverseModel;
-use crate::method::SolveContext;
-use crate::mlp::Mlp;
-use crate::projector::Projector;
+use gdmi_core::encoding::Component;
+use gdmi_core::learner::InverseModel;
+use gdmi_core::mlp::Mlp;
+use gdmi_core::projector::Projector;
 use serde::Serialize;
 
 /// One explanation of the symptoms: which causes are faulty, and by how much.
@@ -77,7 +77,7 @@ pub struct Diagnoser {
 impl Diagnoser {
     /// `causes` are the problem's action components the model was trained on.
     pub fn new(model: DiagnosisModel, causes: Vec<Component>) -> Self {
-        let mut rng = crate::rng::stream(0, 0);
+        let mut rng = gdmi_core::rng::stream(0, 0);
         let mut net = Mlp::new(&model.net, &mut rng);
         net.set_params(&model.params);
         let projector = Projector::bounds(
@@ -97,7 +97,7 @@ impl Diagnoser {
 
     /// The diagnoser with the problem's feasible set (`Problem::projector`, a fault budget
     /// among its rows): the net's candidates are projected onto it, and refinement only
-    /// simulates feasible machines (its context's projector).
+    /// simulates feasible machines (its simulator's projector).
     pub fn constrained(mut self, projector: Projector) -> Self {
         self.projector = projector;
         self
@@ -129,7 +129,7 @@ impl Diagnoser {
     pub fn diagnose(
         &mut self,
         symptoms: &[f64],
-        refine: Option<(&mut SolveContext<'_>, usize)>,
+        refine: Option<(&mut Simulator<'_>, usize)>,
     ) -> Diagnosis {
         let n = self.causes.len();
         let statistic = self.model.noise.chi2(symptoms, &self.model.nominal);
@@ -144,9 +144,9 @@ impl Diagnoser {
         let mut plant_calls = 0;
         let refined = matches!(refine, Some((_, b)) if b > 0);
         let mut candidates: Vec<Candidate> = match refine {
-            Some((ctx, budget)) if budget > 0 => {
+            Some((sim, budget)) if budget > 0 => {
                 let (c, spent) =
-                    self.refine(ctx, budget, symptoms, &fractions, &presence, &hypotheses);
+                    self.refine(sim, budget, symptoms, &fractions, &presence, &hypotheses);
                 plant_calls = spent;
                 c
             }
@@ -283,7 +283,7 @@ impl Diagnoser {
     /// on the plant within `budget` calls ([`super::refine`]).
     fn refine(
         &self,
-        ctx: &mut SolveContext<'_>,
+        sim: &mut Simulator<'_>,
         budget: usize,
         symptoms: &[f64],
         fractions: &[f64],
@@ -323,7 +323,7 @@ impl Diagnoser {
         starts.retain(|s| !s.is_empty());
         let healthy = self.model.noise.chi2(symptoms, &self.model.nominal);
         let (mut scored, spent) = super::refine::refine(
-            ctx,
+            sim,
             &self.causes,
             &self.model.noise,
             symptoms,

@@ -1,0 +1,87 @@
+//! What a fit sees of the plant: a hypothesis's faulty causes as signed range fractions,
+//! and the noise-scaled residual of the observed symptoms there, one counted call each.
+
+use crate::scenario::{self, fraction, from_fraction};
+use crate::simulate::Simulator;
+use gdmi_core::encoding::Component;
+use nalgebra::DVector;
+
+/// What a fit sees of the plant: the noise-scaled residual of the observed `symptoms` at
+/// a hypothesis's magnitudes, one counted call each, within `left` calls.
+pub(super) struct Residuals<'a, 'p> {
+    pub(super) sim: &'a mut Simulator<'p>,
+    pub(super) causes: &'a [Component],
+    /// The symptoms' noise levels.
+    pub(super) std: &'a [f64],
+    pub(super) symptoms: &'a [f64],
+    /// Plant calls left in the budget.
+    pub(super) left: usize,
+}
+
+impl Residuals<'_, '_> {
+    /// The noise-scaled residual at `x` for the causes `faulty`; one counted call. The
+    /// machine is projected onto the feasible set first: `x` becomes the projected point's
+    /// fractions, and every cause's simulated value is returned with the residual.
+    pub(super) fn at(
+        &mut self,
+        faulty: &[usize],
+        x: &mut [f64],
+        calls: &mut usize,
+    ) -> Option<(DVector<f64>, Vec<f64>)> {
+        if self.left == 0 {
+            return None;
+        }
+        self.left -= 1;
+        let mut v = values(self.causes, faulty, x);
+        let y = self.sim.simulate(&mut v, Some(self.symptoms), calls).ok()?;
+        for (slot, &i) in x.iter_mut().zip(faulty) {
+            *slot = fraction(&self.causes[i], v[i]);
+        }
+        let r = DVector::from_iterator(
+            y.len(),
+            y.iter()
+                .zip(self.symptoms)
+                .zip(self.std)
+                .map(|((a, b), s)| (a - b) / s),
+        );
+        Some((r, v))
+    }
+
+    /// Whether the machine with the causes `faulty` at `x` is feasible as it is.
+    pub(super) fn feasible(&self, faulty: &[usize], x: &[f64]) -> bool {
+        self.sim.feasible(&values(self.causes, faulty, x))
+    }
+}
+
+/// The range fractions each cause of `faulty` may take: a cause declared faulty is at
+/// least the smallest fault magnitude away from healthy, as the scenario prior says, when
+/// its range lies on one side of healthy (else either side is open to it).
+pub(super) fn fault_bounds(causes: &[Component], faulty: &[usize]) -> Vec<(f64, f64)> {
+    faulty
+        .iter()
+        .map(|&i| {
+            let (lo, hi) = (
+                fraction(&causes[i], causes[i].lo),
+                fraction(&causes[i], causes[i].hi),
+            );
+            let least = scenario::MAGNITUDE.0;
+            if lo >= 0.0 {
+                (least * hi, hi)
+            } else if hi <= 0.0 {
+                (lo, least * lo)
+            } else {
+                (lo, hi)
+            }
+        })
+        .collect()
+}
+
+/// Every cause's value with the causes `faulty` at the range fractions `x` (the others
+/// healthy).
+pub(super) fn values(causes: &[Component], faulty: &[usize], x: &[f64]) -> Vec<f64> {
+    let mut v = scenario::nominal(causes);
+    for (&i, &f) in faulty.iter().zip(x) {
+        v[i] = from_fraction(&causes[i], f);
+    }
+    v
+}
