@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{gdmi, json, spec, timeless};
+use common::{gdmi, json, spec, stderr, timeless};
 
 /// End-effector position of a planar arm at base (0, 0).
 fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {
@@ -392,19 +392,39 @@ fn each_method_reports_its_own_counters_and_takes_only_its_own_settings() {
             .sum()
     };
     let text = std::fs::read_to_string(&trace).unwrap();
-    let kinds: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap()).collect();
+    let kinds: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
     let count = |kind: &str| kinds.iter().filter(|k| **k == kind).count() as u64;
-    assert!(sum("secant_steps") > 0, "learned steps off: every step is a secant step");
+    assert!(
+        sum("secant_steps") > 0,
+        "learned steps off: every step is a secant step"
+    );
     assert_eq!(count("step"), sum("secant_steps"));
     assert_eq!(count("restart"), sum("restarts"));
-    assert_eq!(count("perturbed") + count("jolt"), 0, "gdmi has no seed-loop perturbations");
-    assert!(results.iter().all(|r| r["extras"].get("perturbations").is_none()));
+    assert_eq!(
+        count("perturbed") + count("jolt"),
+        0,
+        "gdmi has no seed-loop perturbations"
+    );
+    assert!(results
+        .iter()
+        .all(|r| r["extras"].get("perturbations").is_none()));
     // A setting of another method, or a value the method cannot take: exit 2, named.
     for (set, says) in [
         ("jolt=0.5", "has no setting `jolt`"),
         ("trust=-1", "greater than 0"),
     ] {
-        let out = gdmi(&["solve", &spec("arm3.yaml"), "--method", "gdmi", "--set", set]);
+        let out = gdmi(&[
+            "solve",
+            &spec("arm3.yaml"),
+            "--method",
+            "gdmi",
+            "--set",
+            set,
+        ]);
         assert_eq!(out.status.code(), Some(2), "{set}");
         assert!(stderr(&out).contains(says), "{set}: {}", stderr(&out));
     }

@@ -6,10 +6,8 @@ use crate::output::{emit, write_atomic};
 use crate::resolve::{diagnosis_part, AsIs, Overrides, RunArgs};
 use crate::solve::number;
 use anyhow::{bail, Context};
-use gdmi_core::diagnosis::train::DEFAULT_TRAINING_CALLS;
-use gdmi_core::diagnosis::{
-    simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel,
-};
+use gdmi_diagnosis::train::DEFAULT_TRAINING_CALLS;
+use gdmi_diagnosis::{simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel};
 use gdmi_spec::{Model, Spec};
 use serde_json::{json, Map, Value};
 use std::path::Path;
@@ -134,10 +132,7 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
     for (name, y) in &sets {
         let start = Instant::now();
         let diagnosis = match sim.as_mut() {
-            Some(sim) => {
-                let mut ctx = sim.context(refine);
-                diagnoser.diagnose(y, Some((&mut ctx, refine)))
-            }
+            Some(sim) => diagnoser.diagnose(y, Some((sim, refine))),
             None => diagnoser.diagnose(y, None),
         };
         let ms = start.elapsed().as_secs_f64() * 1e3;

@@ -5,7 +5,7 @@ use crate::cli::{EvaluateArgs, Format};
 use crate::output::{csv_field, emit, write_atomic};
 use crate::resolve::RunArgs;
 use crate::solve::number;
-use gdmi_core::diagnosis::{run_scenarios, scenario_records, summarise};
+use gdmi_diagnosis::{run_scenarios, scenario_records, summarise};
 use serde_json::{json, Map};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -165,7 +165,7 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
 
 #[cfg(test)]
 mod tests {
-    use gdmi_core::diagnosis::{CauseValues, ScenarioRecord};
+    use gdmi_diagnosis::{CauseValues, ScenarioRecord};
 
     /// The columns of `--scenario-csv` and their number format: a change here is a
     /// change of the file users read.

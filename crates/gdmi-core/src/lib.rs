@@ -11,11 +11,9 @@ pub mod amortized;
 pub mod baselines;
 pub mod codec;
 pub mod compare;
-pub mod diagnosis;
 pub mod encoding;
 pub mod evaluate;
 pub mod experiment;
-pub mod features;
 pub mod gdmi;
 pub mod gdmi_paper;
 pub mod goal;
@@ -24,16 +22,16 @@ pub mod method;
 pub mod methods;
 pub mod mlp;
 pub mod numerics;
-pub mod plant;
 pub mod problem;
 pub mod projector;
 pub mod rng;
 pub mod run;
 pub mod sampler;
-pub mod script;
-pub mod script_plant;
 pub mod stats;
 pub mod trace;
+
+/// The plant vocabulary, from gdmi-plant (the physics crates depend on it alone).
+pub use gdmi_plant::{features, plant, script, script_plant};
 
 pub use baselines::{Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings};
 pub use codec::Codec;

@@ -262,8 +262,11 @@ impl MethodSettings {
     }
 }
 
+/// `key=value` pairs, as written.
+pub type Sets<'a> = Vec<(&'a str, &'a str)>;
+
 /// Splits `gdmi[a=1;b=true]` into `gdmi` and its `key=value` settings.
-pub fn split_settings(text: &str) -> Result<(&str, Vec<(&str, &str)>), SettingsError> {
+pub fn split_settings(text: &str) -> Result<(&str, Sets<'_>), SettingsError> {
     let Some((name, rest)) = text.split_once('[') else {
         return Ok((text.trim(), vec![]));
     };

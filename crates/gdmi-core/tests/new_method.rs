@@ -93,7 +93,14 @@ fn problem(tolerance: f64) -> Problem {
         output_activation: Activation::Linear,
         init_scale: 1.0,
     };
-    Problem::new(Arc::new(Linear::default()), actions, goal, learner, false, 0)
+    Problem::new(
+        Arc::new(Linear::default()),
+        actions,
+        goal,
+        learner,
+        false,
+        0,
+    )
 }
 
 fn run_once(tolerance: f64, max_calls: usize, seed: u64) -> (gdmi_core::GoalResult, Trace, usize) {

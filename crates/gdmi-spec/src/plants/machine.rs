@@ -253,7 +253,9 @@ impl Checker<'_> {
         for steps in &mut script.inputs {
             steps.retain(|&(t, _)| t <= script.stop);
         }
-        script.check(&names).map_err(|e| self.err(&at, e))?;
+        script
+            .check(&names)
+            .map_err(|e| self.err(&at, e.to_string()))?;
         Ok(script)
     }
 
