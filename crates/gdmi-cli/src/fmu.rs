@@ -227,7 +227,7 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
     let experiment =
         match Experiment::with_defaults(d, args.start_time, args.stop_time, args.output_interval) {
             Ok(e) => e,
-            Err(e) => return bad(e),
+            Err(e) => return bad(e.to_string()),
         };
     if let Err(w) = experiment.check_step(d) {
         eprintln!("warning: {w}");

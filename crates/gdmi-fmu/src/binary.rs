@@ -128,18 +128,26 @@ fn entries(dir: &Path) -> Vec<String> {
     names
 }
 
+/// Why the co-simulation library of an FMU cannot be found, loaded or used: what is
+/// missing, or what the loader said, in words a user can act on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct BinaryError(pub String);
+
 /// Finds, loads and checks the co-simulation library of the FMU unpacked in `dir`.
-pub fn load(dir: &Path, d: &Description) -> Result<Binary, String> {
+pub fn load(dir: &Path, d: &Description) -> Result<Binary, BinaryError> {
     use std::env::consts::{ARCH, DLL_SUFFIX, OS};
     let id = d.co_simulation.as_deref().unwrap_or_default();
     if id.is_empty() {
-        return Err("the co-simulation interface names no modelIdentifier".into());
+        return Err(BinaryError(
+            "the co-simulation interface names no modelIdentifier".into(),
+        ));
     }
     let Some(platform) = platform_folder(d.fmi_version) else {
-        return Err(format!(
+        return Err(BinaryError(format!(
             "FMI {} names no binaries folder for this platform ({OS}/{ARCH})",
             d.fmi_version
-        ));
+        )));
     };
     let folder = dir.join("binaries").join(platform);
     let relative = Path::new("binaries")
@@ -150,7 +158,7 @@ pub fn load(dir: &Path, d: &Description) -> Result<Binary, String> {
             .into_iter()
             .filter(|p| dir.join("binaries").join(p).is_dir())
             .collect();
-        return Err(if platforms.is_empty() {
+        return Err(BinaryError(if platforms.is_empty() {
             format!(
                 "the FMU has no binaries (no binaries/ folder): it cannot run here; it needs binaries/{platform}/{id}{DLL_SUFFIX}"
             )
@@ -159,7 +167,7 @@ pub fn load(dir: &Path, d: &Description) -> Result<Binary, String> {
                 "the FMU has no binary for this platform (binaries/{platform}), only for {}",
                 platforms.join(", ")
             )
-        });
+        }));
     }
     let path = dir.join(&relative);
     if !path.is_file() {
@@ -167,7 +175,7 @@ pub fn load(dir: &Path, d: &Description) -> Result<Binary, String> {
             .into_iter()
             .filter(|n| n.ends_with(DLL_SUFFIX))
             .collect();
-        return Err(format!(
+        return Err(BinaryError(format!(
             "{} is missing: the model identifier is `{id}`, and binaries/{platform} holds {}",
             relative.display(),
             if libraries.is_empty() {
@@ -175,12 +183,12 @@ pub fn load(dir: &Path, d: &Description) -> Result<Binary, String> {
             } else {
                 libraries.join(", ")
             }
-        ));
+        )));
     }
     // SAFETY: loading a library runs its initialisers; an FMU's library is code the
     // user asked gdmi to run, and it is loaded the way every FMI importer loads it.
     let library = unsafe { libloading::Library::new(&path) }
-        .map_err(|e| load_error(&relative, &e.to_string()))?;
+        .map_err(|e| BinaryError(load_error(&relative, &e.to_string())))?;
     let (needed, optional): (&[&'static str], &[&'static str]) = match d.fmi_version {
         FmiVersion::V2 => (&FMI2_NEEDED, &FMI2_OPTIONAL),
         FmiVersion::V3 => (&FMI3_NEEDED, &FMI3_OPTIONAL),
@@ -191,14 +199,14 @@ pub fn load(dir: &Path, d: &Description) -> Result<Binary, String> {
     };
     let lacking: Vec<&str> = needed.iter().copied().filter(|n| !has(n)).collect();
     if !lacking.is_empty() {
-        return Err(format!(
+        return Err(BinaryError(format!(
             "{} lacks FMI {} function{} {} (it is not an FMI {} co-simulation library, or an incomplete one)",
             relative.display(),
             d.fmi_version,
             if lacking.len() == 1 { "" } else { "s" },
             lacking.join(", "),
             d.fmi_version
-        ));
+        )));
     }
     let missing = optional.iter().copied().filter(|n| !has(n)).collect();
     Ok(Binary {

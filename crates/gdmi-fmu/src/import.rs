@@ -121,7 +121,7 @@ impl Fmu {
                 (minimal_for_fmi_crate(&description), true)
             }
         };
-        let binary = binary::load(dir.path(), &description).map_err(err)?;
+        let binary = binary::load(dir.path(), &description).map_err(|e| err(e.0))?;
         if description.fmi_version == FmiVersion::V3 {
             link_resources_without_separator(dir.path());
         }

@@ -30,7 +30,7 @@ pub use instance::{CallError, Instance, Step};
 pub use plant::{readable, schedulable, settable, BindError, FmuBinding, FmuPlantFactory, Outcome};
 pub use reset::{ResetCheck, ResetMode};
 pub use simulate::{
-    to_csv, Column, Experiment, RecordError, Recording, ResetPolicy, RunError, Runner, Schedule,
-    Setup, StartValue, Trace,
+    to_csv, Column, Experiment, ExperimentError, RecordError, Recording, ResetPolicy, RunError,
+    Runner, Schedule, Setup, StartValue, StartValueError, Trace,
 };
-pub use value::{python_float, ValueKind};
+pub use value::{python_float, NotSettable, ValueKind};

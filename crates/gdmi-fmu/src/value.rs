@@ -114,27 +114,23 @@ impl ValueKind {
     }
 
     /// Checks that `x` can be set as a value of this kind without change.
-    pub fn check_settable(self, x: f64) -> Result<(), String> {
+    pub fn check_settable(self, x: f64) -> Result<(), NotSettable> {
         if !x.is_finite() {
-            return Err(format!("{x} is not a finite number"));
+            return Err(NotSettable::NotFinite(x));
         }
         match self {
-            ValueKind::Boolean if x != 0.0 && x != 1.0 => Err(format!(
-                "{x} is not a Boolean value (0 or 1, false or true)"
-            )),
+            ValueKind::Boolean if x != 0.0 && x != 1.0 => Err(NotSettable::NotBoolean(x)),
             k if k.is_integer() => {
                 let (lo, hi) = k.integer_range().expect("an integer kind");
                 if x.fract() != 0.0 {
-                    Err(format!("{x} is not a whole number, as {k} needs"))
+                    Err(NotSettable::NotWhole { x, kind: k })
                 } else if x < lo || x > hi {
-                    Err(format!("{x} is outside the range of {k}, [{lo}, {hi}]"))
+                    Err(NotSettable::OutOfRange { x, kind: k, lo, hi })
                 } else {
                     Ok(())
                 }
             }
-            ValueKind::Float32 if (x as f32).is_infinite() => {
-                Err(format!("{x} is beyond the range of Float32"))
-            }
+            ValueKind::Float32 if (x as f32).is_infinite() => Err(NotSettable::BeyondFloat32(x)),
             _ => Ok(()),
         }
     }
@@ -150,6 +146,26 @@ impl ValueKind {
             _ => format!("{}", x as i64),
         }
     }
+}
+
+/// Why a number cannot be set as a value of a kind without change.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum NotSettable {
+    #[error("{0} is not a finite number")]
+    NotFinite(f64),
+    #[error("{0} is not a Boolean value (0 or 1, false or true)")]
+    NotBoolean(f64),
+    #[error("{x} is not a whole number, as {kind} needs")]
+    NotWhole { x: f64, kind: ValueKind },
+    #[error("{x} is outside the range of {kind}, [{lo}, {hi}]")]
+    OutOfRange {
+        x: f64,
+        kind: ValueKind,
+        lo: f64,
+        hi: f64,
+    },
+    #[error("{0} is beyond the range of Float32")]
+    BeyondFloat32(f64),
 }
 
 impl fmt::Display for ValueKind {
