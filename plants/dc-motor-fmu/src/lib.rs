@@ -7,7 +7,9 @@
 //! sensors read, and the load torque applied. The physics is `gdmi-dc-motor`'s.
 
 use gdmi_dc_motor::{DcMotor, Faults, LoadProfile, Params};
-use gdmi_fmu_export::{export_fmi3, read_resource, Experiment, Model, ModelInfo, Variable};
+use gdmi_fmu_export::{
+    export_fmi3, read_resource, Experiment, Model, ModelError, ModelInfo, Variable,
+};
 
 /// The resource file holding the load profile.
 pub const PROFILE_FILE: &str = "load_profile.csv";
@@ -87,23 +89,23 @@ impl Model for DcMotorFmu {
         &INFO
     }
 
-    fn new(resources: Option<&str>) -> Result<Self, String> {
+    fn new(resources: Option<&str>) -> Result<Self, ModelError> {
         let text = read_resource(resources, PROFILE_FILE)?;
-        let profile =
-            LoadProfile::parse(&text).map_err(|e| format!("resources/{PROFILE_FILE}: {e}"))?;
+        let profile = LoadProfile::parse(&text)
+            .map_err(|e| ModelError(format!("resources/{PROFILE_FILE}: {e}")))?;
         Ok(DcMotorFmu {
             motor: DcMotor::new(Params::default(), Faults::default()),
             profile,
         })
     }
 
-    fn initialize(&mut self, v: &mut [f64], start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, v: &mut [f64], start_time: f64) -> Result<(), ModelError> {
         for (i, var) in VARIABLES.iter().enumerate().take(STATE0).skip(PARAMS) {
             if v[i].is_nan() || v[i] <= 0.0 {
-                return Err(format!(
+                return Err(ModelError(format!(
                     "parameter `{}` = {} must be above 0",
                     var.name, v[i]
-                ));
+                )));
             }
         }
         let params = Params {
@@ -137,7 +139,7 @@ impl Model for DcMotorFmu {
         Ok(())
     }
 
-    fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), String> {
+    fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), ModelError> {
         self.motor.voltage = v[U];
         self.motor.load = v[U + 1];
         self.motor.step(h);
@@ -192,9 +194,9 @@ mod tests {
         let e = DcMotorFmu::new(Some(&dir.display().to_string()))
             .err()
             .unwrap();
-        assert!(e.contains("resourcesload_profile.csv"), "{e}");
+        assert!(e.0.contains("resourcesload_profile.csv"), "{e}");
         v[PARAMS] = 0.0;
-        assert!(m.initialize(&mut v, 0.0).unwrap_err().contains("`R`"));
+        assert!(m.initialize(&mut v, 0.0).unwrap_err().0.contains("`R`"));
     }
 
     #[test]

@@ -64,7 +64,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         match Slave::<M>::new(text(resource_path), Box::new(log)) {
             Ok(slave) => into_raw(slave),
             Err(e) => {
-                log(Status::Error, &e);
+                log(Status::Error, &e.to_string());
                 std::ptr::null_mut()
             }
         }

@@ -13,7 +13,7 @@ pub mod fmi2;
 pub mod fmi3;
 mod slave;
 
-pub use slave::{Mode, Slave, Status};
+pub use slave::{Mode, RangeError, Slave, Status};
 
 use std::path::Path;
 
@@ -228,6 +228,26 @@ pub struct Quirks {
     pub prints_stdout: bool,
 }
 
+/// Why a model could not be made, initialised or stepped: the message the FMU logs
+/// with its error status.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelError(pub String);
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Models whose own checks say what is wrong in words.
+impl From<String> for ModelError {
+    fn from(message: String) -> Self {
+        ModelError(message)
+    }
+}
+
 /// A model an FMU can wrap: the physics behind the variable table.
 ///
 /// `values` holds every variable by value reference; the slave has already written the
@@ -237,13 +257,13 @@ pub trait Model: Sized + 'static {
     /// A fresh model; `resources` is the FMU's unpacked `resources/` folder as the
     /// importer gave it (FMI 3.0) or as the path of the URI it gave (FMI 2.0), ending
     /// with a separator, or `None`.
-    fn new(resources: Option<&str>) -> Result<Self, String>;
+    fn new(resources: Option<&str>) -> Result<Self, ModelError>;
     /// Takes the parameters and start inputs at the end of initialisation and computes
     /// the outputs at the start time. It must build the model's whole state from
     /// `values`: a reset keeps the model and initialises it again.
-    fn initialize(&mut self, values: &mut [f64], start_time: f64) -> Result<(), String>;
+    fn initialize(&mut self, values: &mut [f64], start_time: f64) -> Result<(), ModelError>;
     /// Advances from `t` by `h` with the inputs of `values` held, then writes the outputs.
-    fn step(&mut self, values: &mut [f64], t: f64, h: f64) -> Result<(), String>;
+    fn step(&mut self, values: &mut [f64], t: f64, h: f64) -> Result<(), ModelError>;
     /// How this instance misbehaves on purpose (asked once, after [`Model::new`]).
     fn quirks(&self) -> Quirks {
         Quirks::default()
@@ -260,14 +280,15 @@ pub trait Model: Sized + 'static {
 
 /// Reads a file of the FMU's resources. `resources` is used as the standard says, the
 /// folder's path with its trailing separator, followed by the file name.
-pub fn read_resource(resources: Option<&str>, file: &str) -> Result<String, String> {
+pub fn read_resource(resources: Option<&str>, file: &str) -> Result<String, ModelError> {
     let Some(dir) = resources else {
-        return Err(format!(
+        return Err(ModelError(format!(
             "no resources folder was given, so `{file}` cannot be read"
-        ));
+        )));
     };
     let path = format!("{dir}{file}");
-    std::fs::read_to_string(Path::new(&path)).map_err(|e| format!("cannot read `{path}`: {e}"))
+    std::fs::read_to_string(Path::new(&path))
+        .map_err(|e| ModelError(format!("cannot read `{path}`: {e}")))
 }
 
 #[cfg(test)]
@@ -317,7 +338,7 @@ mod tests {
         assert_eq!(read_resource(Some(&with_slash), "t.csv").unwrap(), "1,2");
         let without = dir.display().to_string();
         let e = read_resource(Some(&without), "t.csv").unwrap_err();
-        assert!(e.contains("cannot read"), "{e}");
+        assert!(e.0.contains("cannot read"), "{e}");
         assert!(read_resource(None, "t.csv").is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -1,7 +1,7 @@
 //! The version-independent co-simulation instance: the variable values, the mode
 //! machine of the standard, and the checks every call goes through.
 
-use crate::{Causality, Model, Quirks, Variability};
+use crate::{Causality, Model, ModelError, Quirks, Variability};
 use std::io::Write;
 
 /// The status every call returns, in the standard's order (FMI 2.0 and 3.0 share it).
@@ -44,7 +44,7 @@ pub struct Slave<M: Model> {
 
 impl<M: Model> Slave<M> {
     /// A new instance with every variable at its start value.
-    pub fn new(resources: Option<String>, log: Log) -> Result<Self, String> {
+    pub fn new(resources: Option<String>, log: Log) -> Result<Self, ModelError> {
         let model = M::new(resources.as_deref())?;
         let quirks = model.quirks();
         if quirks.prints_stdout {
@@ -125,7 +125,7 @@ impl<M: Model> Slave<M> {
             return s;
         }
         if let Err(e) = self.check_ranges(&[Causality::Parameter, Causality::Input]) {
-            return self.fail(Status::Error, &e);
+            return self.fail(Status::Error, &e.to_string());
         }
         if self.stuck {
             self.mode = Mode::Step;
@@ -136,7 +136,7 @@ impl<M: Model> Slave<M> {
                 self.mode = Mode::Step;
                 self.check_outputs("initialization")
             }
-            Err(e) => self.fail(Status::Error, &e),
+            Err(e) => self.fail(Status::Error, &e.to_string()),
         }
     }
 
@@ -170,10 +170,10 @@ impl<M: Model> Slave<M> {
             }
         }
         if let Err(e) = self.check_ranges(&[Causality::Input]) {
-            return self.fail(Status::Error, &e);
+            return self.fail(Status::Error, &e.to_string());
         }
         if let Err(e) = self.model.step(&mut self.values, t, h) {
-            return self.fail(Status::Error, &e);
+            return self.fail(Status::Error, &e.to_string());
         }
         self.values[0] = t + h;
         self.check_outputs("the step")
@@ -181,7 +181,7 @@ impl<M: Model> Slave<M> {
 
     /// Refuses values outside the declared `[min, max]` of variables of these causalities
     /// (fault magnitudes are declared in [0, 1]).
-    fn check_ranges(&self, causalities: &[Causality]) -> Result<(), String> {
+    fn check_ranges(&self, causalities: &[Causality]) -> Result<(), RangeError> {
         for (v, &x) in M::info().variables.iter().zip(&self.values) {
             if !causalities.contains(&v.causality) {
                 continue;
@@ -191,11 +191,13 @@ impl<M: Model> Slave<M> {
                 v.max.unwrap_or(f64::INFINITY),
             );
             if !(lo..=hi).contains(&x) {
-                return Err(format!(
-                    "{} `{}` = {x} is outside its range [{lo}, {hi}]",
-                    v.causality.as_str(),
-                    v.name
-                ));
+                return Err(RangeError {
+                    causality: v.causality,
+                    name: v.name,
+                    value: x,
+                    min: lo,
+                    max: hi,
+                });
             }
         }
         Ok(())
@@ -311,6 +313,32 @@ impl<M: Model> Slave<M> {
     }
 }
 
+/// A parameter or input outside its declared `[min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeError {
+    pub causality: Causality,
+    pub name: &'static str,
+    pub value: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl std::fmt::Display for RangeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} `{}` = {} is outside its range [{}, {}]",
+            self.causality.as_str(),
+            self.name,
+            self.value,
+            self.min,
+            self.max
+        )
+    }
+}
+
+impl std::error::Error for RangeError {}
+
 /// A line on the process's stdout; a closed or full stdout is ignored, never a panic.
 fn print_line(line: std::fmt::Arguments) {
     let mut out = std::io::stdout().lock();
@@ -327,138 +355,5 @@ fn start_values<M: Model>() -> Vec<f64> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::{Experiment, ModelInfo, Variable};
-
-    static VARS: [Variable; 4] = [
-        Variable::time(),
-        Variable::parameter("p", 1.0, "", "offset"),
-        Variable::input("u", 2.0, (-10.0, 10.0), "", "rate"),
-        Variable::output("y", "", "p + u * elapsed time"),
-    ];
-
-    static INFO: ModelInfo = ModelInfo {
-        model_name: "ramp",
-        model_identifier: "ramp",
-        description: "",
-        experiment: Experiment {
-            start: 0.0,
-            stop: 1.0,
-            step: 0.5,
-        },
-        variables: &VARS,
-    };
-
-    /// y = p + ∫u dt; its quirks are named by the `resources` argument.
-    struct Ramp {
-        quirks: Quirks,
-    }
-
-    impl Model for Ramp {
-        fn info() -> &'static ModelInfo {
-            &INFO
-        }
-        fn new(resources: Option<&str>) -> Result<Self, String> {
-            let named = |q: &str| resources.is_some_and(|r| r.contains(q));
-            Ok(Ramp {
-                quirks: Quirks {
-                    discard_before_setup: named("discard"),
-                    lying_reset: named("lying"),
-                    prints_stdout: named("prints"),
-                },
-            })
-        }
-        fn initialize(&mut self, v: &mut [f64], _start_time: f64) -> Result<(), String> {
-            v[3] = v[1];
-            Ok(())
-        }
-        fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), String> {
-            v[3] += v[2] * h;
-            Ok(())
-        }
-        fn quirks(&self) -> Quirks {
-            self.quirks
-        }
-    }
-
-    fn slave(quirks: &str) -> Slave<Ramp> {
-        Slave::new(Some(quirks.to_string()), Box::new(|_, _| {})).unwrap()
-    }
-
-    /// Sets p and u (before set-up when `early`), runs two steps of 0.5 and returns
-    /// (time, y) after each communication point.
-    fn run(s: &mut Slave<Ramp>, p: f64, u: f64, early: bool) -> Vec<(f64, f64)> {
-        let mut points = Vec::new();
-        let mut read = |s: &mut Slave<Ramp>| {
-            let mut y = [0.0];
-            assert_eq!(s.get(&[3], &mut y), Status::Ok);
-            points.push((s.time(), y[0]));
-        };
-        if early {
-            assert_eq!(s.set(&[1, 2], &[p, u]), Status::Ok);
-        }
-        assert_eq!(s.setup(0.0, Some(1.0)), Status::Ok);
-        if !early {
-            assert_eq!(s.set(&[1], &[p]), Status::Ok);
-        }
-        assert_eq!(s.enter_initialization(), Status::Ok);
-        if !early {
-            assert_eq!(s.set(&[2], &[u]), Status::Ok);
-        }
-        assert_eq!(s.exit_initialization(), Status::Ok);
-        read(s);
-        for t in [0.0, 0.5] {
-            assert_eq!(s.do_step(t, 0.5), Status::Ok);
-            read(s);
-        }
-        points
-    }
-
-    #[test]
-    fn without_quirks_a_reset_instance_repeats_its_run() {
-        let mut s = slave("");
-        let first = run(&mut s, 3.0, 4.0, true);
-        assert_eq!(first, [(0.0, 3.0), (0.5, 5.0), (1.0, 7.0)]);
-        assert_eq!(s.terminate(), Status::Ok);
-        assert_eq!(s.reset(), Status::Ok);
-        assert_eq!(run(&mut s, 3.0, 4.0, true), first);
-        assert_eq!(s.get_integer("get", &[], &mut []), Status::Ok);
-        assert_eq!(s.get_integer("get", &[0], &mut [0]), Status::Error);
-        assert_eq!(s.mode(), Mode::Failed);
-    }
-
-    #[test]
-    fn discard_before_setup_forgets_only_what_was_set_before_it() {
-        let mut s = slave("discard");
-        // p and u go back to their starts, 1 and 2.
-        assert_eq!(
-            run(&mut s, 3.0, 4.0, true),
-            [(0.0, 1.0), (0.5, 2.0), (1.0, 3.0)]
-        );
-        assert_eq!(s.reset(), Status::Ok);
-        assert_eq!(
-            run(&mut s, 3.0, 4.0, false),
-            [(0.0, 3.0), (0.5, 5.0), (1.0, 7.0)]
-        );
-    }
-
-    #[test]
-    fn a_lying_reset_says_ok_but_the_next_runs_compute_nothing() {
-        let mut s = slave("lying");
-        assert_eq!(
-            run(&mut s, 3.0, 4.0, true),
-            [(0.0, 3.0), (0.5, 5.0), (1.0, 7.0)]
-        );
-        assert_eq!(s.terminate(), Status::Ok);
-        for _ in 0..2 {
-            assert_eq!(s.reset(), Status::Ok);
-            assert_eq!(s.mode(), Mode::Instantiated);
-            assert_eq!(
-                run(&mut s, 0.0, 1.0, true),
-                [(0.0, 7.0), (0.0, 7.0), (0.0, 7.0)]
-            );
-            assert_eq!(s.terminate(), Status::Ok);
-        }
-    }
-}
+#[path = "slave_tests.rs"]
+mod tests;

@@ -15,7 +15,7 @@ mod vendor;
 pub use gdmi_fmu_export::Quirks;
 pub use vendor::{vendor_model_description, ALIASES, VENDOR_X_INDEX};
 
-use gdmi_fmu_export::{description, Experiment, Model, ModelInfo, Variable};
+use gdmi_fmu_export::{description, Experiment, Model, ModelError, ModelInfo, Variable};
 
 /// The variables, by value reference.
 pub static VARIABLES: [Variable; 4] = [
@@ -107,7 +107,7 @@ impl Model for QuirkyFmu {
         &INFO
     }
 
-    fn new(resources: Option<&str>) -> Result<Self, String> {
+    fn new(resources: Option<&str>) -> Result<Self, ModelError> {
         Ok(QuirkyFmu {
             quirks: read_quirks(resources)?,
             k: 0.0,
@@ -116,7 +116,7 @@ impl Model for QuirkyFmu {
         })
     }
 
-    fn initialize(&mut self, v: &mut [f64], _start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, v: &mut [f64], _start_time: f64) -> Result<(), ModelError> {
         self.k = v[K];
         self.x = v[X0];
         self.steps = 0;
@@ -124,7 +124,7 @@ impl Model for QuirkyFmu {
         Ok(())
     }
 
-    fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), String> {
+    fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), ModelError> {
         self.x *= (-self.k * h).exp();
         self.steps = self.steps.saturating_add(1);
         v[X] = self.x;
@@ -237,7 +237,7 @@ mod tests {
         assert!(m.quirks().prints_stdout && !m.quirks().lying_reset);
         std::fs::write(dir.join(QUIRKS_FILE), "loud").unwrap();
         let e = QuirkyFmu::new(Some(&folder)).err().unwrap();
-        assert!(e.contains(QUIRKS_FILE) && e.contains("`loud`"), "{e}");
+        assert!(e.0.contains(QUIRKS_FILE) && e.0.contains("`loud`"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -4,7 +4,7 @@
 //! integrator's step. Outputs: the sensor readings y1..y3 and the true levels h1..h3.
 //! The physics is `gdmi-three-tank`'s; this crate only binds it to variables.
 
-use gdmi_fmu_export::{export_fmi2, Experiment, Model, ModelInfo, Variable};
+use gdmi_fmu_export::{export_fmi2, Experiment, Model, ModelError, ModelInfo, Variable};
 use gdmi_three_tank::{Faults, Params, ThreeTank};
 
 /// The variables, by value reference.
@@ -85,13 +85,13 @@ impl Model for ThreeTankFmu {
         &INFO
     }
 
-    fn new(_resources: Option<&str>) -> Result<Self, String> {
+    fn new(_resources: Option<&str>) -> Result<Self, ModelError> {
         Ok(ThreeTankFmu {
             machine: ThreeTank::new(Params::default(), Faults::default()),
         })
     }
 
-    fn initialize(&mut self, v: &mut [f64], start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, v: &mut [f64], start_time: f64) -> Result<(), ModelError> {
         let faults = Faults {
             leak: [v[LEAK], v[LEAK + 1], v[LEAK + 2]],
             clog13: v[CLOG],
@@ -107,7 +107,7 @@ impl Model for ThreeTankFmu {
         Ok(())
     }
 
-    fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), String> {
+    fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), ModelError> {
         self.machine.q = [v[Q1], v[Q1 + 1]];
         self.machine.step(h);
         self.outputs(v);
