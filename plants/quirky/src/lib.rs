@@ -49,19 +49,35 @@ pub const STEPS_VR: u32 = 1;
 /// The resource file naming the quirks.
 pub const QUIRKS_FILE: &str = "quirks.txt";
 
+/// A `quirks.txt` that cannot be read, or names a quirk there is not.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct QuirkError(pub String);
+
+impl std::fmt::Display for QuirkError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for QuirkError {}
+
 /// The quirk names [`parse_quirks`] knows.
 const KNOWN: &str = "discard_before_setup, lying_reset, prints_stdout";
 
 /// The quirks named in `text` (whitespace-separated: `discard_before_setup`,
 /// `lying_reset`, `prints_stdout`); an unknown name is an error.
-pub fn parse_quirks(text: &str) -> Result<Quirks, String> {
+pub fn parse_quirks(text: &str) -> Result<Quirks, QuirkError> {
     let mut q = Quirks::default();
     for word in text.split_whitespace() {
         match word {
             "discard_before_setup" => q.discard_before_setup = true,
             "lying_reset" => q.lying_reset = true,
             "prints_stdout" => q.prints_stdout = true,
-            other => return Err(format!("unknown quirk `{other}` (known: {KNOWN})")),
+            other => {
+                return Err(QuirkError(format!(
+                    "unknown quirk `{other}` (known: {KNOWN})"
+                )))
+            }
         }
     }
     Ok(q)
@@ -82,15 +98,15 @@ pub fn quirks_file(q: Quirks) -> String {
 
 /// The quirks of the `quirks.txt` in `resources` (a folder path ending with a
 /// separator); none when there is no folder or no file.
-fn read_quirks(resources: Option<&str>) -> Result<Quirks, String> {
+fn read_quirks(resources: Option<&str>) -> Result<Quirks, QuirkError> {
     let Some(dir) = resources else {
         return Ok(Quirks::default());
     };
     let path = format!("{dir}{QUIRKS_FILE}");
     match std::fs::read_to_string(&path) {
-        Ok(text) => parse_quirks(&text).map_err(|e| format!("`{path}`: {e}")),
+        Ok(text) => parse_quirks(&text).map_err(|e| QuirkError(format!("`{path}`: {e}"))),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Quirks::default()),
-        Err(e) => Err(format!("cannot read `{path}`: {e}")),
+        Err(e) => Err(QuirkError(format!("cannot read `{path}`: {e}"))),
     }
 }
 
@@ -109,7 +125,7 @@ impl Model for QuirkyFmu {
 
     fn new(resources: Option<&str>) -> Result<Self, ModelError> {
         Ok(QuirkyFmu {
-            quirks: read_quirks(resources)?,
+            quirks: read_quirks(resources).map_err(|e| e.0)?,
             k: 0.0,
             x: 0.0,
             steps: 0,
@@ -207,7 +223,7 @@ mod tests {
             })
         );
         let e = parse_quirks("lying_reset discard").unwrap_err();
-        assert!(e.contains("`discard`"), "{e}");
+        assert!(e.0.contains("`discard`"), "{e}");
         for q in [
             Quirks::default(),
             Quirks {

@@ -75,11 +75,31 @@ pub(super) fn feasible(
     }
 }
 
+/// Why phase one did not decide: its LP could not be set up, or did not solve.
+#[derive(Debug)]
+enum PhaseOneError {
+    Build(String),
+    Status(SolverStatus),
+}
+
+impl std::fmt::Display for PhaseOneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PhaseOneError::Build(e) => f.write_str(e),
+            PhaseOneError::Status(s) => write!(f, "{s:?} on the relaxed rows"),
+        }
+    }
+}
+
 /// Phase one: the least slack `s ≥ 0` with every row relaxed by `s·(1 + |bound|)`
 /// (`c·x − s(1+|max|) ≤ max`, …) and the box kept hard. The set is taken as not empty
-/// when `s` is below the projector's own solver tolerance; an `Err` carries the status
-/// when even this LP does not solve.
-fn phase_one(lo: &[f64], hi: &[f64], constraints: &[LinearConstraint]) -> Result<bool, String> {
+/// when `s` is below the projector's own solver tolerance; an `Err` is the solver's
+/// status when even this LP does not solve.
+fn phase_one(
+    lo: &[f64],
+    hi: &[f64],
+    constraints: &[LinearConstraint],
+) -> Result<bool, PhaseOneError> {
     let n = lo.len();
     let s = n;
     let mut t = Triplets::default();
@@ -107,14 +127,14 @@ fn phase_one(lo: &[f64], hi: &[f64], constraints: &[LinearConstraint]) -> Result
         verbose: false,
         ..DefaultSettings::default()
     };
-    let mut solver =
-        DefaultSolver::new(&p, &q, &a, &t.b, &cones, settings).map_err(|e| e.to_string())?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &t.b, &cones, settings)
+        .map_err(|e| PhaseOneError::Build(e.to_string()))?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved if solver.solution.x[s].is_finite() => {
             Ok(solver.solution.x[s] <= 1e-10)
         }
-        status => Err(format!("{status:?} on the relaxed rows")),
+        status => Err(PhaseOneError::Status(status)),
     }
 }
 
