@@ -1,6 +1,8 @@
 //! The numerics the local searches share (gdmi's secant model, the `dls` baseline, the
 //! diagnosis fit), written once: search coordinates, forward-difference probes, damped
-//! least-squares steps and Broyden's update.
+//! least-squares steps (the minimum-norm secant step, Gauss–Newton with an active set
+//! in the box, Levenberg–Marquardt with an active set at general bounds), bounded
+//! linear least squares, and Broyden's update.
 
 use crate::encoding::Component;
 use nalgebra::{DMatrix, DVector};
@@ -120,9 +122,114 @@ pub fn broyden(j: &mut DMatrix<f64>, a0: &[f64], g0: &[f64], a1: &[f64], g1: &[f
     *j += r * s.transpose() / ss;
 }
 
+/// The Levenberg–Marquardt step `−(JᵀJ + λ·(diag JᵀJ + 10⁻⁶))⁻¹ Jᵀr` from `x` within
+/// `bounds`, over the components free to move: one held at a bound that the gradient
+/// pushes against stays there (an active bound), so that the others still move rather
+/// than the clamped step stalling. `None` when nothing can move.
+pub fn marquardt_step(
+    j: &DMatrix<f64>,
+    r: &DVector<f64>,
+    x: &[f64],
+    bounds: &[(f64, f64)],
+    lambda: f64,
+) -> Option<Vec<f64>> {
+    let g = j.transpose() * r;
+    let free: Vec<usize> = (0..x.len())
+        .filter(|&d| {
+            let (lo, hi) = bounds[d];
+            let at_lo = x[d] <= lo + 1e-12 && g[d] > 0.0;
+            let at_hi = x[d] >= hi - 1e-12 && g[d] < 0.0;
+            !(at_lo || at_hi)
+        })
+        .collect();
+    if free.is_empty() {
+        return None;
+    }
+    let jf = j.select_columns(&free);
+    let jtj = jf.transpose() * &jf;
+    let gf = jf.transpose() * r;
+    let mut a = jtj.clone();
+    for d in 0..free.len() {
+        a[(d, d)] += lambda * (jtj[(d, d)] + 1e-6);
+    }
+    let s = a.lu().solve(&(-gf))?;
+    let mut step = vec![0.0; x.len()];
+    for (slot, &d) in free.iter().enumerate() {
+        step[d] = s[slot];
+    }
+    Some(step)
+}
+
+/// `min ‖r + J·(x − x0)‖²` over `x` within `bounds`, by an active set: the least-squares
+/// point over the free causes, a cause it puts beyond a bound held there and the others
+/// solved again (a cause once held is not released: an approximation). Returns `x` and
+/// the χ² there.
+pub fn bounded_least_squares(
+    j: &DMatrix<f64>,
+    r: &DVector<f64>,
+    x0: &[f64],
+    bounds: &[(f64, f64)],
+) -> Option<(Vec<f64>, f64)> {
+    let k = x0.len();
+    let mut x = x0.to_vec();
+    let at = |x: &[f64]| -> DVector<f64> {
+        r + j * DVector::from_iterator(k, x.iter().zip(x0).map(|(a, b)| a - b))
+    };
+    let mut free: Vec<usize> = (0..k).collect();
+    for _ in 0..=k {
+        if free.is_empty() {
+            break;
+        }
+        let jf = j.select_columns(&free);
+        let mut a = jf.transpose() * &jf;
+        for d in 0..free.len() {
+            a[(d, d)] += 1e-6 * (a[(d, d)] + 1.0);
+        }
+        let step = a.lu().solve(&(-(jf.transpose() * at(&x))))?;
+        let mut clamped = vec![];
+        for (c, &slot) in free.iter().enumerate() {
+            let (lo, hi) = bounds[slot];
+            let v = x[slot] + step[c];
+            x[slot] = v.clamp(lo, hi);
+            if v < lo || v > hi {
+                clamped.push(slot);
+            }
+        }
+        if clamped.is_empty() {
+            break;
+        }
+        free.retain(|s| !clamped.contains(s));
+    }
+    let chi2 = at(&x).norm_squared();
+    Some((x, chi2))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_floor_of_a_nearly_singular_pair_is_what_the_bounds_allow() {
+        // Two causes that act almost alike (the second a hair stronger), their sum off by
+        // 0.35: the undamped step runs far along the direction the symptoms hardly see,
+        // and clamping it coordinate by coordinate would land far above the present χ²;
+        // within the bounds the sum is reached exactly.
+        let j = DMatrix::from_row_slice(3, 2, &[100.0, 100.1, 50.0, 50.05, 80.0, 80.08]);
+        let x0 = [0.2, 0.2];
+        let target = DVector::from_column_slice(&[100.0, 50.0, 80.0]) * 0.35;
+        let r = -target;
+        let chi2 = r.norm_squared();
+        let bounds = [(0.05, 1.0), (0.05, 1.0)];
+        let (x, floor) = bounded_least_squares(&j, &r, &x0, &bounds).unwrap();
+        assert!(floor < 1e-2 * chi2, "{floor} of {chi2}");
+        assert!(
+            x.iter()
+                .zip(&bounds)
+                .all(|(v, (lo, hi))| (*lo..=*hi).contains(v)),
+            "{x:?}"
+        );
+        assert!((x[0] + x[1] - 0.75).abs() < 0.02, "{x:?}");
+    }
 
     #[test]
     fn search_coordinates_round_trip_and_unwrap_angles() {

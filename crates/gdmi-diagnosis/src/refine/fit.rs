@@ -3,10 +3,10 @@
 //! active set at the bounds, Broyden's update along accepted steps, and the hypothesis's
 //! score (Laplace's approximation of its log evidence).
 
-use super::least_squares::bounded_least_squares;
 use super::residuals::{fault_bounds, values, Residuals};
 use crate::train::log_prior;
 use gdmi_core::encoding::Component;
+use gdmi_core::numerics::{bounded_least_squares, broyden, marquardt_step};
 use nalgebra::{DMatrix, DVector};
 
 /// Finite-difference step, as a fraction of a cause's range.
@@ -89,38 +89,6 @@ impl Fit {
         log_prior(self.faulty.len(), n) + occam - 0.5 * self.chi2()
     }
 
-    /// The damped Gauss–Newton step from `x`, over the causes free to move: one held at
-    /// a bound that the gradient pushes against stays there (an active bound), so that
-    /// the others still move rather than the clamped step stalling. `None` when nothing
-    /// can move.
-    fn step(&self, j: &DMatrix<f64>, r: &DVector<f64>, lambda: f64) -> Option<Vec<f64>> {
-        let g = j.transpose() * r;
-        let free: Vec<usize> = (0..self.x.len())
-            .filter(|&d| {
-                let (lo, hi) = self.bounds[d];
-                let at_lo = self.x[d] <= lo + 1e-12 && g[d] > 0.0;
-                let at_hi = self.x[d] >= hi - 1e-12 && g[d] < 0.0;
-                !(at_lo || at_hi)
-            })
-            .collect();
-        if free.is_empty() {
-            return None;
-        }
-        let jf = j.select_columns(&free);
-        let jtj = jf.transpose() * &jf;
-        let gf = jf.transpose() * r;
-        let mut a = jtj.clone();
-        for d in 0..free.len() {
-            a[(d, d)] += lambda * (jtj[(d, d)] + 1e-6);
-        }
-        let s = a.lu().solve(&(-gf))?;
-        let mut step = vec![0.0; self.x.len()];
-        for (slot, &d) in free.iter().enumerate() {
-            step[d] = s[slot];
-        }
-        Some(step)
-    }
-
     /// The finite-difference Jacobian at `x` (residual `r`): one probe per cause,
     /// forward unless that leaves the range or the feasible set (then backward); a probe
     /// projected back divides by the step actually taken. `None` when a call fails.
@@ -176,7 +144,7 @@ impl Fit {
         // set: clamping the undamped step instead can land far above the present χ²
         // when two causes nearly act alike).
         self.floor = bounded_least_squares(&j, &r, &self.x, &self.bounds).map(|(_, c)| c);
-        let Some(step) = self.step(&j, &r, self.lambda) else {
+        let Some(step) = marquardt_step(&j, &r, &self.x, &self.bounds, self.lambda) else {
             self.done = true;
             return;
         };
@@ -199,10 +167,9 @@ impl Fit {
         match result {
             Some((rt, v)) if rt.norm_squared() < r.norm_squared() && dx_nonzero(&moved) => {
                 let gain = r.norm_squared() - rt.norm_squared();
-                let dx = DVector::from_vec(moved);
-                let jd = &j * &dx;
-                let upd = (&rt - &r - jd) * dx.transpose() / dx.norm_squared();
-                self.jac = Some(j + upd);
+                let mut j = j;
+                broyden(&mut j, &self.x, r.as_slice(), &trial, rt.as_slice());
+                self.jac = Some(j);
                 self.x = trial;
                 self.v = v;
                 self.r = Some(rt);

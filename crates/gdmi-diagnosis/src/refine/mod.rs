@@ -9,13 +9,13 @@
 //! residual of a hypothesis's magnitudes, within the call budget); [`fit`] is the
 //! Levenberg–Marquardt fit of one hypothesis and [`centre`] its move along a direction
 //! the symptoms cannot see; [`screen`] predicts which neighbouring fault sets to try when
-//! the best fit still misfits; [`allocate`] spreads the call budget over the hypotheses;
-//! [`least_squares`] is the bounded linear least squares the fit and the screening share.
+//! the best fit still misfits; [`allocate`] spreads the call budget over the hypotheses.
+//! The numerics (the Marquardt step, bounded linear least squares, Broyden's update) are
+//! gdmi-core's [`gdmi_core::numerics`], shared with `gdmi` and `dls`.
 
 mod allocate;
 mod centre;
 mod fit;
-mod least_squares;
 mod residuals;
 mod screen;
 

@@ -3,11 +3,11 @@
 //! cause it does not hold and the linearised residual.
 
 use super::fit::Fit;
-use super::least_squares::bounded_least_squares;
 use super::residuals::{fault_bounds, Residuals};
 use crate::scenario::fraction;
 use crate::train::log_prior;
 use gdmi_core::encoding::Component;
+use gdmi_core::numerics::bounded_least_squares;
 use nalgebra::{DMatrix, DVector};
 
 /// A fault set to try and the range fractions of its causes to start from.
