@@ -124,24 +124,31 @@ fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
         .map(|r| r["plant_calls"].as_u64().unwrap())
         .sum();
     assert_eq!(rows.len() as u64, calls);
-    let perturbed = rows.iter().filter(|r| r[1] == "perturbed").count() as u64;
-    let jolts = rows.iter().filter(|r| r[1] == "jolt").count() as u64;
-    let want_p: u64 = results
-        .iter()
-        .map(|r| r["extras"]["perturbations"].as_u64().unwrap())
-        .sum();
-    let want_j: u64 = results
-        .iter()
-        .map(|r| r["extras"]["jolts"].as_u64().unwrap())
-        .sum();
-    assert_eq!((perturbed, jolts), (want_p, want_j));
+    // Each kind of call a method counts is one of its own counters (arm3 runs gdmi: its
+    // secant steps and restarts; the seed loop's perturbations and jolts are 0 here).
+    for (kind, counter) in [
+        ("perturbed", "perturbations"),
+        ("jolt", "jolts"),
+        ("step", "secant_steps"),
+        ("restart", "restarts"),
+    ] {
+        let rows_of_kind = rows.iter().filter(|r| r[1] == kind).count() as u64;
+        let counted: u64 = results
+            .iter()
+            .map(|r| r["extras"].get(counter).map_or(0, |v| v.as_u64().unwrap()))
+            .sum();
+        assert_eq!(
+            rows_of_kind, counted,
+            "{kind} calls against extras.{counter}"
+        );
+    }
     let mut expected_call = 0;
     for row in &rows {
         let n: Vec<f64> = row.iter().skip(3).map(|c| c.parse().unwrap()).collect();
         let call: u64 = row[0].parse().unwrap();
         expected_call = if call == 1 { 1 } else { expected_call + 1 };
         assert_eq!(call, expected_call, "calls count up within a goal");
-        assert!(["proposed", "perturbed", "jolt", "probe"].contains(&row[1]));
+        assert!(["proposed", "perturbed", "jolt", "probe", "step", "restart"].contains(&row[1]));
         assert!(
             n[2..5].iter().all(|q| q.abs() <= std::f64::consts::PI),
             "action in range"
@@ -226,8 +233,10 @@ fn evaluate_arm3_reaches_most_goals() {
     assert!((0.75..=1.0).contains(&rate), "success rate {rate}");
     let median = v["plant_calls"]["median"].as_f64().unwrap();
     assert!(median > 1.0 && median < 2000.0, "median calls {median}");
-    assert!(v["extras"]["perturbations"]["mean"].as_f64().unwrap() > 0.0);
-    assert!(v["extras"]["jolts"]["mean"].is_number());
+    // The spec's method is gdmi: its own counters, and none of the seed loop's.
+    assert!(v["extras"]["secant_steps"]["mean"].as_f64().unwrap() > 0.0);
+    assert!(v["extras"]["restarts"]["mean"].is_number());
+    assert!(v["extras"].get("perturbations").is_none());
     let within: Vec<f64> = ["1", "3", "10", "25", "50"]
         .iter()
         .map(|k| v["reached_within"][k].as_f64().unwrap())
