@@ -3,7 +3,7 @@
 # solve, evaluate, compare, train, diagnose, evaluate --scenarios and the experiments,
 # fixed seeds, JSON) into DIR, wall times stripped, so a refactor can be diffed:
 #   tools/behaviour-corpus.sh target/corpus-before   (on the old code)
-#   tools/behaviour-corpus.sh target/corpus-after && diff -r target/corpus-{before,after}
+#   tools/behaviour-corpus.sh target/corpus-after && tools/corpus-compare.py target/corpus-{before,after}
 # Needs `cargo build --release` and the packed FMUs in target/fmus.
 set -uo pipefail
 cd "$(dirname "$0")/.."
