@@ -1,4 +1,4 @@
-# expect: 5:3 `links` is a field of `kind: arm`, not of `kind: fmu`
+# expect: 5:3 plant.links: unknown field `links`, expected one of `kind`, `path`
 plant:
   kind: fmu
   path: ../../target/fmus/three_tank.fmu

@@ -1,4 +1,4 @@
-# expect: 5:3 plant: unknown field `links`, expected one of `kind`, `matrix`, `offset` (`links` is a field of `kind: arm`, not of `kind: linear`)
+# expect: 5:3 plant.links: unknown field `links`, expected one of `kind`, `matrix`, `offset` (`links` is a field of `kind: arm`, not of `kind: linear`)
 plant:
   kind: linear
   matrix: [[1.0, 0.5], [0.2, -1.0]]

@@ -153,16 +153,17 @@ fn read<K: Kind>(kind: PlantKind, file: &std::path::Path, text: &str) -> Result<
     crate::yaml::read_again::<PlantOnly<K>>(file, text)
         .map(|p| p.plant)
         .map_err(|mut e| {
-            if let Some(note) = foreign_field(kind, &e) {
+            if let Some((name, note)) = foreign_field(kind, &e) {
+                e.field = format!("plant.{name}");
                 e.message.push_str(&note);
             }
             e
         })
 }
 
-/// ` (`links` is a field of `kind: arm`, not of `kind: fmu`)` when `e` is serde's
-/// unknown field of the plant and the field belongs to other kinds.
-fn foreign_field(kind: PlantKind, e: &SpecError) -> Option<String> {
+/// The field and ` (`links` is a field of `kind: arm`, not of `kind: fmu`)` when `e` is
+/// serde's unknown field of the plant and the field belongs to other kinds.
+fn foreign_field(kind: PlantKind, e: &SpecError) -> Option<(String, String)> {
     if e.field != "plant" {
         return None;
     }
@@ -177,11 +178,12 @@ fn foreign_field(kind: PlantKind, e: &SpecError) -> Option<String> {
         .map(|k| format!("`kind: {}`", k.name()))
         .collect();
     (!owners.is_empty()).then(|| {
-        format!(
+        let note = format!(
             " (`{name}` is a field of {}, not of `kind: {}`)",
             owners.join(", "),
             kind.name()
-        )
+        );
+        (name.to_string(), note)
     })
 }
 
