@@ -253,7 +253,7 @@ fn evaluate_arm3_reaches_most_goals() {
 
 #[test]
 fn bad_flags_and_goals_exit_2() {
-    let cases: [&[&str]; 7] = [
+    let cases: [&[&str]; 8] = [
         &["solve", "specs/arm3.yaml", "--goal", "1,2,3"],
         &["solve", "specs/arm3.yaml", "--method", "newton"],
         &["evaluate", "specs/arm3.yaml", "--goals", "0"],
@@ -268,6 +268,15 @@ fn bad_flags_and_goals_exit_2() {
             "5",
             "--max-calls",
             "9",
+        ],
+        // A method setting where no method runs would be silently unused.
+        &[
+            "evaluate",
+            "specs/three_tank_diagnosis.yaml",
+            "--scenarios",
+            "5",
+            "--set",
+            "trust=0.1",
         ],
     ];
     for args in cases {

@@ -221,11 +221,11 @@ pub struct EvaluateArgs {
     /// Diagnosis specs: diagnose this many sampled fault scenarios (10 % healthy, 50 %
     /// single, 30 % double, 10 % triple faults) under the spec's measurement noise.
     /// With --model, the diagnosis model (default: train one first). The goals' flags
-    /// (--goals, --method, --max-calls) do not go with it.
+    /// (--goals, --method, --set, --max-calls) do not go with it.
     #[arg(
         long,
         value_parser = at_least_one(),
-        conflicts_with_all = ["goals", "method", "max_calls"]
+        conflicts_with_all = ["goals", "method", "sets", "max_calls"]
     )]
     pub scenarios: Option<usize>,
     /// With --scenarios: plant calls each diagnosis may spend refining (default: the

@@ -22,6 +22,8 @@ use thiserror::Error;
 pub struct SettingsError {
     /// The setting at fault (`learning_rate`, `train.window`), empty for the method name.
     pub key: String,
+    /// The method has no setting `key` (else the value is what is wrong).
+    pub unknown: bool,
     pub message: String,
 }
 
@@ -29,6 +31,7 @@ impl SettingsError {
     pub fn new(key: &str, message: impl Into<String>) -> Self {
         SettingsError {
             key: key.to_string(),
+            unknown: false,
             message: message.into(),
         }
     }
@@ -186,13 +189,16 @@ impl MethodSettings {
         match set {
             Ok(()) => self.validate(),
             Err(SetError::Bad(e)) => Err(e),
-            Err(SetError::Unknown(fields)) => Err(SettingsError::new(
-                key,
-                format!(
-                    "method `{name}` has no setting `{key}`; its settings are {}",
-                    fields.join(", ")
-                ),
-            )),
+            Err(SetError::Unknown(fields)) => Err(SettingsError {
+                unknown: true,
+                ..SettingsError::new(
+                    key,
+                    format!(
+                        "method `{name}` has no setting `{key}`; its settings are {}",
+                        fields.join(", ")
+                    ),
+                )
+            }),
         }
     }
 
@@ -359,7 +365,7 @@ mod tests {
         // A setting of another method is an error that lists this one's.
         let e = MethodSettings::parse("gdmi[jolt=0.5]").unwrap_err();
         assert!(e.message.contains("no setting `jolt`") && e.message.contains("replay_steps"));
-        assert_eq!(e.key, "jolt");
+        assert_eq!((e.key.as_str(), e.unknown), ("jolt", true));
         // A value out of range, a wrong type, and a name no method has.
         let e = MethodSettings::parse("gdmi-paper[learning_rate=-1]").unwrap_err();
         assert!(e.message.contains("greater than 0"), "{e}");

@@ -56,11 +56,6 @@ impl<'a> CountedPlant<'a> {
         self.plant.state_dim()
     }
 
-    /// Returns the plant to its initial condition (not a call).
-    pub fn reset(&mut self) {
-        self.plant.reset()
-    }
-
     /// One counted call: executes `action`, refuses a non-finite outcome, and reports
     /// the call to the observer with `error` of the outcome (NaN when the call failed;
     /// `goal` is empty for calls that serve no goal). Returns that error, or why the
@@ -178,7 +173,7 @@ impl<'a> Run<'a> {
 
     /// Width of the plant's state S (0 without one).
     pub fn state_dim(&self) -> usize {
-        self.plant.view().state_dim()
+        self.plant.state_dim()
     }
 
     /// Puts `action` into the feasible set; a projection that fails ends the run

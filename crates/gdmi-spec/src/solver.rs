@@ -89,7 +89,7 @@ impl Checker<'_> {
     /// A settings error at the setting it names (the key itself when it is unknown).
     fn settings_err(&self, at: &FieldPath, key: &str, e: SettingsError) -> SpecError {
         let field = field_at(at, if e.key.is_empty() { key } else { &e.key });
-        if e.message.contains("has no setting") {
+        if e.unknown {
             self.err_key(&field, e.message)
         } else {
             self.err(&field, e.message)

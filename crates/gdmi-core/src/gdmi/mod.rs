@@ -59,7 +59,8 @@ pub struct GdmiSettings {
     pub max_trust: f64,
     /// A trust radius below this ends the attempt: restart.
     pub min_trust: f64,
-    /// The most (goal → action) pairs a goal's run keeps for replay.
+    /// The most (goal → action) pairs a goal's run keeps for replay (amortized training
+    /// keeps one memory across its goals, as large as its call budget).
     pub memory: usize,
 }
 
