@@ -68,6 +68,9 @@ impl<'a> CountedPlant<'a> {
         outcome: &mut [f64],
         error: impl FnOnce(&[f64]) -> f64,
     ) -> Result<f64, PlantError> {
+        if crate::interrupt::interrupted() {
+            return Err(PlantError::Interrupted);
+        }
         self.calls += 1;
         let executed = self
             .plant

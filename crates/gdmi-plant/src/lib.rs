@@ -8,6 +8,7 @@
 //! under the same path (`gdmi_core::Plant`, `gdmi_core::features`, ...).
 
 pub mod features;
+pub mod interrupt;
 pub mod plant;
 pub mod script;
 pub mod script_plant;

@@ -14,6 +14,10 @@ pub enum PlantError {
     /// The call did not finish within its wall-clock limit.
     #[error("plant call exceeded its time limit of {seconds} s")]
     Timeout { seconds: f64 },
+    /// The process was asked to stop (Ctrl-C) before this call: it never reached the
+    /// plant, and is not counted.
+    #[error("interrupted before this plant call (the run was asked to stop)")]
+    Interrupted,
 }
 
 /// A forward-only simulator. `execute` is the one plant call that every method counts.

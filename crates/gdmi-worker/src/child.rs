@@ -1,0 +1,368 @@
+//! One worker process: spawned as the leader of its own process group with the request
+//! and reply pipes on descriptors 3 and 4, its stdout and stderr kept as a log, its own
+//! temporary folder; read with a deadline; killed with its whole group.
+
+use crate::protocol::{self, MAX_LINE, REPLY_FD, REQUEST_FD};
+use std::collections::VecDeque;
+use std::ffi::OsString;
+use std::fs::File;
+use std::io::{self, Read, Write};
+use std::os::fd::{AsRawFd, FromRawFd, OwnedFd, RawFd};
+use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::path::PathBuf;
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::{mpsc, Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+/// How much of a worker's output is kept.
+pub const LOG_TAIL: usize = 4096;
+
+/// What to start.
+#[derive(Debug, Clone)]
+pub struct Launch {
+    pub program: OsString,
+    pub args: Vec<OsString>,
+    pub cwd: Option<PathBuf>,
+    pub env: Vec<(OsString, OsString)>,
+}
+
+/// The last bytes a worker wrote on stdout and stderr, in the order they arrived.
+#[derive(Default)]
+struct Log {
+    tail: VecDeque<u8>,
+    /// Streams still open (stdout, stderr).
+    open: usize,
+}
+
+type SharedLog = Arc<(Mutex<Log>, Condvar)>;
+
+/// Why reading a reply line gave none.
+#[derive(Debug)]
+pub enum ReadFault {
+    /// Nothing within the time limit.
+    Timeout,
+    /// The worker closed its reply channel (it exited, most likely).
+    Closed,
+    /// A line longer than [`MAX_LINE`].
+    TooLong,
+    /// The process was asked to stop while waiting.
+    Interrupted,
+    Io(io::Error),
+}
+
+pub struct WorkerProcess {
+    child: Child,
+    requests: Option<File>,
+    replies: OwnedFd,
+    buffer: Vec<u8>,
+    log: SharedLog,
+    /// The worker's own temporary folder (its `TMPDIR`), removed when it is gone.
+    _tmp: tempfile::TempDir,
+    reaped: Option<ExitStatus>,
+}
+
+fn pipe() -> io::Result<(OwnedFd, OwnedFd)> {
+    let mut fds = [0; 2];
+    // SAFETY: pipe2 writes two descriptors into `fds`, which we then own.
+    if unsafe { libc::pipe2(fds.as_mut_ptr(), libc::O_CLOEXEC) } != 0 {
+        return Err(io::Error::last_os_error());
+    }
+    // SAFETY: both descriptors were just opened and are owned by nothing else.
+    Ok(unsafe { (OwnedFd::from_raw_fd(fds[0]), OwnedFd::from_raw_fd(fds[1])) })
+}
+
+/// Every worker is spawned from this one thread, which lives as long as the process:
+/// a worker's parent-death signal (SIGKILL when gdmi dies without cleaning up) follows
+/// the thread that spawned it, and rayon's or a scope's threads come and go.
+fn spawn_from_launcher(command: Command) -> io::Result<Child> {
+    type Job = (Command, mpsc::Sender<io::Result<Child>>);
+    static LAUNCHER: Mutex<Option<mpsc::Sender<Job>>> = Mutex::new(None);
+    let (tx, rx) = mpsc::channel();
+    {
+        let mut launcher = LAUNCHER.lock().unwrap_or_else(|e| e.into_inner());
+        let sender = launcher.get_or_insert_with(|| {
+            let (jobs, queue) = mpsc::channel::<Job>();
+            std::thread::Builder::new()
+                .name("gdmi-worker-launcher".into())
+                .spawn(move || {
+                    for (mut command, reply) in queue {
+                        let _ = reply.send(command.spawn());
+                    }
+                })
+                .expect("a thread starts");
+            jobs
+        });
+        sender
+            .send((command, tx))
+            .map_err(|_| io::Error::other("the worker launcher is gone"))?;
+    }
+    rx.recv()
+        .map_err(|_| io::Error::other("the worker launcher is gone"))?
+}
+
+impl WorkerProcess {
+    pub fn spawn(launch: &Launch) -> io::Result<WorkerProcess> {
+        let (request_read, request_write) = pipe()?;
+        let (reply_read, reply_write) = pipe()?;
+        let tmp = tempfile::Builder::new().prefix("gdmi-worker").tempdir()?;
+        let mut command = Command::new(&launch.program);
+        command
+            .args(&launch.args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .env(
+                protocol::ENV_PROTOCOL,
+                protocol::PROTOCOL_VERSION.to_string(),
+            )
+            .env(protocol::ENV_REQUESTS, REQUEST_FD.to_string())
+            .env(protocol::ENV_REPLIES, REPLY_FD.to_string())
+            .env("TMPDIR", tmp.path())
+            .envs(launch.env.iter().map(|(k, v)| (k, v)))
+            .process_group(0);
+        if let Some(cwd) = &launch.cwd {
+            command.current_dir(cwd);
+        }
+        let (r, w) = (request_read.as_raw_fd(), reply_write.as_raw_fd());
+        // SAFETY: only async-signal-safe calls between fork and exec.
+        unsafe {
+            command.pre_exec(move || {
+                // Out of the way of 3 and 4 first, in case either pipe end is one of them.
+                let r2 = libc::fcntl(r, libc::F_DUPFD_CLOEXEC, 10);
+                let w2 = libc::fcntl(w, libc::F_DUPFD_CLOEXEC, 10);
+                if r2 < 0
+                    || w2 < 0
+                    || libc::dup2(r2, REQUEST_FD) < 0
+                    || libc::dup2(w2, REPLY_FD) < 0
+                {
+                    return Err(io::Error::last_os_error());
+                }
+                #[cfg(target_os = "linux")]
+                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+                Ok(())
+            });
+        }
+        let mut child = spawn_from_launcher(command)?;
+        drop((request_read, reply_write));
+        let log: SharedLog = Arc::new((
+            Mutex::new(Log {
+                open: 2,
+                ..Log::default()
+            }),
+            Condvar::new(),
+        ));
+        let out = child
+            .stdout
+            .take()
+            .map(|s| Box::new(s) as Box<dyn Read + Send>);
+        let err = child
+            .stderr
+            .take()
+            .map(|s| Box::new(s) as Box<dyn Read + Send>);
+        for stream in [out, err].into_iter().flatten() {
+            let log = log.clone();
+            std::thread::Builder::new()
+                .name("gdmi-worker-log".into())
+                .spawn(move || keep_log(stream, &log))?;
+        }
+        Ok(WorkerProcess {
+            child,
+            requests: Some(File::from(request_write)),
+            replies: reply_read,
+            buffer: Vec::new(),
+            log,
+            _tmp: tmp,
+            reaped: None,
+        })
+    }
+
+    /// Writes one request line. A worker that is gone shows as a broken pipe.
+    pub fn send(&mut self, line: &str) -> io::Result<()> {
+        match &mut self.requests {
+            Some(f) => f.write_all(line.as_bytes()),
+            None => Err(io::ErrorKind::BrokenPipe.into()),
+        }
+    }
+
+    /// The next reply line, waiting until `deadline` at most (forever without one).
+    pub fn read_line(&mut self, deadline: Option<Instant>) -> Result<String, ReadFault> {
+        let mut scanned = 0;
+        loop {
+            if let Some(end) = self.buffer[scanned..].iter().position(|&b| b == b'\n') {
+                let line: Vec<u8> = self.buffer.drain(..=scanned + end).collect();
+                return Ok(String::from_utf8_lossy(&line[..line.len() - 1]).into_owned());
+            }
+            scanned = self.buffer.len();
+            if scanned > MAX_LINE {
+                return Err(ReadFault::TooLong);
+            }
+            // Wake at least every 100 ms to see whether the run was asked to stop.
+            let slice = Duration::from_millis(100);
+            let wait = match deadline {
+                Some(d) => {
+                    let now = Instant::now();
+                    if now >= d {
+                        return Err(ReadFault::Timeout);
+                    }
+                    (d - now).min(slice)
+                }
+                None => slice,
+            };
+            if gdmi_plant::interrupt::interrupted() {
+                return Err(ReadFault::Interrupted);
+            }
+            if !readable(self.replies.as_raw_fd(), wait).map_err(ReadFault::Io)? {
+                continue;
+            }
+            let mut chunk = [0u8; 8192];
+            // SAFETY: reads into a local buffer of the stated length.
+            let n = unsafe {
+                libc::read(
+                    self.replies.as_raw_fd(),
+                    chunk.as_mut_ptr().cast(),
+                    chunk.len(),
+                )
+            };
+            match n {
+                0 => return Err(ReadFault::Closed),
+                n if n < 0 => {
+                    let e = io::Error::last_os_error();
+                    if e.kind() != io::ErrorKind::Interrupted {
+                        return Err(ReadFault::Io(e));
+                    }
+                }
+                n => self.buffer.extend_from_slice(&chunk[..n as usize]),
+            }
+        }
+    }
+
+    /// The exit status, if the worker has exited by itself within `wait`.
+    pub fn exited_within(&mut self, wait: Duration) -> Option<ExitStatus> {
+        let end = Instant::now() + wait;
+        loop {
+            if let Some(s) = self.reaped {
+                return Some(s);
+            }
+            if let Ok(Some(s)) = self.child.try_wait() {
+                self.reaped = Some(s);
+                return Some(s);
+            }
+            if Instant::now() >= end {
+                return None;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+
+    /// Kills the worker's whole process group and reaps the worker.
+    pub fn kill(&mut self) {
+        self.requests = None;
+        let pgid = self.child.id() as libc::pid_t;
+        // SAFETY: a signal to the group the worker leads (it was started with
+        // process_group(0)); a group that is gone gives ESRCH, which is fine.
+        unsafe {
+            libc::kill(-pgid, libc::SIGKILL);
+        }
+        if self.reaped.is_none() {
+            self.reaped = self.child.wait().ok();
+        }
+    }
+
+    /// The last [`LOG_TAIL`] bytes of what the worker printed, once its output has
+    /// closed (or after `wait`), as text.
+    pub fn log_tail(&self, wait: Duration) -> String {
+        let (lock, closed) = &*self.log;
+        let guard = lock.lock().unwrap_or_else(|e| e.into_inner());
+        let (log, _) = closed
+            .wait_timeout_while(guard, wait, |l| l.open > 0)
+            .unwrap_or_else(|e| e.into_inner());
+        let bytes: Vec<u8> = log.tail.iter().copied().collect();
+        String::from_utf8_lossy(&bytes).trim_end().to_string()
+    }
+
+    /// Closes the requests: a worker reads end-of-file and should exit.
+    pub fn close_requests(&mut self) {
+        self.requests = None;
+    }
+
+    /// Ends a healthy worker: closes its requests (it should exit at end-of-file),
+    /// waits up to `grace`, then kills its group.
+    pub fn shut_down(&mut self, grace: Duration) {
+        self.requests = None;
+        let _ = self.exited_within(grace);
+        self.kill();
+    }
+}
+
+impl Drop for WorkerProcess {
+    fn drop(&mut self) {
+        self.kill();
+    }
+}
+
+/// Says how a worker ended: "exited with status 3", "killed by signal 11 (SIGSEGV)".
+pub fn describe_exit(status: ExitStatus) -> String {
+    if let Some(code) = status.code() {
+        return format!("exited with status {code}");
+    }
+    match status.signal() {
+        Some(sig) => {
+            let name = match sig {
+                libc::SIGSEGV => " (SIGSEGV, a segmentation fault)",
+                libc::SIGABRT => " (SIGABRT, an abort)",
+                libc::SIGKILL => " (SIGKILL)",
+                libc::SIGBUS => " (SIGBUS)",
+                libc::SIGFPE => " (SIGFPE)",
+                libc::SIGILL => " (SIGILL)",
+                libc::SIGTERM => " (SIGTERM)",
+                _ => "",
+            };
+            let core = if status.core_dumped() {
+                ", core dumped"
+            } else {
+                ""
+            };
+            format!("killed by signal {sig}{name}{core}")
+        }
+        None => format!("ended ({status})"),
+    }
+}
+
+/// Whether `fd` has data (or end-of-file) within `wait`.
+fn readable(fd: RawFd, wait: Duration) -> io::Result<bool> {
+    let mut p = libc::pollfd {
+        fd,
+        events: libc::POLLIN,
+        revents: 0,
+    };
+    let ms = wait.as_millis().clamp(1, i32::MAX as u128) as i32;
+    // SAFETY: one valid pollfd.
+    let n = unsafe { libc::poll(&mut p, 1, ms) };
+    if n < 0 {
+        let e = io::Error::last_os_error();
+        return if e.kind() == io::ErrorKind::Interrupted {
+            Ok(false)
+        } else {
+            Err(e)
+        };
+    }
+    Ok(n > 0)
+}
+
+fn keep_log(mut stream: Box<dyn Read + Send>, log: &SharedLog) {
+    let mut chunk = [0u8; 4096];
+    loop {
+        match stream.read(&mut chunk) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => {
+                let mut l = log.0.lock().unwrap_or_else(|e| e.into_inner());
+                l.tail.extend(&chunk[..n]);
+                let excess = l.tail.len().saturating_sub(LOG_TAIL);
+                l.tail.drain(..excess);
+            }
+        }
+    }
+    let mut l = log.0.lock().unwrap_or_else(|e| e.into_inner());
+    l.open -= 1;
+    log.1.notify_all();
+}
