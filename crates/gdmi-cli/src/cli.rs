@@ -7,7 +7,10 @@ use std::path::PathBuf;
 /// gdmi — learn the inverse of a black-box plant with Goal Directed Model Inversion.
 ///
 /// Exit status: 0 on success; 1 when the run worked but some goal was not reached;
-/// 2 on bad input (a malformed spec, a bad flag, an unreadable or unwritable file).
+/// 2 on bad input (a malformed spec, a bad flag, an unreadable or unwritable file);
+/// 3 when the run went through but plant calls failed (a crash, a hang, an error
+/// status: the goals or scenarios they served are reported as plant_failed); 130 when
+/// interrupted (Ctrl-C; what finished is still reported).
 #[derive(Debug, Parser)]
 #[command(name = "gdmi", version, about, long_about)]
 pub struct Cli {
@@ -58,6 +61,17 @@ pub enum Command {
     /// Inspect or simulate an FMU (FMI 2.0 or 3.0, co-simulation).
     #[command(subcommand)]
     Fmu(FmuCommand),
+    /// The plant host: serves the spec's plant (an FMU) over the plant protocol on
+    /// descriptors 3 and 4 (docs/plant-protocol.md). gdmi starts it itself.
+    #[command(hide = true)]
+    Worker(WorkerArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct WorkerArgs {
+    /// The spec whose plant to serve.
+    #[arg(long)]
+    pub spec: PathBuf,
 }
 
 #[derive(Debug, Subcommand)]

@@ -24,6 +24,7 @@ mod output;
 mod plot;
 mod progress;
 mod resolve;
+mod signals;
 mod solve;
 mod success_plot;
 mod train;
@@ -36,6 +37,13 @@ pub use cli::Cli;
 /// Runs the command line and maps its outcome to an exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let cli::Command::Worker(args) = &cli.command {
+        return worker(&args.spec);
+    }
+    if let Ok(exe) = std::env::current_exe() {
+        gdmi_worker::set_host(exe);
+    }
+    signals::install();
     output::guard_stdout();
     let code = match run(cli) {
         Ok(code) => code,
@@ -47,12 +55,64 @@ pub fn main() -> ExitCode {
             ExitCode::from(2)
         }
     };
-    match output::stdout_failure() {
+    let code = match output::stdout_failure() {
         Some(e) if code == ExitCode::SUCCESS => {
             eprintln!("error: cannot write to standard output: {e}");
             ExitCode::from(1)
         }
         _ => code,
+    };
+    let failed = gdmi_core::status::failed_calls();
+    if gdmi_core::status::interrupted() {
+        eprintln!("gdmi: interrupted; what finished is reported above");
+        ExitCode::from(130)
+    } else if failed > 0 && (code == ExitCode::SUCCESS || code == ExitCode::from(1)) {
+        eprintln!(
+            "gdmi: {failed} plant call{} failed; the goals or scenarios they served are reported as plant_failed",
+            if failed == 1 { "" } else { "s" }
+        );
+        ExitCode::from(3)
+    } else {
+        code
+    }
+}
+
+/// `gdmi worker --spec SPEC`: the plant host. Loads the spec's plant in this process
+/// and serves it over the plant protocol until gdmi closes the requests.
+fn worker(spec: &std::path::Path) -> ExitCode {
+    gdmi_spec::host_plants_in_process();
+    let served = gdmi_spec::load(spec)
+        .map_err(|e| e.to_string())
+        .and_then(|spec| {
+            let factory = &spec.problem.plant;
+            let mut plant = factory.build().map_err(|e| e.to_string())?;
+            let hello = gdmi_worker::Hello {
+                protocol: gdmi_worker::PROTOCOL_VERSION,
+                name: Some(spec.name.clone()),
+                actions: spec
+                    .problem
+                    .actions
+                    .components()
+                    .iter()
+                    .map(|a| a.name.clone())
+                    .collect(),
+                outcomes: spec
+                    .problem
+                    .goal
+                    .iter()
+                    .map(|g| g.component.name.clone())
+                    .collect(),
+                fingerprint: Some(factory.fingerprint()),
+                description: Some(factory.describe()),
+            };
+            gdmi_worker::serve(&hello, plant.as_mut()).map_err(|e| e.to_string())
+        });
+    match served {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gdmi worker: {e}");
+            ExitCode::from(2)
+        }
     }
 }
 
@@ -68,11 +128,13 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Diagnose(args) => diagnose::run(args),
         cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),
         cli::Command::Fmu(cli::FmuCommand::Simulate(args)) => fmu::simulate(args),
+        cli::Command::Worker(args) => Ok(worker(&args.spec)),
     }
 }
 
 /// `gdmi check SPEC`: load and validate; the spec's own message on failure.
 fn check(path: &std::path::Path) -> anyhow::Result<ExitCode> {
+    // Loading starts a plant that runs out of process and reads its hello.
     let spec = resolve::load_spec(path)?;
     if let gdmi_spec::PlantBinding::Fmu(info) = &spec.plant {
         for w in &info.warnings {

@@ -24,8 +24,12 @@ impl std::fmt::Display for AsIs {
 impl std::error::Error for AsIs {}
 
 /// Loads and checks a spec; its error is printed as gdmi-spec words it.
+/// A plant that runs out of process is started here, and its hello checked against the
+/// spec, before any work.
 pub fn load_spec(path: &Path) -> anyhow::Result<Spec> {
-    gdmi_spec::load(path).map_err(|e| AsIs(e.to_string()).into())
+    let spec = gdmi_spec::load(path).map_err(|e| AsIs(e.to_string()))?;
+    spec.start_plant().map_err(|e| AsIs(e.to_string()))?;
+    Ok(spec)
 }
 
 /// The flags of a command that default to a value of the spec; `None` where the command

@@ -31,7 +31,7 @@ pub mod stats;
 pub mod trace;
 
 /// The plant vocabulary, from gdmi-plant (the physics crates depend on it alone).
-pub use gdmi_plant::{features, interrupt, plant, script, script_plant};
+pub use gdmi_plant::{features, plant, script, script_plant, status};
 
 pub use baselines::{Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings};
 pub use codec::Codec;

@@ -68,7 +68,7 @@ impl<'a> CountedPlant<'a> {
         outcome: &mut [f64],
         error: impl FnOnce(&[f64]) -> f64,
     ) -> Result<f64, PlantError> {
-        if crate::interrupt::interrupted() {
+        if crate::status::interrupted() {
             return Err(PlantError::Interrupted);
         }
         self.calls += 1;
@@ -78,7 +78,15 @@ impl<'a> CountedPlant<'a> {
             .and_then(|()| check_finite(outcome));
         let error = match &executed {
             Ok(()) => error(outcome),
-            Err(_) => f64::NAN,
+            Err(PlantError::Interrupted) => {
+                // Stopped while the plant ran: no outcome, not a call.
+                self.calls -= 1;
+                return Err(PlantError::Interrupted);
+            }
+            Err(_) => {
+                crate::status::note_failed_call();
+                f64::NAN
+            }
         };
         self.observer.on_call(&CallRecord {
             call: self.calls,

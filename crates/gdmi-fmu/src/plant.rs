@@ -154,7 +154,7 @@ pub struct FmuPlantFactory {
     recording: Recording,
     columns: Vec<usize>,
     schedules: Vec<Schedule>,
-    reset: ResetCheck,
+    reset: std::sync::OnceLock<ResetCheck>,
 }
 
 impl FmuPlantFactory {
@@ -224,18 +224,6 @@ impl FmuPlantFactory {
                     .expect("recorded above")
             })
             .collect();
-        let reset = crate::reset::choose(
-            &fmu,
-            binding.reset,
-            &Setup {
-                experiment: &binding.experiment,
-                start_values: &fixed,
-                schedules: &schedules,
-                input: binding.input.as_deref(),
-                recording: &recording,
-                limit: binding.time_limit,
-            },
-        );
         Ok(FmuPlantFactory {
             binding,
             fixed,
@@ -243,13 +231,27 @@ impl FmuPlantFactory {
             recording,
             columns,
             schedules,
-            reset,
+            reset: std::sync::OnceLock::new(),
         })
     }
 
-    /// The reset policy chosen when the plant was opened, and why.
+    /// The reset policy and why, chosen the first time a plant is built or described:
+    /// choosing runs the FMU, which an isolated plant does only in its worker.
     pub fn reset(&self) -> &ResetCheck {
-        &self.reset
+        self.reset.get_or_init(|| {
+            crate::reset::choose(
+                &self.binding.fmu,
+                self.binding.reset,
+                &Setup {
+                    experiment: &self.binding.experiment,
+                    start_values: &self.fixed,
+                    schedules: &self.schedules,
+                    input: self.binding.input.as_deref(),
+                    recording: &self.recording,
+                    limit: self.binding.time_limit,
+                },
+            )
+        })
     }
 
     pub fn binding(&self) -> &FmuBinding {
@@ -259,7 +261,7 @@ impl FmuPlantFactory {
 
 impl PlantFactory for FmuPlantFactory {
     fn describe(&self) -> String {
-        format!("{}; {}", self.fingerprint(), self.reset.summary())
+        format!("{}; {}", self.fingerprint(), self.reset().summary())
     }
 
     /// The FMU and its run, without the reset policy (which changes no outcome).
@@ -274,7 +276,7 @@ impl PlantFactory for FmuPlantFactory {
 
     fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
         Ok(Box::new(FmuPlant {
-            runner: Runner::with_policy(self.binding.fmu.clone(), self.reset.policy),
+            runner: Runner::with_policy(self.binding.fmu.clone(), self.reset().policy),
             experiment: self.binding.experiment,
             actions: self.actions.clone(),
             kinds: self

@@ -8,9 +8,9 @@
 //! under the same path (`gdmi_core::Plant`, `gdmi_core::features`, ...).
 
 pub mod features;
-pub mod interrupt;
 pub mod plant;
 pub mod script;
 pub mod script_plant;
+pub mod status;
 
 pub use plant::{Plant, PlantError, PlantFactory};

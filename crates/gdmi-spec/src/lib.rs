@@ -24,7 +24,11 @@ pub use error::{GoalError, ModelError, SpecError};
 /// The arm of a `kind: arm` spec ([`PlantBinding::Arm`]), for those that draw it or
 /// reason about its joints: the binary reaches the arm through the spec, not directly.
 pub use gdmi_arm::{Arm, ArmConfig};
+pub use gdmi_worker::Hello;
 pub use load::{load, load_str, Spec};
 pub use model::{Model, TrainingInfo};
-pub use plants::{DiagnosisPlantInfo, FmuPlantInfo, LinearPlant, PlantBinding};
+pub use plants::{
+    host_plants_in_process, CommandPlantInfo, DiagnosisPlantInfo, FmuPlantInfo, LinearPlant,
+    PlantBinding, PlantWorker,
+};
 pub use symptoms::read_symptoms;

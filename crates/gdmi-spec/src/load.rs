@@ -27,6 +27,24 @@ pub struct Spec {
     pub sampler: GoalSampler,
     /// The diagnosis part, when the spec is a diagnosis spec (`diagnosis:`).
     pub diagnosis: Option<crate::DiagnosisSpec>,
+    /// The plant's workers, when it runs out of process (`kind: command`, an isolated
+    /// FMU).
+    pub worker: Option<crate::plants::PlantWorker>,
+}
+
+impl Spec {
+    /// Starts the plant's first worker and checks its hello against the spec, as
+    /// `gdmi check` does (the worker is then kept for the run). A plant in process has
+    /// nothing to start.
+    pub fn start_plant(&self) -> Result<Option<gdmi_worker::Hello>, SpecError> {
+        let Some(w) = &self.worker else {
+            return Ok(None);
+        };
+        w.factory.probe().map(Some).map_err(|e| SpecError {
+            message: e.to_string(),
+            ..w.at.clone()
+        })
+    }
 }
 
 /// Reads and checks the spec at `path`.
@@ -168,6 +186,7 @@ impl Checker<'_> {
             binding,
             factory,
             state_dim,
+            worker,
         } = plant.bind(
             self,
             &Components {
@@ -215,6 +234,7 @@ impl Checker<'_> {
             evaluation_goals,
             sampler,
             diagnosis,
+            worker,
         })
     }
 }

@@ -208,7 +208,7 @@ impl WorkerProcess {
                 }
                 None => slice,
             };
-            if gdmi_plant::interrupt::interrupted() {
+            if gdmi_plant::status::interrupted() {
                 return Err(ReadFault::Interrupted);
             }
             if !readable(self.replies.as_raw_fd(), wait).map_err(ReadFault::Io)? {

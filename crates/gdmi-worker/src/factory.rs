@@ -23,6 +23,8 @@ const START_FAILURES: usize = 3;
 /// What a worker is: the command, what its hello must say, its time limits.
 #[derive(Debug, Clone)]
 pub struct WorkerSpec {
+    /// The program; empty for gdmi's own plant host (`gdmi worker`, see
+    /// [`crate::host`]), found when a worker starts.
     pub program: OsString,
     pub args: Vec<OsString>,
     /// Its working folder (default: gdmi's).
@@ -163,20 +165,29 @@ fn end_all(workers: &mut [Worker]) {
 }
 
 impl Shared {
-    fn launch(&self) -> Launch {
-        Launch {
-            program: self.spec.program.clone(),
+    fn launch(&self) -> Result<Launch, StartFault> {
+        let program = if self.spec.program.is_empty() {
+            crate::host().ok_or_else(|| StartFault::Spawn {
+                program: "gdmi worker".into(),
+                message: "no plant host is known: the gdmi binary registers itself; a program that uses gdmi as a library calls gdmi_worker::set_host or sets GDMI_WORKER_HOST, or its spec says `isolation: none`".into(),
+            })?.into_os_string()
+        } else {
+            self.spec.program.clone()
+        };
+        Ok(Launch {
+            program,
             args: self.spec.args.clone(),
             cwd: self.spec.cwd.clone(),
             env: self.spec.env.clone(),
-        }
+        })
     }
 
     /// A new worker that said the right hello.
     fn start(&self) -> Result<Worker, StartFault> {
         self.started.fetch_add(1, Ordering::Relaxed);
-        let mut process = WorkerProcess::spawn(&self.launch()).map_err(|e| StartFault::Spawn {
-            program: self.spec.program.to_string_lossy().into_owned(),
+        let launch = self.launch()?;
+        let mut process = WorkerProcess::spawn(&launch).map_err(|e| StartFault::Spawn {
+            program: launch.program.to_string_lossy().into_owned(),
             message: e.to_string(),
         })?;
         let deadline = Instant::now() + self.spec.startup_timeout;
@@ -388,7 +399,11 @@ impl WorkerPlant {
             .and_then(|()| w.process.read_line(deadline))
         {
             Ok(line) => line,
-            Err(ReadFault::Interrupted) => return Err(Ok(PlantError::Interrupted)),
+            Err(ReadFault::Interrupted) => {
+                // The reply is still to come: this worker cannot serve another call.
+                w.process.kill();
+                return Err(Err(Fault("interrupted".into())));
+            }
             Err(ReadFault::Timeout) => {
                 w.process.kill();
                 let seconds = spec.timeout.map_or(0.0, |t| t.as_secs_f64());
@@ -447,9 +462,19 @@ impl Plant for WorkerPlant {
     }
 
     fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
-        if gdmi_plant::interrupt::interrupted() {
+        if gdmi_plant::status::interrupted() {
             return Err(PlantError::Interrupted);
         }
+        let result = self.run(action, outcome);
+        if gdmi_plant::status::interrupted() && result.is_err() {
+            return Err(PlantError::Interrupted);
+        }
+        result
+    }
+}
+
+impl WorkerPlant {
+    fn run(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
         let shared = self.shared.clone();
         let w = self.worker()?;
         match Self::call(w, &shared.spec, action, outcome) {

@@ -173,6 +173,7 @@ impl Checker<'_> {
             binding: PlantBinding::Arm(config.clone()),
             factory: Arc::new(ArmFactory { config }),
             state_dim,
+            worker: None,
         })
     }
 }

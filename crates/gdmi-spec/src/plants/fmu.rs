@@ -7,7 +7,9 @@ use super::{Bound, Components, Kind, PlantBinding};
 use crate::error::FieldPath;
 use crate::load::{Checker, R};
 use crate::num::{Num, Pair};
+use gdmi_core::PlantFactory;
 use gdmi_fmu::{Description, Experiment, Fmu, FmuBinding, FmuPlantFactory, Input, ResetMode};
+use gdmi_worker::{WorkerFactory, WorkerSpec};
 use serde::de::IgnoredAny;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -32,6 +34,10 @@ pub(crate) struct RawFmu {
     /// How each rollout gets a clean instance: `auto` (reuse one when a reset is seen to
     /// work), `reuse`, `fresh`.
     pub reset: Option<RawReset>,
+    /// Where the FMU runs: `process` (default: in a worker process of its own, so that
+    /// a crash or a hang inside it is a failed plant call) or `none` (in gdmi's process:
+    /// the fastest loop, no protection).
+    pub isolation: Option<RawIsolation>,
     /// Input signals from a CSV file in FMPy's format, relative to the spec.
     pub input_file: Option<String>,
     /// Values set before initialisation on every rollout (parameters, inputs).
@@ -51,6 +57,23 @@ pub(crate) enum RawReset {
     Auto,
     Reuse,
     Fresh,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum RawIsolation {
+    Process,
+    None,
+}
+
+/// Set in the plant host `gdmi worker`: it builds the spec's FMU in its own process,
+/// whatever the spec's `isolation:` says (it is the isolation).
+static HOSTING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Makes this process build FMU plants in process (`gdmi worker` does, and tests that
+/// run FMUs without the gdmi binary).
+pub fn host_plants_in_process() {
+    HOSTING.store(true, std::sync::atomic::Ordering::SeqCst);
 }
 
 /// What a spec says an FMU plant is, kept for describing it.
@@ -140,6 +163,7 @@ impl Checker<'_> {
             experiment,
             warnings: d.warnings.clone(),
         };
+        let model_name = d.model_name.clone();
         let factory = FmuPlantFactory::new(FmuBinding {
             fmu: Arc::new(fmu),
             experiment,
@@ -152,10 +176,40 @@ impl Checker<'_> {
             reset,
         })
         .map_err(|e| self.err(&at, e.to_string()))?;
+        let isolated = plant.isolation != Some(RawIsolation::None)
+            && !HOSTING.load(std::sync::atomic::Ordering::SeqCst);
+        if !isolated {
+            return Ok(Bound {
+                binding: PlantBinding::Fmu(Box::new(info)),
+                factory: Arc::new(factory),
+                state_dim: 0,
+                worker: None,
+            });
+        }
+        let spec_path =
+            std::fs::canonicalize(self.file).unwrap_or_else(|_| self.file.to_path_buf());
+        let workers = Arc::new(WorkerFactory::new(WorkerSpec {
+            program: Default::default(),
+            args: vec!["worker".into(), "--spec".into(), spec_path.into()],
+            cwd: None,
+            env: vec![],
+            actions: parts.actions.iter().map(|a| a.name.clone()).collect(),
+            outcomes: parts.goal_names.iter().map(|s| s.to_string()).collect(),
+            fingerprint: Some(factory.fingerprint()),
+            // The host keeps the FMU's own limit inside its run (between steps); this
+            // one holds inside a step that never returns.
+            timeout: time_limit,
+            startup_timeout: Duration::from_secs_f64(super::command::STARTUP_TIMEOUT),
+            label: format!("FMU {model_name} (in a worker process)"),
+        }));
         Ok(Bound {
             binding: PlantBinding::Fmu(Box::new(info)),
-            factory: Arc::new(factory),
+            factory: workers.clone(),
             state_dim: 0,
+            worker: Some(super::PlantWorker {
+                factory: workers,
+                at: self.err(&at.key("path"), ""),
+            }),
         })
     }
 

@@ -73,6 +73,7 @@ impl Kind for RawLinear {
             binding: PlantBinding::Linear(Box::new(plant.clone())),
             factory: Arc::new(plant),
             state_dim: 0,
+            worker: None,
         })
     }
 }

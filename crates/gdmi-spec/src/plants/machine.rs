@@ -95,6 +95,7 @@ impl Checker<'_> {
             binding: PlantBinding::Diagnosis(Box::new(info)),
             factory,
             state_dim: 0,
+            worker: None,
         })
     }
 

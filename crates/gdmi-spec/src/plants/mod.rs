@@ -9,6 +9,7 @@
 //! is needed only if the CLI is to see more of the plant than its factory.
 
 mod arm;
+mod command;
 mod dc_motor;
 mod fields;
 mod fmu;
@@ -18,7 +19,8 @@ mod machine;
 mod outcome;
 mod three_tank;
 
-pub use fmu::FmuPlantInfo;
+pub use command::CommandPlantInfo;
+pub use fmu::{host_plants_in_process, FmuPlantInfo};
 pub use linear::LinearPlant;
 pub use machine::DiagnosisPlantInfo;
 
@@ -39,6 +41,7 @@ pub enum PlantBinding {
     /// A built-in diagnosis plant (three-tank, dc-motor).
     Diagnosis(Box<DiagnosisPlantInfo>),
     Linear(Box<LinearPlant>),
+    Command(Box<CommandPlantInfo>),
 }
 
 impl PlantBinding {
@@ -46,7 +49,10 @@ impl PlantBinding {
     pub fn arm(&self) -> Option<&ArmConfig> {
         match self {
             PlantBinding::Arm(arm) => Some(arm),
-            PlantBinding::Fmu(_) | PlantBinding::Diagnosis(_) | PlantBinding::Linear(_) => None,
+            PlantBinding::Fmu(_)
+            | PlantBinding::Diagnosis(_)
+            | PlantBinding::Linear(_)
+            | PlantBinding::Command(_) => None,
         }
     }
 }
@@ -65,6 +71,17 @@ pub(crate) struct Bound {
     pub factory: Arc<dyn PlantFactory>,
     /// The width of the plant's state S (0 when it reports none).
     pub state_dim: usize,
+    /// The plant's workers, when it runs out of process.
+    pub worker: Option<PlantWorker>,
+}
+
+/// A plant that runs in worker processes, and the place of the spec that names it.
+#[derive(Clone)]
+pub struct PlantWorker {
+    pub factory: Arc<gdmi_worker::WorkerFactory>,
+    /// Where a worker that cannot start or says the wrong hello is the spec's fault
+    /// (the message is filled in).
+    pub at: SpecError,
 }
 
 /// One plant kind: the `plant:` fields it takes, and how they bind.
@@ -145,6 +162,7 @@ registry! {
     ThreeTank => "three-tank", three_tank::RawThreeTank;
     DcMotor => "dc-motor", dc_motor::RawDcMotor;
     Linear => "linear", linear::RawLinear;
+    Command => "command", command::RawCommand;
 }
 
 /// Reads the `plant:` subtree as `K`; a field `K` does not take but another kind does is
