@@ -94,3 +94,44 @@ pub fn reference(name: &str) -> PathBuf {
     );
     path
 }
+
+/// The tests' misbehaving plant worker (`plants/fault-plant`), built with cargo beside
+/// the FMUs the tests build.
+pub fn fault_plant() -> PathBuf {
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            let target = root.join("target/fmu-build");
+            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+            let out = Command::new(cargo)
+                .current_dir(root)
+                .args(["build", "--quiet", "-p", "gdmi-fault-plant", "--target-dir"])
+                .arg(&target)
+                .output()
+                .expect("cargo runs");
+            assert!(out.status.success(), "{}", text(&out.stderr));
+            target.join("debug/gdmi-fault-plant")
+        })
+        .clone()
+}
+
+/// The processes whose command line mentions `needle` (none must outlive a run).
+pub fn processes_with(needle: &str) -> Vec<String> {
+    let mut found = vec![];
+    for entry in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
+        let Ok(cmdline) = std::fs::read(entry.path().join("cmdline")) else {
+            continue;
+        };
+        let cmdline = String::from_utf8_lossy(&cmdline).replace('\0', " ");
+        let zombie =
+            std::fs::read_to_string(entry.path().join("stat")).is_ok_and(|s| s.contains(") Z "));
+        if cmdline.contains(needle) && !zombie {
+            found.push(format!(
+                "{}: {cmdline}",
+                entry.file_name().to_string_lossy()
+            ));
+        }
+    }
+    found
+}

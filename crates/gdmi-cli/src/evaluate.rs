@@ -90,6 +90,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "plant_failures": s.plant_failures,
                 "reached_within": within(&results),
                 "wall_seconds": wall,
+                "results": results.iter().map(|r| crate::solve::result_json(spec, r)).collect::<Vec<_>>(),
             });
             if let Some(sides) = &sides {
                 let side = |r: &EvaluationSummary| {
@@ -142,7 +143,15 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 );
             }
             if s.plant_failures > 0 {
-                println!("plant failures  {}", s.plant_failures);
+                let goals = if s.plant_failures == 1 {
+                    "goal"
+                } else {
+                    "goals"
+                };
+                println!("plant failures  {} {goals}", s.plant_failures);
+                for (reason, n) in failure_reasons(&results).iter().take(5) {
+                    println!("  {n} × {reason}");
+                }
             }
             println!("wall time       {wall:.2} s");
         }
@@ -187,4 +196,21 @@ fn within(results: &[gdmi_core::GoalResult]) -> serde_json::Value {
         m.insert(k.to_string(), json!(hit as f64 / n));
     }
     serde_json::Value::Object(m)
+}
+
+/// The distinct reasons of the goals the plant failed, most frequent first, each as its
+/// first line.
+fn failure_reasons(results: &[gdmi_core::GoalResult]) -> Vec<(String, usize)> {
+    let mut reasons: Vec<(String, usize)> = vec![];
+    for r in results {
+        if let gdmi_core::GoalOutcome::PlantFailed { message } = &r.outcome {
+            let first = message.lines().next().unwrap_or_default().to_string();
+            match reasons.iter_mut().find(|(m, _)| *m == first) {
+                Some((_, n)) => *n += 1,
+                None => reasons.push((first, 1)),
+            }
+        }
+    }
+    reasons.sort_by(|a, b| b.1.cmp(&a.1));
+    reasons
 }

@@ -134,8 +134,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 
 /// `gdmi check SPEC`: load and validate; the spec's own message on failure.
 fn check(path: &std::path::Path) -> anyhow::Result<ExitCode> {
-    // Loading starts a plant that runs out of process and reads its hello.
-    let spec = resolve::load_spec(path)?;
+    // A plant that runs out of process is started, and its hello read.
+    let spec = resolve::load_spec_strict(path)?;
     if let gdmi_spec::PlantBinding::Fmu(info) = &spec.plant {
         for w in &info.warnings {
             eprintln!("warning: {}: modelDescription.xml {w}", info.path.display());

@@ -25,10 +25,23 @@ impl std::error::Error for AsIs {}
 
 /// Loads and checks a spec; its error is printed as gdmi-spec words it.
 /// A plant that runs out of process is started here, and its hello checked against the
-/// spec, before any work.
+/// spec, before any work: a worker that serves another plant is bad input; one that
+/// crashes or hangs is the plant's failure, said as a warning (each call of the run then
+/// tries a new worker, and reports the goals it cannot serve).
 pub fn load_spec(path: &Path) -> anyhow::Result<Spec> {
     let spec = gdmi_spec::load(path).map_err(|e| AsIs(e.to_string()))?;
-    spec.start_plant().map_err(|e| AsIs(e.to_string()))?;
+    match spec.start_plant() {
+        Ok(_) => {}
+        Err(e) if e.mismatch => return Err(AsIs(e.error.to_string()).into()),
+        Err(e) => eprintln!("warning: {} (the run goes on)", e.error),
+    }
+    Ok(spec)
+}
+
+/// [`load_spec`] for `gdmi check`: a plant that does not start is an error too.
+pub fn load_spec_strict(path: &Path) -> anyhow::Result<Spec> {
+    let spec = gdmi_spec::load(path).map_err(|e| AsIs(e.to_string()))?;
+    spec.start_plant().map_err(|e| AsIs(e.error.to_string()))?;
     Ok(spec)
 }
 

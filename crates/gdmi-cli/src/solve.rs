@@ -100,7 +100,7 @@ pub fn number(x: f64) -> Value {
         .unwrap_or(Value::Null)
 }
 
-fn result_json(spec: &Spec, r: &GoalResult) -> Value {
+pub(crate) fn result_json(spec: &Spec, r: &GoalResult) -> Value {
     let (goal_n, action_n) = (goal_names(spec), action_names(spec));
     let mut v = json!({
         "goal": named(&goal_n, &r.goal),

@@ -25,7 +25,7 @@ pub use error::{GoalError, ModelError, SpecError};
 /// reason about its joints: the binary reaches the arm through the spec, not directly.
 pub use gdmi_arm::{Arm, ArmConfig};
 pub use gdmi_worker::Hello;
-pub use load::{load, load_str, Spec};
+pub use load::{load, load_str, PlantStartError, Spec};
 pub use model::{Model, TrainingInfo};
 pub use plants::{
     host_plants_in_process, CommandPlantInfo, DiagnosisPlantInfo, FmuPlantInfo, LinearPlant,

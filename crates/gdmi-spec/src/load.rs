@@ -36,15 +36,36 @@ impl Spec {
     /// Starts the plant's first worker and checks its hello against the spec, as
     /// `gdmi check` does (the worker is then kept for the run). A plant in process has
     /// nothing to start.
-    pub fn start_plant(&self) -> Result<Option<gdmi_worker::Hello>, SpecError> {
+    ///
+    /// The error says whether the spec is at fault ([`PlantStartError::mismatch`]: the
+    /// worker serves other names, another protocol or another plant) or the plant is
+    /// (it crashed, hung, or could not be run: a run may still go on, each call then
+    /// trying a new worker).
+    pub fn start_plant(&self) -> Result<Option<gdmi_worker::Hello>, PlantStartError> {
         let Some(w) = &self.worker else {
             return Ok(None);
         };
-        w.factory.probe().map(Some).map_err(|e| SpecError {
-            message: e.to_string(),
-            ..w.at.clone()
+        w.factory.probe().map(Some).map_err(|e| PlantStartError {
+            mismatch: matches!(
+                e,
+                gdmi_worker::StartFault::Names { .. }
+                    | gdmi_worker::StartFault::Version(_)
+                    | gdmi_worker::StartFault::Fingerprint { .. }
+            ),
+            error: SpecError {
+                message: e.to_string(),
+                ..w.at.clone()
+            },
         })
     }
+}
+
+/// Why a spec's plant did not start (see [`Spec::start_plant`]).
+#[derive(Debug, Clone)]
+pub struct PlantStartError {
+    pub error: SpecError,
+    /// The worker does not serve the spec's plant: the spec (or the worker) is wrong.
+    pub mismatch: bool,
 }
 
 /// Reads and checks the spec at `path`.

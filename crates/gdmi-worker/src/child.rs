@@ -300,7 +300,7 @@ impl Drop for WorkerProcess {
     }
 }
 
-/// Says how a worker ended: "exited with status 3", "killed by signal 11 (SIGSEGV)".
+/// Says how a worker ended: "exited with status 3", "was killed by signal 11 (SIGSEGV)".
 pub fn describe_exit(status: ExitStatus) -> String {
     if let Some(code) = status.code() {
         return format!("exited with status {code}");
@@ -322,7 +322,7 @@ pub fn describe_exit(status: ExitStatus) -> String {
             } else {
                 ""
             };
-            format!("killed by signal {sig}{name}{core}")
+            format!("was killed by signal {sig}{name}{core}")
         }
         None => format!("ended ({status})"),
     }

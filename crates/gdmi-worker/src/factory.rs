@@ -128,7 +128,10 @@ impl WorkerFactory {
         if let Some(h) = self.shared.hello.get() {
             return Ok(h.clone());
         }
-        let w = self.shared.start()?;
+        let w = self.shared.start().inspect_err(|e| {
+            self.shared
+                .failed_start(&format!("{}: {e}", self.shared.spec.label))
+        })?;
         self.shared.give_back(w);
         Ok(self.shared.hello.get().expect("set by start").clone())
     }

@@ -9,7 +9,12 @@
 //! behaves. The binary also answers `fmi2GetInteger` for value reference
 //! [`STEPS_VR`] (the steps taken), which only the [vendor](vendor_model_description)
 //! description declares.
+//!
+//! For the tests of isolation, it also crashes or hangs on request ([`fault`]): the
+//! environment variable `GDMI_QUIRKY_FAULT` names the fault, which strikes inside
+//! `fmi2DoStep` of the rollouts it is armed for.
 
+pub mod fault;
 mod vendor;
 
 pub use gdmi_fmu_export::Quirks;
@@ -116,6 +121,8 @@ pub struct QuirkyFmu {
     k: f64,
     x: f64,
     steps: i32,
+    /// The fault this rollout ends in, if it is armed for one.
+    fault: Option<fault::Fault>,
 }
 
 impl Model for QuirkyFmu {
@@ -129,6 +136,7 @@ impl Model for QuirkyFmu {
             k: 0.0,
             x: 0.0,
             steps: 0,
+            fault: None,
         })
     }
 
@@ -136,11 +144,15 @@ impl Model for QuirkyFmu {
         self.k = v[K];
         self.x = v[X0];
         self.steps = 0;
+        self.fault = fault::armed();
         v[X] = self.x;
         Ok(())
     }
 
     fn step(&mut self, v: &mut [f64], _t: f64, h: f64) -> Result<(), ModelError> {
+        if let Some(f) = self.fault {
+            f.strike();
+        }
         self.x *= (-self.k * h).exp();
         self.steps = self.steps.saturating_add(1);
         v[X] = self.x;

@@ -38,6 +38,10 @@ pub(crate) struct RawFmu {
     /// a crash or a hang inside it is a failed plant call) or `none` (in gdmi's process:
     /// the fastest loop, no protection).
     pub isolation: Option<RawIsolation>,
+    /// With isolation: limit of a worker's start [s], from its launch to its hello (it
+    /// unpacks the FMU and, with `reset: auto`, checks the reset with two rollouts);
+    /// default 30.
+    pub startup_timeout: Option<Num>,
     /// Input signals from a CSV file in FMPy's format, relative to the spec.
     pub input_file: Option<String>,
     /// Values set before initialisation on every rollout (parameters, inputs).
@@ -178,6 +182,15 @@ impl Checker<'_> {
         .map_err(|e| self.err(&at, e.to_string()))?;
         let isolated = plant.isolation != Some(RawIsolation::None)
             && !HOSTING.load(std::sync::atomic::Ordering::SeqCst);
+        let startup_timeout =
+            match plant.startup_timeout {
+                None => super::command::STARTUP_TIMEOUT,
+                Some(_) if plant.isolation == Some(RawIsolation::None) => return Err(self.err(
+                    &at.key("startup_timeout"),
+                    "`startup_timeout` limits a worker's start, and `isolation: none` starts none",
+                )),
+                Some(v) => self.positive(&at.key("startup_timeout"), v)?,
+            };
         if !isolated {
             return Ok(Bound {
                 binding: PlantBinding::Fmu(Box::new(info)),
@@ -199,7 +212,12 @@ impl Checker<'_> {
             // The host keeps the FMU's own limit inside its run (between steps); this
             // one holds inside a step that never returns.
             timeout: time_limit,
-            startup_timeout: Duration::from_secs_f64(super::command::STARTUP_TIMEOUT),
+            startup_timeout: Duration::try_from_secs_f64(startup_timeout).map_err(|_| {
+                self.err(
+                    &at.key("startup_timeout"),
+                    format!("{startup_timeout} s is too long a time"),
+                )
+            })?,
             label: format!("FMU {model_name} (in a worker process)"),
         }));
         Ok(Bound {

@@ -1,0 +1,192 @@
+//! FMUs run in a worker process by default: a segfault, abort, exit or hang inside
+//! `fmi2DoStep` is a failed plant call, the worker is replaced with a fresh instance,
+//! and the run goes on; and results are bit for bit those of the FMU in gdmi's own
+//! process, whatever --jobs is.
+
+mod common;
+
+use common::{json, processes_with, stderr};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn quirky() -> &'static gdmi_fmu_pack::QuirkyFmus {
+    gdmi_fmu_pack::quirky_for_tests().expect("the quirky FMUs build")
+}
+
+/// The decay rate `k` of the quirky FMU for x(2 s); goals from random actions.
+fn decay_spec(dir: &Path, extra: &str) -> PathBuf {
+    let spec = dir.join("decay.yaml");
+    std::fs::write(
+        &spec,
+        format!(
+            "plant:\n  kind: fmu\n  path: {}\n  timeout: 1\n{extra}actions:\n  - {{name: k, range: [0.1, 3]}}\ngoal:\n  - {{name: x, range: [0, 1], tolerance: 0.0001}}\nsolver: {{method: dls, max_calls: 30, seed: 2}}\nevaluation: {{goals: 20, sample: {{kind: box}}}}\n",
+            quirky().clean.display()
+        ),
+    )
+    .unwrap();
+    spec
+}
+
+struct Run {
+    code: Option<i32>,
+    out: Value,
+    stderr: String,
+}
+
+/// `evaluate --jobs 2` with the quirky FMU's fault `env`; no worker and no temporary
+/// file may outlive it.
+fn evaluate_with_fault(env: &[(&str, &str)]) -> Run {
+    let dir = tempfile::tempdir().unwrap();
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let spec = decay_spec(dir.path(), "  startup_timeout: 3\n");
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["evaluate", "--jobs", "2", "--format", "json"])
+        .arg(&spec)
+        .env("TMPDIR", &tmp)
+        .env("GDMI_QUIRKY_FAULT_COUNT", dir.path().join("rollouts"))
+        .envs(env.iter().copied())
+        .output()
+        .unwrap();
+    let left = processes_with(&spec.display().to_string());
+    assert!(
+        left.is_empty(),
+        "{env:?}: workers outlived the run: {left:?}"
+    );
+    let files: Vec<_> = std::fs::read_dir(&tmp)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(
+        files.is_empty(),
+        "{env:?}: left behind in TMPDIR: {files:?}"
+    );
+    Run {
+        code: out.status.code(),
+        out: json(&out),
+        stderr: stderr(&out),
+    }
+}
+
+fn failures(run: &Run) -> Vec<String> {
+    let results = run.out["results"].as_array().expect("per-goal results");
+    assert_eq!(results.len(), 20, "{}", run.stderr);
+    results
+        .iter()
+        .filter(|r| r["status"] == "plant_failed")
+        .map(|r| r["message"].as_str().unwrap().to_string())
+        .collect()
+}
+
+const FAULTS: [(&str, &str); 4] = [
+    ("segfault", "was killed by signal 11 (SIGSEGV"),
+    ("abort", "was killed by signal 6 (SIGABRT"),
+    ("exit0", "exited with status 0"),
+    ("hang", "no reply within 1 s"),
+];
+
+#[test]
+fn a_crash_or_hang_inside_do_step_fails_one_goal_and_the_run_goes_on() {
+    for (mode, reason) in FAULTS {
+        // Rollouts 1-4 are the two workers' reset checks; 40 is a goal's.
+        let run =
+            evaluate_with_fault(&[("GDMI_QUIRKY_FAULT", mode), ("GDMI_QUIRKY_FAULT_ON", "40")]);
+        let f = failures(&run);
+        assert_eq!(f.len(), 1, "{mode}: {f:?}\n{}", run.stderr);
+        assert!(f[0].contains(reason), "{mode}: {}", f[0]);
+        assert!(
+            f[0].contains("quirky: "),
+            "the FMU's own output is in the reason: {}",
+            f[0]
+        );
+        assert_eq!(run.code, Some(3), "{mode}: {}", run.stderr);
+    }
+}
+
+#[test]
+fn an_fmu_that_crashes_on_every_rollout_fails_every_goal_quickly() {
+    for (mode, reason) in [FAULTS[0], FAULTS[3]] {
+        let t = std::time::Instant::now();
+        let run =
+            evaluate_with_fault(&[("GDMI_QUIRKY_FAULT", mode), ("GDMI_QUIRKY_FAULT_FROM", "1")]);
+        let f = failures(&run);
+        assert_eq!(f.len(), 20, "{mode}");
+        assert!(
+            f.iter().all(|m| m.contains("given up")
+                || m.contains(reason)
+                || m.contains("before its hello")
+                || m.contains("no hello within 3 s")),
+            "{mode}: {f:?}"
+        );
+        assert!(
+            f.iter().filter(|m| m.contains("given up")).count() >= 17,
+            "{mode}: {f:?}"
+        );
+        assert!(
+            run.stderr.contains("warning:"),
+            "the check at load said so: {}",
+            run.stderr
+        );
+        assert_eq!(run.code, Some(3));
+        // Hangs: the check at load and three starts, 3 s each (startup_timeout).
+        assert!(t.elapsed().as_secs() < 30, "{mode}: {:?}", t.elapsed());
+    }
+}
+
+/// `evaluate --format json` without its wall times.
+fn results(spec: &Path, jobs: &str, goals: &str) -> Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args([
+            "evaluate", "--format", "json", "--goals", goals, "--jobs", jobs,
+        ])
+        .arg(spec)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let mut v = common::json_ok(&out);
+    v.as_object_mut().unwrap().remove("wall_seconds");
+    v
+}
+
+/// `spec` with `isolation: none` under `plant:`, beside it (relative paths hold).
+fn in_process(spec: &Path) -> PathBuf {
+    let text = format!("\n{}", std::fs::read_to_string(spec).unwrap());
+    let text = text.replacen("\nplant:\n", "\nplant:\n  isolation: none\n", 1);
+    assert!(text.contains("isolation: none"), "{}", spec.display());
+    let copy = spec.with_file_name(format!(
+        ".in-process-{}",
+        spec.file_name().unwrap().to_string_lossy()
+    ));
+    std::fs::write(&copy, text).unwrap();
+    copy
+}
+
+#[test]
+fn isolated_results_are_bit_identical_to_in_process_ones() {
+    gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let specs = [
+        decay_spec(dir.path(), ""),
+        root.join("specs/three_tank_levels.yaml"),
+        root.join("specs/dc_motor_speed.yaml"),
+        root.join("tests/reference/vanderpol_mu.yaml"),
+        root.join("tests/reference/dahlquist_k.yaml"),
+        root.join("tests/reference/bouncing_ball_e.yaml"),
+    ];
+    for spec in &specs {
+        let plain = in_process(spec);
+        let reference = results(&plain, "1", "8");
+        std::fs::remove_file(&plain).unwrap();
+        for jobs in ["1", "2"] {
+            assert_eq!(
+                results(spec, jobs, "8"),
+                reference,
+                "{} with --jobs {jobs}",
+                spec.display()
+            );
+        }
+    }
+}

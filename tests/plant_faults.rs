@@ -1,0 +1,207 @@
+//! A plant out of process that crashes, aborts, exits, hangs, garbles its replies or
+//! dies at start — on call 1, on call N, on every call — never takes the run with it:
+//! `evaluate` over 20 goals with `--jobs 2` reports every goal (failed ones as
+//! `plant_failed`, with the reason), exits 3, and leaves no process or temporary file.
+
+mod common;
+
+use common::{fault_plant, json, processes_with, stderr};
+use serde_json::Value;
+use std::path::Path;
+use std::process::Command;
+
+/// A spec over the fault plant with `flags`; goals from the goal box, so that drawing
+/// them needs no plant call.
+fn spec(dir: &Path, flags: &[&str]) -> std::path::PathBuf {
+    let mut command = vec![fault_plant().display().to_string()];
+    command.extend(flags.iter().map(|s| s.to_string()));
+    command.extend(["--count".into(), dir.join("events").display().to_string()]);
+    let path = dir.join("faulty.yaml");
+    std::fs::write(
+        &path,
+        format!(
+            "plant:\n  kind: command\n  command: {}\n  timeout: 1\n  startup_timeout: 2\nactions:\n  - {{name: u1, range: [-1, 1]}}\n  - {{name: u2, range: [-1, 1]}}\ngoal:\n  - {{name: y1, range: [-1, 1], tolerance: 0.01}}\n  - {{name: y2, range: [-1, 1], tolerance: 0.01}}\nsolver:\n  method: dls\n  max_calls: 40\n  seed: 3\nevaluation:\n  goals: 20\n  sample: {{kind: box}}\n",
+            serde_json::to_string(&command).unwrap()
+        ),
+    )
+    .unwrap();
+    path
+}
+
+struct Run {
+    code: Option<i32>,
+    out: Value,
+    stderr: String,
+}
+
+fn evaluate(flags: &[&str]) -> Run {
+    let dir = tempfile::tempdir().unwrap();
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let spec = spec(dir.path(), flags);
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["evaluate", "--jobs", "2", "--format", "json"])
+        .arg(&spec)
+        .env("TMPDIR", &tmp)
+        .output()
+        .unwrap();
+    let needle = dir.path().join("events").display().to_string();
+    let left = processes_with(&needle);
+    assert!(
+        left.is_empty(),
+        "{flags:?}: workers outlived the run: {left:?}"
+    );
+    let files: Vec<_> = std::fs::read_dir(&tmp)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(
+        files.is_empty(),
+        "{flags:?}: left behind in TMPDIR: {files:?}"
+    );
+    Run {
+        code: out.status.code(),
+        out: json(&out),
+        stderr: stderr(&out),
+    }
+}
+
+fn statuses(run: &Run) -> Vec<(String, String)> {
+    let results = run.out["results"].as_array().expect("per-goal results");
+    results
+        .iter()
+        .map(|r| {
+            (
+                r["status"].as_str().unwrap().to_string(),
+                r["message"].as_str().unwrap_or_default().to_string(),
+            )
+        })
+        .collect()
+}
+
+/// Every goal reported; `failed` of them failed with `reason`; exit 3.
+fn check(flags: &[&str], failed: impl Fn(usize) -> bool, reason: &str) {
+    let run = evaluate(flags);
+    let s = statuses(&run);
+    assert_eq!(s.len(), 20, "{flags:?}: {}", run.stderr);
+    assert_eq!(run.out["goals"], 20);
+    let failures: Vec<&String> = s
+        .iter()
+        .filter(|(st, _)| st == "plant_failed")
+        .map(|(_, m)| m)
+        .collect();
+    assert!(
+        failed(failures.len()),
+        "{flags:?}: {} failed goals\n{}",
+        failures.len(),
+        run.stderr
+    );
+    assert!(
+        failures.iter().any(|m| m.contains(reason)),
+        "{flags:?}: no failure says {reason:?}: {failures:?}"
+    );
+    assert_eq!(run.out["plant_failures"], failures.len());
+    assert_eq!(run.code, Some(3), "{flags:?}: {}", run.stderr);
+    // The other goals were solved as they are without faults.
+    for (st, _) in s.iter().filter(|(st, _)| st != "plant_failed") {
+        assert!(st == "reached" || st == "exhausted", "{st}");
+    }
+}
+
+const CALL_FAULTS: [(&str, &str); 5] = [
+    ("segfault", "killed by signal 11 (SIGSEGV"),
+    ("abort", "killed by signal 6 (SIGABRT"),
+    ("exit0", "exited with status 0"),
+    ("hang", "no reply within 1 s"),
+    ("garbage", "not a protocol reply"),
+];
+
+#[test]
+fn a_fault_on_the_first_call_fails_one_goal() {
+    for (mode, reason) in CALL_FAULTS {
+        check(&["--fault", mode, "--on", "1"], |n| n == 1, reason);
+    }
+}
+
+#[test]
+fn a_fault_on_call_n_fails_one_goal_and_its_log_is_in_the_reason() {
+    for (mode, reason) in CALL_FAULTS {
+        check(&["--fault", mode, "--on", "30"], |n| n == 1, reason);
+    }
+    check(
+        &[
+            "--fault",
+            "segfault",
+            "--on",
+            "30",
+            "--log-line",
+            "solver: matrix singular",
+        ],
+        |n| n == 1,
+        "solver: matrix singular",
+    );
+}
+
+#[test]
+fn a_fault_on_every_call_fails_every_goal_and_the_plant_is_given_up() {
+    for (mode, reason) in CALL_FAULTS {
+        check(&["--fault", mode, "--from", "1"], |n| n == 20, reason);
+        let run = evaluate(&["--fault", mode, "--from", "1"]);
+        let given_up = statuses(&run)
+            .iter()
+            .filter(|(_, m)| m.contains("given up"))
+            .count();
+        assert!(given_up >= 15, "{mode}: {given_up} goals failed at once");
+    }
+}
+
+#[test]
+fn a_plant_that_dies_at_start() {
+    // The first start is the check at load: the run goes on with a warning.
+    let run = evaluate(&["--fault", "die-at-start", "--on", "1"]);
+    assert!(
+        run.stderr.contains("warning:") && run.stderr.contains("exited with status 3"),
+        "{}",
+        run.stderr
+    );
+    assert!(
+        run.stderr.contains("cannot start: injected"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(
+        statuses(&run)
+            .iter()
+            .filter(|(s, _)| s == "plant_failed")
+            .count(),
+        0
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    // The second start is the second job's: its first goal fails.
+    check(
+        &["--fault", "die-at-start", "--on", "2"],
+        |n| n == 1,
+        "exited with status 3 before its hello",
+    );
+    check(
+        &["--fault", "die-at-start", "--from", "1"],
+        |n| n == 20,
+        "given up",
+    );
+    check(
+        &["--fault", "hang-at-start", "--from", "1"],
+        |n| n == 20,
+        "no hello within 2 s",
+    );
+}
+
+#[test]
+fn a_worker_that_serves_another_plant_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = spec(dir.path(), &["--fault", "bad-hello"]);
+    let out = common::gdmi(&["check", spec.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(e.contains("faulty.yaml:3:12: plant.command: the worker's outcomes are [y1], the spec's are [y1, y2]"), "{e}");
+}
