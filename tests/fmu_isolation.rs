@@ -190,3 +190,114 @@ fn isolated_results_are_bit_identical_to_in_process_ones() {
         }
     }
 }
+
+#[test]
+fn ctrl_c_reports_what_finished_ends_the_workers_and_leaves_no_unpacked_fmu() {
+    let dir = tempfile::tempdir().unwrap();
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let spec = decay_spec(dir.path(), "");
+    let spec_text = std::fs::read_to_string(&spec)
+        .unwrap()
+        .replace("timeout: 1", "timeout: 600");
+    std::fs::write(&spec, spec_text).unwrap();
+    // Rollout 30 hangs for good: the run waits there until it is interrupted.
+    let child = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["evaluate", "--jobs", "2", "--format", "json"])
+        .arg(&spec)
+        .env("TMPDIR", &tmp)
+        .env("GDMI_QUIRKY_FAULT", "hang")
+        .env("GDMI_QUIRKY_FAULT_ON", "30")
+        .env("GDMI_QUIRKY_FAULT_COUNT", dir.path().join("rollouts"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let rollouts = dir.path().join("rollouts");
+    let t = std::time::Instant::now();
+    while std::fs::metadata(&rollouts).map_or(0, |m| m.len()) < 30 {
+        assert!(
+            t.elapsed().as_secs() < 60,
+            "the run never reached rollout 30"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    // SAFETY: a signal to the child we started.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
+    let v = json(&out);
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 20);
+    let finished = results
+        .iter()
+        .filter(|r| r["status"] != "plant_failed")
+        .count();
+    assert!(
+        finished >= 1,
+        "goals finished before Ctrl-C are reported as such"
+    );
+    assert!(
+        results.iter().any(|r| r["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("interrupted"))),
+        "the others say they were interrupted"
+    );
+    let left = processes_with(&spec.display().to_string());
+    assert!(left.is_empty(), "workers outlived Ctrl-C: {left:?}");
+    let files: Vec<_> = std::fs::read_dir(&tmp)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(files.is_empty(), "left behind in TMPDIR: {files:?}");
+}
+
+#[test]
+fn fmu_simulate_runs_the_fmu_in_a_child_and_reports_its_crash_or_hang() {
+    let fmu = quirky().clean.display().to_string();
+    let run = |extra: &[&str], fault: Option<&str>| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_gdmi"));
+        c.args(["fmu", "simulate", &fmu]).args(extra);
+        if let Some(f) = fault {
+            c.env("GDMI_QUIRKY_FAULT", f);
+        }
+        c.output().unwrap()
+    };
+    let isolated = run(&[], None);
+    let inside = run(&["--in-process"], None);
+    assert_eq!(isolated.status.code(), Some(0), "{}", stderr(&isolated));
+    assert_eq!(isolated.stdout, inside.stdout);
+    assert!(isolated.stdout.starts_with(b"\"time\",\"x\"\n"));
+
+    let crashed = run(&[], Some("segfault"));
+    assert_eq!(crashed.status.code(), Some(1));
+    let e = stderr(&crashed);
+    assert!(
+        e.contains("the process that ran the FMU was killed by signal 11 (SIGSEGV"),
+        "{e}"
+    );
+    assert!(
+        e.contains("quirky: Segfault in fmi2DoStep"),
+        "the FMU's own words stay: {e}"
+    );
+    assert!(crashed.stdout.is_empty());
+
+    let t = std::time::Instant::now();
+    let hung = run(&["--timeout", "1"], Some("hang"));
+    assert_eq!(hung.status.code(), Some(1));
+    assert!(
+        stderr(&hung).contains("did not finish within 1 s (--timeout)"),
+        "{}",
+        stderr(&hung)
+    );
+    assert!(t.elapsed().as_secs() < 20);
+    assert!(
+        processes_with(&fmu).is_empty(),
+        "{:?}",
+        processes_with(&fmu)
+    );
+    let bad = run(&["--timeout", "0"], None);
+    assert_eq!(bad.status.code(), Some(2));
+}

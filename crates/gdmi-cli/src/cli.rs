@@ -124,6 +124,14 @@ pub struct FmuSimulateArgs {
     /// linearly, discrete inputs held, a repeated time stamp an event.
     #[arg(long = "input-file", value_name = "FILE.csv")]
     pub input_file: Option<PathBuf>,
+    /// Wall-clock limit of the run [s]: a run past it is stopped, exit 1.
+    #[arg(long, value_parser = positive_seconds)]
+    pub timeout: Option<f64>,
+    /// Run the FMU in this process (default: in a child process, so that a crash, abort
+    /// or hang inside the FMU is reported, exit 1, and not gdmi's own end). Within this
+    /// process, --timeout is checked between communication steps only.
+    #[arg(long)]
+    pub in_process: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -418,4 +426,18 @@ pub struct HiddenArgs {
 /// before anything runs.
 fn at_least_one() -> clap::builder::RangedU64ValueParser<usize> {
     clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
+}
+
+/// A time limit in seconds: finite and positive.
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    let x: f64 = s
+        .parse()
+        .map_err(|_| format!("expected seconds, found `{s}`"))?;
+    if x.is_finite() && x > 0.0 && std::time::Duration::try_from_secs_f64(x).is_ok() {
+        Ok(x)
+    } else {
+        Err(format!(
+            "expected a positive number of seconds, found `{s}`"
+        ))
+    }
 }

@@ -65,6 +65,7 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
         .map(|g| g.iter().map(|&i| names[i]).collect())
         .collect();
     let file = Model::diagnosis(spec, model.clone());
+    crate::refuse_if_interrupted(&args.out)?;
     write_atomic(&args.out, file.to_json().as_bytes())?;
     match run.format {
         Format::Json => {

@@ -272,6 +272,11 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
             }
         }
     };
+    if !args.in_process {
+        // Everything is checked: the run itself goes to a child process.
+        drop(fmu);
+        return isolated(&args);
+    }
     let mut runner = Runner::with_policy(fmu.clone(), ResetPolicy::Fresh);
     let trace = match runner.run_setup(&Setup {
         experiment: &experiment,
@@ -279,7 +284,7 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
         schedules: &[],
         input: input.as_ref(),
         recording: &recording,
-        limit: None,
+        limit: args.timeout.map(std::time::Duration::from_secs_f64),
     }) {
         Ok(t) => t,
         Err(e) => {
@@ -296,4 +301,89 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
         None => emit(&csv)?,
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `gdmi fmu simulate` again, `--in-process`, in a child process of its own group: its
+/// CSV is passed on when it succeeds; a crash, an abort or a run past `--timeout` is
+/// reported (exit 1), the child's group killed.
+fn isolated(args: &FmuSimulateArgs) -> anyhow::Result<ExitCode> {
+    use std::io::Read;
+    use std::os::unix::process::{CommandExt, ExitStatusExt};
+    let exe = std::env::current_exe()?;
+    let mut child = std::process::Command::new(exe)
+        .args(std::env::args_os().skip(1))
+        .arg("--in-process")
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .process_group(0)
+        .spawn()?;
+    let mut stdout = child.stdout.take().expect("piped");
+    let reader = std::thread::spawn(move || {
+        let mut csv = vec![];
+        stdout.read_to_end(&mut csv).map(|_| csv)
+    });
+    let deadline = args
+        .timeout
+        .map(|t| std::time::Instant::now() + std::time::Duration::from_secs_f64(t));
+    let kill = |child: &mut std::process::Child| {
+        // SAFETY: a signal to the child's own process group.
+        unsafe { libc::kill(-(child.id() as libc::pid_t), libc::SIGKILL) };
+        let _ = child.wait();
+    };
+    let status = loop {
+        if let Some(s) = child.try_wait()? {
+            break s;
+        }
+        if gdmi_core::status::interrupted() {
+            kill(&mut child);
+            return Ok(ExitCode::from(130));
+        }
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            kill(&mut child);
+            eprintln!(
+                "error: the simulation of {} did not finish within {} s (--timeout); it was stopped",
+                args.fmu.display(),
+                args.timeout.unwrap_or_default()
+            );
+            return Ok(ExitCode::from(1));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    };
+    let csv = reader
+        .join()
+        .map_err(|_| anyhow::anyhow!("reading the run's output failed"))??;
+    // Whatever the child left in its group (an FMU's own helpers) goes with it.
+    // SAFETY: as above; a group that is gone gives ESRCH.
+    unsafe { libc::kill(-(child.id() as libc::pid_t), libc::SIGKILL) };
+    match (status.code(), status.signal()) {
+        (Some(0), _) => {
+            emit(&String::from_utf8_lossy(&csv))?;
+            Ok(ExitCode::SUCCESS)
+        }
+        // The child said what went wrong itself (exit 1 or 2).
+        (Some(code @ (1 | 2)), _) => Ok(ExitCode::from(code as u8)),
+        _ => {
+            eprintln!(
+                "error: the simulation of {} failed: the process that ran the FMU {}",
+                args.fmu.display(),
+                match (status.code(), status.signal()) {
+                    (Some(c), _) => format!("exited with status {c}"),
+                    (None, Some(sig)) => format!("was killed by signal {sig}{}", signal_name(sig)),
+                    _ => format!("ended ({status})"),
+                }
+            );
+            Ok(ExitCode::from(1))
+        }
+    }
+}
+
+fn signal_name(sig: i32) -> &'static str {
+    match sig {
+        libc::SIGSEGV => " (SIGSEGV, a segmentation fault)",
+        libc::SIGABRT => " (SIGABRT, an abort)",
+        libc::SIGKILL => " (SIGKILL)",
+        libc::SIGBUS => " (SIGBUS)",
+        libc::SIGFPE => " (SIGFPE)",
+        _ => "",
+    }
 }

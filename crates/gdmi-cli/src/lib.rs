@@ -77,6 +77,18 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// A model trained until Ctrl-C is not the model asked for: it is not written (an older
+/// file at `out` stays as it was).
+pub(crate) fn refuse_if_interrupted(out: &std::path::Path) -> anyhow::Result<()> {
+    if gdmi_core::status::interrupted() {
+        anyhow::bail!(
+            "interrupted: training did not finish, so {} was not written",
+            out.display()
+        );
+    }
+    Ok(())
+}
+
 /// `gdmi worker --spec SPEC`: the plant host. Loads the spec's plant in this process
 /// and serves it over the plant protocol until gdmi closes the requests.
 fn worker(spec: &std::path::Path) -> ExitCode {

@@ -48,6 +48,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
             reached: run.reached,
         },
     );
+    crate::refuse_if_interrupted(&args.out)?;
     write_atomic(&args.out, model.to_json().as_bytes())?;
     if let Some(path) = &args.plot {
         let points: Vec<(f64, f64)> = run.curve.iter().map(|&(c, e)| (c as f64, e)).collect();

@@ -12,12 +12,16 @@ fn path(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// These tests run FMUs in this process (there is no gdmi binary here to host them);
+/// isolation has its own tests (tests/fmu_isolation.rs at the root).
 fn spec(name: &str) -> Spec {
+    gdmi_spec::host_plants_in_process();
     load(&path(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The spec `name` with `line` added to its plant (after its `kind:`).
 fn spec_with(name: &str, line: &str) -> Spec {
+    gdmi_spec::host_plants_in_process();
     let p = path(name);
     let text = std::fs::read_to_string(&p).unwrap();
     let at = text.find("  kind: ").expect("a plant kind");

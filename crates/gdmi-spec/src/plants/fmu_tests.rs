@@ -21,6 +21,8 @@ fn bad(text: &str) -> SpecError {
 
 #[test]
 fn a_scheduled_input_reaches_the_plant() {
+    // In this process: there is no gdmi binary here to host the FMU.
+    crate::host_plants_in_process();
     let text = spec("  schedule: {h1_0: [[0, 1]]}\n");
     assert!(bad(&text).message.contains("causality `parameter`"));
     // Q2 follows a schedule; the second action binds to a fault instead.
@@ -47,6 +49,7 @@ fn a_scheduled_input_reaches_the_plant() {
 
 #[test]
 fn a_bound_fmu_plant_runs_its_outcomes() {
+    crate::host_plants_in_process();
     let s = load_str(
         Path::new("specs/t.yaml"),
         &spec("  set: {bias1: 1.0}\n  outcomes:\n    h2: {feature: max, window: [100, 200]}\n"),
