@@ -205,3 +205,29 @@ fn a_worker_that_serves_another_plant_is_bad_input() {
     let e = stderr(&out);
     assert!(e.contains("faulty.yaml:3:12: plant.command: the worker's outcomes are [y1], the spec's are [y1, y2]"), "{e}");
 }
+
+#[test]
+fn nan_wrong_length_and_error_replies_fail_their_goals_with_the_reason() {
+    check(
+        &["--fault", "nan", "--on", "30"],
+        |n| n == 1,
+        "non-finite outcome (NaN) in component 0",
+    );
+    check(
+        &["--fault", "wrong-length", "--on", "30"],
+        |n| n == 1,
+        "replied 3 outcome components, the plant has 2",
+    );
+    check(
+        &["--fault", "error", "--on", "30"],
+        |n| n == 1,
+        "injected error",
+    );
+}
+
+#[test]
+fn a_slow_start_within_the_startup_timeout_is_no_fault() {
+    let run = evaluate(&["--fault", "slow-start", "--delay", "1"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(statuses(&run).iter().all(|(s, _)| s != "plant_failed"));
+}
