@@ -211,6 +211,6 @@ fn failure_reasons(results: &[gdmi_core::GoalResult]) -> Vec<(String, usize)> {
             }
         }
     }
-    reasons.sort_by(|a, b| b.1.cmp(&a.1));
+    reasons.sort_by_key(|r| std::cmp::Reverse(r.1));
     reasons
 }
