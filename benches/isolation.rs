@@ -42,29 +42,50 @@ fn fmu(c: &mut Criterion) {
     gdmi_fmu_pack::pack_all(&dir, true).expect("packs the release FMUs");
     gdmi_worker::set_host(env!("CARGO_BIN_EXE_gdmi").into());
     let mut group = c.benchmark_group("three_tank_fmu_rollout");
-    group.measurement_time(Duration::from_secs(10));
-    for isolation in ["none", "process"] {
-        let spec = spec_with(isolation);
-        let mut plant = spec.problem.plant.build().unwrap();
-        let action = [20.0, 15.0];
-        let first = rollout(plant.as_mut(), &action);
-        group.bench_function(
-            if isolation == "none" {
-                "in_process"
-            } else {
-                "isolated"
-            },
-            |b| {
-                b.iter(|| {
-                    let y = rollout(plant.as_mut(), black_box(&action));
-                    assert_eq!(y.to_bits(), first.to_bits());
-                    y
-                })
-            },
-        );
-        let _ = std::fs::remove_file(&spec.path);
+    group.measurement_time(Duration::from_secs(20));
+    let specs = [spec_with("none"), spec_with("process")];
+    let mut plants: Vec<Box<dyn Plant>> = specs
+        .iter()
+        .map(|s| s.problem.plant.build().unwrap())
+        .collect();
+    let action = [20.0, 15.0];
+    let first: Vec<u64> = plants
+        .iter_mut()
+        .map(|p| rollout(p.as_mut(), &action).to_bits())
+        .collect();
+    assert_eq!(first[0], first[1], "the same outcome, bit for bit");
+    for (name, plant) in ["in_process", "isolated"]
+        .into_iter()
+        .zip(plants.iter_mut())
+    {
+        group.bench_function(name, |b| {
+            b.iter(|| rollout(plant.as_mut(), black_box(&action)))
+        });
     }
+    // The two, call by call in turn, so that the machine's drift falls on both alike:
+    // the time reported is isolated minus in process. This is the worst case: each
+    // side sleeps through the other's rollout, so both wake-ups are from a deep sleep
+    // (on this project's 2-core VMs about 40 µs each); in a run the next request
+    // follows the reply within microseconds, as in `isolated` above.
+    group.bench_function("isolation_overhead", |b| {
+        b.iter_custom(|iters| {
+            let (mut inside, mut outside) = (Duration::ZERO, Duration::ZERO);
+            for _ in 0..iters {
+                let t = std::time::Instant::now();
+                black_box(rollout(plants[0].as_mut(), black_box(&action)));
+                inside += t.elapsed();
+                let t = std::time::Instant::now();
+                black_box(rollout(plants[1].as_mut(), black_box(&action)));
+                outside += t.elapsed();
+            }
+            outside.saturating_sub(inside)
+        })
+    });
     group.finish();
+    drop(plants);
+    for s in &specs {
+        let _ = std::fs::remove_file(&s.path);
+    }
 }
 
 fn trivial_command(program: &str, args: &[&str]) -> WorkerFactory {
@@ -120,6 +141,11 @@ fn command(c: &mut Criterion) {
     let rust = fault_plant();
     for (name, factory) in [
         ("rust_fault_plant", trivial_command(&rust, &[])),
+        // A plant that computes as long as a three-tank rollout: the wake-ups' cost.
+        (
+            "rust_fault_plant_busy_500us",
+            trivial_command(&rust, &["--busy", "500"]),
+        ),
         (
             "python",
             trivial_command("python3", &["-c", PYTHON_TRIVIAL]),

@@ -328,16 +328,19 @@ pub fn describe_exit(status: ExitStatus) -> String {
     }
 }
 
-/// Whether `fd` has data (or end-of-file) within `wait`.
+/// Whether `fd` has data (or end-of-file) within `wait` (at once, with zero).
 fn readable(fd: RawFd, wait: Duration) -> io::Result<bool> {
     let mut p = libc::pollfd {
         fd,
         events: libc::POLLIN,
         revents: 0,
     };
-    let ms = wait.as_millis().clamp(1, i32::MAX as u128) as i32;
-    // SAFETY: one valid pollfd.
-    let n = unsafe { libc::poll(&mut p, 1, ms) };
+    let timeout = libc::timespec {
+        tv_sec: wait.as_secs().min(i32::MAX as u64) as libc::time_t,
+        tv_nsec: wait.subsec_nanos() as libc::c_long,
+    };
+    // SAFETY: one valid pollfd and a valid timespec; no signal mask.
+    let n = unsafe { libc::ppoll(&mut p, 1, &timeout, std::ptr::null()) };
     if n < 0 {
         let e = io::Error::last_os_error();
         return if e.kind() == io::ErrorKind::Interrupted {

@@ -17,7 +17,8 @@
 //! `--count FILE` counts events over every process that shares FILE (one byte appended
 //! per event), so "the 5th call of the run" survives the worker's replacement.
 //! `--noise` prints lines on stdout and stderr before each reply (one of them looks like
-//! a reply); `--log-line TEXT` is printed on stderr just before a call fault.
+//! a reply); `--log-line TEXT` is printed on stderr just before a call fault; `--busy US`
+//! makes each call compute for that long (a busy loop), as a real plant does.
 
 use serde_json::{json, Value};
 use std::fs::{File, OpenOptions};
@@ -29,7 +30,7 @@ use std::time::Duration;
 const CALL_FAULTS: &str = "segfault abort exit0 hang garbage wrong-length nan error wrong-id";
 const START_FAULTS: &str = "die-at-start hang-at-start slow-start bad-hello";
 const USAGE: &str = "usage: gdmi-fault-plant [--fault MODE] [--on N | --from N] [--count FILE] \
-                     [--noise] [--log-line TEXT] [--delay SECONDS]";
+                     [--noise] [--log-line TEXT] [--delay SECONDS] [--busy MICROSECONDS]";
 
 fn is_one_of(mode: &str, modes: &str) -> bool {
     modes.split(' ').any(|m| m == mode)
@@ -46,6 +47,8 @@ struct Options {
     noise: bool,
     log_line: Option<String>,
     delay: f64,
+    /// Time each call computes (a busy loop), as a real plant would [µs].
+    busy: u64,
 }
 
 impl Options {
@@ -58,6 +61,7 @@ impl Options {
             noise: false,
             log_line: None,
             delay: 2.0,
+            busy: 0,
         };
         let mut args = args.into_iter();
         while let Some(flag) = args.next() {
@@ -89,6 +93,12 @@ impl Options {
                         .ok()
                         .filter(|d: &f64| d.is_finite() && *d >= 0.0)
                         .ok_or(format!("--delay takes a number of seconds, found `{v}`"))?;
+                }
+                "--busy" => {
+                    let v = value()?;
+                    o.busy = v
+                        .parse()
+                        .map_err(|_| format!("--busy takes microseconds, found `{v}`"))?;
                 }
                 _ => return Err(format!("unknown argument `{flag}`")),
             }
@@ -215,6 +225,10 @@ fn main() {
         let request: Value = serde_json::from_str(&line).unwrap_or(Value::Null);
         let id = request["id"].clone();
         let y = outcome(&request);
+        let start = std::time::Instant::now();
+        while start.elapsed() < Duration::from_micros(options.busy) {
+            std::hint::spin_loop();
+        }
         if options.noise {
             println!("fault-plant noise on stdout before reply {id}");
             println!(r#"{{"id": 1, "outcome": [0, 0]}}"#);
