@@ -1,11 +1,11 @@
-//! Plants over workers: [`WorkerFactory`] keeps the workers of a run (one per job,
-//! started at that job's first call, handed back when the job's plant is done), and a
-//! [`WorkerPlant`] makes one plant call a request and a reply, turning every fault of
-//! the worker into a failed call and a new worker.
+//! The workers of a run: [`WorkerFactory`] starts them (reading and checking each one's
+//! hello), keeps the idle ones (one per job, started at that job's first call, handed
+//! back when the job's plant is done), gives the plant up after repeated failed starts,
+//! and ends them all when it is dropped. The plant calls are in `plant.rs`.
 
 use crate::child::{describe_exit, Launch, ReadFault, WorkerProcess};
-use crate::protocol::{self, Hello, Reply, PROTOCOL_VERSION};
-use gdmi_plant::{plant::check_finite, Plant, PlantError, PlantFactory};
+use crate::protocol::{self, Hello, PROTOCOL_VERSION};
+use gdmi_plant::{Plant, PlantError, PlantFactory};
 use std::ffi::OsString;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 /// How long a worker has to exit after its requests are closed, before it is killed.
 const GRACE: Duration = Duration::from_secs(1);
 /// How long the log of a dead worker is waited for (its output may still be in flight).
-const LOG_WAIT: Duration = Duration::from_millis(300);
+pub(crate) const LOG_WAIT: Duration = Duration::from_millis(300);
 /// Workers in a row that fail before their first reply, after which the plant is given
 /// up for the run.
 const START_FAILURES: usize = 3;
@@ -69,7 +69,7 @@ pub enum StartFault {
     Interrupted,
 }
 
-fn log_suffix(log: &str) -> String {
+pub(crate) fn log_suffix(log: &str) -> String {
     if log.is_empty() {
         "; it printed nothing".to_string()
     } else {
@@ -78,24 +78,24 @@ fn log_suffix(log: &str) -> String {
 }
 
 /// A live worker and what it said.
-struct Worker {
-    process: WorkerProcess,
-    next_id: u64,
+pub(crate) struct Worker {
+    pub(crate) process: WorkerProcess,
+    pub(crate) next_id: u64,
     /// Whether it has answered a request (a worker that never did counts as a failed
     /// start).
-    answered: bool,
+    pub(crate) answered: bool,
 }
 
-struct Shared {
-    spec: WorkerSpec,
-    idle: Mutex<Vec<Worker>>,
-    hello: OnceLock<Hello>,
+pub(crate) struct Shared {
+    pub(crate) spec: WorkerSpec,
+    pub(crate) idle: Mutex<Vec<Worker>>,
+    pub(crate) hello: OnceLock<Hello>,
     /// Workers in a row that failed before their first reply.
-    failed_starts: AtomicUsize,
+    pub(crate) failed_starts: AtomicUsize,
     /// Why the plant was given up, once it was.
-    given_up: Mutex<Option<String>>,
+    pub(crate) given_up: Mutex<Option<String>>,
     /// Workers started over the run (for the tests and the closing report).
-    started: AtomicUsize,
+    pub(crate) started: AtomicUsize,
 }
 
 /// Makes plants over workers of one [`WorkerSpec`], and owns those workers: dropping
@@ -186,7 +186,7 @@ impl Shared {
     }
 
     /// A new worker that said the right hello.
-    fn start(&self) -> Result<Worker, StartFault> {
+    pub(crate) fn start(&self) -> Result<Worker, StartFault> {
         self.started.fetch_add(1, Ordering::Relaxed);
         let launch = self.launch()?;
         let mut process = WorkerProcess::spawn(&launch).map_err(|e| StartFault::Spawn {
@@ -257,17 +257,17 @@ impl Shared {
         Ok(())
     }
 
-    fn give_back(&self, w: Worker) {
+    pub(crate) fn give_back(&self, w: Worker) {
         self.idle.lock().unwrap_or_else(|e| e.into_inner()).push(w);
     }
 
-    fn take(&self) -> Option<Worker> {
+    pub(crate) fn take(&self) -> Option<Worker> {
         self.idle.lock().unwrap_or_else(|e| e.into_inner()).pop()
     }
 
     /// Notes a worker that failed before its first reply; after [`START_FAILURES`] in a
     /// row the plant is given up.
-    fn failed_start(&self, reason: &str) {
+    pub(crate) fn failed_start(&self, reason: &str) {
         if self.failed_starts.fetch_add(1, Ordering::SeqCst) + 1 >= START_FAILURES {
             let mut given_up = self.given_up.lock().unwrap_or_else(|e| e.into_inner());
             given_up.get_or_insert_with(|| {
@@ -281,7 +281,7 @@ impl Shared {
 
 /// How a worker that stopped answering ended: its exit status when it exited by
 /// itself, else what was seen (it is killed either way).
-fn ended(process: &mut WorkerProcess, fault: &ReadFault) -> String {
+pub(crate) fn ended(process: &mut WorkerProcess, fault: &ReadFault) -> String {
     let status = process.exited_within(Duration::from_millis(200));
     process.kill();
     match (status, fault) {
@@ -296,7 +296,7 @@ fn ended(process: &mut WorkerProcess, fault: &ReadFault) -> String {
     }
 }
 
-fn shortened(line: &str) -> String {
+pub(crate) fn shortened(line: &str) -> String {
     const MAX: usize = 200;
     if line.len() <= MAX {
         line.to_string()
@@ -334,172 +334,9 @@ impl PlantFactory for WorkerFactory {
     }
 
     fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
-        Ok(Box::new(WorkerPlant {
+        Ok(Box::new(crate::plant::WorkerPlant {
             shared: self.shared.clone(),
             worker: None,
         }))
-    }
-}
-
-/// One job's plant: its worker, started at the first call and handed back at the end.
-pub struct WorkerPlant {
-    shared: Arc<Shared>,
-    worker: Option<Worker>,
-}
-
-impl Drop for WorkerPlant {
-    fn drop(&mut self) {
-        if let Some(w) = self.worker.take() {
-            self.shared.give_back(w);
-        }
-    }
-}
-
-/// A fault of the worker: it is replaced.
-struct Fault(String);
-
-impl WorkerPlant {
-    fn worker(&mut self) -> Result<&mut Worker, PlantError> {
-        if self.worker.is_none() {
-            if let Some(reason) = &*self
-                .shared
-                .given_up
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-            {
-                return Err(PlantError::Failed(reason.clone()));
-            }
-            let w = match self.shared.take() {
-                Some(w) => w,
-                None => self.shared.start().map_err(|e| {
-                    if e == StartFault::Interrupted {
-                        return PlantError::Interrupted;
-                    }
-                    let reason = format!("{}: {e}", self.shared.spec.label);
-                    self.shared.failed_start(&reason);
-                    PlantError::Failed(reason)
-                })?,
-            };
-            self.worker = Some(w);
-        }
-        Ok(self.worker.as_mut().expect("set above"))
-    }
-
-    /// One request and its reply; `Err(Ok(e))` a call the worker failed itself,
-    /// `Err(Err(fault))` a worker to replace.
-    fn call(
-        w: &mut Worker,
-        spec: &WorkerSpec,
-        action: &[f64],
-        outcome: &mut [f64],
-    ) -> Result<(), Result<PlantError, Fault>> {
-        let id = w.next_id;
-        w.next_id += 1;
-        let deadline = spec.timeout.map(|t| Instant::now() + t);
-        let sent = w.process.send(&protocol::execute_line(id, action));
-        let line = match sent
-            .map_err(|_| ReadFault::Closed)
-            .and_then(|()| w.process.read_line(deadline))
-        {
-            Ok(line) => line,
-            Err(ReadFault::Interrupted) => {
-                // The reply is still to come: this worker cannot serve another call.
-                w.process.kill();
-                return Err(Err(Fault("interrupted".into())));
-            }
-            Err(ReadFault::Timeout) => {
-                w.process.kill();
-                let seconds = spec.timeout.map_or(0.0, |t| t.as_secs_f64());
-                return Err(Err(Fault(format!(
-                    "no reply within {seconds} s (timeout); the worker was killed{}",
-                    log_suffix(&w.process.log_tail(LOG_WAIT))
-                ))));
-            }
-            Err(other) => {
-                let how = ended(&mut w.process, &other);
-                return Err(Err(Fault(format!(
-                    "the worker {how} during the call{}",
-                    log_suffix(&w.process.log_tail(LOG_WAIT))
-                ))));
-            }
-        };
-        let garbled = |why: String| Err(Err(Fault(format!("{why}: {:?}", shortened(&line)))));
-        let reply: Reply = match protocol::parse(&line) {
-            Ok(r) => r,
-            Err(e) => return garbled(format!("the worker's reply is not a protocol reply ({e})")),
-        };
-        if reply.id != id {
-            return garbled(format!(
-                "the worker answered request {} to request {id}",
-                reply.id
-            ));
-        }
-        match (reply.outcome, reply.error) {
-            (_, Some(message)) => Err(Ok(match reply.timeout {
-                Some(seconds) => PlantError::Timeout { seconds },
-                None => PlantError::Failed(message),
-            })),
-            (Some(values), None) if values.len() == outcome.len() => {
-                for (o, v) in outcome.iter_mut().zip(values) {
-                    *o = v.unwrap_or(f64::NAN);
-                }
-                Ok(())
-            }
-            (Some(values), None) => garbled(format!(
-                "the worker replied {} outcome components, the plant has {}",
-                values.len(),
-                outcome.len()
-            )),
-            (None, None) => garbled("the worker's reply has neither `outcome` nor `error`".into()),
-        }
-    }
-}
-
-impl Plant for WorkerPlant {
-    fn action_dim(&self) -> usize {
-        self.shared.spec.actions.len()
-    }
-
-    fn outcome_dim(&self) -> usize {
-        self.shared.spec.outcomes.len()
-    }
-
-    fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
-        if gdmi_plant::status::interrupted() {
-            return Err(PlantError::Interrupted);
-        }
-        let result = self.run(action, outcome);
-        if gdmi_plant::status::interrupted() && result.is_err() {
-            return Err(PlantError::Interrupted);
-        }
-        result
-    }
-}
-
-impl WorkerPlant {
-    fn run(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
-        let shared = self.shared.clone();
-        let w = self.worker()?;
-        match Self::call(w, &shared.spec, action, outcome) {
-            Ok(()) => {
-                w.answered = true;
-                shared.failed_starts.store(0, Ordering::SeqCst);
-                check_finite(outcome)
-            }
-            Err(Ok(e)) => {
-                w.answered = true;
-                shared.failed_starts.store(0, Ordering::SeqCst);
-                Err(e)
-            }
-            Err(Err(Fault(reason))) => {
-                let w = self.worker.take().expect("in use");
-                let reason = format!("{}: {reason}", shared.spec.label);
-                if !w.answered {
-                    shared.failed_start(&reason);
-                }
-                drop(w);
-                Err(PlantError::Failed(reason))
-            }
-        }
     }
 }
