@@ -4,6 +4,12 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
+mod experiment;
+mod fmu;
+
+pub use experiment::*;
+pub use fmu::*;
+
 /// gdmi — learn the inverse of a black-box plant with Goal Directed Model Inversion.
 ///
 /// Exit status: 0 on success; 1 when the run worked but some goal was not reached;
@@ -65,73 +71,6 @@ pub enum Command {
     /// descriptors 3 and 4 (docs/plant-protocol.md). gdmi starts it itself.
     #[command(hide = true)]
     Worker(WorkerArgs),
-}
-
-#[derive(Debug, Args)]
-pub struct WorkerArgs {
-    /// The spec whose plant to serve.
-    #[arg(long)]
-    pub spec: PathBuf,
-}
-
-#[derive(Debug, Subcommand)]
-pub enum FmuCommand {
-    /// FMI version, model name, generating tool, interfaces, default experiment and
-    /// the variables (name, causality, variability, start, unit).
-    Info(FmuInfoArgs),
-    /// Simulate an FMU from start to stop; the outputs at every output interval as CSV
-    /// in FMPy's layout (`"time","<output>",...`, one row per t = start + i·h).
-    ///
-    /// Exit 0 when the run completed, 1 when the FMU failed during it, 2 on bad input.
-    Simulate(FmuSimulateArgs),
-}
-
-#[derive(Debug, Args)]
-pub struct FmuInfoArgs {
-    /// The FMU file.
-    pub fmu: PathBuf,
-}
-
-#[derive(Debug, Args)]
-pub struct FmuSimulateArgs {
-    /// The FMU file.
-    pub fmu: PathBuf,
-    /// Values set before initialisation (parameters and inputs; inputs are held for the
-    /// whole run).
-    #[arg(long = "start-values", value_name = "NAME=VALUE", num_args = 1..)]
-    pub start_values: Vec<String>,
-    /// Start time [s] (default: the FMU's default experiment, else 0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub start_time: Option<f64>,
-    /// Stop time [s] (default: the FMU's default experiment, else start + 1).
-    #[arg(long, allow_hyphen_values = true)]
-    pub stop_time: Option<f64>,
-    /// Output interval = communication step [s] (default: as FMPy chooses it).
-    #[arg(long)]
-    pub output_interval: Option<f64>,
-    /// Write the CSV here (default: standard output).
-    #[arg(long, value_name = "FILE.csv")]
-    pub output: Option<PathBuf>,
-    /// Variables to record, by name, any type FMPy records (default: FMPy's choice: the
-    /// outputs, else the continuous states, else the first variables).
-    #[arg(
-        long = "output-variables",
-        value_name = "A,B,...",
-        value_delimiter = ','
-    )]
-    pub output_variables: Option<Vec<String>>,
-    /// Input signals in FMPy's CSV format (`"time","u",...`): reals interpolated
-    /// linearly, discrete inputs held, a repeated time stamp an event.
-    #[arg(long = "input-file", value_name = "FILE.csv")]
-    pub input_file: Option<PathBuf>,
-    /// Wall-clock limit of the run [s]: a run past it is stopped, exit 1.
-    #[arg(long, value_parser = positive_seconds)]
-    pub timeout: Option<f64>,
-    /// Run the FMU in this process (default: in a child process, so that a crash, abort
-    /// or hang inside the FMU is reported, exit 1, and not gdmi's own end). Within this
-    /// process, --timeout is checked between communication steps only.
-    #[arg(long)]
-    pub in_process: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -332,112 +271,8 @@ pub struct CompareArgs {
     pub csv: Option<PathBuf>,
 }
 
-#[derive(Debug, Subcommand)]
-pub enum ExperimentCommand {
-    /// Goals A, B, then A again with one learner, per hidden-layer width (the seed's
-    /// 4.2 and figure 7): success, mean and std of plant calls per leg, cut-off legs.
-    Aba(AbaArgs),
-    /// A joint jams mid-run (the seed's 4.3), on goals still reachable with it stuck,
-    /// against a control run on the same goals from the same learners with no fault.
-    Frozen(FrozenArgs),
-    /// Success and plant calls against hidden units, at the method's learning rate and
-    /// with the rate scaled by the spec's width over the layer's width.
-    Hidden(HiddenArgs),
-}
-
-/// What every experiment takes. A leg that spends the plant-call cap is cut off.
-#[derive(Debug, Args)]
-pub struct ExperimentArgs {
-    /// The spec file (YAML).
-    pub spec: PathBuf,
-    /// Trials per cell (per hidden width, ...).
-    #[arg(long, default_value_t = 100, value_parser = at_least_one())]
-    pub trials: usize,
-    #[command(flatten)]
-    pub run: RunFlags,
-    /// gdmi-paper (default) or gdmi, optionally with overrides (`gdmi-paper[jolt=1]`).
-    #[arg(long, default_value = "gdmi-paper")]
-    pub method: String,
-    /// A setting of the method, `key=value` (JSON value); repeat for several. Settings
-    /// of another method are refused.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
-    #[command(flatten)]
-    pub jobs: JobsFlags,
-    #[command(flatten)]
-    pub cap: CapFlags,
-    /// A cut-off leg with no better error in its last N calls is a limit cycle (else a
-    /// spiral); a leg with N calls in a row without a better error has stalled.
-    #[arg(long, default_value_t = 100, value_parser = at_least_one())]
-    pub stall_window: usize,
-    /// Draw the experiment's figure (SVG, written atomically).
-    #[arg(long, value_name = "FILE.svg")]
-    pub plot: Option<PathBuf>,
-}
-
-#[derive(Debug, Args)]
-pub struct AbaArgs {
-    #[command(flatten)]
-    pub common: ExperimentArgs,
-    /// Hidden-layer widths, comma-separated (one hidden layer each).
-    #[arg(long, value_delimiter = ',', default_value = "15,30,45", value_parser = at_least_one())]
-    pub hidden: Vec<usize>,
-    /// Draw a new A and B for every trial from the spec's `evaluation.sample` instead
-    /// of the spec's first two goals (the default, as the seed: one A, one B).
-    #[arg(long)]
-    pub random_goals: bool,
-}
-
-#[derive(Debug, Args)]
-pub struct FrozenArgs {
-    #[command(flatten)]
-    pub common: ExperimentArgs,
-    /// The joint that jams: an action component's name (`q2`) or its position counting
-    /// from 1.
-    #[arg(long)]
-    pub joint: String,
-    /// The joint jams after this many plant calls (0: from the start). Default: halfway
-    /// through each trial's control run.
-    #[arg(long)]
-    pub at_call: Option<usize>,
-    /// Where the joint jams: `current`, at the angle it has then (goals that leaves out
-    /// of reach are counted apart), or `reaching`, at the angle of the configuration the
-    /// goal was drawn from (every goal stays reachable).
-    #[arg(long, value_enum, default_value_t = JamAngleArg::Current)]
-    pub jam_angle: JamAngleArg,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum JamAngleArg {
-    Current,
-    Reaching,
-}
-
-#[derive(Debug, Args)]
-pub struct HiddenArgs {
-    #[command(flatten)]
-    pub common: ExperimentArgs,
-    /// Hidden-layer widths, comma-separated (one hidden layer each).
-    #[arg(long, value_delimiter = ',', default_value = "5,15,30,45,100", value_parser = at_least_one())]
-    pub hidden: Vec<usize>,
-}
-
 /// Counts that must be at least 1 (goals, plant-call caps, budgets), refused by clap
 /// before anything runs.
 fn at_least_one() -> clap::builder::RangedU64ValueParser<usize> {
     clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
-}
-
-/// A time limit in seconds: finite and positive.
-fn positive_seconds(s: &str) -> Result<f64, String> {
-    let x: f64 = s
-        .parse()
-        .map_err(|_| format!("expected seconds, found `{s}`"))?;
-    if x.is_finite() && x > 0.0 && std::time::Duration::try_from_secs_f64(x).is_ok() {
-        Ok(x)
-    } else {
-        Err(format!(
-            "expected a positive number of seconds, found `{s}`"
-        ))
-    }
 }
