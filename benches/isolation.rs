@@ -23,8 +23,8 @@ fn spec_with(isolation: &str) -> gdmi_spec::Spec {
     let fmu = gdmi_fmu_pack::workspace_root().join("target/fmus-bench/three_tank.fmu");
     let text = text.replace("../target/fmus/three_tank.fmu", &fmu.display().to_string());
     assert!(text.contains("fmus-bench"));
-    // On disk: the worker reads it.
-    let copy = root.join(format!("specs/.bench-{isolation}.yaml"));
+    // On disk, for the worker to read; a folder of its own, as no spec of the project.
+    let copy = std::env::temp_dir().join(format!("gdmi-bench-isolation-{isolation}.yaml"));
     std::fs::write(&copy, text).unwrap();
     let spec = gdmi_spec::load(&copy).unwrap();
     spec.start_plant().unwrap();
@@ -98,6 +98,7 @@ fn trivial_command(program: &str, args: &[&str]) -> WorkerFactory {
         outcomes: vec!["y1".into(), "y2".into()],
         fingerprint: None,
         timeout: Some(Duration::from_secs(5)),
+        grace: std::time::Duration::ZERO,
         startup_timeout: Duration::from_secs(30),
         label: "trivial".into(),
     })

@@ -40,7 +40,8 @@ fn evaluate_with_fault(env: &[(&str, &str)]) -> Run {
     let dir = tempfile::tempdir().unwrap();
     let tmp = dir.path().join("tmp");
     std::fs::create_dir(&tmp).unwrap();
-    let spec = decay_spec(dir.path(), "  startup_timeout: 3\n");
+    // No reset check: the rollouts are the goals' alone, numbered as they run.
+    let spec = decay_spec(dir.path(), "  reset: fresh\n");
     let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
         .args(["evaluate", "--jobs", "2", "--format", "json"])
         .arg(&spec)
@@ -90,7 +91,6 @@ const FAULTS: [(&str, &str); 4] = [
 #[test]
 fn a_crash_or_hang_inside_do_step_fails_one_goal_and_the_run_goes_on() {
     for (mode, reason) in FAULTS {
-        // Rollouts 1-4 are the two workers' reset checks; 40 is a goal's.
         let run =
             evaluate_with_fault(&[("GDMI_QUIRKY_FAULT", mode), ("GDMI_QUIRKY_FAULT_ON", "40")]);
         let f = failures(&run);
@@ -114,24 +114,23 @@ fn an_fmu_that_crashes_on_every_rollout_fails_every_goal_quickly() {
         let f = failures(&run);
         assert_eq!(f.len(), 20, "{mode}");
         assert!(
-            f.iter().all(|m| m.contains("given up")
-                || m.contains(reason)
-                || m.contains("before its hello")
-                || m.contains("no hello within 3 s")),
+            f.iter()
+                .all(|m| m.contains("given up") || m.contains(reason)),
+            "{mode}: {f:?}"
+        );
+        // Two jobs: a few workers may fail at once before the plant is given up.
+        assert!(
+            f.iter().filter(|m| m.contains("given up")).count() >= 14,
             "{mode}: {f:?}"
         );
         assert!(
-            f.iter().filter(|m| m.contains("given up")).count() >= 17,
-            "{mode}: {f:?}"
-        );
-        assert!(
-            run.stderr.contains("warning:"),
-            "the check at load said so: {}",
+            run.stderr.contains("gdmi: 20 plant calls failed"),
+            "{}",
             run.stderr
         );
         assert_eq!(run.code, Some(3));
-        // Hangs: the check at load and three starts, 3 s each (startup_timeout).
-        assert!(t.elapsed().as_secs() < 30, "{mode}: {:?}", t.elapsed());
+        // Hangs: three workers, about 2 s each (timeout 1 s and its grace).
+        assert!(t.elapsed().as_secs() < 60, "{mode}: {:?}", t.elapsed());
     }
 }
 
@@ -150,13 +149,25 @@ fn results(spec: &Path, jobs: &str, goals: &str) -> Value {
     v
 }
 
-/// `spec` with `isolation: none` under `plant:`, beside it (relative paths hold).
-fn in_process(spec: &Path) -> PathBuf {
+/// `spec` with `isolation: none` under `plant:`, written into `dir` (its FMU path made
+/// absolute).
+fn in_process(spec: &Path, dir: &Path) -> PathBuf {
     let text = format!("\n{}", std::fs::read_to_string(spec).unwrap());
     let text = text.replacen("\nplant:\n", "\nplant:\n  isolation: none\n", 1);
     assert!(text.contains("isolation: none"), "{}", spec.display());
-    let copy = spec.with_file_name(format!(
-        ".in-process-{}",
+    let folder = spec.parent().unwrap();
+    let text: String = text
+        .lines()
+        .map(|l| match l.strip_prefix("  path: ") {
+            Some(rel) => format!(
+                "  path: {}\n",
+                folder.join(rel.split('#').next().unwrap().trim()).display()
+            ),
+            None => format!("{l}\n"),
+        })
+        .collect();
+    let copy = dir.join(format!(
+        "in-process-{}",
         spec.file_name().unwrap().to_string_lossy()
     ));
     std::fs::write(&copy, text).unwrap();
@@ -176,10 +187,10 @@ fn isolated_results_are_bit_identical_to_in_process_ones() {
         root.join("tests/reference/dahlquist_k.yaml"),
         root.join("tests/reference/bouncing_ball_e.yaml"),
     ];
+    let copies = tempfile::tempdir().unwrap();
     for spec in &specs {
-        let plain = in_process(spec);
+        let plain = in_process(spec, copies.path());
         let reference = results(&plain, "1", "8");
-        std::fs::remove_file(&plain).unwrap();
         for jobs in ["1", "2"] {
             assert_eq!(
                 results(spec, jobs, "8"),
@@ -232,18 +243,21 @@ fn ctrl_c_reports_what_finished_ends_the_workers_and_leaves_no_unpacked_fmu() {
     assert_eq!(results.len(), 20);
     let finished = results
         .iter()
-        .filter(|r| r["status"] != "plant_failed")
+        .filter(|r| r["status"] == "reached" || r["status"] == "exhausted")
         .count();
     assert!(
         finished >= 1,
         "goals finished before Ctrl-C are reported as such"
     );
+    let interrupted = results
+        .iter()
+        .filter(|r| r["status"] == "interrupted")
+        .count();
     assert!(
-        results.iter().any(|r| r["message"]
-            .as_str()
-            .is_some_and(|m| m.contains("interrupted"))),
-        "the others say they were interrupted"
+        interrupted >= 1,
+        "the others say they were interrupted: {v}"
     );
+    assert_eq!(finished + interrupted, 20, "{v}");
     let left = processes_with(&spec.display().to_string());
     assert!(left.is_empty(), "workers outlived Ctrl-C: {left:?}");
     let files: Vec<_> = std::fs::read_dir(&tmp)
@@ -270,6 +284,19 @@ fn fmu_simulate_runs_the_fmu_in_a_child_and_reports_its_crash_or_hang() {
     assert_eq!(isolated.status.code(), Some(0), "{}", stderr(&isolated));
     assert_eq!(isolated.stdout, inside.stdout);
     assert!(isolated.stdout.starts_with(b"\"time\",\"x\"\n"));
+
+    let exited = run(&[], Some("exit0"));
+    assert_eq!(
+        exited.status.code(),
+        Some(1),
+        "an exit(0) inside the FMU is no success"
+    );
+    assert!(
+        stderr(&exited).contains("exited with status 0 before the run finished"),
+        "{}",
+        stderr(&exited)
+    );
+    assert!(exited.stdout.is_empty());
 
     let crashed = run(&[], Some("segfault"));
     assert_eq!(crashed.status.code(), Some(1));

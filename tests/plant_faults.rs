@@ -13,6 +13,9 @@ use std::process::Command;
 /// A spec over the fault plant with `flags`; goals from the goal box, so that drawing
 /// them needs no plant call.
 fn spec(dir: &Path, flags: &[&str]) -> std::path::PathBuf {
+    // Limits wide enough for a loaded machine, except those a test is about.
+    let hangs = flags.contains(&"hang");
+    let start_hangs = flags.contains(&"hang-at-start");
     let mut command = vec![fault_plant().display().to_string()];
     command.extend(flags.iter().map(|s| s.to_string()));
     command.extend(["--count".into(), dir.join("events").display().to_string()]);
@@ -20,8 +23,10 @@ fn spec(dir: &Path, flags: &[&str]) -> std::path::PathBuf {
     std::fs::write(
         &path,
         format!(
-            "plant:\n  kind: command\n  command: {}\n  timeout: 1\n  startup_timeout: 2\nactions:\n  - {{name: u1, range: [-1, 1]}}\n  - {{name: u2, range: [-1, 1]}}\ngoal:\n  - {{name: y1, range: [-1, 1], tolerance: 0.01}}\n  - {{name: y2, range: [-1, 1], tolerance: 0.01}}\nsolver:\n  method: dls\n  max_calls: 40\n  seed: 3\nevaluation:\n  goals: 20\n  sample: {{kind: box}}\n",
-            serde_json::to_string(&command).unwrap()
+            "plant:\n  kind: command\n  command: {}\n  timeout: {}\n  startup_timeout: {}\nactions:\n  - {{name: u1, range: [-1, 1]}}\n  - {{name: u2, range: [-1, 1]}}\ngoal:\n  - {{name: y1, range: [-1, 1], tolerance: 0.01}}\n  - {{name: y2, range: [-1, 1], tolerance: 0.01}}\nsolver:\n  method: dls\n  max_calls: 40\n  seed: 3\nevaluation:\n  goals: 20\n  sample: {{kind: box}}\n",
+            serde_json::to_string(&command).unwrap(),
+            if hangs { 1 } else { 20 },
+            if start_hangs { 2 } else { 30 },
         ),
     )
     .unwrap();
@@ -230,4 +235,51 @@ fn a_slow_start_within_the_startup_timeout_is_no_fault() {
     let run = evaluate(&["--fault", "slow-start", "--delay", "1"]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     assert!(statuses(&run).iter().all(|(s, _)| s != "plant_failed"));
+}
+
+#[test]
+fn a_crash_while_goals_are_drawn_from_the_plant_is_drawn_again() {
+    // The default sampler draws goals as outcomes of random actions: plant calls.
+    let dir = tempfile::tempdir().unwrap();
+    let spec = spec(dir.path(), &["--fault", "segfault", "--on", "3"]);
+    let text = std::fs::read_to_string(&spec)
+        .unwrap()
+        .replace("  sample: {kind: box}\n", "");
+    std::fs::write(&spec, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["evaluate", "--jobs", "2", "--format", "json"])
+        .arg(&spec)
+        .output()
+        .unwrap();
+    let e = stderr(&out);
+    assert!(e.contains("warning: the plant failed on 1 of the random actions drawn for goals; each was drawn again"), "{e}");
+    assert_eq!(out.status.code(), Some(3), "{e}");
+    let v = json(&out);
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 20);
+    assert!(results.iter().all(|r| r["status"] != "plant_failed"), "{v}");
+    // A plant that fails on every draw: exit 3 with the reason, not "bad input".
+    let every = spec_text_with(&spec, "--on", "--from");
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["evaluate", "--format", "json"])
+        .arg(&every)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the plant failed on 20 random actions in a row"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+/// A copy of `spec` beside it with `from` replaced by `to`.
+fn spec_text_with(spec: &Path, from: &str, to: &str) -> std::path::PathBuf {
+    let copy = spec.with_file_name("changed.yaml");
+    std::fs::write(
+        &copy,
+        std::fs::read_to_string(spec).unwrap().replace(from, to),
+    )
+    .unwrap();
+    copy
 }

@@ -27,6 +27,12 @@ pub(crate) fn pool_and_goals(run: &RunArgs) -> anyhow::Result<(rayon::ThreadPool
             }
             e => anyhow::Error::new(e).context("cannot sample goals"),
         })?;
+    let failed = gdmi_core::status::failed_draws();
+    if failed > 0 {
+        eprintln!(
+            "warning: the plant failed on {failed} of the random actions drawn for goals; each was drawn again"
+        );
+    }
     Ok((pool, goals))
 }
 

@@ -52,7 +52,14 @@ pub fn main() -> ExitCode {
                 Some(message) => eprintln!("{message}"),
                 None => eprintln!("error: {e:#}"),
             }
-            ExitCode::from(2)
+            // A plant that fails on every draw of the goals is the plant's failure.
+            let plant = e.chain().any(|c| {
+                matches!(
+                    c.downcast_ref::<gdmi_core::sampler::SampleError>(),
+                    Some(gdmi_core::sampler::SampleError::PlantKeepsFailing { .. })
+                )
+            });
+            ExitCode::from(if plant { 3 } else { 2 })
         }
     };
     let code = match output::stdout_failure() {
@@ -62,13 +69,13 @@ pub fn main() -> ExitCode {
         }
         _ => code,
     };
-    let failed = gdmi_core::status::failed_calls();
+    let failed = gdmi_core::status::failed_calls() + gdmi_core::status::failed_draws();
     if gdmi_core::status::interrupted() {
         eprintln!("gdmi: interrupted; what finished is reported above");
         ExitCode::from(130)
     } else if failed > 0 && (code == ExitCode::SUCCESS || code == ExitCode::from(1)) {
         eprintln!(
-            "gdmi: {failed} plant call{} failed; the goals or scenarios they served are reported as plant_failed",
+            "gdmi: {failed} plant call{} failed (goals and scenarios they ended are reported as plant_failed; failed training calls were skipped; failed draws of goals were drawn again)",
             if failed == 1 { "" } else { "s" }
         );
         ExitCode::from(3)

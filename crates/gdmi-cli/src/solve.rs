@@ -126,6 +126,7 @@ fn status(o: &GoalOutcome) -> &'static str {
         GoalOutcome::Exhausted => "exhausted",
         GoalOutcome::PlantFailed { .. } => "plant_failed",
         GoalOutcome::ProjectionFailed { .. } => "projection_failed",
+        GoalOutcome::Interrupted => "interrupted",
     }
 }
 
@@ -170,6 +171,9 @@ fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
             }
             GoalOutcome::ProjectionFailed { message } => {
                 format!("stopped after {} plant calls: {message}", r.plant_calls)
+            }
+            GoalOutcome::Interrupted => {
+                format!("interrupted after {} plant calls", r.plant_calls)
             }
         };
         println!(

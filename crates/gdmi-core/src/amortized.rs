@@ -144,9 +144,13 @@ pub fn train(
                     |_| f64::NAN,
                 );
                 run.plant_calls += counted.calls();
-                if executed.is_err() {
-                    run.plant_failures += 1;
-                    continue;
+                match executed {
+                    Err(crate::PlantError::Interrupted) => break,
+                    Err(_) => {
+                        run.plant_failures += 1;
+                        continue;
+                    }
+                    Ok(_) => {}
                 }
                 // The sample is itself a true inverse pair: learn from it.
                 let mut goal_code = vec![0.0; problem.goal_codec.width()];

@@ -24,6 +24,9 @@ pub enum GoalOutcome {
     /// An action could not be put into the feasible set (the projection's solver did
     /// not solve); the message says why. Nothing infeasible was executed.
     ProjectionFailed { message: String },
+    /// The process was asked to stop (Ctrl-C) before the goal was reached: the result
+    /// is the best so far of the calls that ran.
+    Interrupted,
 }
 
 impl From<crate::projector::ProjectionError> for GoalOutcome {

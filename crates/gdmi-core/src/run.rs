@@ -216,6 +216,10 @@ impl<'a> Run<'a> {
             });
         let error = match executed {
             Ok(error) => error,
+            Err(PlantError::Interrupted) => {
+                self.ended = Some(GoalOutcome::Interrupted);
+                return Err(Ended);
+            }
             Err(e) => {
                 self.ended = Some(GoalOutcome::PlantFailed {
                     message: e.to_string(),

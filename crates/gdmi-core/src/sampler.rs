@@ -13,6 +13,9 @@ pub enum SampleError {
     /// The plant failed on one of the random actions.
     #[error(transparent)]
     Plant(#[from] PlantError),
+    /// The plant failed on every one of the last `draws` random actions.
+    #[error("the plant failed on {draws} random actions in a row while goals were drawn; the last: {last}")]
+    PlantKeepsFailing { draws: usize, last: PlantError },
     /// Random feasible actions (almost) never met the one-sided components' bounds.
     #[error(
         "found {found} of {wanted} goals after {draws} random feasible actions: their \
@@ -62,12 +65,31 @@ impl GoalSampler {
                 let mut goals = Vec::with_capacity(n);
                 let mut outcome = vec![0.0; problem.goal_dim()];
                 let mut misses = 0usize;
+                // A draw on which the plant fails is drawn again, up to this many in a row.
+                const FAILURES_IN_A_ROW: usize = 20;
+                let mut failures = 0usize;
                 while goals.len() < n {
                     let action = feasible_action(problem, &mut projector, rng)
                         .map_err(|e| PlantError::Failed(e.to_string()))?;
                     plant.reset();
-                    plant.execute(&action, &mut outcome)?;
-                    check_finite(&outcome)?;
+                    if let Err(e) = plant
+                        .execute(&action, &mut outcome)
+                        .and_then(|()| check_finite(&outcome))
+                    {
+                        if e == PlantError::Interrupted || crate::status::interrupted() {
+                            return Err(PlantError::Interrupted.into());
+                        }
+                        crate::status::note_failed_draw();
+                        failures += 1;
+                        if failures >= FAILURES_IN_A_ROW {
+                            return Err(SampleError::PlantKeepsFailing {
+                                draws: failures,
+                                last: e,
+                            });
+                        }
+                        continue;
+                    }
+                    failures = 0;
                     let (goal, met) = problem.goal_at(&outcome);
                     if met {
                         goals.push(goal);

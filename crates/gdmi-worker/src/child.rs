@@ -124,6 +124,7 @@ impl WorkerProcess {
             command.current_dir(cwd);
         }
         let (r, w) = (request_read.as_raw_fd(), reply_write.as_raw_fd());
+        let parent = std::process::id() as libc::pid_t;
         // SAFETY: only async-signal-safe calls between fork and exec.
         unsafe {
             command.pre_exec(move || {
@@ -138,7 +139,13 @@ impl WorkerProcess {
                     return Err(io::Error::last_os_error());
                 }
                 #[cfg(target_os = "linux")]
-                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+                {
+                    libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+                    // gdmi died before the signal was asked for: no one will read us.
+                    if libc::getppid() != parent {
+                        libc::_exit(1);
+                    }
+                }
                 Ok(())
             });
         }
@@ -212,6 +219,11 @@ impl WorkerProcess {
                 return Err(ReadFault::Interrupted);
             }
             if !readable(self.replies.as_raw_fd(), wait).map_err(ReadFault::Io)? {
+                // A child of the worker may hold the reply pipe open after the worker
+                // itself died: the worker's end is the end of its replies.
+                if self.peek_exit().is_some() {
+                    return Err(ReadFault::Closed);
+                }
                 continue;
             }
             let mut chunk = [0u8; 8192];
@@ -236,15 +248,42 @@ impl WorkerProcess {
         }
     }
 
+    /// The worker's exit status if it has exited, without reaping it: until it is
+    /// reaped its process group cannot be another's, so [`Self::kill`] stays safe.
+    fn peek_exit(&self) -> Option<ExitStatus> {
+        if let Some(s) = self.reaped {
+            return Some(s);
+        }
+        // SAFETY: a zeroed siginfo_t is a valid out-parameter for waitid.
+        let mut info: libc::siginfo_t = unsafe { std::mem::zeroed() };
+        // SAFETY: waitid on our own child, not reaping it (WNOWAIT).
+        let r = unsafe {
+            libc::waitid(
+                libc::P_PID,
+                self.child.id() as libc::id_t,
+                &mut info,
+                libc::WEXITED | libc::WNOHANG | libc::WNOWAIT,
+            )
+        };
+        // SAFETY: si_pid and si_status are set by waitid for a child that changed state.
+        let (pid, status) = unsafe { (info.si_pid(), info.si_status()) };
+        if r != 0 || pid == 0 {
+            return None;
+        }
+        // The wait status as waitpid would give it.
+        let raw = match info.si_code {
+            libc::CLD_EXITED => status << 8,
+            libc::CLD_DUMPED => status | 0x80,
+            _ => status,
+        };
+        Some(ExitStatus::from_raw(raw))
+    }
+
     /// The exit status, if the worker has exited by itself within `wait`.
     pub fn exited_within(&mut self, wait: Duration) -> Option<ExitStatus> {
         let end = Instant::now() + wait;
         loop {
-            if let Some(s) = self.reaped {
-                return Some(s);
-            }
-            if let Ok(Some(s)) = self.child.try_wait() {
-                self.reaped = Some(s);
+            if let Some(s) = self.peek_exit() {
                 return Some(s);
             }
             if Instant::now() >= end {
@@ -254,18 +293,19 @@ impl WorkerProcess {
         }
     }
 
-    /// Kills the worker's whole process group and reaps the worker.
+    /// Kills the worker's whole process group (once) and reaps the worker.
     pub fn kill(&mut self) {
         self.requests = None;
+        if self.reaped.is_some() {
+            return;
+        }
         let pgid = self.child.id() as libc::pid_t;
         // SAFETY: a signal to the group the worker leads (it was started with
-        // process_group(0)); a group that is gone gives ESRCH, which is fine.
+        // process_group(0)); it is not reaped yet, so the group is still its own.
         unsafe {
             libc::kill(-pgid, libc::SIGKILL);
         }
-        if self.reaped.is_none() {
-            self.reaped = self.child.wait().ok();
-        }
+        self.reaped = self.child.wait().ok();
     }
 
     /// The last [`LOG_TAIL`] bytes of what the worker printed, once its output has
@@ -278,6 +318,11 @@ impl WorkerProcess {
             .unwrap_or_else(|e| e.into_inner());
         let bytes: Vec<u8> = log.tail.iter().copied().collect();
         String::from_utf8_lossy(&bytes).trim_end().to_string()
+    }
+
+    /// Whether the worker wrote more than was read (a second reply line).
+    pub fn has_unread(&self) -> bool {
+        !self.buffer.is_empty()
     }
 
     /// Closes the requests: a worker reads end-of-file and should exit.

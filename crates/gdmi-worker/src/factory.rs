@@ -38,6 +38,9 @@ pub struct WorkerSpec {
     pub fingerprint: Option<String>,
     /// Limit of one call (none: wait as long as it takes).
     pub timeout: Option<Duration>,
+    /// How much longer than `timeout` to wait before the worker is killed: a host
+    /// that keeps the limit itself (the FMU host, between steps) answers first.
+    pub grace: Duration,
     /// Limit of the start, up to the hello.
     pub startup_timeout: Duration,
     /// What the plant is, for messages (the command line, an FMU's name).
@@ -63,7 +66,7 @@ pub enum StartFault {
         got: Vec<String>,
         expected: Vec<String>,
     },
-    #[error("the worker serves another plant (its fingerprint is {got:?}, the spec's {expected:?}): did the spec or the model file change during the run?")]
+    #[error("the worker serves another plant (its fingerprint is {got:?}, the expected one {expected:?}): did the spec or the plant's files change during the run?")]
     Fingerprint { got: String, expected: String },
     #[error("the run was asked to stop")]
     Interrupted,
@@ -245,6 +248,15 @@ impl Shared {
                 });
             }
         }
+        // A replacement worker serves the plant the first one did.
+        if let Some(first) = self.hello.get() {
+            if first.fingerprint != hello.fingerprint {
+                return Err(StartFault::Fingerprint {
+                    got: hello.fingerprint.clone().unwrap_or_default(),
+                    expected: first.fingerprint.clone().unwrap_or_default(),
+                });
+            }
+        }
         if let Some(expected) = &self.spec.fingerprint {
             let got = hello.fingerprint.clone().unwrap_or_default();
             if &got != expected {
@@ -315,7 +327,7 @@ impl PlantFactory for WorkerFactory {
             Some(Hello {
                 description: Some(d),
                 ..
-            }) => d.clone(),
+            }) => format!("{d}; run in a worker process"),
             Some(Hello { name: Some(n), .. }) => format!("{n} ({})", self.shared.spec.label),
             _ => self.shared.spec.label.clone(),
         }

@@ -65,7 +65,7 @@ impl WorkerPlant {
     ) -> Result<(), Result<PlantError, Fault>> {
         let id = w.next_id;
         w.next_id += 1;
-        let deadline = spec.timeout.map(|t| Instant::now() + t);
+        let deadline = spec.timeout.map(|t| Instant::now() + t + spec.grace);
         let sent = w.process.send(&protocol::execute_line(id, action));
         let line = match sent
             .map_err(|_| ReadFault::Closed)
@@ -80,8 +80,16 @@ impl WorkerPlant {
             Err(ReadFault::Timeout) => {
                 w.process.kill();
                 let seconds = spec.timeout.map_or(0.0, |t| t.as_secs_f64());
+                let waited = if spec.grace.is_zero() {
+                    String::new()
+                } else {
+                    format!(
+                        ", waited {} s",
+                        (spec.timeout.unwrap_or_default() + spec.grace).as_secs_f64()
+                    )
+                };
                 return Err(Err(Fault(format!(
-                    "no reply within {seconds} s (timeout); the worker was killed{}",
+                    "no reply within {seconds} s (timeout{waited}); the worker was killed{}",
                     log_suffix(&w.process.log_tail(LOG_WAIT))
                 ))));
             }
@@ -98,6 +106,9 @@ impl WorkerPlant {
             Ok(r) => r,
             Err(e) => return garbled(format!("the worker's reply is not a protocol reply ({e})")),
         };
+        if w.process.has_unread() {
+            return garbled("the worker wrote more than one reply to one request".into());
+        }
         if reply.id != id {
             return garbled(format!(
                 "the worker answered request {} to request {id}",
@@ -111,7 +122,7 @@ impl WorkerPlant {
             })),
             (Some(values), None) if values.len() == outcome.len() => {
                 for (o, v) in outcome.iter_mut().zip(values) {
-                    *o = v.unwrap_or(f64::NAN);
+                    *o = v.value();
                 }
                 Ok(())
             }

@@ -47,12 +47,53 @@ pub fn execute_line(id: u64, action: &[f64]) -> String {
     line
 }
 
-/// A reply as read: an outcome (`null` for a value that is not a number) or an error.
+/// One outcome component as it travels: a number, `null` (not a number), or the string
+/// `"NaN"`, `"Infinity"` or `"-Infinity"` to say which value that is not finite.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Value {
+    Number(f64),
+    Named(NonFinite),
+    Null(()),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum NonFinite {
+    NaN,
+    Infinity,
+    #[serde(rename = "-Infinity")]
+    MinusInfinity,
+}
+
+impl Value {
+    pub fn of(x: f64) -> Value {
+        if x.is_finite() {
+            Value::Number(x)
+        } else if x.is_nan() {
+            Value::Named(NonFinite::NaN)
+        } else if x > 0.0 {
+            Value::Named(NonFinite::Infinity)
+        } else {
+            Value::Named(NonFinite::MinusInfinity)
+        }
+    }
+
+    pub fn value(self) -> f64 {
+        match self {
+            Value::Number(x) => x,
+            Value::Named(NonFinite::Infinity) => f64::INFINITY,
+            Value::Named(NonFinite::MinusInfinity) => f64::NEG_INFINITY,
+            Value::Named(NonFinite::NaN) | Value::Null(()) => f64::NAN,
+        }
+    }
+}
+
+/// A reply as read: an outcome or an error.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Reply {
     pub id: u64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub outcome: Option<Vec<Option<f64>>>,
+    pub outcome: Option<Vec<Value>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
     /// With `error`: the call ran past this time limit [s] (the FMU host's own limit).
@@ -133,7 +174,16 @@ mod tests {
         assert_eq!(line, "{\"id\":1,\"execute\":[null,1.0]}\n");
         let r: Reply =
             parse(r#"{"id": 2, "outcome": [NaN, -Infinity, 3], "error": null}"#).unwrap();
-        assert_eq!(r.outcome, Some(vec![None, None, Some(3.0)]));
+        let got: Vec<f64> = r.outcome.unwrap().into_iter().map(Value::value).collect();
+        assert!(got[0].is_nan() && got[1].is_nan() && got[2] == 3.0);
+        // Named, a value that is not finite keeps its sign.
+        let r: Reply =
+            parse(r#"{"id": 2, "outcome": ["-Infinity", "Infinity", "NaN", null]}"#).unwrap();
+        let got: Vec<f64> = r.outcome.unwrap().into_iter().map(Value::value).collect();
+        assert_eq!(&got[..2], &[f64::NEG_INFINITY, f64::INFINITY]);
+        assert!(got[2].is_nan() && got[3].is_nan());
+        let line = serde_json::to_string(&[Value::of(f64::NEG_INFINITY), Value::of(2.5)]).unwrap();
+        assert_eq!(line, r#"["-Infinity",2.5]"#);
         // Inside a string the words stay.
         let r: Reply = parse(r#"{"id": 3, "error": "NaN in x, Infinity \"NaN\""}"#).unwrap();
         assert_eq!(r.error.as_deref(), Some("NaN in x, Infinity \"NaN\""));

@@ -67,16 +67,11 @@ pub fn serve(hello: &Hello, plant: &mut dyn Plant) -> io::Result<()> {
             }
         } else {
             match plant.execute(&action, &mut outcome) {
-                // A non-finite outcome travels as it is (`null`): gdmi's own check
-                // says so, in the words it uses in process.
+                // A non-finite outcome travels as it is ("Infinity", "NaN"): gdmi's
+                // own check says so, in the words it uses in process.
                 Ok(()) | Err(PlantError::NonFinite { .. }) => Reply {
                     id: request.id,
-                    outcome: Some(
-                        outcome
-                            .iter()
-                            .map(|&v| v.is_finite().then_some(v))
-                            .collect(),
-                    ),
+                    outcome: Some(outcome.iter().map(|&v| protocol::Value::of(v)).collect()),
                     error: None,
                     timeout: None,
                 },

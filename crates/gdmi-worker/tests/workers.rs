@@ -45,6 +45,7 @@ fn worker_with(
         outcomes: vec!["y".into(), "pid".into()],
         fingerprint: None,
         timeout: timeout.map(Duration::from_secs_f64),
+        grace: Duration::ZERO,
         startup_timeout: Duration::from_secs(10),
         label: "python square".into(),
     })
@@ -222,4 +223,18 @@ fn a_slow_start_past_the_startup_timeout_is_a_failed_start() {
     let f = WorkerFactory::new(spec);
     let e = f.probe().unwrap_err().to_string();
     assert!(e.contains("no hello within 0.3 s"), "{e}");
+}
+
+#[test]
+fn a_crash_is_seen_even_while_a_child_of_the_worker_holds_its_reply_pipe() {
+    let f = worker(
+        "import subprocess",
+        "    if n == 1:\n        subprocess.Popen(['sleep', '30'], pass_fds=(4,), start_new_session=False)\n        os.kill(os.getpid(), signal.SIGSEGV)",
+        None,
+    );
+    let mut p = f.build().unwrap();
+    let t = std::time::Instant::now();
+    let m = failed(call(p.as_mut(), 1.0));
+    assert!(m.contains("was killed by signal 11"), "{m}");
+    assert!(t.elapsed() < Duration::from_secs(10), "{:?}", t.elapsed());
 }

@@ -69,6 +69,10 @@ pub struct FmuSimulateArgs {
     /// process, --timeout is checked between communication steps only.
     #[arg(long)]
     pub in_process: bool,
+    /// With --in-process, as gdmi runs it for itself: write the CSV to this file, and
+    /// only when the run finished.
+    #[arg(long, hide = true, requires = "in_process")]
+    pub result_file: Option<PathBuf>,
 }
 
 /// A time limit in seconds: finite and positive.

@@ -19,6 +19,8 @@ pub enum CutOff {
     /// The run failed: the plant failed (an error, a non-finite outcome, a time limit)
     /// or an action could not be put into the feasible set.
     PlantFailed,
+    /// The process was asked to stop (Ctrl-C) during the leg.
+    Interrupted,
 }
 
 /// Watches a leg's calls: the best error so far, when it was found, and the longest
@@ -84,6 +86,7 @@ impl LegRecord {
             GoalOutcome::PlantFailed { .. } | GoalOutcome::ProjectionFailed { .. } => {
                 Some(CutOff::PlantFailed)
             }
+            GoalOutcome::Interrupted => Some(CutOff::Interrupted),
             GoalOutcome::Exhausted => {
                 if watch.calls - watch.last_best_call >= stall_window {
                     Some(CutOff::LimitCycle)

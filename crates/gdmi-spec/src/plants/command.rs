@@ -101,6 +101,7 @@ impl Kind for RawCommand {
             outcomes: parts.goal_names.iter().map(|s| s.to_string()).collect(),
             fingerprint: None,
             timeout,
+            grace: Duration::ZERO,
             startup_timeout,
             label,
         }));

@@ -209,9 +209,11 @@ impl Checker<'_> {
             actions: parts.actions.iter().map(|a| a.name.clone()).collect(),
             outcomes: parts.goal_names.iter().map(|s| s.to_string()).collect(),
             fingerprint: Some(factory.fingerprint()),
-            // The host keeps the FMU's own limit inside its run (between steps); this
-            // one holds inside a step that never returns.
+            // The host keeps the FMU's own limit between steps, as in process (a slow
+            // rollout that ends is the same failed call either way); this one, a
+            // little later, holds inside a step that never returns.
             timeout: time_limit,
+            grace: time_limit.map_or(Duration::ZERO, |t| t / 10 + Duration::from_secs(1)),
             startup_timeout: Duration::try_from_secs_f64(startup_timeout).map_err(|_| {
                 self.err(
                     &at.key("startup_timeout"),
