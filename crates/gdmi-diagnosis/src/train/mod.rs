@@ -1,0 +1,206 @@
+//! Amortized training of a diagnoser on simulated fault scenarios — the GDMI idea applied
+//! to diagnosis: the faults that were simulated would be the right answer if their
+//! symptoms had been observed. Every pair is learned under fresh measurement noise, so
+//! the net learns to read noisy symptoms.
+
+mod ambiguity;
+mod fit;
+mod settings;
+
+pub(crate) use fit::softmax;
+pub use settings::{BudgetTooSmall, DiagnosisSettings, DEFAULT_TRAINING_CALLS};
+
+use super::noise::NoiseModel;
+use super::scenario::{self, Scenario, FAULT_COUNT_PRIOR};
+use super::simulate::Simulator;
+use ambiguity::ambiguity_groups;
+use fit::fit;
+use gdmi_core::learner::InverseModel;
+use gdmi_core::mlp::{Activation, Mlp, MlpConfig};
+use gdmi_core::problem::Problem;
+use gdmi_core::rng::stream;
+use gdmi_plant::PlantError;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// The most fault hypotheses (classes) a diagnoser's net tells apart.
+const MAX_CLASSES: usize = 2000;
+
+/// Stream of the training scenarios of a seed (scenario `i` uses `stream(seed ^ SALT, i)`),
+/// apart from the evaluation's scenarios, which use `stream(seed, i)`.
+const TRAINING_SALT: u64 = 0xD1A6_0000_7EA1_0001;
+
+/// A trained diagnoser: everything `diagnose` needs besides the plant, saved in model
+/// files. Causes are the problem's action components, symptoms its goal components.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiagnosisModel {
+    pub net: MlpConfig,
+    pub params: Vec<f64>,
+    /// Inputs are `(symptom − input_mean) / input_scale`.
+    pub input_mean: Vec<f64>,
+    pub input_scale: Vec<f64>,
+    /// The healthy machine's symptoms (noise-free).
+    pub nominal: Vec<f64>,
+    pub noise: NoiseModel,
+    /// The net tells apart the healthy machine and every set of up to this many faults
+    /// ([`scenario::hypotheses`]).
+    pub max_faults: usize,
+    /// χ² threshold of the detection test.
+    pub threshold: f64,
+    /// Causes the symptoms cannot tell apart (groups of two or more, by cause index).
+    pub groups: Vec<Vec<usize>>,
+    pub settings: DiagnosisSettings,
+    /// Plant calls training made (scenarios, the healthy machine, sensitivity probes).
+    pub training_calls: usize,
+    /// Scenarios whose simulation failed (not learned from).
+    pub plant_failures: usize,
+    pub seed: u64,
+}
+
+/// A simulated scenario: the causes and their noise-free symptoms.
+type Simulated = (Scenario, Vec<f64>);
+
+/// Simulates the training scenarios of `seed` and trains a diagnoser on them. Fails only
+/// when no plant can be built or the healthy machine cannot be simulated.
+pub fn train_diagnoser(
+    problem: &Problem,
+    noise: &NoiseModel,
+    settings: &DiagnosisSettings,
+    seed: u64,
+) -> Result<DiagnosisModel, PlantError> {
+    let causes = problem.actions.components();
+    let n = causes.len();
+    let d = problem.goal_dim();
+    let mut sim = Simulator::new(problem)?;
+    let mut calls = 0;
+    let healthy = scenario::nominal(causes);
+    let nominal = sim.run(&healthy, &mut calls)?;
+
+    // Sensitivities: each cause alone at a quarter, half and all of its range.
+    let mut probes = vec![vec![None; 3]; n];
+    for (i, c) in causes.iter().enumerate() {
+        let h = healthy[i];
+        let end = if c.hi > h { c.hi } else { c.lo };
+        for (k, m) in [0.25, 0.5, 1.0].into_iter().enumerate() {
+            let mut x = healthy.clone();
+            x[i] = h + m * (end - h);
+            probes[i][k] = sim.run(&x, &mut calls).ok();
+        }
+    }
+    let groups = ambiguity_groups(&nominal, &probes, noise, settings.ambiguity);
+
+    // The scenarios, simulated in parallel; scenario i from its own stream, so the data
+    // set does not depend on the number of threads.
+    let simulated: Vec<(usize, Option<Simulated>)> = (0..settings.scenarios)
+        .into_par_iter()
+        .map_init(
+            || Simulator::new(problem).ok(),
+            |sim, i| {
+                let mut rng = stream(seed ^ TRAINING_SALT, i as u64);
+                let mut c = 0;
+                let sim = sim.as_mut();
+                let y = sim.and_then(|sim| {
+                    let s = Scenario::sample_feasible(causes, sim.projector(), &mut rng).ok()?;
+                    let y = sim.run(&s.causes, &mut c).ok()?;
+                    Some((s, y))
+                });
+                (c, y)
+            },
+        )
+        .collect();
+    calls += simulated.iter().map(|(c, _)| c).sum::<usize>();
+    let plant_failures = simulated.iter().filter(|(_, s)| s.is_none()).count();
+    let data: Vec<Simulated> = simulated.into_iter().filter_map(|(_, s)| s).collect();
+
+    // Inputs standardised over the noisy training symptoms.
+    let mut mean = vec![0.0; d];
+    let mut var = vec![0.0; d];
+    for (_, y) in &data {
+        for j in 0..d {
+            mean[j] += y[j];
+        }
+    }
+    let count = data.len().max(1) as f64;
+    mean.iter_mut().for_each(|m| *m /= count);
+    for (_, y) in &data {
+        for j in 0..d {
+            var[j] += (y[j] - mean[j]).powi(2);
+        }
+    }
+    let scale: Vec<f64> = (0..d)
+        .map(|j| (var[j] / count + noise.std[j].powi(2)).sqrt().max(1e-12))
+        .collect();
+
+    let max_faults = scenario::max_faults_within(n, MAX_CLASSES);
+    let classes = scenario::hypotheses(n, max_faults);
+    let config = MlpConfig {
+        inputs: d,
+        outputs: n + classes.len(),
+        hidden: settings.hidden.clone(),
+        hidden_activation: Activation::Tanh,
+        output_activation: Activation::Linear,
+        init_scale: 1.0,
+    };
+    let mut rng = stream(seed ^ TRAINING_SALT, u64::MAX);
+    let mut net = Mlp::new(&config, &mut rng);
+    let targets: Vec<(Vec<f64>, usize)> = data
+        .iter()
+        .map(|(s, _)| target(causes, &classes, s))
+        .collect();
+    fit(
+        &mut net,
+        &data,
+        &targets,
+        noise,
+        (&mean, &scale),
+        settings,
+        &mut rng,
+    );
+    Ok(DiagnosisModel {
+        net: config,
+        params: net.params(),
+        input_mean: mean,
+        input_scale: scale,
+        nominal,
+        noise: noise.clone(),
+        max_faults,
+        threshold: NoiseModel::threshold(d, settings.false_alarm),
+        groups,
+        settings: settings.clone(),
+        training_calls: calls,
+        plant_failures,
+        seed,
+    })
+}
+
+/// What the net learns for a scenario: each cause's signed fraction of its range
+/// (regression outputs), and the scenario's fault set among `classes` (a softmax over
+/// the class outputs). A scenario with more faults than the classes hold (none with the
+/// default mix) is learned as its first `max_faults` faults.
+fn target(
+    causes: &[gdmi_core::Component],
+    classes: &[Vec<usize>],
+    s: &Scenario,
+) -> (Vec<f64>, usize) {
+    let t: Vec<f64> = causes
+        .iter()
+        .zip(&s.causes)
+        .map(|(c, &v)| scenario::fraction(c, v))
+        .collect();
+    let k = classes.last().map_or(0, Vec::len);
+    let set = &s.faulty[..s.faulty.len().min(k)];
+    let class = classes.iter().position(|c| c == set).unwrap_or(0);
+    (t, class)
+}
+
+/// The prior of a hypothesis with `k` faulty causes out of `n`: the scenario mix's
+/// probability of `k` faults, shared evenly among the `C(n, k)` sets of that size.
+pub(crate) fn log_prior(k: usize, n: usize) -> f64 {
+    let p = FAULT_COUNT_PRIOR.get(k).copied().unwrap_or(1e-3);
+    let mut ln_choose = 0.0;
+    for i in 0..k.min(n) {
+        ln_choose += ((n - i) as f64).ln() - ((i + 1) as f64).ln();
+    }
+    p.ln() - ln_choose
+}
