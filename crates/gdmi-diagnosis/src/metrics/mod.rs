@@ -1,16 +1,18 @@
 //! `evaluate --scenarios`: how well a diagnoser does on sampled fault scenarios with
 //! noisy symptoms — detection, isolation, magnitudes, cost and latency.
 
-use super::diagnose::{Diagnoser, Diagnosis};
-use super::scenario::{self, fraction, Scenario};
-use super::simulate::Simulator;
-use gdmi_core::encoding::Component;
+mod records;
+mod run;
+mod scores;
+
+pub use records::{scenario_records, CauseValues, ScenarioRecord};
+pub use run::{evaluate_scenarios, run_scenarios, ScenarioRun};
+pub use scores::{observable_error, top_error, true_set_weight};
+
+use super::diagnose::Diagnoser;
 use gdmi_core::problem::Problem;
-use gdmi_core::rng::stream;
 use gdmi_core::stats::quantile;
-use rayon::prelude::*;
 use serde::Serialize;
-use std::time::Instant;
 
 /// Median and tail of a figure over the diagnoses.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -75,163 +77,6 @@ pub struct ScenarioMetrics {
     pub confusion: Confusion,
     /// The model's ambiguity groups, by cause name.
     pub ambiguity_groups: Vec<Vec<String>>,
-}
-
-/// One scenario of an evaluation and what its diagnosis found (the rows of
-/// `gdmi evaluate --scenario-csv`, columns in this order). The diagnosis's fields are
-/// `None` when the scenario's symptoms could not be simulated, the top candidate's when
-/// there is none.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ScenarioRecord {
-    /// The scenario's index (its stream of the seed).
-    pub scenario: usize,
-    /// The true fault set: cause names joined by `+`, empty for the healthy machine.
-    pub faults: String,
-    pub detected: Option<bool>,
-    /// The top candidate's fault set, as `faults`.
-    pub top: Option<String>,
-    pub top_weight: Option<f64>,
-    /// The top candidate's χ² residual.
-    pub top_residual: Option<f64>,
-    /// The weight the diagnosis gives the true fault set.
-    pub true_weight: Option<f64>,
-    pub plant_calls: Option<usize>,
-    /// Wall time of the diagnosis.
-    pub latency_ms: Option<f64>,
-    /// The top candidate's magnitude error: RMSE over the causes, % of their ranges.
-    pub error_pct: Option<f64>,
-    /// Each cause's true value and the top candidate's (physical units).
-    #[serde(flatten)]
-    pub causes: CauseValues,
-}
-
-/// Causes by name: the true value and the top candidate's, serialized as the entries
-/// `name` and `name_top`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CauseValues(pub Vec<(String, f64, Option<f64>)>);
-
-impl Serialize for CauseValues {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut m = s.serialize_map(Some(2 * self.0.len()))?;
-        for (name, value, top) in &self.0 {
-            m.serialize_entry(name, value)?;
-            m.serialize_entry(&format!("{name}_top"), top)?;
-        }
-        m.end()
-    }
-}
-
-/// The [`ScenarioRecord`]s of `runs` (scenario `i` is `runs[i]`) on the causes `causes`.
-pub fn scenario_records(causes: &[Component], runs: &[ScenarioRun]) -> Vec<ScenarioRecord> {
-    let names = |set: &[usize]| {
-        let names: Vec<&str> = set.iter().map(|&i| causes[i].name.as_str()).collect();
-        names.join("+")
-    };
-    let rmse = |e: Vec<f64>| {
-        let sq: f64 = e.iter().map(|e| e * e).sum();
-        100.0 * (sq / causes.len() as f64).sqrt()
-    };
-    let record = |(i, (s, run)): (usize, &ScenarioRun)| {
-        let d = run.as_ref().map(|(d, _)| d);
-        let top = d.and_then(|d| d.candidates.first());
-        let values = causes.iter().zip(&s.causes).enumerate();
-        ScenarioRecord {
-            scenario: i,
-            faults: names(&s.faulty),
-            detected: d.map(|d| d.detected),
-            top: d.map(|_| top.map_or(String::new(), |t| names(&t.faulty))),
-            top_weight: top.map(|t| t.weight),
-            top_residual: top.map(|t| t.residual),
-            true_weight: d.map(|d| true_set_weight(s, d)),
-            plant_calls: d.map(|d| d.plant_calls),
-            latency_ms: run.as_ref().map(|(_, ms)| *ms),
-            error_pct: d.and_then(|d| top_error(causes, s, d)).map(rmse),
-            causes: CauseValues(
-                values
-                    .map(|(k, (c, v))| (c.name.clone(), *v, top.map(|t| t.causes[k])))
-                    .collect(),
-            ),
-        }
-    };
-    runs.iter().enumerate().map(record).collect()
-}
-
-/// Diagnoses `n` sampled scenarios of `seed` (scenario `i` from `stream(seed, i)`, in
-/// parallel on the current rayon pool: results do not depend on the number of threads,
-/// latencies aside). Each scenario's true symptoms are one plant call (not counted as a
-/// diagnosis call), then noise from the model's noise model; with `refine_calls > 0` each
-/// diagnosis may spend that many plant calls refining.
-pub fn evaluate_scenarios(
-    problem: &Problem,
-    diagnoser: &Diagnoser,
-    n: usize,
-    seed: u64,
-    refine_calls: usize,
-    done: &(dyn Fn() + Sync),
-) -> ScenarioMetrics {
-    let runs = run_scenarios(problem, diagnoser, n, seed, refine_calls, done);
-    summarise(problem, diagnoser, &runs)
-}
-
-/// One sampled scenario and what the diagnoser made of it, with the diagnosis's wall
-/// time [ms]; no diagnosis when the scenario's symptoms could not be simulated.
-pub type ScenarioRun = (Scenario, Option<(Diagnosis, f64)>);
-
-/// The scenarios of [`evaluate_scenarios`] one by one, in order, before they are summed
-/// up ([`summarise`]).
-pub fn run_scenarios(
-    problem: &Problem,
-    diagnoser: &Diagnoser,
-    n: usize,
-    seed: u64,
-    refine_calls: usize,
-    done: &(dyn Fn() + Sync),
-) -> Vec<ScenarioRun> {
-    let causes = problem.actions.components();
-    (0..n)
-        .into_par_iter()
-        .map_init(
-            || {
-                let diag = diagnoser.clone().constrained(problem.projector.clone());
-                (Simulator::new(problem).ok(), diag)
-            },
-            |(sim, diag), i| {
-                let mut rng = stream(seed, i as u64);
-                let Some(sim) = sim.as_mut() else {
-                    return (Scenario::sample(causes, &mut rng), None);
-                };
-                // A scenario that cannot be drawn feasible is a failed sample.
-                let s = match Scenario::sample_feasible(causes, sim.projector(), &mut rng) {
-                    Ok(s) => s,
-                    Err(_) => {
-                        done();
-                        let healthy = scenario::nominal(causes);
-                        let s = Scenario {
-                            causes: healthy,
-                            faulty: vec![],
-                        };
-                        return (s, None);
-                    }
-                };
-                let mut calls = 0;
-                let Ok(mut y) = sim.run(&s.causes, &mut calls) else {
-                    done();
-                    return (s, None);
-                };
-                diag.model().noise.perturb(&mut y, &mut rng);
-                let start = Instant::now();
-                let d = if refine_calls > 0 {
-                    diag.diagnose(&y, Some((sim, refine_calls)))
-                } else {
-                    diag.diagnose(&y, None)
-                };
-                let ms = start.elapsed().as_secs_f64() * 1e3;
-                done();
-                (s, Some((d, ms)))
-            },
-        )
-        .collect()
 }
 
 /// The figures of [`evaluate_scenarios`] over the scenarios `runs` ([`run_scenarios`]).
@@ -373,65 +218,5 @@ pub fn summarise(
             .iter()
             .map(|g| g.iter().map(|&i| causes[i].name.clone()).collect())
             .collect(),
-    }
-}
-
-/// The top candidate's error on each cause of scenario `s` (signed range fractions,
-/// the unit of `rmse_pct`); `None` when the diagnosis has no candidate.
-pub fn top_error(causes: &[Component], s: &Scenario, d: &Diagnosis) -> Option<Vec<f64>> {
-    let top = d.candidates.first()?;
-    Some(
-        causes
-            .iter()
-            .enumerate()
-            .map(|(i, c)| fraction(c, top.causes[i]) - fraction(c, s.causes[i]))
-            .collect(),
-    )
-}
-
-/// The weight diagnosis `d` gives the true fault set of `s` (0 when it is not a
-/// candidate).
-pub fn true_set_weight(s: &Scenario, d: &Diagnosis) -> f64 {
-    d.candidates
-        .iter()
-        .find(|c| c.faulty == s.faulty)
-        .map_or(0.0, |c| c.weight)
-}
-
-/// Scores the ambiguity groups of `d` as groups: `e` (the top candidate's error, signed
-/// range fractions) loses its component along each direction the symptoms cannot see —
-/// the difference between the top candidate and another candidate that fits as well (χ²
-/// within 1) and differs from it only by causes of one reported group. What is left is
-/// the error in the observable combination (on the three-tank, `leak2 − 0.6·clog20`).
-pub fn observable_error(causes: &[Component], d: &Diagnosis, e: &mut [f64]) {
-    let Some(top) = d.candidates.first() else {
-        return;
-    };
-    let frac =
-        |v: &[f64]| -> Vec<f64> { causes.iter().zip(v).map(|(c, &x)| fraction(c, x)).collect() };
-    let at = frac(&top.causes);
-    for g in &d.ambiguity_groups {
-        let alike = d.candidates.iter().skip(1).find(|c| {
-            c.residual <= top.residual + 1.0
-                && c.faulty
-                    .iter()
-                    .filter(|i| !top.faulty.contains(i))
-                    .chain(top.faulty.iter().filter(|i| !c.faulty.contains(i)))
-                    .all(|i| g.contains(i))
-        });
-        let Some(other) = alike else { continue };
-        let dir: Vec<f64> = frac(&other.causes)
-            .iter()
-            .zip(&at)
-            .map(|(a, b)| a - b)
-            .collect();
-        let norm2: f64 = dir.iter().map(|x| x * x).sum();
-        if norm2 < 1e-12 {
-            continue;
-        }
-        let along: f64 = e.iter().zip(&dir).map(|(a, b)| a * b).sum::<f64>() / norm2;
-        for (e, d) in e.iter_mut().zip(&dir) {
-            *e -= along * d;
-        }
     }
 }

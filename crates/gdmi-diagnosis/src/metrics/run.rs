@@ -1,0 +1,88 @@
+//! Running an evaluation's scenarios: sampling each fault scenario from its own stream,
+//! simulating its noisy symptoms and timing the diagnosis, in parallel.
+
+use super::{summarise, ScenarioMetrics};
+use crate::diagnose::{Diagnoser, Diagnosis};
+use crate::scenario::{self, Scenario};
+use crate::simulate::Simulator;
+use gdmi_core::problem::Problem;
+use gdmi_core::rng::stream;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Diagnoses `n` sampled scenarios of `seed` (scenario `i` from `stream(seed, i)`, in
+/// parallel on the current rayon pool: results do not depend on the number of threads,
+/// latencies aside). Each scenario's true symptoms are one plant call (not counted as a
+/// diagnosis call), then noise from the model's noise model; with `refine_calls > 0` each
+/// diagnosis may spend that many plant calls refining.
+pub fn evaluate_scenarios(
+    problem: &Problem,
+    diagnoser: &Diagnoser,
+    n: usize,
+    seed: u64,
+    refine_calls: usize,
+    done: &(dyn Fn() + Sync),
+) -> ScenarioMetrics {
+    let runs = run_scenarios(problem, diagnoser, n, seed, refine_calls, done);
+    summarise(problem, diagnoser, &runs)
+}
+
+/// One sampled scenario and what the diagnoser made of it, with the diagnosis's wall
+/// time [ms]; no diagnosis when the scenario's symptoms could not be simulated.
+pub type ScenarioRun = (Scenario, Option<(Diagnosis, f64)>);
+
+/// The scenarios of [`evaluate_scenarios`] one by one, in order, before they are summed
+/// up ([`summarise`]).
+pub fn run_scenarios(
+    problem: &Problem,
+    diagnoser: &Diagnoser,
+    n: usize,
+    seed: u64,
+    refine_calls: usize,
+    done: &(dyn Fn() + Sync),
+) -> Vec<ScenarioRun> {
+    let causes = problem.actions.components();
+    (0..n)
+        .into_par_iter()
+        .map_init(
+            || {
+                let diag = diagnoser.clone().constrained(problem.projector.clone());
+                (Simulator::new(problem).ok(), diag)
+            },
+            |(sim, diag), i| {
+                let mut rng = stream(seed, i as u64);
+                let Some(sim) = sim.as_mut() else {
+                    return (Scenario::sample(causes, &mut rng), None);
+                };
+                // A scenario that cannot be drawn feasible is a failed sample.
+                let s = match Scenario::sample_feasible(causes, sim.projector(), &mut rng) {
+                    Ok(s) => s,
+                    Err(_) => {
+                        done();
+                        let healthy = scenario::nominal(causes);
+                        let s = Scenario {
+                            causes: healthy,
+                            faulty: vec![],
+                        };
+                        return (s, None);
+                    }
+                };
+                let mut calls = 0;
+                let Ok(mut y) = sim.run(&s.causes, &mut calls) else {
+                    done();
+                    return (s, None);
+                };
+                diag.model().noise.perturb(&mut y, &mut rng);
+                let start = Instant::now();
+                let d = if refine_calls > 0 {
+                    diag.diagnose(&y, Some((sim, refine_calls)))
+                } else {
+                    diag.diagnose(&y, None)
+                };
+                let ms = start.elapsed().as_secs_f64() * 1e3;
+                done();
+                (s, Some((d, ms)))
+            },
+        )
+        .collect()
+}
