@@ -2,16 +2,21 @@
 //! proposal, or a restart point), with learner-correction steps while they pay their
 //! way and secant steps after. Steps are taken in search coordinates
 //! ([`crate::numerics::to_search`]); the learner works in its own codes.
+//!
+//! Here: the run's state and the attempt loop (begin, iterate, call, restart);
+//! [`steps`] computes where each step goes.
+
+mod steps;
 
 use super::{GdmiSettings, Memory};
 use crate::method::Extras;
-use crate::numerics::{broyden, damped_step, difference_probe, from_search, to_search};
-use crate::problem::Problem;
+use crate::numerics::{broyden, from_search};
 use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use nalgebra::{DMatrix, DVector};
 use rand::Rng as _;
 use std::borrow::BorrowMut;
+use steps::{net_inverse_jacobian, project_code, search_of_code};
 
 /// The state of one goal's search; `M` is the replay memory, the run's own or one
 /// shared across goals while training.
@@ -189,120 +194,6 @@ impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
         Ok(())
     }
 
-    /// The GDMI correction `A + net(G) − net(G′)` in the learner's codes, as a step in
-    /// search coordinates from `base_code`.
-    fn correction(&self, run: &mut Run<'_>, base_code: &[f64], base_outcome: &[f64]) -> Vec<f64> {
-        let problem = run.problem;
-        let wc = problem.actions.width();
-        let mut at_goal = vec![0.0; wc];
-        let mut at_outcome = vec![0.0; wc];
-        let input = run.learner_input(&self.goal_code);
-        run.net.predict(&input, &mut at_goal);
-        let input = run.learner_input(base_outcome);
-        run.net.predict(&input, &mut at_outcome);
-        let components = problem.actions.components();
-        let mut action = from_search(components, base_code);
-        let mut code = vec![0.0; wc];
-        problem.actions.encode(&action, &mut code);
-        for ((c, g), o) in code.iter_mut().zip(&at_goal).zip(&at_outcome) {
-            *c += g - o;
-        }
-        problem.actions.decode(&code, &mut action);
-        let target = to_search(components, &action, Some(base_code));
-        target.iter().zip(base_code).map(|(t, b)| t - b).collect()
-    }
-
-    /// The Jacobian at `base_code` by forward differences: one call per component.
-    fn differences(
-        &mut self,
-        run: &mut Run<'_>,
-        base_code: &[f64],
-        measured: &[f64],
-    ) -> Result<DMatrix<f64>, Ended> {
-        let (wg, wa) = (measured.len(), base_code.len());
-        let mut j = DMatrix::zeros(wg, wa);
-        for k in 0..wa {
-            let probe = difference_probe(base_code, k, self.settings.probe);
-            let (code, outcome_code) = self.call(run, &probe, CallKind::Probe)?;
-            let dk = code[k] - base_code[k];
-            if dk.abs() > 1e-12 {
-                for i in 0..wg {
-                    j[(i, k)] = (outcome_code[i] - measured[i]) / dk;
-                }
-            }
-        }
-        Ok(j)
-    }
-
-    /// The secant model's damped least-squares step, with outcome components whose
-    /// bound is met dropped and action components the feasible set holds at a bound
-    /// removed (one active-set pass).
-    fn secant(
-        &self,
-        run: &mut Run<'_>,
-        base_code: &[f64],
-        residual: &[f64],
-        active: &[bool],
-    ) -> Result<Vec<f64>, Ended> {
-        let damping = self.settings.damping;
-        let mut j = self
-            .attempt
-            .jacobian
-            .clone()
-            .expect("measured before a secant step");
-        for (i, _) in active.iter().enumerate().filter(|(_, a)| !**a) {
-            j.row_mut(i).fill(0.0);
-        }
-        let mut step = damped_step(&j, residual, damping);
-        for _ in 0..2 {
-            let trial: Vec<f64> = base_code.iter().zip(&step).map(|(c, d)| c + d).collect();
-            let fed = project_code(run, &trial)?;
-            let blocked: Vec<usize> = (0..base_code.len())
-                .filter(|&k| {
-                    (fed[k] - trial[k]).abs() > 1e-9 && (fed[k] - base_code[k]).abs() < 1e-9
-                })
-                .collect();
-            if blocked.is_empty() {
-                break;
-            }
-            for &k in &blocked {
-                j.column_mut(k).fill(0.0);
-            }
-            step = damped_step(&j, residual, damping);
-        }
-        Ok(step)
-    }
-
-    /// Where a restart begins: a random action, or the learner's proposal jittered.
-    fn restart_code(&self, run: &mut Run<'_>) -> Vec<f64> {
-        let problem = run.problem;
-        match self.settings.restart_noise {
-            None => {
-                let action: Vec<f64> = problem
-                    .actions
-                    .components()
-                    .iter()
-                    .map(|c| run.rng.gen_range(c.lo..=c.hi))
-                    .collect();
-                to_search(problem.actions.components(), &action, None)
-            }
-            Some(size) => {
-                let mut code = vec![0.0; problem.actions.width()];
-                let input = run.learner_input(&self.goal_code);
-                run.net.predict(&input, &mut code);
-                let mut at = search_of_code(problem, &code);
-                for c in &mut at {
-                    let n: f64 = rand_distr::Distribution::sample(
-                        &rand_distr::StandardNormal,
-                        &mut *run.rng,
-                    );
-                    *c += size * n;
-                }
-                at
-            }
-        }
-    }
-
     /// Executes the action at `code` (projected first), trains the learner on it in
     /// hindsight, and updates the attempt's best point. Returns the executed point and
     /// its outcome code; `Err` when the run ended (after learning from a last call).
@@ -359,52 +250,4 @@ impl<M: BorrowMut<Memory>> Solver for GdmiRun<'_, M> {
             ("restarts", self.restarts),
         ])
     }
-}
-
-/// ∂(search coordinates of net(g ‖ state)) / ∂g at the goal code `g`, by central
-/// differences of the learner (no plant calls); `near` unwraps angles.
-fn net_inverse_jacobian(
-    problem: &Problem,
-    net: &mut dyn crate::InverseModel,
-    g: &[f64],
-    state: &[f64],
-    near: &[f64],
-) -> DMatrix<f64> {
-    let h = 1e-4;
-    let mut b = DMatrix::zeros(near.len(), g.len());
-    let mut out = vec![0.0; net.output_dim()];
-    let mut at = |gg: &[f64], net: &mut dyn crate::InverseModel| {
-        let input: Vec<f64> = gg.iter().chain(state).copied().collect();
-        net.predict(&input, &mut out);
-        let mut action = vec![0.0; problem.action_dim()];
-        problem.actions.decode(&out, &mut action);
-        to_search(problem.actions.components(), &action, Some(near))
-    };
-    for j in 0..g.len() {
-        let mut up = g.to_vec();
-        up[j] += h;
-        let mut down = g.to_vec();
-        down[j] -= h;
-        let (a, z) = (at(&up, net), at(&down, net));
-        for i in 0..near.len() {
-            b[(i, j)] = (a[i] - z[i]) / (2.0 * h);
-        }
-    }
-    b
-}
-
-/// Search coordinates of the action the learner's output `code` stands for.
-fn search_of_code(problem: &Problem, code: &[f64]) -> Vec<f64> {
-    let mut action = vec![0.0; problem.action_dim()];
-    problem.actions.decode(code, &mut action);
-    to_search(problem.actions.components(), &action, None)
-}
-
-/// The feasible point nearest to `at`, in search coordinates next to `at`; a failed
-/// projection ends the run.
-fn project_code(run: &mut Run<'_>, at: &[f64]) -> Result<Vec<f64>, Ended> {
-    let components = run.problem.actions.components();
-    let mut action = from_search(components, at);
-    run.project(&mut action)?;
-    Ok(to_search(components, &action, Some(at)))
 }
