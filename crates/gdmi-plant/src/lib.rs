@@ -7,6 +7,7 @@
 //! same physics links none of gdmi-core's numerics. gdmi-core re-exports every module
 //! under the same path (`gdmi_core::Plant`, `gdmi_core::features`, ...).
 
+mod fault_machine;
 pub mod features;
 pub mod plant;
 pub mod script;
