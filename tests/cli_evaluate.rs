@@ -1,0 +1,129 @@
+//! End-to-end: `gdmi evaluate` and `gdmi compare` on the shipped arm specs — results
+//! independent of the number of jobs, the figures an evaluation reports, and every
+//! method running with the state presented to the learner.
+
+mod common;
+
+use common::{gdmi, json, spec, timeless};
+
+#[test]
+fn evaluate_does_not_depend_on_the_number_of_jobs() {
+    let run = |jobs: &str| {
+        let out = gdmi(&[
+            "evaluate",
+            &spec("arm3.yaml"),
+            "--goals",
+            "24",
+            "--seed",
+            "7",
+            "--jobs",
+            jobs,
+            "--format",
+            "json",
+        ]);
+        timeless(&out)
+    };
+    let one = run("1");
+    assert_eq!(one, run("2"));
+    assert_eq!(one["goals"], 24);
+    assert_eq!(one["seed"], 7);
+    let other_seed = json(&gdmi(&[
+        "evaluate",
+        &spec("arm3.yaml"),
+        "--goals",
+        "24",
+        "--seed",
+        "8",
+        "--format",
+        "json",
+    ]));
+    assert_ne!(one["plant_calls"], other_seed["plant_calls"]);
+}
+
+#[test]
+fn evaluate_arm3_reaches_most_goals() {
+    let out = gdmi(&[
+        "evaluate",
+        &spec("arm3.yaml"),
+        "--goals",
+        "100",
+        "--format",
+        "json",
+    ]);
+    let v = json(&out);
+    for key in [
+        "method",
+        "goals",
+        "seed",
+        "success_rate",
+        "plant_calls",
+        "error",
+        "extras",
+        "wall_seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in ["median", "p90", "max", "mean"] {
+        assert!(v["plant_calls"][key].is_number(), "plant_calls.{key}");
+    }
+    // Measured 0.89–0.91 over seeds; the literal loop is far from "almost always".
+    let rate = v["success_rate"].as_f64().unwrap();
+    assert!((0.75..=1.0).contains(&rate), "success rate {rate}");
+    let median = v["plant_calls"]["median"].as_f64().unwrap();
+    assert!(median > 1.0 && median < 2000.0, "median calls {median}");
+    // The spec's method is gdmi: its own counters, and none of the seed loop's.
+    assert!(v["extras"]["secant_steps"]["mean"].as_f64().unwrap() > 0.0);
+    assert!(v["extras"]["restarts"]["mean"].is_number());
+    assert!(v["extras"].get("perturbations").is_none());
+    let within: Vec<f64> = ["1", "3", "10", "25", "50"]
+        .iter()
+        .map(|k| v["reached_within"][k].as_f64().unwrap())
+        .collect();
+    assert!(within.windows(2).all(|w| w[0] <= w[1]), "{within:?}");
+    assert!(within[4] <= rate);
+    let (front, behind) = (&v["sides"]["front"], &v["sides"]["behind"]);
+    assert_eq!(
+        front["goals"].as_u64().unwrap() + behind["goals"].as_u64().unwrap(),
+        100
+    );
+    assert!(front["goals"].as_u64().unwrap() > 30 && behind["goals"].as_u64().unwrap() > 30);
+}
+#[test]
+fn every_method_runs_with_the_state_presented_to_the_learner() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("specs/arm2.yaml").unwrap().replace(
+        "learner:\n  hidden: [30]",
+        "learner:\n  hidden: [30]\n  state_input: true",
+    );
+    assert!(text.contains("state_input: true"));
+    let spec = dir.path().join("arm2-state.yaml");
+    std::fs::write(&spec, text).unwrap();
+    let out = gdmi(&[
+        "compare",
+        spec.to_str().unwrap(),
+        "--goals",
+        "4",
+        "--training-calls",
+        "300",
+        "--methods",
+        "gdmi-paper,direct,indirect,dls,gdmi,gdmi-amortized",
+        "--max-calls",
+        "300",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    let methods = v["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 6);
+    for m in methods {
+        if ["dls", "gdmi"].contains(&m["method"].as_str().unwrap()) {
+            assert_eq!(m["success_rate"], 1.0, "{m}");
+        }
+    }
+}

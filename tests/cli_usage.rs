@@ -1,0 +1,55 @@
+//! End-to-end: how the `gdmi` binary talks to its user — bad flags and goals exit 2 and
+//! say why, and text output names the spec's components.
+
+mod common;
+
+use common::{gdmi, spec};
+
+#[test]
+fn bad_flags_and_goals_exit_2() {
+    let cases: [&[&str]; 8] = [
+        &["solve", "specs/arm3.yaml", "--goal", "1,2,3"],
+        &["solve", "specs/arm3.yaml", "--method", "newton"],
+        &["evaluate", "specs/arm3.yaml", "--goals", "0"],
+        &["solve", "specs/arm3.yaml", "--trace", "/no/such/dir/t.csv"],
+        // Flags that do not go together, refused by clap before the spec is read.
+        &["evaluate", "specs/arm3.yaml", "--scenario-csv", "rows.csv"],
+        &["evaluate", "specs/arm3.yaml", "--refine-calls", "5"],
+        &[
+            "evaluate",
+            "specs/three_tank_diagnosis.yaml",
+            "--scenarios",
+            "5",
+            "--max-calls",
+            "9",
+        ],
+        // A method setting where no method runs would be silently unused.
+        &[
+            "evaluate",
+            "specs/three_tank_diagnosis.yaml",
+            "--scenarios",
+            "5",
+            "--set",
+            "trust=0.1",
+        ],
+    ];
+    for args in cases {
+        let out = gdmi(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(!out.stderr.is_empty(), "{args:?} says why");
+    }
+    let out = gdmi(&["solve", "specs/arm3.yaml", "--method", "newton"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("gdmi-paper"));
+}
+
+#[test]
+fn text_output_names_the_components() {
+    let out = gdmi(&["solve", &spec("arm2.yaml")]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("q1=") && text.contains("x=") && text.contains("2 of 2 goals reached"),
+        "{text}"
+    );
+    let out = gdmi(&["evaluate", &spec("arm2.yaml"), "--goals", "10"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("success rate"));
+}
