@@ -2,6 +2,9 @@
 // Each test binary uses some of these, none all.
 #![allow(dead_code)]
 
+pub mod csv;
+pub mod reference;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
