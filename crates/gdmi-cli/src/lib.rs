@@ -20,6 +20,7 @@ mod diagnosis_eval;
 mod evaluate;
 mod experiment;
 mod fmu;
+mod fmu_isolated;
 mod output;
 mod plot;
 mod progress;

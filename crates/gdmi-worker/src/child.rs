@@ -2,8 +2,8 @@
 //! and reply pipes on descriptors 3 and 4, its stdout and stderr kept as a log, its own
 //! temporary folder; read with a deadline; killed with its whole group.
 
+use crate::output_log::OutputLog;
 use crate::protocol::{self, MAX_LINE, REPLY_FD, REQUEST_FD};
-use std::collections::VecDeque;
 use std::ffi::OsString;
 use std::fs::File;
 use std::io::{self, Read, Write};
@@ -11,11 +11,8 @@ use std::os::fd::{AsRawFd, FromRawFd, OwnedFd, RawFd};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::PathBuf;
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::{mpsc, Arc, Condvar, Mutex};
+use std::sync::{mpsc, Mutex};
 use std::time::{Duration, Instant};
-
-/// How much of a worker's output is kept.
-pub const LOG_TAIL: usize = 4096;
 
 /// What to start.
 #[derive(Debug, Clone)]
@@ -25,16 +22,6 @@ pub struct Launch {
     pub cwd: Option<PathBuf>,
     pub env: Vec<(OsString, OsString)>,
 }
-
-/// The last bytes a worker wrote on stdout and stderr, in the order they arrived.
-#[derive(Default)]
-struct Log {
-    tail: VecDeque<u8>,
-    /// Streams still open (stdout, stderr).
-    open: usize,
-}
-
-type SharedLog = Arc<(Mutex<Log>, Condvar)>;
 
 /// Why reading a reply line gave none.
 #[derive(Debug)]
@@ -55,7 +42,7 @@ pub struct WorkerProcess {
     requests: Option<File>,
     replies: OwnedFd,
     buffer: Vec<u8>,
-    log: SharedLog,
+    log: OutputLog,
     /// The worker's own temporary folder (its `TMPDIR`), removed when it is gone.
     _tmp: tempfile::TempDir,
     reaped: Option<ExitStatus>,
@@ -151,13 +138,7 @@ impl WorkerProcess {
         }
         let mut child = spawn_from_launcher(command)?;
         drop((request_read, reply_write));
-        let log: SharedLog = Arc::new((
-            Mutex::new(Log {
-                open: 2,
-                ..Log::default()
-            }),
-            Condvar::new(),
-        ));
+        let log = OutputLog::default();
         let out = child
             .stdout
             .take()
@@ -166,11 +147,10 @@ impl WorkerProcess {
             .stderr
             .take()
             .map(|s| Box::new(s) as Box<dyn Read + Send>);
-        for stream in [out, err].into_iter().flatten() {
-            let log = log.clone();
-            std::thread::Builder::new()
-                .name("gdmi-worker-log".into())
-                .spawn(move || keep_log(stream, &log))?;
+        if let Err(e) = log.keep([out, err].into_iter().flatten().collect()) {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(e);
         }
         Ok(WorkerProcess {
             child,
@@ -308,16 +288,10 @@ impl WorkerProcess {
         self.reaped = self.child.wait().ok();
     }
 
-    /// The last [`LOG_TAIL`] bytes of what the worker printed, once its output has
-    /// closed (or after `wait`), as text.
+    /// The end of what the worker printed, once its output has closed (or after
+    /// `wait`), as text.
     pub fn log_tail(&self, wait: Duration) -> String {
-        let (lock, closed) = &*self.log;
-        let guard = lock.lock().unwrap_or_else(|e| e.into_inner());
-        let (log, _) = closed
-            .wait_timeout_while(guard, wait, |l| l.open > 0)
-            .unwrap_or_else(|e| e.into_inner());
-        let bytes: Vec<u8> = log.tail.iter().copied().collect();
-        String::from_utf8_lossy(&bytes).trim_end().to_string()
+        self.log.tail(wait)
     }
 
     /// Whether the worker wrote more than was read (a second reply line).
@@ -395,22 +369,4 @@ fn readable(fd: RawFd, wait: Duration) -> io::Result<bool> {
         };
     }
     Ok(n > 0)
-}
-
-fn keep_log(mut stream: Box<dyn Read + Send>, log: &SharedLog) {
-    let mut chunk = [0u8; 4096];
-    loop {
-        match stream.read(&mut chunk) {
-            Ok(0) | Err(_) => break,
-            Ok(n) => {
-                let mut l = log.0.lock().unwrap_or_else(|e| e.into_inner());
-                l.tail.extend(&chunk[..n]);
-                let excess = l.tail.len().saturating_sub(LOG_TAIL);
-                l.tail.drain(..excess);
-            }
-        }
-    }
-    let mut l = log.0.lock().unwrap_or_else(|e| e.into_inner());
-    l.open -= 1;
-    log.1.notify_all();
 }

@@ -11,10 +11,12 @@
 
 mod child;
 mod factory;
+mod output_log;
 mod plant;
 pub mod protocol;
 mod serve;
 
+pub use child::describe_exit;
 pub use factory::{StartFault, WorkerFactory, WorkerSpec};
 pub use plant::WorkerPlant;
 pub use protocol::{Hello, PROTOCOL_VERSION};
