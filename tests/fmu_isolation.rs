@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{json, processes_with, stderr};
+use common::{json, nothing_left, processes_with, stderr, Run};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -28,12 +28,6 @@ fn decay_spec(dir: &Path, extra: &str) -> PathBuf {
     spec
 }
 
-struct Run {
-    code: Option<i32>,
-    out: Value,
-    stderr: String,
-}
-
 /// `evaluate --jobs 2` with the quirky FMU's fault `env`; no worker and no temporary
 /// file may outlive it.
 fn evaluate_with_fault(env: &[(&str, &str)]) -> Run {
@@ -50,25 +44,7 @@ fn evaluate_with_fault(env: &[(&str, &str)]) -> Run {
         .envs(env.iter().copied())
         .output()
         .unwrap();
-    let left = processes_with(&spec.display().to_string());
-    assert!(
-        left.is_empty(),
-        "{env:?}: workers outlived the run: {left:?}"
-    );
-    let files: Vec<_> = std::fs::read_dir(&tmp)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .collect();
-    assert!(
-        files.is_empty(),
-        "{env:?}: left behind in TMPDIR: {files:?}"
-    );
-    Run {
-        code: out.status.code(),
-        out: json(&out),
-        stderr: stderr(&out),
-    }
+    nothing_left(&format!("{env:?}"), &out, &spec.display().to_string(), &tmp)
 }
 
 fn failures(run: &Run) -> Vec<String> {
@@ -237,8 +213,9 @@ fn ctrl_c_reports_what_finished_ends_the_workers_and_leaves_no_unpacked_fmu() {
     // SAFETY: a signal to the child we started.
     unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
     let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
-    let v = json(&out);
+    let run = nothing_left("Ctrl-C", &out, &spec.display().to_string(), &tmp);
+    assert_eq!(run.code, Some(130), "{}", run.stderr);
+    let v = run.out;
     let results = v["results"].as_array().unwrap();
     assert_eq!(results.len(), 20);
     let finished = results
@@ -258,14 +235,6 @@ fn ctrl_c_reports_what_finished_ends_the_workers_and_leaves_no_unpacked_fmu() {
         "the others say they were interrupted: {v}"
     );
     assert_eq!(finished + interrupted, 20, "{v}");
-    let left = processes_with(&spec.display().to_string());
-    assert!(left.is_empty(), "workers outlived Ctrl-C: {left:?}");
-    let files: Vec<_> = std::fs::read_dir(&tmp)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .collect();
-    assert!(files.is_empty(), "left behind in TMPDIR: {files:?}");
 }
 
 #[test]

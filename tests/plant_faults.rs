@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{fault_plant, json, processes_with, stderr};
+use common::{fault_plant, json, nothing_left, stderr, Run};
 use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
@@ -33,12 +33,6 @@ fn spec(dir: &Path, flags: &[&str]) -> std::path::PathBuf {
     path
 }
 
-struct Run {
-    code: Option<i32>,
-    out: Value,
-    stderr: String,
-}
-
 fn evaluate(flags: &[&str]) -> Run {
     let dir = tempfile::tempdir().unwrap();
     let tmp = dir.path().join("tmp");
@@ -51,25 +45,7 @@ fn evaluate(flags: &[&str]) -> Run {
         .output()
         .unwrap();
     let needle = dir.path().join("events").display().to_string();
-    let left = processes_with(&needle);
-    assert!(
-        left.is_empty(),
-        "{flags:?}: workers outlived the run: {left:?}"
-    );
-    let files: Vec<_> = std::fs::read_dir(&tmp)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .collect();
-    assert!(
-        files.is_empty(),
-        "{flags:?}: left behind in TMPDIR: {files:?}"
-    );
-    Run {
-        code: out.status.code(),
-        out: json(&out),
-        stderr: stderr(&out),
-    }
+    nothing_left(&format!("{flags:?}"), &out, &needle, &tmp)
 }
 
 fn statuses(run: &Run) -> Vec<(String, String)> {

@@ -138,3 +138,31 @@ pub fn processes_with(needle: &str) -> Vec<String> {
     }
     found
 }
+
+/// What a run gave: its exit code, its JSON and its standard error.
+pub struct Run {
+    pub code: Option<i32>,
+    pub out: Value,
+    pub stderr: String,
+}
+
+/// `out` of a run whose workers mention `needle` in their command line and that ran with
+/// `TMPDIR=tmp`; no worker and no temporary file may outlive it (`what` names the case).
+pub fn nothing_left(what: &str, out: &Output, needle: &str, tmp: &Path) -> Run {
+    let left = processes_with(needle);
+    assert!(
+        left.is_empty(),
+        "{what}: workers outlived the run: {left:?}"
+    );
+    let files: Vec<_> = std::fs::read_dir(tmp)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(files.is_empty(), "{what}: left behind in TMPDIR: {files:?}");
+    Run {
+        code: out.status.code(),
+        out: json(out),
+        stderr: stderr(out),
+    }
+}
