@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{json, nothing_left, processes_with, stderr, Run};
+use common::{nothing_left, processes_with, stderr, Run};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
