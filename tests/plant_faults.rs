@@ -6,7 +6,6 @@
 mod common;
 
 use common::{fault_plant, json, nothing_left, stderr, Run};
-use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
 
