@@ -46,6 +46,10 @@ pub struct WorkerProcess {
     /// The worker's own temporary folder (its `TMPDIR`), removed when it is gone.
     _tmp: tempfile::TempDir,
     reaped: Option<ExitStatus>,
+    /// When the last request was sent, and how long replies typically take (a moving
+    /// average), for [`Self::read_reply`].
+    sent: Option<Instant>,
+    typical: Option<Duration>,
 }
 
 fn pipe() -> io::Result<(OwnedFd, OwnedFd)> {
@@ -160,15 +164,51 @@ impl WorkerProcess {
             log,
             _tmp: tmp,
             reaped: None,
+            sent: None,
+            typical: None,
         })
     }
 
     /// Writes one request line. A worker that is gone shows as a broken pipe.
     pub fn send(&mut self, line: &str) -> io::Result<()> {
+        self.sent = Some(Instant::now());
         match &mut self.requests {
             Some(f) => f.write_all(line.as_bytes()),
             None => Err(io::ErrorKind::BrokenPipe.into()),
         }
+    }
+
+    /// The reply to the request just sent (see [`Self::read_line`]). When `watch` (the
+    /// machine has a core to spare), most of the typical reply time is slept and its
+    /// end watched without sleeping, at most [`WATCH`] on either side: a thread that
+    /// sleeps in `poll` until the reply comes is woken tens of microseconds late on a
+    /// virtual machine.
+    pub fn read_reply(
+        &mut self,
+        deadline: Option<Instant>,
+        watch: bool,
+    ) -> Result<String, ReadFault> {
+        if let (true, Some(sent), Some(typical)) = (watch, self.sent, self.typical) {
+            let fd = self.replies.as_raw_fd();
+            let wake = sent + typical.saturating_sub(WATCH);
+            let now = Instant::now();
+            let ready = self.buffer.contains(&b'\n')
+                || (now < wake && readable(fd, wake - now).map_err(ReadFault::Io)?);
+            if !ready {
+                let end = Instant::now() + 2 * WATCH;
+                while Instant::now() < end
+                    && !readable(fd, Duration::ZERO).map_err(ReadFault::Io)?
+                {
+                    std::hint::spin_loop();
+                }
+            }
+        }
+        let line = self.read_line(deadline)?;
+        if let Some(sent) = self.sent {
+            let took = sent.elapsed();
+            self.typical = Some(self.typical.map_or(took, |t| (t * 4 + took) / 5));
+        }
+        Ok(line)
     }
 
     /// The next reply line, waiting until `deadline` at most (forever without one).
@@ -318,6 +358,9 @@ impl Drop for WorkerProcess {
         self.kill();
     }
 }
+
+/// How long the end of a typical reply time is watched without sleeping, either side.
+const WATCH: Duration = Duration::from_micros(150);
 
 /// Says how a worker ended: "exited with status 3", "was killed by signal 11 (SIGSEGV)".
 pub fn describe_exit(status: ExitStatus) -> String {

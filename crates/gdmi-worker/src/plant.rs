@@ -69,7 +69,7 @@ impl WorkerPlant {
         let sent = w.process.send(&protocol::execute_line(id, action));
         let line = match sent
             .map_err(|_| ReadFault::Closed)
-            .and_then(|()| w.process.read_line(deadline))
+            .and_then(|()| w.process.read_reply(deadline, spare_core()))
         {
             Ok(line) => line,
             Err(ReadFault::Interrupted) => {
@@ -183,4 +183,12 @@ impl WorkerPlant {
             }
         }
     }
+}
+
+/// Whether this run leaves a core idle (fewer jobs than cores): then a job may watch
+/// for its worker's reply without sleeping, and it comes without a wake-up's delay.
+fn spare_core() -> bool {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    let cores = *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    rayon::current_num_threads() < cores
 }
