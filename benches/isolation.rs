@@ -62,11 +62,30 @@ fn fmu(c: &mut Criterion) {
             b.iter(|| rollout(plant.as_mut(), black_box(&action)))
         });
     }
+    // With a core to spare (one job on this machine's two), the job watches for the
+    // reply's arrival instead of sleeping through it.
+    let one_job = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let plant = &mut plants[1];
+    group.bench_function("isolated_one_job", |b| {
+        b.iter_custom(|iters| {
+            one_job.install(|| {
+                let t = std::time::Instant::now();
+                for _ in 0..iters {
+                    black_box(rollout(plant.as_mut(), black_box(&action)));
+                }
+                t.elapsed()
+            })
+        })
+    });
     // The two, call by call in turn, so that the machine's drift falls on both alike:
     // the time reported is isolated minus in process. This is the worst case: each
     // side sleeps through the other's rollout, so both wake-ups are from a deep sleep
-    // (on this project's 2-core VMs about 40 µs each); in a run the next request
-    // follows the reply within microseconds, as in `isolated` above.
+    // (on this project's 2-core VMs tens of µs each, and the numbers vary from run to
+    // run with the host); in a run the next request follows the reply within
+    // microseconds, as in `isolated` above.
     group.bench_function("isolation_overhead", |b| {
         b.iter_custom(|iters| {
             let (mut inside, mut outside) = (Duration::ZERO, Duration::ZERO);
