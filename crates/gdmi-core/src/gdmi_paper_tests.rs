@@ -3,11 +3,11 @@
 use super::*;
 use crate::encoding::Component;
 use crate::learner::InverseModel;
-use crate::mlp::{Activation, MlpConfig};
 use crate::plant::PlantFactory;
 use crate::problem::{GoalComponent, Problem};
 use crate::rng::stream;
 use crate::run::{solve as solve_with, Setup};
+use crate::test_support::tanh_learner;
 use crate::trace::{CallKind, Trace};
 use crate::Projector;
 use crate::{GoalOutcome, GoalResult, Plant, PlantError};
@@ -73,14 +73,7 @@ fn problem(hidden: Vec<usize>) -> Problem {
         .iter()
         .map(|n| GoalComponent::target(Component::linear(n, "", -1.5, 1.5), 0.01))
         .collect();
-    let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden,
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
+    let learner = tanh_learner(hidden);
     Problem::new(Arc::new(Factory(plant())), actions, goal, learner, false, 0)
 }
 

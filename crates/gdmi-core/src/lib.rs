@@ -28,6 +28,8 @@ pub mod rng;
 pub mod run;
 pub mod sampler;
 pub mod stats;
+#[cfg(test)]
+pub(crate) mod test_support;
 pub mod trace;
 
 /// The plant vocabulary, from gdmi-plant (the physics crates depend on it alone).

@@ -181,9 +181,9 @@ pub(crate) fn feasible_action(
 mod tests {
     use super::*;
     use crate::encoding::Component;
-    use crate::mlp::{Activation, MlpConfig};
     use crate::plant::{Plant, PlantFactory};
     use crate::problem::GoalComponent;
+    use crate::test_support::tanh_learner;
     use std::sync::Arc;
 
     /// outcome = (a, a²): reachable goals lie on a parabola.
@@ -215,14 +215,7 @@ mod tests {
             .iter()
             .map(|n| GoalComponent::target(Component::linear(n, "", -2.0, 2.0), 0.1))
             .collect();
-        let learner = MlpConfig {
-            inputs: 0,
-            outputs: 0,
-            hidden: vec![],
-            hidden_activation: Activation::Tanh,
-            output_activation: Activation::Linear,
-            init_scale: 1.0,
-        };
+        let learner = tanh_learner(vec![]);
         Problem::new(
             Arc::new(Parabola),
             vec![Component::linear("a", "", -1.0, 1.0)],

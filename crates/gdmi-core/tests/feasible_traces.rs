@@ -2,13 +2,16 @@
 //! proposals, perturbations, jolts, probes, line searches and training samples — on a
 //! problem whose linear constraints cut deep into the action box.
 
+mod common;
+
+use common::tanh_learner;
 use gdmi_core::amortized::{GdmiAmortized, TrainingSettings};
 use gdmi_core::evaluate::{fresh_net, solve_sequence};
 use gdmi_core::rng::stream;
 use gdmi_core::{
-    Activation, Component, Direct, Dls, Encoding, Gdmi, GdmiPaper, GoalComponent, GoalKind,
-    GoalOutcome, GoalSampler, Indirect, LinearConstraint, Method, MlpConfig, Plant, PlantError,
-    PlantFactory, Problem, Trace, TrainContext, TrainingReport,
+    Component, Direct, Dls, Encoding, Gdmi, GdmiPaper, GoalComponent, GoalKind, GoalOutcome,
+    GoalSampler, Indirect, LinearConstraint, Method, Plant, PlantError, PlantFactory, Problem,
+    Trace, TrainContext, TrainingReport,
 };
 use std::sync::Arc;
 
@@ -59,14 +62,7 @@ fn problem(encoding: Encoding) -> Problem {
         kind: GoalKind::Min(0.0),
         ..GoalComponent::target(Component::linear("elbow_y", "m", -1.8, 1.8), 0.0)
     });
-    let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden: vec![20],
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
+    let learner = tanh_learner(vec![20]);
     Problem::new(Arc::new(Arm3), actions, goal, learner, false, 0).constrained(vec![
         // The joints' total turn at most 1 rad, the last two bend together by at most
         // 1.5 rad either way, and the first joint in the upper half turn.

@@ -2,13 +2,15 @@
 //! It never sees the plant or the counter, yet its calls are counted, capped, observed and
 //! its best point reported exactly as the project's own methods' are.
 
+mod common;
+
+use common::tanh_learner;
 use gdmi_core::method::Extras;
 use gdmi_core::rng::stream;
 use gdmi_core::run::{solve, Ended, Run, Setup, Solver};
 use gdmi_core::trace::{CallKind, Trace};
 use gdmi_core::{
-    Activation, Component, GoalComponent, GoalOutcome, Method, MlpConfig, Plant, PlantError,
-    PlantFactory, Problem,
+    Component, GoalComponent, GoalOutcome, Method, Plant, PlantError, PlantFactory, Problem,
 };
 use rand::Rng as _;
 use std::sync::Arc;
@@ -85,14 +87,7 @@ fn problem(tolerance: f64) -> Problem {
         .iter()
         .map(|n| GoalComponent::target(Component::linear(n, "", -3.0, 3.0), tolerance))
         .collect();
-    let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden: vec![4],
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
+    let learner = tanh_learner(vec![4]);
     Problem::new(
         Arc::new(Linear::default()),
         actions,

@@ -5,11 +5,11 @@ use crate::compare::train_and_solve;
 use crate::encoding::Component;
 use crate::evaluate::fresh_net;
 use crate::method::Method;
-use crate::mlp::{Activation, MlpConfig};
 use crate::plant::PlantFactory;
 use crate::problem::GoalComponent;
 use crate::rng::stream;
 use crate::run::{solve as solve_with, Setup};
+use crate::test_support::tanh_learner;
 use crate::trace::{CallKind, Trace};
 use crate::{GoalOutcome, GoalResult, Plant, PlantError, TrainContext, TrainingReport};
 use std::sync::Arc;
@@ -84,14 +84,7 @@ fn problem(plant: Small, tolerance: f64) -> Problem {
         .iter()
         .map(|n| GoalComponent::target(Component::linear(n, "", -1.2, 1.2), tolerance))
         .collect();
-    let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden: vec![12],
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
+    let learner = tanh_learner(vec![12]);
     Problem::new(Arc::new(plant), actions, goal, learner, false, 0)
 }
 

@@ -2,45 +2,12 @@
 
 use super::*;
 use crate::encoding::{Component, Encoding};
-use crate::mlp::{Activation, MlpConfig};
-use crate::plant::PlantFactory;
-use crate::problem::{GoalComponent, Problem};
+use crate::problem::Problem;
 use crate::rng::stream;
 use crate::run::{solve as solve_with, Setup};
+use crate::test_support::{two_link_problem, TwoLink};
 use crate::trace::Trace;
-use crate::{GoalOutcome, Plant, PlantError};
-use std::sync::Arc;
-
-/// A two-link arm (links 1 and 0.7), written out here so that core's tests need no
-/// plant crate.
-#[derive(Clone, Default)]
-struct TwoLink {
-    calls: usize,
-}
-
-impl Plant for TwoLink {
-    fn action_dim(&self) -> usize {
-        2
-    }
-    fn outcome_dim(&self) -> usize {
-        2
-    }
-    fn execute(&mut self, a: &[f64], o: &mut [f64]) -> Result<(), PlantError> {
-        self.calls += 1;
-        o[0] = a[0].cos() + 0.7 * (a[0] + a[1]).cos();
-        o[1] = a[0].sin() + 0.7 * (a[0] + a[1]).sin();
-        Ok(())
-    }
-}
-
-impl PlantFactory for TwoLink {
-    fn describe(&self) -> String {
-        "two-link".into()
-    }
-    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
-        Ok(Box::new(TwoLink::default()))
-    }
-}
+use crate::GoalOutcome;
 
 fn problem(encoding: Encoding) -> Problem {
     let pi = std::f64::consts::PI;
@@ -51,26 +18,7 @@ fn problem(encoding: Encoding) -> Problem {
             ..Component::linear(n, "rad", -pi, pi)
         })
         .collect();
-    let goal = ["x", "y"]
-        .iter()
-        .map(|n| GoalComponent::target(Component::linear(n, "m", -1.7, 1.7), 0.017))
-        .collect();
-    let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden: vec![20],
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
-    Problem::new(
-        Arc::new(TwoLink::default()),
-        actions,
-        goal,
-        learner,
-        false,
-        0,
-    )
+    two_link_problem(actions, "m", 0.017, 20)
 }
 
 fn goals(n: usize, seed: u64) -> Vec<Vec<f64>> {

@@ -93,7 +93,7 @@ impl Plant for Recording {
     }
     fn execute(&mut self, a: &[f64], o: &mut [f64]) -> Result<(), PlantError> {
         self.actions.push(a.to_vec());
-        TwoLink.execute(a, o)
+        TwoLink::default().execute(a, o)
     }
 }
 
@@ -111,7 +111,7 @@ impl Plant for FailsBeyond {
         if a[0] > 2.0 {
             return Err(PlantError::Failed("q1 beyond 2".into()));
         }
-        TwoLink.execute(a, o)
+        TwoLink::default().execute(a, o)
     }
 }
 impl PlantFactory for FailsBeyond {
@@ -165,7 +165,7 @@ fn frozen_goals_keep_one_sided_bounds() {
         crate::experiment::frozen::draw(&p, 200, &mut crate::rng::stream(5, u64::MAX)).unwrap();
     for (a, g) in &draws {
         let mut o = [0.0; 2];
-        TwoLink.execute(a, &mut o).unwrap();
+        TwoLink::default().execute(a, &mut o).unwrap();
         assert_eq!(g[1], 0.4);
         assert!(o[1] >= 0.4, "{a:?} → {o:?}");
         assert_eq!(g[0], o[0]);

@@ -10,53 +10,15 @@ mod leg;
 
 use super::*;
 use crate::encoding::Component;
-use crate::mlp::{Activation, MlpConfig};
-use crate::problem::GoalComponent;
+use crate::test_support::{two_link_problem, TwoLink};
 use std::sync::Arc;
-
-/// A two-link planar arm (links 1.0 and 0.7), joint angles in, (x, y) out.
-#[derive(Clone)]
-struct TwoLink;
-impl Plant for TwoLink {
-    fn action_dim(&self) -> usize {
-        2
-    }
-    fn outcome_dim(&self) -> usize {
-        2
-    }
-    fn execute(&mut self, a: &[f64], o: &mut [f64]) -> Result<(), PlantError> {
-        o[0] = a[0].cos() + 0.7 * (a[0] + a[1]).cos();
-        o[1] = a[0].sin() + 0.7 * (a[0] + a[1]).sin();
-        Ok(())
-    }
-}
-impl PlantFactory for TwoLink {
-    fn describe(&self) -> String {
-        "two-link arm".into()
-    }
-    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
-        Ok(Box::new(TwoLink))
-    }
-}
 
 fn problem() -> Problem {
     let actions = vec![
         Component::linear("q1", "rad", -3.0, 3.0),
         Component::linear("q2", "rad", -3.0, 3.0),
     ];
-    let goal = ["x", "y"]
-        .iter()
-        .map(|n| GoalComponent::target(Component::linear(n, "", -1.7, 1.7), 0.03))
-        .collect();
-    let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden: vec![10],
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
-    Problem::new(Arc::new(TwoLink), actions, goal, learner, false, 0)
+    two_link_problem(actions, "", 0.03, 10)
 }
 
 fn settings(trials: usize) -> ExperimentSettings {
