@@ -14,12 +14,7 @@ pub fn arm_sequence(spec: &Spec, traces: &[Trace]) -> anyhow::Result<String> {
     let PlantBinding::Arm(config) = &spec.plant else {
         bail!("--plot draws the arm's learning sequence; this spec's plant is not an arm");
     };
-    let goal_names: Vec<&str> = spec
-        .problem
-        .goal
-        .iter()
-        .map(|g| g.component.name.as_str())
-        .collect();
+    let goal_names = spec.goal_names();
     let (Some(ix), Some(iy)) = (
         goal_names.iter().position(|n| *n == "x"),
         goal_names.iter().position(|n| *n == "y"),

@@ -119,16 +119,10 @@ impl RunArgs {
                 .map_err(anyhow::Error::msg)?
         };
         if goals.is_empty() {
-            let names: Vec<&str> = spec
-                .problem
-                .goal
-                .iter()
-                .map(|g| g.component.name.as_str())
-                .collect();
             anyhow::bail!(
                 "{}: the spec declares no goals; give one with --goal {}",
                 spec.path.display(),
-                names.join(",")
+                spec.goal_names().join(",")
             );
         }
         Ok(goals)

@@ -7,14 +7,18 @@ use crate::num::Num;
 use gdmi_core::Problem;
 
 impl Spec {
-    /// Parses a goal given on the command line, `v1,v2,...` in the order of `goal:`.
-    pub fn parse_goal(&self, text: &str) -> Result<Vec<f64>, GoalError> {
-        let names: Vec<&str> = self
-            .problem
+    /// The goal components' names, in the order of `goal:`.
+    pub fn goal_names(&self) -> Vec<&str> {
+        self.problem
             .goal
             .iter()
             .map(|g| g.component.name.as_str())
-            .collect();
+            .collect()
+    }
+
+    /// Parses a goal given on the command line, `v1,v2,...` in the order of `goal:`.
+    pub fn parse_goal(&self, text: &str) -> Result<Vec<f64>, GoalError> {
+        let names = self.goal_names();
         let values: Result<Vec<f64>, _> =
             text.split(',').map(|v| v.trim().parse::<f64>()).collect();
         match values {

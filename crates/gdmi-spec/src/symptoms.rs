@@ -22,12 +22,7 @@ pub fn read_symptoms(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
     };
     let text = std::fs::read_to_string(path)
         .map_err(|e| err(None, "", format!("cannot read the symptoms: {e}")))?;
-    let names: Vec<&str> = spec
-        .problem
-        .goal
-        .iter()
-        .map(|g| g.component.name.as_str())
-        .collect();
+    let names = spec.goal_names();
     let csv = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
