@@ -4,24 +4,16 @@
 
 mod common;
 
-use common::{gdmi, json, spec, timeless};
+use common::{evaluate_on_jobs, gdmi, json, json_ok, spec};
 
 #[test]
 fn evaluate_does_not_depend_on_the_number_of_jobs() {
     let run = |jobs: &str| {
-        let out = gdmi(&[
-            "evaluate",
-            &spec("arm3.yaml"),
-            "--goals",
-            "24",
-            "--seed",
-            "7",
-            "--jobs",
+        evaluate_on_jobs(
+            gdmi,
+            &[&spec("arm3.yaml"), "--goals", "24", "--seed", "7"],
             jobs,
-            "--format",
-            "json",
-        ]);
-        timeless(&out)
+        )
     };
     let one = run("1");
     assert_eq!(one, run("2"));
@@ -112,13 +104,7 @@ fn every_method_runs_with_the_state_presented_to_the_learner() {
         "--format",
         "json",
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v = json(&out);
+    let v = json_ok(&out);
     let methods = v["methods"].as_array().unwrap();
     assert_eq!(methods.len(), 6);
     for m in methods {

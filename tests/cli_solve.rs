@@ -5,6 +5,8 @@
 mod common;
 
 use common::{gdmi, json, spec, stderr};
+use serde_json::Value;
+use std::path::Path;
 
 /// End-effector position of a planar arm at base (0, 0).
 fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {
@@ -15,6 +17,18 @@ fn forward(links: &[f64], q: &[f64]) -> (f64, f64) {
         y += l * phi.sin();
     }
     (x, y)
+}
+
+/// `gdmi solve` on arm3 for the goals (1.0, -1.2) and (-0.5, 0.4), with `extra`
+/// arguments and its trace written to `trace`: the results and the trace's text.
+fn solve_two_goals(extra: &[&str], trace: &Path) -> (Vec<Value>, String) {
+    let arm3 = spec("arm3.yaml");
+    let mut args = vec!["solve", &arm3, "--goal", "1.0,-1.2", "--goal", "-0.5,0.4"];
+    args.extend_from_slice(extra);
+    args.extend(["--trace", trace.to_str().unwrap(), "--format", "json"]);
+    let v = json(&gdmi(&args));
+    let results = v["results"].as_array().unwrap().clone();
+    (results, std::fs::read_to_string(trace).unwrap())
 }
 
 #[test]
@@ -94,27 +108,11 @@ fn an_unreachable_goal_is_reported_not_reached_with_exit_1() {
 #[test]
 fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
     let dir = tempfile::tempdir().unwrap();
-    let trace = dir.path().join("trace.csv");
     let plot = dir.path().join("arm.svg");
-    let out = gdmi(&[
-        "solve",
-        &spec("arm3.yaml"),
-        "--goal",
-        "1.0,-1.2",
-        "--goal",
-        "-0.5,0.4",
-        "--seed",
-        "4",
-        "--trace",
-        trace.to_str().unwrap(),
-        "--plot",
-        plot.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
-    let v = json(&out);
-    let results = v["results"].as_array().unwrap();
-    let text = std::fs::read_to_string(&trace).unwrap();
+    let (results, text) = solve_two_goals(
+        &["--seed", "4", "--plot", plot.to_str().unwrap()],
+        &dir.path().join("trace.csv"),
+    );
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
@@ -212,33 +210,17 @@ fn a_linear_plant_is_checked_and_its_goals_are_solved() {
 #[test]
 fn each_method_reports_its_own_counters_and_takes_only_its_own_settings() {
     let dir = tempfile::tempdir().unwrap();
-    let trace = dir.path().join("trace.csv");
     // gdmi counts secant steps and restarts, each a kind of call in the trace.
-    let out = gdmi(&[
-        "solve",
-        &spec("arm3.yaml"),
-        "--method",
-        "gdmi",
-        "--set",
-        "learned_steps=false",
-        "--goal",
-        "1.0,-1.2",
-        "--goal",
-        "-0.5,0.4",
-        "--trace",
-        trace.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
-    let v = json(&out);
-    let results = v["results"].as_array().unwrap();
+    let (results, text) = solve_two_goals(
+        &["--method", "gdmi", "--set", "learned_steps=false"],
+        &dir.path().join("trace.csv"),
+    );
     let sum = |key: &str| -> u64 {
         results
             .iter()
             .map(|r| r["extras"][key].as_u64().unwrap())
             .sum()
     };
-    let text = std::fs::read_to_string(&trace).unwrap();
     let kinds: Vec<&str> = text
         .lines()
         .skip(1)

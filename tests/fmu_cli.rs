@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{gdmi_with_fmus as gdmi, text, timeless};
+use common::{evaluate_on_jobs, gdmi_with_fmus as gdmi, text};
 use serde_json::Value;
 
 const TANK: &str = "target/fmus/three_tank.fmu";
@@ -129,19 +129,14 @@ fn the_fmu_specs_check_and_solve() {
 #[test]
 fn evaluate_on_an_fmu_spec_does_not_depend_on_the_jobs() {
     let run = |jobs: &str| {
-        let out = gdmi(&[
-            "evaluate",
+        let args = [
             "specs/three_tank_levels.yaml",
             "--goals",
             "4",
             "--max-calls",
             "60",
-            "--jobs",
-            jobs,
-            "--format",
-            "json",
-        ]);
-        timeless(&out)
+        ];
+        evaluate_on_jobs(gdmi, &args, jobs)
     };
     let one = run("1");
     assert_eq!(one["plant_failures"], 0);

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{gdmi, json};
+use common::{gdmi, json, json_ok};
 use serde_json::Value;
 
 #[test]
@@ -23,13 +23,7 @@ fn a_trained_model_makes_goals_cheaper_and_is_refused_by_another_spec() {
         "--format",
         "json",
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let t = json(&out);
+    let t = json_ok(&out);
     assert!(t["plant_calls"].as_u64().unwrap() <= 1500);
     assert!(t["goals"].as_u64().unwrap() > 10);
     assert!(t["curve"].as_array().unwrap().len() >= 2);

@@ -55,6 +55,15 @@ pub fn timeless(out: &Output) -> Value {
     v
 }
 
+/// [`timeless`] of `gdmi evaluate` with `args` on `jobs` jobs, run by `run` ([`gdmi`] or
+/// [`gdmi_with_fmus`]).
+pub fn evaluate_on_jobs(run: fn(&[&str]) -> Output, args: &[&str], jobs: &str) -> Value {
+    let mut all = vec!["evaluate"];
+    all.extend_from_slice(args);
+    all.extend(["--jobs", jobs, "--format", "json"]);
+    timeless(&run(&all))
+}
+
 /// Output bytes as text.
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
