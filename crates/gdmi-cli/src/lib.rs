@@ -22,6 +22,7 @@ mod experiment;
 mod fmu;
 mod fmu_isolated;
 mod output;
+mod paths;
 mod plot;
 mod progress;
 mod resolve;
@@ -138,6 +139,8 @@ fn worker(spec: &std::path::Path) -> ExitCode {
 
 /// Runs one parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    let (inputs, outputs) = paths::files(&cli.command);
+    paths::check(&inputs, &outputs).map_err(anyhow::Error::msg)?;
     match cli.command {
         cli::Command::Check(args) => check(&args.spec),
         cli::Command::Solve(args) => solve::run(args),

@@ -5,8 +5,16 @@ use anyhow::Context;
 use std::io::Write;
 use std::path::Path;
 
-/// Writes `contents` to `path` atomically.
+/// Writes `contents` to `path` atomically. A special file (a FIFO, a device such as
+/// `/dev/null`) is written in place: a rename would replace it with a regular file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|mut f| f.write_all(contents))
+            .with_context(|| format!("cannot write {}", path.display()));
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),

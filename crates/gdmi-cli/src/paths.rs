@@ -1,0 +1,141 @@
+//! Every file a command reads and writes, checked before any work: an output that is an
+//! input (the spec, a model, symptoms, an input file) would be destroyed by the run; an
+//! output that is a folder, or in a folder that is missing or not writable, would be
+//! found out only after the run, with its results lost.
+
+use crate::cli::{Command, ExperimentCommand, FmuCommand};
+use std::path::{Path, PathBuf};
+
+/// A file a command names, and the flag that names it.
+pub struct Named<'a> {
+    pub flag: &'static str,
+    pub path: &'a Path,
+}
+
+fn named<'a>(flag: &'static str, path: &'a Path) -> Named<'a> {
+    Named { flag, path }
+}
+
+/// The files `command` reads and writes, by flag.
+pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
+    let (mut inputs, mut outputs) = (vec![], vec![]);
+    fn out<'a>(outputs: &mut Vec<Named<'a>>, flag: &'static str, p: &'a Option<PathBuf>) {
+        if let Some(p) = p {
+            outputs.push(named(flag, p));
+        }
+    }
+    match command {
+        Command::Check(a) => inputs.push(named("SPEC", &a.spec)),
+        Command::Solve(a) => {
+            inputs.push(named("SPEC", &a.spec));
+            inputs.extend(a.start.model.as_deref().map(|m| named("--model", m)));
+            out(&mut outputs, "--trace", &a.trace);
+            out(&mut outputs, "--plot", &a.plot);
+        }
+        Command::Evaluate(a) => {
+            inputs.push(named("SPEC", &a.spec));
+            inputs.extend(a.start.model.as_deref().map(|m| named("--model", m)));
+            out(&mut outputs, "--csv", &a.csv);
+            out(&mut outputs, "--scenario-csv", &a.scenario_csv);
+        }
+        Command::Train(a) => {
+            inputs.push(named("SPEC", &a.spec));
+            outputs.push(named("--out", &a.out));
+            out(&mut outputs, "--plot", &a.plot);
+        }
+        Command::Compare(a) => {
+            inputs.push(named("SPEC", &a.spec));
+            out(&mut outputs, "--plot", &a.plot);
+            out(&mut outputs, "--csv", &a.csv);
+        }
+        Command::Diagnose(a) => {
+            inputs.push(named("SPEC", &a.spec));
+            inputs.extend(a.model.as_deref().map(|m| named("--model", m)));
+            inputs.extend(a.symptoms.as_deref().map(|m| named("--symptoms", m)));
+        }
+        Command::Experiment(e) => {
+            let a = match e {
+                ExperimentCommand::Aba(a) => &a.common,
+                ExperimentCommand::Frozen(a) => &a.common,
+                ExperimentCommand::Hidden(a) => &a.common,
+            };
+            inputs.push(named("SPEC", &a.spec));
+            out(&mut outputs, "--plot", &a.plot);
+        }
+        Command::Fmu(FmuCommand::Info(a)) => inputs.push(named("FMU", &a.fmu)),
+        Command::Fmu(FmuCommand::Simulate(a)) => {
+            inputs.push(named("FMU", &a.fmu));
+            inputs.extend(a.input_file.as_deref().map(|m| named("--input-file", m)));
+            out(&mut outputs, "--output", &a.output);
+        }
+        Command::Worker(a) => inputs.push(named("--spec", &a.spec)),
+    }
+    (inputs, outputs)
+}
+
+/// The file itself (device and inode) when it exists, else its absolute path.
+#[derive(PartialEq)]
+enum Identity {
+    Inode(u64, u64),
+    Path(PathBuf),
+}
+
+fn identity(p: &Path) -> Identity {
+    use std::os::unix::fs::MetadataExt;
+    match std::fs::metadata(p) {
+        Ok(m) => Identity::Inode(m.dev(), m.ino()),
+        Err(_) => Identity::Path(std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())),
+    }
+}
+
+/// Checks every output: not an input, not another output, not a folder, in a folder
+/// that exists and can be written. A special file (a FIFO, `/dev/null`) is written in
+/// place, so it may be an output.
+pub fn check(inputs: &[Named], outputs: &[Named]) -> Result<(), String> {
+    for (i, o) in outputs.iter().enumerate() {
+        let shown = o.path.display();
+        let id = identity(o.path);
+        if let Some(input) = inputs.iter().find(|n| identity(n.path) == id) {
+            return Err(format!(
+                "{} {shown}: is the {} this command reads (`{}`); writing it would destroy it",
+                o.flag,
+                if input.flag == "SPEC" { "spec" } else { "file" },
+                input.path.display()
+            ));
+        }
+        if let Some(other) = outputs[..i].iter().find(|n| identity(n.path) == id) {
+            return Err(format!(
+                "{} {shown}: is also the {} file; give each output a file of its own",
+                o.flag, other.flag
+            ));
+        }
+        if o.path.is_dir() {
+            return Err(format!("{} {shown}: is a folder; expected a file", o.flag));
+        }
+        let folder = match o.path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !folder.is_dir() {
+            return Err(format!(
+                "{} {shown}: the folder {} does not exist",
+                o.flag,
+                folder.display()
+            ));
+        }
+        let special = std::fs::metadata(o.path).is_ok_and(|m| !m.is_file());
+        let target = if special { o.path } else { folder };
+        let c = std::ffi::CString::new(target.as_os_str().as_encoded_bytes())
+            .map_err(|_| format!("{} {shown}: not a file name", o.flag))?;
+        // SAFETY: access() only reads the path given.
+        if unsafe { libc::access(c.as_ptr(), libc::W_OK) } != 0 {
+            return Err(format!(
+                "{} {shown}: {} cannot be written ({})",
+                o.flag,
+                target.display(),
+                std::io::Error::last_os_error()
+            ));
+        }
+    }
+    Ok(())
+}
