@@ -300,7 +300,12 @@ fn experiments_refuse_methods_that_do_not_learn_and_unwritable_plots() {
         "/no/such/dir/h.svg",
     ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
+    // Refused before the experiment runs.
+    assert!(
+        stderr(&out).contains("--plot /no/such/dir/h.svg: the folder /no/such/dir does not exist"),
+        "{}",
+        stderr(&out)
+    );
     let out = gdmi(&["experiment", "aba", "specs/no-such.yaml"]);
     assert_eq!(out.status.code(), Some(2));
 }
