@@ -258,3 +258,24 @@ fn spec_text_with(spec: &Path, from: &str, to: &str) -> std::path::PathBuf {
     .unwrap();
     copy
 }
+
+#[test]
+fn training_on_a_plant_that_always_fails_keeps_the_good_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = spec(dir.path(), &["--fault", "abort", "--from", "1"]);
+    let model = dir.path().join("model.json");
+    std::fs::write(&model, "a good model").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["train", "--calls", "30", "--out"])
+        .arg(&model)
+        .arg(&spec)
+        .output()
+        .unwrap();
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "{e}");
+    assert!(
+        e.contains("training plant calls failed: nothing was learned, so"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read_to_string(&model).unwrap(), "a good model");
+}

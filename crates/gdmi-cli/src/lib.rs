@@ -54,12 +54,14 @@ pub fn main() -> ExitCode {
                 Some(message) => eprintln!("{message}"),
                 None => eprintln!("error: {e:#}"),
             }
-            // A plant that fails on every draw of the goals is the plant's failure.
+            // A plant that fails on every draw of the goals, or on every training call,
+            // is the plant's failure.
             let plant = e.chain().any(|c| {
-                matches!(
-                    c.downcast_ref::<gdmi_core::sampler::SampleError>(),
-                    Some(gdmi_core::sampler::SampleError::PlantKeepsFailing { .. })
-                )
+                c.downcast_ref::<NothingLearned>().is_some()
+                    || matches!(
+                        c.downcast_ref::<gdmi_core::sampler::SampleError>(),
+                        Some(gdmi_core::sampler::SampleError::PlantKeepsFailing { .. })
+                    )
             });
             ExitCode::from(if plant { 3 } else { 2 })
         }
@@ -85,6 +87,19 @@ pub fn main() -> ExitCode {
         code
     }
 }
+
+/// Training in which every plant call failed: the model would hold nothing learned, and
+/// is not written (a good file at its path stays). Exit 3, as for failed plant calls.
+#[derive(Debug)]
+pub(crate) struct NothingLearned(pub String);
+
+impl std::fmt::Display for NothingLearned {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for NothingLearned {}
 
 /// A model trained until Ctrl-C is not the model asked for: it is not written (an older
 /// file at `out` stays as it was).

@@ -49,6 +49,14 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         },
     );
     crate::refuse_if_interrupted(&args.out)?;
+    if run.plant_calls > 0 && run.plant_failures >= run.plant_calls {
+        return Err(crate::NothingLearned(format!(
+            "every one of the {} training plant calls failed: nothing was learned, so {} was not written",
+            run.plant_calls,
+            args.out.display()
+        ))
+        .into());
+    }
     write_atomic(&args.out, model.to_json().as_bytes())?;
     if let Some(path) = &args.plot {
         let points: Vec<(f64, f64)> = run.curve.iter().map(|&(c, e)| (c as f64, e)).collect();
