@@ -13,7 +13,7 @@ use std::time::Instant;
 pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCode> {
     let (spec, d) = (&run.spec, run.diagnosis()?);
     let (seed, refine) = (run.seed, run.refine_calls);
-    let pool = run.pool()?;
+    let pool = run.pool(n)?;
     let start = Instant::now();
     let (diagnoser, trained_here) =
         pool.install(|| crate::diagnose::diagnoser(spec, args.start.model.as_deref(), seed))?;

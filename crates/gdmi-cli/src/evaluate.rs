@@ -12,7 +12,7 @@ use std::time::Instant;
 /// drawn from their own stream of the seed, apart from the per-goal streams, so every
 /// method of a comparison gets the same ones.
 pub(crate) fn pool_and_goals(run: &RunArgs) -> anyhow::Result<(rayon::ThreadPool, Vec<Vec<f64>>)> {
-    let pool = run.pool()?;
+    let pool = run.pool(run.goals)?;
     let spec = &run.spec;
     let goals = spec
         .sampler

@@ -27,7 +27,7 @@ pub fn simulate(args: &FmuSimulateArgs) -> anyhow::Result<ExitCode> {
         .spawn()?;
     let deadline = args
         .timeout
-        .map(|t| std::time::Instant::now() + std::time::Duration::from_secs_f64(t));
+        .and_then(|t| std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(t)));
     let group = -(child.id() as libc::pid_t);
     let status = loop {
         // Peek without reaping, so that the group stays the child's until it is killed.

@@ -93,9 +93,11 @@ impl RunArgs {
     }
 
     /// The worker pool: `jobs` threads, else one per core.
-    pub fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
+    /// The worker threads for `items` work items: `--jobs` (default: one per core), but
+    /// never more threads than items (`--jobs 10000` for 4 goals starts 4).
+    pub fn pool(&self, items: usize) -> anyhow::Result<rayon::ThreadPool> {
         rayon::ThreadPoolBuilder::new()
-            .num_threads(self.jobs.unwrap_or(0))
+            .num_threads(threads(self.jobs, items))
             .build()
             .context("cannot start the worker threads")
     }
@@ -137,4 +139,22 @@ pub fn diagnosis_part(spec: &Spec) -> anyhow::Result<&DiagnosisSpec> {
             spec.path.display()
         )
     })
+}
+
+/// Worker threads for `items` work items with `--jobs` `jobs` (default: one per core):
+/// never more than the items, never none.
+fn threads(jobs: Option<usize>, items: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    jobs.unwrap_or(cores).min(items).max(1)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn no_more_threads_than_work_items() {
+        assert_eq!(super::threads(Some(10_000), 4), 4);
+        assert_eq!(super::threads(Some(3), 1000), 3);
+        assert_eq!(super::threads(Some(8), 0), 1);
+        assert!(super::threads(None, 1) == 1);
+    }
 }

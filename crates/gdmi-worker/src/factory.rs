@@ -196,8 +196,8 @@ impl Shared {
             program: launch.program.to_string_lossy().into_owned(),
             message: e.to_string(),
         })?;
-        let deadline = Instant::now() + self.spec.startup_timeout;
-        let line = match process.read_line(Some(deadline)) {
+        let deadline = Instant::now().checked_add(self.spec.startup_timeout);
+        let line = match process.read_line(deadline) {
             Ok(line) => line,
             Err(fault) => {
                 return Err(match fault {

@@ -65,7 +65,10 @@ impl WorkerPlant {
     ) -> Result<(), Result<PlantError, Fault>> {
         let id = w.next_id;
         w.next_id += 1;
-        let deadline = spec.timeout.map(|t| Instant::now() + t + spec.grace);
+        // A limit past what a clock can hold is no limit.
+        let deadline = spec
+            .timeout
+            .and_then(|t| Instant::now().checked_add(t.saturating_add(spec.grace)));
         let sent = w.process.send(&protocol::execute_line(id, action));
         let line = match sent
             .map_err(|_| ReadFault::Closed)

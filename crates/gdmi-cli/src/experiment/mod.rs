@@ -56,7 +56,7 @@ fn setup(c: &ExperimentArgs) -> anyhow::Result<Setup> {
         max_calls: run.max_calls,
         stall_window: c.stall_window,
     };
-    let pool = run.pool()?;
+    let pool = run.pool(usize::MAX)?;
     Ok(Setup {
         spec: run.spec,
         method,

@@ -139,6 +139,8 @@ mod tests {
             (e.field.as_str(), e.position),
             ("plant.timeout", Some((4, 12)))
         );
+        let e = bad(&SPEC.replace("timeout: 5", "timeout: 1e30"));
+        assert!(e.message.contains("too long a time"), "{e}");
         let e = bad(&SPEC.replace("timeout: 5", "startup_timeout: 0"));
         assert_eq!(e.field, "plant.startup_timeout");
         let e = bad(&SPEC.replace("[python3, -c, 'import time']", "[]"));

@@ -184,12 +184,22 @@ impl Checker<'_> {
             && !HOSTING.load(std::sync::atomic::Ordering::SeqCst);
         let startup_timeout =
             match plant.startup_timeout {
-                None => super::command::STARTUP_TIMEOUT,
+                // A start unpacks the FMU and may run the reset check's two rollouts.
+                None => Duration::from_secs_f64(super::command::STARTUP_TIMEOUT)
+                    .saturating_add(time_limit.unwrap_or_default().saturating_mul(2)),
                 Some(_) if plant.isolation == Some(RawIsolation::None) => return Err(self.err(
                     &at.key("startup_timeout"),
                     "`startup_timeout` limits a worker's start, and `isolation: none` starts none",
                 )),
-                Some(v) => self.positive(&at.key("startup_timeout"), v)?,
+                Some(v) => {
+                    let s = self.positive(&at.key("startup_timeout"), v)?;
+                    Duration::try_from_secs_f64(s).map_err(|_| {
+                        self.err(
+                            &at.key("startup_timeout"),
+                            format!("{s} s is too long a time"),
+                        )
+                    })?
+                }
             };
         if !isolated {
             return Ok(Bound {
@@ -214,12 +224,7 @@ impl Checker<'_> {
             // little later, holds inside a step that never returns.
             timeout: time_limit,
             grace: time_limit.map_or(Duration::ZERO, |t| t / 10 + Duration::from_secs(1)),
-            startup_timeout: Duration::try_from_secs_f64(startup_timeout).map_err(|_| {
-                self.err(
-                    &at.key("startup_timeout"),
-                    format!("{startup_timeout} s is too long a time"),
-                )
-            })?,
+            startup_timeout,
             label: format!("FMU {model_name} (in a worker process)"),
         }));
         Ok(Bound {
@@ -266,8 +271,9 @@ impl Checker<'_> {
         let time_limit = plant
             .timeout
             .map(|v| {
-                self.positive(&at.key("timeout"), v)
-                    .map(Duration::from_secs_f64)
+                let s = self.positive(&at.key("timeout"), v)?;
+                Duration::try_from_secs_f64(s)
+                    .map_err(|_| self.err(&at.key("timeout"), format!("{s} s is too long a time")))
             })
             .transpose()?;
         Ok((experiment, time_limit))

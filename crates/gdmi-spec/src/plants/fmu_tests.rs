@@ -159,3 +159,14 @@ fn the_fmu_path_is_relative_to_the_spec_and_checked() {
     ));
     assert!(e.message.contains("field of `kind: fmu`"), "{e}");
 }
+
+#[test]
+fn time_limits_past_what_a_clock_holds_are_refused_at_their_field() {
+    for field in ["timeout", "startup_timeout"] {
+        let e = bad(&spec(&format!("  {field}: 1e30\n")));
+        assert_eq!(e.field, format!("plant.{field}"), "{e}");
+        assert!(e.message.contains("too long a time"), "{e}");
+    }
+    let e = bad(&spec("  isolation: none\n  startup_timeout: 5\n"));
+    assert!(e.message.contains("`isolation: none` starts none"), "{e}");
+}
