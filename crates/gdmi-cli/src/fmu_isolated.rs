@@ -31,17 +31,7 @@ pub fn simulate(args: &FmuSimulateArgs) -> anyhow::Result<ExitCode> {
     let group = -(child.id() as libc::pid_t);
     let status = loop {
         // Peek without reaping, so that the group stays the child's until it is killed.
-        // SAFETY: a zeroed siginfo_t is a valid out-parameter; our own child.
-        let mut info: libc::siginfo_t = unsafe { std::mem::zeroed() };
-        let exited = unsafe {
-            libc::waitid(
-                libc::P_PID,
-                child.id() as libc::id_t,
-                &mut info,
-                libc::WEXITED | libc::WNOHANG | libc::WNOWAIT,
-            ) == 0
-                && info.si_pid() != 0
-        };
+        let exited = gdmi_worker::exited_unreaped(child.id()).is_some();
         let stop = gdmi_core::status::interrupted()
             || deadline.is_some_and(|d| std::time::Instant::now() >= d);
         if exited || stop {

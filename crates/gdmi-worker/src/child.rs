@@ -274,29 +274,7 @@ impl WorkerProcess {
         if let Some(s) = self.reaped {
             return Some(s);
         }
-        // SAFETY: a zeroed siginfo_t is a valid out-parameter for waitid.
-        let mut info: libc::siginfo_t = unsafe { std::mem::zeroed() };
-        // SAFETY: waitid on our own child, not reaping it (WNOWAIT).
-        let r = unsafe {
-            libc::waitid(
-                libc::P_PID,
-                self.child.id() as libc::id_t,
-                &mut info,
-                libc::WEXITED | libc::WNOHANG | libc::WNOWAIT,
-            )
-        };
-        // SAFETY: si_pid and si_status are set by waitid for a child that changed state.
-        let (pid, status) = unsafe { (info.si_pid(), info.si_status()) };
-        if r != 0 || pid == 0 {
-            return None;
-        }
-        // The wait status as waitpid would give it.
-        let raw = match info.si_code {
-            libc::CLD_EXITED => status << 8,
-            libc::CLD_DUMPED => status | 0x80,
-            _ => status,
-        };
-        Some(ExitStatus::from_raw(raw))
+        exited_unreaped(self.child.id())
     }
 
     /// The exit status, if the worker has exited by itself within `wait`.
@@ -361,6 +339,34 @@ impl Drop for WorkerProcess {
 
 /// How long the end of a typical reply time is watched without sleeping, either side.
 const WATCH: Duration = Duration::from_micros(150);
+
+/// The exit status of the child `pid` if it has exited, without reaping it: until it is
+/// reaped its process group cannot be another's, so the group can still be killed.
+pub fn exited_unreaped(pid: u32) -> Option<ExitStatus> {
+    // SAFETY: a zeroed siginfo_t is a valid out-parameter for waitid.
+    let mut info: libc::siginfo_t = unsafe { std::mem::zeroed() };
+    // SAFETY: waitid on a child of ours, not reaping it (WNOWAIT).
+    let r = unsafe {
+        libc::waitid(
+            libc::P_PID,
+            pid as libc::id_t,
+            &mut info,
+            libc::WEXITED | libc::WNOHANG | libc::WNOWAIT,
+        )
+    };
+    // SAFETY: si_pid and si_status are set by waitid for a child that changed state.
+    let (who, status) = unsafe { (info.si_pid(), info.si_status()) };
+    if r != 0 || who == 0 {
+        return None;
+    }
+    // The wait status as waitpid would give it.
+    let raw = match info.si_code {
+        libc::CLD_EXITED => status << 8,
+        libc::CLD_DUMPED => status | 0x80,
+        _ => status,
+    };
+    Some(ExitStatus::from_raw(raw))
+}
 
 /// Says how a worker ended: "exited with status 3", "was killed by signal 11 (SIGSEGV)".
 pub fn describe_exit(status: ExitStatus) -> String {

@@ -16,7 +16,7 @@ mod plant;
 pub mod protocol;
 mod serve;
 
-pub use child::describe_exit;
+pub use child::{describe_exit, exited_unreaped};
 pub use factory::{StartFault, WorkerFactory, WorkerSpec};
 pub use plant::WorkerPlant;
 pub use protocol::{Hello, PROTOCOL_VERSION};

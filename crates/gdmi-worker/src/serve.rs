@@ -34,12 +34,7 @@ pub fn serve(hello: &Hello, plant: &mut dyn Plant) -> io::Result<()> {
     }
     // SAFETY: the descriptors are open (checked above) and this call owns them from here.
     let (requests, mut replies) = unsafe { (File::from_raw_fd(input), File::from_raw_fd(output)) };
-    let mut write = |value: &dyn erased::Line| -> io::Result<()> {
-        let mut line = value.line();
-        line.push('\n');
-        replies.write_all(line.as_bytes())
-    };
-    write(hello)?;
+    write_line(&mut replies, hello)?;
     let mut outcome = vec![0.0; plant.outcome_dim()];
     for line in BufReader::new(requests).lines() {
         let line = line?;
@@ -89,19 +84,14 @@ pub fn serve(hello: &Hello, plant: &mut dyn Plant) -> io::Result<()> {
                 },
             }
         };
-        write(&reply)?;
+        write_line(&mut replies, &reply)?;
     }
     Ok(())
 }
 
-/// Serialising either message to one line.
-mod erased {
-    pub trait Line {
-        fn line(&self) -> String;
-    }
-    impl<T: serde::Serialize> Line for T {
-        fn line(&self) -> String {
-            serde_json::to_string(self).expect("messages serialise")
-        }
-    }
+/// One message as one line.
+fn write_line(out: &mut File, message: &impl serde::Serialize) -> io::Result<()> {
+    let mut line = serde_json::to_string(message).expect("messages serialise");
+    line.push('\n');
+    out.write_all(line.as_bytes())
 }
