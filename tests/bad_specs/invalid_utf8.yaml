@@ -1,4 +1,4 @@
-# expect: - cannot read the spec: stream did not contain valid UTF-8
+# expect: 2:10 the file is not UTF-8 text
 name: café
 plant: {kind: arm, links: [1.0, 0.5]}
 actions:

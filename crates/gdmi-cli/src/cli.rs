@@ -2,6 +2,7 @@
 //! command that uses them, before anything runs.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use gdmi_spec::limits;
 use std::path::PathBuf;
 
 mod experiment;
@@ -94,7 +95,7 @@ pub struct RunFlags {
 #[derive(Debug, Args)]
 pub struct CapFlags {
     /// Plant-call cap per goal (default: the spec's `solver.max_calls`).
-    #[arg(long, value_parser = at_least_one())]
+    #[arg(long, value_parser = count(1, limits::MAX_CALLS_PER_GOAL, "plant calls per goal"))]
     pub max_calls: Option<usize>,
 }
 
@@ -102,7 +103,7 @@ pub struct CapFlags {
 #[derive(Debug, Args)]
 pub struct JobsFlags {
     /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long)]
+    #[arg(long, value_parser = count(1, limits::MAX_JOBS, "worker threads"))]
     pub jobs: Option<usize>,
 }
 
@@ -114,7 +115,7 @@ pub struct StartFlags {
     pub model: Option<PathBuf>,
     /// Plant calls a method with a training phase (direct, indirect, gdmi-amortized)
     /// spends on it before the goals; reported apart from the goals' calls.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = count(0, limits::MAX_TRAINING_CALLS, "training calls"))]
     pub training_calls: usize,
 }
 
@@ -162,7 +163,7 @@ pub struct EvaluateArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
     /// Number of random goals (default: the spec's `evaluation.goals`).
-    #[arg(long, value_parser = at_least_one())]
+    #[arg(long, value_parser = count(1, limits::MAX_GOALS, "goals"))]
     pub goals: Option<usize>,
     #[command(flatten)]
     pub run: RunFlags,
@@ -185,13 +186,13 @@ pub struct EvaluateArgs {
     /// (--goals, --method, --set, --max-calls) do not go with it.
     #[arg(
         long,
-        value_parser = at_least_one(),
+        value_parser = count(1, limits::MAX_SCENARIOS, "scenarios"),
         conflicts_with_all = ["goals", "method", "sets", "max_calls"]
     )]
     pub scenarios: Option<usize>,
     /// With --scenarios: plant calls each diagnosis may spend refining (default: the
     /// spec's `diagnosis.refine_calls`).
-    #[arg(long, requires = "scenarios")]
+    #[arg(long, requires = "scenarios", value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "refine calls"))]
     pub refine_calls: Option<usize>,
     /// With --scenarios: write the confusion matrix (true single cause × top cause) as CSV.
     #[arg(long, value_name = "FILE.csv", requires = "scenarios")]
@@ -216,7 +217,7 @@ pub struct DiagnoseArgs {
     pub symptoms: Option<PathBuf>,
     /// Plant calls to spend refining the candidates on the plant (default: the spec's
     /// `diagnosis.refine_calls`; 0 = the trained net alone, no plant call).
-    #[arg(long)]
+    #[arg(long, value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "refine calls"))]
     pub refine_calls: Option<usize>,
     #[command(flatten)]
     pub run: RunFlags,
@@ -227,7 +228,7 @@ pub struct TrainArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
     /// Training budget in plant calls.
-    #[arg(long, default_value_t = 10_000, value_parser = at_least_one())]
+    #[arg(long, default_value_t = 10_000, value_parser = count(1, limits::MAX_TRAINING_CALLS, "training calls"))]
     pub calls: usize,
     #[command(flatten)]
     pub run: RunFlags,
@@ -251,14 +252,14 @@ pub struct CompareArgs {
     )]
     pub methods: Vec<String>,
     /// Number of random goals (default: the spec's `evaluation.goals`).
-    #[arg(long, value_parser = at_least_one())]
+    #[arg(long, value_parser = count(1, limits::MAX_GOALS, "goals"))]
     pub goals: Option<usize>,
     #[command(flatten)]
     pub run: RunFlags,
     #[command(flatten)]
     pub jobs: JobsFlags,
     /// Plant calls each learned baseline may spend on training before any goal.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = count(0, limits::MAX_TRAINING_CALLS, "training calls"))]
     pub training_calls: usize,
     #[command(flatten)]
     pub cap: CapFlags,
@@ -271,8 +272,72 @@ pub struct CompareArgs {
     pub csv: Option<PathBuf>,
 }
 
-/// Counts that must be at least 1 (goals, plant-call caps, budgets), refused by clap
-/// before anything runs.
-fn at_least_one() -> clap::builder::RangedU64ValueParser<usize> {
-    clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
+/// A count flag from `min` to `max` (`what` names it in the message), refused by clap
+/// before anything runs: digits, or a whole number in scientific notation (`1e6`).
+/// The limits are [`gdmi_spec::limits`].
+fn count(
+    min: usize,
+    max: usize,
+    what: &'static str,
+) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync + 'static {
+    move |s: &str| {
+        let n = parse_count(s)?;
+        if n < min {
+            return Err(format!("expected at least {min}"));
+        }
+        gdmi_spec::limits::at_most(n, max, what)
+    }
+}
+
+/// A whole number, as digits or in scientific notation (`1e6`, `2.5e3`); past
+/// `usize::MAX` it saturates (and is then past every limit).
+fn parse_count(s: &str) -> Result<usize, String> {
+    let t = s.trim();
+    if !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit()) {
+        return Ok(t.parse::<usize>().unwrap_or(usize::MAX));
+    }
+    let whole = "expected a whole number (digits, or `1e6`)";
+    if !t.contains(['e', 'E']) || t.starts_with(['-', '+']) {
+        return Err(format!("{whole}, found `{s}`"));
+    }
+    match t.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 => Ok(if x >= usize::MAX as f64 {
+            usize::MAX
+        } else {
+            x as usize
+        }),
+        Ok(x) if x == f64::INFINITY => Ok(usize::MAX),
+        _ => Err(format!("{whole}, found `{s}`")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{count, parse_count};
+
+    #[test]
+    fn counts_are_digits_or_whole_numbers_in_scientific_notation() {
+        assert_eq!(parse_count("42"), Ok(42));
+        assert_eq!(parse_count("1e6"), Ok(1_000_000));
+        assert_eq!(parse_count("2.5E3"), Ok(2500));
+        assert_eq!(parse_count("99999999999999999999999"), Ok(usize::MAX));
+        assert_eq!(parse_count("1e400"), Ok(usize::MAX));
+        for bad in [
+            "", "1.5", "-3", "-1e3", "+1e3", "1e-3", "0x10", "nan", "inf", "1 000",
+        ] {
+            assert!(parse_count(bad).is_err(), "{bad:?} was taken as a count");
+        }
+    }
+
+    #[test]
+    fn a_count_past_its_limit_names_the_limit() {
+        let goals = count(1, 1_000_000, "goals");
+        assert_eq!(goals("1000000"), Ok(1_000_000));
+        assert_eq!(goals("0"), Err("expected at least 1".to_string()));
+        let e = goals("1e11").unwrap_err();
+        assert_eq!(
+            e,
+            "100 000 000 000 goals: more than the limit of 1 000 000 (docs/limits.md)"
+        );
+    }
 }

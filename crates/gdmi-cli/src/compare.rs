@@ -46,6 +46,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     };
     let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
     let (spec, n, seed, max_calls) = (&run.spec, run.goals, run.seed, run.max_calls);
+    crate::resolve::training_budget(spec, args.training_calls, "--training-calls")?;
     let mut methods: Vec<Box<dyn Method>> = Vec::new();
     for (i, name) in args.methods.iter().enumerate() {
         if args.methods[..i].contains(name) {

@@ -50,9 +50,12 @@ pub fn main() -> ExitCode {
     let code = match run(cli) {
         Ok(code) => code,
         Err(e) => {
+            // Messages quote file names, keys and values as the user wrote them: their
+            // control characters are escaped, never sent to the terminal.
+            let printable = gdmi_spec::yaml::printable;
             match e.downcast_ref::<resolve::AsIs>() {
-                Some(message) => eprintln!("{message}"),
-                None => eprintln!("error: {e:#}"),
+                Some(message) => eprintln!("{}", printable(&message.to_string())),
+                None => eprintln!("error: {}", printable(&format!("{e:#}"))),
             }
             // A plant that fails on every draw of the goals, or on every training call,
             // is the plant's failure.
@@ -218,6 +221,7 @@ pub(crate) fn choose_method(
     seed: u64,
     training_calls: usize,
 ) -> anyhow::Result<Chosen> {
+    resolve::training_budget(spec, training_calls, "--training-calls")?;
     let model = match model {
         Some(path) => Some(gdmi_spec::Model::load(path, spec).map_err(anyhow::Error::msg)?),
         None => None,

@@ -56,11 +56,16 @@ pub fn arm_sequence(spec: &Spec, traces: &[Trace]) -> anyhow::Result<String> {
         let tol = spec.problem.goal[ix]
             .tolerance
             .max(spec.problem.goal[iy].tolerance);
+        // A point the plant could not give (a failed call's NaN) is left out of its line.
+        let point = |x: f64, y: f64| -> Option<String> {
+            let (x, y) = (tx(x), ty(y));
+            (x.is_finite() && y.is_finite()).then(|| format!("{x:.2},{y:.2}"))
+        };
         let polyline = |action: &[f64], style: &str| -> String {
             let pts: Vec<String> = arm
                 .joint_positions(action)
                 .iter()
-                .map(|q| format!("{:.2},{:.2}", tx(q[0]), ty(q[1])))
+                .filter_map(|q| point(q[0], q[1]))
                 .collect();
             format!(
                 r#"<polyline points="{}" fill="none" {style}/>"#,
@@ -78,7 +83,7 @@ pub fn arm_sequence(spec: &Spec, traces: &[Trace]) -> anyhow::Result<String> {
             .rows
             .iter()
             .filter_map(|r| r.outcome.as_ref())
-            .map(|o| format!("{:.2},{:.2}", tx(o[ix]), ty(o[iy])))
+            .filter_map(|o| point(o[ix], o[iy]))
             .collect();
         let _ = writeln!(
             svg,
@@ -314,4 +319,37 @@ pub(crate) fn xml(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use gdmi_core::trace::{CallKind, Trace, TraceRow};
+
+    #[test]
+    fn a_failed_call_leaves_no_nan_in_the_arm_plot() {
+        let spec = gdmi_spec::load_str(
+            std::path::Path::new("arm.yaml"),
+            "plant: {kind: arm, links: [1.0, 0.5]}\nactions:\n  - {name: q1, range: [-pi, pi]}\n  - {name: q2, range: [-pi, pi]}\ngoal:\n  - {name: x, range: [-1.5, 1.5], tolerance: 0.01}\n  - {name: y, range: [-1.5, 1.5], tolerance: 0.01}\n",
+        )
+        .unwrap();
+        let row = |call, action: Vec<f64>, outcome: Option<Vec<f64>>| TraceRow {
+            call,
+            kind: CallKind::Proposed,
+            goal: vec![0.5, 0.5],
+            action,
+            outcome,
+            error: f64::NAN,
+        };
+        let trace = Trace {
+            rows: vec![
+                row(1, vec![f64::NAN, 0.0], Some(vec![f64::NAN, f64::NAN])),
+                row(2, vec![0.1, 0.2], None),
+                row(3, vec![0.3, 0.4], Some(vec![1.2, 0.5])),
+            ],
+        };
+        let svg = super::arm_sequence(&spec, &[trace]).unwrap();
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
+        // The good call is still drawn: its end effector is a point of the path.
+        assert!(svg.matches("<polyline").count() >= 5, "{svg}");
+    }
 }

@@ -131,6 +131,21 @@ impl RunArgs {
     }
 }
 
+/// Refuses a training budget whose kept samples would not fit [`limits::MAX_MEMORY`],
+/// estimated before anything is allocated: amortized training keeps every call's pair
+/// (goal code → action code) for replay, a learned baseline every call's action,
+/// outcome and state.
+///
+/// [`limits::MAX_MEMORY`]: gdmi_spec::limits::MAX_MEMORY
+pub fn training_budget(spec: &Spec, calls: usize, flag: &str) -> anyhow::Result<()> {
+    let p = &spec.problem;
+    let floats = p.learner.inputs + p.learner.outputs + p.actions.dim() + p.goal_dim();
+    // Three vectors per call, each with its header and the allocator's share.
+    let each = 3 * 48 + 8 * floats as u64;
+    gdmi_spec::limits::memory(calls, each, "training calls")
+        .map_err(|e| anyhow::anyhow!("{flag}: {e}"))
+}
+
 /// The diagnosis part of `spec`, or an error saying the spec is not a diagnosis spec.
 pub fn diagnosis_part(spec: &Spec) -> anyhow::Result<&DiagnosisSpec> {
     spec.diagnosis.as_ref().with_context(|| {

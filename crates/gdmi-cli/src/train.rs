@@ -19,6 +19,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         return crate::diagnose::train(&resolved, &args);
     }
     let (spec, seed, format) = (&resolved.spec, resolved.seed, resolved.format);
+    crate::resolve::training_budget(spec, args.calls, "--calls")?;
     let gdmi = Gdmi::default();
     let settings = TrainingSettings {
         calls: args.calls,

@@ -121,6 +121,9 @@ pub fn train(
     let mut idle = 0usize;
     let mut outcome = vec![0.0; problem.goal_dim()];
     while run.plant_calls < settings.calls {
+        if crate::status::interrupted() {
+            break; // Ctrl-C or SIGTERM: the caller writes nothing
+        }
         // A goal: drawn in goal space, or (for the `actions` sampler) the outcome of a
         // random action — a plant call, counted, and a pair to learn from.
         let goal = match sampler {

@@ -49,6 +49,7 @@ impl Checker<'_> {
         raw: Option<&RawDiagnosis>,
         noise: &[Option<Num>],
         goal: &[GoalComponent],
+        causes: usize,
     ) -> R<Option<DiagnosisSpec>> {
         let root = FieldPath::root();
         let Some(raw) = raw else {
@@ -80,14 +81,21 @@ impl Checker<'_> {
             .collect::<R<Vec<f64>>>()?;
         let at = root.key("diagnosis");
         let defaults = DiagnosisSettings::default();
-        let count = |v: Option<usize>, name: &str, default: usize| -> R<usize> {
+        use crate::limits::{at_most, MAX_CANDIDATES, MAX_EPOCHS, MAX_SCENARIOS};
+        // A count of at least 1 and at most `max` (`what` names it in the message).
+        let count = |v: Option<usize>, name: &str, default: usize, max: usize| -> R<usize> {
             match v {
                 Some(0) => Err(self.err(&at.key(name), "expected at least 1")),
-                Some(v) => Ok(v),
+                Some(v) => at_most(v, max, name).map_err(|e| self.err(&at.key(name), e)),
                 None => Ok(default),
             }
         };
-        let scenarios = count(raw.scenarios, "scenarios", defaults.scenarios)?;
+        let scenarios = count(
+            raw.scenarios,
+            "scenarios",
+            defaults.scenarios,
+            MAX_SCENARIOS,
+        )?;
         let false_alarm = match raw.false_alarm {
             Some(v) => {
                 let p = self.positive(&at.key("false_alarm"), v)?;
@@ -108,18 +116,29 @@ impl Checker<'_> {
                     "expected a layer size of at least 1",
                 ));
             }
+            // The diagnoser maps the symptoms to the causes (at least).
+            let layers: Vec<usize> = std::iter::once(goal.len())
+                .chain(h.iter().copied())
+                .chain(std::iter::once(causes))
+                .collect();
+            crate::limits::net_size(&layers).map_err(|e| self.err(&at.key("hidden"), e))?;
         }
         let settings = DiagnosisSettings {
             scenarios,
-            epochs: count(raw.epochs, "epochs", defaults.epochs)?,
-            batch: count(raw.batch, "batch", defaults.batch)?,
+            epochs: count(raw.epochs, "epochs", defaults.epochs, MAX_EPOCHS)?,
+            batch: count(raw.batch, "batch", defaults.batch, MAX_SCENARIOS)?,
             learning_rate: match raw.learning_rate {
                 Some(v) => self.positive(&at.key("learning_rate"), v)?,
                 None => defaults.learning_rate,
             },
             hidden: raw.hidden.clone().unwrap_or(defaults.hidden),
             false_alarm,
-            candidates: count(raw.candidates, "candidates", defaults.candidates)?,
+            candidates: count(
+                raw.candidates,
+                "candidates",
+                defaults.candidates,
+                MAX_CANDIDATES,
+            )?,
             ambiguity: match raw.ambiguity {
                 Some(v) => self.positive(&at.key("ambiguity"), v)?,
                 None => defaults.ambiguity,
@@ -140,8 +159,14 @@ impl Checker<'_> {
             }
             let values = names
                 .iter()
-                .map(|n| match set.get(*n) {
-                    Some(&v) => self.finite(&si.key(n), v),
+                .zip(goal)
+                .map(|(n, g)| match set.get(*n) {
+                    Some(&v) => {
+                        let x = self.finite(&si.key(n), v)?;
+                        crate::symptoms::plausible(x, &g.component)
+                            .map_err(|m| self.err(&si.key(n), m))?;
+                        Ok(x)
+                    }
                     None => Err(self.err(&si, format!("missing symptom `{n}`"))),
                 })
                 .collect::<R<Vec<f64>>>()?;
@@ -150,7 +175,11 @@ impl Checker<'_> {
         Ok(Some(DiagnosisSpec {
             noise: NoiseModel { std },
             settings,
-            refine_calls: raw.refine_calls.unwrap_or(0),
+            refine_calls: match raw.refine_calls {
+                Some(n) => at_most(n, crate::limits::MAX_CALLS_PER_GOAL, "refine calls")
+                    .map_err(|e| self.err(&at.key("refine_calls"), e))?,
+                None => 0,
+            },
             symptoms,
         }))
     }

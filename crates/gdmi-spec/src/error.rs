@@ -64,10 +64,17 @@ impl fmt::Display for SpecError {
         if let Some((line, col)) = self.position {
             write!(f, ":{line}:{col}")?;
         }
+        // The field and the message may quote the user's text: escaped, never obeyed.
+        let printable = crate::yaml::printable;
         if self.field.is_empty() {
-            write!(f, ": {}", self.message)
+            write!(f, ": {}", printable(&self.message))
         } else {
-            write!(f, ": {}: {}", self.field, self.message)
+            write!(
+                f,
+                ": {}: {}",
+                printable(&self.field),
+                printable(&self.message)
+            )
         }
     }
 }

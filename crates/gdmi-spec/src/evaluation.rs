@@ -18,10 +18,29 @@ impl Checker<'_> {
         if n == 0 {
             return Err(self.err(&at.key("goals"), "expected at least 1 evaluation goal"));
         }
+        crate::limits::at_most(n, crate::limits::MAX_GOALS, "goals")
+            .map_err(|e| self.err(&at.key("goals"), e))?;
         let Some(sample) = &raw.sample else {
             return Ok((n, GoalSampler::Actions));
         };
         let at = at.key("sample");
+        if !matches!(sample.kind, SampleKind::Disk) {
+            let kind = if matches!(sample.kind, SampleKind::Box) {
+                "box"
+            } else {
+                "actions"
+            };
+            let unused = [
+                ("center", sample.center.is_some()),
+                ("radius", sample.radius.is_some()),
+            ];
+            if let Some((field, _)) = unused.iter().find(|f| f.1) {
+                return Err(self.err_key(
+                    &at.key(field),
+                    format!("`{field}` is read by `kind: disk` only; a `kind: {kind}` sample has none: leave it out"),
+                ));
+            }
+        }
         let sampler = match sample.kind {
             SampleKind::Actions => GoalSampler::Actions,
             SampleKind::Box => GoalSampler::Box,

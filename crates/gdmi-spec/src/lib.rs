@@ -10,6 +10,7 @@ pub mod error;
 mod evaluation;
 mod goals;
 mod learner;
+pub mod limits;
 mod load;
 pub mod model;
 mod num;

@@ -70,12 +70,13 @@ pub struct PlantStartError {
 
 /// Reads and checks the spec at `path`.
 pub fn load(path: &Path) -> Result<Spec, SpecError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+    let error = |(position, message)| SpecError {
         file: path.to_path_buf(),
-        position: None,
+        position,
         field: String::new(),
-        message: format!("cannot read the spec: {e}"),
-    })?;
+        message,
+    };
+    let text = crate::yaml::read_file(path, "spec").map_err(error)?;
     load_str(path, &text)
 }
 
@@ -145,8 +146,15 @@ impl Checker<'_> {
     pub(crate) fn range(&self, at: &FieldPath, r: Pair) -> R<(f64, f64)> {
         let lo = self.finite(&at.index(0), r.0)?;
         let hi = self.finite(&at.index(1), r.1)?;
-        if lo < hi {
+        if lo < hi && (hi - lo).is_finite() {
             Ok((lo, hi))
+        } else if lo < hi {
+            Err(self.err(
+                at,
+                format!(
+                    "the range [{lo:e}, {hi:e}] is wider than a number can hold (about 1.8e308)"
+                ),
+            ))
         } else {
             Err(self.err(
                 at,
@@ -233,9 +241,21 @@ impl Checker<'_> {
             state_dim,
         )
         .constrained(constraints);
+        let l = &problem.learner;
+        let layers: Vec<usize> = std::iter::once(l.inputs)
+            .chain(l.hidden.iter().copied())
+            .chain(std::iter::once(l.outputs))
+            .collect();
+        crate::limits::net_size(&layers)
+            .map_err(|e| self.err(&FieldPath::root().key("learner").key("hidden"), e))?;
         let goals = self.goals(&raw.goals, &problem)?;
         let noise: Vec<Option<Num>> = raw.goal.iter().map(|g| g.noise).collect();
-        let diagnosis = self.diagnosis(raw.diagnosis.as_ref(), &noise, &problem.goal)?;
+        let diagnosis = self.diagnosis(
+            raw.diagnosis.as_ref(),
+            &noise,
+            &problem.goal,
+            problem.actions.dim(),
+        )?;
         let (evaluation_goals, sampler) = self.evaluation(&raw.evaluation, &binding, &problem)?;
         Ok(Spec {
             path: self.file.to_path_buf(),

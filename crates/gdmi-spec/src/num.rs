@@ -37,6 +37,15 @@ impl Visitor<'_> for NumVisitor {
     }
 
     fn visit_str<E: de::Error>(self, v: &str) -> Result<Num, E> {
+        if let Ok(x) = v.trim().parse::<f64>() {
+            // YAML reads a decimal past f64 (`1e400`) as a string: say what it is.
+            if x.is_infinite() && !v.to_ascii_lowercase().contains("inf") {
+                return Err(E::custom(format!(
+                    "`{v}` is too large for a number: the largest is about {:.1e}",
+                    f64::MAX
+                )));
+            }
+        }
         parse_pi(v)
             .map(Num)
             .ok_or_else(|| E::invalid_value(de::Unexpected::Str(v), &self))

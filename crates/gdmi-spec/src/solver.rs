@@ -79,6 +79,12 @@ impl Checker<'_> {
                 "expected a plant-call cap of at least 1",
             ));
         }
+        crate::limits::at_most(
+            max_calls,
+            crate::limits::MAX_CALLS_PER_GOAL,
+            "plant calls per goal",
+        )
+        .map_err(|e| self.err(&at.key("max_calls"), e))?;
         Ok(Solver {
             method,
             max_calls,

@@ -20,8 +20,9 @@ pub fn read_symptoms(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
         field: field.to_string(),
         message,
     };
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| err(None, "", format!("cannot read the symptoms: {e}")))?;
+    let text = crate::yaml::read_file(path, "symptoms").map_err(|(at, m)| err(at, "", m))?;
+    // A byte-order mark (spreadsheets write one) is no part of the first name.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let names = spec.goal_names();
     let csv = path
         .extension()
@@ -29,10 +30,10 @@ pub fn read_symptoms(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
     // name -> (value, place)
     let mut given: Given = vec![];
     if csv {
-        given = read_csv(&text).map_err(|(line, m)| err(Some((line, 1)), "", m))?;
+        given = read_csv(text).map_err(|(line, m)| err(Some((line, 1)), "", m))?;
     } else {
         let (map, locator): (BTreeMap<String, f64>, crate::yaml::Locator) =
-            crate::yaml::read(path, &text)?;
+            crate::yaml::read(path, text)?;
         for (k, v) in map {
             let at = locator.key_position(&FieldPath::root().key(&k));
             given.push((k, v, at));
@@ -55,6 +56,8 @@ pub fn read_symptoms(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
         if !v.is_finite() {
             return Err(err(*at, k, format!("expected a finite number, found {v}")));
         }
+        let i = names.iter().position(|n| n == k).unwrap_or_default();
+        plausible(*v, &spec.problem.goal[i].component).map_err(|m| err(*at, k, m))?;
     }
     names
         .iter()
@@ -79,6 +82,31 @@ pub fn read_symptoms(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
 
 type Given = Vec<(String, f64, Option<(usize, usize)>)>;
 
+/// How many widths of its range a symptom may lie outside the range and still be read
+/// as a measurement of the machine.
+pub const FAR_OUTSIDE: f64 = 1000.0;
+
+/// `Err` when `value` lies more than [`FAR_OUTSIDE`] widths of the range from the
+/// symptom's range: no sensor of this machine reads that, and the diagnoser's numbers
+/// would overflow on it.
+pub(crate) fn plausible(value: f64, c: &gdmi_core::Component) -> Result<(), String> {
+    let width = (c.hi - c.lo).abs().max(f64::MIN_POSITIVE);
+    let off = if value < c.lo {
+        c.lo - value
+    } else if value > c.hi {
+        value - c.hi
+    } else {
+        0.0
+    };
+    if off / width <= FAR_OUTSIDE {
+        return Ok(());
+    }
+    Err(format!(
+        "{value} is far outside the symptom's range [{}, {}] (more than {FAR_OUTSIDE} times its width away): not a reading of this machine",
+        c.lo, c.hi
+    ))
+}
+
 /// Reads either CSV layout; an error is `(line, message)`.
 fn read_csv(text: &str) -> Result<Given, (usize, String)> {
     let rows: Vec<(usize, Vec<String>)> = text
@@ -97,6 +125,24 @@ fn read_csv(text: &str) -> Result<Given, (usize, String)> {
             "the file is empty; expected symptom names and values".into(),
         ));
     };
+    if first.len() == 1 && first[0].contains(';') {
+        return Err((
+            *first_line,
+            "the fields are separated by `;`: gdmi reads comma-separated values (`name,value`, decimals with a point)".into(),
+        ));
+    }
+    if let Some((line, r)) = rows
+        .iter()
+        .find(|(_, r)| r.len() == 1 && r[0].contains('\t'))
+    {
+        return Err((
+            *line,
+            format!(
+                "the fields are separated by tabs: gdmi reads comma-separated values (found `{}`)",
+                r[0].replace('\t', "\\t")
+            ),
+        ));
+    }
     let header_pair = first
         .iter()
         .map(|f| f.to_lowercase())

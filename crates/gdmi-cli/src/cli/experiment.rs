@@ -1,7 +1,8 @@
 //! The flags of `gdmi experiment aba|frozen|hidden`, the seed's experiments.
 
-use super::{at_least_one, CapFlags, JobsFlags, RunFlags};
+use super::{count, CapFlags, JobsFlags, RunFlags};
 use clap::{Args, Subcommand, ValueEnum};
+use gdmi_spec::limits;
 use std::path::PathBuf;
 
 #[derive(Debug, Subcommand)]
@@ -23,7 +24,7 @@ pub struct ExperimentArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
     /// Trials per cell (per hidden width, ...).
-    #[arg(long, default_value_t = 100, value_parser = at_least_one())]
+    #[arg(long, default_value_t = 100, value_parser = count(1, limits::MAX_GOALS, "trials"))]
     pub trials: usize,
     #[command(flatten)]
     pub run: RunFlags,
@@ -40,7 +41,7 @@ pub struct ExperimentArgs {
     pub cap: CapFlags,
     /// A cut-off leg with no better error in its last N calls is a limit cycle (else a
     /// spiral); a leg with N calls in a row without a better error has stalled.
-    #[arg(long, default_value_t = 100, value_parser = at_least_one())]
+    #[arg(long, default_value_t = 100, value_parser = count(1, limits::MAX_CALLS_PER_GOAL, "plant calls"))]
     pub stall_window: usize,
     /// Draw the experiment's figure (SVG, written atomically).
     #[arg(long, value_name = "FILE.svg")]
@@ -52,7 +53,7 @@ pub struct AbaArgs {
     #[command(flatten)]
     pub common: ExperimentArgs,
     /// Hidden-layer widths, comma-separated (one hidden layer each).
-    #[arg(long, value_delimiter = ',', default_value = "15,30,45", value_parser = at_least_one())]
+    #[arg(long, value_delimiter = ',', default_value = "15,30,45", value_parser = count(1, limits::MAX_PARAMETERS, "hidden units"))]
     pub hidden: Vec<usize>,
     /// Draw a new A and B for every trial from the spec's `evaluation.sample` instead
     /// of the spec's first two goals (the default, as the seed: one A, one B).
@@ -70,7 +71,7 @@ pub struct FrozenArgs {
     pub joint: String,
     /// The joint jams after this many plant calls (0: from the start). Default: halfway
     /// through each trial's control run.
-    #[arg(long)]
+    #[arg(long, value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "plant calls"))]
     pub at_call: Option<usize>,
     /// Where the joint jams: `current`, at the angle it has then (goals that leaves out
     /// of reach are counted apart), or `reaching`, at the angle of the configuration the
@@ -90,6 +91,6 @@ pub struct HiddenArgs {
     #[command(flatten)]
     pub common: ExperimentArgs,
     /// Hidden-layer widths, comma-separated (one hidden layer each).
-    #[arg(long, value_delimiter = ',', default_value = "5,15,30,45,100", value_parser = at_least_one())]
+    #[arg(long, value_delimiter = ',', default_value = "5,15,30,45,100", value_parser = count(1, limits::MAX_PARAMETERS, "hidden units"))]
     pub hidden: Vec<usize>,
 }

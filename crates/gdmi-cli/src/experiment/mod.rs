@@ -18,10 +18,35 @@ use std::process::ExitCode;
 
 pub fn run(command: ExperimentCommand) -> anyhow::Result<ExitCode> {
     match command {
-        ExperimentCommand::Aba(args) => with_setup(args, |a| &a.common, aba::run),
+        ExperimentCommand::Aba(args) => with_setup(
+            args,
+            |a| &a.common,
+            |a, s| {
+                widths(&s.spec, &a.hidden)?;
+                aba::run(a, s)
+            },
+        ),
         ExperimentCommand::Frozen(args) => with_setup(args, |a| &a.common, frozen::run),
-        ExperimentCommand::Hidden(args) => with_setup(args, |a| &a.common, hidden::run),
+        ExperimentCommand::Hidden(args) => with_setup(
+            args,
+            |a| &a.common,
+            |a, s| {
+                widths(&s.spec, &a.hidden)?;
+                hidden::run(a, s)
+            },
+        ),
     }
+}
+
+/// `--hidden`: each width's net (one hidden layer between the spec's learner inputs and
+/// outputs) within [`gdmi_spec::limits::MAX_PARAMETERS`].
+fn widths(spec: &Spec, hidden: &[usize]) -> anyhow::Result<()> {
+    let l = &spec.problem.learner;
+    for &h in hidden {
+        gdmi_spec::limits::net_size(&[l.inputs, h, l.outputs])
+            .map_err(|e| anyhow::anyhow!("--hidden {h}: {e}"))?;
+    }
+    Ok(())
 }
 
 /// Runs an experiment on its [`Setup`].

@@ -70,6 +70,14 @@ impl Checker<'_> {
             .enumerate()
             .map(|(i, &l)| self.positive(&links_at.index(i), l))
             .collect::<R<Vec<_>>>()?;
+        // Distances are squared (goal errors, the workspace): the reach must square.
+        let reach: f64 = links.iter().sum();
+        if reach > 1e150 {
+            return Err(self.err(
+                &links_at,
+                format!("the links reach {reach:e} in all, past 1e150, where a squared distance overflows"),
+            ));
+        }
         if actions.len() != links.len() {
             return Err(self.err(
                 &FieldPath::root().key("actions"),
