@@ -157,7 +157,18 @@ fn worker(spec: &std::path::Path) -> ExitCode {
 
 /// Runs one parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
-    let (inputs, outputs) = paths::files(&cli.command);
+    let (mut inputs, outputs) = paths::files(&cli.command);
+    // The files the spec names (its FMU, its input file) are inputs too.
+    let named: Vec<_> = inputs
+        .iter()
+        .filter(|n| matches!(n.flag, "SPEC" | "--spec"))
+        .flat_map(|n| gdmi_spec::files_named_by(n.path))
+        .collect();
+    inputs.extend(
+        named
+            .iter()
+            .map(|(field, path)| paths::Named { flag: field, path }),
+    );
     paths::check(&inputs, &outputs).map_err(anyhow::Error::msg)?;
     match cli.command {
         cli::Command::Check(args) => check(&args.spec),

@@ -96,10 +96,14 @@ pub fn check(inputs: &[Named], outputs: &[Named]) -> Result<(), String> {
         let shown = o.path.display();
         let id = identity(o.path);
         if let Some(input) = inputs.iter().find(|n| identity(n.path) == id) {
+            let what = match input.flag {
+                "SPEC" => "the spec this command reads".to_string(),
+                f if f.starts_with("plant.") => format!("the spec's `{f}`"),
+                _ => "the file this command reads".to_string(),
+            };
             return Err(format!(
-                "{} {shown}: is the {} this command reads (`{}`); writing it would destroy it",
+                "{} {shown}: is {what} (`{}`); writing it would destroy it",
                 o.flag,
-                if input.flag == "SPEC" { "spec" } else { "file" },
                 input.path.display()
             ));
         }

@@ -13,6 +13,7 @@ mod learner;
 pub mod limits;
 mod load;
 pub mod model;
+mod named_files;
 mod num;
 mod plants;
 mod raw;
@@ -28,6 +29,7 @@ pub use gdmi_arm::{Arm, ArmConfig};
 pub use gdmi_worker::Hello;
 pub use load::{load, load_str, PlantStartError, Spec};
 pub use model::{Model, TrainingInfo};
+pub use named_files::files_named_by;
 pub use plants::{
     host_plants_in_process, CommandPlantInfo, DiagnosisPlantInfo, FmuPlantInfo, LinearPlant,
     PlantBinding, PlantWorker,
