@@ -29,7 +29,8 @@ fn a_trained_model_makes_goals_cheaper_and_is_refused_by_another_spec() {
     assert!(t["curve"].as_array().unwrap().len() >= 2);
     let file: Value = serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
     assert_eq!(file["format"], "gdmi-model");
-    assert_eq!(file["version"], 1);
+    assert_eq!(file["version"], 2);
+    assert!(file["checksum"].as_str().unwrap().starts_with("sha256:"));
     assert_eq!(file["training"]["plant_calls"], t["plant_calls"]);
     assert!(std::fs::read_to_string(&plot)
         .unwrap()

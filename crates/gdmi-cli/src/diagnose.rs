@@ -18,8 +18,7 @@ use std::time::Instant;
 pub(crate) fn train_model(spec: &Spec, calls: usize, seed: u64) -> anyhow::Result<DiagnosisModel> {
     let d = diagnosis_part(spec)?;
     let settings = d.settings.within_budget(calls, spec.problem.action_dim())?;
-    train_diagnoser(&spec.problem, &d.noise, &settings, seed)
-        .map_err(|e| anyhow::anyhow!("the plant failed on the healthy machine: {e}"))
+    train_diagnoser(&spec.problem, &d.noise, &settings, seed).map_err(anyhow::Error::msg)
 }
 
 /// The diagnoser a command runs: the model file's, or one trained here (within
@@ -66,6 +65,7 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
         .collect();
     let file = Model::diagnosis(spec, model.clone());
     crate::refuse_if_interrupted(&args.out)?;
+    crate::train::refuse_unreadable(&file, spec, &args.out)?;
     write_atomic(&args.out, file.to_json().as_bytes())?;
     match run.format {
         Format::Json => {

@@ -8,8 +8,9 @@ use crate::solve::number;
 use anyhow::Context;
 use gdmi_core::amortized::{self, TrainingSettings};
 use gdmi_core::Gdmi;
-use gdmi_spec::{Model, TrainingInfo};
+use gdmi_spec::{Model, Spec, TrainingInfo};
 use serde_json::json;
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -57,6 +58,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         ))
         .into());
     }
+    refuse_unreadable(&model, spec, &args.out)?;
     write_atomic(&args.out, model.to_json().as_bytes())?;
     if let Some(path) = &args.plot {
         let points: Vec<(f64, f64)> = run.curve.iter().map(|&(c, e)| (c as f64, e)).collect();
@@ -99,4 +101,15 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses to write a model that reading it back would refuse (a net whose training
+/// diverged to non-finite parameters, say): the file at `out` stays as it was.
+pub(crate) fn refuse_unreadable(model: &Model, spec: &Spec, out: &Path) -> anyhow::Result<()> {
+    model.check(out, spec).map_err(|e| {
+        anyhow::anyhow!(
+            "the trained model would not load ({e}), so {} was not written",
+            out.display()
+        )
+    })
 }

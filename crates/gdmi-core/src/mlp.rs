@@ -84,6 +84,7 @@ fn exp(x: f64) -> f64 {
 
 /// The shape and initialisation of an [`Mlp`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MlpConfig {
     pub inputs: usize,
     pub outputs: usize,

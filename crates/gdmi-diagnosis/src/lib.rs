@@ -24,4 +24,4 @@ pub use metrics::{evaluate_scenarios, run_scenarios, summarise, ScenarioMetrics,
 pub use metrics::{scenario_records, CauseValues, ScenarioRecord};
 pub use noise::NoiseModel;
 pub use scenario::Scenario;
-pub use train::{train_diagnoser, DiagnosisModel, DiagnosisSettings};
+pub use train::{train_diagnoser, DiagnosisModel, DiagnosisSettings, InvalidField, TrainError};

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 /// component, in that component's unit. Generic: it acts on the outcome vector, whatever
 /// plant (built-in or FMU) produced it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct NoiseModel {
     pub std: Vec<f64>,
 }

@@ -96,18 +96,45 @@ pub enum ModelError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{}:{line}:{column}: not a gdmi model file: {source}", path.display())]
+    #[error("{}: larger than {limit_mib} MiB: not a gdmi model file", path.display())]
+    TooLarge { path: PathBuf, limit_mib: u64 },
+    #[error("{}:{line}:{column}: not a gdmi model file: not UTF-8 text", path.display())]
+    NotText {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+    },
+    #[error("{}: an empty file, not a gdmi model file", path.display())]
+    Empty { path: PathBuf },
+    #[error("{}:{line}:{column}: not a gdmi model file: {message}", path.display())]
     NotAModel {
         path: PathBuf,
         line: usize,
         column: usize,
-        source: serde_json::Error,
+        /// serde_json's message, without its position.
+        message: String,
     },
-    #[error("{}: a `{format}` file of version {version}; this gdmi reads `{FORMAT}` version {VERSION}", path.display())]
-    Format {
+    #[error("{}:{line}:{column}: not a gdmi model file: expected a JSON object", path.display())]
+    NotAnObject {
         path: PathBuf,
-        format: String,
-        version: u32,
+        line: usize,
+        column: usize,
+    },
+    #[error("{}: {found}; this gdmi reads `{FORMAT}` version {VERSION}", path.display())]
+    Format { path: PathBuf, found: String },
+    #[error("{}: a `{FORMAT}` file of version 1, written before model files had a checksum: this gdmi cannot tell whether it was changed since, and reads version {VERSION}; train the model again (`gdmi train SPEC --out {}`)", path.display(), path.display())]
+    Version1 { path: PathBuf },
+    #[error("{}: no `checksum` field: a `{FORMAT}` version {VERSION} file ends with the checksum gdmi wrote; train the model again", path.display())]
+    NoChecksum { path: PathBuf },
+    #[error("{}: checksum mismatch: the file was changed after gdmi wrote it (its content does not hash to its `checksum`); restore it from a copy, or train the model again", path.display())]
+    ChecksumMismatch { path: PathBuf },
+    #[error("{}: `{field}`: expected {expected}, found {found}", path.display())]
+    Field {
+        path: PathBuf,
+        /// A JSON path into the model file, such as `diagnosis.input_scale[3]`.
+        field: String,
+        expected: String,
+        found: String,
     },
     #[error("{}: the model was trained on spec `{trained_on}` and does not fit {}: {}", path.display(), spec.display(), differences.join("; "))]
     Mismatch {
@@ -127,21 +154,6 @@ pub enum ModelError {
         spec: PathBuf,
         declared: Vec<f64>,
     },
-    #[error("{}: the diagnoser's shape does not fit {} ({causes} causes, {symptoms} symptoms)", path.display(), spec.display())]
-    Shape {
-        path: PathBuf,
-        spec: PathBuf,
-        causes: usize,
-        symptoms: usize,
-    },
-    #[error("{}: parameter {index} is not a finite number", path.display())]
-    NonFinite { path: PathBuf, index: usize },
     #[error("{}: a diagnosis model; run it with `gdmi diagnose {} --model {}`", path.display(), spec.display(), path.display())]
     IsDiagnosis { path: PathBuf, spec: PathBuf },
-    #[error("{}: the model holds {found} parameters, the learner has {want}", path.display())]
-    ParamCount {
-        path: PathBuf,
-        found: usize,
-        want: usize,
-    },
 }

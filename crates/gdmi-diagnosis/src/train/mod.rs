@@ -4,9 +4,11 @@
 //! the net learns to read noisy symptoms.
 
 mod ambiguity;
+mod check;
 mod fit;
 mod settings;
 
+pub use check::InvalidField;
 pub(crate) use fit::softmax;
 pub use settings::{BudgetTooSmall, DiagnosisSettings, DEFAULT_TRAINING_CALLS};
 
@@ -58,24 +60,72 @@ pub struct DiagnosisModel {
     pub seed: u64,
 }
 
+impl DiagnosisModel {
+    /// Whether the diagnoser learned from enough of its scenarios to be worth keeping:
+    /// at least half of them simulated. The scenarios a plant fails on are not a random
+    /// share (a solver that fails on large leaks, say), so a diagnoser that learned from
+    /// fewer would be blind to the faults it most needs to know.
+    pub fn learned_enough(&self) -> bool {
+        learned_enough(self.settings.scenarios, self.plant_failures)
+    }
+}
+
+/// [`DiagnosisModel::learned_enough`] of `scenarios` of which `failures` failed.
+pub(crate) fn learned_enough(scenarios: usize, failures: usize) -> bool {
+    failures < scenarios && 2 * (scenarios - failures) >= scenarios
+}
+
+/// The most faults at once a diagnoser of `causes` causes tells apart (its classes are
+/// every set of up to this many faults, 2000 classes at most).
+pub fn max_faults(causes: usize) -> usize {
+    scenario::max_faults_within(causes, MAX_CLASSES)
+}
+
+/// The net of a diagnoser of `causes` causes and `symptoms` symptoms trained with
+/// `settings`: the symptoms in; a regression output per cause and a class output per
+/// fault hypothesis out.
+pub fn net_config(symptoms: usize, causes: usize, settings: &DiagnosisSettings) -> MlpConfig {
+    MlpConfig {
+        inputs: symptoms,
+        outputs: causes + scenario::hypotheses(causes, max_faults(causes)).len(),
+        hidden: settings.hidden.clone(),
+        hidden_activation: Activation::Tanh,
+        output_activation: Activation::Linear,
+        init_scale: 1.0,
+    }
+}
+
+/// Why no diagnoser could be trained.
+#[derive(Debug, thiserror::Error)]
+pub enum TrainError {
+    /// No plant could be built (a missing FMU, a command that does not start).
+    #[error("cannot build the plant: {0}")]
+    Build(PlantError),
+    /// The healthy machine's simulation failed: there is nothing to compare symptoms to.
+    #[error("the plant failed on the healthy machine: {0}")]
+    Healthy(PlantError),
+}
+
 /// A simulated scenario: the causes and their noise-free symptoms.
 type Simulated = (Scenario, Vec<f64>);
 
 /// Simulates the training scenarios of `seed` and trains a diagnoser on them. Fails only
-/// when no plant can be built or the healthy machine cannot be simulated.
+/// when no plant can be built or the healthy machine cannot be simulated; scenarios whose
+/// simulation failed are counted in `plant_failures` (see
+/// [`DiagnosisModel::learned_enough`]).
 pub fn train_diagnoser(
     problem: &Problem,
     noise: &NoiseModel,
     settings: &DiagnosisSettings,
     seed: u64,
-) -> Result<DiagnosisModel, PlantError> {
+) -> Result<DiagnosisModel, TrainError> {
     let causes = problem.actions.components();
     let n = causes.len();
     let d = problem.goal_dim();
-    let mut sim = Simulator::new(problem)?;
+    let mut sim = Simulator::new(problem).map_err(TrainError::Build)?;
     let mut calls = 0;
     let healthy = scenario::nominal(causes);
-    let nominal = sim.run(&healthy, &mut calls)?;
+    let nominal = sim.run(&healthy, &mut calls).map_err(TrainError::Healthy)?;
 
     // Sensitivities: each cause alone at a quarter, half and all of its range.
     let mut probes = vec![vec![None; 3]; n];
@@ -132,16 +182,9 @@ pub fn train_diagnoser(
         .map(|j| (var[j] / count + noise.std[j].powi(2)).sqrt().max(1e-12))
         .collect();
 
-    let max_faults = scenario::max_faults_within(n, MAX_CLASSES);
+    let max_faults = max_faults(n);
     let classes = scenario::hypotheses(n, max_faults);
-    let config = MlpConfig {
-        inputs: d,
-        outputs: n + classes.len(),
-        hidden: settings.hidden.clone(),
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
+    let config = net_config(d, n, settings);
     let mut rng = stream(seed ^ TRAINING_SALT, u64::MAX);
     let mut net = Mlp::new(&config, &mut rng);
     let targets: Vec<(Vec<f64>, usize)> = data
