@@ -279,3 +279,87 @@ fn training_on_a_plant_that_always_fails_keeps_the_good_model() {
     );
     assert_eq!(std::fs::read_to_string(&model).unwrap(), "a good model");
 }
+
+/// A diagnosis spec over the fault plant with `flags`: two causes, two symptoms, 30
+/// training scenarios (40 plant calls with the healthy machine and the six probes).
+fn diagnosis_spec(dir: &Path, flags: &[&str]) -> std::path::PathBuf {
+    let mut command = vec![fault_plant().display().to_string()];
+    command.extend(flags.iter().map(|s| s.to_string()));
+    command.extend(["--count".into(), dir.join("events").display().to_string()]);
+    let path = dir.join("faulty-diagnosis.yaml");
+    std::fs::write(
+        &path,
+        format!(
+            "plant:\n  kind: command\n  command: {}\n  timeout: 20\n  startup_timeout: 30\nactions:\n  - {{name: u1, range: [0, 1]}}\n  - {{name: u2, range: [0, 1]}}\ngoal:\n  - {{name: y1, range: [-2, 2], tolerance: 0.01, noise: 0.01}}\n  - {{name: y2, range: [-2, 2], tolerance: 0.01, noise: 0.01}}\ndiagnosis: {{scenarios: 30, epochs: 2, hidden: [4]}}\n",
+            serde_json::to_string(&command).unwrap(),
+        ),
+    )
+    .unwrap();
+    path
+}
+
+/// `gdmi train` of a diagnoser on the fault plant with `flags`, over a good model file.
+fn train_diagnoser(flags: &[&str]) -> (Option<i32>, String, Vec<u8>) {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = diagnosis_spec(dir.path(), flags);
+    let model = dir.path().join("model.json");
+    std::fs::write(&model, "a good model").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["train", "--out"])
+        .arg(&model)
+        .arg(&spec)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        stderr(&out),
+        std::fs::read(&model).unwrap(),
+    )
+}
+
+#[test]
+fn a_diagnoser_trained_on_a_plant_that_always_fails_is_not_written() {
+    // Every call fails: the healthy machine's first.
+    let (code, e, model) = train_diagnoser(&["--fault", "error", "--from", "1"]);
+    assert_eq!(code, Some(3), "{e}");
+    let first = e.lines().next().unwrap_or_default();
+    assert!(
+        first.contains("no diagnoser was trained, so")
+            && first
+                .contains("model.json was not written: the plant failed on the healthy machine"),
+        "{e}"
+    );
+    assert_eq!(model, b"a good model");
+    // The healthy machine and the probes simulate (7 calls), then every scenario fails.
+    let (code, e, model) = train_diagnoser(&["--fault", "error", "--from", "8"]);
+    assert_eq!(code, Some(3), "{e}");
+    assert!(
+        e.contains("was not written: 30 of the 30 training scenarios failed on the plant: too few were simulated"),
+        "{e}"
+    );
+    assert_eq!(model, b"a good model");
+    // 12 scenarios simulate, 18 fail: fewer than half learned, not written.
+    let (code, e, model) = train_diagnoser(&["--fault", "error", "--from", "20"]);
+    assert_eq!(code, Some(3), "{e}");
+    assert!(e.contains("18 of the 30 training scenarios failed"), "{e}");
+    assert_eq!(model, b"a good model");
+}
+
+#[test]
+fn a_diagnoser_trained_despite_a_few_failed_scenarios_is_written_with_a_warning() {
+    let (code, e, model) = train_diagnoser(&["--fault", "error", "--on", "12"]);
+    // Written, warned of, and the failed call makes the exit 3.
+    assert_eq!(code, Some(3), "{e}");
+    assert!(
+        e.contains("warning: 1 of the 30 training scenarios failed on the plant (not learned from"),
+        "{e}"
+    );
+    let file: serde_json::Value = serde_json::from_slice(&model).unwrap();
+    assert_eq!(file["format"], "gdmi-model");
+    assert_eq!(file["diagnosis"]["plant_failures"], 1);
+    // Healthy, the same plant trains a diagnoser with no warning.
+    let (code, e, model) = train_diagnoser(&[]);
+    assert_eq!(code, Some(0), "{e}");
+    assert!(!e.contains("warning"), "{e}");
+    assert_ne!(model, b"a good model");
+}

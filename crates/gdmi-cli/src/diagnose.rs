@@ -7,18 +7,41 @@ use crate::resolve::{diagnosis_part, AsIs, Overrides, RunArgs};
 use crate::solve::number;
 use anyhow::{bail, Context};
 use gdmi_diagnosis::train::DEFAULT_TRAINING_CALLS;
-use gdmi_diagnosis::{simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel};
+use gdmi_diagnosis::{
+    simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel, TrainError,
+};
 use gdmi_spec::{Model, Spec};
 use serde_json::{json, Map, Value};
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// Trains a diagnoser on `spec` within `calls` plant calls, from `seed`.
+/// Trains a diagnoser on `spec` within `calls` plant calls, from `seed`. A plant that
+/// fails on the healthy machine, or on more than half of the scenarios, is the plant's
+/// failure ([`crate::NothingLearned`], exit 3): no diagnoser is returned. Scenarios that
+/// failed short of that are warned of (the diagnoser does not know their faults).
 pub(crate) fn train_model(spec: &Spec, calls: usize, seed: u64) -> anyhow::Result<DiagnosisModel> {
     let d = diagnosis_part(spec)?;
     let settings = d.settings.within_budget(calls, spec.problem.action_dim())?;
-    train_diagnoser(&spec.problem, &d.noise, &settings, seed).map_err(anyhow::Error::msg)
+    let model = train_diagnoser(&spec.problem, &d.noise, &settings, seed).map_err(|e| match e {
+        TrainError::Build(_) => anyhow::Error::msg(e.to_string()),
+        TrainError::Healthy(_) => {
+            crate::NothingLearned(format!("{e}: no symptom can be compared to it")).into()
+        }
+    })?;
+    let (failed, scenarios) = (model.plant_failures, model.settings.scenarios);
+    if !model.learned_enough() {
+        return Err(crate::NothingLearned(format!(
+            "{failed} of the {scenarios} training scenarios failed on the plant: too few were simulated to train a diagnoser on (at least half must be)"
+        ))
+        .into());
+    }
+    if failed > 0 {
+        eprintln!(
+            "warning: {failed} of the {scenarios} training scenarios failed on the plant (not learned from: the diagnoser knows less of their faults)"
+        );
+    }
+    Ok(model)
 }
 
 /// The diagnoser a command runs: the model file's, or one trained here (within
@@ -55,7 +78,12 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     }
     let (spec, seed) = (&run.spec, run.seed);
     let start = Instant::now();
-    let model = train_model(spec, args.calls, seed)?;
+    let model = train_model(spec, args.calls, seed).with_context(|| {
+        format!(
+            "no diagnoser was trained, so {} was not written",
+            args.out.display()
+        )
+    })?;
     let wall = start.elapsed().as_secs_f64();
     let names = cause_names(spec);
     let groups: Vec<Vec<&str>> = model
