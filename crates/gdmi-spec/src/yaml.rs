@@ -212,11 +212,12 @@ pub fn read<T: DeserializeOwned>(file: &Path, text: &str) -> Result<(T, Locator)
             ),
         };
         let line = err.position.map_or(0, |p| p.0);
-        if text
-            .lines()
-            .nth(line.saturating_sub(1))
-            .is_some_and(|l| l.contains('\t'))
-        {
+        let holds = text.lines().nth(line.saturating_sub(1));
+        if holds.is_some_and(|l| l.contains(":\t")) {
+            err.message.push_str(
+                " (a tab follows a `:` on this line: YAML 1.2 allows it, but the YAML reader gdmi uses needs a space there)",
+            );
+        } else if holds.is_some_and(|l| l.contains('\t')) {
             err.message
                 .push_str(" (this line holds a tab: YAML indents with spaces only)");
         }
