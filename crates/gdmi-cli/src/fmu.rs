@@ -3,7 +3,10 @@
 
 use crate::cli::{FmuInfoArgs, FmuSimulateArgs};
 use crate::output::{emit, write_atomic};
-use gdmi_fmu::{to_csv, Experiment, Fmu, Input, Recording, ResetPolicy, Runner, Setup, StartValue};
+use gdmi_fmu::{
+    to_csv, Experiment, ExperimentError, Fmu, Input, Recording, ResetPolicy, Runner, Setup,
+    StartValue,
+};
 use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -23,18 +26,25 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
             return Ok(ExitCode::from(2));
         }
     };
-    // A co-simulation FMU is opened for real: its library loaded and checked (exit 2
-    // when that fails); another FMU is described from its model description alone.
-    let fmu = if unpacked.description.co_simulation.is_some() {
-        match open(&args.fmu) {
-            Ok(f) => Some(f),
-            Err(code) => return Ok(code),
+    // A co-simulation FMU is opened for real, from the folder just unpacked: its library
+    // loaded and checked (exit 2 when that fails); another FMU is described from its
+    // model description alone.
+    let description = unpacked.description.clone();
+    // The same folder whether the FMU is loaded from it (which then owns it) or not.
+    let dir = unpacked.dir().to_path_buf();
+    let (fmu, _unpacked) = if description.co_simulation.is_some() {
+        match Fmu::load(&args.fmu, unpacked) {
+            Ok(f) => (Some(f), None),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return Ok(ExitCode::from(2));
+            }
         }
     } else {
-        None
+        (None, Some(unpacked))
     };
-    let d = &unpacked.description;
-    let dir = unpacked.dir.path();
+    let d = &description;
+    let dir = dir.as_path();
     let de = d.default_experiment;
     let mut out = String::new();
     macro_rules! say {
@@ -224,21 +234,43 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
             Err(e) => return bad(format!("--start-values `{sv}`: {e}")),
         }
     }
+    // Each error of the run's times at the flag that caused it, or at the FMU when its
+    // default experiment did.
+    let fmu_name = args.fmu.display().to_string();
+    let flag_or_fmu = |given: &[(bool, &str)]| {
+        given
+            .iter()
+            .find(|(g, _)| *g)
+            .map_or(fmu_name.clone(), |(_, flag)| flag.to_string())
+    };
+    let interval = (args.output_interval.is_some(), "--output-interval");
+    let stop = (args.stop_time.is_some(), "--stop-time");
+    let start = (args.start_time.is_some(), "--start-time");
     let experiment =
         match Experiment::with_defaults(d, args.start_time, args.stop_time, args.output_interval) {
             Ok(e) => e,
-            Err(e) => return bad(e.to_string()),
+            Err(e @ (ExperimentError::Times { .. } | ExperimentError::FarTimes { .. })) => {
+                return bad(format!("{}: {e}", flag_or_fmu(&[stop, start])))
+            }
+            Err(e @ ExperimentError::DeclaredStep { .. }) => {
+                return bad(format!("{fmu_name}: {e} with --output-interval"))
+            }
+            Err(e) => return bad(format!("{}: {e}", flag_or_fmu(&[interval]))),
         };
     if let Err(w) = experiment.check_step(d) {
         eprintln!("warning: {w}");
     }
     if let Err(e) = experiment.check_effort(d) {
-        return bad(format!("{}: {e}", args.fmu.display()));
+        return bad(format!("{}: {e}", flag_or_fmu(&[stop])));
     }
     let recording = match Recording::new(d, args.output_variables.as_deref()) {
         Ok(r) => r,
         Err(e) => return bad(format!("--output-variables: {e}")),
     };
+    // Before any step: a run too large to hold or to wait for.
+    if let Err(e) = experiment.check_size(recording.per_row()) {
+        return bad(format!("{}: {e}", flag_or_fmu(&[interval, stop])));
+    }
     if recording.columns.is_empty() {
         return bad(format!(
             "{}: nothing would be recorded: the FMU declares no output, no continuous state, and none of its first variables is a number FMPy records; name variables with --output-variables",
@@ -273,9 +305,9 @@ pub fn simulate(args: FmuSimulateArgs) -> anyhow::Result<ExitCode> {
         }
     };
     if !args.in_process {
-        // Everything is checked: the run itself goes to a child process.
-        drop(fmu);
-        return crate::fmu_isolated::simulate(&args);
+        // Everything is checked: the run itself goes to a child process, which links to
+        // the folder this process unpacked the FMU in.
+        return crate::fmu_isolated::simulate(&args, &fmu);
     }
     let mut runner = Runner::with_policy(fmu.clone(), ResetPolicy::Fresh);
     let trace = match runner.run_setup(&Setup {

@@ -9,22 +9,42 @@ use std::process::ExitCode;
 /// with a temporary folder of its own: the CSV it writes when its run finished is passed
 /// on; a crash, an abort, an `exit` inside the FMU or a run past `--timeout` is reported
 /// (exit 1), the child's group killed and its folder removed.
-pub fn simulate(args: &FmuSimulateArgs) -> anyhow::Result<ExitCode> {
+///
+/// The child links to the folder `fmu` is unpacked in rather than unpacking it again.
+pub fn simulate(args: &FmuSimulateArgs, fmu: &gdmi_fmu::Fmu) -> anyhow::Result<ExitCode> {
     use std::os::unix::process::CommandExt;
-    let tmp = tempfile::Builder::new().prefix("gdmi-simulate").tempdir()?;
+    let tmp = gdmi_temp::Dir::new("simulate")?;
     let result = tmp.path().join("result.csv");
     let child_tmp = tmp.path().join("tmp");
     std::fs::create_dir(&child_tmp)?;
-    let mut child = std::process::Command::new(std::env::current_exe()?)
+    let mut command = std::process::Command::new(std::env::current_exe()?);
+    command
         .args(std::env::args_os().skip(1))
         .arg("--in-process")
         .arg("--result-file")
         .arg(&result)
         .env("TMPDIR", &child_tmp)
+        .envs(fmu.shared_env())
         .stdin(std::process::Stdio::null())
         .stdout(std::process::Stdio::null())
-        .process_group(0)
-        .spawn()?;
+        .process_group(0);
+    #[cfg(target_os = "linux")]
+    {
+        let parent = std::process::id() as libc::pid_t;
+        // SAFETY: only async-signal-safe calls between fork and exec.
+        unsafe {
+            command.pre_exec(move || {
+                // Killed with gdmi, however gdmi ends (a SIGKILL too); if gdmi is
+                // already gone, no one waits for this run.
+                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+                if libc::getppid() != parent {
+                    libc::_exit(1);
+                }
+                Ok(())
+            });
+        }
+    }
+    let mut child = command.spawn()?;
     let deadline = args
         .timeout
         .and_then(|t| std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(t)));

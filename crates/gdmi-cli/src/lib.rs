@@ -45,6 +45,9 @@ pub fn main() -> ExitCode {
     if let Ok(exe) = std::env::current_exe() {
         gdmi_worker::set_host(exe);
     }
+    // What killed runs left in the temporary folder (unpacked FMUs, workers' folders)
+    // goes now: only folders of gdmi's naming whose owner is gone (gdmi-temp).
+    gdmi_temp::sweep(&std::env::temp_dir());
     signals::install();
     output::guard_stdout();
     let code = match run(cli) {

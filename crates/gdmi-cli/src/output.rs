@@ -1,5 +1,6 @@
 //! Files the commands write: always atomically (a temporary file beside the target,
-//! then a rename), so an interrupted run never leaves half a file behind.
+//! then a rename), so an interrupted run never leaves half a file behind, and a killed
+//! one's temporary file is swept by the next write of the same target.
 
 use anyhow::Context;
 use std::io::Write;
@@ -15,27 +16,13 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
             .and_then(|mut f| f.write_all(contents))
             .with_context(|| format!("cannot write {}", path.display()));
     }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    // `.NAME.PID.tmp`, locked while it is written; the stale ones of runs that were
+    // killed before their rename are swept first (gdmi-temp).
     let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        let mut tmp = gdmi_temp::TempFile::beside(path)?;
+        tmp.write_all(contents)?;
+        tmp.persist(path)
     })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
     result.with_context(|| format!("cannot write {}", path.display()))
 }
 

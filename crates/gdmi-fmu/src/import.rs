@@ -1,5 +1,6 @@
 //! One FMU, unpacked and imported once: shared by every worker, which each make their
-//! own instance of it.
+//! own instance of it (and with the worker processes of an isolated plant, which link
+//! to its folder).
 
 use crate::binary::{self, Binary};
 use crate::description::{minimal_for_fmi_crate, reduced_for_fmi_crate, Description, FmiVersion};
@@ -18,28 +19,21 @@ pub enum FmuError {
 /// An FMU unpacked and its model description read, nothing loaded: what `gdmi fmu
 /// info` shows of any FMU, co-simulation or not.
 pub struct Unpacked {
-    pub dir: tempfile::TempDir,
+    dir: gdmi_temp::Dir,
     pub description: Description,
     /// The model description's text, decoded.
     pub xml: String,
 }
 
 impl Unpacked {
+    /// Unpacks the FMU at `path` within the limits of `unpack.rs` (or links to the
+    /// folder a parent process unpacked it in) and reads its model description.
     pub fn new(path: &Path) -> Result<Self, FmuError> {
         let err = |message: String| FmuError::Open {
             path: path.to_path_buf(),
             message,
         };
-        let file = std::fs::File::open(path).map_err(|e| err(format!("cannot open: {e}")))?;
-        let mut archive = zip::ZipArchive::new(file)
-            .map_err(|e| err(format!("not an FMU (zip) archive: {e}")))?;
-        let dir = tempfile::Builder::new()
-            .prefix("gdmi-fmu")
-            .tempdir()
-            .map_err(|e| err(format!("cannot make a temporary folder: {e}")))?;
-        archive
-            .extract(dir.path())
-            .map_err(|e| err(format!("cannot unpack: {e}")))?;
+        let dir = crate::unpack::unpack(path).map_err(err)?;
         let bytes = std::fs::read(dir.path().join("modelDescription.xml"))
             .map_err(|e| err(format!("no readable modelDescription.xml: {e}")))?;
         let xml = crate::description::decode(&bytes).map_err(|e| err(e.to_string()))?;
@@ -49,6 +43,11 @@ impl Unpacked {
             description,
             xml,
         })
+    }
+
+    /// The folder the FMU is unpacked in.
+    pub fn dir(&self) -> &Path {
+        self.dir.path()
     }
 }
 
@@ -72,11 +71,19 @@ pub struct Fmu {
     /// Held around every instance's life when the FMU can be instantiated only once per
     /// process, so that workers take turns.
     pub(crate) exclusive: std::sync::Mutex<()>,
+    /// The lock of the unpacked folder (see gdmi-temp), let go after the import, which
+    /// removes the folder.
+    _lock: gdmi_temp::Lock,
 }
 
 impl Fmu {
     /// Unpacks and imports the FMU at `path`. It must offer co-simulation.
     pub fn open(path: &Path) -> Result<Self, FmuError> {
+        Fmu::load(path, Unpacked::new(path)?)
+    }
+
+    /// Imports the FMU at `path`, already unpacked. It must offer co-simulation.
+    pub fn load(path: &Path, unpacked: Unpacked) -> Result<Self, FmuError> {
         logs::install();
         let err = |message: String| FmuError::Open {
             path: path.to_path_buf(),
@@ -86,7 +93,8 @@ impl Fmu {
             dir,
             description,
             xml,
-        } = Unpacked::new(path)?;
+        } = unpacked;
+        let (dir, lock) = dir.into_parts();
         if description.co_simulation.is_none() {
             let offers = description.interfaces().join(", ");
             let why = if description.scheduled_execution.is_some() {
@@ -141,6 +149,7 @@ impl Fmu {
             reduced_description,
             binary,
             exclusive: std::sync::Mutex::new(()),
+            _lock: lock,
         })
     }
 }
@@ -158,6 +167,13 @@ impl Fmu {
             Import::V2(i) => i.archive_path(),
             Import::V3(i) => i.archive_path(),
         }
+    }
+
+    /// The environment that hands this FMU, as unpacked, to a child process that opens
+    /// the same file: it links to this folder instead of unpacking the archive again.
+    /// This value must outlive the child.
+    pub fn shared_env(&self) -> Vec<(std::ffi::OsString, std::ffi::OsString)> {
+        crate::unpack::shared_env(&self.path, self.unpacked_dir())
     }
 }
 

@@ -42,7 +42,7 @@ pub struct Input {
     pub time: Vec<f64>,
     pub signals: Vec<Signal>,
     /// The instants of events: repeated time stamps and changes of discrete signals.
-    events: Vec<f64>,
+    pub(crate) events: Vec<f64>,
     /// Inputs of the FMU the file does not drive.
     pub missing: Vec<String>,
 }

@@ -17,6 +17,7 @@ mod logs;
 pub mod plant;
 pub mod reset;
 pub mod simulate;
+mod unpack;
 pub mod value;
 
 pub use binary::platform_folder;
@@ -33,4 +34,5 @@ pub use simulate::{
     to_csv, Column, Experiment, ExperimentError, RecordError, Recording, ResetPolicy, RunError,
     Runner, Schedule, Setup, StartValue, StartValueError, Trace,
 };
+pub use unpack::{MAX_ENTRIES, MAX_UNPACKED_BYTES};
 pub use value::{python_float, NotSettable, ValueKind};

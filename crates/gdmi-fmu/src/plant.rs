@@ -257,6 +257,11 @@ impl FmuPlantFactory {
     pub fn binding(&self) -> &FmuBinding {
         &self.binding
     }
+
+    /// What every rollout records (the outcomes' variables).
+    pub fn recording(&self) -> &Recording {
+        &self.recording
+    }
 }
 
 impl PlantFactory for FmuPlantFactory {

@@ -7,7 +7,9 @@ mod recording;
 mod runner;
 mod start_value;
 
-pub use experiment::{Experiment, ExperimentError, MAX_INTERNAL_STEPS};
+pub use experiment::{
+    Experiment, ExperimentError, MAX_INTERNAL_STEPS, MAX_STEPS, MAX_TIME, MAX_VALUES,
+};
 pub use recording::{to_csv, width, Column, RecordError, Recording};
 pub use runner::{ResetPolicy, RunError, Runner, Schedule, Setup};
 pub use start_value::{StartValue, StartValueError};

@@ -358,3 +358,43 @@ fn a_diverging_model_is_a_failed_call_not_a_panic() {
         "{m}"
     );
 }
+
+#[test]
+fn a_runner_refuses_a_run_too_large_before_it_allocates_or_steps() {
+    let fmu = open("three_tank.fmu");
+    let y1 = vr(&fmu, "y1");
+    let mut runner = Runner::new(fmu);
+    // Built by hand, past every check a caller makes.
+    let e = Experiment {
+        start: 0.0,
+        stop: 1500.0,
+        step: 1e-300,
+        tolerance: None,
+    };
+    match runner.run(&e, &[], &[y1], None) {
+        Err(RunError::TooLarge(ExperimentError::TooManySteps { steps, .. })) => {
+            assert_eq!(steps, 1.5e303)
+        }
+        other => panic!("{other:?}"),
+    }
+    // The runner is fine afterwards.
+    let ok = Experiment { step: 100.0, ..e };
+    assert_eq!(runner.run(&ok, &[], &[y1], None).unwrap().time.len(), 16);
+}
+
+#[test]
+fn an_fmu_is_unpacked_into_a_folder_named_for_this_process_and_removed_with_it() {
+    let fmu = Fmu::open(&fmu_path("three_tank.fmu")).unwrap();
+    let dir = fmu.unpacked_dir().to_path_buf();
+    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(
+        name.starts_with(&format!("gdmi-fmu-{}-", std::process::id())),
+        "{name}"
+    );
+    assert!(dir.join("modelDescription.xml").is_file());
+    // Its environment hands the folder to a child process.
+    let env = fmu.shared_env();
+    assert_eq!(env[1].1, dir.as_os_str());
+    drop(fmu);
+    assert!(!dir.exists());
+}

@@ -43,8 +43,10 @@ pub struct WorkerProcess {
     replies: OwnedFd,
     buffer: Vec<u8>,
     log: OutputLog,
-    /// The worker's own temporary folder (its `TMPDIR`), removed when it is gone.
-    _tmp: tempfile::TempDir,
+    /// The worker's own temporary folder (its `TMPDIR`, `gdmi-worker-PID-*` of gdmi's
+    /// process id), removed when it is gone; a folder whose owner was killed before it
+    /// could remove it is swept by the next gdmi (gdmi-temp).
+    _tmp: gdmi_temp::Dir,
     reaped: Option<ExitStatus>,
     /// When the last request was sent, and how long replies typically take (a moving
     /// average), for [`Self::read_reply`].
@@ -95,7 +97,7 @@ impl WorkerProcess {
     pub fn spawn(launch: &Launch) -> io::Result<WorkerProcess> {
         let (request_read, request_write) = pipe()?;
         let (reply_read, reply_write) = pipe()?;
-        let tmp = tempfile::Builder::new().prefix("gdmi-worker").tempdir()?;
+        let tmp = gdmi_temp::Dir::new("worker")?;
         let mut command = Command::new(&launch.program);
         command
             .args(&launch.args)

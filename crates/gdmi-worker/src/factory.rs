@@ -99,6 +99,9 @@ pub(crate) struct Shared {
     pub(crate) given_up: Mutex<Option<String>>,
     /// Workers started over the run (for the tests and the closing report).
     pub(crate) started: AtomicUsize,
+    /// What the workers read and the factory's maker keeps for them (an FMU unpacked
+    /// once for all): dropped after every worker is gone.
+    _held: Option<Arc<dyn std::any::Any + Send + Sync>>,
 }
 
 /// Makes plants over workers of one [`WorkerSpec`], and owns those workers: dropping
@@ -109,6 +112,17 @@ pub struct WorkerFactory {
 
 impl WorkerFactory {
     pub fn new(spec: WorkerSpec) -> Self {
+        WorkerFactory::build(spec, None)
+    }
+
+    /// A factory that keeps `held` as long as a worker may start or run: files the
+    /// workers read that its maker owns (the folder an FMU is unpacked in, which each
+    /// worker links to instead of unpacking the FMU again).
+    pub fn holding(spec: WorkerSpec, held: Arc<dyn std::any::Any + Send + Sync>) -> Self {
+        WorkerFactory::build(spec, Some(held))
+    }
+
+    fn build(spec: WorkerSpec, held: Option<Arc<dyn std::any::Any + Send + Sync>>) -> Self {
         WorkerFactory {
             shared: Arc::new(Shared {
                 spec,
@@ -117,6 +131,7 @@ impl WorkerFactory {
                 failed_starts: AtomicUsize::new(0),
                 given_up: Mutex::new(None),
                 started: AtomicUsize::new(0),
+                _held: held,
             }),
         }
     }

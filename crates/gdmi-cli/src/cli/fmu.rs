@@ -43,8 +43,10 @@ pub struct FmuSimulateArgs {
     /// Stop time [s] (default: the FMU's default experiment, else start + 1).
     #[arg(long, allow_hyphen_values = true)]
     pub stop_time: Option<f64>,
-    /// Output interval = communication step [s] (default: as FMPy chooses it).
-    #[arg(long)]
+    /// Output interval = communication step [s] (default: as FMPy chooses it). A run
+    /// of more than 10^7 steps, or that records more than 2.5·10^7 numbers, is refused
+    /// (exit 2; docs/fmu.md, "Limits").
+    #[arg(long, allow_hyphen_values = true)]
     pub output_interval: Option<f64>,
     /// Write the CSV here (default: standard output).
     #[arg(long, value_name = "FILE.csv")]

@@ -197,6 +197,14 @@ impl Recording {
         }
     }
 
+    /// The numbers recorded at each communication point: `time` and every value of
+    /// every column (saturating: an array's size is the FMU's to declare).
+    pub fn per_row(&self) -> usize {
+        self.columns
+            .iter()
+            .fold(1usize, |n, c| n.saturating_add(c.width))
+    }
+
     /// The named columns, in order.
     pub fn names(&self) -> Vec<&str> {
         self.columns.iter().map(|c| c.name.as_str()).collect()

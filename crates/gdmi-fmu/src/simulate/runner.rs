@@ -25,6 +25,11 @@ pub enum RunError {
     Timeout { limit: Duration, time: f64 },
     #[error("the start values of {} could not be set: the FMU has no such variable, or allows setting it neither when instantiated nor in initialization mode", .0.join(", "))]
     NotSet(Vec<String>),
+    /// Refused before it started (callers check the size when they read the run).
+    #[error("{0}")]
+    TooLarge(super::ExperimentError),
+    #[error("the run took {0} communication steps without reaching its stop time, more than it has; it was stopped")]
+    Endless(u64),
 }
 
 impl From<CallError> for RunError {
@@ -223,6 +228,14 @@ impl Runner {
         let fmu = self.fmu.clone();
         let d = &fmu.description;
         let e = *s.experiment;
+        // Nothing is allocated, nor the FMU called, for a run too large to hold.
+        e.check_size(s.recording.per_row())
+            .map_err(RunError::TooLarge)?;
+        // Every pass of the loop below ends a regular step or one at an input event: more
+        // passes than both is a loop that does not end.
+        let max_passes = (e.steps() as u64)
+            .saturating_add(s.input.map_or(0, |i| i.events.len() as u64))
+            .saturating_add(2);
         // What the FMU logged before this run explains nothing in it.
         crate::logs::drain();
         let inst = self.fresh()?;
@@ -309,9 +322,14 @@ impl Runner {
         let mut time = e.start;
         sample(inst, time, &mut trace)?;
         let mut n = 0u64;
+        let mut passes = 0u64;
         loop {
             if time > e.stop || isclose(time, e.stop) {
                 break;
+            }
+            passes += 1;
+            if passes > max_passes {
+                return Err(RunError::Endless(passes - 1));
             }
             if let Some(limit) = s.limit {
                 if began.elapsed() > limit {

@@ -98,6 +98,18 @@ impl Kind for RawFmu {
     }
 }
 
+/// Where a run too large to hold or to wait for is refused: at the step when the spec
+/// gives one, else at the stop time, else at the FMU (its default experiment).
+fn size_field(plant: &RawFmu) -> FieldPath {
+    FieldPath::root().key("plant").key(if plant.step.is_some() {
+        "step"
+    } else if plant.stop_time.is_some() {
+        "stop_time"
+    } else {
+        "path"
+    })
+}
+
 /// The time span features of an FMU's run may read.
 pub(crate) fn run(e: &Experiment) -> Run {
     Run {
@@ -168,6 +180,8 @@ impl Checker<'_> {
             warnings: d.warnings.clone(),
         };
         let model_name = d.model_name.clone();
+        // Workers link to this process's unpacked folder instead of unpacking again.
+        let shared_env = fmu.shared_env();
         let factory = FmuPlantFactory::new(FmuBinding {
             fmu: Arc::new(fmu),
             experiment,
@@ -180,6 +194,9 @@ impl Checker<'_> {
             reset,
         })
         .map_err(|e| self.err(&at, e.to_string()))?;
+        experiment
+            .check_size(factory.recording().per_row())
+            .map_err(|e| self.err(&size_field(plant), e))?;
         let isolated = plant.isolation != Some(RawIsolation::None)
             && !HOSTING.load(std::sync::atomic::Ordering::SeqCst);
         let startup_timeout =
@@ -211,22 +228,26 @@ impl Checker<'_> {
         }
         let spec_path =
             std::fs::canonicalize(self.file).unwrap_or_else(|_| self.file.to_path_buf());
-        let workers = Arc::new(WorkerFactory::new(WorkerSpec {
-            program: Default::default(),
-            args: vec!["worker".into(), "--spec".into(), spec_path.into()],
-            cwd: None,
-            env: vec![],
-            actions: parts.actions.iter().map(|a| a.name.clone()).collect(),
-            outcomes: parts.goal_names.iter().map(|s| s.to_string()).collect(),
-            fingerprint: Some(factory.fingerprint()),
-            // The host keeps the FMU's own limit between steps, as in process (a slow
-            // rollout that ends is the same failed call either way); this one, a
-            // little later, holds inside a step that never returns.
-            timeout: time_limit,
-            grace: time_limit.map_or(Duration::ZERO, |t| t / 10 + Duration::from_secs(1)),
-            startup_timeout,
-            label: format!("FMU {model_name} (in a worker process)"),
-        }));
+        let fmu = factory.binding().fmu.clone();
+        let workers = Arc::new(WorkerFactory::holding(
+            WorkerSpec {
+                program: Default::default(),
+                args: vec!["worker".into(), "--spec".into(), spec_path.into()],
+                cwd: None,
+                env: shared_env,
+                actions: parts.actions.iter().map(|a| a.name.clone()).collect(),
+                outcomes: parts.goal_names.iter().map(|s| s.to_string()).collect(),
+                fingerprint: Some(factory.fingerprint()),
+                // The host keeps the FMU's own limit between steps, as in process (a slow
+                // rollout that ends is the same failed call either way); this one, a
+                // little later, holds inside a step that never returns.
+                timeout: time_limit,
+                grace: time_limit.map_or(Duration::ZERO, |t| t / 10 + Duration::from_secs(1)),
+                startup_timeout,
+                label: format!("FMU {model_name} (in a worker process)"),
+            },
+            fmu,
+        ));
         Ok(Bound {
             binding: PlantBinding::Fmu(Box::new(info)),
             factory: workers.clone(),
@@ -255,19 +276,34 @@ impl Checker<'_> {
         } else {
             "path"
         });
+        let size = size_field(plant);
         let experiment = Experiment::with_defaults(
             d,
             time("start_time", plant.start_time)?,
             time("stop_time", plant.stop_time)?,
             step,
         )
-        .map_err(|e| self.err(&whole, e))?;
+        .map_err(|e| match e {
+            // A start time past the limit is the start time's fault.
+            gdmi_fmu::ExperimentError::FarTimes { start, .. }
+                if plant.start_time.is_some() && start.abs() > gdmi_fmu::simulate::MAX_TIME =>
+            {
+                self.err(&at.key("start_time"), e)
+            }
+            // So is a declared default step that is no step the FMU's.
+            gdmi_fmu::ExperimentError::DeclaredStep { .. } => {
+                self.err(&at.key("path"), format!("{e} as `step`"))
+            }
+            _ => self.err(&whole, e),
+        })?;
         experiment
             .check_step(d)
             .map_err(|e| self.err(&at.key("step"), e))?;
         experiment
             .check_effort(d)
             .map_err(|e| self.err(&whole, e))?;
+        // The communication steps now; the numbers recorded once the outcomes are known.
+        experiment.check_size(1).map_err(|e| self.err(&size, e))?;
         let time_limit = plant
             .timeout
             .map(|v| {
