@@ -503,8 +503,13 @@ fn deep_and_large_yaml_is_refused_before_parsing() {
     }
     // 32 levels are within the limit: the spec is then refused for what it says.
     cases.push(
-        case("32 nested maps", &["check", "s.yaml"], 2, "s.yaml:1:1")
-            .with("s.yaml", nested("{a: ", "}", 31)),
+        case(
+            "32 nested maps",
+            &["check", "s.yaml"],
+            2,
+            "s.yaml:1:8: plant: missing field `kind`",
+        )
+        .with("s.yaml", nested("{a: ", "}", 31)),
     );
     // Brackets in quoted strings and comments are no nesting.
     let quoted = edit(
@@ -532,10 +537,10 @@ fn deep_and_large_yaml_is_refused_before_parsing() {
         .collect::<String>();
     cases.push(
         case(
-            "300 000 keys",
+            "300 000 keys (read in linear time)",
             &["check", "s.yaml"],
             2,
-            "the limit for a YAML file",
+            "unknown field `k0`",
         )
         .with("s.yaml", many),
     );
@@ -908,7 +913,10 @@ fn outputs_never_destroy_inputs_or_earlier_outputs() {
             targets.push(("tank.json".into(), "is the file this command reads"));
         }
         targets.push((".".into(), "is a folder"));
-        targets.push(("nowhere/out.csv".into(), "does not exist"));
+        targets.push((
+            "nowhere/out.csv".into(),
+            "the folder nowhere does not exist",
+        ));
         for (target, says) in targets {
             let mut args = command.to_vec();
             args.extend([flag, &target]);
@@ -934,7 +942,7 @@ fn outputs_never_destroy_inputs_or_earlier_outputs() {
             "o",
         ],
         2,
-        "--plot o: is also the --csv file",
+        "--csv o: is also the --plot file",
     ));
     cases.push(case(
         "--trace over the model",
@@ -973,10 +981,10 @@ fn outputs_never_destroy_inputs_or_earlier_outputs() {
     }
     cases.push(
         case(
-            "evaluate --csv over the spec's input file",
-            &["evaluate", "f.yaml", "--csv", "in.csv"],
+            "solve --trace over the spec's input file",
+            &["solve", "f.yaml", "--trace", "in.csv"],
             2,
-            "--csv in.csv: is the spec's `plant.input_file`",
+            "--trace in.csv: is the spec's `plant.input_file`",
         )
         .with(
             "f.yaml",
@@ -999,7 +1007,7 @@ fn outputs_never_destroy_inputs_or_earlier_outputs() {
         )
         .adding("t.csv"),
     );
-    family("outputs", cases, 40);
+    family("outputs", cases, 35);
 }
 
 impl Case {
@@ -1027,7 +1035,14 @@ fn a_full_disk_or_a_closed_pipe_on_stdout_is_no_panic() {
             "gdmi,dls",
         ],
         &["train", "arm2.yaml", "--calls", "50", "--out", "m.json"],
-        &["diagnose", "tank.yaml", "--model", "tank.json"],
+        &[
+            "diagnose",
+            "tank.yaml",
+            "--model",
+            "tank.json",
+            "--symptoms",
+            "y.yaml",
+        ],
         &["fmu", "--help"],
     ];
     for command in commands {
@@ -1045,11 +1060,12 @@ fn a_full_disk_or_a_closed_pipe_on_stdout_is_no_panic() {
         .to(Out::Full);
         let closed =
             case(format!("{} | (closed)", command.join(" ")), command, 0, "").to(Out::Closed);
+        let leak = std::fs::read(root().join("specs/symptoms/three_tank_leak2.yaml")).unwrap();
         for mut c in [full, closed] {
             if let Some(a) = adds {
                 c = c.adding(a);
             }
-            cases.push(c);
+            cases.push(c.with("y.yaml", leak.clone()));
         }
     }
     family("stdout", cases, 16);

@@ -38,7 +38,10 @@ pub use cli::Cli;
 
 /// Runs the command line and maps its outcome to an exit code.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage(&e),
+    };
     if let cli::Command::Worker(args) = &cli.command {
         return worker(&args.spec);
     }
@@ -69,7 +72,15 @@ pub fn main() -> ExitCode {
                         Some(gdmi_core::sampler::SampleError::PlantKeepsFailing { .. })
                     )
             });
-            ExitCode::from(if plant { 3 } else { 2 })
+            // A report that could not be written is no bad input: 1, as below.
+            let code = if output::stdout_failure().is_some() {
+                1
+            } else if plant {
+                3
+            } else {
+                2
+            };
+            ExitCode::from(code)
         }
     };
     let code = match output::stdout_failure() {
@@ -91,6 +102,25 @@ pub fn main() -> ExitCode {
         ExitCode::from(3)
     } else {
         code
+    }
+}
+
+/// `--help`, `--version` or a usage error, said as clap says it; a help text that
+/// cannot be written (a full disk) is an error too, a closed pipe ends quietly.
+fn usage(e: &clap::Error) -> ExitCode {
+    use std::io::Write;
+    if e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::from(2);
+    }
+    let mut out = std::io::stdout().lock();
+    match write!(out, "{}", e.render()).and_then(|()| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(w) if w.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(w) => {
+            eprintln!("error: cannot write to standard output: {w}");
+            ExitCode::from(1)
+        }
     }
 }
 

@@ -92,6 +92,8 @@ pub fn stdout_failure() -> Option<String> {
 pub fn emit(text: &str) -> anyhow::Result<()> {
     match write_stdout(text) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            let mut f = STDOUT_FAILURE.lock().unwrap_or_else(|p| p.into_inner());
+            f.get_or_insert_with(|| e.to_string());
             Err(anyhow::Error::new(e).context("cannot write to standard output"))
         }
         _ => Ok(()),

@@ -10,6 +10,9 @@ pub fn files_named_by(path: &Path) -> Vec<(&'static str, PathBuf)> {
     let Ok(text) = crate::yaml::read_file(path, "spec") else {
         return vec![];
     };
+    if !crate::yaml::readable(&text) {
+        return vec![]; // loading it says why
+    }
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let Ok(value) = serde_yaml::from_str::<serde_yaml::Value>(text) else {
         return vec![];

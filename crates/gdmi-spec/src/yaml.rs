@@ -84,6 +84,9 @@ struct Found {
 struct Builder {
     /// Open collections, each with the key (and its place) awaiting a value in a map.
     stack: Vec<(Node, Option<(String, Place)>)>,
+    /// The keys seen in each open collection (a map's; a sequence's stays empty), so that
+    /// a duplicate is found in constant time however many keys a map has.
+    keys: Vec<std::collections::HashSet<String>>,
     root: Option<Node>,
     documents: usize,
     problem: Option<Found>,
@@ -124,7 +127,11 @@ impl Builder {
                         // A block mapping's event comes after its first key.
                         parent.at = node.at;
                     }
-                    if self.problem.is_none() && entries.iter().any(|(k, _, _)| *k == name) {
+                    let seen = self
+                        .keys
+                        .last_mut()
+                        .is_some_and(|k| !k.insert(name.clone()));
+                    if self.problem.is_none() && seen {
                         self.problem = Some(Found {
                             at: node.at,
                             path: path.key(&name),
@@ -140,6 +147,7 @@ impl Builder {
 
     fn open(&mut self, at: Place, kind: NodeKind) {
         self.stack.push((Node { at, kind }, None));
+        self.keys.push(Default::default());
     }
 }
 
@@ -168,6 +176,7 @@ impl MarkedEventReceiver for Builder {
             Event::MappingStart(..) => self.open(at, NodeKind::Map(vec![])),
             Event::SequenceStart(..) => self.open(at, NodeKind::Seq(vec![])),
             Event::MappingEnd | Event::SequenceEnd => {
+                self.keys.pop();
                 if let Some((node, _)) = self.stack.pop() {
                     self.push_value(node);
                 }
@@ -287,6 +296,12 @@ pub fn read_file(path: &Path, what: &str) -> Result<String, (Option<(usize, usiz
     })
 }
 
+/// Whether `text` passes [`read`]'s first checks (size, nesting, characters): a text
+/// that does not is never given to a parser.
+pub fn readable(text: &str) -> bool {
+    precheck(text).is_none()
+}
+
 /// What [`precheck`] refuses, and where.
 struct Refused {
     at: Option<Place>,
@@ -298,6 +313,7 @@ struct Refused {
 /// terminal escape code is shown, not obeyed). The parsers take seconds to minutes on
 /// 100 KB of nesting before they give up; this takes microseconds.
 fn precheck(text: &str) -> Option<Refused> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if text.len() > MAX_BYTES {
         return Some(Refused {
             at: None,
