@@ -807,7 +807,7 @@ fn nonsense_is_refused_not_run() {
         ),
     ] {
         cases.push(check(
-            format!("{to}"),
+            to.to_string(),
             edit(&arm, from, to),
             "is wider than a number can hold",
         ));
