@@ -448,6 +448,55 @@ fn sizes_past_their_limits_are_refused_at_the_door() {
             case(format!("diagnosis {to}"), &["check", "s.yaml"], 2, says).with("s.yaml", spec),
         );
     }
+    // Method settings that ask for unbounded work per call, or are no setting at all.
+    let settings: [(&str, &str, &str); 8] = [
+        (
+            "gdmi",
+            "replay_steps=1000000000000",
+            "setting `replay_steps`: 1000000000000 is more than the limit",
+        ),
+        (
+            "gdmi",
+            "memory=18446744073709551615",
+            "setting `memory`: 18446744073709551615 is more than the limit",
+        ),
+        (
+            "gdmi-amortized",
+            "train.replay_steps=1000000000",
+            "setting `train.replay_steps`",
+        ),
+        (
+            "gdmi-amortized",
+            "train.calls=5",
+            "the training budget is the command's --training-calls",
+        ),
+        ("direct", "epochs=1000000000", "setting `epochs`"),
+        (
+            "indirect",
+            "inner_steps=1000000000",
+            "setting `inner_steps`",
+        ),
+        (
+            "indirect",
+            "forward_epochs=1000000000",
+            "setting `forward_epochs`",
+        ),
+        (
+            "gdmi",
+            "replay_steps=1e12",
+            "setting `replay_steps`: invalid type",
+        ),
+    ];
+    for (method, set, says) in settings {
+        for command in ["solve", "evaluate"] {
+            cases.push(case(
+                format!("{command} --method {method} --set {set}"),
+                &[command, "arm2.yaml", "--method", method, "--set", set],
+                2,
+                says,
+            ));
+        }
+    }
     family("sizes", cases, 100);
 }
 

@@ -3,7 +3,10 @@
 
 use crate::gdmi::{Gdmi, GdmiRun, Memory};
 use crate::learner::InverseModel;
-use crate::methods::{at_least_one, non_negative, positive, SettingsError, Validate};
+use crate::methods::{
+    at_least_one, at_most, non_negative, positive, SettingsError, Validate, MAX_STEPS,
+    MAX_TRAINING_CALLS,
+};
 use crate::plant::Plant;
 use crate::problem::Problem;
 use crate::projector::Projector;
@@ -71,6 +74,13 @@ impl Default for TrainingSettings {
 impl Validate for TrainingSettings {
     fn validate(&self) -> Result<(), SettingsError> {
         at_least_one("train.calls_per_goal", self.calls_per_goal)?;
+        at_most("train.calls", self.calls, MAX_TRAINING_CALLS)?;
+        at_most(
+            "train.calls_per_goal",
+            self.calls_per_goal,
+            MAX_TRAINING_CALLS,
+        )?;
+        at_most("train.replay_steps", self.replay_steps, MAX_STEPS)?;
         at_least_one("train.window", self.window)?;
         positive("train.learning_rate", self.learning_rate)?;
         non_negative("train.restart_noise", self.restart_noise)

@@ -78,6 +78,29 @@ pub fn at_least_one(key: &str, v: usize) -> Result<(), SettingsError> {
     }
 }
 
+/// The most steps of work a setting may ask for per plant call or per training sample
+/// (`replay_steps`, `inner_steps`, ...): far above any default (20 at most), low enough
+/// that a call cannot be made to run for days.
+pub const MAX_STEPS: usize = 1_000_000;
+/// The most passes over a training set (`epochs`, `forward_epochs`, ...).
+pub const MAX_EPOCHS: usize = 100_000;
+/// The most pairs a learner keeps (`memory`): about 1 GiB of them.
+pub const MAX_MEMORY_PAIRS: usize = 10_000_000;
+/// The most plant calls of a training phase (`train.calls`).
+pub const MAX_TRAINING_CALLS: usize = 100_000_000;
+
+/// `key` must be at most `max` (the limit named in the message, see docs/limits.md).
+pub fn at_most(key: &str, v: usize, max: usize) -> Result<(), SettingsError> {
+    if v <= max {
+        Ok(())
+    } else {
+        Err(SettingsError::new(
+            key,
+            format!("setting `{key}`: {v} is more than the limit of {max} (docs/limits.md)"),
+        ))
+    }
+}
+
 /// A method and its settings.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MethodSettings {
@@ -173,13 +196,23 @@ impl MethodSettings {
             MethodSettings::Dls(s) => set_field(s, key, v, ""),
             MethodSettings::GdmiAmortized { gdmi, train } => {
                 let set = match key.strip_prefix("train.") {
+                    // The budget is the command's `--training-calls`: a setting here
+                    // would be overwritten, unused.
+                    Some("calls") => Err(SetError::Bad(SettingsError::new(
+                        key,
+                        "setting `train.calls`: the training budget is the command's --training-calls, not a setting",
+                    ))),
                     Some(field) => set_field(train, field, v, "train."),
                     None => set_field(gdmi, key, v, ""),
                 };
                 match set {
                     Err(SetError::Unknown(_)) => {
                         let mut fields = field_names(gdmi, "");
-                        fields.extend(field_names(train, "train."));
+                        fields.extend(
+                            field_names(train, "train.")
+                                .into_iter()
+                                .filter(|f| f != "train.calls"),
+                        );
                         Err(SetError::Unknown(fields))
                     }
                     other => other,

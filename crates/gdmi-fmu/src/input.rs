@@ -59,6 +59,8 @@ impl Input {
     /// Reads an input file's text for the FMU `d`.
     pub fn parse(text: &str, d: &Description) -> Result<Self, InputError> {
         let err = |line: usize, message: String| InputError { line, message };
+        // A byte-order mark (a spreadsheet's export) is no part of the first name.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
@@ -69,6 +71,12 @@ impl Input {
                 "the file is empty; expected a header \"time\",...".into(),
             ));
         };
+        if !header.contains(',') && header.contains(';') {
+            return Err(err(
+                1,
+                "the fields are separated by `;`: FMPy's input files are comma-separated (decimals with a point)".into(),
+            ));
+        }
         let names: Vec<String> = header
             .split(',')
             .map(|n| n.trim().trim_matches('"').to_string())
@@ -329,6 +337,11 @@ mod tests {
         assert!(e.message.contains("comes before"), "{e}");
         let e = Input::parse("\"u\",\"time\"\n1,1\n", &d).unwrap_err();
         assert!(e.message.contains("start with `time`"), "{e}");
+        let e = Input::parse("time;u\n0;1,5\n", &d).unwrap_err();
+        assert!(e.message.contains("separated by `;`"), "{e}");
+        // A spreadsheet's byte-order mark is read past.
+        let bom = Input::parse("\u{feff}\"time\",\"u\"\n0,1\n", &d).unwrap();
+        assert_eq!(bom.value(&bom.signals[0], 0.0, true), 1.0);
         assert!(Input::parse("\"time\",\"u\"\n", &d).is_err());
     }
 }

@@ -101,7 +101,8 @@ fn methods_take_setting_overrides_for_ablations() {
     assert!(err("gdmi[replay_steps=true]").contains("setting `replay_steps`"));
     assert!(err("dls[damping_up=1]").contains("greater than 1"));
     assert!(spec.method_named("dls[damping=0.01]").is_ok());
-    assert!(err("gdmi-amortized[train.nope=1]").contains("train.calls"));
+    assert!(err("gdmi-amortized[train.nope=1]").contains("train.calls_per_goal"));
+    assert!(err("gdmi-amortized[train.calls=1]").contains("--training-calls"));
     assert!(err("gdmi-amortized[train.window=0]").contains("at least 1"));
     assert!(err("gdmi[learning_rate=0]").contains("greater than 0"));
 }

@@ -9,7 +9,7 @@
 
 use super::{fit, join, sample_plant, state_width};
 use crate::method::{Method, TrainContext, TrainingReport};
-use crate::methods::{at_least_one, positive, SettingsError, Validate};
+use crate::methods::{at_least_one, at_most, positive, SettingsError, Validate, MAX_EPOCHS};
 use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use serde::{Deserialize, Serialize};
@@ -34,6 +34,7 @@ impl Default for DirectSettings {
 impl Validate for DirectSettings {
     fn validate(&self) -> Result<(), SettingsError> {
         at_least_one("epochs", self.epochs)?;
+        at_most("epochs", self.epochs, MAX_EPOCHS)?;
         positive("learning_rate", self.learning_rate)
     }
 }

@@ -11,7 +11,7 @@
 use super::{code_tolerance, fit, join, sample_plant, state_width};
 use crate::learner::InverseModel;
 use crate::method::{Method, TrainContext, TrainingReport};
-use crate::methods::{positive, SettingsError, Validate};
+use crate::methods::{at_most, positive, SettingsError, Validate, MAX_EPOCHS, MAX_STEPS};
 use crate::mlp::{Mlp, MlpConfig};
 use crate::problem::Problem;
 use crate::run::{Ended, Run, Solver};
@@ -51,6 +51,10 @@ impl Default for IndirectSettings {
 
 impl Validate for IndirectSettings {
     fn validate(&self) -> Result<(), SettingsError> {
+        at_most("forward_epochs", self.forward_epochs, MAX_EPOCHS)?;
+        at_most("inverse_epochs", self.inverse_epochs, MAX_EPOCHS)?;
+        at_most("inner_steps", self.inner_steps, MAX_STEPS)?;
+        at_most("online_forward_steps", self.online_forward_steps, MAX_STEPS)?;
         positive("forward_learning_rate", self.forward_learning_rate)?;
         positive("inverse_learning_rate", self.inverse_learning_rate)?;
         positive("online_learning_rate", self.online_learning_rate)

@@ -21,7 +21,10 @@ mod search;
 pub use search::GdmiRun;
 
 use crate::method::Method;
-use crate::methods::{at_least_one, non_negative, positive, SettingsError, Validate};
+use crate::methods::{
+    at_least_one, at_most, non_negative, positive, SettingsError, Validate, MAX_MEMORY_PAIRS,
+    MAX_STEPS,
+};
 use crate::rng::Rng;
 use crate::run::{Run, Solver};
 use rand::Rng as _;
@@ -86,6 +89,8 @@ impl Default for GdmiSettings {
 
 impl Validate for GdmiSettings {
     fn validate(&self) -> Result<(), SettingsError> {
+        at_most("replay_steps", self.replay_steps, MAX_STEPS)?;
+        at_most("memory", self.memory, MAX_MEMORY_PAIRS)?;
         positive("learning_rate", self.learning_rate)?;
         positive("trust", self.trust)?;
         positive("probe", self.probe)?;
