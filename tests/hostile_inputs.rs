@@ -248,6 +248,7 @@ fn family(name: &str, cases: Vec<Case>, at_least: usize) {
         "{name}: {} cases, expected at least {at_least}",
         cases.len()
     );
+    println!("{name}: {} cases", cases.len());
     let failed: Vec<String> = cases
         .iter()
         .filter_map(|c| run(c).err().map(|e| format!("  {}: {e}", c.name)))
