@@ -80,26 +80,6 @@ fn fmu(c: &mut Criterion) {
             })
         })
     });
-    // The two, call by call in turn, so that the machine's drift falls on both alike:
-    // the time reported is isolated minus in process. This is the worst case: each
-    // side sleeps through the other's rollout, so both wake-ups are from a deep sleep
-    // (on this project's 2-core VMs tens of µs each, and the numbers vary from run to
-    // run with the host); in a run the next request follows the reply within
-    // microseconds, as in `isolated` above.
-    group.bench_function("isolation_overhead", |b| {
-        b.iter_custom(|iters| {
-            let (mut inside, mut outside) = (Duration::ZERO, Duration::ZERO);
-            for _ in 0..iters {
-                let t = std::time::Instant::now();
-                black_box(rollout(plants[0].as_mut(), black_box(&action)));
-                inside += t.elapsed();
-                let t = std::time::Instant::now();
-                black_box(rollout(plants[1].as_mut(), black_box(&action)));
-                outside += t.elapsed();
-            }
-            outside.saturating_sub(inside)
-        })
-    });
     group.finish();
     drop(plants);
     for s in &specs {

@@ -297,3 +297,73 @@ fn fmu_simulate_runs_the_fmu_in_a_child_and_reports_its_crash_or_hang() {
     let bad = run(&["--timeout", "0"], None);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// A library whose initialisers crash, abort or exit while it loads: gdmi tries it in a
+/// process of its own first, so `check`, `evaluate` (isolated or not), `fmu info` and
+/// `fmu simulate` each say so and exit 2, instead of dying with it (or, for `exit(0)`,
+/// ending silently with status 0).
+#[test]
+fn a_library_that_crashes_while_it_loads_is_reported_not_suffered() {
+    let dir = tempfile::tempdir().unwrap();
+    let isolated = decay_spec(dir.path(), "");
+    let none_dir = dir.path().join("none");
+    std::fs::create_dir(&none_dir).unwrap();
+    let in_process = decay_spec(&none_dir, "  isolation: none\n");
+    let fmu = quirky().clean.display().to_string();
+    for (mode, how) in [
+        ("segfault", "was killed by signal 11 (SIGSEGV)"),
+        ("abort", "was killed by signal 6 (SIGABRT)"),
+        ("exit0", "exited with status 0 before it finished loading"),
+    ] {
+        let runs: [Vec<String>; 5] = [
+            vec!["check".into(), isolated.display().to_string()],
+            vec![
+                "evaluate".into(),
+                isolated.display().to_string(),
+                "--goals".into(),
+                "2".into(),
+            ],
+            vec![
+                "evaluate".into(),
+                in_process.display().to_string(),
+                "--goals".into(),
+                "2".into(),
+            ],
+            vec!["fmu".into(), "info".into(), fmu.clone()],
+            vec![
+                "fmu".into(),
+                "simulate".into(),
+                fmu.clone(),
+                "--in-process".into(),
+            ],
+        ];
+        for args in runs {
+            let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+                .args(&args)
+                .env("GDMI_QUIRKY_FAULT_ON_LOAD", mode)
+                .env("TMPDIR", dir.path())
+                .output()
+                .unwrap();
+            let e = stderr(&out);
+            let first = e.lines().next().unwrap_or_default();
+            assert_eq!(out.status.code(), Some(2), "{mode} {args:?}: {e}");
+            assert!(
+                first.contains(&format!(
+                    "loading the library {how} in a process of its own"
+                )),
+                "{mode} {args:?}: {e}"
+            );
+            assert!(
+                first.contains("quirky: ") && first.contains("in the library's constructor"),
+                "{mode} {args:?}: the library's own words are missing: {e}"
+            );
+        }
+    }
+    // Unarmed, the same FMU loads and runs.
+    let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(["check"])
+        .arg(&isolated)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}

@@ -21,6 +21,7 @@ mod evaluate;
 mod experiment;
 mod fmu;
 mod fmu_isolated;
+mod library_probe;
 mod output;
 mod paths;
 mod plot;
@@ -43,11 +44,16 @@ pub fn main() -> ExitCode {
         Err(e) => return usage(&e),
     };
     if let cli::Command::Worker(args) = &cli.command {
-        return worker(&args.spec);
+        return match (&args.spec, &args.probe_library) {
+            (_, Some(library)) => probe_library(library),
+            (Some(spec), None) => worker(spec),
+            (None, None) => ExitCode::from(2), // clap requires one
+        };
     }
     if let Ok(exe) = std::env::current_exe() {
         gdmi_worker::set_host(exe);
     }
+    gdmi_fmu::set_library_probe(library_probe::run);
     // What killed runs left in the temporary folder (unpacked FMUs, workers' folders)
     // goes now: only folders of gdmi's naming whose owner is gone (gdmi-temp).
     gdmi_temp::sweep(&std::env::temp_dir());
@@ -151,6 +157,24 @@ pub(crate) fn refuse_if_interrupted(out: &std::path::Path) -> anyhow::Result<()>
 
 /// `gdmi worker --spec SPEC`: the plant host. Loads the spec's plant in this process
 /// and serves it over the plant protocol until gdmi closes the requests.
+/// `gdmi worker --probe-library LIB`: loads the library (its initialisers run) and exits
+/// 0; a crash or a hang in them is this process's, seen by the one that asked.
+fn probe_library(library: &std::path::Path) -> ExitCode {
+    // SAFETY: loading runs the library's initialisers, which is what is being tried;
+    // nothing of it is called.
+    match unsafe { libloading::Library::new(library) } {
+        Ok(_) => {
+            // The word that it loaded: an initialiser that calls exit(0) says nothing.
+            println!("{}", library_probe::LOADED);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("gdmi worker: cannot load {}: {e}", library.display());
+            ExitCode::from(2)
+        }
+    }
+}
+
 fn worker(spec: &std::path::Path) -> ExitCode {
     gdmi_spec::host_plants_in_process();
     let served = gdmi_spec::load(spec)
@@ -213,7 +237,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Diagnose(args) => diagnose::run(args),
         cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),
         cli::Command::Fmu(cli::FmuCommand::Simulate(args)) => fmu::simulate(args),
-        cli::Command::Worker(args) => Ok(worker(&args.spec)),
+        cli::Command::Worker(_) => Ok(ExitCode::from(2)), // served by `main`
     }
 }
 

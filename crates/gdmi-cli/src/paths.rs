@@ -68,7 +68,7 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
             inputs.extend(a.input_file.as_deref().map(|m| named("--input-file", m)));
             out(&mut outputs, "--output", &a.output);
         }
-        Command::Worker(a) => inputs.push(named("--spec", &a.spec)),
+        Command::Worker(a) => inputs.extend(a.spec.as_deref().map(|s| named("--spec", s))),
     }
     (inputs, outputs)
 }

@@ -134,6 +134,18 @@ fn entries(dir: &Path) -> Vec<String> {
 #[error("{0}")]
 pub struct BinaryError(pub String);
 
+/// What tries a library in another process before this one loads it (see
+/// [`set_library_probe`]).
+type Probe = fn(&Path) -> Result<(), String>;
+static LIBRARY_PROBE: std::sync::OnceLock<Probe> = std::sync::OnceLock::new();
+
+/// Has every later [`load`] try the library with `probe` first: the library loaded in
+/// another process, `Err` with what happened when it crashed or hung there. gdmi sets
+/// it in its main process (`gdmi worker --probe-library`), not in its workers.
+pub fn set_library_probe(probe: Probe) {
+    let _ = LIBRARY_PROBE.set(probe);
+}
+
 /// Finds, loads and checks the co-simulation library of the FMU unpacked in `dir`.
 pub fn load(dir: &Path, d: &Description) -> Result<Binary, BinaryError> {
     use std::env::consts::{ARCH, DLL_SUFFIX, OS};
@@ -184,6 +196,11 @@ pub fn load(dir: &Path, d: &Description) -> Result<Binary, BinaryError> {
                 libraries.join(", ")
             }
         )));
+    }
+    // Its initialisers run at the load: tried first in another process, where a crash
+    // or a hang in them is reported instead of taking this one down.
+    if let Some(probe) = LIBRARY_PROBE.get() {
+        probe(&path).map_err(|e| BinaryError(format!("{}: {e}", relative.display())))?;
     }
     // SAFETY: loading a library runs its initialisers; an FMU's library is code the
     // user asked gdmi to run, and it is loaded the way every FMI importer loads it.

@@ -28,9 +28,14 @@ impl Fault {
         })
     }
 
-    /// Does it.
+    /// Does it, in fmi2DoStep.
     pub fn strike(self) {
-        eprintln!("quirky: {self:?} in fmi2DoStep, as asked");
+        self.strike_in("fmi2DoStep");
+    }
+
+    /// Does it, saying where.
+    pub fn strike_in(self, place: &str) {
+        eprintln!("quirky: {self:?} in {place}, as asked");
         match self {
             // SAFETY: none — a real segmentation fault is the point.
             Fault::Segfault => unsafe { std::ptr::write_volatile(std::ptr::null_mut::<u8>(), 1) },
@@ -40,6 +45,17 @@ impl Fault {
                 std::thread::sleep(std::time::Duration::from_secs(3600));
             },
         }
+    }
+}
+
+/// `GDMI_QUIRKY_FAULT_ON_LOAD=MODE`: the fault strikes while the library loads (from its
+/// constructor, before any FMI call), as a vendor library's static initialisers may.
+pub fn on_load() {
+    if let Some(f) = std::env::var("GDMI_QUIRKY_FAULT_ON_LOAD")
+        .ok()
+        .and_then(|m| Fault::parse(&m))
+    {
+        f.strike_in("the library's constructor");
     }
 }
 

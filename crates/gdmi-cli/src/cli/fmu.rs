@@ -7,8 +7,12 @@ use std::path::PathBuf;
 #[derive(Debug, Args)]
 pub struct WorkerArgs {
     /// The spec whose plant to serve.
-    #[arg(long)]
-    pub spec: PathBuf,
+    #[arg(long, required_unless_present = "probe_library")]
+    pub spec: Option<PathBuf>,
+    /// Only load this library and exit: the main process tries an FMU's library so
+    /// before it loads it, so that a crash in its initialisers is reported, not suffered.
+    #[arg(long, conflicts_with = "spec")]
+    pub probe_library: Option<PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
