@@ -7,7 +7,7 @@
 # The same faults and symptoms as specs/dc_motor_diagnosis.yaml, declared in the FMU's terms.
 # The FMU's load profile (resources/) is 0 before 0.5 s and 1 after: the test load is
 # scheduled from 0.5 s on, so both apply the same load.
-# Build the FMU first:  cargo run -p gdmi-fmu-pack   (writes target/fmus/dc_motor.fmu)
+# Build the FMU first:  cargo run --release -p gdmi-fmu-pack (writes target/fmus/dc_motor.fmu)
 name: dc-motor-diagnosis-fmu
 description: Winding, bearing, flux, sensor and load faults of the DC motor from current and speed symptoms (dc_motor.fmu, FMI 3.0).
 

@@ -1,7 +1,7 @@
 # The armature voltage and load torque that give a target no-load speed and loaded
 # current of Isermann's DC motor, run as the project's FMI 3.0 co-simulation FMU (its
 # load profile, a step at 0.5 s, comes from the FMU's resources/ folder). Build first:
-#   cargo run -p gdmi-fmu-pack          (writes target/fmus/dc_motor.fmu)
+#   cargo run --release -p gdmi-fmu-pack        (writes target/fmus/dc_motor.fmu)
 name: dc-motor-speed
 description: Voltage U and load M_L for a target no-load speed and loaded current (dc_motor.fmu, FMI 3.0).
 

@@ -5,7 +5,7 @@
 # Symptoms: <y>_empty the empty-tank reading (0-10 s); <y>_<phase> the mean over a phase's
 # last 100 s; <y>_<phase>_rise the mean over its first 200 s.
 # The same faults and symptoms as specs/three_tank_diagnosis.yaml, declared in the FMU's terms.
-# Build the FMU first:  cargo run -p gdmi-fmu-pack   (writes target/fmus/three_tank.fmu)
+# Build the FMU first:  cargo run --release -p gdmi-fmu-pack (writes target/fmus/three_tank.fmu)
 name: three-tank-diagnosis-fmu
 description: Leaks, clogging, pump loss and sensor bias of the three-tank machine from the level sensors' symptoms (three_tank.fmu, FMI 2.0).
 

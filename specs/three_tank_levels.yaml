@@ -1,6 +1,6 @@
 # The pump flows that give target levels in tanks 1 and 2 of the DTS200 three-tank
 # machine, run as the project's FMI 2.0 co-simulation FMU. Build the FMU first:
-#   cargo run -p gdmi-fmu-pack          (writes target/fmus/three_tank.fmu)
+#   cargo run --release -p gdmi-fmu-pack        (writes target/fmus/three_tank.fmu)
 name: three-tank-levels
 description: Pump flows Q1, Q2 for target levels of tanks 1 and 2 after 3000 s (three_tank.fmu, FMI 2.0).
 

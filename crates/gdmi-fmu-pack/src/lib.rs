@@ -177,12 +177,15 @@ impl std::fmt::Debug for TestFmusError {
     }
 }
 
-/// The FMUs packed once per process into `target/fmus` (debug builds): what tests use.
+/// The FMUs packed once per process into `target/fmus`, what tests use: optimised, as
+/// the README's `gdmi-fmu-pack` builds them, so that the tests never leave slow debug
+/// FMUs where the bundled specs find them (and after the README's command, cargo has
+/// nothing left to build).
 pub fn packed_for_tests() -> Result<&'static [PathBuf], TestFmusError> {
     static PACKED: OnceLock<Result<Vec<PathBuf>, TestFmusError>> = OnceLock::new();
     PACKED
         .get_or_init(|| {
-            pack_all(&workspace_root().join("target").join("fmus"), false)
+            pack_all(&workspace_root().join("target").join("fmus"), true)
                 .map_err(TestFmusError::from)
         })
         .as_ref()

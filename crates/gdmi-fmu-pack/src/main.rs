@@ -1,11 +1,12 @@
-//! `cargo run -p gdmi-fmu-pack -- [--out DIR] [--release]`: builds the project's FMUs.
+//! `cargo run --release -p gdmi-fmu-pack -- [--out DIR] [--debug]`: builds the project's
+//! FMUs, optimised unless `--debug` (an FMU is a plant: its speed is the run's).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let mut out = gdmi_fmu_pack::workspace_root().join("target").join("fmus");
-    let mut release = false;
+    let mut release = true;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -13,9 +14,11 @@ fn main() -> ExitCode {
                 Some(d) => out = PathBuf::from(d),
                 None => return usage("--out needs a folder"),
             },
+            // The default; kept so that older command lines still work.
             "--release" => release = true,
+            "--debug" => release = false,
             "-h" | "--help" => {
-                println!("usage: gdmi-fmu-pack [--out DIR] [--release]\n\nBuilds the project's FMUs (three_tank.fmu: FMI 2.0, dc_motor.fmu: FMI 3.0)\ninto DIR (default: target/fmus).");
+                println!("usage: gdmi-fmu-pack [--out DIR] [--debug]\n\nBuilds the project's FMUs (three_tank.fmu: FMI 2.0, dc_motor.fmu: FMI 3.0)\ninto DIR (default: target/fmus), optimised unless --debug.");
                 return ExitCode::SUCCESS;
             }
             other => return usage(&format!("unknown argument `{other}`")),
@@ -36,6 +39,6 @@ fn main() -> ExitCode {
 }
 
 fn usage(message: &str) -> ExitCode {
-    eprintln!("error: {message}\nusage: gdmi-fmu-pack [--out DIR] [--release]");
+    eprintln!("error: {message}\nusage: gdmi-fmu-pack [--out DIR] [--debug]");
     ExitCode::from(2)
 }
