@@ -132,7 +132,18 @@ impl Checker<'_> {
             .parent()
             .unwrap_or_else(|| std::path::Path::new("."))
             .join(rel);
-        let fmu = Fmu::open(&path).map_err(|e| self.err(&at.key("path"), e.to_string()))?;
+        let fmu = Fmu::open(&path).map_err(|e| {
+            // The project's own FMUs are built, never committed: say how.
+            let ours = ["three_tank.fmu", "dc_motor.fmu"]
+                .iter()
+                .any(|f| path.ends_with(std::path::Path::new("target/fmus").join(f)));
+            let hint = if ours && !path.exists() {
+                "; it is one of this project's FMUs: build it with `cargo run --release -p gdmi-fmu-pack`"
+            } else {
+                ""
+            };
+            self.err(&at.key("path"), format!("{e}{hint}"))
+        })?;
         let d = &fmu.description;
         let (experiment, time_limit) = self.fmu_experiment(plant, d)?;
         let fixed = self.fmu_fixed(plant, d)?;

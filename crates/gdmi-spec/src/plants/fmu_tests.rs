@@ -170,3 +170,29 @@ fn time_limits_past_what_a_clock_holds_are_refused_at_their_field() {
     let e = bad(&spec("  isolation: none\n  startup_timeout: 5\n"));
     assert!(e.message.contains("`isolation: none` starts none"), "{e}");
 }
+
+#[test]
+fn a_missing_project_fmu_says_how_to_build_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("specs/t.yaml");
+    let text = spec("").replace(
+        &spec("").lines().nth(2).unwrap().to_string(),
+        "  path: ../target/fmus/three_tank.fmu",
+    );
+    let refused = |t: &str| match load_str(&file, t) {
+        Ok(_) => panic!("accepted:\n{t}"),
+        Err(e) => e,
+    };
+    let e = refused(&text);
+    assert!(
+        e.message.contains("cannot open")
+            && e.message.contains("cargo run --release -p gdmi-fmu-pack"),
+        "{e}"
+    );
+    // Another FMU that is missing is only missing.
+    let e = refused(&text.replace("three_tank.fmu", "vendor.fmu"));
+    assert!(
+        e.message.contains("cannot open") && !e.message.contains("gdmi-fmu-pack"),
+        "{e}"
+    );
+}
