@@ -56,13 +56,13 @@ fn fmu_simulate_refuses_bad_start_values_and_reports_fmu_failures() {
     assert_eq!(out.status.code(), Some(2));
     let out = gdmi(&["fmu", "simulate", TANK, "--stop-time", "-5"]);
     assert_eq!(out.status.code(), Some(2));
-    // The FMU refuses a fault magnitude of 2 when it initialises: a failed run, with the
-    // FMU's own words.
+    // A fault magnitude of 2 is past the variable's declared max: bad input, refused
+    // before the FMU is run, with the range it has.
     let out = gdmi(&["fmu", "simulate", MOTOR, "--start-values", "f_R=2"]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     let err = text(&out.stderr);
     assert!(
-        err.contains("parameter `f_R` = 2 is outside its range [0, 1]"),
+        err.contains("--start-values `f_R=2`: 2 is outside the range of `f_R`, [0, 1]"),
         "{err}"
     );
 }

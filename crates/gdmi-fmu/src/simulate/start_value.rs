@@ -57,6 +57,20 @@ impl StartValue {
                     .map_err(StartValueError::from)
             })
             .collect::<Result<Vec<f64>, StartValueError>>()?;
+        // A value the model description's bounds exclude is refused here, as bad input,
+        // rather than by the FMU half-way into initialisation.
+        if let Some(&x) = values
+            .iter()
+            .find(|&&x| v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi))
+        {
+            let bound = |b: Option<f64>, none: &str| b.map_or(none.to_string(), |b| b.to_string());
+            return Err(StartValueError::OutOfRange {
+                name: name.to_string(),
+                value: x,
+                min: bound(v.min, "-inf"),
+                max: bound(v.max, "inf"),
+            });
+        }
         let width = width(d, v)?;
         if values.len() != width {
             return Err(StartValueError::Count {
@@ -77,6 +91,13 @@ impl StartValue {
 pub enum StartValueError {
     #[error("the FMU has no variable `{name}`; the closest names are {}", .closest.join(", "))]
     Unknown { name: String, closest: Vec<String> },
+    #[error("{value} is outside the range of `{name}`, [{min}, {max}] (its min and max in modelDescription.xml)")]
+    OutOfRange {
+        name: String,
+        value: f64,
+        min: String,
+        max: String,
+    },
     #[error("`{name}` is of type {type_name}; gdmi sets numbers and Booleans")]
     NotNumeric { name: String, type_name: String },
     #[error("`{name}` (causality `{causality}`, variability `{variability}`, initial `{initial}`) cannot be set, neither when instantiated nor in initialization mode")]
