@@ -363,3 +363,32 @@ fn a_diagnoser_trained_despite_a_few_failed_scenarios_is_written_with_a_warning(
     assert!(!e.contains("warning"), "{e}");
     assert_ne!(model, b"a good model");
 }
+
+/// A plant that fails every call leaves numbers that are none (the error of a goal that
+/// never got an outcome, the medians of no goals): the text report says `—`, never
+/// `NaN`.
+#[test]
+fn the_text_report_of_a_plant_that_always_fails_shows_no_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = spec(dir.path(), &["--fault", "error", "--from", "1"]);
+    for command in ["solve", "evaluate", "compare"] {
+        let mut args = vec![command, spec.to_str().unwrap()];
+        if command == "solve" {
+            args.extend(["--goal", "0.1,0.2"]);
+        } else {
+            args.extend(["--goals", "2"]);
+        }
+        if command == "compare" {
+            args.extend(["--methods", "dls"]);
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+            .args(&args)
+            .env("TMPDIR", dir.path())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(3), "{command}: {}", stderr(&out));
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(!text.contains("NaN"), "{command}:\n{text}");
+        assert!(text.contains('—'), "{command}:\n{text}");
+    }
+}

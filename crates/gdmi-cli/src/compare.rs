@@ -2,7 +2,7 @@
 //! has a training phase), with plant calls counted identically.
 
 use crate::cli::{CompareArgs, Format};
-use crate::output::{csv_field, csv_number, write_atomic};
+use crate::output::{csv_field, csv_number, fixed, write_atomic};
 use crate::resolve::{Overrides, RunArgs};
 use crate::solve::number;
 use anyhow::{bail, Context};
@@ -149,13 +149,13 @@ fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row])
         table.push(vec![
             row.method.clone(),
             row.training_calls.to_string(),
-            format!("{:.1} %", 100.0 * row.success_rate()),
-            format!("{:.0}", calls.median),
-            format!("{:.0}", calls.p90),
-            format!("{:.0}", calls.max),
-            format!("{:.4}", error.median),
-            format!("{:.4}", error.p90),
-            format!("{:.2}", row.wall_seconds),
+            format!("{} %", fixed(100.0 * row.success_rate(), 1)),
+            fixed(calls.median, 0),
+            fixed(calls.p90, 0),
+            fixed(calls.max, 0),
+            fixed(error.median, 4),
+            fixed(error.p90, 4),
+            fixed(row.wall_seconds, 2),
         ]);
     }
     let widths: Vec<usize> = (0..header.len())

@@ -1,6 +1,7 @@
 //! `gdmi evaluate`: many random reachable goals, each from a fresh learner, in parallel.
 
 use crate::cli::{EvaluateArgs, Format};
+use crate::output::fixed;
 use crate::resolve::{Overrides, RunArgs};
 use crate::solve::number;
 use gdmi_core::{evaluate, rng, EvaluationSummary};
@@ -117,12 +118,16 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
             );
             println!("success rate    {:.1} %", 100.0 * s.success_rate);
             println!(
-                "plant calls     median {:.0}, p90 {:.0}, max {:.0}, mean {:.1}",
-                s.plant_calls.median, s.plant_calls.p90, s.plant_calls.max, s.plant_calls.mean
+                "plant calls     median {}, p90 {}, max {}, mean {}",
+                fixed(s.plant_calls.median, 0),
+                fixed(s.plant_calls.p90, 0),
+                fixed(s.plant_calls.max, 0),
+                fixed(s.plant_calls.mean, 1)
             );
             println!(
-                "error           median {:.5}, p90 {:.5}",
-                s.error.median, s.error.p90
+                "error           median {}, p90 {}",
+                fixed(s.error.median, 5),
+                fixed(s.error.p90, 5)
             );
             if !s.extras_mean.is_empty() {
                 let extras: Vec<String> = s
@@ -135,10 +140,10 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
             if let Some((front, behind)) = &sides {
                 for (name, r) in [("front", front), ("behind", behind)] {
                     println!(
-                        "{name:<16}{} goals, {:.1} % reached, median {:.0} calls",
+                        "{name:<16}{} goals, {} % reached, median {} calls",
                         r.goals,
-                        100.0 * r.success_rate,
-                        r.plant_calls.median
+                        fixed(100.0 * r.success_rate, 1),
+                        fixed(r.plant_calls.median, 0)
                     );
                 }
             }

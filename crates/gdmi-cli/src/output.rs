@@ -88,6 +88,16 @@ pub fn stdout_failure() -> Option<String> {
         .clone()
 }
 
+/// `x` with `decimals` decimals for a text table; a number that is not one (the median
+/// of no goals) as `—`, never `NaN`.
+pub fn fixed(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "—".to_string()
+    }
+}
+
 /// Writes `text` to standard output; a closed pipe (`gdmi ... | head`) is not an error.
 pub fn emit(text: &str) -> anyhow::Result<()> {
     match write_stdout(text) {

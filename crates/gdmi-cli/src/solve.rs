@@ -194,7 +194,11 @@ fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
             .iter()
             .map(|(k, v)| format!(", {v} {}", k.replace('_', " ")))
             .collect();
-        println!("  error {:.5}{}", r.error, extras.concat());
+        println!(
+            "  error {}{}",
+            crate::output::fixed(r.error, 5),
+            extras.concat()
+        );
     }
     let reached = results.iter().filter(|r| r.reached()).count();
     println!("{reached} of {} goals reached", results.len());
