@@ -1,4 +1,4 @@
-# expect: 13:14 solver.max_calls: invalid type: string "lots", expected usize
+# expect: 13:14 solver.max_calls: invalid type: string "lots", expected a whole number of at least 0
 plant:
   kind: arm
   links: [1.0, 0.5]

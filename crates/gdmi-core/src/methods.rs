@@ -179,7 +179,7 @@ impl MethodSettings {
         let v: serde_json::Value = serde_json::from_str(value).map_err(|_| {
             SettingsError::new(
                 key,
-                format!("setting `{key}`: `{value}` is not a JSON value"),
+                format!("setting `{key}`: `{value}` is not a value: write a number (0.1), true or false, null, or a string in double quotes"),
             )
         })?;
         self.set_value(key, v)

@@ -96,7 +96,7 @@ fn methods_take_setting_overrides_for_ablations() {
     );
     assert!(err("gdmi[replay_steps=0").contains("expected `name[key=value;...]`"));
     assert!(err("gdmi[replay_steps]").contains("not `key=value`"));
-    assert!(err("gdmi[learned_steps=maybe]").contains("not a JSON value"));
+    assert!(err("gdmi[learned_steps=maybe]").contains("`maybe` is not a value: write a number"));
     assert!(err("gdmi[trust=-1]").contains("greater than 0"));
     assert!(err("gdmi[replay_steps=true]").contains("setting `replay_steps`"));
     assert!(err("dls[damping_up=1]").contains("greater than 1"));

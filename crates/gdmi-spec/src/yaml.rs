@@ -451,7 +451,30 @@ fn from_serde(file: &Path, e: &serde_yaml::Error) -> SpecError {
             message.replace_range(at..at + suffix.len(), "");
         }
     }
-    let (field, message) = split_field(&message);
+    let (field, mut message) = split_field(&message);
+    // serde names Rust's types; a user reads numbers.
+    for (rust, words) in [
+        (
+            "expected usize",
+            "expected a whole number of at least 0 (digits, like 2000)",
+        ),
+        (
+            "expected u64",
+            "expected a whole number of at least 0 (digits, like 7)",
+        ),
+        (
+            "expected u32",
+            "expected a whole number of at least 0 (digits, like 7)",
+        ),
+        ("expected f64", "expected a number"),
+    ] {
+        if let Some(at) = message.find(rust) {
+            let next = message[at + rust.len()..].chars().next();
+            if !matches!(next, Some(c) if c.is_alphanumeric()) {
+                message.replace_range(at..at + rust.len(), words);
+            }
+        }
+    }
     SpecError {
         file: file.to_path_buf(),
         position: e.location().map(|l| (l.line(), l.column())),
@@ -526,7 +549,7 @@ mod tests {
         let e = read::<T>(Path::new("s.yaml"), "n: [1, oops]\n").unwrap_err();
         assert_eq!(e.position, Some((1, 8)));
         assert_eq!(e.field, "n[1]");
-        assert!(e.message.contains("expected f64"), "{}", e.message);
+        assert!(e.message.contains("expected a number"), "{}", e.message);
         assert!(e.to_string().starts_with("s.yaml:1:8: n[1]: "), "{e}");
     }
 }
