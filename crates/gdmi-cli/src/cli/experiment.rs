@@ -23,7 +23,7 @@ pub enum ExperimentCommand {
 pub struct ExperimentArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
-    /// Trials per cell (per hidden width, ...).
+    /// Trials: per hidden-layer width (aba, hidden), or in all (frozen).
     #[arg(long, default_value_t = 100, value_parser = count(1, limits::MAX_GOALS, "trials"))]
     pub trials: usize,
     #[command(flatten)]
