@@ -8,7 +8,8 @@ use crate::solve::number;
 use anyhow::{bail, Context};
 use gdmi_diagnosis::train::DEFAULT_TRAINING_CALLS;
 use gdmi_diagnosis::{
-    simulate::Simulator, train_diagnoser, Diagnoser, Diagnosis, DiagnosisModel, TrainError,
+    simulate::Simulator, train_diagnoser_showing, Diagnoser, Diagnosis, DiagnosisModel, TrainError,
+    TrainProgress,
 };
 use gdmi_spec::{Model, Spec};
 use serde_json::{json, Map, Value};
@@ -23,7 +24,26 @@ use std::time::Instant;
 pub(crate) fn train_model(spec: &Spec, calls: usize, seed: u64) -> anyhow::Result<DiagnosisModel> {
     let d = diagnosis_part(spec)?;
     let settings = d.settings.within_budget(calls, spec.problem.action_dim())?;
-    let model = train_diagnoser(&spec.problem, &d.noise, &settings, seed).map_err(|e| match e {
+    // Two bars on a terminal (nothing when piped): the scenarios simulated, then the
+    // epochs of fitting.
+    let simulating = crate::progress::bar(settings.scenarios, "training scenarios simulated");
+    let fitting = std::sync::OnceLock::new();
+    let progress = |p: TrainProgress| match p {
+        TrainProgress::Simulated => simulating.inc(1),
+        TrainProgress::Epochs(e) => {
+            let bar = fitting.get_or_init(|| {
+                simulating.finish_and_clear();
+                crate::progress::bar(settings.epochs, "epochs of fitting")
+            });
+            bar.set_position(e as u64);
+        }
+    };
+    let trained = train_diagnoser_showing(&spec.problem, &d.noise, &settings, seed, &progress);
+    simulating.finish_and_clear();
+    if let Some(bar) = fitting.get() {
+        bar.finish_and_clear();
+    }
+    let model = trained.map_err(|e| match e {
         TrainError::Build(_) => anyhow::Error::msg(e.to_string()),
         TrainError::Healthy(_) => {
             crate::NothingLearned(format!("{e}: no symptom can be compared to it")).into()

@@ -24,4 +24,7 @@ pub use metrics::{evaluate_scenarios, run_scenarios, summarise, ScenarioMetrics,
 pub use metrics::{scenario_records, CauseValues, ScenarioRecord};
 pub use noise::NoiseModel;
 pub use scenario::Scenario;
-pub use train::{train_diagnoser, DiagnosisModel, DiagnosisSettings, InvalidField, TrainError};
+pub use train::{
+    train_diagnoser, train_diagnoser_showing, DiagnosisModel, DiagnosisSettings, InvalidField,
+    TrainError, TrainProgress,
+};

@@ -415,3 +415,22 @@ fn only_a_diagnoser_that_learned_from_half_its_scenarios_is_kept() {
     assert!(!train::learned_enough(1, 1));
     assert!(train::learned_enough(1, 0));
 }
+
+#[test]
+fn training_reports_its_progress_and_the_model_does_not_depend_on_it() {
+    let (p, _) = problem();
+    let simulated = AtomicUsize::new(0);
+    let epochs = std::sync::Mutex::new(vec![]);
+    let progress = |e: crate::TrainProgress| match e {
+        crate::TrainProgress::Simulated => {
+            simulated.fetch_add(1, Ordering::Relaxed);
+        }
+        crate::TrainProgress::Epochs(n) => epochs.lock().unwrap().push(n),
+    };
+    let shown = crate::train_diagnoser_showing(&p, &noise(), &settings(), 5, &progress).unwrap();
+    assert_eq!(simulated.load(Ordering::Relaxed), settings().scenarios);
+    let expected: Vec<usize> = (1..=settings().epochs).collect();
+    assert_eq!(*epochs.lock().unwrap(), expected);
+    let quiet = train_diagnoser(&p, &noise(), &settings(), 5).unwrap();
+    assert_eq!(shown.params, quiet.params);
+}

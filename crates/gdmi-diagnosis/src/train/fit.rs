@@ -23,6 +23,7 @@ pub(crate) fn softmax(logits: &mut [f64]) {
 /// Minibatch Adam on noise-augmented pairs: squared error on the magnitudes, cross-entropy
 /// on the fault set. (The net's loss is ½‖out − target‖²; a target of `out − (p − y)` on
 /// the class outputs makes its gradient there `p − y`, cross-entropy's.)
+#[allow(clippy::too_many_arguments)]
 pub(super) fn fit(
     net: &mut Mlp,
     data: &[(Scenario, Vec<f64>)],
@@ -31,6 +32,7 @@ pub(super) fn fit(
     (mean, scale): (&[f64], &[f64]),
     settings: &DiagnosisSettings,
     rng: &mut Rng,
+    epochs_done: &dyn Fn(usize),
 ) {
     if data.is_empty() {
         return;
@@ -87,5 +89,6 @@ pub(super) fn fit(
             }
             net.set_params(&params);
         }
+        epochs_done(epoch + 1);
     }
 }

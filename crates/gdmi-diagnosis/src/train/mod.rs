@@ -119,6 +119,27 @@ pub fn train_diagnoser(
     settings: &DiagnosisSettings,
     seed: u64,
 ) -> Result<DiagnosisModel, TrainError> {
+    train_diagnoser_showing(problem, noise, settings, seed, &|_| {})
+}
+
+/// How far a diagnoser's training has come, for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrainProgress {
+    /// One more training scenario simulated (of `settings.scenarios`).
+    Simulated,
+    /// This many epochs of fitting done (of `settings.epochs`).
+    Epochs(usize),
+}
+
+/// [`train_diagnoser`], telling `progress` how far it has come (from several threads
+/// while the scenarios are simulated). The model does not depend on it.
+pub fn train_diagnoser_showing(
+    problem: &Problem,
+    noise: &NoiseModel,
+    settings: &DiagnosisSettings,
+    seed: u64,
+    progress: &(dyn Fn(TrainProgress) + Sync),
+) -> Result<DiagnosisModel, TrainError> {
     let causes = problem.actions.components();
     let n = causes.len();
     let d = problem.goal_dim();
@@ -155,6 +176,7 @@ pub fn train_diagnoser(
                     let y = sim.run(&s.causes, &mut c).ok()?;
                     Some((s, y))
                 });
+                progress(TrainProgress::Simulated);
                 (c, y)
             },
         )
@@ -199,6 +221,7 @@ pub fn train_diagnoser(
         (&mean, &scale),
         settings,
         &mut rng,
+        &|e| progress(TrainProgress::Epochs(e)),
     );
     Ok(DiagnosisModel {
         net: config,
