@@ -24,6 +24,12 @@ fn main() -> ExitCode {
             other => return usage(&format!("unknown argument `{other}`")),
         }
     }
+    // cargo's build is quiet here: say what takes the time (minutes on a first build).
+    eprintln!(
+        "gdmi-fmu-pack: building the FMU crates ({}; a few minutes the first time), then packing into {}",
+        if release { "optimised" } else { "debug" },
+        out.display()
+    );
     match gdmi_fmu_pack::pack_all(&out, release) {
         Ok(paths) => {
             for p in paths {
