@@ -29,6 +29,11 @@ pub fn run(library: &Path) -> Result<(), String> {
     let status = loop {
         match child.try_wait() {
             Ok(Some(status)) => break status,
+            Ok(None) if gdmi_core::status::interrupted() => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err("interrupted while the library was tried".into());
+            }
             Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(1)),
             Ok(None) | Err(_) => {
                 let _ = child.kill();
