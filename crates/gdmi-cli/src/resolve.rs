@@ -131,18 +131,10 @@ impl RunArgs {
     }
 }
 
-/// Refuses a training budget whose kept samples would not fit [`limits::MAX_MEMORY`],
-/// estimated before anything is allocated: amortized training keeps every call's pair
-/// (goal code → action code) for replay, a learned baseline every call's action,
-/// outcome and state.
-///
-/// [`limits::MAX_MEMORY`]: gdmi_spec::limits::MAX_MEMORY
+/// `--calls` or `--training-calls` within what training may keep in memory
+/// ([`gdmi_spec::limits::training_memory`]), the flag named.
 pub fn training_budget(spec: &Spec, calls: usize, flag: &str) -> anyhow::Result<()> {
-    let p = &spec.problem;
-    let floats = p.learner.inputs + p.learner.outputs + p.actions.dim() + p.goal_dim();
-    // Three vectors per call, each with its header and the allocator's share.
-    let each = 3 * 48 + 8 * floats as u64;
-    gdmi_spec::limits::memory(calls, each, "training calls")
+    gdmi_spec::limits::training_memory(&spec.problem, calls)
         .map_err(|e| anyhow::anyhow!("{flag}: {e}"))
 }
 

@@ -97,6 +97,21 @@ pub struct MlpConfig {
     pub init_scale: f64,
 }
 
+impl MlpConfig {
+    /// A tanh network with `hidden` hidden layers and a linear output, Glorot's start;
+    /// its sizes are set by the problem ([`crate::Problem::new`]).
+    pub fn tanh(hidden: Vec<usize>) -> Self {
+        MlpConfig {
+            inputs: 0,
+            outputs: 0,
+            hidden,
+            hidden_activation: Activation::Tanh,
+            output_activation: Activation::Linear,
+            init_scale: 1.0,
+        }
+    }
+}
+
 #[derive(Clone)]
 struct Layer {
     w: DMatrix<f64>,

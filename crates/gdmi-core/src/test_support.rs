@@ -2,7 +2,7 @@
 //! (core's tests need no plant crate), its problem and the learner their problems use.
 
 use crate::encoding::Component;
-use crate::mlp::{Activation, MlpConfig};
+use crate::mlp::MlpConfig;
 use crate::plant::PlantFactory;
 use crate::problem::{GoalComponent, Problem};
 use crate::{Plant, PlantError};
@@ -42,14 +42,7 @@ impl PlantFactory for TwoLink {
 /// A tanh network with `hidden` hidden layers and a linear output (its sizes set by the
 /// problem).
 pub(crate) fn tanh_learner(hidden: Vec<usize>) -> MlpConfig {
-    MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden,
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    }
+    MlpConfig::tanh(hidden)
 }
 
 /// A problem on [`TwoLink`]: `actions`, the goal (x, y) over the arm's reach (±1.7, in

@@ -13,16 +13,18 @@ pub const MAX_SCENARIOS: usize = 1_000_000;
 /// Plant calls one goal or one diagnosis may spend: `--max-calls`, `solver.max_calls`,
 /// `--refine-calls`, `diagnosis.refine_calls`, `--at-call`, `--stall-window`.
 pub const MAX_CALLS_PER_GOAL: usize = 10_000_000;
-/// A training budget: `gdmi train --calls`, `--training-calls`. What the training keeps
-/// per call is bounded too, by [`MAX_MEMORY`].
-pub const MAX_TRAINING_CALLS: usize = 100_000_000;
+/// A training budget: `gdmi train --calls`, `--training-calls` (the method settings'
+/// limit, gdmi-core's). What the training keeps per call is bounded too, by
+/// [`MAX_MEMORY`].
+pub use gdmi_core::methods::MAX_TRAINING_CALLS;
 /// Worker threads: `--jobs` (and never more than the work items).
 pub const MAX_JOBS: usize = 1024;
 /// A learner's weights and biases (`learner.hidden`, `diagnosis.hidden`, `--hidden`):
 /// 80 MB of parameters, several times that while training.
 pub const MAX_PARAMETERS: usize = 10_000_000;
-/// Passes over a diagnoser's training scenarios (`diagnosis.epochs`).
-pub const MAX_EPOCHS: usize = 100_000;
+/// Passes over a diagnoser's training scenarios (`diagnosis.epochs`), as over a method's
+/// training set (gdmi-core's limit).
+pub use gdmi_core::methods::MAX_EPOCHS;
 /// Candidates a diagnosis ranks and refines (`diagnosis.candidates`).
 pub const MAX_CANDIDATES: usize = 10_000;
 /// What a run may plan to keep in memory (estimated before it allocates).
@@ -105,6 +107,17 @@ pub fn memory(items: usize, bytes_each: u64, what: &str) -> Result<(), String> {
         bytes(bytes_each),
         bytes(MAX_MEMORY)
     ))
+}
+
+/// Refuses a training budget whose kept samples would not fit [`MAX_MEMORY`], estimated
+/// before anything is allocated: amortized training keeps every call's pair (goal code →
+/// action code) for replay, a learned baseline every call's action, outcome and state.
+pub fn training_memory(problem: &gdmi_core::Problem, calls: usize) -> Result<(), String> {
+    let p = problem;
+    let floats = p.learner.inputs + p.learner.outputs + p.actions.dim() + p.goal_dim();
+    // Three vectors per call, each with its header and the allocator's share.
+    let each = 3 * 48 + 8 * floats as u64;
+    memory(calls, each, "training calls")
 }
 
 #[cfg(test)]
