@@ -116,7 +116,7 @@ fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "call,kind,error,goal.x,goal.y,action.q1,action.q2,action.q3,outcome.x,outcome.y"
+        "call,kind,error,goal.x,goal.y,action.q1,action.q2,action.q3,outcome.x,outcome.y,failure,log"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let calls: u64 = results
@@ -144,7 +144,12 @@ fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
     }
     let mut expected_call = 0;
     for row in &rows {
-        let n: Vec<f64> = row.iter().skip(3).map(|c| c.parse().unwrap()).collect();
+        // The numbers, then `failure` and `log`: empty, the arm neither fails nor prints.
+        assert_eq!(row[row.len() - 2..], ["", ""]);
+        let n: Vec<f64> = row[3..row.len() - 2]
+            .iter()
+            .map(|c| c.parse().unwrap())
+            .collect();
         let call: u64 = row[0].parse().unwrap();
         expected_call = if call == 1 { 1 } else { expected_call + 1 };
         assert_eq!(call, expected_call, "calls count up within a goal");

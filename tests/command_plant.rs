@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{gdmi, json_ok, spec, stderr, text};
+use common::{csv_rows, fault_plant_spec, gdmi, json, json_ok, spec, stderr, text};
 
 #[test]
 fn check_starts_the_python_plant_and_reads_its_hello() {
@@ -63,5 +63,66 @@ fn a_spec_whose_names_differ_from_the_hello_is_refused_at_its_line() {
         assert_eq!(out.status.code(), Some(2), "{cmd}");
         let e = stderr(&out);
         assert!(e.contains(&format!("p.yaml:{line}:12: plant.command: the worker's outcomes are [range, apex], the spec's are [range, height]")), "{e}");
+    }
+}
+
+/// What a worker prints on stdout and stderr while it serves a call is that call's log:
+/// the trace has it beside the call, and a crash's row has the crash and the last words.
+#[test]
+fn each_call_keeps_what_the_plant_printed_during_it_in_the_trace() {
+    let dir = tempfile::tempdir().unwrap();
+    let flags = ["--noise", "--fault", "segfault", "--on", "5"];
+    let spec = fault_plant_spec(
+        dir.path(),
+        &[&flags[..], &["--log-line", "about to crash"]].concat(),
+    );
+    let trace = dir.path().join("trace.csv");
+    let out = gdmi(&[
+        "solve",
+        spec.to_str().unwrap(),
+        "--goal",
+        "0.3,0.1",
+        "--goal",
+        "-0.2,0.4",
+        "--format",
+        "json",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    let report = json(&out);
+    let calls: u64 = report["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["plant_calls"].as_u64().unwrap())
+        .sum();
+    let rows = csv_rows(&std::fs::read_to_string(&trace).unwrap());
+    let header = &rows[0];
+    assert_eq!(header[header.len() - 2..], ["failure", "log"], "{header:?}");
+    let (failure, log) = (header.len() - 2, header.len() - 1);
+    assert_eq!(rows.len() as u64 - 1, calls, "one row per plant call");
+    assert!(calls > 6, "the run went on past the crash: {calls} calls");
+    // Request ids count a worker's calls: 1 to 5 for the first worker, which crashed on
+    // its 5th, then 1, 2, … for its replacement.
+    for (i, row) in rows[1..].iter().enumerate() {
+        let id = if i < 5 { i + 1 } else { i - 4 };
+        let said = &row[log];
+        for stream in ["stdout", "stderr"] {
+            let line = format!("fault-plant noise on {stream} before reply {id}");
+            assert_eq!(said.matches(&line).count(), 1, "call {}: {said:?}", i + 1);
+        }
+        assert_eq!(
+            said.matches("before reply").count(),
+            2,
+            "call {} has only its own lines: {said:?}",
+            i + 1
+        );
+        if i == 4 {
+            assert!(row[failure].contains("SIGSEGV"), "{:?}", row[failure]);
+            assert!(said.ends_with("about to crash"), "{said:?}");
+        } else {
+            assert_eq!(row[failure], "", "call {}", i + 1);
+            assert!(!said.contains("about to crash"), "call {}: {said:?}", i + 1);
+        }
     }
 }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{gdmi, json_ok, reference, stderr, text};
+use common::{csv_rows, gdmi, json_ok, reference, stderr, text};
 use std::path::{Path, PathBuf};
 
 fn quirky() -> &'static gdmi_fmu_pack::QuirkyFmus {
@@ -49,10 +49,36 @@ fn what_an_fmu_prints_to_stdout_never_reaches_gdmis_csv_or_json() {
     );
     let dir = tempfile::tempdir().unwrap();
     let spec = decay_spec(dir.path(), &quirky().prints_stdout, "");
+    let trace = dir.path().join("trace.csv");
     let out = gdmi(&[
-        "solve", &spec, "--goal", "0.5", "--format", "json", "--seed", "1",
+        "solve",
+        &spec,
+        "--goal",
+        "0.5",
+        "--format",
+        "json",
+        "--seed",
+        "1",
+        "--trace",
+        trace.to_str().unwrap(),
     ]);
     let v = json_ok(&out);
+    // Out of process (the default), what the FMU printed during a rollout is that
+    // call's log in the trace: each rollout's steps, once.
+    let rows = csv_rows(&std::fs::read_to_string(&trace).unwrap());
+    let log = rows[0].iter().position(|h| h == "log").unwrap();
+    assert_eq!(
+        rows.len() - 1,
+        v["results"][0]["plant_calls"].as_u64().unwrap() as usize
+    );
+    for row in &rows[1..] {
+        assert_eq!(
+            row[log].matches("step at t=0.1\n").count(),
+            1,
+            "{:?}",
+            row[log]
+        );
+    }
     assert_eq!(v["results"][0]["reached"], true, "{v}");
     let k = v["results"][0]["action"]["k"].as_f64().unwrap();
     assert!(

@@ -5,32 +5,9 @@
 
 mod common;
 
-use common::{fault_plant, json, nothing_left, stderr, Run};
+use common::{fault_plant, fault_plant_spec as spec, json, nothing_left, stderr, Run};
 use std::path::Path;
 use std::process::Command;
-
-/// A spec over the fault plant with `flags`; goals from the goal box, so that drawing
-/// them needs no plant call.
-fn spec(dir: &Path, flags: &[&str]) -> std::path::PathBuf {
-    // Limits wide enough for a loaded machine, except those a test is about.
-    let hangs = flags.contains(&"hang");
-    let start_hangs = flags.contains(&"hang-at-start");
-    let mut command = vec![fault_plant().display().to_string()];
-    command.extend(flags.iter().map(|s| s.to_string()));
-    command.extend(["--count".into(), dir.join("events").display().to_string()]);
-    let path = dir.join("faulty.yaml");
-    std::fs::write(
-        &path,
-        format!(
-            "plant:\n  kind: command\n  command: {}\n  timeout: {}\n  startup_timeout: {}\nactions:\n  - {{name: u1, range: [-1, 1]}}\n  - {{name: u2, range: [-1, 1]}}\ngoal:\n  - {{name: y1, range: [-1, 1], tolerance: 0.01}}\n  - {{name: y2, range: [-1, 1], tolerance: 0.01}}\nsolver:\n  method: dls\n  max_calls: 40\n  seed: 3\nevaluation:\n  goals: 20\n  sample: {{kind: box}}\n",
-            serde_json::to_string(&command).unwrap(),
-            if hangs { 1 } else { 20 },
-            if start_hangs { 2 } else { 30 },
-        ),
-    )
-    .unwrap();
-    path
-}
 
 fn evaluate(flags: &[&str]) -> Run {
     let dir = tempfile::tempdir().unwrap();

@@ -128,6 +128,59 @@ pub fn fault_plant() -> PathBuf {
         .clone()
 }
 
+/// A spec over the fault plant with `flags`; goals from the goal box, so that drawing
+/// them needs no plant call.
+pub fn fault_plant_spec(dir: &Path, flags: &[&str]) -> PathBuf {
+    // Limits wide enough for a loaded machine, except those a test is about.
+    let hangs = flags.contains(&"hang");
+    let start_hangs = flags.contains(&"hang-at-start");
+    let mut command = vec![fault_plant().display().to_string()];
+    command.extend(flags.iter().map(|s| s.to_string()));
+    command.extend(["--count".into(), dir.join("events").display().to_string()]);
+    let path = dir.join("faulty.yaml");
+    std::fs::write(
+        &path,
+        format!(
+            "plant:\n  kind: command\n  command: {}\n  timeout: {}\n  startup_timeout: {}\nactions:\n  - {{name: u1, range: [-1, 1]}}\n  - {{name: u2, range: [-1, 1]}}\ngoal:\n  - {{name: y1, range: [-1, 1], tolerance: 0.01}}\n  - {{name: y2, range: [-1, 1], tolerance: 0.01}}\nsolver:\n  method: dls\n  max_calls: 40\n  seed: 3\nevaluation:\n  goals: 20\n  sample: {{kind: box}}\n",
+            serde_json::to_string(&command).unwrap(),
+            if hangs { 1 } else { 20 },
+            if start_hangs { 2 } else { 30 },
+        ),
+    )
+    .unwrap();
+    path
+}
+
+/// The rows of a CSV text (RFC 4180: quoted fields may hold commas, quotes and line
+/// breaks), the header first.
+pub fn csv_rows(text: &str) -> Vec<Vec<String>> {
+    let (mut rows, mut row, mut field) = (Vec::new(), Vec::new(), String::new());
+    let (mut quoted, mut chars) = (false, text.chars().peekable());
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                field.push('"');
+                chars.next();
+            }
+            (true, '"') => quoted = false,
+            (true, c) => field.push(c),
+            (false, '"') => quoted = true,
+            (false, ',') => row.push(std::mem::take(&mut field)),
+            (false, '\n') => {
+                row.push(std::mem::take(&mut field));
+                rows.push(std::mem::take(&mut row));
+            }
+            (false, c) => field.push(c),
+        }
+    }
+    assert!(!quoted, "a quoted CSV field is not closed");
+    if !field.is_empty() || !row.is_empty() {
+        row.push(field);
+        rows.push(row);
+    }
+    rows
+}
+
 /// The processes whose command line mentions `needle` (none must outlive a run).
 pub fn processes_with(needle: &str) -> Vec<String> {
     let mut found = vec![];

@@ -339,6 +339,8 @@ mod tests {
             action,
             outcome,
             error: f64::NAN,
+            failure: None,
+            log: None,
         };
         let trace = Trace {
             rows: vec![

@@ -205,13 +205,14 @@ fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
 }
 
 /// One row per plant call: `call,kind,error`, then every goal, action and outcome
-/// component by name.
+/// component by name, then why the call failed and what the plant printed during it.
 fn trace_csv(spec: &Spec, traces: &[Trace]) -> String {
     let (goal_n, action_n) = (goal_names(spec), action_names(spec));
     let mut header = vec!["call".to_string(), "kind".into(), "error".into()];
     header.extend(goal_n.iter().map(|n| csv_field(&format!("goal.{n}"))));
     header.extend(action_n.iter().map(|n| csv_field(&format!("action.{n}"))));
     header.extend(goal_n.iter().map(|n| csv_field(&format!("outcome.{n}"))));
+    header.extend(["failure".into(), "log".into()]);
     let mut out = header.join(",");
     out.push('\n');
     for row in traces.iter().flat_map(|t| &t.rows) {
@@ -225,6 +226,9 @@ fn trace_csv(spec: &Spec, traces: &[Trace]) -> String {
         match &row.outcome {
             Some(o) => cells.extend(o.iter().map(|&v| csv_number(v))),
             None => cells.extend(goal_n.iter().map(|_| String::new())),
+        }
+        for text in [&row.failure, &row.log] {
+            cells.push(text.as_deref().map(csv_field).unwrap_or_default());
         }
         out.push_str(&cells.join(","));
         out.push('\n');

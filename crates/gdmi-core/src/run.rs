@@ -88,6 +88,7 @@ impl<'a> CountedPlant<'a> {
                 f64::NAN
             }
         };
+        let log = self.plant.take_log();
         self.observer.on_call(&CallRecord {
             call: self.calls,
             kind,
@@ -95,6 +96,8 @@ impl<'a> CountedPlant<'a> {
             action,
             outcome: executed.is_ok().then_some(&*outcome),
             error,
+            failure: executed.as_ref().err(),
+            log: log.as_deref(),
         });
         executed.map(|()| error)
     }

@@ -46,6 +46,10 @@ pub struct CallRecord<'a> {
     pub outcome: Option<&'a [f64]>,
     /// Distance from the outcome to the goal (NaN when the call failed).
     pub error: f64,
+    /// Why the call failed; `None` when it did not.
+    pub failure: Option<&'a gdmi_plant::PlantError>,
+    /// What the plant printed or logged during the call ([`gdmi_plant::Plant::take_log`]).
+    pub log: Option<&'a str>,
 }
 
 /// Sees a run as it goes (argmin's observer idea): traces, progress bars and plots are
@@ -72,6 +76,8 @@ pub struct TraceRow {
     pub action: Vec<f64>,
     pub outcome: Option<Vec<f64>>,
     pub error: f64,
+    pub failure: Option<String>,
+    pub log: Option<String>,
 }
 
 /// Keeps every call of a run.
@@ -89,6 +95,8 @@ impl Observer for Trace {
             action: r.action.to_vec(),
             outcome: r.outcome.map(<[f64]>::to_vec),
             error: r.error,
+            failure: r.failure.map(|e| e.to_string()),
+            log: r.log.map(str::to_string),
         });
     }
 }

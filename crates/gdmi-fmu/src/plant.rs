@@ -388,4 +388,10 @@ impl Plant for FmuPlant {
         }
         check_finite(outcome)
     }
+
+    /// The FMU's log messages of the call (a failed call's are in its error already).
+    fn take_log(&mut self) -> Option<String> {
+        let messages = crate::logs::drain();
+        (!messages.is_empty()).then(|| messages.join("\n"))
+    }
 }

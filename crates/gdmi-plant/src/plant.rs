@@ -38,6 +38,12 @@ pub trait Plant: Send {
     fn state(&self, _state: &mut [f64]) {}
     /// Return to the plant's initial condition, so that one instance serves many runs.
     fn reset(&mut self) {}
+    /// What the plant printed or logged during its last call (a worker's stdout and
+    /// stderr, an FMU's log messages), taken once; `None` when it said nothing or keeps
+    /// no log.
+    fn take_log(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// Builds plants: one per rayon worker, so that plants need only be `Send`.

@@ -2,11 +2,11 @@
 //! and reply pipes on descriptors 3 and 4, its stdout and stderr kept as a log, its own
 //! temporary folder; read with a deadline; killed with its whole group.
 
-use crate::output_log::OutputLog;
+use crate::output_log::{self, OutputLog};
 use crate::protocol::{self, MAX_LINE, REPLY_FD, REQUEST_FD};
 use std::ffi::OsString;
 use std::fs::File;
-use std::io::{self, Read, Write};
+use std::io::{self, Write};
 use std::os::fd::{AsRawFd, FromRawFd, OwnedFd, RawFd};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::PathBuf;
@@ -144,20 +144,16 @@ impl WorkerProcess {
         }
         let mut child = spawn_from_launcher(command)?;
         drop((request_read, reply_write));
-        let log = OutputLog::default();
-        let out = child
-            .stdout
-            .take()
-            .map(|s| Box::new(s) as Box<dyn Read + Send>);
-        let err = child
-            .stderr
-            .take()
-            .map(|s| Box::new(s) as Box<dyn Read + Send>);
-        if let Err(e) = log.keep([out, err].into_iter().flatten().collect()) {
-            let _ = child.kill();
-            let _ = child.wait();
-            return Err(e);
-        }
+        let out = child.stdout.take().map(OwnedFd::from);
+        let err = child.stderr.take().map(OwnedFd::from);
+        let log = match OutputLog::new([out, err].into_iter().flatten().collect()) {
+            Ok(log) => log,
+            Err(e) => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(e);
+            }
+        };
         Ok(WorkerProcess {
             child,
             requests: Some(File::from(request_write)),
@@ -240,7 +236,22 @@ impl WorkerProcess {
             if gdmi_plant::status::interrupted() {
                 return Err(ReadFault::Interrupted);
             }
-            if !readable(self.replies.as_raw_fd(), wait).map_err(ReadFault::Io)? {
+            // The reply channel first, then the worker's stdout and stderr (its log).
+            let mut fds = [libc::pollfd {
+                fd: self.replies.as_raw_fd(),
+                events: libc::POLLIN,
+                revents: 0,
+            }; 3];
+            let mut n = 1;
+            for fd in self.log.fds() {
+                fds[n].fd = fd;
+                n += 1;
+            }
+            output_log::poll(&mut fds[..n], wait).map_err(ReadFault::Io)?;
+            if fds[1..n].iter().any(|p| p.revents != 0) {
+                self.log.pump();
+            }
+            if fds[0].revents == 0 {
                 // A child of the worker may hold the reply pipe open after the worker
                 // itself died: the worker's end is the end of its replies.
                 if self.peek_exit().is_some() {
@@ -310,8 +321,14 @@ impl WorkerProcess {
 
     /// The end of what the worker printed, once its output has closed (or after
     /// `wait`), as text.
-    pub fn log_tail(&self, wait: Duration) -> String {
+    pub fn log_tail(&mut self, wait: Duration) -> String {
         self.log.tail(wait)
+    }
+
+    /// What the worker printed since this was last asked (see [`OutputLog::take_call`]):
+    /// right after a reply, that call's log.
+    pub fn take_call_log(&mut self) -> Option<String> {
+        self.log.take_call()
     }
 
     /// Whether the worker wrote more than was read (a second reply line).
@@ -400,24 +417,10 @@ pub fn describe_exit(status: ExitStatus) -> String {
 
 /// Whether `fd` has data (or end-of-file) within `wait` (at once, with zero).
 fn readable(fd: RawFd, wait: Duration) -> io::Result<bool> {
-    let mut p = libc::pollfd {
+    let mut p = [libc::pollfd {
         fd,
         events: libc::POLLIN,
         revents: 0,
-    };
-    let timeout = libc::timespec {
-        tv_sec: wait.as_secs().min(i32::MAX as u64) as libc::time_t,
-        tv_nsec: wait.subsec_nanos() as libc::c_long,
-    };
-    // SAFETY: one valid pollfd and a valid timespec; no signal mask.
-    let n = unsafe { libc::ppoll(&mut p, 1, &timeout, std::ptr::null()) };
-    if n < 0 {
-        let e = io::Error::last_os_error();
-        return if e.kind() == io::ErrorKind::Interrupted {
-            Ok(false)
-        } else {
-            Err(e)
-        };
-    }
-    Ok(n > 0)
+    }];
+    Ok(output_log::poll(&mut p, wait)? > 0)
 }

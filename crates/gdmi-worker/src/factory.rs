@@ -240,6 +240,8 @@ impl Shared {
         })?;
         self.check(&hello)?;
         let _ = self.hello.set(hello);
+        // What it printed while it started is in the log's tail, not in a call's log.
+        let _ = process.take_call_log();
         Ok(Worker {
             process,
             next_id: 1,
@@ -364,6 +366,7 @@ impl PlantFactory for WorkerFactory {
         Ok(Box::new(crate::plant::WorkerPlant {
             shared: self.shared.clone(),
             worker: None,
+            log: None,
         }))
     }
 }

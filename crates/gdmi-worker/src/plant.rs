@@ -15,6 +15,8 @@ use std::time::Instant;
 pub struct WorkerPlant {
     pub(crate) shared: Arc<Shared>,
     pub(crate) worker: Option<Worker>,
+    /// What the worker printed during the last call.
+    pub(crate) log: Option<String>,
 }
 
 impl Drop for WorkerPlant {
@@ -152,11 +154,16 @@ impl Plant for WorkerPlant {
         if gdmi_plant::status::interrupted() {
             return Err(PlantError::Interrupted);
         }
+        self.log = None;
         let result = self.run(action, outcome);
         if gdmi_plant::status::interrupted() && result.is_err() {
             return Err(PlantError::Interrupted);
         }
         result
+    }
+
+    fn take_log(&mut self) -> Option<String> {
+        self.log.take()
     }
 }
 
@@ -164,13 +171,17 @@ impl WorkerPlant {
     fn run(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
         let shared = self.shared.clone();
         let w = self.worker()?;
-        match Self::call(w, &shared.spec, action, outcome) {
+        let called = Self::call(w, &shared.spec, action, outcome);
+        self.log = w.process.take_call_log();
+        match called {
             Ok(()) => {
+                let w = self.worker.as_mut().expect("in use");
                 w.answered = true;
                 shared.failed_starts.store(0, Ordering::SeqCst);
                 check_finite(outcome)
             }
             Err(Ok(e)) => {
+                let w = self.worker.as_mut().expect("in use");
                 w.answered = true;
                 shared.failed_starts.store(0, Ordering::SeqCst);
                 Err(e)

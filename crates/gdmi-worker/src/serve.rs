@@ -84,6 +84,10 @@ pub fn serve(hello: &Hello, plant: &mut dyn Plant) -> io::Result<()> {
                 },
             }
         };
+        // What the plant logged (an FMU's messages) is the call's log on gdmi's side.
+        if let Some(log) = plant.take_log() {
+            eprintln!("{log}");
+        }
         write_line(&mut replies, &reply)?;
     }
     Ok(())

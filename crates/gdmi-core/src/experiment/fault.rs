@@ -83,4 +83,8 @@ impl Plant for Jammed<'_> {
         self.value = self.given;
         self.inner.reset();
     }
+
+    fn take_log(&mut self) -> Option<String> {
+        self.inner.take_log()
+    }
 }

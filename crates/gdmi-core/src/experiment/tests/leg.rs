@@ -17,6 +17,8 @@ fn a_cut_off_leg_is_a_limit_cycle_when_it_stopped_improving() {
                 action: &[0.0],
                 outcome: Some(&[0.0]),
                 error: e,
+                failure: None,
+                log: None,
             });
         }
         let result = GoalResult {
