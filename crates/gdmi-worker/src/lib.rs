@@ -10,13 +10,14 @@
 //! FMU host `gdmi worker`).
 
 mod child;
+mod exit;
 mod factory;
 mod output_log;
 mod plant;
 pub mod protocol;
 mod serve;
 
-pub use child::{describe_exit, exited_unreaped};
+pub use exit::{describe_exit, exited_unreaped};
 pub use factory::{StartFault, WorkerFactory, WorkerSpec};
 pub use plant::WorkerPlant;
 pub use protocol::{Hello, PROTOCOL_VERSION};
