@@ -1,8 +1,7 @@
 //! The numerics the local searches share (gdmi's secant model, the `dls` baseline, the
-//! diagnosis fit), written once: search coordinates, forward-difference probes, damped
-//! least-squares steps (the minimum-norm secant step, Gauss–Newton with an active set
-//! in the box, Levenberg–Marquardt with an active set at general bounds), bounded
-//! linear least squares, and Broyden's update.
+//! diagnosis fit), written once: search coordinates, forward-difference probes, the
+//! damped least-squares step (Levenberg or Marquardt damping, with an active set at
+//! bounds), bounded linear least squares, and Broyden's update.
 
 use crate::encoding::Component;
 use nalgebra::{DMatrix, DVector};
@@ -53,111 +52,117 @@ pub fn difference_probe(x: &[f64], k: usize, h: f64) -> Vec<f64> {
     probe
 }
 
-/// The damped least-squares step `Jᵀ (J Jᵀ + λ I)⁻¹ r`, λ = `damping` times the mean
-/// diagonal of `J Jᵀ`: the smallest change that the linear model says removes the
-/// residual `r` (plain `Jᵀ r` when the system is singular).
-pub fn damped_step(j: &DMatrix<f64>, residual: &[f64], damping: f64) -> Vec<f64> {
-    let r = DVector::from_column_slice(residual);
-    let m = j.nrows();
-    let jjt = j * j.transpose();
-    let scale = jjt.trace().abs().max(1e-12) / m as f64;
-    let a = jjt + DMatrix::identity(m, m) * (damping * scale);
-    match a.cholesky() {
-        Some(ch) => (j.transpose() * ch.solve(&r)).iter().copied().collect(),
-        None => (j.transpose() * r).iter().copied().collect(),
+/// How a damped least-squares step is damped: the penalty `sᵀ D s` added to
+/// `‖r + J s‖²`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Damping {
+    /// Levenberg's `D = μ I`: the step shrinks toward the shortest one, in the
+    /// coordinates it is taken in (search coordinates make them comparable).
+    Levenberg(f64),
+    /// Marquardt's `D = λ (diag JᵀJ + MARQUARDT_FLOOR)`: each component damped by its own
+    /// curvature, so that its units do not matter.
+    Marquardt(f64),
+}
+
+/// Added to each diagonal element of `JᵀJ` under Marquardt damping, so that a component
+/// the model says nothing about is still damped.
+pub const MARQUARDT_FLOOR: f64 = 1e-6;
+
+/// How close to a bound a component counts as sitting on it.
+pub const ON_BOUND: f64 = 1e-12;
+
+/// Where a step may go: the present point `x` and a `(lo, hi)` per component.
+#[derive(Debug, Clone, Copy)]
+pub struct Bounds<'a> {
+    pub x: &'a [f64],
+    pub bounds: &'a [(f64, f64)],
+}
+
+impl Bounds<'_> {
+    /// Whether component `k` sits on a bound that `step` pushes it out of.
+    fn leaves(&self, k: usize, step: f64) -> bool {
+        let (lo, hi) = self.bounds[k];
+        (self.x[k] >= hi - ON_BOUND && step > 0.0) || (self.x[k] <= lo + ON_BOUND && step < 0.0)
     }
 }
 
-/// The damped Gauss–Newton step `−(JᵀJ + μI)⁻¹ g` (g = Jᵀr) at `x` in coordinates
-/// bounded by ±1, with the components that sit on a bound and would leave it held fixed
-/// (an active set): the projection would cancel their part of the step, and the others
-/// must make up for it. `None` when the damped system is not positive definite.
-pub fn bounded_gauss_newton_step(
-    jtj: &DMatrix<f64>,
-    gradient: &DVector<f64>,
-    mu: f64,
-    x: &DVector<f64>,
+/// The damped least-squares step: `s` minimising `‖r + J s‖² + sᵀ D s` (the
+/// Levenberg–Marquardt step of the linear model `r + J s` of a residual). Within
+/// `bounds`, a component that sits on a bound and that the step pushes out is held
+/// there (an active set, grown until no held component would leave): a projection
+/// would cancel its part of the step, and the others must make up for it. Unbounded
+/// and under Levenberg damping with no more residuals than components, the step is
+/// solved in its minimum-norm form `−Jᵀ (J Jᵀ + μ I)⁻¹ r` (the same step, by the
+/// push-through identity, from the smaller system). Zero when every component is held;
+/// `None` when the damped system is not positive definite (a singular undamped one, an
+/// overflowing Jacobian).
+pub fn damped_least_squares(
+    j: &DMatrix<f64>,
+    r: &[f64],
+    damping: Damping,
+    within: Option<Bounds<'_>>,
 ) -> Option<DVector<f64>> {
-    let n = x.len();
+    let (m, n) = j.shape();
+    let r = DVector::from_column_slice(r);
+    if let (None, Damping::Levenberg(mu)) = (within, damping) {
+        if m <= n {
+            let a = j * j.transpose() + DMatrix::identity(m, m) * mu;
+            return Some(-(j.transpose() * a.cholesky()?.solve(&r)));
+        }
+    }
+    let jtj = j.transpose() * j;
+    let gradient = j.transpose() * &r;
     let mut held = vec![false; n];
     loop {
-        let mut damped = jtj.clone();
+        let mut a = jtj.clone();
         let mut g = gradient.clone();
-        for j in 0..n {
-            if held[j] {
-                damped.row_mut(j).fill(0.0);
-                damped.column_mut(j).fill(0.0);
-                damped[(j, j)] = 1.0;
-                g[j] = 0.0;
+        for k in 0..n {
+            if held[k] {
+                a.row_mut(k).fill(0.0);
+                a.column_mut(k).fill(0.0);
+                a[(k, k)] = 1.0;
+                g[k] = 0.0;
             } else {
-                damped[(j, j)] += mu;
+                a[(k, k)] += match damping {
+                    Damping::Levenberg(mu) => mu,
+                    Damping::Marquardt(lambda) => lambda * (jtj[(k, k)] + MARQUARDT_FLOOR),
+                };
             }
         }
-        let step = -damped.cholesky()?.solve(&g);
+        let step = -a.cholesky()?.solve(&g);
+        let Some(within) = within else {
+            return Some(step);
+        };
         let mut changed = false;
-        for j in 0..n {
-            let leaves =
-                (x[j] >= 1.0 - 1e-12 && step[j] > 0.0) || (x[j] <= -1.0 + 1e-12 && step[j] < 0.0);
-            if leaves && !held[j] {
-                held[j] = true;
+        for k in 0..n {
+            if !held[k] && within.leaves(k, step[k]) {
+                held[k] = true;
                 changed = true;
             }
         }
-        if !changed || held.iter().all(|&h| h) {
+        if held.iter().all(|&h| h) {
+            return Some(DVector::zeros(n));
+        }
+        if !changed {
             return Some(step);
         }
     }
 }
 
+/// The shortest step Broyden's update learns from.
+pub const MIN_SECANT_STEP: f64 = 1e-8;
+
 /// Broyden's rank-one update of the Jacobian `j` of a map from the step `a0 → a1` that
-/// moved its value `g0 → g1` (a step shorter than 1e-8 teaches nothing).
+/// moved its value `g0 → g1` (a step shorter than [`MIN_SECANT_STEP`] teaches nothing).
 pub fn broyden(j: &mut DMatrix<f64>, a0: &[f64], g0: &[f64], a1: &[f64], g1: &[f64]) {
     let s = DVector::from_iterator(a0.len(), a1.iter().zip(a0).map(|(x, y)| x - y));
     let ss = s.dot(&s);
-    if ss < 1e-16 {
+    if ss < MIN_SECANT_STEP * MIN_SECANT_STEP {
         return;
     }
     let y = DVector::from_iterator(g0.len(), g1.iter().zip(g0).map(|(x, y)| x - y));
     let r = y - &*j * &s;
     *j += r * s.transpose() / ss;
-}
-
-/// The Levenberg–Marquardt step `−(JᵀJ + λ·(diag JᵀJ + 10⁻⁶))⁻¹ Jᵀr` from `x` within
-/// `bounds`, over the components free to move: one held at a bound that the gradient
-/// pushes against stays there (an active bound), so that the others still move rather
-/// than the clamped step stalling. `None` when nothing can move.
-pub fn marquardt_step(
-    j: &DMatrix<f64>,
-    r: &DVector<f64>,
-    x: &[f64],
-    bounds: &[(f64, f64)],
-    lambda: f64,
-) -> Option<Vec<f64>> {
-    let g = j.transpose() * r;
-    let free: Vec<usize> = (0..x.len())
-        .filter(|&d| {
-            let (lo, hi) = bounds[d];
-            let at_lo = x[d] <= lo + 1e-12 && g[d] > 0.0;
-            let at_hi = x[d] >= hi - 1e-12 && g[d] < 0.0;
-            !(at_lo || at_hi)
-        })
-        .collect();
-    if free.is_empty() {
-        return None;
-    }
-    let jf = j.select_columns(&free);
-    let jtj = jf.transpose() * &jf;
-    let gf = jf.transpose() * r;
-    let mut a = jtj.clone();
-    for d in 0..free.len() {
-        a[(d, d)] += lambda * (jtj[(d, d)] + 1e-6);
-    }
-    let s = a.lu().solve(&(-gf))?;
-    let mut step = vec![0.0; x.len()];
-    for (slot, &d) in free.iter().enumerate() {
-        step[d] = s[slot];
-    }
-    Some(step)
 }
 
 /// `min ‖r + J·(x − x0)‖²` over `x` within `bounds`, by an active set: the least-squares
@@ -183,7 +188,7 @@ pub fn bounded_least_squares(
         let jf = j.select_columns(&free);
         let mut a = jf.transpose() * &jf;
         for d in 0..free.len() {
-            a[(d, d)] += 1e-6 * (a[(d, d)] + 1.0);
+            a[(d, d)] += MARQUARDT_FLOOR * (a[(d, d)] + 1.0);
         }
         let step = a.lu().solve(&(-(jf.transpose() * at(&x))))?;
         let mut clamped = vec![];
@@ -257,17 +262,21 @@ mod tests {
         assert_eq!(difference_probe(&[0.0, 0.5], 0, 0.02), vec![0.02, 0.5]);
     }
 
+    fn levenberg(j: &DMatrix<f64>, r: &[f64], mu: f64) -> DVector<f64> {
+        damped_least_squares(j, r, Damping::Levenberg(mu), None).unwrap()
+    }
+
     #[test]
     fn a_damped_step_solves_a_well_posed_linear_model() {
         let j = DMatrix::from_row_slice(2, 2, &[2.0, 0.0, 0.0, 0.5]);
-        let s = damped_step(&j, &[1.0, 1.0], 1e-9);
+        let s = levenberg(&j, &[-1.0, -1.0], 1e-9);
         assert!(
             (s[0] - 0.5).abs() < 1e-6 && (s[1] - 2.0).abs() < 1e-6,
             "{s:?}"
         );
         // Redundant: the smallest of the many exact steps.
         let j = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
-        let s = damped_step(&j, &[2.0], 1e-9);
+        let s = levenberg(&j, &[-2.0], 1e-9);
         assert!(
             (s[0] - 1.0).abs() < 1e-6 && (s[1] - 1.0).abs() < 1e-6,
             "{s:?}"
@@ -275,14 +284,72 @@ mod tests {
     }
 
     #[test]
+    fn the_minimum_norm_form_and_the_normal_equations_give_one_step() {
+        // 2 residuals, 5 components: unbounded, the 2 × 2 system is solved; bounds far
+        // away change nothing but the form (the 5 × 5 normal equations).
+        let j = DMatrix::from_fn(2, 5, |i, k| ((i * 5 + k) as f64 * 0.7).sin());
+        let r = [0.3, -1.1];
+        let bounds = [(-1e9, 1e9); 5];
+        let x = [0.0; 5];
+        for mu in [1e-3, 0.1, 10.0] {
+            let small = levenberg(&j, &r, mu);
+            let within = Bounds {
+                x: &x,
+                bounds: &bounds,
+            };
+            let normal =
+                damped_least_squares(&j, &r, Damping::Levenberg(mu), Some(within)).unwrap();
+            assert!((&small - &normal).norm() < 1e-12 * small.norm(), "μ {mu}");
+            // It does decrease the model's residual.
+            let after = DVector::from_column_slice(&r) + &j * &small;
+            assert!(after.norm() < DVector::from_column_slice(&r).norm());
+        }
+    }
+
+    #[test]
+    fn marquardt_damping_does_not_care_about_a_components_units() {
+        let j = DMatrix::from_row_slice(3, 2, &[1.0, 0.5, 0.2, 1.0, 0.3, 0.1]);
+        let r = [1.0, -0.5, 0.25];
+        let s = damped_least_squares(&j, &r, Damping::Marquardt(0.5), None).unwrap();
+        // The second component in units a thousand times larger.
+        let mut scaled = j.clone();
+        scaled.column_mut(1).scale_mut(1000.0);
+        let t = damped_least_squares(&scaled, &r, Damping::Marquardt(0.5), None).unwrap();
+        assert!((t[0] - s[0]).abs() < 1e-6, "{s} {t}");
+        assert!((t[1] * 1000.0 - s[1]).abs() < 1e-5, "{s} {t}");
+        // Levenberg damping does: the large column takes the step.
+        let l = damped_least_squares(&scaled, &r, Damping::Levenberg(0.5), None).unwrap();
+        assert!((l[0] - s[0]).abs() > 1e-3, "{l}");
+    }
+
+    #[test]
     fn a_bounded_step_holds_what_sits_on_a_bound_and_pushes_out() {
-        // cost ½‖x − (2, 0.5)‖²: the first component would leave the box at x0 = 1.
-        let jtj = DMatrix::identity(2, 2);
-        let x = DVector::from_column_slice(&[1.0, 0.0]);
-        let gradient = DVector::from_column_slice(&[-1.0, -0.5]);
-        let step = bounded_gauss_newton_step(&jtj, &gradient, 0.0, &x).unwrap();
+        // ½‖x − (2, 0.5)‖² from (1, 0): the first component would leave the box.
+        let j = DMatrix::identity(2, 2);
+        let (x, bounds) = ([1.0, 0.0], [(-1.0, 1.0); 2]);
+        let within = Bounds {
+            x: &x,
+            bounds: &bounds,
+        };
+        let step =
+            damped_least_squares(&j, &[-1.0, -0.5], Damping::Levenberg(0.0), Some(within)).unwrap();
         assert_eq!(step[0], 0.0);
         assert!((step[1] - 0.5).abs() < 1e-12);
+        // Coupled: holding the first, the second makes up for it.
+        let j = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
+        let step =
+            damped_least_squares(&j, &[-1.0], Damping::Levenberg(1e-9), Some(within)).unwrap();
+        assert_eq!(step[0], 0.0);
+        assert!((step[1] - 1.0).abs() < 1e-6, "{step}");
+        // Nothing can move: every component held, the step is zero.
+        let x = [1.0, 1.0];
+        let within = Bounds {
+            x: &x,
+            bounds: &bounds,
+        };
+        let step =
+            damped_least_squares(&j, &[-1.0], Damping::Levenberg(1e-9), Some(within)).unwrap();
+        assert_eq!(step.norm(), 0.0);
     }
 
     #[test]

@@ -15,7 +15,7 @@
 use crate::encoding::Component;
 use crate::method::{Extras, Method};
 use crate::methods::{at_least_one, non_negative, positive, SettingsError, Validate};
-use crate::numerics::{bounded_gauss_newton_step, difference_probe};
+use crate::numerics::{damped_least_squares, difference_probe, Bounds, Damping};
 use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use nalgebra::{DMatrix, DVector};
@@ -185,12 +185,17 @@ impl DlsRun<'_> {
             }
             let jtj = jac.transpose() * &jac;
             let scale = (jtj.trace() / self.n as f64).max(1e-12);
-            let gradient = jac.transpose() * &self.r;
+            let bounds = vec![(-1.0, 1.0); self.n];
             let cost = self.r.norm_squared();
             let mut rejected = 0;
             loop {
+                let within = Bounds {
+                    x: self.x.as_slice(),
+                    bounds: &bounds,
+                };
+                let damping = Damping::Levenberg(lambda * scale);
                 let Some(mut step) =
-                    bounded_gauss_newton_step(&jtj, &gradient, lambda * scale, &self.x)
+                    damped_least_squares(&jac, self.r.as_slice(), damping, Some(within))
                 else {
                     // Not positive definite (an overflowing Jacobian): damp harder, and
                     // count it as a rejection so that the run always moves on.

@@ -6,7 +6,7 @@
 use super::residuals::{fault_bounds, values, Residuals};
 use crate::train::log_prior;
 use gdmi_core::encoding::Component;
-use gdmi_core::numerics::{bounded_least_squares, broyden, marquardt_step};
+use gdmi_core::numerics::{bounded_least_squares, broyden, damped_least_squares, Bounds, Damping};
 use nalgebra::{DMatrix, DVector};
 
 /// Finite-difference step, as a fraction of a cause's range.
@@ -144,7 +144,12 @@ impl Fit {
         // set: clamping the undamped step instead can land far above the present χ²
         // when two causes nearly act alike).
         self.floor = bounded_least_squares(&j, &r, &self.x, &self.bounds).map(|(_, c)| c);
-        let Some(step) = marquardt_step(&j, &r, &self.x, &self.bounds, self.lambda) else {
+        let within = Bounds {
+            x: &self.x,
+            bounds: &self.bounds,
+        };
+        let damping = Damping::Marquardt(self.lambda);
+        let Some(step) = damped_least_squares(&j, r.as_slice(), damping, Some(within)) else {
             self.done = true;
             return;
         };

@@ -4,11 +4,11 @@
 
 use super::GdmiRun;
 use crate::gdmi::Memory;
-use crate::numerics::{damped_step, difference_probe, from_search, to_search};
+use crate::numerics::{damped_least_squares, difference_probe, from_search, to_search, Damping};
 use crate::problem::Problem;
 use crate::run::{Ended, Run};
 use crate::trace::CallKind;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use rand::Rng as _;
 use std::borrow::BorrowMut;
 
@@ -82,7 +82,7 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
         for (i, _) in active.iter().enumerate().filter(|(_, a)| !**a) {
             j.row_mut(i).fill(0.0);
         }
-        let mut step = damped_step(&j, residual, damping);
+        let mut step = secant_step(&j, residual, damping);
         for _ in 0..2 {
             let trial: Vec<f64> = base_code.iter().zip(&step).map(|(c, d)| c + d).collect();
             let fed = project_code(run, &trial)?;
@@ -97,7 +97,7 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
             for &k in &blocked {
                 j.column_mut(k).fill(0.0);
             }
-            step = damped_step(&j, residual, damping);
+            step = secant_step(&j, residual, damping);
         }
         Ok(step)
     }
@@ -179,4 +179,21 @@ pub(super) fn project_code(run: &mut Run<'_>, at: &[f64]) -> Result<Vec<f64>, En
     let mut action = from_search(components, at);
     run.project(&mut action)?;
     Ok(to_search(components, &action, Some(at)))
+}
+
+/// The damped least-squares step toward removing `residual` (goal − outcome, in search
+/// coordinates) under the linear model `j`, with Levenberg damping `damping` times the
+/// mean squared row norm of `j`; the plain gradient step `Jᵀ r` when the system is
+/// singular.
+fn secant_step(j: &DMatrix<f64>, residual: &[f64], damping: f64) -> Vec<f64> {
+    let m = j.nrows();
+    let mu = damping * ((j * j.transpose()).trace().abs().max(1e-12) / m as f64);
+    let r: Vec<f64> = residual.iter().map(|v| -v).collect();
+    match damped_least_squares(j, &r, Damping::Levenberg(mu), None) {
+        Some(step) => step.iter().copied().collect(),
+        None => (j.transpose() * DVector::from_column_slice(residual))
+            .iter()
+            .copied()
+            .collect(),
+    }
 }
