@@ -75,22 +75,40 @@ fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
     let calls = v["plant_calls"].as_u64().unwrap();
     assert!((1..=30).contains(&calls), "{calls}");
     assert!(v["ambiguity_groups"].is_array());
+    // The leak explains the symptoms: the top candidate fits.
+    assert_eq!(v["fits"], true, "{v:#}");
+    assert!(top["residual"].as_f64().unwrap() <= v["fit_threshold"].as_f64().unwrap());
 
-    // Without refinement: no plant call, still a ranked answer, weights summing to 1.
-    let out = gdmi(&[
-        "diagnose",
-        spec.to_str().unwrap(),
-        "--model",
-        model.to_str().unwrap(),
-        "--symptoms",
-        "specs/symptoms/three_tank_leak2.yaml",
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let text = text(&out.stdout);
+    let diagnose = |extra: &[&str]| {
+        let mut args = vec![
+            "diagnose",
+            spec.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "--symptoms",
+            "specs/symptoms/three_tank_leak2.yaml",
+        ];
+        args.extend_from_slice(extra);
+        let out = gdmi(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        text(&out.stdout)
+    };
+    // By default a diagnosis is refined on the plant.
+    let said = diagnose(&[]);
+    assert!(said.contains("fault detected"), "{said}");
+    assert!(!said.contains("plant calls       0\n"), "{said}");
     assert!(
-        text.contains("fault detected") && text.contains("plant calls       0"),
-        "{text}"
+        !said.contains("NO CANDIDATE FITS") && !said.contains("not refined"),
+        "{said}"
     );
+    // Without refinement: no plant call, still a ranked answer, and it says that
+    // whether a candidate fits is unknown.
+    let said = diagnose(&["--refine-calls", "0"]);
+    assert!(
+        said.contains("fault detected") && said.contains("plant calls       0\n"),
+        "{said}"
+    );
+    assert!(said.contains("(not refined on the plant"), "{said}");
 }
 
 /// Runs `gdmi args`, which must exit 2 with every one of `needles` in its message.
@@ -192,7 +210,10 @@ fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
     );
     assert!(one["rmse_pct"]["leak2"].is_number());
     assert_eq!(one["training_calls"], 434);
-    assert_eq!(one["plant_calls_per_diagnosis"]["median"], 0.0);
+    // Refined by default (the spec gives no budget): at most 100 calls each.
+    assert_eq!(one["refine_calls"], 100);
+    let median = one["plant_calls_per_diagnosis"]["median"].as_f64().unwrap();
+    assert!(median > 0.0 && median <= 100.0, "{median}");
     let csv = std::fs::read_to_string(&a).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(header.starts_with("true\\top,nominal,leak1,"), "{header}");
@@ -248,4 +269,79 @@ fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
         .map(|v| v.as_u64().unwrap())
         .collect();
     assert_eq!(by_count.to_vec(), want);
+}
+
+/// A cold motor (winding resistance 1.35 Ω against 1.52 Ω) is a machine no declared
+/// fault makes: the resistance fault only rises. Its diagnosis says that nothing fits,
+/// first, instead of offering the best misfit as the answer.
+#[test]
+fn a_cold_motor_that_no_declared_fault_explains_is_said_not_to_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shipped = std::fs::read_to_string(root.join("specs/dc_motor_diagnosis.yaml")).unwrap();
+    let at = shipped.find("\ndiagnosis:").expect("a diagnosis block");
+    let small = format!(
+        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
+        &shipped[..at]
+    );
+    let spec = dir.path().join("motor.yaml");
+    std::fs::write(&spec, &small).unwrap();
+    // The symptoms of the healthy but cold motor, from the same simulator.
+    let cold = small.replacen(
+        "  kind: dc-motor\n",
+        "  kind: dc-motor\n  set: {R: 1.35}\n",
+        1,
+    );
+    let cold = gdmi_spec::load_str(&dir.path().join("cold.yaml"), &cold).unwrap();
+    let mut plant = cold.problem.plant.build().unwrap();
+    let mut y = vec![0.0; plant.outcome_dim()];
+    plant
+        .execute(&vec![0.0; plant.action_dim()], &mut y)
+        .unwrap();
+    let names: Vec<String> = cold
+        .problem
+        .goal
+        .iter()
+        .map(|g| g.component.name.clone())
+        .collect();
+    let symptoms: serde_json::Map<String, serde_json::Value> = names
+        .iter()
+        .zip(&y)
+        .map(|(n, v)| (n.clone(), serde_json::json!(v)))
+        .collect();
+    let file = dir.path().join("cold.json");
+    std::fs::write(&file, serde_json::to_string(&symptoms).unwrap()).unwrap();
+    let model = dir.path().join("motor.model.json");
+    let out = gdmi(&[
+        "train",
+        spec.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let diagnose = |format: &str| {
+        gdmi(&[
+            "diagnose",
+            spec.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "--symptoms",
+            file.to_str().unwrap(),
+            "--format",
+            format,
+        ])
+    };
+    let v = json_ok(&diagnose("json"));
+    assert_eq!(v["detected"], true, "{v:#}");
+    assert_eq!(v["fits"], false, "{v:#}");
+    let best = v["candidates"][0]["residual"].as_f64().unwrap();
+    assert!(best > v["fit_threshold"].as_f64().unwrap(), "{v:#}");
+    let out = diagnose("text");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let said = text(&out.stdout);
+    let second = said.lines().nth(1).unwrap_or_default();
+    assert!(
+        second.starts_with("NO CANDIDATE FITS: the best has χ² "),
+        "{said}"
+    );
 }

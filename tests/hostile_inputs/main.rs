@@ -275,6 +275,15 @@ const TOO_BIG: [&str; 4] = [
     "18446744073709551615",
     "99999999999999999999999",
 ];
+/// `gdmi diagnose` of the shared three-tank spec, model and symptom file.
+const DIAGNOSE_TANK: [&str; 6] = [
+    "diagnose",
+    "tank.yaml",
+    "--model",
+    "tank.json",
+    "--symptoms",
+    "y.yaml",
+];
 const NOT_COUNTS: [&str; 5] = ["-1", "1.5", "abc", "1e-3", "0x10"];
 
 mod nesting;

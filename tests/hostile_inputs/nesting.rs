@@ -99,14 +99,7 @@ fn deep_and_large_yaml_is_refused_before_parsing() {
     cases.push(
         case(
             "a 5 MiB symptoms file",
-            &[
-                "diagnose",
-                "tank.yaml",
-                "--model",
-                "tank.json",
-                "--symptoms",
-                "y.yaml",
-            ],
+            &DIAGNOSE_TANK,
             2,
             "the limit for a YAML file",
         )

@@ -55,14 +55,7 @@ fn nonsense_is_refused_not_run() {
         ));
     }
     // Symptoms no sensor of the machine reads: in a file, and in the spec.
-    let diagnose = [
-        "diagnose",
-        "tank.yaml",
-        "--model",
-        "tank.json",
-        "--symptoms",
-        "y.yaml",
-    ];
+    let diagnose = DIAGNOSE_TANK;
     let leak =
         std::fs::read_to_string(root().join("specs/symptoms/three_tank_leak2.yaml")).unwrap();
     for value in [

@@ -19,14 +19,7 @@ fn a_full_disk_or_a_closed_pipe_on_stdout_is_no_panic() {
             "gdmi,dls",
         ],
         &["train", "arm2.yaml", "--calls", "50", "--out", "m.json"],
-        &[
-            "diagnose",
-            "tank.yaml",
-            "--model",
-            "tank.json",
-            "--symptoms",
-            "y.yaml",
-        ],
+        &DIAGNOSE_TANK,
         &["fmu", "--help"],
     ];
     for command in commands {

@@ -191,7 +191,7 @@ pub struct EvaluateArgs {
     )]
     pub scenarios: Option<usize>,
     /// With --scenarios: plant calls each diagnosis may spend refining (default: the
-    /// spec's `diagnosis.refine_calls`).
+    /// spec's `diagnosis.refine_calls`, 100 when it gives none; 0 = the trained net alone).
     #[arg(long, requires = "scenarios", value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "refine calls"))]
     pub refine_calls: Option<usize>,
     /// With --scenarios: write the confusion matrix (true single cause × top cause) as CSV.
@@ -216,7 +216,8 @@ pub struct DiagnoseArgs {
     #[arg(long, value_name = "FILE")]
     pub symptoms: Option<PathBuf>,
     /// Plant calls to spend refining the candidates on the plant (default: the spec's
-    /// `diagnosis.refine_calls`; 0 = the trained net alone, no plant call).
+    /// `diagnosis.refine_calls`, 100 when it gives none; 0 = the trained net alone, no
+    /// plant call).
     #[arg(long, value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "refine calls"))]
     pub refine_calls: Option<usize>,
     #[command(flatten)]

@@ -275,6 +275,8 @@ pub(crate) fn diagnosis_json(spec: &Spec, d: &Diagnosis) -> Value {
         "detected": d.detected,
         "statistic": d.statistic,
         "threshold": d.threshold,
+        "fits": d.fits,
+        "fit_threshold": d.fit_threshold,
         "candidates": candidates,
         "ambiguity_groups": groups,
         "health": health,
@@ -297,6 +299,20 @@ fn diagnosis_text(spec: &Spec, name: &str, d: &Diagnosis, ms: f64) -> String {
         d.statistic,
         d.threshold
     );
+    match (d.fits, d.fit_threshold, d.candidates.first()) {
+        (Some(false), Some(limit), Some(top)) => {
+            t += &format!(
+                "NO CANDIDATE FITS: the best has χ² {:.1}, beyond {limit:.1} (the {} quantile for {} symptoms): the machine behaves as no declared fault makes it (another fault, another operating point, a sensor outside its noise); the ranking below is of misfits\n",
+                top.residual,
+                gdmi_diagnosis::diagnose::FIT_QUANTILE,
+                spec.problem.goal.len(),
+            );
+        }
+        (None, _, _) if d.detected => {
+            t += "(not refined on the plant: whether a candidate fits is unknown; --refine-calls N checks it)\n";
+        }
+        _ => {}
+    }
     t += "rank  weight  residual  calls  causes\n";
     for (k, c) in d.candidates.iter().enumerate() {
         let causes = if c.faulty.is_empty() {

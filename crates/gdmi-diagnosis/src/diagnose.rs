@@ -45,7 +45,20 @@ pub struct Diagnosis {
     /// Plant calls of this diagnosis (refinement only; candidates beyond those reported
     /// included).
     pub plant_calls: usize,
+    /// Whether the top candidate explains the symptoms: its χ² within
+    /// [`Diagnosis::fit_threshold`]. `None` without refinement (no candidate was
+    /// simulated). `false` says that no candidate fits — a machine outside the model
+    /// (another fault, another operating point) — rather than that the top one is right.
+    pub fits: Option<bool>,
+    /// The [`FIT_QUANTILE`] quantile of χ² with as many degrees of freedom as there are
+    /// symptoms less the top candidate's fitted magnitudes (at least 1); `None` without
+    /// refinement.
+    pub fit_threshold: Option<f64>,
 }
+
+/// A candidate fits when its χ² is within this quantile of its distribution under the
+/// noise model: one right diagnosis in a thousand is called a misfit.
+pub const FIT_QUANTILE: f64 = 0.999;
 
 impl Diagnosis {
     /// The most probable faulty cause, or `None` when the top candidate is the healthy
@@ -191,6 +204,16 @@ impl Diagnoser {
         if refined {
             self.residual_groups(&candidates, &mut ambiguity_groups);
         }
+        let fit_threshold = refined.then(|| {
+            let fitted = candidates.first().map_or(0, |c| c.faulty.len());
+            let dof = symptoms.len().saturating_sub(fitted).max(1);
+            crate::noise::chi2_quantile(dof, FIT_QUANTILE)
+        });
+        let fits = fit_threshold.map(|t| {
+            candidates
+                .first()
+                .is_some_and(|c| c.residual.is_finite() && c.residual <= t)
+        });
         Diagnosis {
             detected: statistic > self.model.threshold,
             statistic,
@@ -199,6 +222,8 @@ impl Diagnoser {
             candidates,
             ambiguity_groups,
             health,
+            fits,
+            fit_threshold,
         }
     }
 

@@ -20,6 +20,12 @@ mod budget_tests;
 mod tests;
 
 pub use diagnose::{Candidate, Diagnoser, Diagnosis};
+
+/// Plant calls a diagnosis spends refining its candidates on the plant unless the spec
+/// or the command says otherwise: the net's guess alone is several times less accurate
+/// (docs/diagnosis.md), and a diagnosis of the shipped machines needs a median of about
+/// 25 calls, 70 at most.
+pub const DEFAULT_REFINE_CALLS: usize = 100;
 pub use metrics::{evaluate_scenarios, run_scenarios, summarise, ScenarioMetrics, ScenarioRun};
 pub use metrics::{scenario_records, CauseValues, ScenarioRecord};
 pub use noise::NoiseModel;

@@ -26,7 +26,8 @@ pub struct RawDiagnosis {
     pub candidates: Option<usize>,
     /// Noise standard deviations within which two causes' symptoms count as alike.
     pub ambiguity: Option<Num>,
-    /// Plant calls `gdmi diagnose` spends refining by default (default 0).
+    /// Plant calls a diagnosis spends refining on the plant (default
+    /// [`gdmi_diagnosis::DEFAULT_REFINE_CALLS`]; 0: the trained net alone).
     pub refine_calls: Option<usize>,
     /// Named sets of observed symptoms, `{name: {symptom: value, ...}}`.
     pub symptoms: Option<BTreeMap<String, BTreeMap<String, Num>>>,
@@ -178,7 +179,7 @@ impl Checker<'_> {
             refine_calls: match raw.refine_calls {
                 Some(n) => at_most(n, crate::limits::MAX_CALLS_PER_GOAL, "refine calls")
                     .map_err(|e| self.err(&at.key("refine_calls"), e))?,
-                None => 0,
+                None => gdmi_diagnosis::DEFAULT_REFINE_CALLS,
             },
             symptoms,
         }))
