@@ -213,8 +213,14 @@ pub struct DiagnoseArgs {
     /// The observed symptoms: YAML or JSON (`{name: value}`) or CSV (a header row of
     /// names and a row of values, or `name,value` rows). Default: the spec's own
     /// `diagnosis.symptoms` sets, each in turn.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "trace")]
     pub symptoms: Option<PathBuf>,
+    /// Measured runs of the machine to diagnose, each in turn: CSV files in FMPy's layout
+    /// (`"time","y1",...`, one row per recorded time), or folders of them (every `.csv`
+    /// inside). The symptoms are read off each with the spec's own features; the trace
+    /// must be recorded on the spec's time grid (its start, stop and step).
+    #[arg(long, value_name = "FILE.csv|DIR", num_args = 1..)]
+    pub trace: Vec<PathBuf>,
     /// Plant calls to spend refining the candidates on the plant (default: the spec's
     /// `diagnosis.refine_calls`, 100 when it gives none; 0 = the trained net alone, no
     /// plant call).

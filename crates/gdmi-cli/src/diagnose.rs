@@ -150,7 +150,34 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// `gdmi diagnose SPEC --symptoms FILE`.
+/// The trace files `given` names: files as given, folders as the `.csv` files in them
+/// (sorted by name). A folder without one is bad input.
+fn traces(given: &[std::path::PathBuf]) -> anyhow::Result<Vec<std::path::PathBuf>> {
+    let mut out = vec![];
+    for path in given {
+        if !path.is_dir() {
+            out.push(path.clone());
+            continue;
+        }
+        let mut inside: Vec<_> = std::fs::read_dir(path)
+            .map_err(|e| AsIs(format!("{}: cannot read the folder: {e}", path.display())))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file() && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")))
+            .collect();
+        if inside.is_empty() {
+            return Err(AsIs(format!(
+                "{}: the folder holds no trace (no `.csv` file)",
+                path.display()
+            ))
+            .into());
+        }
+        inside.sort();
+        out.extend(inside);
+    }
+    Ok(out)
+}
+
+/// `gdmi diagnose SPEC --symptoms FILE` (or `--trace FILE...`).
 pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
     let overrides = Overrides {
         refine_calls: args.refine_calls,
@@ -159,6 +186,14 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
     let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
     let (spec, d) = (&run.spec, run.diagnosis()?);
     let sets: Vec<(String, Vec<f64>)> = match &args.symptoms {
+        None if !args.trace.is_empty() => traces(&args.trace)?
+            .iter()
+            .map(|path| {
+                let symptoms =
+                    gdmi_spec::read_trace(path, spec).map_err(|e| AsIs(e.to_string()))?;
+                Ok((path.display().to_string(), symptoms))
+            })
+            .collect::<anyhow::Result<_>>()?,
         Some(path) => {
             let symptoms =
                 gdmi_spec::read_symptoms(path, spec).map_err(|e| AsIs(e.to_string()))?;
@@ -185,15 +220,23 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
             None => diagnoser.diagnose(y, None),
         };
         let ms = start.elapsed().as_secs_f64() * 1e3;
-        results.push((name, diagnosis, ms));
+        results.push((name, diagnosis, ms, y));
     }
     match run.format {
         Format::Json => {
             let mut all: Vec<Value> = results
                 .iter()
-                .map(|(name, d, ms)| {
+                .map(|(name, d, ms, y)| {
                     let mut v = diagnosis_json(spec, d);
                     v["symptoms"] = json!(name);
+                    // What was diagnosed: the file's symptoms, or those read off a trace.
+                    v["observed"] = spec
+                        .goal_names()
+                        .iter()
+                        .zip(y.iter())
+                        .map(|(n, &x)| (n.to_string(), json!(x)))
+                        .collect::<Map<String, Value>>()
+                        .into();
                     v["latency_ms"] = json!(ms);
                     v["training_calls"] = json!(trained);
                     v
@@ -211,7 +254,7 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
             if trained > 0 {
                 t += &format!("(no --model: trained a diagnoser first, {trained} plant calls)\n");
             }
-            for (name, d, ms) in &results {
+            for (name, d, ms, _) in &results {
                 t += &diagnosis_text(spec, name, d, *ms);
             }
             emit(&t)?;

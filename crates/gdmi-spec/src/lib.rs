@@ -19,6 +19,7 @@ mod plants;
 mod raw;
 mod solver;
 mod symptoms;
+mod trace;
 pub mod yaml;
 
 pub use diagnosis::DiagnosisSpec;
@@ -32,6 +33,7 @@ pub use model::{Model, TrainingInfo};
 pub use named_files::files_named_by;
 pub use plants::{
     host_plants_in_process, CommandPlantInfo, DiagnosisPlantInfo, FmuPlantInfo, LinearPlant,
-    PlantBinding, PlantWorker,
+    PlantBinding, PlantWorker, TraceReading,
 };
 pub use symptoms::read_symptoms;
+pub use trace::{read_trace, GRID_JITTER};

@@ -86,6 +86,8 @@ pub struct FmuPlantInfo {
     pub path: std::path::PathBuf,
     pub description: gdmi_fmu::Description,
     pub experiment: Experiment,
+    /// What each goal component reads off the run, in order.
+    pub outcomes: Vec<gdmi_fmu::Outcome>,
     /// What the model description breaks of the standard, said as warnings.
     pub warnings: Vec<String>,
 }
@@ -188,6 +190,7 @@ impl Checker<'_> {
             path,
             description: d.clone(),
             experiment,
+            outcomes: outcomes.clone(),
             warnings: d.warnings.clone(),
         };
         let model_name = d.model_name.clone();

@@ -44,6 +44,9 @@ pub struct DiagnosisPlantInfo {
     pub faults: Vec<String>,
     /// The symptom each goal component reads, in order.
     pub symptoms: Vec<Symptom>,
+    /// The machine's recorded signals, by the FMU's names ([`Symptom::signal`] indexes
+    /// them).
+    pub signals: Vec<String>,
     /// The experiment of one plant call.
     pub script: Script,
 }
@@ -89,6 +92,7 @@ impl Checker<'_> {
             kind: m.kind.to_string(),
             faults: faults.iter().map(|&i| m.faults[i].to_string()).collect(),
             symptoms,
+            signals: m.signals.iter().map(|s| s.to_string()).collect(),
             script,
         };
         Ok(Bound {

@@ -45,6 +45,35 @@ pub enum PlantBinding {
 }
 
 impl PlantBinding {
+    /// How the goal components are read off the plant's recorded signals, when they are
+    /// features of a scripted run (a built-in diagnosis machine, an FMU); `None` for a
+    /// plant whose outcomes are computed whole (an arm, a linear map, a command).
+    pub fn trace_reading(&self) -> Option<TraceReading> {
+        match self {
+            PlantBinding::Diagnosis(d) => Some(TraceReading {
+                start: 0.0,
+                stop: d.script.stop,
+                step: d.script.step,
+                symptoms: d
+                    .symptoms
+                    .iter()
+                    .map(|s| (d.signals[s.signal].clone(), s.feature))
+                    .collect(),
+            }),
+            PlantBinding::Fmu(f) => Some(TraceReading {
+                start: f.experiment.start,
+                stop: f.experiment.stop,
+                step: f.experiment.step,
+                symptoms: f
+                    .outcomes
+                    .iter()
+                    .map(|o| (o.variable.clone(), o.feature))
+                    .collect(),
+            }),
+            PlantBinding::Arm(_) | PlantBinding::Linear(_) | PlantBinding::Command(_) => None,
+        }
+    }
+
     /// The arm, when the plant is one (it gives the defaults of a disk of goals).
     pub fn arm(&self) -> Option<&ArmConfig> {
         match self {
@@ -55,6 +84,19 @@ impl PlantBinding {
             | PlantBinding::Command(_) => None,
         }
     }
+}
+
+/// How a scripted plant's goal components are read off its recorded run: the time grid
+/// it records on, and per goal component the signal and the feature of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceReading {
+    /// The run's start and stop [s], and its communication step [s]: signals are
+    /// recorded at `start + i·step`, and at `stop`.
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+    /// Per goal component, in order: the signal's name and what is read off it.
+    pub symptoms: Vec<(String, gdmi_core::features::Feature)>,
 }
 
 /// The checked components a plant binds to.

@@ -1,0 +1,392 @@
+//! Measured traces for `gdmi diagnose --trace`: a run of the machine as a CSV file in
+//! FMPy's layout (`"time","y1","y2",...`, one row per recorded time), read into the
+//! spec's symptoms with the spec's own feature definitions.
+//!
+//! The trace must be recorded on the spec's time grid — from its start to its stop
+//! time, one row every communication step — since the symptoms' noise is declared for
+//! that sampling and the windows for that run. A logger's jitter of up to
+//! [`GRID_JITTER`] of a step is accepted; the features read the trace at its own times.
+//! Columns the symptoms do not read are ignored. Errors name the file, the line and
+//! column, and what was expected.
+
+use crate::error::SpecError;
+use crate::plants::TraceReading;
+use crate::Spec;
+use std::path::Path;
+
+/// How far a row's time may lie from the grid's, as a fraction of the communication
+/// step.
+pub const GRID_JITTER: f64 = 0.01;
+
+/// The spec's symptoms read off the trace in `path`, in the order of its goal
+/// components.
+pub fn read_trace(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
+    let err = |position: Option<(usize, usize)>, field: &str, message: String| SpecError {
+        file: path.to_path_buf(),
+        position,
+        field: field.to_string(),
+        message,
+    };
+    let Some(reading) = spec.plant.trace_reading() else {
+        return Err(err(
+            None,
+            "",
+            format!(
+                "{} reads its symptoms off no recorded run (its plant computes them whole): give the symptoms themselves with --symptoms",
+                spec.path.display()
+            ),
+        ));
+    };
+    let text = crate::yaml::read_file(path, "trace").map_err(|(at, m)| err(at, "", m))?;
+    let table = Table::parse(&text).map_err(|(at, m)| err(Some(at), "", m))?;
+    let symptoms = table
+        .symptoms(&reading)
+        .map_err(|(at, m)| err(Some(at), "", m))?;
+    for ((v, g), (signal, _)) in symptoms
+        .iter()
+        .zip(&spec.problem.goal)
+        .zip(&reading.symptoms)
+    {
+        let name = &g.component.name;
+        if !v.is_finite() {
+            return Err(err(
+                None,
+                name,
+                format!("symptom `{name}` of signal `{signal}` is {v}: not a number to diagnose"),
+            ));
+        }
+        crate::symptoms::plausible(*v, &g.component)
+            .map_err(|m| err(None, name, format!("symptom `{name}` (of `{signal}`): {m}")))?;
+    }
+    Ok(symptoms)
+}
+
+/// A trace's columns: the header's names, and per row its line and values.
+#[derive(Debug)]
+struct Table {
+    names: Vec<String>,
+    /// Where each name stands, `(line, column)`.
+    places: Vec<(usize, usize)>,
+    /// `(line, values)`, the first value the time.
+    rows: Vec<(usize, Vec<f64>)>,
+}
+
+type Place = (usize, usize);
+
+impl Table {
+    fn parse(text: &str) -> Result<Table, (Place, String)> {
+        // A byte-order mark (a spreadsheet's export) is no part of the first name.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l))
+            .filter(|(_, l)| !l.trim().is_empty());
+        let Some((head_line, header)) = lines.next() else {
+            return Err((
+                (1, 1),
+                "the file is empty; expected a header \"time\",\"<signal>\",... and a row per recorded time (FMPy's CSV layout)".into(),
+            ));
+        };
+        if !header.contains(',') && (header.contains(';') || header.contains('\t')) {
+            return Err((
+                (head_line, 1),
+                "the fields are separated by `;` or tabs: a trace is comma-separated (FMPy's CSV layout, decimals with a point)".into(),
+            ));
+        }
+        let fields = split(header);
+        let names: Vec<String> = fields.iter().map(|(_, f)| unquote(f)).collect();
+        let places: Vec<Place> = fields.iter().map(|&(c, _)| (head_line, c)).collect();
+        if names[0] != "time" {
+            return Err((
+                places[0],
+                format!(
+                    "the first column is `{}`; a trace starts with `time` (FMPy's CSV layout)",
+                    names[0]
+                ),
+            ));
+        }
+        let mut rows = vec![];
+        for (line, l) in lines {
+            let fields = split(l);
+            if fields.len() != names.len() {
+                return Err((
+                    (line, 1),
+                    format!(
+                        "{} fields in a row under a header of {} columns",
+                        fields.len(),
+                        names.len()
+                    ),
+                ));
+            }
+            let values = fields
+                .iter()
+                .zip(&names)
+                .map(|((col, f), name)| {
+                    let s = unquote(f);
+                    match s.parse::<f64>() {
+                        Ok(v) if v.is_finite() => Ok(v),
+                        _ => Err((
+                            (line, *col),
+                            format!("`{name}`: expected a finite number, found `{s}`"),
+                        )),
+                    }
+                })
+                .collect::<Result<Vec<f64>, _>>()?;
+            rows.push((line, values));
+        }
+        Ok(Table {
+            names,
+            places,
+            rows,
+        })
+    }
+
+    /// The symptoms `reading` reads off this trace, once its columns are found and its
+    /// times checked against the reading's grid.
+    fn symptoms(&self, reading: &TraceReading) -> Result<Vec<f64>, (Place, String)> {
+        let time: Vec<f64> = self.rows.iter().map(|(_, v)| v[0]).collect();
+        let mut columns: Vec<(&str, Vec<f64>)> = vec![];
+        for (signal, _) in &reading.symptoms {
+            if columns.iter().any(|(n, _)| n == signal) {
+                continue;
+            }
+            let found: Vec<usize> = (1..self.names.len())
+                .filter(|&i| self.names[i] == *signal)
+                .collect();
+            match found.as_slice() {
+                [i] => columns.push((signal, self.rows.iter().map(|(_, v)| v[*i]).collect())),
+                [] => {
+                    let mut wanted: Vec<&str> =
+                        reading.symptoms.iter().map(|(s, _)| s.as_str()).collect();
+                    wanted.dedup();
+                    return Err((
+                        (self.places[0].0, 1),
+                        format!(
+                            "no column `{signal}`; the symptoms read {}, the trace has {}",
+                            wanted.join(", "),
+                            self.names[1..].join(", ")
+                        ),
+                    ));
+                }
+                [_, second, ..] => {
+                    return Err((
+                        self.places[*second],
+                        format!("the column `{signal}` is given twice"),
+                    ))
+                }
+            }
+        }
+        self.check_grid(&time, reading)?;
+        Ok(reading
+            .symptoms
+            .iter()
+            .map(|(signal, feature)| {
+                let x = &columns
+                    .iter()
+                    .find(|(n, _)| n == signal)
+                    .expect("read above")
+                    .1;
+                feature.of(&time, x)
+            })
+            .collect())
+    }
+
+    /// Every row at its grid time (within [`GRID_JITTER`] of a step), and a row for each
+    /// of the grid's times.
+    fn check_grid(&self, time: &[f64], r: &TraceReading) -> Result<(), (Place, String)> {
+        let grid = grid(r, self.rows.len() + 1);
+        let steps = if grid.len() > self.rows.len() {
+            // At least one more than the trace has: how many is for the message alone.
+            (((r.stop - r.start) / r.step) * (1.0 - 1e-9)).ceil() as usize
+        } else {
+            grid.len() - 1
+        };
+        let say = format!(
+            "the spec's run is recorded every {} s from {} to {} s ({} rows)",
+            r.step,
+            r.start,
+            r.stop,
+            steps + 1
+        );
+        let jitter = GRID_JITTER * r.step;
+        for (i, ((line, _), &t)) in self.rows.iter().zip(time).enumerate() {
+            if i >= grid.len() {
+                return Err((
+                    (*line, 1),
+                    format!("time {t} s is past the run's end: {say}"),
+                ));
+            }
+            if (t - grid[i]).abs() > jitter {
+                return Err((
+                    (*line, 1),
+                    format!(
+                        "time {t} s where the grid has {} s: {say}; a row's time may differ from the grid's by {}% of a step",
+                        grid[i],
+                        GRID_JITTER * 100.0
+                    ),
+                ));
+            }
+        }
+        if self.rows.len() < grid.len() {
+            let (line, last) = self
+                .rows
+                .last()
+                .map_or((self.places[0].0, "no row".to_string()), |(l, v)| {
+                    (*l, format!("{} s", v[0]))
+                });
+            return Err(((line, 1), format!("the trace ends at {last}: {say}")));
+        }
+        Ok(())
+    }
+}
+
+/// The first `limit` times of the run's grid (fewer when the run has fewer): `start`,
+/// then `start + n·step`, the last clipped to `stop`, as the scripted and the FMU runs
+/// take their communication steps (a time within 1e-9 of the stop is the stop).
+fn grid(r: &TraceReading, limit: usize) -> Vec<f64> {
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+    let mut times = vec![r.start];
+    let mut n = 1.0;
+    while times.len() < limit {
+        let last = times[times.len() - 1];
+        if last > r.stop || close(last, r.stop) {
+            break;
+        }
+        let next = r.start + n * r.step;
+        times.push(if next > r.stop && !close(next, r.stop) {
+            r.stop
+        } else {
+            next
+        });
+        n += 1.0;
+    }
+    times
+}
+
+/// A CSV line's fields with the 1-based column each starts at; commas within double
+/// quotes are part of the field.
+fn split(line: &str) -> Vec<(usize, &str)> {
+    let mut out = vec![];
+    let (mut start, mut col, mut quoted) = (0, 1, false);
+    let mut start_col = 1;
+    for (i, c) in line.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => {
+                out.push((start_col, &line[start..i]));
+                start = i + 1;
+                start_col = col + 1;
+            }
+            _ => {}
+        }
+        col += 1;
+    }
+    out.push((start_col, &line[start..]));
+    out
+}
+
+/// A field without its blanks and surrounding double quotes (`""` inside is one `"`).
+fn unquote(field: &str) -> String {
+    let f = field.trim();
+    match f.strip_prefix('"').and_then(|f| f.strip_suffix('"')) {
+        Some(inner) => inner.replace("\"\"", "\""),
+        None => f.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gdmi_core::features::{Feature, Window};
+
+    fn reading() -> TraceReading {
+        TraceReading {
+            start: 0.0,
+            stop: 2.0,
+            step: 0.5,
+            symptoms: vec![
+                ("y".into(), Feature::Final),
+                (
+                    "x".into(),
+                    Feature::Mean(Window {
+                        from: Some(0.0),
+                        to: Some(1.0),
+                    }),
+                ),
+                ("y".into(), Feature::At(0.25)),
+            ],
+        }
+    }
+
+    fn symptoms(text: &str) -> Result<Vec<f64>, (Place, String)> {
+        Table::parse(text)?.symptoms(&reading())
+    }
+
+    #[test]
+    fn features_are_read_off_the_named_columns_at_the_traces_own_times() {
+        let text =
+            "\"time\",\"x\",\"other\",\"y\"\n0,0,9,1\n0.5,1,9,3\n1.0,2,9,5\n1.5,3,9,7\n2,4,9,9\n";
+        assert_eq!(symptoms(text).unwrap(), vec![9.0, 1.0, 2.0]);
+        // A logger's jitter within 1 % of a step is accepted, and read at its times.
+        let text = "time,x,y\n0,0,1\n0.504,1,3\n1.0,2,5\n1.5,3,7\n2,4,9\n";
+        assert!(symptoms(text).is_ok());
+    }
+
+    #[test]
+    fn a_trace_off_the_grid_or_short_of_it_says_where() {
+        let (at, m) = symptoms("time,x,y\n0,0,1\n0.6,1,3\n").unwrap_err();
+        assert_eq!(at, (3, 1));
+        assert!(
+            m.contains("time 0.6 s where the grid has 0.5 s")
+                && m.contains("every 0.5 s from 0 to 2 s (5 rows)"),
+            "{m}"
+        );
+        let (at, m) = symptoms("time,x,y\n0,0,1\n0.5,1,3\n").unwrap_err();
+        assert_eq!(at, (3, 1));
+        assert!(m.contains("the trace ends at 0.5 s"), "{m}");
+        let long = "time,x,y\n0,0,1\n0.5,1,3\n1,2,5\n1.5,3,7\n2,4,9\n2.5,5,11\n";
+        let (at, m) = symptoms(long).unwrap_err();
+        assert_eq!(at, (7, 1));
+        assert!(m.contains("past the run's end"), "{m}");
+    }
+
+    #[test]
+    fn bad_cells_and_columns_are_named_by_line_and_column() {
+        let (at, m) = symptoms("time,x,y\n0,0,1\n0.5,abc,3\n").unwrap_err();
+        assert_eq!(at, (3, 5));
+        assert!(
+            m.contains("`x`: expected a finite number, found `abc`"),
+            "{m}"
+        );
+        let (at, m) = symptoms("time,x,y\n0,0,nan\n").unwrap_err();
+        assert_eq!(at, (2, 5));
+        assert!(m.contains("found `nan`"), "{m}");
+        let (_, m) = symptoms("time,x,z\n0,0,1\n").unwrap_err();
+        assert!(
+            m.contains("no column `y`") && m.contains("the trace has x, z"),
+            "{m}"
+        );
+        let (at, m) = symptoms("time,x,y,y\n0,0,1,1\n").unwrap_err();
+        assert_eq!(at, (1, 10));
+        assert!(m.contains("`y` is given twice"), "{m}");
+        let (at, m) = symptoms("t,x,y\n").unwrap_err();
+        assert_eq!(at, (1, 1));
+        assert!(m.contains("starts with `time`"), "{m}");
+        let (_, m) = symptoms("time;x;y\n0;0;1\n").unwrap_err();
+        assert!(m.contains("separated by `;`"), "{m}");
+        let (at, m) = symptoms("time,x,y\n0,0\n").unwrap_err();
+        assert_eq!(at, (2, 1));
+        assert!(m.contains("2 fields in a row under a header of 3"), "{m}");
+        assert!(symptoms("").unwrap_err().1.contains("the file is empty"));
+    }
+
+    #[test]
+    fn quoted_fields_keep_their_commas() {
+        assert_eq!(
+            split("a,\"b,c\",d"),
+            vec![(1, "a"), (3, "\"b,c\""), (9, "d")]
+        );
+        assert_eq!(unquote(" \"say \"\"hi\"\"\" "), "say \"hi\"");
+    }
+}

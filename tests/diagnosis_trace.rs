@@ -1,0 +1,237 @@
+//! End-to-end: `gdmi diagnose --trace` reads a measured run of the machine (FMPy's CSV
+//! layout) into the spec's symptoms with the spec's own features. The run here is the
+//! project's three-tank FMU simulated by `gdmi fmu simulate` with a leak in tank 2, on the
+//! spec's experiment (`specs/traces/three_tank_inputs.csv`).
+
+mod common;
+
+use common::{gdmi, gdmi_with_fmus, json_ok, stderr, text};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`,
+/// and the diagnoser trained on it.
+fn small_spec_and_model(dir: &Path) -> (PathBuf, PathBuf) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();
+    let at = text.find("\ndiagnosis:").expect("a diagnosis block");
+    let small = format!(
+        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
+        &text[..at]
+    );
+    let spec = dir.join("tank.yaml");
+    std::fs::write(&spec, small).unwrap();
+    let model = dir.join("tank.model.json");
+    let out = gdmi(&[
+        "train",
+        spec.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    (spec, model)
+}
+
+/// The three-tank FMU's run with `faults` set, on the diagnosis specs' experiment, every
+/// `step` seconds, written to `out`.
+fn simulate(faults: &str, step: &str, out: &Path) {
+    let run = gdmi_with_fmus(&[
+        "fmu",
+        "simulate",
+        "target/fmus/three_tank.fmu",
+        "--start-values",
+        faults,
+        "--stop-time",
+        "3200",
+        "--output-interval",
+        step,
+        "--input-file",
+        "specs/traces/three_tank_inputs.csv",
+        "--output-variables",
+        "y1,y2,y3",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+}
+
+/// What the spec's own plant gives for the action `faults` (in the spec's order).
+fn plant_symptoms(spec: &str, faults: &[f64]) -> Vec<f64> {
+    // An FMU plant runs in a worker process: this binary's gdmi hosts it.
+    gdmi_worker::set_host(env!("CARGO_BIN_EXE_gdmi").into());
+    let spec = gdmi_spec::load(Path::new(spec)).expect("the spec loads");
+    let mut plant = spec.problem.plant.build().expect("the plant builds");
+    let mut y = vec![0.0; spec.problem.goal.len()];
+    plant.execute(faults, &mut y).expect("the plant runs");
+    y
+}
+
+fn observed(v: &Value) -> Vec<f64> {
+    let names: Vec<String> = gdmi_spec::load(Path::new("specs/three_tank_diagnosis.yaml"))
+        .unwrap()
+        .goal_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    names
+        .iter()
+        .map(|n| {
+            v["observed"][n]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{n}: {v:#}"))
+        })
+        .collect()
+}
+
+#[test]
+fn a_measured_run_is_read_into_the_specs_symptoms_and_diagnosed() {
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, model) = small_spec_and_model(dir.path());
+    let traces = dir.path().join("traces");
+    std::fs::create_dir(&traces).unwrap();
+    let leak = traces.join("b_leak2.csv");
+    simulate("leak2=0.2", "10", &leak);
+    simulate("leak2=0", "10", &traces.join("a_healthy.csv"));
+
+    // The symptoms read off the FMU's trace are the built-in plant's for the same
+    // faults, and the FMU plant's of the FMU spec (the same features, the same run).
+    let mut faults = vec![0.0; 11];
+    faults[1] = 0.2;
+    let built_in = plant_symptoms("specs/three_tank_diagnosis.yaml", &faults);
+    gdmi_fmu_pack::packed_for_tests().unwrap();
+    let fmu = plant_symptoms("specs/three_tank_diagnosis_fmu.yaml", &faults);
+    {
+        let out = gdmi(&[
+            "diagnose",
+            spec.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "--trace",
+            leak.to_str().unwrap(),
+            "--refine-calls",
+            "30",
+            "--format",
+            "json",
+        ]);
+        let v = json_ok(&out);
+        let seen = observed(&v);
+        for (i, ((a, b), c)) in seen.iter().zip(&built_in).zip(&fmu).enumerate() {
+            assert!(
+                (a - b).abs() < 1e-6 && (a - c).abs() < 1e-6,
+                "{i}: {a} {b} {c}"
+            );
+        }
+        assert_eq!(v["symptoms"], leak.to_str().unwrap());
+        let top = &v["candidates"][0]["causes"];
+        assert_eq!(
+            top.as_object().unwrap().keys().collect::<Vec<_>>(),
+            vec!["leak2"],
+            "{v:#}"
+        );
+        assert!((top["leak2"].as_f64().unwrap() - 0.2).abs() < 0.01, "{v:#}");
+    }
+
+    // A folder: every trace in it, by name; the healthy machine is healthy.
+    let out = gdmi(&[
+        "diagnose",
+        spec.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "--trace",
+        traces.to_str().unwrap(),
+        "--refine-calls",
+        "0",
+        "--format",
+        "json",
+    ]);
+    let v = json_ok(&out);
+    let runs = v.as_array().expect("one diagnosis per trace");
+    assert_eq!(runs.len(), 2, "{v:#}");
+    assert!(runs[0]["symptoms"]
+        .as_str()
+        .unwrap()
+        .ends_with("a_healthy.csv"));
+    assert_eq!(runs[0]["detected"], false, "{:#}", runs[0]);
+    assert_eq!(runs[1]["detected"], true, "{:#}", runs[1]);
+}
+
+#[test]
+fn a_trace_that_cannot_be_read_into_the_symptoms_is_bad_input() {
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let spec = "specs/three_tank_diagnosis.yaml";
+    let refused = |trace: &Path, spec: &str, needles: &[&str]| {
+        // No model: the trace is read before any training.
+        let out = gdmi(&["diagnose", spec, "--trace", trace.to_str().unwrap()]);
+        let e = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{e}");
+        for n in needles {
+            assert!(e.contains(n), "`{n}` not in: {e}");
+        }
+        assert!(out.stdout.is_empty(), "{}", text(&out.stdout));
+    };
+    // Recorded every 5 s, not on the spec's 10 s grid: the second row is named.
+    let fine = dir.path().join("fine.csv");
+    simulate("leak2=0.2", "5", &fine);
+    refused(
+        &fine,
+        spec,
+        &[
+            &format!("{}:3:1", fine.display()),
+            "time 5 s where the grid has 10 s",
+            "every 10 s from 0 to 3200 s (321 rows)",
+        ],
+    );
+    // Cut short.
+    let short = dir.path().join("short.csv");
+    let whole = std::fs::read_to_string(&fine).unwrap();
+    let rows: Vec<&str> = whole
+        .lines()
+        .take(1)
+        .chain(whole.lines().skip(1).step_by(2).take(50))
+        .collect();
+    std::fs::write(&short, rows.join("\n")).unwrap();
+    refused(&short, spec, &["the trace ends at 490 s"]);
+    // A signal the symptoms read is missing.
+    let columns = dir.path().join("columns.csv");
+    std::fs::write(&columns, "\"time\",\"y1\",\"y2\"\n0,0,0\n").unwrap();
+    refused(&columns, spec, &["no column `y3`", "the trace has y1, y2"]);
+    // A cell that is not a number, by line and column.
+    let cell = dir.path().join("cell.csv");
+    std::fs::write(&cell, "time,y1,y2,y3\n0,0,0,0\n10,0,x,0\n").unwrap();
+    refused(
+        &cell,
+        spec,
+        &[
+            &format!("{}:3:6", cell.display()),
+            "`y2`: expected a finite number",
+        ],
+    );
+    // A plant whose outcomes are no features of a run reads no trace.
+    let arm = dir.path().join("arm.yaml");
+    std::fs::write(
+        &arm,
+        "plant: {kind: arm, links: [1.0, 0.5]}\nactions:\n  - {name: q1, range: [-pi, pi]}\n  - {name: q2, range: [-pi, pi]}\ngoal:\n  - {name: x, range: [-1.5, 1.5], tolerance: 0.01, noise: 0.01}\n  - {name: y, range: [-1.5, 1.5], tolerance: 0.01, noise: 0.01}\ndiagnosis: {scenarios: 10}\n",
+    )
+    .unwrap();
+    refused(
+        &fine,
+        arm.to_str().unwrap(),
+        &["reads its symptoms off no recorded run"],
+    );
+    // An empty folder.
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    refused(&empty, spec, &["holds no trace"]);
+    // --trace and --symptoms are one or the other.
+    let out = gdmi(&[
+        "diagnose",
+        spec,
+        "--trace",
+        fine.to_str().unwrap(),
+        "--symptoms",
+        "specs/symptoms/three_tank_leak2.yaml",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+}
