@@ -42,15 +42,14 @@ fn obstacle_runs_keep_the_joint_constraint_and_report_the_clearance() {
         assert_eq!(
             lines.next().unwrap(),
             "call,kind,error,goal.x,goal.y,goal.clearance,action.q1,action.q2,action.q3,\
-             outcome.x,outcome.y,outcome.clearance"
+             outcome.x,outcome.y,outcome.clearance,failure,log"
         );
         let mut rows = 0;
         for line in lines {
-            let n: Vec<f64> = line
-                .split(',')
-                .skip(3)
-                .map(|c| c.parse().unwrap())
-                .collect();
+            // The numbers: goal, action and outcome (no call failed: no failure, no log).
+            let cells: Vec<&str> = line.split(',').collect();
+            assert_eq!(cells[12..], ["", ""], "{method}: {line}");
+            let n: Vec<f64> = cells[3..12].iter().map(|c| c.parse().unwrap()).collect();
             let q = &n[3..6];
             // The spec's row: −2.5 ≤ q2 + q3 ≤ 2.5, within the QP's tolerance.
             assert!((q[1] + q[2]).abs() <= 2.5 + 1e-6, "{method}: {line}");
