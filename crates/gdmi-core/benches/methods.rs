@@ -50,6 +50,7 @@ fn problem() -> Problem {
         .iter()
         .map(|n| Component {
             encoding: gdmi_core::Encoding::Sincos, // as specs/arm3.yaml codes its joints
+            healthy: None,
             ..Component::linear(n, "rad", -pi, pi)
         })
         .collect();

@@ -36,6 +36,10 @@ pub struct Component {
     pub lo: f64,
     pub hi: f64,
     pub encoding: Encoding,
+    /// A diagnosis cause's healthy value, when its spec declares one (`healthy:`);
+    /// without, 0 when the range holds it, else the range's end nearest 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub healthy: Option<f64>,
 }
 
 impl Component {
@@ -47,6 +51,7 @@ impl Component {
             lo,
             hi,
             encoding: Encoding::Linear,
+            healthy: None,
         }
     }
 
@@ -146,6 +151,7 @@ mod tests {
             lo,
             hi,
             encoding,
+            healthy: None,
         }
     }
 

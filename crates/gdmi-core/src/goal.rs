@@ -121,6 +121,7 @@ mod tests {
         let degrees = GoalComponent::target(
             Component {
                 encoding: Encoding::Angle,
+                healthy: None,
                 ..Component::linear("heading", "deg", -180.0, 180.0)
             },
             1.0,

@@ -243,6 +243,7 @@ mod tests {
             Component::linear("x", "m", 0.0, 4.0),
             Component {
                 encoding: crate::Encoding::Angle,
+                healthy: None,
                 ..Component::linear("q", "rad", -pi, pi)
             },
         ];

@@ -17,10 +17,12 @@ pub const FAULT_COUNT_PRIOR: [f64; 4] = [0.1, 0.5, 0.3, 0.1];
 /// the healthy value to the end of the cause's range.
 pub const MAGNITUDE: (f64, f64) = (0.05, 1.0);
 
-/// The healthy value of a cause: 0 when the range holds it (a leak of 0, a bias of 0),
-/// else the range's end nearest to 0.
+/// The healthy value of a cause: the spec's `healthy:` when it declares one (a pump
+/// efficiency of 1 that faults lower), else 0 when the range holds it (a leak of 0, a
+/// bias of 0), else the range's end nearest to 0. Every "which side of healthy" —
+/// scenarios, probes, fits, scores — is measured from here ([`fraction`]).
 pub fn healthy(c: &Component) -> f64 {
-    0.0_f64.clamp(c.lo, c.hi)
+    c.healthy.unwrap_or(0.0).clamp(c.lo, c.hi)
 }
 
 /// The healthy values of all causes: the nominal machine.
@@ -229,5 +231,30 @@ mod tests {
         // negative half the time (about 0.175 n): both ends of its range are used.
         assert!(negative_bias > n / 8, "{negative_bias}");
         assert_eq!(healthy(&causes[2]), 1.0);
+    }
+
+    #[test]
+    fn a_declared_healthy_value_is_where_faults_are_measured_from() {
+        let mut efficiency = Component::linear("efficiency", "1", 0.5, 1.0);
+        // By the default rule healthy would be 0.5, the end nearest 0.
+        assert_eq!(healthy(&efficiency), 0.5);
+        efficiency.healthy = Some(1.0);
+        let causes = vec![efficiency, Component::linear("leak", "1", 0.0, 1.0)];
+        assert_eq!(nominal(&causes), vec![1.0, 0.0]);
+        assert_eq!(fraction(&causes[0], 0.75), -0.5);
+        assert_eq!(from_fraction(&causes[0], -0.5), 0.75);
+        let mut rng = gdmi_core::rng::stream(3, 0);
+        let mut faulty = 0;
+        for _ in 0..2000 {
+            let s = Scenario::sample(&causes, &mut rng);
+            let e = s.causes[0];
+            if s.faulty.contains(&0) {
+                faulty += 1;
+                assert!((0.5..=1.0 - 0.05 * 0.5 + 1e-12).contains(&e), "{e}");
+            } else {
+                assert_eq!(e, 1.0);
+            }
+        }
+        assert!(faulty > 500, "{faulty}");
     }
 }

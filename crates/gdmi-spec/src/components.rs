@@ -48,7 +48,39 @@ impl Checker<'_> {
             lo,
             hi,
             encoding,
+            healthy: None,
         })
+    }
+
+    /// A cause's `healthy:` value: read by diagnosis specs only, and within the range.
+    pub(crate) fn healthy(
+        &self,
+        at: &FieldPath,
+        raw: &crate::raw::RawComponent,
+        c: &Component,
+        diagnosis: bool,
+    ) -> R<Option<f64>> {
+        let Some(v) = raw.healthy else {
+            return Ok(None);
+        };
+        let at = at.key("healthy");
+        if !diagnosis {
+            return Err(self.err_key(
+                &at,
+                "`healthy` is read by diagnosis specs only (it says which value of a cause is no fault); add a `diagnosis:` block, or leave `healthy` out",
+            ));
+        }
+        let h = self.finite(&at, v)?;
+        if !(c.lo..=c.hi).contains(&h) {
+            return Err(self.err(
+                &at,
+                format!(
+                    "expected a healthy value within the cause's range [{}, {}], found {h}",
+                    c.lo, c.hi
+                ),
+            ));
+        }
+        Ok(Some(h))
     }
 
     /// A target (`tolerance:`) or a one-sided component (`min:` or `max:`, with an

@@ -174,7 +174,12 @@ impl Checker<'_> {
             .actions
             .iter()
             .enumerate()
-            .map(|(i, c)| self.component(&at.index(i), &c.name, &c.unit, c.range, c.encoding))
+            .map(|(i, c)| {
+                let mut a =
+                    self.component(&at.index(i), &c.name, &c.unit, c.range, c.encoding)?;
+                a.healthy = self.healthy(&at.index(i), c, &a, raw.diagnosis.is_some())?;
+                Ok(a)
+            })
             .collect::<R<Vec<_>>>()?;
         let action_names: Vec<&str> = actions.iter().map(|c| c.name.as_str()).collect();
         self.unique(&at, &action_names)?;

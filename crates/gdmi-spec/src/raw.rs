@@ -67,6 +67,9 @@ pub struct RawComponent {
     pub unit: String,
     pub range: Pair,
     pub encoding: Option<RawEncoding>,
+    /// Diagnosis specs: the cause's healthy value (default 0, or the range's end
+    /// nearest 0).
+    pub healthy: Option<Num>,
 }
 
 #[derive(Debug, Deserialize)]

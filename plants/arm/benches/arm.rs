@@ -18,6 +18,7 @@ fn arm3_problem() -> Problem {
     let actions = (1..=3)
         .map(|i| Component {
             encoding: Encoding::Sincos, // as specs/arm3.yaml codes its joints
+            healthy: None,
             ..Component::linear(&format!("q{i}"), "rad", -PI, PI)
         })
         .collect();

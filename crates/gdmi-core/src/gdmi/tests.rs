@@ -15,6 +15,7 @@ fn problem(encoding: Encoding) -> Problem {
         .iter()
         .map(|n| Component {
             encoding,
+            healthy: None,
             ..Component::linear(n, "rad", -pi, pi)
         })
         .collect();

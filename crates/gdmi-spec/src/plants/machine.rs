@@ -168,6 +168,15 @@ impl Checker<'_> {
                         ),
                     ));
                 };
+                if c.healthy.is_some_and(|h| h != 0.0) {
+                    return Err(self.err(
+                        &at.index(i).key("healthy"),
+                        format!(
+                            "the {} plant's fault `{}` is a magnitude: 0 is healthy (leave `healthy` out, or give 0)",
+                            m.kind, c.name
+                        ),
+                    ));
+                }
                 if c.lo < 0.0 || c.hi > 1.0 {
                     return Err(self.err(
                         &at.index(i).key("range"),
