@@ -74,7 +74,10 @@ fn a_cause_that_is_healthy_at_the_top_of_its_range_is_diagnosed_below_it() {
     assert_eq!(v["detected"], true, "{v:#}");
     let top = v["candidates"][0]["causes"].as_object().unwrap();
     assert_eq!(top.keys().collect::<Vec<_>>(), vec!["efficiency"], "{v:#}");
-    assert!((top["efficiency"].as_f64().unwrap() - 0.8).abs() < 0.01, "{v:#}");
+    assert!(
+        (top["efficiency"].as_f64().unwrap() - 0.8).abs() < 0.01,
+        "{v:#}"
+    );
     assert_eq!(v["fits"], true, "{v:#}");
 
     // Without `healthy:`, healthy is the range's end nearest 0 (0.5): the sound machine
@@ -110,7 +113,10 @@ fn a_healthy_value_outside_the_range_or_outside_a_diagnosis_is_refused() {
     let at = text.find("diagnosis:").unwrap();
     let plain = dir.path().join("plain.yaml");
     std::fs::write(&plain, &text[..at]).unwrap();
-    check(&plain, &["actions[0].healthy", "read by diagnosis specs only"]);
+    check(
+        &plain,
+        &["actions[0].healthy", "read by diagnosis specs only"],
+    );
     // A built-in machine's faults are magnitudes, healthy at 0.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let tank = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();

@@ -7,30 +7,7 @@ mod common;
 
 use common::{gdmi, gdmi_with_fmus, json_ok, stderr, text};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-
-/// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`,
-/// and the diagnoser trained on it.
-fn small_spec_and_model(dir: &Path) -> (PathBuf, PathBuf) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();
-    let at = text.find("\ndiagnosis:").expect("a diagnosis block");
-    let small = format!(
-        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
-        &text[..at]
-    );
-    let spec = dir.join("tank.yaml");
-    std::fs::write(&spec, small).unwrap();
-    let model = dir.join("tank.model.json");
-    let out = gdmi(&[
-        "train",
-        spec.to_str().unwrap(),
-        "--out",
-        model.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    (spec, model)
-}
+use std::path::Path;
 
 /// The three-tank FMU's run with `faults` set, on the diagnosis specs' experiment, every
 /// `step` seconds, written to `out`.
@@ -87,7 +64,7 @@ fn observed(v: &Value) -> Vec<f64> {
 fn a_measured_run_is_read_into_the_specs_symptoms_and_diagnosed() {
     std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let (spec, model) = small_spec_and_model(dir.path());
+    let (spec, model) = common::diagnosis::small_tank(dir.path());
     let traces = dir.path().join("traces");
     std::fs::create_dir(&traces).unwrap();
     let leak = traces.join("b_leak2.csv");

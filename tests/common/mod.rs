@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod csv;
+pub mod diagnosis;
 pub mod reference;
 
 use serde_json::Value;

@@ -74,6 +74,13 @@ pub enum Command {
     Worker(WorkerArgs),
 }
 
+/// `evaluate --scenarios --prior`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ScenarioPrior {
+    Mix,
+    Threshold,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Text,
@@ -201,6 +208,13 @@ pub struct EvaluateArgs {
     /// candidate's, the weight of the true fault set, residual, plant calls, error.
     #[arg(long, value_name = "FILE.csv", requires = "scenarios")]
     pub scenario_csv: Option<PathBuf>,
+    /// With --scenarios: where the faults' sizes come from. `mix`: the training mix,
+    /// uniform from 5 % to all of each cause's range. `threshold`: log-uniform from each
+    /// cause's detection limit (the size the detection test finds half the time, measured
+    /// on the plant) to all of its range, the results also given by band: the smallest
+    /// fault below 2×, 2–10× and above 10× its limit.
+    #[arg(long, value_enum, default_value_t = ScenarioPrior::Mix, requires = "scenarios")]
+    pub prior: ScenarioPrior,
 }
 
 #[derive(Debug, Args)]

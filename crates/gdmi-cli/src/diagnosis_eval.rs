@@ -1,11 +1,13 @@
 //! `gdmi evaluate SPEC --scenarios N` on a diagnosis spec: sampled fault scenarios,
 //! noisy symptoms, and how well the diagnoser does on them.
 
-use crate::cli::{EvaluateArgs, Format};
+use crate::cli::{EvaluateArgs, Format, ScenarioPrior};
 use crate::output::{csv_field, emit, write_atomic};
 use crate::resolve::RunArgs;
 use crate::solve::number;
-use gdmi_diagnosis::{run_scenarios, scenario_records, summarise};
+use anyhow::Context;
+use gdmi_diagnosis::threshold::DetectionLimits;
+use gdmi_diagnosis::{by_band, run_scenarios, scenario_records, summarise, BandMetrics, Prior};
 use serde_json::{json, Map};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -17,11 +19,29 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
     let start = Instant::now();
     let (diagnoser, trained_here) =
         pool.install(|| crate::diagnose::diagnoser(spec, args.start.model.as_deref(), seed))?;
+    let causes = spec.problem.actions.components();
+    let limits = match args.prior {
+        ScenarioPrior::Mix => None,
+        ScenarioPrior::Threshold => {
+            let mut sim = gdmi_diagnosis::simulate::Simulator::new(&spec.problem)
+                .context("cannot build the plant")?;
+            let limits = DetectionLimits::measure(&mut sim, causes, diagnoser.model())
+                .context("the plant failed while the detection limits were measured")?;
+            Some(limits)
+        }
+    };
+    let prior = limits.as_ref().map_or(Prior::Mix, Prior::Threshold);
     let bar = crate::progress::bar(n, "scenarios");
-    let runs =
-        pool.install(|| run_scenarios(&spec.problem, &diagnoser, n, seed, refine, &|| bar.inc(1)));
+    let runs = pool.install(|| {
+        run_scenarios(&spec.problem, &diagnoser, n, seed, refine, prior, &|| {
+            bar.inc(1)
+        })
+    });
     bar.finish_and_clear();
     let m = summarise(&spec.problem, &diagnoser, &runs);
+    let bands = limits
+        .as_ref()
+        .map(|l| by_band(&spec.problem, &diagnoser, &runs, l));
     if let Some(path) = &args.scenario_csv {
         let records = scenario_records(spec.problem.actions.components(), &runs);
         write_atomic(path, crate::csv::to_csv(&records)?.as_bytes())?;
@@ -55,8 +75,9 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
                 .iter()
                 .map(|v| number(*v))
                 .collect();
-            let out = json!({
+            let mut out = json!({
                 "spec": spec.name,
+                "prior": match args.prior { ScenarioPrior::Mix => "mix", ScenarioPrior::Threshold => "threshold" },
                 "scenarios": m.scenarios,
                 "seed": seed,
                 "by_fault_count": m.by_fault_count,
@@ -87,6 +108,18 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
                 "confusion": {"labels": m.confusion.labels, "counts": m.confusion.counts},
                 "wall_seconds": wall,
             });
+            if let (Some(l), Some(b)) = (&limits, &bands) {
+                let mut sides = Map::new();
+                for (c, [down, up]) in causes.iter().zip(&l.sides) {
+                    sides.insert(c.name.clone(), json!({"down": down, "up": up}));
+                }
+                out["detection_limits"] = json!({
+                    "fraction_of_range_end": sides,
+                    "noncentrality": l.lambda,
+                    "plant_calls": l.plant_calls,
+                });
+                out["bands"] = serde_json::to_value(b)?;
+            }
             emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
         }
         Format::Text => {
@@ -156,11 +189,62 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
             if m.plant_failures > 0 {
                 t += &format!("plant failures        {}\n", m.plant_failures);
             }
+            if let (Some(l), Some(b)) = (&limits, &bands) {
+                t += &threshold_text(causes, l, b);
+            }
             t += &format!("wall time             {wall:.2} s\n");
             emit(&t)?;
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The detection limits and the figures by band, as text.
+fn threshold_text(
+    causes: &[gdmi_core::Component],
+    l: &DetectionLimits,
+    bands: &[BandMetrics],
+) -> String {
+    let pct = |x: f64| {
+        if x.is_nan() {
+            "—".to_string()
+        } else {
+            format!("{:.1} %", 100.0 * x)
+        }
+    };
+    let limit = |x: Option<f64>| x.map_or("none".to_string(), |x| format!("{:.3} %", 100.0 * x));
+    let mut t = format!(
+        "prior                 threshold: sizes log-uniform from each cause's detection limit (measured in {} plant calls, apart from the diagnoses')\n",
+        l.plant_calls
+    );
+    t += "detection limits      (% of the way from healthy to the range's end, toward lo / hi)\n";
+    for (c, [down, up]) in causes.iter().zip(&l.sides) {
+        t += &format!("  {:<20}{} / {}\n", c.name, limit(*down), limit(*up));
+    }
+    t += "band (smallest fault / its limit)  scenarios  detected  top-1 single  top-3 double  true-set weight  calibration error  phantoms  confidently wrong\n";
+    for b in bands {
+        t += &format!(
+            "  {:<33}{:<11}{:<10}{:<14}{:<14}{:<17}{:<19}{:<10}{}\n",
+            b.band,
+            b.scenarios,
+            pct(b.detection_rate),
+            pct(b.top1_single_group),
+            pct(b.top3_double_group),
+            if b.true_weight_mean.is_nan() {
+                "—".into()
+            } else {
+                format!("{:.3}", b.true_weight_mean)
+            },
+            if b.calibration_error.is_nan() {
+                "—".into()
+            } else {
+                format!("{:.3}", b.calibration_error)
+            },
+            pct(b.phantom_rate),
+            pct(b.confident_wrong_rate),
+        );
+    }
+    t
 }
 
 #[cfg(test)]

@@ -12,12 +12,15 @@ pub mod noise;
 mod refine;
 pub mod scenario;
 pub mod simulate;
+pub mod threshold;
 pub mod train;
 
 #[cfg(test)]
 mod budget_tests;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod threshold_tests;
 
 pub use diagnose::{Candidate, Diagnoser, Diagnosis};
 
@@ -26,7 +29,10 @@ pub use diagnose::{Candidate, Diagnoser, Diagnosis};
 /// (docs/diagnosis.md), and a diagnosis of the shipped machines needs a median of about
 /// 25 calls, 70 at most.
 pub const DEFAULT_REFINE_CALLS: usize = 100;
-pub use metrics::{evaluate_scenarios, run_scenarios, summarise, ScenarioMetrics, ScenarioRun};
+pub use metrics::{
+    by_band, evaluate_scenarios, run_scenarios, summarise, BandMetrics, Prior, ScenarioMetrics,
+    ScenarioRun,
+};
 pub use metrics::{scenario_records, CauseValues, ScenarioRecord};
 pub use noise::NoiseModel;
 pub use scenario::Scenario;

@@ -127,14 +127,26 @@ impl Scenario {
         projector: &mut Projector,
         rng: &mut Rng,
     ) -> Result<Self, ProjectionError> {
+        Self::feasible_by(causes, projector, rng, &Self::with_count)
+    }
+
+    /// [`Scenario::sample_feasible`] with the scenarios of a fault count drawn by `draw`
+    /// (`draw(causes, count, rng)`: [`Scenario::with_count`], or another prior's).
+    pub fn feasible_by(
+        causes: &[Component],
+        projector: &mut Projector,
+        rng: &mut Rng,
+        draw: &dyn Fn(&[Component], usize, &mut Rng) -> Scenario,
+    ) -> Result<Self, ProjectionError> {
         if projector.constraints().is_empty() {
-            return Ok(Self::sample(causes, rng));
+            let count = fault_count(rng);
+            return Ok(draw(causes, count, rng));
         }
         let count = fault_count(rng);
         for k in (0..=count.min(causes.len())).rev() {
             let tries = if k == 0 { 1 } else { REJECTIONS };
             for _ in 0..tries {
-                let s = Self::with_count(causes, k, rng);
+                let s = draw(causes, k, rng);
                 if projector.contains(&s.causes, 0.0) {
                     return Ok(s);
                 }

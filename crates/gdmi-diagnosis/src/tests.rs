@@ -113,7 +113,7 @@ pub(super) fn settings() -> DiagnosisSettings {
     }
 }
 
-fn trained() -> (Problem, Arc<AtomicUsize>, Diagnoser) {
+pub(super) fn trained() -> (Problem, Arc<AtomicUsize>, Diagnoser) {
     let (p, calls) = problem();
     let model = train_diagnoser(&p, &noise(), &settings(), 5).unwrap();
     let d = Diagnoser::new(model, p.actions.components().to_vec());

@@ -175,8 +175,7 @@ impl Checker<'_> {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let mut a =
-                    self.component(&at.index(i), &c.name, &c.unit, c.range, c.encoding)?;
+                let mut a = self.component(&at.index(i), &c.name, &c.unit, c.range, c.encoding)?;
                 a.healthy = self.healthy(&at.index(i), c, &a, raw.diagnosis.is_some())?;
                 Ok(a)
             })

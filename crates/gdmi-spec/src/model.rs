@@ -97,7 +97,10 @@ pub struct Model {
 fn component(c: &Component) -> String {
     // A declared healthy value is part of what a diagnoser learned (absent, the
     // fingerprint is what it was before causes could declare one).
-    let healthy = c.healthy.map(|h| format!(" healthy {h}")).unwrap_or_default();
+    let healthy = c
+        .healthy
+        .map(|h| format!(" healthy {h}"))
+        .unwrap_or_default();
     format!(
         "{} [{}] {}..{} {:?}{healthy}",
         c.name, c.unit, c.lo, c.hi, c.encoding

@@ -1,12 +1,14 @@
 //! `evaluate --scenarios`: how well a diagnoser does on sampled fault scenarios with
 //! noisy symptoms — detection, isolation, magnitudes, cost and latency.
 
+mod bands;
 mod records;
 mod run;
 mod scores;
 
+pub use bands::{by_band, BandMetrics};
 pub use records::{scenario_records, CauseValues, ScenarioRecord};
-pub use run::{evaluate_scenarios, run_scenarios, ScenarioRun};
+pub use run::{evaluate_scenarios, run_scenarios, Prior, ScenarioRun};
 pub use scores::{observable_error, top_error, true_set_weight};
 
 use super::diagnose::Diagnoser;
@@ -79,6 +81,24 @@ pub struct ScenarioMetrics {
     pub ambiguity_groups: Vec<Vec<String>>,
 }
 
+/// Each cause's ambiguity group, named by its first cause (a cause in none is its own).
+pub(crate) fn group_of(model: &crate::DiagnosisModel, causes: usize) -> Vec<usize> {
+    let mut group_of: Vec<usize> = (0..causes).collect();
+    for g in &model.groups {
+        for &i in g {
+            group_of[i] = g[0];
+        }
+    }
+    group_of
+}
+
+/// A fault set up to exchanging causes within their ambiguity groups.
+pub(crate) fn grouped(group_of: &[usize], set: &[usize]) -> Vec<usize> {
+    let mut g: Vec<usize> = set.iter().map(|&i| group_of[i]).collect();
+    g.sort_unstable();
+    g
+}
+
 /// The figures of [`evaluate_scenarios`] over the scenarios `runs` ([`run_scenarios`]).
 pub fn summarise(
     problem: &Problem,
@@ -88,17 +108,8 @@ pub fn summarise(
     let causes = problem.actions.components();
     let nc = causes.len();
     let model = diagnoser.model();
-    let mut group_of: Vec<usize> = (0..nc).collect();
-    for g in &model.groups {
-        for &i in g {
-            group_of[i] = g[0];
-        }
-    }
-    let grouped = |s: &[usize]| {
-        let mut g: Vec<usize> = s.iter().map(|&i| group_of[i]).collect();
-        g.sort_unstable();
-        g
-    };
+    let group_of = group_of(model, nc);
+    let grouped = |s: &[usize]| grouped(&group_of, s);
     let mut by_count = [0usize; 4];
     let (mut faulty, mut detected, mut healthy, mut alarms) = (0, 0, 0, 0);
     let (mut singles, mut top1, mut top1g) = (0, 0, 0);

@@ -5,6 +5,7 @@ use super::{summarise, ScenarioMetrics};
 use crate::diagnose::{Diagnoser, Diagnosis};
 use crate::scenario::{self, Scenario};
 use crate::simulate::Simulator;
+use crate::threshold::DetectionLimits;
 use gdmi_core::problem::Problem;
 use gdmi_core::rng::stream;
 use rayon::prelude::*;
@@ -23,7 +24,7 @@ pub fn evaluate_scenarios(
     refine_calls: usize,
     done: &(dyn Fn() + Sync),
 ) -> ScenarioMetrics {
-    let runs = run_scenarios(problem, diagnoser, n, seed, refine_calls, done);
+    let runs = run_scenarios(problem, diagnoser, n, seed, refine_calls, Prior::Mix, done);
     summarise(problem, diagnoser, &runs)
 }
 
@@ -31,14 +32,24 @@ pub fn evaluate_scenarios(
 /// time [ms]; no diagnosis when the scenario's symptoms could not be simulated.
 pub type ScenarioRun = (Scenario, Option<(Diagnosis, f64)>);
 
+/// Where an evaluation's fault scenarios come from.
+#[derive(Debug, Clone, Copy)]
+pub enum Prior<'a> {
+    /// The training mix ([`Scenario::sample_feasible`]): sizes uniform in [5 %, 100 %].
+    Mix,
+    /// Sizes log-uniform from each cause's detection limit ([`crate::threshold`]).
+    Threshold(&'a DetectionLimits),
+}
+
 /// The scenarios of [`evaluate_scenarios`] one by one, in order, before they are summed
-/// up ([`summarise`]).
+/// up ([`summarise`]), drawn from `prior`.
 pub fn run_scenarios(
     problem: &Problem,
     diagnoser: &Diagnoser,
     n: usize,
     seed: u64,
     refine_calls: usize,
+    prior: Prior<'_>,
     done: &(dyn Fn() + Sync),
 ) -> Vec<ScenarioRun> {
     let causes = problem.actions.components();
@@ -55,7 +66,15 @@ pub fn run_scenarios(
                     return (Scenario::sample(causes, &mut rng), None);
                 };
                 // A scenario that cannot be drawn feasible is a failed sample.
-                let s = match Scenario::sample_feasible(causes, sim.projector(), &mut rng) {
+                let drawn = match prior {
+                    Prior::Mix => Scenario::sample_feasible(causes, sim.projector(), &mut rng),
+                    Prior::Threshold(limits) => {
+                        Scenario::feasible_by(causes, sim.projector(), &mut rng, &|c, k, r| {
+                            limits.with_count(c, k, r)
+                        })
+                    }
+                };
+                let s = match drawn {
                     Ok(s) => s,
                     Err(_) => {
                         done();

@@ -1,0 +1,33 @@
+//! A small three-tank diagnoser for the end-to-end tests: the shipped spec with a small
+//! training run, so that the suite stays fast (the shipped spec trains on 9000 scenarios).
+
+use super::{gdmi, stderr};
+use std::path::{Path, PathBuf};
+
+/// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`.
+pub fn small_tank_spec(dir: &Path) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();
+    let at = text.find("\ndiagnosis:").expect("a diagnosis block");
+    let small = format!(
+        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
+        &text[..at]
+    );
+    let path = dir.join("tank.yaml");
+    std::fs::write(&path, small).unwrap();
+    path
+}
+
+/// [`small_tank_spec`] and the diagnoser trained on it (`tank.model.json` in `dir`).
+pub fn small_tank(dir: &Path) -> (PathBuf, PathBuf) {
+    let spec = small_tank_spec(dir);
+    let model = dir.join("tank.model.json");
+    let out = gdmi(&[
+        "train",
+        spec.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    (spec, model)
+}

@@ -1,0 +1,96 @@
+//! End-to-end: `gdmi evaluate --scenarios --prior threshold` on a small three-tank
+//! diagnoser: the detection limits measured on the plant, faults drawn from them up, and
+//! the figures by band.
+
+mod common;
+
+use common::diagnosis::small_tank;
+use common::{gdmi, json_ok, stderr};
+use serde_json::Value;
+
+fn evaluate(spec: &str, model: &str, extra: &[&str]) -> Value {
+    let mut args = vec![
+        "evaluate",
+        spec,
+        "--model",
+        model,
+        "--scenarios",
+        "60",
+        "--refine-calls",
+        "0",
+        "--format",
+        "json",
+    ];
+    args.extend_from_slice(extra);
+    json_ok(&gdmi(&args))
+}
+
+#[test]
+fn the_threshold_prior_draws_from_the_detection_limits_and_reports_by_band() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, model) = small_tank(dir.path());
+    let (spec, model) = (spec.to_str().unwrap(), model.to_str().unwrap());
+
+    let v = evaluate(spec, model, &["--prior", "threshold"]);
+    assert_eq!(v["prior"], "threshold");
+    // Every fault of the three-tank raises its levels: a limit upward, none downward
+    // (healthy is the low end), each a small part of the range.
+    let limits = v["detection_limits"]["fraction_of_range_end"]
+        .as_object()
+        .unwrap();
+    assert_eq!(limits.len(), 11);
+    for (cause, l) in limits {
+        assert!(l["down"].is_null(), "{cause}: {l}");
+        let up = l["up"].as_f64().unwrap();
+        assert!(up > 1e-4 && up < 0.1, "{cause}: {up}");
+    }
+    assert!(v["detection_limits"]["plant_calls"].as_u64().unwrap() > 11);
+    // The bands hold every faulty scenario once; "at least 2x" the two upper ones.
+    let bands = v["bands"].as_array().unwrap();
+    let names: Vec<&str> = bands.iter().map(|b| b["band"].as_str().unwrap()).collect();
+    assert_eq!(names, ["below 2x", "2x to 10x", "above 10x", "at least 2x"]);
+    let n = |b: &Value| b["scenarios"].as_u64().unwrap();
+    let faulty: u64 = v["by_fault_count"].as_array().unwrap()[1..]
+        .iter()
+        .map(|c| c.as_u64().unwrap())
+        .sum();
+    assert_eq!(n(&bands[0]) + n(&bands[1]) + n(&bands[2]), faulty);
+    assert_eq!(n(&bands[1]) + n(&bands[2]), n(&bands[3]));
+    assert!(n(&bands[0]) > 0 && n(&bands[2]) > 0, "{bands:#?}");
+    for b in bands {
+        for key in [
+            "detection_rate",
+            "true_weight_mean",
+            "calibration_error",
+            "phantom_rate",
+        ] {
+            let x = b[key].as_f64().unwrap();
+            assert!((0.0..=1.0).contains(&x), "{key}: {b}");
+        }
+    }
+    // Far above its limit a fault is detected; near it, less often.
+    let rate = |b: &Value| b["detection_rate"].as_f64().unwrap();
+    assert_eq!(rate(&bands[2]), 1.0, "{bands:#?}");
+    assert!(rate(&bands[0]) <= rate(&bands[2]));
+
+    // The default prior is the training mix, the same run as before the flag existed.
+    let mix = evaluate(spec, model, &[]);
+    assert_eq!(mix["prior"], "mix");
+    assert!(mix.get("bands").is_none());
+    let steady = |mut v: Value| {
+        for timed in ["wall_seconds", "latency_ms"] {
+            v.as_object_mut().unwrap().remove(timed);
+        }
+        v
+    };
+    assert_eq!(
+        steady(mix.clone()),
+        steady(evaluate(spec, model, &["--prior", "mix"]))
+    );
+    // The two priors draw different machines.
+    assert_ne!(mix["rmse_pct"], v["rmse_pct"]);
+
+    // --prior belongs to --scenarios.
+    let out = gdmi(&["evaluate", spec, "--prior", "threshold"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+}
