@@ -74,15 +74,15 @@ impl Fit {
 
     /// Laplace's approximation of the hypothesis's log evidence: its prior, the fit, and
     /// an Occam factor per fitted magnitude (the posterior's spread over the prior's,
-    /// uniform over [0.05, 1] of the range), so that a cause that only fits the noise
-    /// does not win.
+    /// uniform over the magnitudes a fit may take, [`super::FLOOR`] to 1), so that a
+    /// cause that only fits the noise does not win.
     pub(super) fn score(&self, n: usize) -> f64 {
         let occam: f64 = self.jac.as_ref().map_or(0.0, |j| {
             nalgebra::SymmetricEigen::new(j.transpose() * j)
                 .eigenvalues
                 .iter()
                 .map(|&l| {
-                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - 0.95_f64.ln()).min(0.0)
+                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - super::FLOOR).ln()).min(0.0)
                 })
                 .sum()
         });

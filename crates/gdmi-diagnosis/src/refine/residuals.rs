@@ -54,8 +54,8 @@ impl Residuals<'_, '_> {
 }
 
 /// The range fractions each cause of `faulty` may take: a cause declared faulty is at
-/// least the smallest fault magnitude away from healthy, as the scenario prior says, when
-/// its range lies on one side of healthy (else either side is open to it).
+/// least [`super::FLOOR`] of the way to its range's end away from healthy when its range
+/// lies on one side of healthy (else either side is open to it).
 pub(super) fn fault_bounds(causes: &[Component], faulty: &[usize]) -> Vec<(f64, f64)> {
     faulty
         .iter()
@@ -64,7 +64,7 @@ pub(super) fn fault_bounds(causes: &[Component], faulty: &[usize]) -> Vec<(f64, 
                 fraction(&causes[i], causes[i].lo),
                 fraction(&causes[i], causes[i].hi),
             );
-            let least = scenario::MAGNITUDE.0;
+            let least = super::FLOOR;
             if lo >= 0.0 {
                 (least * hi, hi)
             } else if hi <= 0.0 {

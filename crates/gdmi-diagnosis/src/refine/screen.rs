@@ -152,7 +152,6 @@ pub(super) fn neighbours(set: &[usize], n: usize, suspects: &[usize]) -> Vec<Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario;
 
     fn unit(name: &str) -> Component {
         Component::linear(name, "1", 0.0, 1.0)
@@ -183,9 +182,9 @@ mod tests {
         assert_eq!(x[0], 1.0);
         assert!((x[1] - 0.2).abs() < 1e-6, "{x:?}");
         assert!((chi2 - (4.0 + 1.0)).abs() < 1e-6, "{chi2}");
-        // A faulty cause stays at least the smallest fault magnitude from healthy.
+        // A faulty cause stays at least the floor from healthy: a set keeps its causes.
         let none = DVector::from_column_slice(&[0.0, -0.4, 0.0]);
         let (x, _) = predict(&causes, &cols, &[0.0; 3], &none, &[], &[0, 1]).unwrap();
-        assert!((x[0] - scenario::MAGNITUDE.0).abs() < 1e-12, "{x:?}");
+        assert!((x[0] - super::super::FLOOR).abs() < 1e-12, "{x:?}");
     }
 }
