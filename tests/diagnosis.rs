@@ -7,22 +7,8 @@ mod common;
 use common::{gdmi, json_ok, stderr, text, timeless};
 use std::path::{Path, PathBuf};
 
-/// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`.
-fn small_spec(dir: &Path) -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();
-    let at = text.find("\ndiagnosis:").expect("a diagnosis block");
-    let small = format!(
-        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
-        &text[..at]
-    );
-    let path = dir.join("tank.yaml");
-    std::fs::write(&path, small).unwrap();
-    path
-}
-
 fn train(dir: &Path) -> (PathBuf, PathBuf) {
-    let spec = small_spec(dir);
+    let spec = common::diagnosis::small_tank_spec(dir);
     let model = dir.join("tank.model.json");
     let out = gdmi(&[
         "train",
