@@ -129,3 +129,30 @@ fn a_healthy_value_outside_the_range_or_outside_a_diagnosis_is_refused() {
     std::fs::write(&path, tank).unwrap();
     check(&path, &["actions[0].healthy", "0 is healthy"]);
 }
+
+#[test]
+fn a_diagnoser_is_refused_on_a_spec_that_moved_a_healthy_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let declared = spec(dir.path(), ", healthy: 1");
+    let model = dir.path().join("eff.model.json");
+    let out = gdmi(&[
+        "train",
+        declared.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let moved = spec(dir.path(), ", healthy: 0.9");
+    let sound = symptoms(dir.path(), "sound.yaml", [1.0, 0.0, 0.0]);
+    let out = gdmi(&[
+        "diagnose",
+        moved.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "--symptoms",
+        sound.to_str().unwrap(),
+    ]);
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(e.contains("healthy 1") && e.contains("healthy 0.9"), "{e}");
+}

@@ -82,7 +82,8 @@ impl Fit {
                 .eigenvalues
                 .iter()
                 .map(|&l| {
-                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - super::FLOOR).ln()).min(0.0)
+                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - super::FLOOR).ln())
+                        .min(0.0)
                 })
                 .sum()
         });
