@@ -94,3 +94,72 @@ fn the_threshold_prior_draws_from_the_detection_limits_and_reports_by_band() {
     let out = gdmi(&["evaluate", spec, "--prior", "threshold"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
+
+/// Every faulty cause's magnitude among `v`'s candidates, as a fraction of its range
+/// (the three-tank's causes are healthy at 0, ranges [0, 0.5], [0, 0.4] or [0, 1]).
+fn smallest_magnitude(v: &Value) -> f64 {
+    let width = |cause: &str| match cause {
+        c if c.starts_with("clog") => 0.4,
+        c if c.starts_with("bias") => 1.0,
+        _ => 0.5,
+    };
+    v["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|c| c["causes"].as_object().unwrap().iter())
+        .map(|(name, x)| x.as_f64().unwrap() / width(name))
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn the_smallest_fault_refinement_fits_is_a_setting() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, model) = small_tank(dir.path());
+    let diagnose = |spec: &std::path::Path| {
+        let out = gdmi(&[
+            "diagnose",
+            spec.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "--symptoms",
+            "specs/symptoms/three_tank_leak2.yaml",
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        json_ok(&out)
+    };
+    // By default a fit may bring an added cause next to healthy (the data wants none).
+    let free = diagnose(&spec);
+    assert!(smallest_magnitude(&free) < 0.01, "{free:#}");
+    // With the training mix's 5 %, no candidate names a cause below it.
+    let text = std::fs::read_to_string(&spec).unwrap();
+    let floored = dir.path().join("floored.yaml");
+    std::fs::write(
+        &floored,
+        text.replace("diagnosis: {", "diagnosis: {smallest_fault: 0.05, "),
+    )
+    .unwrap();
+    let held = diagnose(&floored);
+    assert!(smallest_magnitude(&held) >= 0.05 - 1e-9, "{held:#}");
+    // Either way the leak is found.
+    for v in [&free, &held] {
+        let top = v["candidates"][0]["causes"].as_object().unwrap();
+        assert_eq!(top.keys().collect::<Vec<_>>(), vec!["leak2"], "{v:#}");
+    }
+    // Out of (0, 1): refused, with the field named.
+    let bad = dir.path().join("bad.yaml");
+    std::fs::write(
+        &bad,
+        text.replace("diagnosis: {", "diagnosis: {smallest_fault: 0, "),
+    )
+    .unwrap();
+    let out = gdmi(&["check", bad.to_str().unwrap()]);
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("diagnosis.smallest_fault") && e.contains("above 0 and below 1"),
+        "{e}"
+    );
+}

@@ -72,11 +72,14 @@ pub(crate) fn diagnoser(
     seed: u64,
 ) -> anyhow::Result<(Diagnoser, usize)> {
     let causes = spec.problem.actions.components().to_vec();
+    let smallest = diagnosis_part(spec)?.smallest_fault;
     match model {
         Some(path) => {
             let m = Model::load_diagnosis(path, spec).map_err(anyhow::Error::msg)?;
             Ok((
-                Diagnoser::new(m, causes).constrained(spec.problem.projector.clone()),
+                Diagnoser::new(m, causes)
+                    .constrained(spec.problem.projector.clone())
+                    .smallest_fault(smallest),
                 0,
             ))
         }
@@ -84,7 +87,9 @@ pub(crate) fn diagnoser(
             let m = train_model(spec, DEFAULT_TRAINING_CALLS, seed)?;
             let calls = m.training_calls;
             Ok((
-                Diagnoser::new(m, causes).constrained(spec.problem.projector.clone()),
+                Diagnoser::new(m, causes)
+                    .constrained(spec.problem.projector.clone())
+                    .smallest_fault(smallest),
                 calls,
             ))
         }

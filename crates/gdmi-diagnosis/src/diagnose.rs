@@ -85,6 +85,9 @@ pub struct Diagnoser {
     /// The feasible set candidates are kept in (the cause ranges unless
     /// [`Diagnoser::constrained`] gives the problem's constraints too).
     projector: Projector,
+    /// How close to healthy refinement may bring a faulty cause
+    /// ([`Diagnoser::smallest_fault`]).
+    smallest_fault: f64,
 }
 
 impl Diagnoser {
@@ -105,6 +108,7 @@ impl Diagnoser {
             model,
             causes,
             net,
+            smallest_fault: crate::SMALLEST_FAULT,
         }
     }
 
@@ -113,6 +117,15 @@ impl Diagnoser {
     /// simulates feasible machines (its simulator's projector).
     pub fn constrained(mut self, projector: Projector) -> Self {
         self.projector = projector;
+        self
+    }
+
+    /// The smallest fault refinement fits, as a fraction of the way from healthy to the
+    /// end of a cause's range (default [`crate::SMALLEST_FAULT`]: next to nothing, so a
+    /// small fault is fitted at its size; the training mix's 5 % when faults are known
+    /// never to be smaller, which is prior knowledge the fits then use).
+    pub fn smallest_fault(mut self, fraction: f64) -> Self {
+        self.smallest_fault = fraction;
         self
     }
 
@@ -356,6 +369,7 @@ impl Diagnoser {
             fractions,
             &order,
             budget,
+            self.smallest_fault,
         );
         let mut c = self.candidate(&[], fractions);
         c.residual = healthy;

@@ -29,6 +29,9 @@ pub use diagnose::{Candidate, Diagnoser, Diagnosis};
 /// (docs/diagnosis.md), and a diagnosis of the shipped machines needs a median of about
 /// 25 calls, 70 at most.
 pub const DEFAULT_REFINE_CALLS: usize = 100;
+/// The smallest fault refinement fits unless the spec's `diagnosis.smallest_fault` says
+/// otherwise ([`Diagnoser::smallest_fault`]).
+pub const SMALLEST_FAULT: f64 = refine::FLOOR;
 pub use metrics::{
     by_band, evaluate_scenarios, run_scenarios, summarise, BandMetrics, Prior, ScenarioMetrics,
     ScenarioRun,

@@ -256,6 +256,7 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
             &[0.0; 5],
             &[4, 3, 1, 0, 2],
             budget,
+            crate::SMALLEST_FAULT,
         );
         assert_eq!(spent, calls.load(Ordering::Relaxed) - before);
         assert!(spent <= budget, "{spent}");
@@ -307,6 +308,7 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
             &fractions,
             &[3, 4, 0, 1, 2],
             40,
+            crate::SMALLEST_FAULT,
         );
         let (_, fit) = scored.iter().find(|(_, c)| c.faulty == vec![3, 4]).unwrap();
         let (c, t) = (fit.causes[3], fit.causes[4]);

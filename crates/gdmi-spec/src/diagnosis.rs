@@ -29,6 +29,9 @@ pub struct RawDiagnosis {
     /// Plant calls a diagnosis spends refining on the plant (default
     /// [`gdmi_diagnosis::DEFAULT_REFINE_CALLS`]; 0: the trained net alone).
     pub refine_calls: Option<usize>,
+    /// The smallest fault refinement fits, a fraction of the way from healthy to a
+    /// cause's range end (default [`gdmi_diagnosis::SMALLEST_FAULT`]).
+    pub smallest_fault: Option<Num>,
     /// Named sets of observed symptoms, `{name: {symptom: value, ...}}`.
     pub symptoms: Option<BTreeMap<String, BTreeMap<String, Num>>>,
 }
@@ -39,6 +42,8 @@ pub struct DiagnosisSpec {
     pub noise: NoiseModel,
     pub settings: DiagnosisSettings,
     pub refine_calls: usize,
+    /// The smallest fault refinement fits ([`gdmi_diagnosis::Diagnoser::smallest_fault`]).
+    pub smallest_fault: f64,
     /// The spec's named symptom sets, values in the order of the goal components.
     pub symptoms: Vec<(String, Vec<f64>)>,
 }
@@ -180,6 +185,20 @@ impl Checker<'_> {
                 Some(n) => at_most(n, crate::limits::MAX_CALLS_PER_GOAL, "refine calls")
                     .map_err(|e| self.err(&at.key("refine_calls"), e))?,
                 None => gdmi_diagnosis::DEFAULT_REFINE_CALLS,
+            },
+            smallest_fault: match raw.smallest_fault {
+                None => gdmi_diagnosis::SMALLEST_FAULT,
+                Some(v) => {
+                    let place = at.key("smallest_fault");
+                    let x = self.finite(&place, v)?;
+                    if !(x > 0.0 && x < 1.0) {
+                        return Err(self.err(
+                            &place,
+                            format!("expected a fraction of the way to a range's end above 0 and below 1 (0.05: the training mix's smallest fault), found {x}"),
+                        ));
+                    }
+                    x
+                }
             },
             symptoms,
         }))

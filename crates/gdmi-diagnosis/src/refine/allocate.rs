@@ -42,6 +42,7 @@ pub(crate) fn refine(
     fractions: &[f64],
     suspects: &[usize],
     budget: usize,
+    least: f64,
 ) -> (Vec<(f64, Candidate)>, usize) {
     let n = causes.len();
     let mut res = Residuals {
@@ -50,6 +51,7 @@ pub(crate) fn refine(
         std: &noise.std,
         symptoms,
         left: budget,
+        least,
     };
     let mut fits: Vec<Fit> = vec![];
     // The net's favourite first, fitted until it converges or has half the budget; then
@@ -62,7 +64,7 @@ pub(crate) fn refine(
             .iter()
             .map(|&i| start_fraction(&causes[i], fractions[i]))
             .collect();
-        let mut fit = Fit::new(causes, faulty.clone(), x);
+        let mut fit = Fit::new(causes, faulty.clone(), x, res.least);
         fit.start(&mut res);
         if k == 0 {
             while !fit.done && res.left > 0 && 2 * fit.calls < budget {
@@ -131,7 +133,7 @@ pub(crate) fn refine(
             });
             if let Some((faulty, x)) = next {
                 tried.push(faulty.clone());
-                let mut fit = Fit::new(causes, faulty, x);
+                let mut fit = Fit::new(causes, faulty, x, res.least);
                 fit.start(&mut res);
                 fits.push(fit);
                 continue;

@@ -28,12 +28,15 @@ pub(super) struct Fit {
     pub(super) done: bool,
     /// The χ² the last linearisation predicts at its bounded minimum (optimistic).
     pub(super) floor: Option<f64>,
+    /// The smallest magnitude a faulty cause may take ([`Residuals::least`]).
+    least: f64,
 }
 
 impl Fit {
-    pub(super) fn new(causes: &[Component], faulty: Vec<usize>, x: Vec<f64>) -> Self {
+    pub(super) fn new(causes: &[Component], faulty: Vec<usize>, x: Vec<f64>, least: f64) -> Self {
         Fit {
-            bounds: fault_bounds(causes, &faulty),
+            bounds: fault_bounds(causes, &faulty, least),
+            least,
             v: values(causes, &faulty, &x),
             faulty,
             x,
@@ -74,7 +77,7 @@ impl Fit {
 
     /// Laplace's approximation of the hypothesis's log evidence: its prior, the fit, and
     /// an Occam factor per fitted magnitude (the posterior's spread over the prior's,
-    /// uniform over the magnitudes a fit may take, [`super::FLOOR`] to 1), so that a
+    /// uniform over the magnitudes a fit may take, `least` to 1), so that a
     /// cause that only fits the noise does not win.
     pub(super) fn score(&self, n: usize) -> f64 {
         let occam: f64 = self.jac.as_ref().map_or(0.0, |j| {
@@ -82,7 +85,7 @@ impl Fit {
                 .eigenvalues
                 .iter()
                 .map(|&l| {
-                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - super::FLOOR).ln())
+                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - self.least).ln())
                         .min(0.0)
                 })
                 .sum()

@@ -21,8 +21,9 @@ mod screen;
 
 pub(crate) use allocate::refine;
 
-/// How close to healthy a fit may bring a cause it holds faulty, as a fraction of the
-/// way to the end of its range: small enough that a fault the data shows at any size is
+/// How close to healthy a fit may bring a cause it holds faulty by default
+/// ([`crate::SMALLEST_FAULT`], the spec's `diagnosis.smallest_fault`), as a fraction of
+/// the way to the end of its range: small enough that a fault the data shows at any size is
 /// fitted at that size (a fault is as small as its symptoms say, not the scenario
 /// prior's 5 %), and above 0 so that a fault set stays itself (the set without the cause
 /// is its own hypothesis).

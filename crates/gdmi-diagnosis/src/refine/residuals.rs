@@ -16,6 +16,9 @@ pub(super) struct Residuals<'a, 'p> {
     pub(super) symptoms: &'a [f64],
     /// Plant calls left in the budget.
     pub(super) left: usize,
+    /// How close to healthy a fit may bring a cause it holds faulty ([`super::FLOOR`]
+    /// unless the spec's `smallest_fault` says otherwise).
+    pub(super) least: f64,
 }
 
 impl Residuals<'_, '_> {
@@ -54,9 +57,9 @@ impl Residuals<'_, '_> {
 }
 
 /// The range fractions each cause of `faulty` may take: a cause declared faulty is at
-/// least [`super::FLOOR`] of the way to its range's end away from healthy when its range
-/// lies on one side of healthy (else either side is open to it).
-pub(super) fn fault_bounds(causes: &[Component], faulty: &[usize]) -> Vec<(f64, f64)> {
+/// least `least` of the way to its range's end away from healthy when its range lies on
+/// one side of healthy (else either side is open to it).
+pub(super) fn fault_bounds(causes: &[Component], faulty: &[usize], least: f64) -> Vec<(f64, f64)> {
     faulty
         .iter()
         .map(|&i| {
@@ -64,7 +67,6 @@ pub(super) fn fault_bounds(causes: &[Component], faulty: &[usize]) -> Vec<(f64, 
                 fraction(&causes[i], causes[i].lo),
                 fraction(&causes[i], causes[i].hi),
             );
-            let least = super::FLOOR;
             if lo >= 0.0 {
                 (least * hi, hi)
             } else if hi <= 0.0 {

@@ -87,7 +87,7 @@ pub(super) fn screen(
                 s
             }))
             .filter_map(|set| {
-                let (x, chi2) = predict(causes, &cols, &base, r0, &top.faulty, &set)?;
+                let (x, chi2) = predict(causes, &cols, &base, r0, &top.faulty, &set, res.least)?;
                 Some((log_prior(set.len(), n) - 0.5 * chi2, set, x))
             })
             .collect();
@@ -108,12 +108,13 @@ fn predict(
     r0: &DVector<f64>,
     held: &[usize],
     set: &[usize],
+    least: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let mut r = r0.clone();
     for &i in held.iter().filter(|i| !set.contains(i)) {
         r -= cols[i].as_ref()? * base[i];
     }
-    let bounds = fault_bounds(causes, set);
+    let bounds = fault_bounds(causes, set, least);
     let mut j = DMatrix::zeros(r.len(), set.len());
     for (c, &i) in set.iter().enumerate() {
         j.set_column(c, cols[i].as_ref()?);
@@ -152,6 +153,7 @@ pub(super) fn neighbours(set: &[usize], n: usize, suspects: &[usize]) -> Vec<Vec
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::refine::FLOOR;
 
     fn unit(name: &str) -> Component {
         Component::linear(name, "1", 0.0, 1.0)
@@ -171,20 +173,20 @@ mod tests {
         // and b = 0.2 explain exactly.
         let base = [0.0, 0.0, 0.5];
         let r0 = DVector::from_column_slice(&[-0.3, -0.4, 0.2]);
-        let (x, chi2) = predict(&causes, &cols, &base, &r0, &[2], &[0, 1]).unwrap();
+        let (x, chi2) = predict(&causes, &cols, &base, &r0, &[2], &[0, 1], FLOOR).unwrap();
         assert!((x[0] - 0.3).abs() < 1e-6, "{x:?}");
         assert!((x[1] - 0.2).abs() < 1e-6, "{x:?}");
         assert!(chi2 < 1e-9, "{chi2}");
         // A cause pushed past its bound is held there and the others solved again: a
         // wants 1.5, stays at 1, and leaves (-2, 0, 1) unexplained.
         let far = DVector::from_column_slice(&[-3.0, -0.4, 0.0]);
-        let (x, chi2) = predict(&causes, &cols, &[0.0; 3], &far, &[], &[0, 1]).unwrap();
+        let (x, chi2) = predict(&causes, &cols, &[0.0; 3], &far, &[], &[0, 1], FLOOR).unwrap();
         assert_eq!(x[0], 1.0);
         assert!((x[1] - 0.2).abs() < 1e-6, "{x:?}");
         assert!((chi2 - (4.0 + 1.0)).abs() < 1e-6, "{chi2}");
         // A faulty cause stays at least the floor from healthy: a set keeps its causes.
         let none = DVector::from_column_slice(&[0.0, -0.4, 0.0]);
-        let (x, _) = predict(&causes, &cols, &[0.0; 3], &none, &[], &[0, 1]).unwrap();
-        assert!((x[0] - super::super::FLOOR).abs() < 1e-12, "{x:?}");
+        let (x, _) = predict(&causes, &cols, &[0.0; 3], &none, &[], &[0, 1], FLOOR).unwrap();
+        assert!((x[0] - FLOOR).abs() < 1e-12, "{x:?}");
     }
 }
