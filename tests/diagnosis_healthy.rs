@@ -155,4 +155,25 @@ fn a_diagnoser_is_refused_on_a_spec_that_moved_a_healthy_value() {
     let e = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{e}");
     assert!(e.contains("healthy 1") && e.contains("healthy 0.9"), "{e}");
+    // Declaring the value the default rule gives (0.5, the end nearest 0) is no change:
+    // a model trained without the declaration is taken.
+    let plain = spec(dir.path(), "");
+    let model = dir.path().join("plain.model.json");
+    let out = gdmi(&[
+        "train",
+        plain.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let same = spec(dir.path(), ", healthy: 0.5");
+    let out = gdmi(&[
+        "diagnose",
+        same.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "--symptoms",
+        sound.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }

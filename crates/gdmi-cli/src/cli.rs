@@ -233,7 +233,8 @@ pub struct DiagnoseArgs {
     /// (`"time","y1",...`, one row per recorded time), or folders of them (every `.csv`
     /// inside). The symptoms are read off each with the spec's own features; the trace
     /// must be recorded on the spec's time grid (its start, stop and step).
-    #[arg(long, value_name = "FILE.csv|DIR", num_args = 1..)]
+    /// Give it once per file or folder (`--trace a.csv --trace b.csv`).
+    #[arg(long, value_name = "FILE.csv|DIR", action = clap::ArgAction::Append)]
     pub trace: Vec<PathBuf>,
     /// Plant calls to spend refining the candidates on the plant (default: the spec's
     /// `diagnosis.refine_calls`, 100 when it gives none; 0 = the trained net alone, no

@@ -164,9 +164,13 @@ fn traces(given: &[std::path::PathBuf]) -> anyhow::Result<Vec<std::path::PathBuf
             out.push(path.clone());
             continue;
         }
+        let unreadable =
+            |e: std::io::Error| AsIs(format!("{}: cannot read the folder: {e}", path.display()));
         let mut inside: Vec<_> = std::fs::read_dir(path)
-            .map_err(|e| AsIs(format!("{}: cannot read the folder: {e}", path.display())))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
+            .map_err(unreadable)?
+            .map(|e| e.map(|e| e.path()).map_err(unreadable))
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter()
             .filter(|p| p.is_file() && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")))
             .collect();
         if inside.is_empty() {

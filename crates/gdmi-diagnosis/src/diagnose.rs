@@ -125,6 +125,10 @@ impl Diagnoser {
     /// small fault is fitted at its size; the training mix's 5 % when faults are known
     /// never to be smaller, which is prior knowledge the fits then use).
     pub fn smallest_fault(mut self, fraction: f64) -> Self {
+        assert!(
+            fraction > 0.0 && fraction < 1.0,
+            "the smallest fault is a fraction in (0, 1), not {fraction}"
+        );
         self.smallest_fault = fraction;
         self
     }
@@ -253,9 +257,10 @@ impl Diagnoser {
             if !alike || c.faulty == top.faulty {
                 continue;
             }
-            // Refinement keeps a faulty cause at least the smallest magnitude from
-            // healthy: one fitted onto that bound wanted less, and does not count.
-            let least = scenario::MAGNITUDE.0 * (1.0 + 1e-3);
+            // A cause that differs by less than the training mix's smallest fault (or
+            // sits on the smallest fault refinement fits, when that is larger: it wanted
+            // less) fits the noise, not another explanation: it does not count.
+            let least = scenario::MAGNITUDE.0.max(self.smallest_fault) * (1.0 + 1e-3);
             let differ = |a: &Candidate, b: &Candidate| {
                 a.faulty
                     .iter()

@@ -80,7 +80,8 @@ impl Checker<'_> {
                 ),
             ));
         }
-        Ok(Some(h))
+        // The default rule's value is no declaration: a model trained without it fits.
+        Ok((h != 0.0_f64.clamp(c.lo, c.hi)).then_some(h))
     }
 
     /// A target (`tolerance:`) or a one-sided component (`min:` or `max:`, with an

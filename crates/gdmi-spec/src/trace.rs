@@ -6,7 +6,8 @@
 //! time, one row every communication step — since the symptoms' noise is declared for
 //! that sampling and the windows for that run. A logger's jitter of up to
 //! [`GRID_JITTER`] of a step is accepted; the features read the trace at its own times.
-//! Columns the symptoms do not read are ignored. Errors name the file, the line and
+//! Columns the symptoms do not read are ignored (they may hold anything: an FMU's
+//! Boolean output as `True`/`False`, a text column). Errors name the file, the line and
 //! column, and what was expected.
 
 use crate::error::SpecError;
@@ -67,11 +68,15 @@ struct Table {
     names: Vec<String>,
     /// Where each name stands, `(line, column)`.
     places: Vec<(usize, usize)>,
-    /// `(line, values)`, the first value the time.
-    rows: Vec<(usize, Vec<f64>)>,
+    /// `(line, cells)`, the first the time (a number: checked when read); the others read
+    /// only where a symptom reads their column (an FMU's Boolean or String output beside
+    /// them is no error).
+    rows: Vec<(usize, Vec<Cell>)>,
 }
 
 type Place = (usize, usize);
+/// A cell: its number, or where it is and why it is none.
+type Cell = Result<f64, (Place, String)>;
 
 impl Table {
     fn parse(text: &str) -> Result<Table, (Place, String)> {
@@ -119,7 +124,7 @@ impl Table {
                     ),
                 ));
             }
-            let values = fields
+            let cells: Vec<Cell> = fields
                 .iter()
                 .zip(&names)
                 .map(|((col, f), name)| {
@@ -132,8 +137,9 @@ impl Table {
                         )),
                     }
                 })
-                .collect::<Result<Vec<f64>, _>>()?;
-            rows.push((line, values));
+                .collect();
+            cells[0].clone()?;
+            rows.push((line, cells));
         }
         Ok(Table {
             names,
@@ -145,7 +151,11 @@ impl Table {
     /// The symptoms `reading` reads off this trace, once its columns are found and its
     /// times checked against the reading's grid.
     fn symptoms(&self, reading: &TraceReading) -> Result<Vec<f64>, (Place, String)> {
-        let time: Vec<f64> = self.rows.iter().map(|(_, v)| v[0]).collect();
+        let time: Vec<f64> = self
+            .rows
+            .iter()
+            .map(|(_, v)| v[0].clone())
+            .collect::<Result<_, _>>()?;
         let mut columns: Vec<(&str, Vec<f64>)> = vec![];
         for (signal, _) in &reading.symptoms {
             if columns.iter().any(|(n, _)| n == signal) {
@@ -155,11 +165,17 @@ impl Table {
                 .filter(|&i| self.names[i] == *signal)
                 .collect();
             match found.as_slice() {
-                [i] => columns.push((signal, self.rows.iter().map(|(_, v)| v[*i]).collect())),
+                [i] => {
+                    let column = self.rows.iter().map(|(_, v)| v[*i].clone());
+                    columns.push((signal, column.collect::<Result<_, _>>()?));
+                }
                 [] => {
-                    let mut wanted: Vec<&str> =
-                        reading.symptoms.iter().map(|(s, _)| s.as_str()).collect();
-                    wanted.dedup();
+                    let mut wanted: Vec<&str> = vec![];
+                    for (s, _) in &reading.symptoms {
+                        if !wanted.contains(&s.as_str()) {
+                            wanted.push(s);
+                        }
+                    }
                     return Err((
                         (self.places[0].0, 1),
                         format!(
@@ -232,8 +248,8 @@ impl Table {
             let (line, last) = self
                 .rows
                 .last()
-                .map_or((self.places[0].0, "no row".to_string()), |(l, v)| {
-                    (*l, format!("{} s", v[0]))
+                .map_or((self.places[0].0, "no row".to_string()), |(l, _)| {
+                    (*l, format!("{} s", time[time.len() - 1]))
                 });
             return Err(((line, 1), format!("the trace ends at {last}: {say}")));
         }
@@ -362,6 +378,15 @@ mod tests {
         let (at, m) = symptoms("time,x,y\n0,0,nan\n").unwrap_err();
         assert_eq!(at, (2, 5));
         assert!(m.contains("found `nan`"), "{m}");
+        // A column no symptom reads may hold anything.
+        let text = "time,x,mode,y\n0,0,on,1\n0.5,1,off,3\n1,2,True,5\n1.5,3,,7\n2,4,x,9\n";
+        assert_eq!(symptoms(text).unwrap(), vec![9.0, 1.0, 2.0]);
+        let (at, m) = symptoms("time,x,y\nzero,0,1\n").unwrap_err();
+        assert_eq!(at, (2, 1));
+        assert!(
+            m.contains("`time`: expected a finite number, found `zero`"),
+            "{m}"
+        );
         let (_, m) = symptoms("time,x,z\n0,0,1\n").unwrap_err();
         assert!(
             m.contains("no column `y`") && m.contains("the trace has x, z"),

@@ -24,6 +24,8 @@ pub struct BandMetrics {
     pub band: String,
     /// Diagnosed scenarios of the band, and of them those of 1, 2 and 3 faults.
     pub scenarios: usize,
+    /// Scenarios of the band whose symptoms could not be simulated (in no figure).
+    pub plant_failures: usize,
     pub by_fault_count: [usize; 3],
     pub detection_rate: f64,
     /// Single faults whose top candidate is the true cause (or one of its group).
@@ -54,16 +56,20 @@ pub fn by_band(
     let group_of = group_of(diagnoser.model(), causes.len());
     let mut tallies = vec![Tally::default(); BANDS.len() + 1];
     for (s, run) in runs {
-        let (Some(ratio), Some((d, _))) = (limits.ratio(causes, s), run) else {
+        let Some(ratio) = limits.ratio(causes, s) else {
+            continue;
+        };
+        let b = band(ratio);
+        let tallied = [Some(b), (b > 0).then_some(BANDS.len())];
+        let Some((d, _)) = run else {
+            for t in tallied.into_iter().flatten() {
+                tallies[t].failures += 1;
+            }
             continue;
         };
         let truth = grouped(&group_of, &s.faulty);
         let right = |set: &[usize]| grouped(&group_of, set) == truth;
-        let b = band(ratio);
-        for t in [Some(b), (b > 0).then_some(BANDS.len())]
-            .into_iter()
-            .flatten()
-        {
+        for t in tallied.into_iter().flatten() {
             let t = &mut tallies[t];
             t.scenarios += 1;
             t.by_count[s.faulty.len().clamp(1, 3) - 1] += 1;
@@ -109,6 +115,7 @@ pub fn by_band(
 #[derive(Debug, Clone, Default)]
 struct Tally {
     scenarios: usize,
+    failures: usize,
     by_count: [usize; 3],
     detected: usize,
     top1: usize,
@@ -144,6 +151,7 @@ impl Tally {
         BandMetrics {
             band: band.to_string(),
             scenarios: self.scenarios,
+            plant_failures: self.failures,
             by_fault_count: self.by_count,
             detection_rate: rate(self.detected, self.scenarios),
             top1_single_group: rate(self.top1, self.by_count[0]),

@@ -34,8 +34,16 @@ pub(super) struct Fit {
 
 impl Fit {
     pub(super) fn new(causes: &[Component], faulty: Vec<usize>, x: Vec<f64>, least: f64) -> Self {
+        let bounds = fault_bounds(causes, &faulty, least);
+        // A start below the smallest fault (the net's guess, or a tenth of the range when
+        // the spec's smallest fault is larger) starts on it.
+        let x: Vec<f64> = x
+            .iter()
+            .zip(&bounds)
+            .map(|(&x, &(lo, hi))| x.clamp(lo, hi))
+            .collect();
         Fit {
-            bounds: fault_bounds(causes, &faulty, least),
+            bounds,
             least,
             v: values(causes, &faulty, &x),
             faulty,
