@@ -29,9 +29,15 @@ pub use diagnose::{Candidate, Diagnoser, Diagnosis};
 /// (docs/diagnosis.md), and a diagnosis of the shipped machines needs a median of about
 /// 25 calls, 70 at most.
 pub const DEFAULT_REFINE_CALLS: usize = 100;
-/// The smallest fault refinement fits unless the spec's `diagnosis.smallest_fault` says
-/// otherwise ([`Diagnoser::smallest_fault`]).
-pub const SMALLEST_FAULT: f64 = refine::FLOOR;
+/// How close to healthy refinement may bring a cause it holds faulty unless the spec's
+/// `diagnosis.smallest_fault` says otherwise ([`Diagnoser::smallest_fault`]), as a
+/// fraction of the way to the end of its range: small enough that a fault the data shows
+/// at any size is fitted at that size, and above 0 so that a fault set stays itself (the
+/// set without the cause is its own hypothesis). It was the scenario prior's smallest
+/// magnitude (5 %) until issue 17: a detected fault below that came out as other causes,
+/// often a large pair along a direction the symptoms cannot see (docs/diagnosis.md,
+/// "Small faults").
+pub const SMALLEST_FAULT: f64 = 1e-4;
 pub use metrics::{
     by_band, evaluate_scenarios, run_scenarios, summarise, BandMetrics, Prior, ScenarioMetrics,
     ScenarioRun,

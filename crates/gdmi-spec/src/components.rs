@@ -80,8 +80,9 @@ impl Checker<'_> {
                 ),
             ));
         }
-        // The default rule's value is no declaration: a model trained without it fits.
-        Ok((h != 0.0_f64.clamp(c.lo, c.hi)).then_some(h))
+        // The default rule's value (`c` declares none yet) is no declaration: a model
+        // trained without it fits.
+        Ok((h != gdmi_diagnosis::scenario::healthy(c)).then_some(h))
     }
 
     /// A target (`tolerance:`) or a one-sided component (`min:` or `max:`, with an

@@ -20,15 +20,3 @@ mod residuals;
 mod screen;
 
 pub(crate) use allocate::refine;
-
-/// How close to healthy a fit may bring a cause it holds faulty by default
-/// ([`crate::SMALLEST_FAULT`], the spec's `diagnosis.smallest_fault`), as a fraction of
-/// the way to the end of its range: small enough that a fault the data shows at any size is
-/// fitted at that size (a fault is as small as its symptoms say, not the scenario
-/// prior's 5 %), and above 0 so that a fault set stays itself (the set without the cause
-/// is its own hypothesis).
-///
-/// It was the scenario prior's smallest magnitude (5 %) until issue 17: a detected fault
-/// below that could not be fitted and came out as other causes, often a large pair along
-/// a direction the symptoms cannot see (docs/diagnosis.md, "Small faults").
-pub(crate) const FLOOR: f64 = 1e-4;

@@ -16,8 +16,8 @@ pub(super) struct Residuals<'a, 'p> {
     pub(super) symptoms: &'a [f64],
     /// Plant calls left in the budget.
     pub(super) left: usize,
-    /// How close to healthy a fit may bring a cause it holds faulty ([`super::FLOOR`]
-    /// unless the spec's `smallest_fault` says otherwise).
+    /// How close to healthy a fit may bring a cause it holds faulty
+    /// ([`crate::SMALLEST_FAULT`] unless the spec's `smallest_fault` says otherwise).
     pub(super) least: f64,
 }
 

@@ -153,7 +153,7 @@ pub(super) fn neighbours(set: &[usize], n: usize, suspects: &[usize]) -> Vec<Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::refine::FLOOR;
+    use crate::SMALLEST_FAULT as FLOOR;
 
     fn unit(name: &str) -> Component {
         Component::linear(name, "1", 0.0, 1.0)

@@ -168,7 +168,8 @@ impl Checker<'_> {
                         ),
                     ));
                 };
-                if c.healthy.is_some_and(|h| h != 0.0) {
+                // A declared 0 within the range is the default rule's, so no declaration.
+                if c.healthy.is_some() {
                     return Err(self.err(
                         &at.index(i).key("healthy"),
                         format!(
