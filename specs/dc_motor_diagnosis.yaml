@@ -29,24 +29,24 @@ actions:
   - {name: load, range: [0, 1]}   # extra load torque (fraction of 0.5 N.m)
 
 goal:                       # current [A] and speed [rad/s] symptoms
-  - {name: I_rest, unit: A, range: [-0.5, 1], tolerance: 0.02, noise: 0.01}
-  - {name: w_rest, unit: rad/s, range: [-5, 10], tolerance: 0.5, noise: 0.1}
-  - {name: I_start, unit: A, range: [0, 8], tolerance: 0.02, noise: 0.01}
-  - {name: w_start, unit: rad/s, range: [0, 200], tolerance: 0.5, noise: 0.1}
-  - {name: I_start_rise, unit: A, range: [0, 20], tolerance: 0.02, noise: 0.01}
-  - {name: w_start_rise, unit: rad/s, range: [0, 100], tolerance: 0.5, noise: 0.1}
-  - {name: I_rev, unit: A, range: [-8, 4], tolerance: 0.02, noise: 0.01}
-  - {name: w_rev, unit: rad/s, range: [-200, 0], tolerance: 0.5, noise: 0.1}
-  - {name: I_rev_rise, unit: A, range: [-30, 0], tolerance: 0.02, noise: 0.01}
-  - {name: w_rev_rise, unit: rad/s, range: [-50, 150], tolerance: 0.5, noise: 0.1}
-  - {name: I_load, unit: A, range: [0, 16], tolerance: 0.02, noise: 0.01}
-  - {name: w_load, unit: rad/s, range: [-50, 150], tolerance: 0.5, noise: 0.1}
-  - {name: I_load_rise, unit: A, range: [0, 30], tolerance: 0.02, noise: 0.01}
-  - {name: w_load_rise, unit: rad/s, range: [-150, 50], tolerance: 0.5, noise: 0.1}
-  - {name: I_high, unit: A, range: [0, 16], tolerance: 0.02, noise: 0.01}
-  - {name: w_high, unit: rad/s, range: [0, 300], tolerance: 0.5, noise: 0.1}
-  - {name: I_high_rise, unit: A, range: [0, 40], tolerance: 0.02, noise: 0.01}
-  - {name: w_high_rise, unit: rad/s, range: [0, 200], tolerance: 0.5, noise: 0.1}
+  - {name: I_rest, unit: A, range: [-0.5, 1], tolerance: 0.02}
+  - {name: w_rest, unit: rad/s, range: [-5, 10], tolerance: 0.5}
+  - {name: I_start, unit: A, range: [0, 8], tolerance: 0.02}
+  - {name: w_start, unit: rad/s, range: [0, 200], tolerance: 0.5}
+  - {name: I_start_rise, unit: A, range: [0, 20], tolerance: 0.02}
+  - {name: w_start_rise, unit: rad/s, range: [0, 100], tolerance: 0.5}
+  - {name: I_rev, unit: A, range: [-8, 4], tolerance: 0.02}
+  - {name: w_rev, unit: rad/s, range: [-200, 0], tolerance: 0.5}
+  - {name: I_rev_rise, unit: A, range: [-30, 0], tolerance: 0.02}
+  - {name: w_rev_rise, unit: rad/s, range: [-50, 150], tolerance: 0.5}
+  - {name: I_load, unit: A, range: [0, 16], tolerance: 0.02}
+  - {name: w_load, unit: rad/s, range: [-50, 150], tolerance: 0.5}
+  - {name: I_load_rise, unit: A, range: [0, 30], tolerance: 0.02}
+  - {name: w_load_rise, unit: rad/s, range: [-150, 50], tolerance: 0.5}
+  - {name: I_high, unit: A, range: [0, 16], tolerance: 0.02}
+  - {name: w_high, unit: rad/s, range: [0, 300], tolerance: 0.5}
+  - {name: I_high_rise, unit: A, range: [0, 40], tolerance: 0.02}
+  - {name: w_high_rise, unit: rad/s, range: [0, 200], tolerance: 0.5}
 
 learner:
   hidden: [40]
@@ -58,8 +58,12 @@ solver:
 evaluation:
   goals: 20
 
-# Diagnosis (gdmi train / diagnose / evaluate --scenarios). Noise: 0.05 A and 0.5 rad/s
-# white noise per 1 ms sample, averaged over each symptom's window (100 samples or more),
-# doubled for coloured noise the averaging does not remove: 0.01 A and 0.1 rad/s.
+# Diagnosis (gdmi train / diagnose / evaluate --scenarios). Noise: the sensors' white
+# noise on each 1 ms sample, 0.05 A and 0.5 rad/s; each symptom's follows from what it
+# reads: the full 0.05 A and 0.5 rad/s for the readings at rest (one sample), 0.007 A and
+# 0.07 rad/s for a mean over 50 ms (51 samples).
 diagnosis:
   scenarios: 9000           # training simulations (the budget is 10 000 plant calls)
+  sensors:                  # noise per sample of each recorded signal
+    I: {noise: 0.05}        # A
+    w: {noise: 0.5}         # rad/s

@@ -42,33 +42,33 @@ constraints:                # the fault budget: leaks + clogs + pump losses + bi
   - {coefficients: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1], max: 1.0}
 
 goal:                       # level-sensor symptoms [cm]
-  - {name: y1_empty, unit: cm, range: [0, 10], tolerance: 0.2, noise: 0.2}
-  - {name: y2_empty, unit: cm, range: [0, 10], tolerance: 0.2, noise: 0.2}
-  - {name: y3_empty, unit: cm, range: [0, 10], tolerance: 0.2, noise: 0.2}
-  - {name: y1_q1, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_q1, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_q1, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y1_q2, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_q2, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_q2, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y1_both, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_both, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_both, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_both_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_both_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_both_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y1_low, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_low, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_low, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_low_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_low_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_low_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
+  - {name: y1_empty, unit: cm, range: [0, 10], tolerance: 0.2}
+  - {name: y2_empty, unit: cm, range: [0, 10], tolerance: 0.2}
+  - {name: y3_empty, unit: cm, range: [0, 10], tolerance: 0.2}
+  - {name: y1_q1, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q1, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q1, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_q2, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q2, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q2, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_both, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_both, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_both, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_both_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_both_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_both_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_low, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_low, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_low, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_low_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_low_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_low_rise, unit: cm, range: [0, 67], tolerance: 0.2}
 
 learner:
   hidden: [40]
@@ -80,9 +80,13 @@ solver:
 evaluation:
   goals: 20
 
-# Diagnosis (gdmi train / diagnose / evaluate --scenarios). Noise: level sensors with
-# 0.3 cm white noise per 10 s sample (0.5 % of the 62 cm tank), averaged over each
-# symptom's window: 0.2 cm for the two empty-tank samples, 0.1 cm for a phase's last
-# 100 s, 0.07 cm for its first 200 s.
+# Diagnosis (gdmi train / diagnose / evaluate --scenarios). Noise: the level sensors'
+# 0.3 cm white noise on each 10 s sample (0.5 % of the 62 cm tank); each symptom's follows
+# from its window (the trapezoid mean over the samples it reads): 0.21 cm for the two
+# empty-tank samples, 0.092 cm for a phase's last 100 s, 0.066 cm for its first 200 s.
 diagnosis:
   scenarios: 9000           # training simulations (the budget is 10 000 plant calls)
+  sensors:                  # noise per sample of each recorded signal [cm]
+    y1: {noise: 0.3}
+    y2: {noise: 0.3}
+    y3: {noise: 0.3}

@@ -64,33 +64,33 @@ actions:
   - {name: bias3, range: [0, 1]}
 
 goal:                       # level-sensor symptoms [cm]
-  - {name: y1_empty, unit: cm, range: [0, 10], tolerance: 0.2, noise: 0.2}
-  - {name: y2_empty, unit: cm, range: [0, 10], tolerance: 0.2, noise: 0.2}
-  - {name: y3_empty, unit: cm, range: [0, 10], tolerance: 0.2, noise: 0.2}
-  - {name: y1_q1, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_q1, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_q1, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y1_q2, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_q2, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_q2, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y1_both, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_both, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_both, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_both_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_both_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_both_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y1_low, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y2_low, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y3_low, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.1}
-  - {name: y1_low_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y2_low_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
-  - {name: y3_low_rise, unit: cm, range: [0, 67], tolerance: 0.2, noise: 0.07}
+  - {name: y1_empty, unit: cm, range: [0, 10], tolerance: 0.2}
+  - {name: y2_empty, unit: cm, range: [0, 10], tolerance: 0.2}
+  - {name: y3_empty, unit: cm, range: [0, 10], tolerance: 0.2}
+  - {name: y1_q1, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q1, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q1, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q1_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_q2, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q2, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q2, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_q2_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_both, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_both, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_both, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_both_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_both_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_both_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_low, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_low, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_low, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y1_low_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y2_low_rise, unit: cm, range: [0, 67], tolerance: 0.2}
+  - {name: y3_low_rise, unit: cm, range: [0, 67], tolerance: 0.2}
 
 learner:
   hidden: [40]
@@ -102,6 +102,10 @@ solver:
 evaluation:
   goals: 20
 
-# Diagnosis, as in three_tank_diagnosis.yaml (the same noise; see there).
+# Diagnosis, as in three_tank_diagnosis.yaml (the same sensors; see there).
 diagnosis:
   scenarios: 9000
+  sensors:
+    y1: {noise: 0.3}
+    y2: {noise: 0.3}
+    y3: {noise: 0.3}

@@ -265,11 +265,7 @@ fn a_cold_motor_that_no_declared_fault_explains_is_said_not_to_fit() {
     let dir = tempfile::tempdir().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let shipped = std::fs::read_to_string(root.join("specs/dc_motor_diagnosis.yaml")).unwrap();
-    let at = shipped.find("\ndiagnosis:").expect("a diagnosis block");
-    let small = format!(
-        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
-        &shipped[..at]
-    );
+    let small = common::diagnosis::with_settings(&shipped, common::diagnosis::SMALL);
     let spec = dir.path().join("motor.yaml");
     std::fs::write(&spec, &small).unwrap();
     // The symptoms of the healthy but cold motor, from the same simulator.

@@ -135,10 +135,14 @@ fn the_smallest_fault_refinement_fits_is_a_setting() {
     assert!(smallest_magnitude(&free) < 0.01, "{free:#}");
     // With the training mix's 5 %, no candidate names a cause below it.
     let text = std::fs::read_to_string(&spec).unwrap();
+    assert!(
+        text.contains("\ndiagnosis:\n"),
+        "a block-style diagnosis block"
+    );
     let floored = dir.path().join("floored.yaml");
     std::fs::write(
         &floored,
-        text.replace("diagnosis: {", "diagnosis: {smallest_fault: 0.05, "),
+        text.replace("\ndiagnosis:\n", "\ndiagnosis:\n  smallest_fault: 0.05\n"),
     )
     .unwrap();
     let held = diagnose(&floored);
@@ -152,7 +156,7 @@ fn the_smallest_fault_refinement_fits_is_a_setting() {
     let bad = dir.path().join("bad.yaml");
     std::fs::write(
         &bad,
-        text.replace("diagnosis: {", "diagnosis: {smallest_fault: 0, "),
+        text.replace("\ndiagnosis:\n", "\ndiagnosis:\n  smallest_fault: 0\n"),
     )
     .unwrap();
     let out = gdmi(&["check", bad.to_str().unwrap()]);

@@ -133,6 +133,116 @@ fn a_measured_run_is_read_into_the_specs_symptoms_and_diagnosed() {
     assert_eq!(runs[1]["detected"], true, "{:#}", runs[1]);
 }
 
+/// The columns of a trace `gdmi fmu simulate` wrote: each name and its values.
+fn columns(path: &Path) -> Vec<(String, Vec<f64>)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let mut cols: Vec<(String, Vec<f64>)> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|n| (n.trim_matches('"').to_string(), vec![]))
+        .collect();
+    for line in lines {
+        for (c, cell) in cols.iter_mut().zip(line.split(',')) {
+            c.1.push(cell.parse().unwrap());
+        }
+    }
+    cols
+}
+
+/// Sensor noise as a real sensor makes it — white per sample, a bias per run — added to
+/// the samples of a measured run of the healthy machine, and the symptoms read off the
+/// noisy run with the spec's own features: the detection test, in the covariance the
+/// spec derives from its sensors, alarms at the rate asked (1 %). Tested as if the
+/// symptoms were independent, the same runs alarm several times as often.
+#[test]
+fn per_sample_sensor_noise_on_a_measured_run_alarms_at_the_rate_asked() {
+    use rand_distr::{Distribution, StandardNormal};
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("healthy.csv");
+    simulate("leak2=0", "10", &csv);
+    let shipped = std::fs::read_to_string("specs/three_tank_diagnosis_fmu.yaml").unwrap();
+    assert!(
+        shipped.contains("    y1: {noise: 0.3}\n"),
+        "the shipped sensors"
+    );
+    // The shipped sensors with a bias of a third of their white noise.
+    let biased = shipped
+        .replace("{noise: 0.3}", "{noise: 0.3, bias: 0.1}")
+        .replace(
+            "../target/fmus/",
+            &format!("{}/target/fmus/", env!("CARGO_MANIFEST_DIR")),
+        );
+    let path = dir.path().join("biased.yaml");
+    std::fs::write(&path, biased).unwrap();
+    gdmi_fmu_pack::packed_for_tests().unwrap();
+    let spec = gdmi_spec::load(&path).expect("the spec loads");
+    let noise = spec.diagnosis.as_ref().unwrap().noise.clone();
+    assert_eq!(noise.sensors.len(), 3);
+    let reading = spec.plant.trace_reading().unwrap();
+    let cols = columns(&csv);
+    let time = &cols[0].1;
+    assert_eq!(time.len(), 321);
+    let signal = |name: &str| cols.iter().position(|(n, _)| n == name).unwrap();
+    let read = |cols: &[(String, Vec<f64>)]| -> Vec<f64> {
+        reading
+            .symptoms
+            .iter()
+            .map(|(s, f)| f.of(time, &cols[signal(s)].1))
+            .collect()
+    };
+    let clean = read(&cols);
+    let n = clean.len();
+    let threshold = gdmi_diagnosis::NoiseModel::threshold(n, 0.01);
+    let independent = gdmi_diagnosis::NoiseModel::independent(noise.std.clone());
+    let mut rng = gdmi_core::rng::stream(11, 0);
+    let draws = 4000;
+    let (mut whitened, mut diagonal) = (0, 0);
+    for _ in 0..draws {
+        let mut noisy = cols.clone();
+        for (name, values) in noisy.iter_mut().skip(1) {
+            let s = noise.sensors.iter().find(|s| &s.signal == name).unwrap();
+            let z: f64 = StandardNormal.sample(&mut rng);
+            let bias = s.bias * z;
+            for v in values.iter_mut() {
+                let white: f64 = StandardNormal.sample(&mut rng);
+                *v += s.noise * white + bias;
+            }
+        }
+        let y = read(&noisy);
+        whitened += usize::from(noise.chi2(&y, &clean) > threshold);
+        diagonal += usize::from(independent.chi2(&y, &clean) > threshold);
+    }
+    let (w, d) = (
+        whitened as f64 / draws as f64,
+        diagonal as f64 / draws as f64,
+    );
+    eprintln!("false alarms: whitened {w}, as if independent {d}");
+    // 1 % asked; the binomial standard error at 4000 draws is 0.16 %.
+    assert!((0.006..0.015).contains(&w), "whitened: {w}");
+    assert!(d > 3.0 * w, "as if independent: {d} (whitened {w})");
+}
+
+/// `gdmi check` spells out what the sensors make of each symptom's noise: a reading at
+/// rest is one sample (the sensor's own 0.05 A); a mean over 50 ms of 1 ms samples is the
+/// trapezoid's over 51, σ·√(49 + 2·¼)/50.
+#[test]
+fn check_shows_the_noise_each_symptom_gets_from_its_sensor() {
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let out = gdmi(&["check", "specs/dc_motor_diagnosis.yaml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let said = text(&out.stdout);
+    let mean = 0.05 * 49.5f64.sqrt() / 50.0;
+    assert!((mean - 0.007036).abs() < 5e-7);
+    assert!(
+        said.contains("sensor I (0.05 per sample): I_rest 0.05000, I_start 0.007036,"),
+        "{said}"
+    );
+    assert!(said.contains("sensor w (0.5 per sample): w_rest 0.5000, w_start 0.07036,"));
+}
+
 #[test]
 fn a_trace_that_cannot_be_read_into_the_symptoms_is_bad_input() {
     std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();

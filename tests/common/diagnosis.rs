@@ -4,15 +4,30 @@
 use super::{gdmi, stderr};
 use std::path::{Path, PathBuf};
 
+/// A small diagnoser's training settings.
+pub const SMALL: &[&str] = &[
+    "scenarios: 400",
+    "epochs: 15",
+    "hidden: [32]",
+    "learning_rate: 0.003",
+];
+
+/// A shipped diagnosis spec's text with the training settings of its `diagnosis:` block
+/// (its `scenarios:` line) replaced by `settings`; the sensors and the rest stay.
+pub fn with_settings(text: &str, settings: &[&str]) -> String {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("  scenarios: 9000"))
+        .expect("a shipped diagnosis block");
+    let block: Vec<String> = settings.iter().map(|s| format!("  {s}")).collect();
+    text.replacen(line, &block.join("\n"), 1)
+}
+
 /// The shipped three-tank diagnosis spec with a small diagnoser, written into `dir`.
 pub fn small_tank_spec(dir: &Path) -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();
-    let at = text.find("\ndiagnosis:").expect("a diagnosis block");
-    let small = format!(
-        "{}\ndiagnosis: {{scenarios: 400, epochs: 15, hidden: [32], learning_rate: 0.003}}\n",
-        &text[..at]
-    );
+    let small = with_settings(&text, SMALL);
     let path = dir.join("tank.yaml");
     std::fs::write(&path, small).unwrap();
     path

@@ -100,11 +100,8 @@ fn shared() -> &'static Shared {
             .unwrap();
         assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
         let tank = spec_text("three_tank_diagnosis.yaml");
-        let at = tank.find("\ndiagnosis:").unwrap();
-        let tank_spec = format!(
-            "{}\ndiagnosis: {{scenarios: 40, epochs: 2, hidden: [6]}}\n",
-            &tank[..at]
-        );
+        let tank_spec =
+            common::diagnosis::with_settings(&tank, &["scenarios: 40", "epochs: 2", "hidden: [6]"]);
         std::fs::write(dir.path().join("tank.yaml"), &tank_spec).unwrap();
         let out = Command::new(env!("CARGO_BIN_EXE_gdmi"))
             .current_dir(dir.path())

@@ -85,8 +85,8 @@ fn nonsense_is_refused_not_run() {
     let tank = &shared().tank_spec;
     let in_spec = edit(
         tank,
-        "diagnosis: {scenarios: 40",
-        "diagnosis: {symptoms: {odd: {y1_empty: 1e308, y2_empty: 0, y3_empty: 0, y1_q1: 0, y2_q1: 0, y3_q1: 0, y1_q2: 0, y2_q2: 0, y3_q2: 0}}, scenarios: 40",
+        "  scenarios: 40",
+        "  symptoms: {odd: {y1_empty: 1e308, y2_empty: 0, y3_empty: 0, y1_q1: 0, y2_q1: 0, y3_q1: 0, y1_q2: 0, y2_q2: 0, y3_q2: 0}}\n  scenarios: 40",
     );
     cases.push(check(
         "a spec's symptom 1e308".into(),

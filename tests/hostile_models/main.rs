@@ -61,14 +61,10 @@ fn trained() -> &'static Trained {
 
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let spec = std::fs::read_to_string(root.join("specs/three_tank_diagnosis.yaml")).unwrap();
-        let at = spec.find("\ndiagnosis:").unwrap();
         let tank_spec = dir.join("tank.yaml");
         std::fs::write(
             &tank_spec,
-            format!(
-                "{}\ndiagnosis: {{scenarios: 40, epochs: 2, hidden: [6]}}\n",
-                &spec[..at]
-            ),
+            common::diagnosis::with_settings(&spec, &["scenarios: 40", "epochs: 2", "hidden: [6]"]),
         )
         .unwrap();
         let tank = dir.join("tank.model.json");

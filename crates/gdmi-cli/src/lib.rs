@@ -258,7 +258,39 @@ fn check(path: &std::path::Path) -> anyhow::Result<ExitCode> {
         spec.problem.goal_dim(),
         spec.goals.len()
     );
+    // What the sensors make of each symptom's noise, which the spec does not spell out.
+    if let Some(d) = &spec.diagnosis {
+        let names = spec.goal_names();
+        for s in &d.noise.sensors {
+            let read: Vec<String> = s
+                .reads
+                .iter()
+                .map(|r| {
+                    format!(
+                        "{} {}",
+                        names[r.symptom],
+                        significant(d.noise.std[r.symptom])
+                    )
+                })
+                .collect();
+            println!(
+                "  sensor {} ({} per sample): {}",
+                s.signal,
+                s.noise,
+                read.join(", ")
+            );
+        }
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `x` to four significant digits.
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let decimals = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}")
 }
 
 /// The method a command runs, and what its goals start from.

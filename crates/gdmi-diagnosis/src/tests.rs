@@ -100,7 +100,7 @@ pub(super) fn recorded_problem() -> (Problem, Arc<AtomicUsize>, Seen) {
 }
 
 pub(super) fn noise() -> NoiseModel {
-    NoiseModel { std: vec![0.03; 6] }
+    NoiseModel::independent(vec![0.03; 6])
 }
 
 pub(super) fn settings() -> DiagnosisSettings {

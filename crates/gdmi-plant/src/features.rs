@@ -89,6 +89,69 @@ impl Feature {
             } => crossing(t, x, threshold, direction, window),
         }
     }
+
+    /// For a feature linear in the signal (`final`, `at`, `mean`, `integral`), its weights
+    /// on the samples at times `t`: the feature of `x` is `Σ w[i] x[first + i]`, and the
+    /// pair is `(first, w)`, the weights from the first to the last sample it reads.
+    /// `None` for the others (`min`, `max`, `rms`, `crossing`), which are not.
+    pub fn weights(&self, t: &[f64]) -> Option<(usize, Vec<f64>)> {
+        let n = t.len();
+        if n == 0 {
+            return None;
+        }
+        let mut w = vec![0.0; n];
+        match *self {
+            Feature::Final => w[n - 1] = 1.0,
+            Feature::At(time) => interpolation(t, time, 1.0, &mut w),
+            Feature::Mean(win) => {
+                let (a, b) = bounds(t, win);
+                if b > a {
+                    integral_weights(t, a, b, 1.0 / (b - a), &mut w);
+                } else {
+                    interpolation(t, a, 1.0, &mut w);
+                }
+            }
+            Feature::Integral(win) => {
+                let (a, b) = bounds(t, win);
+                integral_weights(t, a, b, 1.0, &mut w);
+            }
+            Feature::Min(_) | Feature::Max(_) | Feature::Rms(_) | Feature::Crossing { .. } => {
+                return None
+            }
+        }
+        let first = w.iter().position(|&v| v != 0.0).unwrap_or(0);
+        let last = w.iter().rposition(|&v| v != 0.0).unwrap_or(0);
+        Some((first, w[first..=last.max(first)].to_vec()))
+    }
+}
+
+/// Adds `scale` times the weights of [`value_at`]`(t, ·, time)` to `w`.
+fn interpolation(t: &[f64], time: f64, scale: f64, w: &mut [f64]) {
+    let i = t.partition_point(|&s| s <= time);
+    if i == 0 {
+        w[0] += scale;
+    } else if i == t.len() {
+        w[t.len() - 1] += scale;
+    } else if t[i] == t[i - 1] {
+        w[i] += scale;
+    } else {
+        let u = (time - t[i - 1]) / (t[i] - t[i - 1]);
+        w[i - 1] += scale * (1.0 - u);
+        w[i] += scale * u;
+    }
+}
+
+/// Adds `scale` times the weights of [`integral`]`(t, ·, a, b, false)` to `w`.
+fn integral_weights(t: &[f64], a: f64, b: f64, scale: f64, w: &mut [f64]) {
+    for i in 1..t.len() {
+        let (s0, s1) = (t[i - 1].max(a), t[i].min(b));
+        if s1 <= s0 {
+            continue;
+        }
+        let half = scale * (s1 - s0) / 2.0;
+        interpolation(t, s0, half, w);
+        interpolation(t, s1, half, w);
+    }
 }
 
 /// The window clipped to the trace.
@@ -206,6 +269,46 @@ mod tests {
         assert!((Feature::Integral(w(1.0, 1.5)).of(&T, &X) - 1.25).abs() < 1e-12);
         // A window of zero width: the value there.
         assert_eq!(Feature::Mean(w(1.5, 1.5)).of(&T, &X), 3.0);
+    }
+
+    #[test]
+    fn the_weights_of_a_linear_feature_give_the_feature_and_the_others_have_none() {
+        // An uneven grid, and windows ending between samples, at samples and outside.
+        let t = [0.0, 0.5, 1.0, 2.0, 2.5, 4.0, 5.0];
+        let x = [1.0, -2.0, 3.5, 0.25, 7.0, -1.5, 2.0];
+        let linear = [
+            Feature::Final,
+            Feature::At(0.0),
+            Feature::At(1.7),
+            Feature::At(2.0),
+            Feature::At(9.0),
+            Feature::Mean(Window::default()),
+            Feature::Mean(w(0.7, 2.2)),
+            Feature::Mean(w(1.0, 2.5)),
+            Feature::Mean(w(3.0, 3.0)),
+            Feature::Integral(w(-1.0, 4.5)),
+        ];
+        for f in linear {
+            let (first, wts) = f.weights(&t).unwrap();
+            let dot: f64 = wts.iter().zip(&x[first..]).map(|(a, b)| a * b).sum();
+            let want = f.of(&t, &x);
+            assert!((dot - want).abs() < 1e-12, "{f:?}: {dot} vs {want}");
+            assert!(wts[0] != 0.0 && wts[wts.len() - 1] != 0.0, "{f:?}: trimmed");
+        }
+        // The mean over [1, 2.5] reads the samples at 1, 2 and 2.5 only.
+        assert_eq!(Feature::Mean(w(1.0, 2.5)).weights(&t).unwrap().0, 2);
+        for f in [
+            Feature::Min(Window::default()),
+            Feature::Max(Window::default()),
+            Feature::Rms(Window::default()),
+            Feature::Crossing {
+                threshold: 0.0,
+                direction: Direction::Up,
+                window: Window::default(),
+            },
+        ] {
+            assert_eq!(f.weights(&t), None, "{f:?}");
+        }
     }
 
     #[test]

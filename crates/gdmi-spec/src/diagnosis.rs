@@ -1,11 +1,13 @@
 //! The diagnosis part of a spec: measurement noise on the goal components (`noise:`, the
-//! standard deviation in the component's unit) and a `diagnosis:` block. A spec with a
+//! standard deviation in the component's unit, or a sensor's under `diagnosis.sensors`:
+//! crate::sensors) and a `diagnosis:` block. A spec with a
 //! `diagnosis:` block is a diagnosis spec: its actions are the causes (faults), its goal
 //! components the symptoms.
 
 use crate::error::FieldPath;
 use crate::load::{Checker, R};
 use crate::num::Num;
+use crate::plants::TraceReading;
 use gdmi_core::GoalComponent;
 use gdmi_diagnosis::{DiagnosisSettings, NoiseModel};
 use serde::Deserialize;
@@ -32,6 +34,9 @@ pub struct RawDiagnosis {
     /// The smallest fault refinement fits, a fraction of the way from healthy to a
     /// cause's range end (default [`gdmi_diagnosis::SMALLEST_FAULT`]).
     pub smallest_fault: Option<Num>,
+    /// The sensors' noise per sample of their signals, `{signal: {noise, bias, drift}}`
+    /// (the symptoms read off them get theirs from it: crate::sensors).
+    pub sensors: Option<BTreeMap<String, crate::sensors::RawSensor>>,
     /// Named sets of observed symptoms, `{name: {symptom: value, ...}}`.
     pub symptoms: Option<BTreeMap<String, BTreeMap<String, Num>>>,
 }
@@ -56,6 +61,7 @@ impl Checker<'_> {
         noise: &[Option<Num>],
         goal: &[GoalComponent],
         causes: usize,
+        reading: Option<&TraceReading>,
     ) -> R<Option<DiagnosisSpec>> {
         let root = FieldPath::root();
         let Some(raw) = raw else {
@@ -67,24 +73,7 @@ impl Checker<'_> {
             }
             return Ok(None);
         };
-        let std = noise
-            .iter()
-            .enumerate()
-            .map(|(i, n)| {
-                let at = root.key("goal").index(i);
-                match n {
-                    Some(v) => self.positive(&at.key("noise"), *v),
-                    None => Err(self.err(
-                        &at,
-                        format!(
-                            "a diagnosis spec needs `noise` on every symptom: the measurement noise's standard deviation of `{}`, in {}",
-                            goal[i].component.name,
-                            if goal[i].component.unit.is_empty() { "its unit" } else { &goal[i].component.unit }
-                        ),
-                    )),
-                }
-            })
-            .collect::<R<Vec<f64>>>()?;
+        let noise = self.noise_model(raw.sensors.as_ref(), noise, goal, reading)?;
         let at = root.key("diagnosis");
         let defaults = DiagnosisSettings::default();
         use crate::limits::{at_most, MAX_CANDIDATES, MAX_EPOCHS, MAX_SCENARIOS};
@@ -179,7 +168,7 @@ impl Checker<'_> {
             symptoms.push((name.clone(), values));
         }
         Ok(Some(DiagnosisSpec {
-            noise: NoiseModel { std },
+            noise,
             settings,
             refine_calls: match raw.refine_calls {
                 Some(n) => at_most(n, crate::limits::MAX_CALLS_PER_GOAL, "refine calls")

@@ -17,6 +17,7 @@ mod named_files;
 mod num;
 mod plants;
 mod raw;
+mod sensors;
 mod solver;
 mod symptoms;
 mod trace;

@@ -259,6 +259,7 @@ impl Checker<'_> {
             &noise,
             &problem.goal,
             problem.actions.dim(),
+            binding.trace_reading().as_ref(),
         )?;
         let (evaluation_goals, sampler) = self.evaluation(&raw.evaluation, &binding, &problem)?;
         Ok(Spec {

@@ -211,7 +211,7 @@ impl Table {
     /// Every row at its grid time (within [`GRID_JITTER`] of a step), and a row for each
     /// of the grid's times.
     fn check_grid(&self, time: &[f64], r: &TraceReading) -> Result<(), (Place, String)> {
-        let grid = grid(r, self.rows.len() + 1);
+        let grid = r.times(self.rows.len() + 1);
         let steps = if grid.len() > self.rows.len() {
             // At least one more than the trace has: how many is for the message alone.
             (((r.stop - r.start) / r.step) * (1.0 - 1e-9)).ceil() as usize
@@ -255,29 +255,6 @@ impl Table {
         }
         Ok(())
     }
-}
-
-/// The first `limit` times of the run's grid (fewer when the run has fewer): `start`,
-/// then `start + n·step`, the last clipped to `stop`, as the scripted and the FMU runs
-/// take their communication steps (a time within 1e-9 of the stop is the stop).
-fn grid(r: &TraceReading, limit: usize) -> Vec<f64> {
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
-    let mut times = vec![r.start];
-    let mut n = 1.0;
-    while times.len() < limit {
-        let last = times[times.len() - 1];
-        if last > r.stop || close(last, r.stop) {
-            break;
-        }
-        let next = r.start + n * r.step;
-        times.push(if next > r.stop && !close(next, r.stop) {
-            r.stop
-        } else {
-            next
-        });
-        n += 1.0;
-    }
-    times
 }
 
 /// A CSV line's fields with the 1-based column each starts at; commas within double

@@ -41,10 +41,11 @@ fn tank() -> &'static (Spec, Model, Vec<u8>) {
     TANK_MODEL.get_or_init(|| {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../specs");
         let text = std::fs::read_to_string(root.join("three_tank_diagnosis.yaml")).unwrap();
-        let at = text.find("\ndiagnosis:").unwrap();
-        let text = format!(
-            "{}\ndiagnosis: {{scenarios: 30, epochs: 1, hidden: [3]}}\n",
-            &text[..at]
+        // The shipped sensors stay; the training shrinks.
+        let text = text.replacen(
+            "  scenarios: 9000",
+            "  scenarios: 30\n  epochs: 1\n  hidden: [3]\n  #",
+            1,
         );
         let spec = load_str(&root.join("tank.yaml"), &text).unwrap();
         let d = spec.diagnosis.clone().unwrap();

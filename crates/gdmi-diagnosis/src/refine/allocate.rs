@@ -48,7 +48,7 @@ pub(crate) fn refine(
     let mut res = Residuals {
         sim,
         causes,
-        std: &noise.std,
+        noise,
         symptoms,
         left: budget,
         least,

@@ -1,6 +1,7 @@
 //! What a fit sees of the plant: a hypothesis's faulty causes as signed range fractions,
 //! and the noise-scaled residual of the observed symptoms there, one counted call each.
 
+use crate::noise::NoiseModel;
 use crate::scenario::{self, fraction, from_fraction};
 use crate::simulate::Simulator;
 use gdmi_core::encoding::Component;
@@ -11,8 +12,8 @@ use nalgebra::DVector;
 pub(super) struct Residuals<'a, 'p> {
     pub(super) sim: &'a mut Simulator<'p>,
     pub(super) causes: &'a [Component],
-    /// The symptoms' noise levels.
-    pub(super) std: &'a [f64],
+    /// The symptoms' noise.
+    pub(super) noise: &'a NoiseModel,
     pub(super) symptoms: &'a [f64],
     /// Plant calls left in the budget.
     pub(super) left: usize,
@@ -40,13 +41,7 @@ impl Residuals<'_, '_> {
         for (slot, &i) in x.iter_mut().zip(faulty) {
             *slot = fraction(&self.causes[i], v[i]);
         }
-        let r = DVector::from_iterator(
-            y.len(),
-            y.iter()
-                .zip(self.symptoms)
-                .zip(self.std)
-                .map(|((a, b), s)| (a - b) / s),
-        );
+        let r = DVector::from_vec(self.noise.whitened(&y, self.symptoms));
         Some((r, v))
     }
 

@@ -15,13 +15,7 @@ pub(super) fn ambiguity_groups(
     within: f64,
 ) -> Vec<Vec<usize>> {
     let n = probes.len();
-    let scaled = |y: &[f64]| -> Vec<f64> {
-        y.iter()
-            .zip(nominal)
-            .zip(&noise.std)
-            .map(|((a, b), s)| (a - b) / s)
-            .collect()
-    };
+    let scaled = |y: &[f64]| -> Vec<f64> { noise.whitened(y, nominal) };
     let curve = |i: usize| -> Option<Vec<Vec<f64>>> {
         let mut pts = vec![vec![0.0; nominal.len()]];
         for p in &probes[i] {

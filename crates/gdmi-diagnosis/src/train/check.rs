@@ -133,15 +133,7 @@ impl DiagnosisModel {
     /// counts of plant calls and failures that training could have made.
     pub fn check(&self, causes: usize, symptoms: usize) -> Result<(), InvalidField> {
         self.settings.check()?;
-        let per_symptom = format!("one per symptom: {symptoms}");
-        let noise = &self.noise.std;
-        length("noise.std", noise, symptoms, &per_symptom)?;
-        each(
-            "noise.std",
-            noise,
-            |_| "a finite standard deviation above 0".into(),
-            |_, s| s.is_finite() && s > 0.0,
-        )?;
+        self.noise.check(symptoms)?;
         let want = max_faults(causes);
         if self.max_faults != want {
             return Err(invalid(

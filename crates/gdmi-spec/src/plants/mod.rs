@@ -99,6 +99,31 @@ pub struct TraceReading {
     pub symptoms: Vec<(String, gdmi_core::features::Feature)>,
 }
 
+impl TraceReading {
+    /// The first `limit` times of the run's grid (fewer when the run has fewer): `start`,
+    /// then `start + n·step`, the last clipped to `stop`, as the scripted and the FMU runs
+    /// take their communication steps (a time within 1e-9 of the stop is the stop).
+    pub fn times(&self, limit: usize) -> Vec<f64> {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+        let mut times = vec![self.start];
+        let mut n = 1.0;
+        while times.len() < limit {
+            let last = times[times.len() - 1];
+            if last > self.stop || close(last, self.stop) {
+                break;
+            }
+            let next = self.start + n * self.step;
+            times.push(if next > self.stop && !close(next, self.stop) {
+                self.stop
+            } else {
+                next
+            });
+            n += 1.0;
+        }
+        times
+    }
+}
+
 /// The checked components a plant binds to.
 pub(crate) struct Components<'a> {
     pub actions: &'a [Component],
