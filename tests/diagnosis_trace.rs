@@ -225,6 +225,78 @@ fn per_sample_sensor_noise_on_a_measured_run_alarms_at_the_rate_asked() {
     assert!(d > 3.0 * w, "as if independent: {d} (whitened {w})");
 }
 
+/// `gdmi evaluate --traces DIR` scores the diagnoses of a folder of measured runs
+/// against their true faults (`faults.csv`) as `--scenarios` scores sampled ones; a
+/// folder whose true faults do not match its traces is bad input, named by line.
+#[test]
+fn a_folder_of_traces_with_known_faults_is_evaluated() {
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, model) = common::diagnosis::small_tank(dir.path());
+    let traces = dir.path().join("runs");
+    std::fs::create_dir(&traces).unwrap();
+    simulate("leak2=0", "10", &traces.join("healthy.csv"));
+    simulate("leak2=0.2", "10", &traces.join("leak.csv"));
+    simulate("clog13=0.3", "10", &traces.join("clog.csv"));
+    let faults = traces.join("faults.csv");
+    std::fs::write(
+        &faults,
+        "trace,leak2,clog13\nhealthy.csv,0,0\nleak.csv,0.2,0\nclog.csv,0,0.3\n",
+    )
+    .unwrap();
+    let evaluate = |extra: &[&str]| {
+        let mut args = vec![
+            "evaluate",
+            spec.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "--traces",
+            traces.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        gdmi(&args)
+    };
+    let v = json_ok(&evaluate(&["--refine-calls", "30", "--format", "json"]));
+    assert_eq!(v["prior"], "traces", "{v:#}");
+    assert_eq!(v["scenarios"], 3);
+    assert_eq!(v["by_fault_count"], serde_json::json!([1, 2, 0, 0]));
+    assert_eq!(v["false_alarm_rate"], 0.0, "{v:#}");
+    assert_eq!(v["detection_rate"], 1.0, "{v:#}");
+    assert_eq!(v["top1_single"], 1.0, "{v:#}");
+    assert!(v["rmse_pct"]["overall"].as_f64().unwrap() < 2.0, "{v:#}");
+
+    let refused = |needles: &[&str]| {
+        let out = evaluate(&[]);
+        let e = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{e}");
+        for n in needles {
+            assert!(e.contains(n), "`{n}` not in: {e}");
+        }
+    };
+    let truth = faults.display().to_string();
+    std::fs::write(
+        &faults,
+        "trace,leak2\nhealthy.csv,0\nleak.csv,0.2\nclog.csv,0\ngone.csv,0\n",
+    )
+    .unwrap();
+    refused(&[&format!("{truth}:5:1"), "no trace `gone.csv`"]);
+    std::fs::write(&faults, "trace,leak2\nhealthy.csv,0\nleak.csv,0.2\n").unwrap();
+    refused(&["clog.csv: the trace has no row"]);
+    std::fs::write(
+        &faults,
+        "trace,leak2\nhealthy.csv,0\nleak.csv,0.7\nclog.csv,0\n",
+    )
+    .unwrap();
+    refused(&[
+        &format!("{truth}:3:10"),
+        "`leak2`: expected a value in its range [0, 0.5], found `0.7`",
+    ]);
+    std::fs::write(&faults, "trace,leak9\nhealthy.csv,0\n").unwrap();
+    refused(&[&format!("{truth}:1:7"), "`leak9` is not a cause"]);
+    std::fs::remove_file(&faults).unwrap();
+    refused(&["faults.csv: no such file", "a row per trace"]);
+}
+
 /// `gdmi check` spells out what the sensors make of each symptom's noise: a reading at
 /// rest is one sample (the sensor's own 0.05 A); a mean over 50 ms of 1 ms samples is the
 /// trapezoid's over 51, σ·√(49 + 2·¼)/50.

@@ -193,20 +193,35 @@ pub struct EvaluateArgs {
     /// (--goals, --method, --set, --max-calls) do not go with it.
     #[arg(
         long,
+        group = "diagnosis_source",
         value_parser = count(1, limits::MAX_SCENARIOS, "scenarios"),
         conflicts_with_all = ["goals", "method", "sets", "max_calls"]
     )]
     pub scenarios: Option<usize>,
-    /// With --scenarios: plant calls each diagnosis may spend refining (default: the
-    /// spec's `diagnosis.refine_calls`, 100 when it gives none; 0 = the trained net alone).
-    #[arg(long, requires = "scenarios", value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "refine calls"))]
+    /// Diagnosis specs: diagnose the measured traces in DIR (its `.csv` files but
+    /// `faults.csv`, read as --trace reads them) and score the diagnoses as --scenarios
+    /// does, against the true faults in DIR/faults.csv: a header `trace,<cause>,...` and
+    /// a row per trace, its file name and the causes' values (a cause the header leaves
+    /// out is healthy).
+    #[arg(
+        long,
+        value_name = "DIR",
+        group = "diagnosis_source",
+        conflicts_with_all = ["goals", "method", "sets", "max_calls"]
+    )]
+    pub traces: Option<PathBuf>,
+    /// With --scenarios or --traces: plant calls each diagnosis may spend refining
+    /// (default: the spec's `diagnosis.refine_calls`, 100 when it gives none; 0 = the
+    /// trained net alone).
+    #[arg(long, requires = "diagnosis_source", value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "refine calls"))]
     pub refine_calls: Option<usize>,
-    /// With --scenarios: write the confusion matrix (true single cause × top cause) as CSV.
-    #[arg(long, value_name = "FILE.csv", requires = "scenarios")]
+    /// With --scenarios or --traces: write the confusion matrix (true single cause × top
+    /// cause) as CSV.
+    #[arg(long, value_name = "FILE.csv", requires = "diagnosis_source")]
     pub csv: Option<PathBuf>,
-    /// With --scenarios: write one CSV row per scenario — its true causes, the top
-    /// candidate's, the weight of the true fault set, residual, plant calls, error.
-    #[arg(long, value_name = "FILE.csv", requires = "scenarios")]
+    /// With --scenarios or --traces: write one CSV row per scenario — its true causes,
+    /// the top candidate's, the weight of the true fault set, residual, plant calls, error.
+    #[arg(long, value_name = "FILE.csv", requires = "diagnosis_source")]
     pub scenario_csv: Option<PathBuf>,
     /// With --scenarios: where the faults' sizes come from. `mix`: the training mix,
     /// uniform from 5 % to all of each cause's range. `threshold`: log-uniform from each

@@ -156,8 +156,9 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// The trace files `given` names: files as given, folders as the `.csv` files in them
-/// (sorted by name). A folder without one is bad input.
-fn traces(given: &[std::path::PathBuf]) -> anyhow::Result<Vec<std::path::PathBuf>> {
+/// but `faults.csv` (the true faults of `evaluate --traces`), sorted by name. A folder
+/// without one is bad input.
+pub(crate) fn traces(given: &[std::path::PathBuf]) -> anyhow::Result<Vec<std::path::PathBuf>> {
     let mut out = vec![];
     for path in given {
         if !path.is_dir() {
@@ -171,7 +172,11 @@ fn traces(given: &[std::path::PathBuf]) -> anyhow::Result<Vec<std::path::PathBuf
             .map(|e| e.map(|e| e.path()).map_err(unreadable))
             .collect::<Result<Vec<_>, _>>()?
             .into_iter()
-            .filter(|p| p.is_file() && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")))
+            .filter(|p| {
+                p.is_file()
+                    && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+                    && p.file_name().is_some_and(|n| n != gdmi_spec::FAULTS_FILE)
+            })
             .collect();
         if inside.is_empty() {
             return Err(AsIs(format!(

@@ -1,20 +1,103 @@
 //! `gdmi evaluate SPEC --scenarios N` on a diagnosis spec: sampled fault scenarios,
-//! noisy symptoms, and how well the diagnoser does on them.
+//! noisy symptoms, and how well the diagnoser does on them; `--traces DIR`: measured
+//! traces of machines whose faults are known, scored the same way.
 
 use crate::cli::{EvaluateArgs, Format, ScenarioPrior};
 use crate::output::{csv_field, emit, write_atomic};
+use crate::resolve::AsIs;
 use crate::resolve::RunArgs;
 use crate::solve::number;
 use anyhow::Context;
 use gdmi_diagnosis::threshold::DetectionLimits;
-use gdmi_diagnosis::{by_band, run_scenarios, scenario_records, summarise, BandMetrics, Prior};
+use gdmi_diagnosis::{
+    by_band, run_observed, run_scenarios, scenario_records, summarise, BandMetrics, Prior, Scenario,
+};
 use serde_json::{json, Map};
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitCode> {
+/// What an evaluation diagnoses.
+pub enum Source<'a> {
+    /// This many scenarios sampled from the prior of `--prior`.
+    Sampled(usize),
+    /// The traces in this folder, with their true faults (`faults.csv`).
+    Traces(&'a Path),
+}
+
+/// The traces in `dir` read into symptoms, each with its true faults, in file order.
+fn traced_cases(spec: &gdmi_spec::Spec, dir: &Path) -> anyhow::Result<Vec<(Scenario, Vec<f64>)>> {
+    let truth = dir.join(gdmi_spec::FAULTS_FILE);
+    if !truth.is_file() {
+        return Err(AsIs(format!(
+            "{}: no such file; a folder of traces to evaluate holds the true faults of each trace there: a header `trace,<cause>,...` and a row per trace (its file name, the causes' values; a cause left out is healthy)",
+            truth.display()
+        ))
+        .into());
+    }
+    let rows = gdmi_spec::read_faults(&truth, spec).map_err(|e| AsIs(e.to_string()))?;
+    let files = crate::diagnose::traces(&[dir.to_path_buf()])?;
+    let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned());
+    if let Some(r) = rows.iter().find(|r| {
+        !files
+            .iter()
+            .any(|f| name(f).as_deref() == Some(r.trace.as_str()))
+    }) {
+        return Err(AsIs(format!(
+            "{}:{}:1: no trace `{}` in {}",
+            truth.display(),
+            r.line,
+            r.trace,
+            dir.display()
+        ))
+        .into());
+    }
+    let causes = spec.problem.actions.components();
+    let mut cases = vec![];
+    for f in &files {
+        let Some(row) = rows
+            .iter()
+            .find(|r| name(f).as_deref() == Some(r.trace.as_str()))
+        else {
+            return Err(AsIs(format!(
+                "{}: the trace has no row in {} (its true faults)",
+                f.display(),
+                truth.display()
+            ))
+            .into());
+        };
+        let y = gdmi_spec::read_trace(f, spec).map_err(|e| AsIs(e.to_string()))?;
+        let faulty = causes
+            .iter()
+            .zip(&row.causes)
+            .enumerate()
+            .filter(|(_, (c, &v))| v != gdmi_diagnosis::scenario::healthy(c))
+            .map(|(i, _)| i)
+            .collect();
+        cases.push((
+            Scenario {
+                causes: row.causes.clone(),
+                faulty,
+            },
+            y,
+        ));
+    }
+    Ok(cases)
+}
+
+pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result<ExitCode> {
     let (spec, d) = (&run.spec, run.diagnosis()?);
     let (seed, refine) = (run.seed, run.refine_calls);
+    // The traces are read, and checked, before any training.
+    let cases = match source {
+        Source::Sampled(_) => None,
+        Source::Traces(dir) => Some(traced_cases(spec, dir)?),
+    };
+    let n = match (&source, &cases) {
+        (Source::Sampled(n), _) => *n,
+        (_, Some(c)) => c.len(),
+        _ => 0,
+    };
     let pool = run.pool(n)?;
     let start = Instant::now();
     let (diagnoser, trained_here) =
@@ -31,11 +114,19 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
         }
     };
     let prior = limits.as_ref().map_or(Prior::Mix, Prior::Threshold);
-    let bar = crate::progress::bar(n, "scenarios");
-    let runs = pool.install(|| {
-        run_scenarios(&spec.problem, &diagnoser, n, seed, refine, prior, &|| {
+    let bar = crate::progress::bar(
+        n,
+        if cases.is_some() {
+            "traces"
+        } else {
+            "scenarios"
+        },
+    );
+    let runs = pool.install(|| match &cases {
+        Some(cases) => run_observed(&spec.problem, &diagnoser, cases, refine, &|| bar.inc(1)),
+        None => run_scenarios(&spec.problem, &diagnoser, n, seed, refine, prior, &|| {
             bar.inc(1)
-        })
+        }),
     });
     bar.finish_and_clear();
     let m = summarise(&spec.problem, &diagnoser, &runs);
@@ -77,7 +168,11 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
                 .collect();
             let mut out = json!({
                 "spec": spec.name,
-                "prior": match args.prior { ScenarioPrior::Mix => "mix", ScenarioPrior::Threshold => "threshold" },
+                "prior": match (&source, args.prior) {
+                    (Source::Traces(_), _) => "traces",
+                    (_, ScenarioPrior::Mix) => "mix",
+                    (_, ScenarioPrior::Threshold) => "threshold",
+                },
                 "scenarios": m.scenarios,
                 "seed": seed,
                 "by_fault_count": m.by_fault_count,
@@ -108,6 +203,9 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
                 "confusion": {"labels": m.confusion.labels, "counts": m.confusion.counts},
                 "wall_seconds": wall,
             });
+            if let Source::Traces(dir) = &source {
+                out["traces"] = json!(dir.display().to_string());
+            }
             if let (Some(l), Some(b)) = (&limits, &bands) {
                 let mut sides = Map::new();
                 for (c, [down, up]) in causes.iter().zip(&l.sides) {
@@ -124,9 +222,15 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, n: usize) -> anyhow::Result<ExitC
         }
         Format::Text => {
             let pct = |x: f64| format!("{:.1} %", 100.0 * x);
+            let what = match &source {
+                Source::Sampled(_) => format!("{} fault scenarios", m.scenarios),
+                Source::Traces(dir) => {
+                    format!("{} measured traces of {}", m.scenarios, dir.display())
+                }
+            };
             let mut t = format!(
-                "{} — {} fault scenarios (healthy/single/double/triple {}/{}/{}/{}), seed {seed}, refinement {refine} calls\n",
-                spec.name, m.scenarios, m.by_fault_count[0], m.by_fault_count[1], m.by_fault_count[2], m.by_fault_count[3]
+                "{} — {what} (healthy/single/double/triple {}/{}/{}/{}), seed {seed}, refinement {refine} calls\n",
+                spec.name, m.by_fault_count[0], m.by_fault_count[1], m.by_fault_count[2], m.by_fault_count[3]
             );
             t += &format!("detection rate        {}\n", pct(m.detection_rate));
             t += &format!("false-alarm rate      {}\n", pct(m.false_alarm_rate));

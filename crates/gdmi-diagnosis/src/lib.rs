@@ -39,8 +39,8 @@ pub const DEFAULT_REFINE_CALLS: usize = 100;
 /// "Small faults").
 pub const SMALLEST_FAULT: f64 = 1e-4;
 pub use metrics::{
-    by_band, evaluate_scenarios, run_scenarios, summarise, BandMetrics, Prior, ScenarioMetrics,
-    ScenarioRun,
+    by_band, evaluate_scenarios, run_observed, run_scenarios, summarise, BandMetrics, Prior,
+    ScenarioMetrics, ScenarioRun,
 };
 pub use metrics::{scenario_records, CauseValues, ScenarioRecord};
 pub use noise::NoiseModel;

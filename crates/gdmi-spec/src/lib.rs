@@ -21,6 +21,7 @@ mod sensors;
 mod solver;
 mod symptoms;
 mod trace;
+mod trace_faults;
 pub mod yaml;
 
 pub use diagnosis::DiagnosisSpec;
@@ -38,3 +39,4 @@ pub use plants::{
 };
 pub use symptoms::read_symptoms;
 pub use trace::{read_trace, GRID_JITTER};
+pub use trace_faults::{read_faults, TracedFaults, FAULTS_FILE};

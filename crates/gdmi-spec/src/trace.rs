@@ -259,7 +259,7 @@ impl Table {
 
 /// A CSV line's fields with the 1-based column each starts at; commas within double
 /// quotes are part of the field.
-fn split(line: &str) -> Vec<(usize, &str)> {
+pub(crate) fn split(line: &str) -> Vec<(usize, &str)> {
     let mut out = vec![];
     let (mut start, mut col, mut quoted) = (0, 1, false);
     let mut start_col = 1;
@@ -280,7 +280,7 @@ fn split(line: &str) -> Vec<(usize, &str)> {
 }
 
 /// A field without its blanks and surrounding double quotes (`""` inside is one `"`).
-fn unquote(field: &str) -> String {
+pub(crate) fn unquote(field: &str) -> String {
     let f = field.trim();
     match f.strip_prefix('"').and_then(|f| f.strip_suffix('"')) {
         Some(inner) => inner.replace("\"\"", "\""),

@@ -41,6 +41,50 @@ pub enum Prior<'a> {
     Threshold(&'a DetectionLimits),
 }
 
+/// Diagnoses observed symptoms whose true faults are known (measured traces of machines
+/// with known faults: `cases[i]` is the scenario and its symptoms, noise included), in
+/// parallel on the current rayon pool, in order, as [`run_scenarios`] does its sampled
+/// ones: no noise is added, no plant call makes the symptoms.
+pub fn run_observed(
+    problem: &Problem,
+    diagnoser: &Diagnoser,
+    cases: &[(Scenario, Vec<f64>)],
+    refine_calls: usize,
+    done: &(dyn Fn() + Sync),
+) -> Vec<ScenarioRun> {
+    cases
+        .par_iter()
+        .map_init(
+            || {
+                let diag = diagnoser.clone().constrained(problem.projector.clone());
+                (Simulator::new(problem).ok(), diag)
+            },
+            |(sim, diag), (s, y)| {
+                let run = diagnose_timed(diag, y, sim.as_mut(), refine_calls);
+                done();
+                (s.clone(), run)
+            },
+        )
+        .collect()
+}
+
+/// The diagnosis of `y` and its wall time [ms], refined on `sim` within `refine_calls`;
+/// none when refinement is asked for and the plant cannot be built.
+fn diagnose_timed(
+    diag: &mut Diagnoser,
+    y: &[f64],
+    sim: Option<&mut Simulator<'_>>,
+    refine_calls: usize,
+) -> Option<(Diagnosis, f64)> {
+    let start = Instant::now();
+    let d = match (refine_calls, sim) {
+        (0, _) => diag.diagnose(y, None),
+        (_, Some(sim)) => diag.diagnose(y, Some((sim, refine_calls))),
+        (_, None) => return None,
+    };
+    Some((d, start.elapsed().as_secs_f64() * 1e3))
+}
+
 /// The scenarios of [`evaluate_scenarios`] one by one, in order, before they are summed
 /// up ([`summarise`]), drawn from `prior`.
 pub fn run_scenarios(
@@ -92,15 +136,9 @@ pub fn run_scenarios(
                     return (s, None);
                 };
                 diag.model().noise.perturb(&mut y, &mut rng);
-                let start = Instant::now();
-                let d = if refine_calls > 0 {
-                    diag.diagnose(&y, Some((sim, refine_calls)))
-                } else {
-                    diag.diagnose(&y, None)
-                };
-                let ms = start.elapsed().as_secs_f64() * 1e3;
+                let run = diagnose_timed(diag, &y, Some(sim), refine_calls);
                 done();
-                (s, Some((d, ms)))
+                (s, run)
             },
         )
         .collect()
