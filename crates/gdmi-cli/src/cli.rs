@@ -322,7 +322,7 @@ fn count(
         if n < min {
             return Err(format!("expected at least {min}"));
         }
-        gdmi_spec::limits::at_most(n, max, what)
+        gdmi_spec::limits::at_most(n, max, what).map_err(String::from)
     }
 }
 

@@ -53,7 +53,9 @@ pub fn main() -> ExitCode {
     if let Ok(exe) = std::env::current_exe() {
         gdmi_worker::set_host(exe);
     }
-    gdmi_fmu::set_library_probe(library_probe::run);
+    gdmi_fmu::set_library_probe(|library| {
+        library_probe::run(library).map_err(gdmi_fmu::BinaryError)
+    });
     // What killed runs left in the temporary folder (unpacked FMUs, workers' folders)
     // goes now: only folders of gdmi's naming whose owner is gone (gdmi-temp).
     gdmi_temp::sweep(&std::env::temp_dir());

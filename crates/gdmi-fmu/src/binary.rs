@@ -136,7 +136,7 @@ pub struct BinaryError(pub String);
 
 /// What tries a library in another process before this one loads it (see
 /// [`set_library_probe`]).
-type Probe = fn(&Path) -> Result<(), String>;
+type Probe = fn(&Path) -> Result<(), BinaryError>;
 static LIBRARY_PROBE: std::sync::OnceLock<Probe> = std::sync::OnceLock::new();
 
 /// Has every later [`load`] try the library with `probe` first: the library loaded in

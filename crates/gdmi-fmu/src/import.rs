@@ -33,7 +33,7 @@ impl Unpacked {
             path: path.to_path_buf(),
             message,
         };
-        let dir = crate::unpack::unpack(path).map_err(err)?;
+        let dir = crate::unpack::unpack(path).map_err(|e| err(e.0))?;
         let bytes = std::fs::read(dir.path().join("modelDescription.xml"))
             .map_err(|e| err(format!("no readable modelDescription.xml: {e}")))?;
         let xml = crate::description::decode(&bytes).map_err(|e| err(e.to_string()))?;

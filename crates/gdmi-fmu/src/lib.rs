@@ -20,7 +20,7 @@ pub mod simulate;
 mod unpack;
 pub mod value;
 
-pub use binary::{platform_folder, set_library_probe};
+pub use binary::{platform_folder, set_library_probe, BinaryError};
 pub use description::{Description, Dimension, FmiVersion, VariableInfo};
 pub use features::{Direction, Feature, Window};
 /// Features of traces are gdmi-core's, shared with the built-in diagnosis plants.

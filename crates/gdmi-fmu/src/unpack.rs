@@ -43,9 +43,20 @@ fn shared_dir(fmu: &Path) -> Option<PathBuf> {
     (same && at.join("modelDescription.xml").is_file()).then_some(at)
 }
 
+/// Why an FMU could not be unpacked, in words a user can act on.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub(crate) struct UnpackError(pub String);
+
+impl From<String> for UnpackError {
+    fn from(message: String) -> Self {
+        UnpackError(message)
+    }
+}
+
 /// `fmu` unpacked into a new temporary folder, or linked to the folder a parent
 /// process unpacked it in.
-pub(crate) fn unpack(fmu: &Path) -> Result<gdmi_temp::Dir, String> {
+pub(crate) fn unpack(fmu: &Path) -> Result<gdmi_temp::Dir, UnpackError> {
     let dir =
         gdmi_temp::Dir::new("fmu").map_err(|e| format!("cannot make a temporary folder: {e}"))?;
     match shared_dir(fmu) {
@@ -72,27 +83,27 @@ fn gib(bytes: u64) -> String {
 /// Unpacks the archive `fmu` into `dir`: sizes, entry count and names are checked
 /// first, from the archive's index, before anything is written; then the bytes actually
 /// written are counted too, since an index can lie.
-fn extract(fmu: &Path, dir: &Path) -> Result<(), String> {
+fn extract(fmu: &Path, dir: &Path) -> Result<(), UnpackError> {
     let mut file = std::fs::File::open(fmu).map_err(|e| format!("cannot open: {e}"))?;
     let size = file
         .metadata()
         .map_err(|e| format!("cannot open: {e}"))?
         .len();
     if size > MAX_UNPACKED_BYTES {
-        return Err(format!(
+        return Err(UnpackError(format!(
             "the file has {size} bytes, more than the limit of {} on an FMU",
             gib(MAX_UNPACKED_BYTES)
-        ));
+        )));
     }
     // The index of a flood of entries takes memory to read: count them first.
     if let Some(n) = declared_entries(&mut file).filter(|n| *n > MAX_ENTRIES) {
-        return Err(too_many(n));
+        return Err(UnpackError(too_many(n)));
     }
     let mut archive =
         zip::ZipArchive::new(file).map_err(|e| format!("not an FMU (zip) archive: {e}"))?;
     let n = archive.len() as u64;
     if n > MAX_ENTRIES {
-        return Err(too_many(n));
+        return Err(UnpackError(too_many(n)));
     }
     let unreadable = |name: &str, e: &dyn std::fmt::Display| format!("cannot unpack `{name}`: {e}");
     let mut declared = 0u64;
@@ -102,25 +113,25 @@ fn extract(fmu: &Path, dir: &Path) -> Result<(), String> {
             .map_err(|e| unreadable(&format!("#{i}"), &e))?;
         let name = f.name().to_string();
         if f.is_symlink() {
-            return Err(format!(
+            return Err(UnpackError(format!(
                 "entry `{name}` is a symbolic link; gdmi does not unpack links out of an FMU"
-            ));
+            )));
         }
         // The zip crate makes an absolute name relative; a name written so is hostile.
         let drive =
             name.as_bytes().get(1) == Some(&b':') && name.as_bytes()[0].is_ascii_alphabetic();
         if f.enclosed_name().is_none() || name.starts_with(['/', '\\']) || drive {
-            return Err(format!(
+            return Err(UnpackError(format!(
                 "entry `{name}` would be written outside the folder the FMU is unpacked into (an absolute path, or `..`)"
-            ));
+            )));
         }
         declared = declared.saturating_add(f.size());
     }
     if declared > MAX_UNPACKED_BYTES {
-        return Err(format!(
+        return Err(UnpackError(format!(
             "the archive's index says it unpacks to {declared} bytes, more than the limit of {} an FMU may unpack to",
             gib(MAX_UNPACKED_BYTES)
-        ));
+        )));
     }
     let mut written = 0u64;
     for i in 0..archive.len() {
@@ -129,7 +140,7 @@ fn extract(fmu: &Path, dir: &Path) -> Result<(), String> {
             .map_err(|e| unreadable(&format!("#{i}"), &e))?;
         let name = f.name().to_string();
         let Some(rel) = f.enclosed_name() else {
-            return Err(unreadable(&name, &"a name outside the folder"));
+            return Err(UnpackError(unreadable(&name, &"a name outside the folder")));
         };
         let out = dir.join(rel);
         if f.is_dir() {
@@ -146,16 +157,16 @@ fn extract(fmu: &Path, dir: &Path) -> Result<(), String> {
         let copied = std::io::copy(&mut (&mut f).take(allowed + 1), &mut w)
             .map_err(|e| unreadable(&name, &e))?;
         if copied > declared_size {
-            return Err(format!(
+            return Err(UnpackError(format!(
                 "entry `{name}` holds more than the {declared_size} bytes the archive's index declares for it: a damaged or hostile archive"
-            ));
+            )));
         }
         written += copied;
         if written > MAX_UNPACKED_BYTES {
-            return Err(format!(
+            return Err(UnpackError(format!(
                 "the archive unpacks to more than the limit of {} an FMU may unpack to",
                 gib(MAX_UNPACKED_BYTES)
-            ));
+            )));
         }
         #[cfg(unix)]
         if let Some(mode) = f.unix_mode() {
@@ -313,7 +324,7 @@ mod tests {
             let fmu = archive(tmp.path(), files, links);
             let out = tmp.path().join("out");
             std::fs::create_dir(&out).unwrap();
-            let e = extract(&fmu, &out).unwrap_err();
+            let e = extract(&fmu, &out).unwrap_err().0;
             assert!(e.contains(want), "{e}");
             assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "{want}");
             std::fs::remove_dir(&out).unwrap();
@@ -329,7 +340,7 @@ mod tests {
             declared_entries(&mut std::fs::File::open(&path).unwrap()),
             None
         );
-        let e = extract(&path, tmp.path()).unwrap_err();
+        let e = extract(&path, tmp.path()).unwrap_err().0;
         assert!(e.starts_with("not an FMU (zip) archive"), "{e}");
     }
 }

@@ -67,52 +67,63 @@ pub fn bytes(n: u64) -> String {
     }
 }
 
+/// A size past one of the limits: what it is, how large, and the limit (docs/limits.md).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct OverLimit(pub String);
+
+impl From<OverLimit> for String {
+    fn from(e: OverLimit) -> String {
+        e.0
+    }
+}
+
 /// `Err` with the limit named when `n` is past `max`: "N what: more than the limit of M".
-pub fn at_most(n: usize, max: usize, what: &str) -> Result<usize, String> {
+pub fn at_most(n: usize, max: usize, what: &str) -> Result<usize, OverLimit> {
     if n <= max {
         Ok(n)
     } else {
-        Err(format!(
+        Err(OverLimit(format!(
             "{} {what}: more than the limit of {} (docs/limits.md)",
             grouped(n as u64),
             grouped(max as u64)
-        ))
+        )))
     }
 }
 
 /// `Err` when a net with `layers` has more than [`MAX_PARAMETERS`] weights.
-pub fn net_size(layers: &[usize]) -> Result<(), String> {
+pub fn net_size(layers: &[usize]) -> Result<(), OverLimit> {
     let n = parameters(layers);
     if n <= MAX_PARAMETERS {
         return Ok(());
     }
-    Err(format!(
+    Err(OverLimit(format!(
         "a net of layers {layers:?} has {} weights ({} each copy), more than the limit of {} (docs/limits.md)",
         grouped(n as u64),
         bytes((n as u64).saturating_mul(8)),
         grouped(MAX_PARAMETERS as u64)
-    ))
+    )))
 }
 
 /// `Err` when `items` of `bytes_each` would be more than [`MAX_MEMORY`].
-pub fn memory(items: usize, bytes_each: u64, what: &str) -> Result<(), String> {
+pub fn memory(items: usize, bytes_each: u64, what: &str) -> Result<(), OverLimit> {
     let total = (items as u64).saturating_mul(bytes_each);
     if total <= MAX_MEMORY {
         return Ok(());
     }
-    Err(format!(
+    Err(OverLimit(format!(
         "{} {what} would keep about {} in memory ({} each), more than the limit of {} (docs/limits.md)",
         grouped(items as u64),
         bytes(total),
         bytes(bytes_each),
         bytes(MAX_MEMORY)
-    ))
+    )))
 }
 
 /// Refuses a training budget whose kept samples would not fit [`MAX_MEMORY`], estimated
 /// before anything is allocated: amortized training keeps every call's pair (goal code →
 /// action code) for replay, a learned baseline every call's action, outcome and state.
-pub fn training_memory(problem: &gdmi_core::Problem, calls: usize) -> Result<(), String> {
+pub fn training_memory(problem: &gdmi_core::Problem, calls: usize) -> Result<(), OverLimit> {
     let p = problem;
     let floats = p.learner.inputs + p.learner.outputs + p.actions.dim() + p.goal_dim();
     // Three vectors per call, each with its header and the allocator's share.
@@ -130,7 +141,7 @@ mod tests {
         assert_eq!(parameters(&[2, 4, 3]), 27);
         assert_eq!(parameters(&[2, usize::MAX, 3]), usize::MAX);
         assert!(net_size(&[2, 30, 3]).is_ok());
-        let e = net_size(&[2, 1_000_000_000, 3]).unwrap_err();
+        let e = net_size(&[2, 1_000_000_000, 3]).unwrap_err().0;
         assert!(e.contains("6 000 000 003 weights"), "{e}");
         assert!(e.contains("more than the limit of 10 000 000"), "{e}");
     }
@@ -144,13 +155,13 @@ mod tests {
         assert_eq!(bytes(512), "512 B");
         assert_eq!(bytes(MAX_MEMORY), "8.0 GiB");
         assert!(at_most(MAX_GOALS, MAX_GOALS, "goals").is_ok());
-        let e = at_most(MAX_GOALS + 1, MAX_GOALS, "goals").unwrap_err();
+        let e = at_most(MAX_GOALS + 1, MAX_GOALS, "goals").unwrap_err().0;
         assert_eq!(
             e,
             "1 000 001 goals: more than the limit of 1 000 000 (docs/limits.md)"
         );
         assert!(memory(10, 100, "calls").is_ok());
-        let e = memory(100_000_000, 200, "training calls").unwrap_err();
+        let e = memory(100_000_000, 200, "training calls").unwrap_err().0;
         assert!(e.contains("about 18.6 GiB"), "{e}");
     }
 }

@@ -57,7 +57,7 @@ pub fn read_symptoms(path: &Path, spec: &Spec) -> Result<Vec<f64>, SpecError> {
             return Err(err(*at, k, format!("expected a finite number, found {v}")));
         }
         let i = names.iter().position(|n| n == k).unwrap_or_default();
-        plausible(*v, &spec.problem.goal[i].component).map_err(|m| err(*at, k, m))?;
+        plausible(*v, &spec.problem.goal[i].component).map_err(|m| err(*at, k, m.0))?;
     }
     names
         .iter()
@@ -86,10 +86,21 @@ type Given = Vec<(String, f64, Option<(usize, usize)>)>;
 /// as a measurement of the machine.
 pub const FAR_OUTSIDE: f64 = 1000.0;
 
+/// Why a symptom's value cannot be diagnosed: what is wrong with it.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub(crate) struct Implausible(pub String);
+
+impl From<Implausible> for String {
+    fn from(e: Implausible) -> String {
+        e.0
+    }
+}
+
 /// `Err` when `value` lies more than [`FAR_OUTSIDE`] widths of the range from the
 /// symptom's range: no sensor of this machine reads that, and the diagnoser's numbers
 /// would overflow on it.
-pub(crate) fn plausible(value: f64, c: &gdmi_core::Component) -> Result<(), String> {
+pub(crate) fn plausible(value: f64, c: &gdmi_core::Component) -> Result<(), Implausible> {
     let width = (c.hi - c.lo).abs().max(f64::MIN_POSITIVE);
     let off = if value < c.lo {
         c.lo - value
@@ -101,10 +112,10 @@ pub(crate) fn plausible(value: f64, c: &gdmi_core::Component) -> Result<(), Stri
     if off / width <= FAR_OUTSIDE {
         return Ok(());
     }
-    Err(format!(
+    Err(Implausible(format!(
         "{value} is far outside the symptom's range [{}, {}] (more than {FAR_OUTSIDE} times its width away): not a reading of this machine",
         c.lo, c.hi
-    ))
+    )))
 }
 
 /// Reads either CSV layout; an error is `(line, message)`.
