@@ -155,42 +155,6 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The trace files `given` names: files as given, folders as the `.csv` files in them
-/// but `faults.csv` (the true faults of `evaluate --traces`), sorted by name. A folder
-/// without one is bad input.
-pub(crate) fn traces(given: &[std::path::PathBuf]) -> anyhow::Result<Vec<std::path::PathBuf>> {
-    let mut out = vec![];
-    for path in given {
-        if !path.is_dir() {
-            out.push(path.clone());
-            continue;
-        }
-        let unreadable =
-            |e: std::io::Error| AsIs(format!("{}: cannot read the folder: {e}", path.display()));
-        let mut inside: Vec<_> = std::fs::read_dir(path)
-            .map_err(unreadable)?
-            .map(|e| e.map(|e| e.path()).map_err(unreadable))
-            .collect::<Result<Vec<_>, _>>()?
-            .into_iter()
-            .filter(|p| {
-                p.is_file()
-                    && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-                    && p.file_name().is_some_and(|n| n != gdmi_spec::FAULTS_FILE)
-            })
-            .collect();
-        if inside.is_empty() {
-            return Err(AsIs(format!(
-                "{}: the folder holds no trace (no `.csv` file)",
-                path.display()
-            ))
-            .into());
-        }
-        inside.sort();
-        out.extend(inside);
-    }
-    Ok(out)
-}
-
 /// `gdmi diagnose SPEC --symptoms FILE` (or `--trace FILE...`).
 pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
     let overrides = Overrides {
@@ -200,7 +164,7 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
     let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
     let (spec, d) = (&run.spec, run.diagnosis()?);
     let sets: Vec<(String, Vec<f64>)> = match &args.symptoms {
-        None if !args.trace.is_empty() => traces(&args.trace)?
+        None if !args.trace.is_empty() => crate::traces::files(&args.trace)?
             .iter()
             .map(|path| {
                 let symptoms =

@@ -4,86 +4,17 @@
 
 use crate::cli::{EvaluateArgs, Format, ScenarioPrior};
 use crate::output::{csv_field, emit, write_atomic};
-use crate::resolve::AsIs;
 use crate::resolve::RunArgs;
 use crate::solve::number;
+use crate::traces::Source;
 use anyhow::Context;
 use gdmi_diagnosis::threshold::DetectionLimits;
 use gdmi_diagnosis::{
-    by_band, run_observed, run_scenarios, scenario_records, summarise, BandMetrics, Prior, Scenario,
+    by_band, run_observed, run_scenarios, scenario_records, summarise, BandMetrics, Prior,
 };
 use serde_json::{json, Map};
-use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// What an evaluation diagnoses.
-pub enum Source<'a> {
-    /// This many scenarios sampled from the prior of `--prior`.
-    Sampled(usize),
-    /// The traces in this folder, with their true faults (`faults.csv`).
-    Traces(&'a Path),
-}
-
-/// The traces in `dir` read into symptoms, each with its true faults, in file order.
-fn traced_cases(spec: &gdmi_spec::Spec, dir: &Path) -> anyhow::Result<Vec<(Scenario, Vec<f64>)>> {
-    let truth = dir.join(gdmi_spec::FAULTS_FILE);
-    if !truth.is_file() {
-        return Err(AsIs(format!(
-            "{}: no such file; a folder of traces to evaluate holds the true faults of each trace there: a header `trace,<cause>,...` and a row per trace (its file name, the causes' values; a cause left out is healthy)",
-            truth.display()
-        ))
-        .into());
-    }
-    let rows = gdmi_spec::read_faults(&truth, spec).map_err(|e| AsIs(e.to_string()))?;
-    let files = crate::diagnose::traces(&[dir.to_path_buf()])?;
-    let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned());
-    if let Some(r) = rows.iter().find(|r| {
-        !files
-            .iter()
-            .any(|f| name(f).as_deref() == Some(r.trace.as_str()))
-    }) {
-        return Err(AsIs(format!(
-            "{}:{}:1: no trace `{}` in {}",
-            truth.display(),
-            r.line,
-            r.trace,
-            dir.display()
-        ))
-        .into());
-    }
-    let causes = spec.problem.actions.components();
-    let mut cases = vec![];
-    for f in &files {
-        let Some(row) = rows
-            .iter()
-            .find(|r| name(f).as_deref() == Some(r.trace.as_str()))
-        else {
-            return Err(AsIs(format!(
-                "{}: the trace has no row in {} (its true faults)",
-                f.display(),
-                truth.display()
-            ))
-            .into());
-        };
-        let y = gdmi_spec::read_trace(f, spec).map_err(|e| AsIs(e.to_string()))?;
-        let faulty = causes
-            .iter()
-            .zip(&row.causes)
-            .enumerate()
-            .filter(|(_, (c, &v))| v != gdmi_diagnosis::scenario::healthy(c))
-            .map(|(i, _)| i)
-            .collect();
-        cases.push((
-            Scenario {
-                causes: row.causes.clone(),
-                faulty,
-            },
-            y,
-        ));
-    }
-    Ok(cases)
-}
 
 pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result<ExitCode> {
     let (spec, d) = (&run.spec, run.diagnosis()?);
@@ -91,7 +22,7 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
     // The traces are read, and checked, before any training.
     let cases = match source {
         Source::Sampled(_) => None,
-        Source::Traces(dir) => Some(traced_cases(spec, dir)?),
+        Source::Traces(dir) => Some(crate::traces::with_faults(spec, dir)?),
     };
     let n = match (&source, &cases) {
         (Source::Sampled(n), _) => *n,

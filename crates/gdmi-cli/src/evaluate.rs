@@ -46,10 +46,10 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     };
     let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
     if let Some(n) = args.scenarios {
-        return crate::diagnosis_eval::run(&run, &args, crate::diagnosis_eval::Source::Sampled(n));
+        return crate::diagnosis_eval::run(&run, &args, crate::traces::Source::Sampled(n));
     }
     if let Some(dir) = &args.traces {
-        return crate::diagnosis_eval::run(&run, &args, crate::diagnosis_eval::Source::Traces(dir));
+        return crate::diagnosis_eval::run(&run, &args, crate::traces::Source::Traces(dir));
     }
     let (spec, n, seed, max_calls) = (&run.spec, run.goals, run.seed, run.max_calls);
     let chosen = crate::choose_method(

@@ -30,6 +30,7 @@ mod resolve;
 mod signals;
 mod solve;
 mod success_plot;
+mod traces;
 mod train;
 
 use clap::Parser;

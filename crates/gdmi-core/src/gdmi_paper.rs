@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 /// When the learner counts as stuck: `|A − A′| < absolute + relative · e`, where `e` is
 /// the distance from G′ to G in network units (a larger miss tolerates less agreement).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StuckThreshold {
     pub absolute: f64,
     pub relative: f64,

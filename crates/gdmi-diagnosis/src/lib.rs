@@ -7,6 +7,7 @@
 //! [`simulate::Simulator`].
 
 pub mod diagnose;
+mod magnitudes;
 pub mod metrics;
 pub mod noise;
 mod refine;
@@ -17,6 +18,8 @@ pub mod train;
 
 #[cfg(test)]
 mod budget_tests;
+#[cfg(test)]
+mod model_check_tests;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]

@@ -231,6 +231,12 @@ impl Checker<'_> {
 
         let constraints = self.constraints(&raw.constraints, &actions)?;
         let learner = self.learner(&raw.learner)?;
+        if raw.learner.state_input == Some(true) && state_dim == 0 {
+            return Err(self.err(
+                &FieldPath::root().key("learner").key("state_input"),
+                "the plant reports no state (only an arm does, its joint angles), so there is nothing to feed the net: leave `state_input` out",
+            ));
+        }
         let crate::solver::Solver {
             method,
             max_calls,

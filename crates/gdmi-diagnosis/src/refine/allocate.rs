@@ -5,7 +5,8 @@
 use super::fit::Fit;
 use super::residuals::Residuals;
 use super::screen::{neighbours, screen, Neighbour};
-use crate::diagnose::{start_fraction, Candidate};
+use crate::diagnose::Candidate;
+use crate::magnitudes::start_fraction;
 use crate::noise::NoiseModel;
 use crate::simulate::Simulator;
 use gdmi_core::encoding::Component;
