@@ -124,7 +124,9 @@ impl Checker<'_> {
         let mut schedules = vec![];
         for (name, steps) in plant.schedule.iter().flatten() {
             let s_at = at.key(name);
-            gdmi_fmu::schedulable(d, name).map_err(|e| self.err_key(&s_at, e.to_string()))?;
+            let var =
+                gdmi_fmu::schedulable(d, name).map_err(|e| self.err_key(&s_at, e.to_string()))?;
+            let (lo, hi) = var.bounds();
             if action_vars.contains(name) || fixed.iter().any(|(n, _)| n == name) {
                 return Err(self.err_key(
                     &s_at,
@@ -138,6 +140,14 @@ impl Checker<'_> {
             for (k, p) in steps.iter().enumerate() {
                 let t = self.finite(&s_at.index(k).index(0), p.0)?;
                 let v = self.finite(&s_at.index(k).index(1), p.1)?;
+                if !(lo..=hi).contains(&v) {
+                    return Err(self.err(
+                        &s_at.index(k).index(1),
+                        format!(
+                            "{v} is outside the range [{lo}, {hi}] the FMU declares for `{name}`"
+                        ),
+                    ));
+                }
                 self.within(&s_at.index(k).index(0), t, &run(experiment))?;
                 if checked.last().is_some_and(|&(last, _)| t < last) {
                     return Err(self.err(
