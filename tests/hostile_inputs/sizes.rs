@@ -158,9 +158,12 @@ fn sizes_past_their_limits_are_refused_at_the_door() {
     let diagnosis: [(&str, &str); 7] = [
         ("scenarios: 40", "scenarios: 100000000000"),
         ("epochs: 2", "epochs: 100000000000"),
-        ("scenarios: 40", "scenarios: 40, batch: 100000000000"),
-        ("scenarios: 40", "scenarios: 40, candidates: 100000000000"),
-        ("scenarios: 40", "scenarios: 40, refine_calls: 100000000000"),
+        ("scenarios: 40", "scenarios: 40\n  batch: 100000000000"),
+        ("scenarios: 40", "scenarios: 40\n  candidates: 100000000000"),
+        (
+            "scenarios: 40",
+            "scenarios: 40\n  refine_calls: 100000000000",
+        ),
         ("hidden: [6]", "hidden: [1000000000]"),
         ("hidden: [6]", "hidden: [100000, 100000]"),
     ];

@@ -29,6 +29,12 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
         (_, Some(c)) => c.len(),
         _ => 0,
     };
+    if cases.is_some() && refine > 0 {
+        // A trace's diagnosis refines on the plant: one that cannot be built is an error
+        // of the run, not a failed sample of each trace.
+        gdmi_diagnosis::simulate::Simulator::new(&spec.problem)
+            .context("cannot build the plant to refine the diagnoses on")?;
+    }
     let pool = run.pool(n)?;
     let start = Instant::now();
     let (diagnoser, trained_here) =

@@ -25,7 +25,10 @@ pub(crate) fn files(given: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
             .filter(|p| {
                 p.is_file()
                     && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-                    && p.file_name().is_some_and(|n| n != gdmi_spec::FAULTS_FILE)
+                    && p.file_name().is_some_and(|n| {
+                        !n.to_string_lossy()
+                            .eq_ignore_ascii_case(gdmi_spec::FAULTS_FILE)
+                    })
             })
             .collect();
         if inside.is_empty() {
@@ -54,6 +57,14 @@ pub(crate) fn with_faults(
     spec: &gdmi_spec::Spec,
     dir: &Path,
 ) -> anyhow::Result<Vec<(Scenario, Vec<f64>)>> {
+    if !dir.is_dir() {
+        return Err(AsIs(format!(
+            "{}: not a folder; --traces reads a folder of traces (`.csv` files) and their true faults (`{}` in it)",
+            dir.display(),
+            gdmi_spec::FAULTS_FILE
+        ))
+        .into());
+    }
     let truth = dir.join(gdmi_spec::FAULTS_FILE);
     if !truth.is_file() {
         return Err(AsIs(format!(
@@ -65,11 +76,8 @@ pub(crate) fn with_faults(
     let rows = gdmi_spec::read_faults(&truth, spec).map_err(|e| AsIs(e.to_string()))?;
     let files = files(&[dir.to_path_buf()])?;
     let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned());
-    if let Some(r) = rows.iter().find(|r| {
-        !files
-            .iter()
-            .any(|f| name(f).as_deref() == Some(r.trace.as_str()))
-    }) {
+    let present: std::collections::HashSet<String> = files.iter().filter_map(|f| name(f)).collect();
+    if let Some(r) = rows.iter().find(|r| !present.contains(&r.trace)) {
         return Err(AsIs(format!(
             "{}:{}:1: no trace `{}` in {}",
             truth.display(),
@@ -79,13 +87,12 @@ pub(crate) fn with_faults(
         ))
         .into());
     }
+    let by_name: std::collections::HashMap<&str, &gdmi_spec::TracedFaults> =
+        rows.iter().map(|r| (r.trace.as_str(), r)).collect();
     let causes = spec.problem.actions.components();
     let mut cases = vec![];
     for f in &files {
-        let Some(row) = rows
-            .iter()
-            .find(|r| name(f).as_deref() == Some(r.trace.as_str()))
-        else {
+        let Some(row) = name(f).and_then(|n| by_name.get(n.as_str()).copied()) else {
             return Err(AsIs(format!(
                 "{}: the trace has no row in {} (its true faults)",
                 f.display(),

@@ -161,6 +161,20 @@ impl Checker<'_> {
         if declared.is_empty() {
             return Ok(NoiseModel::independent(own));
         }
+        for s in &declared {
+            for (r, var) in s.reads.iter().zip(s.variances()) {
+                let sd = var.sqrt();
+                if !(sd.is_normal() && sd > 0.0) {
+                    return Err(self.err(
+                        &at.key(&s.signal).key("noise"),
+                        format!(
+                            "gives `{}` a noise of standard deviation {sd}: expected one a number can hold, finite and above 0",
+                            goal[r.symptom].component.name
+                        ),
+                    ));
+                }
+            }
+        }
         NoiseModel::with_sensors(&own, declared).map_err(|e| {
             let why = if e.field == "noise.sensors" {
                 "some symptoms read their sensor's samples in ways that are combinations of each other's (two means over the same window, say), so their noise is one and the same and the symptoms' covariance singular: leave one out".to_string()

@@ -78,6 +78,7 @@ pub fn read_faults(path: &Path, spec: &Spec) -> Result<Vec<TracedFaults>, SpecEr
     }
     let healthy: Vec<f64> = gdmi_diagnosis::scenario::nominal(causes);
     let mut rows: Vec<TracedFaults> = vec![];
+    let mut seen: std::collections::HashMap<String, usize> = Default::default();
     for (line, l) in lines {
         let fields = split(l);
         if fields.len() != columns.len() + 1 {
@@ -91,10 +92,10 @@ pub fn read_faults(path: &Path, spec: &Spec) -> Result<Vec<TracedFaults>, SpecEr
             ));
         }
         let trace = unquote(fields[0].1);
-        if let Some(first) = rows.iter().find(|r| r.trace == trace) {
+        if let Some(first) = seen.insert(trace.clone(), line) {
             return Err(err(
                 Some((line, 1)),
-                format!("`{trace}` has a row already (line {})", first.line),
+                format!("`{trace}` has a row already (line {first})"),
             ));
         }
         let mut values = healthy.clone();

@@ -22,6 +22,10 @@ use rand_distr::{Distribution as _, StandardNormal};
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
+/// The smallest share of a symptom's variance its own Cholesky pivot must keep: below it
+/// the symptom's noise is, up to rounding, a combination of the symptoms' before it.
+const PIVOT_TOLERANCE: f64 = 1e-10;
+
 /// Gaussian noise on the symptom vector, whatever plant (built-in or FMU) produced it:
 /// each symptom's standard deviation (`std`, in its unit), and the sensors whose
 /// per-sample noise the symptoms that read them share.
@@ -92,13 +96,6 @@ impl NoiseModel {
                 format!("{}", self.std.len()),
             ));
         }
-        if let Some(j) = self.std.iter().position(|s| !(s.is_finite() && *s > 0.0)) {
-            return Err(bad(
-                format!("noise.std[{j}]"),
-                "a finite standard deviation above 0",
-                format!("{}", self.std[j]),
-            ));
-        }
         let mut read = vec![false; symptoms];
         for (k, s) in self.sensors.iter().enumerate() {
             let at = format!("noise.sensors[{k}]");
@@ -106,7 +103,7 @@ impl NoiseModel {
             for ((i, r), var) in s.reads.iter().enumerate().zip(s.variances()) {
                 let want = var.sqrt();
                 let got = self.std[r.symptom];
-                if (got - want).abs() > 1e-9 * want || got.is_nan() {
+                if !want.is_finite() || (got - want).abs() > 1e-9 * want || got.is_nan() {
                     return Err(bad(
                         format!("noise.std[{}]", r.symptom),
                         &format!("{want}, what `{at}.reads[{i}]` gives"),
@@ -114,6 +111,13 @@ impl NoiseModel {
                     ));
                 }
             }
+        }
+        if let Some(j) = self.std.iter().position(|s| !(s.is_finite() && *s > 0.0)) {
+            return Err(bad(
+                format!("noise.std[{j}]"),
+                "a finite standard deviation above 0",
+                format!("{}", self.std[j]),
+            ));
         }
         if !self.sensors.is_empty() && self.factor().is_none() {
             return Err(bad(
@@ -143,7 +147,16 @@ impl NoiseModel {
             return None;
         }
         self.factor
-            .get_or_init(|| self.covariance().cholesky().map(|c| c.l()))
+            .get_or_init(|| {
+                let c = self.covariance();
+                let l = c.clone().cholesky()?.l();
+                // A pivot that is rounding, not variance: the symptoms' noise is (nearly) a
+                // combination of the others', and its whitened component would be noise-free.
+                let degenerate = (0..c.nrows()).any(|j| {
+                    l[(j, j)].powi(2) <= PIVOT_TOLERANCE * c[(j, j)] || l[(j, j)].is_nan()
+                });
+                (!degenerate).then_some(l)
+            })
             .as_ref()
     }
 
@@ -347,11 +360,25 @@ mod tests {
             ..twice.reads[0].clone()
         };
         twice.reads.push(again);
-        let e = NoiseModel::with_sensors(&[0.0; 4], vec![twice]).unwrap_err();
+        let e = NoiseModel::with_sensors(&[0.0; 4], vec![twice.clone()]).unwrap_err();
         assert_eq!(
             e.field, "noise.sensors",
             "the same samples read the same way: {e}"
         );
+        // Whatever the noise: the factorisation's last pivot is rounding, not always 0.
+        for noise in [0.1, 0.2, 0.25, 0.3, 0.4, 0.5, 0.7, 0.9, 1.3, 2.0, 3.0, 7.7] {
+            let s = Sensor {
+                noise,
+                ..twice.clone()
+            };
+            let e = NoiseModel::with_sensors(&[0.0; 4], vec![s]).unwrap_err();
+            assert_eq!(e.field, "noise.sensors", "noise {noise}: {e}");
+        }
+        // A hostile model file's reading that ends past the end of the addresses.
+        let mut far = good.sensors[0].clone();
+        far.reads[0].first = usize::MAX;
+        let e = NoiseModel::with_sensors(&[1.0; 4], vec![far]).unwrap_err();
+        assert_eq!(e.field, "noise.sensors[0].reads[0].weights");
         let mut moved = good.clone();
         moved.std[2] *= 1.5;
         assert_eq!(moved.check(4).unwrap_err().field, "noise.std[2]");

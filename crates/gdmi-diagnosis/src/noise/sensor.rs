@@ -74,7 +74,8 @@ impl Sensor {
     /// the samples both read, the bias and the drift they share.
     pub fn covariance_of(&self, a: &Reading, b: &Reading) -> f64 {
         let from = a.first.max(b.first);
-        let to = (a.first + a.weights.len()).min(b.first + b.weights.len());
+        let to =
+            (a.first.saturating_add(a.weights.len())).min(b.first.saturating_add(b.weights.len()));
         let shared: f64 = (from..to)
             .map(|i| a.weights[i - a.first] * b.weights[i - b.first])
             .sum();
@@ -161,7 +162,11 @@ impl Sensor {
                     format!("{} a second time", r.symptom),
                 ));
             }
-            if r.weights.is_empty() || r.first + r.weights.len() > self.samples {
+            if r.weights.is_empty()
+                || r.first
+                    .checked_add(r.weights.len())
+                    .is_none_or(|end| end > self.samples)
+            {
                 return Err(bad(
                     format!("reads[{i}].weights"),
                     &format!("weights on the run's {} samples", self.samples),
