@@ -113,3 +113,33 @@ fn every_method_runs_with_the_state_presented_to_the_learner() {
         }
     }
 }
+
+/// `evaluate --csv` writes one row per goal, as `compare --csv` does, and the rows say
+/// what the JSON says of each goal.
+#[test]
+fn evaluate_writes_one_csv_row_per_goal() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("goals.csv");
+    let v = json_ok(&gdmi(&[
+        "evaluate",
+        &spec("arm2.yaml"),
+        "--goals",
+        "5",
+        "--seed",
+        "3",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "method,goal,x,y,reached,plant_calls,error");
+    assert_eq!(lines.len(), 6, "{text}");
+    let results = v["results"].as_array().unwrap();
+    for (line, r) in lines[1..].iter().zip(results) {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells[0], v["method"].as_str().unwrap());
+        assert_eq!(cells[5], r["plant_calls"].to_string(), "{line} vs {r}");
+    }
+}

@@ -15,8 +15,7 @@ fn outputs_never_destroy_inputs_or_earlier_outputs() {
     let commands: [(&[&str], &str); 9] = [
         (&["solve", "arm2.yaml"], "--trace"),
         (&["solve", "arm2.yaml"], "--plot"),
-        // `--csv` is the confusion matrix of `--scenarios` (and `--traces`) only.
-        (&["evaluate", "arm2.yaml", "--scenarios", "2"], "--csv"),
+        (&["evaluate", "arm2.yaml", "--goals", "2"], "--csv"),
         (&["train", "arm2.yaml", "--calls", "50"], "--out"),
         (
             &["train", "arm2.yaml", "--calls", "50", "--out", "new.json"],

@@ -40,8 +40,21 @@ pub(crate) fn diagnosis_forgeries() -> Vec<(&'static str, &'static str, Forgery)
         ("threshold -1", "`diagnosis.threshold`: expected", Box::new(|m| d(m).threshold = -1.0)),
         ("threshold 0", "`diagnosis.threshold`: expected", Box::new(|m| d(m).threshold = 0.0)),
         ("threshold doubled", "`diagnosis.threshold`: expected", Box::new(|m| d(m).threshold *= 2.0)),
-        ("noise std 0", "`diagnosis.noise.std[4]`: expected a finite standard deviation above 0", Box::new(|m| d(m).noise.std[4] = 0.0)),
-        ("other noise", "trained under the noise", Box::new(|m| d(m).noise.std[4] *= 2.0)),
+        // The shipped three-tank's symptoms get their noise from its sensors: a standard
+        // deviation that is not what its sensor gives is refused as such.
+        ("noise std 0", "`diagnosis.noise.std[4]`: expected", Box::new(|m| d(m).noise.std[4] = 0.0)),
+        ("a sensor's noise moved", "`diagnosis.noise.std[0]`: expected", Box::new(|m| d(m).noise.sensors[0].noise *= 2.0)),
+        ("a reading past the run", "`diagnosis.noise.sensors[1].reads[0].weights`: expected weights on the run's 321 samples", Box::new(|m| d(m).noise.sensors[1].reads[0].first = usize::MAX)),
+        // Consistent within the file (a sensor at half its noise, its symptoms' too), but
+        // not the spec's.
+        ("other noise", "trained under the noise", Box::new(|m| {
+            let n = &mut d(m).noise;
+            n.sensors[0].noise *= 0.5;
+            let read: Vec<usize> = n.sensors[0].reads.iter().map(|r| r.symptom).collect();
+            for j in read {
+                n.std[j] *= 0.5;
+            }
+        })),
         ("max_faults 11", "`diagnosis.max_faults`: expected 3", Box::new(|m| d(m).max_faults = 11)),
         ("net inputs", "`diagnosis.net.inputs`: expected 27", Box::new(|m| d(m).net.inputs = 26)),
         ("net outputs", "`diagnosis.net.outputs`: expected", Box::new(|m| d(m).net.outputs += 1)),

@@ -215,9 +215,10 @@ pub struct EvaluateArgs {
     /// trained net alone).
     #[arg(long, requires = "diagnosis_source", value_parser = count(0, limits::MAX_CALLS_PER_GOAL, "refine calls"))]
     pub refine_calls: Option<usize>,
-    /// With --scenarios or --traces: write the confusion matrix (true single cause × top
-    /// cause) as CSV.
-    #[arg(long, value_name = "FILE.csv", requires = "diagnosis_source")]
+    /// Write a CSV file: with goals, one row per goal (the goal, whether it was reached,
+    /// its plant calls and error, as `compare --csv`); with --scenarios or --traces, the
+    /// confusion matrix (true single cause × top cause).
+    #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
     /// With --scenarios or --traces: write one CSV row per scenario — its true causes,
     /// the top candidate's, the weight of the true fault set, residual, plant calls, error.

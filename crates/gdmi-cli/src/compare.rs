@@ -88,7 +88,11 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     bar.finish_and_clear();
 
     if let Some(path) = &args.csv {
-        write_atomic(path, goals_csv(spec, &rows).as_bytes())?;
+        let by_method: Vec<(&str, &[GoalResult])> = rows
+            .iter()
+            .map(|r| (r.method.as_str(), r.results.as_slice()))
+            .collect();
+        write_atomic(path, goals_csv(spec, &by_method).as_bytes())?;
     }
     if let Some(path) = &args.plot {
         let title = format!("{} — {n} goals, seed {seed}", spec.name);
@@ -185,17 +189,18 @@ fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row])
     println!("(plant calls are per goal; training calls are spent once per method)");
 }
 
-/// One row per goal and method: the goal, whether it was reached, its calls and error.
-fn goals_csv(spec: &Spec, rows: &[Row]) -> String {
+/// One row per goal and method: the goal, whether it was reached, its calls and error
+/// (`rows`: each method's name and its goals' results).
+pub(crate) fn goals_csv(spec: &Spec, rows: &[(&str, &[GoalResult])]) -> String {
     let mut out = String::from("method,goal");
     for g in &spec.problem.goal {
         out.push(',');
         out.push_str(&csv_field(&g.component.name));
     }
     out.push_str(",reached,plant_calls,error\n");
-    for row in rows {
-        for (i, r) in row.results.iter().enumerate() {
-            out.push_str(&csv_field(&row.method));
+    for (method, results) in rows {
+        for (i, r) in results.iter().enumerate() {
+            out.push_str(&csv_field(method));
             out.push_str(&format!(",{i}"));
             for v in &r.goal {
                 out.push(',');

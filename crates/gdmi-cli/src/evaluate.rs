@@ -77,6 +77,10 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     });
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
+    if let Some(path) = &args.csv {
+        let rows = [(method_name.as_str(), results.as_slice())];
+        crate::output::write_atomic(path, crate::compare::goals_csv(spec, &rows).as_bytes())?;
+    }
     let s = EvaluationSummary::of(&results);
     let sides = arm_sides(spec, &results);
     match run.format {

@@ -154,12 +154,12 @@ pub enum ModelError {
     NotDiagnosis { path: PathBuf, spec: PathBuf },
     #[error("{}: a diagnosis model, but {} has no `diagnosis:` block", path.display(), spec.display())]
     NoDiagnosisBlock { path: PathBuf, spec: PathBuf },
-    #[error("{}: trained under the noise {trained:?}, but {} declares {declared:?}; train again", path.display(), spec.display())]
+    #[error("{}: trained under the noise {trained}, but {} declares {declared}; train again", path.display(), spec.display())]
     Noise {
         path: PathBuf,
-        trained: Vec<f64>,
+        trained: String,
         spec: PathBuf,
-        declared: Vec<f64>,
+        declared: String,
     },
     #[error("{}: a diagnosis model; run it with `gdmi diagnose {} --model {}`", path.display(), spec.display(), path.display())]
     IsDiagnosis { path: PathBuf, spec: PathBuf },

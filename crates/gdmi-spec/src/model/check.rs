@@ -74,9 +74,9 @@ impl Model {
         if d.noise != here.noise {
             return Err(ModelError::Noise {
                 path: path.to_path_buf(),
-                trained: d.noise.std.clone(),
+                trained: described(&d.noise),
                 spec: spec.path.clone(),
-                declared: here.noise.std.clone(),
+                declared: described(&here.noise),
             });
         }
         let consistent = [
@@ -134,4 +134,22 @@ fn param_count(config: &gdmi_core::MlpConfig) -> Option<usize> {
             .checked_mul(w[1])
             .and_then(|layer| total.checked_add(layer))
     })
+}
+
+/// A noise model in a message: the symptoms' standard deviations, and the sensors that
+/// give them, if any.
+fn described(noise: &gdmi_diagnosis::NoiseModel) -> String {
+    let mut s = format!("{:?}", noise.std);
+    for sensor in &noise.sensors {
+        s += &format!(
+            ", sensor {} (noise {}, bias {}, drift {}, {} samples, read by {} symptoms)",
+            sensor.signal,
+            sensor.noise,
+            sensor.bias,
+            sensor.drift,
+            sensor.samples,
+            sensor.reads.len()
+        );
+    }
+    s
 }
