@@ -376,6 +376,7 @@ impl Diagnoser {
             &order,
             budget,
             self.smallest_fault,
+            self.model.threshold,
         );
         let mut c = self.candidate(&[], fractions);
         c.residual = healthy;

@@ -257,10 +257,11 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
             &[4, 3, 1, 0, 2],
             budget,
             crate::SMALLEST_FAULT,
+            crate::noise::NoiseModel::threshold(y.len(), 1e-2),
         );
         assert_eq!(spent, calls.load(Ordering::Relaxed) - before);
         assert!(spent <= budget, "{spent}");
-        let sets = scored.len();
+        let sets = scored.iter().filter(|(_, c)| c.plant_calls > 0).count();
         let best = scored
             .into_iter()
             .max_by(|a, b| a.0.total_cmp(&b.0))
@@ -277,7 +278,8 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
     assert!(spent < 80, "{spent}");
     // Screened, not searched: the favourite, the neighbour the first screening predicted
     // best, then the pair from the second — three fault sets fitted in all (trying the
-    // neighbours in order of suspicion instead fits more than ten).
+    // neighbours in order of suspicion instead fits more than ten); the pair's own
+    // neighbours, screened once it fits, are reported at their predictions.
     assert_eq!(sets, 3);
 }
 
@@ -309,6 +311,7 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
             &[3, 4, 0, 1, 2],
             40,
             crate::SMALLEST_FAULT,
+            crate::noise::NoiseModel::threshold(y.len(), 1e-2),
         );
         let (_, fit) = scored.iter().find(|(_, c)| c.faulty == vec![3, 4]).unwrap();
         let (c, t) = (fit.causes[3], fit.causes[4]);

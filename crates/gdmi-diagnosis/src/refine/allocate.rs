@@ -19,6 +19,11 @@ const MISFIT: f64 = 1e-2;
 /// ratio of e⁻⁸).
 const PRUNE: f64 = 8.0;
 
+/// A neighbour of a fitting best explanation is fitted on the plant when its linearised
+/// fit predicts a score within this of the best (a weight ratio of e⁻²); one further
+/// below is reported at its prediction.
+const FIT_MARGIN: f64 = 2.0;
+
 /// Fits every hypothesis of `starts` (sets of faulty causes) from the net's magnitudes
 /// `fractions`: the first (the net's favourite) until it converges or has spent half the
 /// budget, each other one started (one call and an iteration), then the calls left go,
@@ -44,6 +49,7 @@ pub(crate) fn refine(
     suspects: &[usize],
     budget: usize,
     least: f64,
+    threshold: f64,
 ) -> (Vec<(f64, Candidate)>, usize) {
     let n = causes.len();
     let mut res = Residuals {
@@ -53,6 +59,7 @@ pub(crate) fn refine(
         symptoms,
         left: budget,
         least,
+        lambda: crate::threshold::lambda_for_median(symptoms.len() as f64, threshold),
     };
     let mut fits: Vec<Fit> = vec![];
     // The net's favourite first, fitted until it converges or has half the budget; then
@@ -65,7 +72,7 @@ pub(crate) fn refine(
             .iter()
             .map(|&i| start_fraction(&causes[i], fractions[i]))
             .collect();
-        let mut fit = Fit::new(causes, faulty.clone(), x, res.least);
+        let mut fit = Fit::new(causes, faulty.clone(), x, &res);
         fit.start(&mut res);
         if k == 0 {
             while !fit.done && res.left > 0 && 2 * fit.calls < budget {
@@ -83,6 +90,9 @@ pub(crate) fn refine(
     let mut rescued: Vec<Vec<usize>> = vec![];
     let mut screened: Vec<Vec<usize>> = vec![];
     let mut screen_calls = 0;
+    // Neighbours of a fitting best explanation predicted within PRUNE of it but not
+    // worth fitting (FIT_MARGIN): their predicted score and candidate.
+    let mut predicted: Vec<(f64, Candidate)> = vec![];
     while res.left > 0 {
         let top = (0..fits.len()).max_by(|&a, &b| fits[a].score(n).total_cmp(&fits[b].score(n)));
         if let Some(t) = top {
@@ -110,12 +120,13 @@ pub(crate) fn refine(
                 !rescued.contains(s) && !fits.iter().any(|f| f.faulty == *s && f.chi2() <= misfit)
             };
             let predicted = ranked.as_mut().and_then(|ranked| {
-                let k = ranked.iter().position(|(s, _)| open(s))?;
+                let k = ranked.iter().position(|nb| open(&nb.faulty))?;
                 Some(ranked.remove(k))
             });
-            if let Some((faulty, _)) = &predicted {
-                rescued.push(faulty.clone());
+            if let Some(nb) = &predicted {
+                rescued.push(nb.faulty.clone());
             }
+            let predicted = predicted.map(|nb| (nb.faulty, nb.x, Some(nb.jac)));
             // No screening (the budget is short of it) or none left: the neighbours in
             // order of suspicion, from the misfit's magnitudes.
             let next = predicted.or_else(|| {
@@ -130,15 +141,61 @@ pub(crate) fn refine(
                         None => start_fraction(&causes[i], fractions[i]),
                     })
                     .collect();
-                Some((faulty, x))
+                Some((faulty, x, None))
             });
-            if let Some((faulty, x)) = next {
+            if let Some((faulty, x, jac)) = next {
                 tried.push(faulty.clone());
-                let mut fit = Fit::new(causes, faulty, x, res.least);
+                let mut fit = Fit::new(causes, faulty, x, &res);
                 fit.start(&mut res);
+                fit.jac = jac;
                 fits.push(fit);
                 continue;
             }
+        }
+        // The best explanation fits and every fit has converged: its neighbours are
+        // screened too (once per fault set), and each one its linearised fit predicts
+        // within PRUNE of it is fitted, so that the weights are shared by every fault
+        // set the symptoms cannot tell from it, not only by those the net proposed.
+        let settled =
+            top.filter(|&t| fits.iter().all(|f| f.done) && !screened.contains(&fits[t].faulty));
+        if let Some(t) = settled {
+            screened.push(fits[t].faulty.clone());
+            let best = fits[t].score(n);
+            let found = screen(&mut res, causes, &fits[t], &mut screen_calls).unwrap_or_default();
+            for Neighbour {
+                faulty,
+                x,
+                jac,
+                score,
+            } in found
+            {
+                if score < best - PRUNE || tried.contains(&faulty) {
+                    continue;
+                }
+                tried.push(faulty.clone());
+                if res.left == 0 || score < best - FIT_MARGIN {
+                    let v = super::residuals::values(causes, &faulty, &x);
+                    if res.sim.feasible(&v) {
+                        predicted.push((
+                            score,
+                            Candidate {
+                                faulty,
+                                causes: v,
+                                weight: 0.0,
+                                residual: f64::NAN,
+                                plant_calls: 0,
+                            },
+                        ));
+                    }
+                    continue;
+                }
+                let mut fit = Fit::new(causes, faulty, x, &res);
+                fit.start(&mut res);
+                // The screened columns are its first Jacobian: it steps without probing.
+                fit.jac = Some(jac);
+                fits.push(fit);
+            }
+            continue;
         }
         let best = fits
             .iter_mut()
@@ -179,6 +236,8 @@ pub(crate) fn refine(
             None => kept.push(f),
         }
     }
+    predicted.retain(|(_, c)| !kept.iter().any(|k| k.faulty == c.faulty));
+
     let scored = kept
         .into_iter()
         .map(|f| {
@@ -192,6 +251,7 @@ pub(crate) fn refine(
             };
             (score, c)
         })
+        .chain(predicted)
         .collect();
     (scored, spent)
 }

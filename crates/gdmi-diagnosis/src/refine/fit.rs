@@ -3,6 +3,7 @@
 //! active set at the bounds, Broyden's update along accepted steps, and the hypothesis's
 //! score (Laplace's approximation of its log evidence).
 
+use super::prior::log_uniform_ratio;
 use super::residuals::{fault_bounds, values, Residuals};
 use crate::train::log_prior;
 use gdmi_core::encoding::Component;
@@ -30,10 +31,18 @@ pub(super) struct Fit {
     pub(super) floor: Option<f64>,
     /// The smallest magnitude a faulty cause may take ([`Residuals::least`]).
     least: f64,
+    /// The detection test's λ* ([`Residuals::lambda`]).
+    detection: f64,
 }
 
 impl Fit {
-    pub(super) fn new(causes: &[Component], faulty: Vec<usize>, x: Vec<f64>, least: f64) -> Self {
+    pub(super) fn new(
+        causes: &[Component],
+        faulty: Vec<usize>,
+        x: Vec<f64>,
+        res: &Residuals,
+    ) -> Self {
+        let (least, lambda) = (res.least, res.lambda);
         let bounds = fault_bounds(causes, &faulty, least);
         // A start below the smallest fault (the net's guess, or a tenth of the range when
         // the spec's smallest fault is larger) starts on it.
@@ -45,6 +54,7 @@ impl Fit {
         Fit {
             bounds,
             least,
+            detection: lambda,
             v: values(causes, &faulty, &x),
             faulty,
             x,
@@ -84,19 +94,14 @@ impl Fit {
     }
 
     /// Laplace's approximation of the hypothesis's log evidence: its prior, the fit, and
-    /// an Occam factor per fitted magnitude (the posterior's spread over the prior's,
-    /// uniform over the magnitudes a fit may take, `least` to 1), so that a
-    /// cause that only fits the noise does not win.
+    /// an Occam factor per fitted magnitude (the posterior's spread over the prior's:
+    /// [`occam`] against a uniform prior, turned into the mixed magnitude prior of
+    /// [`super::prior`]), so that a cause that only fits the noise does not win. Before
+    /// its first Jacobian a fit has no Occam factor.
     pub(super) fn score(&self, n: usize) -> f64 {
-        let occam: f64 = self.jac.as_ref().map_or(0.0, |j| {
-            nalgebra::SymmetricEigen::new(j.transpose() * j)
-                .eigenvalues
-                .iter()
-                .map(|&l| {
-                    (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - self.least).ln())
-                        .min(0.0)
-                })
-                .sum()
+        let occam = self.jac.as_ref().map_or(0.0, |j| {
+            occam(j, self.least)
+                + log_uniform_ratio(j, &self.x, &self.bounds, self.least, self.detection)
         });
         log_prior(self.faulty.len(), n) + occam - 0.5 * self.chi2()
     }
@@ -206,6 +211,19 @@ impl Fit {
             }
         }
     }
+}
+
+/// The log Occam factor of a fit whose noise-scaled residual has the Jacobian `j`
+/// (in range fractions): per eigendirection of JᵀJ, the posterior's spread over the
+/// prior's, uniform over the magnitudes a fit may take (`least` to 1), at most 1.
+pub(super) fn occam(j: &DMatrix<f64>, least: f64) -> f64 {
+    nalgebra::SymmetricEigen::new(j.transpose() * j)
+        .eigenvalues
+        .iter()
+        .map(|&l| {
+            (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - least).ln()).min(0.0)
+        })
+        .sum()
 }
 
 fn dx_nonzero(dx: &[f64]) -> bool {

@@ -16,6 +16,7 @@
 mod allocate;
 mod centre;
 mod fit;
+mod prior;
 mod residuals;
 mod screen;
 

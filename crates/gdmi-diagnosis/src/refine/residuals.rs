@@ -20,6 +20,9 @@ pub(super) struct Residuals<'a, 'p> {
     /// How close to healthy a fit may bring a cause it holds faulty
     /// ([`crate::SMALLEST_FAULT`] unless the spec's `smallest_fault` says otherwise).
     pub(super) least: f64,
+    /// The detection test's λ*: the χ² a fault at its detection limit shows
+    /// ([`crate::threshold::lambda_for_median`]).
+    pub(super) lambda: f64,
 }
 
 impl Residuals<'_, '_> {

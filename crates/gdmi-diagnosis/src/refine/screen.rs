@@ -2,7 +2,8 @@
 //! added, removed or swapped) could explain the symptoms, predicted from one probe per
 //! cause it does not hold and the linearised residual.
 
-use super::fit::Fit;
+use super::fit::{occam, Fit};
+use super::prior::log_uniform_ratio;
 use super::residuals::{fault_bounds, Residuals};
 use crate::scenario::fraction;
 use crate::train::log_prior;
@@ -10,8 +11,15 @@ use gdmi_core::encoding::Component;
 use gdmi_core::numerics::bounded_least_squares;
 use nalgebra::{DMatrix, DVector};
 
-/// A fault set to try and the range fractions of its causes to start from.
-pub(super) type Neighbour = (Vec<usize>, Vec<f64>);
+/// A fault set to try as the linearised residual predicts its fit: the range fractions
+/// of its causes to start from, the Jacobian there (the screened columns) and the score
+/// (as [`Fit::score`]).
+pub(super) struct Neighbour {
+    pub(super) faulty: Vec<usize>,
+    pub(super) x: Vec<f64>,
+    pub(super) jac: DMatrix<f64>,
+    pub(super) score: f64,
+}
 
 /// Probe of a cause a misfit does not hold, as a fraction of its range: a secant over
 /// the magnitudes faults take rather than a tangent at healthy.
@@ -78,21 +86,29 @@ pub(super) fn screen(
             cols[i] = Some(rest / h);
         }
     }
-    let mut ranked: Vec<(f64, Vec<usize>, Vec<f64>)> =
-        neighbours(&top.faulty, n, &(0..n).collect::<Vec<_>>())
-            .into_iter()
-            .chain((0..k).filter(|_| k > 1).map(|d| {
-                let mut s = top.faulty.clone();
-                s.remove(d);
-                s
-            }))
-            .filter_map(|set| {
-                let (x, chi2) = predict(causes, &cols, &base, r0, &top.faulty, &set, res.least)?;
-                Some((log_prior(set.len(), n) - 0.5 * chi2, set, x))
+    let mut ranked: Vec<Neighbour> = neighbours(&top.faulty, n, &(0..n).collect::<Vec<_>>())
+        .into_iter()
+        .chain((0..k).filter(|_| k > 1).map(|d| {
+            let mut s = top.faulty.clone();
+            s.remove(d);
+            s
+        }))
+        .filter_map(|set| {
+            let (x, chi2, j) = predict(causes, &cols, &base, r0, &top.faulty, &set, res.least)?;
+            let bounds = fault_bounds(causes, &set, res.least);
+            let occam =
+                occam(&j, res.least) + log_uniform_ratio(&j, &x, &bounds, res.least, res.lambda);
+            let score = log_prior(set.len(), n) + occam - 0.5 * chi2;
+            Some(Neighbour {
+                faulty: set,
+                x,
+                jac: j,
+                score,
             })
-            .collect();
-    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
-    Some(ranked.into_iter().map(|(_, s, x)| (s, x)).collect())
+        })
+        .collect();
+    ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
+    Some(ranked)
 }
 
 /// The linearised fit of the fault set `set` from the point `base` (every cause's range
@@ -100,7 +116,7 @@ pub(super) fn screen(
 /// in `set` return to healthy, those of `set` move to the least-squares point, a cause
 /// that leaves its bounds held there and the others solved again (an active-set
 /// approximation of bounded least squares: a cause once held is not released). Returns
-/// their fractions and the predicted χ².
+/// their fractions, the predicted χ² and the set's Jacobian.
 fn predict(
     causes: &[Component],
     cols: &[Option<DVector<f64>>],
@@ -109,7 +125,7 @@ fn predict(
     held: &[usize],
     set: &[usize],
     least: f64,
-) -> Option<(Vec<f64>, f64)> {
+) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let mut r = r0.clone();
     for &i in held.iter().filter(|i| !set.contains(i)) {
         r -= cols[i].as_ref()? * base[i];
@@ -120,7 +136,8 @@ fn predict(
         j.set_column(c, cols[i].as_ref()?);
     }
     let x0: Vec<f64> = set.iter().map(|&i| base[i]).collect();
-    bounded_least_squares(&j, &r, &x0, &bounds)
+    let (x, chi2) = bounded_least_squares(&j, &r, &x0, &bounds)?;
+    Some((x, chi2, j))
 }
 
 /// Fault sets next to `set`: one of `suspects` added (up to three faults), then one of
@@ -173,20 +190,20 @@ mod tests {
         // and b = 0.2 explain exactly.
         let base = [0.0, 0.0, 0.5];
         let r0 = DVector::from_column_slice(&[-0.3, -0.4, 0.2]);
-        let (x, chi2) = predict(&causes, &cols, &base, &r0, &[2], &[0, 1], FLOOR).unwrap();
+        let (x, chi2, _) = predict(&causes, &cols, &base, &r0, &[2], &[0, 1], FLOOR).unwrap();
         assert!((x[0] - 0.3).abs() < 1e-6, "{x:?}");
         assert!((x[1] - 0.2).abs() < 1e-6, "{x:?}");
         assert!(chi2 < 1e-9, "{chi2}");
         // A cause pushed past its bound is held there and the others solved again: a
         // wants 1.5, stays at 1, and leaves (-2, 0, 1) unexplained.
         let far = DVector::from_column_slice(&[-3.0, -0.4, 0.0]);
-        let (x, chi2) = predict(&causes, &cols, &[0.0; 3], &far, &[], &[0, 1], FLOOR).unwrap();
+        let (x, chi2, _) = predict(&causes, &cols, &[0.0; 3], &far, &[], &[0, 1], FLOOR).unwrap();
         assert_eq!(x[0], 1.0);
         assert!((x[1] - 0.2).abs() < 1e-6, "{x:?}");
         assert!((chi2 - (4.0 + 1.0)).abs() < 1e-6, "{chi2}");
         // A faulty cause stays at least the floor from healthy: a set keeps its causes.
         let none = DVector::from_column_slice(&[0.0, -0.4, 0.0]);
-        let (x, _) = predict(&causes, &cols, &[0.0; 3], &none, &[], &[0, 1], FLOOR).unwrap();
+        let (x, _, _) = predict(&causes, &cols, &[0.0; 3], &none, &[], &[0, 1], FLOOR).unwrap();
         assert!((x[0] - FLOOR).abs() < 1e-12, "{x:?}");
     }
 }

@@ -1,0 +1,149 @@
+//! The magnitude prior of a hypothesis's evidence: each faulty cause's size log-uniform
+//! from its detection limit to the end of its range (as likely per decade from the
+//! smallest fault the detection test sees up; a cause below its limit counts as
+//! healthy), the prior of `evaluate --prior threshold` and of a machine whose faults
+//! start small and grow.
+//!
+//! [`super::fit::occam`] measures the posterior's spread against a uniform prior; the
+//! ratio here turns that into the log-uniform one, cause by cause, by integrating the
+//! Gaussian posterior of the cause's magnitude against both priors.
+
+use nalgebra::DMatrix;
+
+/// The share of the prior that is log-uniform from the detection limit (early faults);
+/// the rest is uniform over the range. An even mixture scores better than either alone on
+/// both scenario priors of `evaluate` (mean log weight of the true set: docs/diagnosis.md).
+pub(super) const EARLY: f64 = 0.5;
+
+/// Simpson intervals per integral (even).
+const INTERVALS: usize = 64;
+/// How far from its fitted magnitude a posterior is integrated, in its spreads.
+const REACH: f64 = 8.0;
+
+/// The log ratio, summed over a fit's causes, of its evidence under the log-uniform
+/// magnitude prior to that under the uniform one of [`super::fit::occam`] (density
+/// 1 / (1 − `least`) over the fit's bounds). `j` is the noise-scaled residual's Jacobian
+/// in range fractions at the fit's magnitudes `x` (bounds `bounds`); a cause's
+/// detection limit is the size whose signature has the χ² `lambda` (the detection
+/// test's λ*), and its posterior spread the marginal of (JᵀJ)⁻¹.
+pub(super) fn log_uniform_ratio(
+    j: &DMatrix<f64>,
+    x: &[f64],
+    bounds: &[(f64, f64)],
+    least: f64,
+    lambda: f64,
+) -> f64 {
+    let cov = (j.transpose() * j).try_inverse();
+    (0..x.len())
+        .map(|i| {
+            let norm = j.column(i).norm();
+            let sigma = cov
+                .as_ref()
+                .map(|c| c[(i, i)])
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .map_or(1e3, f64::sqrt);
+            let limit = if norm > 0.0 {
+                lambda.sqrt() / norm
+            } else {
+                f64::INFINITY
+            };
+            one(x[i], sigma, bounds[i], limit, least)
+        })
+        .sum()
+}
+
+/// [`log_uniform_ratio`] for one cause: fitted at `x`, posterior spread `sigma`, within
+/// `(lo, hi)`, detection limit `limit` (a fraction of the way to the range's end).
+fn one(x: f64, sigma: f64, (lo, hi): (f64, f64), limit: f64, least: f64) -> f64 {
+    let g = |f: f64| (-0.5 * ((f - x) / sigma).powi(2)).exp();
+    let uniform = simpson(g, lo.max(x - REACH * sigma), hi.min(x + REACH * sigma)) / (1.0 - least);
+    // Each side of healthy the range extends to, its end, its nearest magnitude and its
+    // share of the prior.
+    let sides: Vec<(f64, f64, f64, f64)> = if lo >= 0.0 {
+        vec![(1.0, hi, lo, 1.0)]
+    } else if hi <= 0.0 {
+        vec![(-1.0, -lo, -hi, 1.0)]
+    } else {
+        vec![(1.0, hi, 0.0, 0.5), (-1.0, -lo, 0.0, 0.5)]
+    };
+    let mut log_uniform = 0.0;
+    for (sign, end, inner, share) in sides {
+        // A cause with no limit within its range is drawn near its end.
+        let f0 = (limit * end).clamp(inner.max(1e-12), 0.5 * end);
+        let near = sign * x;
+        let (a, b) = (f0.max(near - REACH * sigma), end.min(near + REACH * sigma));
+        if a >= b {
+            continue;
+        }
+        let integral = simpson(|u: f64| g(sign * u.exp()), a.ln(), b.ln());
+        log_uniform += share * integral / (end / f0).ln();
+    }
+    let mixed = EARLY * log_uniform + (1.0 - EARLY) * uniform;
+    mixed.max(1e-300).ln() - uniform.max(1e-300).ln()
+}
+
+/// Simpson's rule for `f` over `[a, b]` (0 when empty).
+fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    if b <= a {
+        return 0.0;
+    }
+    let h = (b - a) / INTERVALS as f64;
+    let mut s = f(a) + f(b);
+    for k in 1..INTERVALS {
+        s += f(a + k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LEAST: f64 = 1e-4;
+
+    #[test]
+    fn a_narrow_posterior_takes_the_mixed_density_at_its_magnitude() {
+        // Fitted at 0.1 of the way, spread 0.001, limit 0.01: the log-uniform part's
+        // density there is 1 / (0.1 ln 100), the uniform part's 1 / (1 - least).
+        let got = one(0.1, 1e-3, (LEAST, 1.0), 0.01, LEAST);
+        let log_uniform = 1.0 / (0.1 * 100f64.ln());
+        let uniform = 1.0 / (1.0 - LEAST);
+        let want = ((EARLY * log_uniform + (1.0 - EARLY) * uniform) / uniform).ln();
+        assert!((got - want).abs() < 1e-3, "{got} vs {want}");
+        // Near the top of the range the log-uniform part is thinner than the uniform.
+        assert!(one(0.9, 1e-3, (LEAST, 1.0), 0.01, LEAST) < 0.0);
+    }
+
+    #[test]
+    fn a_magnitude_below_the_limit_keeps_only_the_uniform_share() {
+        // Fitted at a tenth of the limit, ten spreads below it: no early fault is that
+        // small, so only the uniform part of the prior explains it.
+        let got = one(0.001, 1e-4, (LEAST, 1.0), 0.01, LEAST);
+        assert!((got - (1.0 - EARLY).ln()).abs() < 1e-6, "{got}");
+    }
+
+    #[test]
+    fn a_posterior_wider_than_the_range_is_prior_bound_under_either_prior() {
+        let got = one(0.4, 50.0, (LEAST, 1.0), 0.01, LEAST);
+        assert!(got.abs() < 1e-2, "{got}");
+        // Two-sided: half the early prior each side, the uniform over both sides.
+        let narrow = one(-0.2, 1e-3, (-1.0, 1.0), 0.01, LEAST);
+        let log_uniform = 0.5 / (0.2 * 100f64.ln());
+        let uniform = 1.0 / (1.0 - LEAST);
+        let want = ((EARLY * log_uniform + (1.0 - EARLY) * uniform) / uniform).ln();
+        assert!((narrow - want).abs() < 1e-3, "{narrow} vs {want}");
+    }
+
+    #[test]
+    fn the_limit_and_spread_come_from_the_jacobian() {
+        // One cause whose signature has norm 100 per unit fraction: with λ* = 25 its
+        // limit is 0.05 and its spread 0.01; fitted at 0.02 (three spreads below the
+        // limit) it is mostly unexplained by the early part.
+        let j = DMatrix::from_column_slice(2, 1, &[60.0, 80.0]);
+        let got = log_uniform_ratio(&j, &[0.02], &[(LEAST, 1.0)], LEAST, 25.0);
+        let at_limit = log_uniform_ratio(&j, &[0.06], &[(LEAST, 1.0)], LEAST, 25.0);
+        assert!(got < at_limit, "{got} vs {at_limit}");
+        assert!(got > (1.0 - EARLY).ln() - 1e-9, "{got}");
+        assert!(at_limit > 1.0, "{at_limit}");
+    }
+}
