@@ -278,6 +278,7 @@ pub(crate) fn diagnosis_json(spec: &Spec, d: &Diagnosis) -> Value {
                 "weight": c.weight,
                 "residual": number(c.residual),
                 "plant_calls": c.plant_calls,
+                "predicted": c.predicted,
             })
         })
         .collect();
@@ -356,6 +357,8 @@ fn diagnosis_text(spec: &Spec, name: &str, d: &Diagnosis, ms: f64) -> String {
         };
         let residual = if c.residual.is_nan() {
             "-".to_string()
+        } else if c.predicted {
+            format!("~{:.1}", c.residual)
         } else {
             format!("{:.1}", c.residual)
         };
@@ -366,6 +369,10 @@ fn diagnosis_text(spec: &Spec, name: &str, d: &Diagnosis, ms: f64) -> String {
             residual,
             c.plant_calls
         );
+    }
+    if d.candidates.iter().any(|c| c.predicted) {
+        t += "(~: not simulated; a neighbour of the best fit, its magnitudes and residual \
+              predicted from the screening's linearisation)\n";
     }
     let groups: Vec<Vec<&str>> = d
         .ambiguity_groups

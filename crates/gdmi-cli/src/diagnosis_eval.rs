@@ -122,6 +122,7 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
                 "top3_double": number(m.top3_double),
                 "top3_double_group": number(m.top3_double_group),
                 "true_weight_mean": number(m.true_weight_mean),
+                "true_log_weight_mean": number(m.true_log_weight_mean),
                 "rmse_pct": rmse,
                 "rmse_pct_by_fault_count": by_count,
                 "rmse_pct_ambiguity_groups_as_groups": {
@@ -182,8 +183,8 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
                 pct(m.top3_double_group)
             );
             t += &format!(
-                "true fault's weight   {:.3} on average\n",
-                m.true_weight_mean
+                "true fault's weight   {:.3} on average, mean log {:.3} (the log score: higher is better, 0 at best)\n",
+                m.true_weight_mean, m.true_log_weight_mean
             );
             let r = &m.rmse_pct_by_fault_count;
             t += &format!(

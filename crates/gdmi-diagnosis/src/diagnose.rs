@@ -25,6 +25,10 @@ pub struct Candidate {
     pub residual: f64,
     /// Plant calls spent refining this candidate.
     pub plant_calls: usize,
+    /// Not simulated: a neighbour of the best fit that refinement's screening predicts
+    /// (its magnitudes and `residual` from the linearised residual, no call of its own),
+    /// reported so that its weight is not given to the candidates fitted.
+    pub predicted: bool,
 }
 
 /// A diagnosis of one set of observed symptoms.
@@ -319,6 +323,7 @@ impl Diagnoser {
             weight: 0.0,
             residual: f64::NAN,
             plant_calls: 0,
+            predicted: false,
         }
     }
 

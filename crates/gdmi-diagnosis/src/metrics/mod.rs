@@ -16,6 +16,10 @@ use gdmi_core::problem::Problem;
 use gdmi_core::stats::quantile;
 use serde::Serialize;
 
+/// The weight below which the log score counts a true fault set as given this weight
+/// (a diagnosis that rules the truth out costs ln 1e-6 ≈ −13.8, not −∞).
+pub const LOG_WEIGHT_FLOOR: f64 = 1e-6;
+
 /// Median and tail of a figure over the diagnoses.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Spread {
@@ -60,6 +64,10 @@ pub struct ScenarioMetrics {
     pub top3_double_group: f64,
     /// Mean weight the diagnoses give the true fault set (0 when it is not a candidate).
     pub true_weight_mean: f64,
+    /// Mean natural log of that weight (floored at [`LOG_WEIGHT_FLOOR`]): the log score,
+    /// a proper scoring rule — unlike the mean weight, which a diagnoser raises by
+    /// piling its weight on its favourite, this one is best for the honest posterior.
+    pub true_log_weight_mean: f64,
     /// RMSE of the top candidate's cause values over all scenarios, % of each cause's
     /// range, by cause name, and over all causes (`overall`).
     pub rmse_pct: Vec<(String, f64)>,
@@ -115,6 +123,7 @@ pub fn summarise(
     let (mut singles, mut top1, mut top1g) = (0, 0, 0);
     let (mut doubles, mut top3, mut top3g) = (0, 0, 0);
     let mut true_weight = 0.0;
+    let mut true_log_weight = 0.0;
     let mut sq = vec![0.0; nc];
     let mut sq_by_count = [0.0; 4];
     let mut sq_grouped_by_count = [0.0; 4];
@@ -142,7 +151,9 @@ pub fn summarise(
             detected += usize::from(d.detected);
         }
         let sets: Vec<&[usize]> = d.candidates.iter().map(|c| c.faulty.as_slice()).collect();
-        true_weight += true_set_weight(s, d);
+        let w = true_set_weight(s, d);
+        true_weight += w;
+        true_log_weight += w.max(LOG_WEIGHT_FLOOR).ln();
         match s.faulty.len() {
             1 => {
                 singles += 1;
@@ -203,6 +214,11 @@ pub fn summarise(
             f64::NAN
         } else {
             true_weight / diagnosed as f64
+        },
+        true_log_weight_mean: if diagnosed == 0 {
+            f64::NAN
+        } else {
+            true_log_weight / diagnosed as f64
         },
         rmse_pct: rmse,
         rmse_pct_overall: overall,

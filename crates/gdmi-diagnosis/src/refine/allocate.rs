@@ -167,6 +167,7 @@ pub(crate) fn refine(
                 x,
                 jac,
                 score,
+                chi2,
             } in found
             {
                 if score < best - PRUNE || tried.contains(&faulty) {
@@ -182,8 +183,9 @@ pub(crate) fn refine(
                                 faulty,
                                 causes: v,
                                 weight: 0.0,
-                                residual: f64::NAN,
+                                residual: chi2,
                                 plant_calls: 0,
+                                predicted: true,
                             },
                         ));
                     }
@@ -248,6 +250,7 @@ pub(crate) fn refine(
                 plant_calls: f.calls,
                 faulty: f.faulty,
                 weight: 0.0,
+                predicted: false,
             };
             (score, c)
         })

@@ -12,13 +12,15 @@ use gdmi_core::numerics::bounded_least_squares;
 use nalgebra::{DMatrix, DVector};
 
 /// A fault set to try as the linearised residual predicts its fit: the range fractions
-/// of its causes to start from, the Jacobian there (the screened columns) and the score
-/// (as [`Fit::score`]).
+/// of its causes to start from, the Jacobian there (the screened columns), the score (as
+/// [`Fit::score`]) and the χ².
 pub(super) struct Neighbour {
     pub(super) faulty: Vec<usize>,
     pub(super) x: Vec<f64>,
     pub(super) jac: DMatrix<f64>,
     pub(super) score: f64,
+    /// The χ² the linearised fit predicts.
+    pub(super) chi2: f64,
 }
 
 /// Probe of a cause a misfit does not hold, as a fraction of its range: a secant over
@@ -104,6 +106,7 @@ pub(super) fn screen(
                 x,
                 jac: j,
                 score,
+                chi2,
             })
         })
         .collect();
