@@ -4,7 +4,7 @@
 use super::magnitudes::{net_fraction, normalise};
 use super::scenario::{self, fraction, from_fraction};
 use super::simulate::Simulator;
-use super::train::{log_prior, softmax, DiagnosisModel};
+use super::train::{softmax, DiagnosisModel};
 use gdmi_core::encoding::Component;
 use gdmi_core::learner::InverseModel;
 use gdmi_core::mlp::Mlp;
@@ -370,7 +370,7 @@ impl Diagnoser {
             }
         }
         starts.retain(|s| !s.is_empty());
-        let healthy = self.model.noise.chi2(symptoms, &self.model.nominal);
+        // The healthy machine is among the candidates refinement returns.
         let (mut scored, spent) = super::refine::refine(
             sim,
             &self.causes,
@@ -382,10 +382,8 @@ impl Diagnoser {
             budget,
             self.smallest_fault,
             self.model.threshold,
+            &self.model.nominal,
         );
-        let mut c = self.candidate(&[], fractions);
-        c.residual = healthy;
-        scored.push((log_prior(0, n) - 0.5 * healthy, c));
         normalise(&mut scored);
         scored.sort_by(|a, b| b.1.weight.total_cmp(&a.1.weight));
         (scored.into_iter().map(|(_, c)| c).collect(), spent)

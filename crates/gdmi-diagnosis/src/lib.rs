@@ -21,6 +21,8 @@ mod budget_tests;
 #[cfg(test)]
 mod model_check_tests;
 #[cfg(test)]
+mod neighbour_tests;
+#[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod threshold_tests;

@@ -243,6 +243,7 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
     let mut n = 0;
     let truth = [0.5, 0.0, 2.2, 0.0, 0.0];
     let mut y = sim.run(&truth, &mut n).unwrap();
+    let healthy = sim.run(&scenario::nominal(&causes), &mut n).unwrap();
     let noise = noise();
     noise.perturb(&mut y, &mut gdmi_core::rng::stream(3, 0));
     let mut fit = |budget: usize| {
@@ -258,6 +259,7 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
             budget,
             crate::SMALLEST_FAULT,
             crate::noise::NoiseModel::threshold(y.len(), 1e-2),
+            &healthy,
         );
         assert_eq!(spent, calls.load(Ordering::Relaxed) - before);
         assert!(spent <= budget, "{spent}");
@@ -292,6 +294,7 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
     let causes = p.actions.components().to_vec();
     let mut sim = simulate::Simulator::new(&p).unwrap();
     let noise = noise();
+    let healthy = sim.run(&scenario::nominal(&causes), &mut 0).unwrap();
     for (k, (clog, twin, start)) in [(0.55, 0.05, 0.5), (0.1, 0.5, 0.1), (0.3, 0.3, 0.45)]
         .into_iter()
         .enumerate()
@@ -312,6 +315,7 @@ fn a_fit_along_a_direction_the_symptoms_cannot_see_ends_in_its_middle() {
             40,
             crate::SMALLEST_FAULT,
             crate::noise::NoiseModel::threshold(y.len(), 1e-2),
+            &healthy,
         );
         let (_, fit) = scored.iter().find(|(_, c)| c.faulty == vec![3, 4]).unwrap();
         let (c, t) = (fit.causes[3], fit.causes[4]);

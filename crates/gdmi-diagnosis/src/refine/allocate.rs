@@ -50,6 +50,7 @@ pub(crate) fn refine(
     budget: usize,
     least: f64,
     threshold: f64,
+    healthy: &[f64],
 ) -> (Vec<(f64, Candidate)>, usize) {
     let n = causes.len();
     let mut res = Residuals {
@@ -61,7 +62,14 @@ pub(crate) fn refine(
         least,
         lambda: crate::threshold::lambda_for_median(symptoms.len() as f64, threshold),
     };
-    let mut fits: Vec<Fit> = vec![];
+    // The healthy machine is a hypothesis too, fitted without a call (its symptoms are
+    // the model's): when it explains the symptoms best, its neighbours — the single
+    // faults — are screened as any best fit's are.
+    let mut fits: Vec<Fit> = vec![Fit::healthy(
+        causes,
+        noise.whitened(healthy, symptoms),
+        &res,
+    )];
     // The net's favourite first, fitted until it converges or has half the budget; then
     // every other start in turn; then the best of them, an iteration at a time.
     for (k, faulty) in starts.iter().enumerate() {

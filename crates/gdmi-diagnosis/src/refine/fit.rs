@@ -68,6 +68,16 @@ impl Fit {
         }
     }
 
+    /// The healthy machine as a converged fit of no cause: its noise-scaled residual `r`
+    /// (the healthy machine's symptoms are known without a call).
+    pub(super) fn healthy(causes: &[Component], r: Vec<f64>, res: &Residuals) -> Self {
+        let mut fit = Fit::new(causes, vec![], vec![], res);
+        fit.jac = Some(DMatrix::zeros(r.len(), 0));
+        fit.r = Some(DVector::from_vec(r));
+        fit.done = true;
+        fit
+    }
+
     /// The first call: the residual at the start, projected onto the feasible set.
     pub(super) fn start(&mut self, res: &mut Residuals<'_, '_>) {
         let mut x = self.x.clone();
@@ -217,6 +227,9 @@ impl Fit {
 /// (in range fractions): per eigendirection of JᵀJ, the posterior's spread over the
 /// prior's, uniform over the magnitudes a fit may take (`least` to 1), at most 1.
 pub(super) fn occam(j: &DMatrix<f64>, least: f64) -> f64 {
+    if j.ncols() == 0 {
+        return 0.0;
+    }
     nalgebra::SymmetricEigen::new(j.transpose() * j)
         .eigenvalues
         .iter()

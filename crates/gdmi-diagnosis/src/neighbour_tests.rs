@@ -1,0 +1,66 @@
+//! A fitting best explanation does not take the weight of the neighbours it cannot rule
+//! out: on the synthetic machine of [`super::tests`], a large leak with a bias a little
+//! below its detection limit.
+
+use super::tests::{noise, problem};
+use super::*;
+
+#[test]
+fn a_fitting_favourite_shares_its_weight_with_the_neighbour_it_cannot_rule_out() {
+    let (p, _) = problem();
+    let causes = p.actions.components().to_vec();
+    let mut sim = simulate::Simulator::new(&p).unwrap();
+    let noise = noise();
+    let healthy = sim.run(&scenario::nominal(&causes), &mut 0).unwrap();
+    // The bias's signature has a norm of about 105 noise units per unit of its range
+    // fraction (1.5 and -0.5 per cm over 0.03, 2 cm to the range's end), so 0.04 cm of
+    // bias shows a χ² of about 4: the leak alone still fits (the 0.99 quantile of six
+    // symptoms is 16.8), and so does the leak with the bias.
+    let truth = [0.5, 0.04, 1.0, 0.0, 0.0];
+    let threshold = NoiseModel::threshold(6, 1e-2);
+    let (mut pair_weight, mut pair_listed, mut predicted) = (0.0, 0, 0);
+    let draws = 40;
+    for k in 0..draws {
+        let mut y = sim.run(&truth, &mut 0).unwrap();
+        noise.perturb(&mut y, &mut gdmi_core::rng::stream(21, k));
+        // The net's favourite is the leak alone: the pair is never proposed.
+        let (mut scored, _) = refine::refine(
+            &mut sim,
+            &causes,
+            &noise,
+            &y,
+            &[vec![0]],
+            &[0.5, 0.0, 0.0, 0.0, 0.0],
+            &[0, 3, 4, 2, 1],
+            60,
+            SMALLEST_FAULT,
+            threshold,
+            &healthy,
+        );
+        magnitudes::normalise(&mut scored);
+        let total: f64 = scored.iter().map(|(_, c)| c.weight).sum();
+        assert!((total - 1.0).abs() < 1e-9, "{total}");
+        for (_, c) in &scored {
+            // A predicted candidate made no call of its own.
+            assert!(!c.predicted || c.plant_calls == 0, "{c:?}");
+            predicted += usize::from(c.predicted);
+        }
+        if let Some((_, c)) = scored.iter().find(|(_, c)| c.faulty == vec![0, 1]) {
+            pair_listed += 1;
+            pair_weight += c.weight;
+        }
+    }
+    // Screened once the leak fits, the pair is a candidate in every draw, and it keeps a
+    // share of the weight: neither ruled out nor certain.
+    assert_eq!(
+        pair_listed, draws,
+        "the pair listed in {pair_listed} of {draws} draws"
+    );
+    let mean = pair_weight / draws as f64;
+    assert!(
+        (0.05..0.9).contains(&mean),
+        "mean weight of the true pair {mean}"
+    );
+    // The neighbours not worth a fit are reported at their predictions.
+    assert!(predicted > 0);
+}
