@@ -3,8 +3,8 @@
 //! `validate_fmu` finds no problem.
 //!
 //! FMPy must be installed: `.ci/run` makes a virtual environment with it and names its
-//! Python in `GDMI_FMPY_PYTHON`; locally, `python3 -m venv target/fmpy-venv &&
-//! target/fmpy-venv/bin/pip install fmpy` is found without the variable. Without FMPy
+//! Python in `GDMI_FMPY_PYTHON`; locally, `python3 -m venv .venv-fmpy &&
+//! .venv-fmpy/bin/pip install fmpy` is found without the variable. Without FMPy
 //! this test fails: it is never skipped.
 
 mod common;

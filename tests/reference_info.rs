@@ -4,7 +4,7 @@
 //! `gdmi check` on their specs (`tests/reference/`).
 //!
 //! FMPy must be installed, as for `tests/fmpy.rs`: `GDMI_FMPY_PYTHON` names its Python,
-//! else `target/fmpy-venv/bin/python`. Without it this test fails: it is never skipped.
+//! else `.venv-fmpy/bin/python`. Without it this test fails: it is never skipped.
 //! FMPy is never run on Clocks or Roberts (it hangs on Roberts' default experiment);
 //! it only reads their model descriptions.
 

@@ -4,7 +4,7 @@
 //! at other times and with chosen output variables.
 //!
 //! FMPy must be installed, as for `tests/fmpy.rs`: `GDMI_FMPY_PYTHON` names its Python,
-//! else `target/fmpy-venv/bin/python`. Without it this test fails: it is never skipped.
+//! else `.venv-fmpy/bin/python`. Without it this test fails: it is never skipped.
 
 mod common;
 

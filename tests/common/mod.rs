@@ -80,17 +80,18 @@ pub fn spec(name: &str) -> String {
     Path::new("specs").join(name).to_string_lossy().into_owned()
 }
 
-/// The Python that has FMPy: `GDMI_FMPY_PYTHON`, else `target/fmpy-venv/bin/python`.
+/// The Python that has FMPy: `GDMI_FMPY_PYTHON`, else `.venv-fmpy/bin/python` in the
+/// checkout (the README's venv, outside `target/` so that `cargo clean` keeps it).
 /// The FMPy cross-checks fail without it; they are never skipped.
 pub fn fmpy_python() -> PathBuf {
     if let Some(p) = std::env::var_os("GDMI_FMPY_PYTHON") {
         return PathBuf::from(p);
     }
-    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmpy-venv/bin/python");
+    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv-fmpy/bin/python");
     assert!(
         local.exists(),
         "FMPy is needed: set GDMI_FMPY_PYTHON to a Python that has it, or run\n  \
-         python3 -m venv target/fmpy-venv && target/fmpy-venv/bin/pip install fmpy"
+         python3 -m venv .venv-fmpy && .venv-fmpy/bin/pip install fmpy"
     );
     local
 }
