@@ -163,6 +163,7 @@ pub fn cases() -> Vec<Case> {
             "{train: {@window: 50}}",
         ),
         settings("settings: dls", "dls", "{@damping: 0.001}"),
+        settings("settings: lm", "lm", "{@factor: 100}"),
         settings("settings: direct", "direct", "{@epochs: 60}"),
         settings("settings: indirect", "indirect", "{@inner_steps: 100}"),
     ]

@@ -12,7 +12,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 
 /// Every block the reference must document, by its marker.
-const BLOCKS: [&str; 25] = [
+const BLOCKS: [&str; 26] = [
     "fields: top",
     "fields: actions[]",
     "fields: goal[]",
@@ -36,6 +36,7 @@ const BLOCKS: [&str; 25] = [
     "settings: gdmi-paper",
     "settings: gdmi-amortized",
     "settings: dls",
+    "settings: lm",
     "settings: direct",
     "settings: indirect",
 ];

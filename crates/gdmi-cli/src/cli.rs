@@ -286,7 +286,7 @@ pub struct CompareArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "gdmi-paper,direct,indirect,dls"
+        default_value = "gdmi-paper,direct,indirect,dls,lm"
     )]
     pub methods: Vec<String>,
     /// Number of random goals (default: the spec's `evaluation.goals`).

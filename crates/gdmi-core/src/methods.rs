@@ -7,7 +7,9 @@
 //! them, `gdmi[replay_steps=0;learned_steps=false]`, for ablations in one argument.
 
 use crate::amortized::{GdmiAmortized, TrainingSettings};
-use crate::baselines::{Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings};
+use crate::baselines::{
+    Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings, Lm, LmSettings,
+};
 use crate::gdmi::{Gdmi, GdmiSettings};
 use crate::gdmi_paper::{GdmiPaper, PaperSettings};
 use crate::method::Method;
@@ -115,17 +117,19 @@ pub enum MethodSettings {
     Direct(DirectSettings),
     Indirect(IndirectSettings),
     Dls(DlsSettings),
+    Lm(LmSettings),
 }
 
 impl MethodSettings {
     /// The names users select methods by, the default first.
-    pub const NAMES: [&'static str; 6] = [
+    pub const NAMES: [&'static str; 7] = [
         "gdmi",
         "gdmi-amortized",
         "gdmi-paper",
         "direct",
         "indirect",
         "dls",
+        "lm",
     ];
 
     /// The method called `name` with its default settings.
@@ -140,6 +144,7 @@ impl MethodSettings {
             "direct" => MethodSettings::Direct(DirectSettings::default()),
             "indirect" => MethodSettings::Indirect(IndirectSettings::default()),
             "dls" => MethodSettings::Dls(DlsSettings::default()),
+            "lm" => MethodSettings::Lm(LmSettings::default()),
             other => {
                 return Err(SettingsError::new(
                     "",
@@ -171,6 +176,7 @@ impl MethodSettings {
             MethodSettings::Direct(_) => "direct",
             MethodSettings::Indirect(_) => "indirect",
             MethodSettings::Dls(_) => "dls",
+            MethodSettings::Lm(_) => "lm",
         }
     }
 
@@ -194,6 +200,7 @@ impl MethodSettings {
             MethodSettings::Direct(s) => set_field(s, key, v, ""),
             MethodSettings::Indirect(s) => set_field(s, key, v, ""),
             MethodSettings::Dls(s) => set_field(s, key, v, ""),
+            MethodSettings::Lm(s) => set_field(s, key, v, ""),
             MethodSettings::GdmiAmortized { gdmi, train } => {
                 let set = match key.strip_prefix("train.") {
                     // The budget is the command's `--training-calls`: a setting here
@@ -247,6 +254,7 @@ impl MethodSettings {
             MethodSettings::Direct(s) => s.validate(),
             MethodSettings::Indirect(s) => s.validate(),
             MethodSettings::Dls(s) => s.validate(),
+            MethodSettings::Lm(s) => s.validate(),
         }
     }
 
@@ -256,9 +264,10 @@ impl MethodSettings {
             MethodSettings::GdmiPaper(s) => Some(s.learning_rate),
             MethodSettings::Gdmi(s) => Some(s.learning_rate),
             MethodSettings::GdmiAmortized { gdmi, .. } => Some(gdmi.learning_rate),
-            MethodSettings::Direct(_) | MethodSettings::Indirect(_) | MethodSettings::Dls(_) => {
-                None
-            }
+            MethodSettings::Direct(_)
+            | MethodSettings::Indirect(_)
+            | MethodSettings::Dls(_)
+            | MethodSettings::Lm(_) => None,
         }
     }
 
@@ -270,7 +279,8 @@ impl MethodSettings {
             MethodSettings::GdmiAmortized { .. }
             | MethodSettings::Direct(_)
             | MethodSettings::Indirect(_)
-            | MethodSettings::Dls(_) => false,
+            | MethodSettings::Dls(_)
+            | MethodSettings::Lm(_) => false,
         }
     }
 
@@ -295,6 +305,9 @@ impl MethodSettings {
             }),
             MethodSettings::Indirect(s) => Box::new(Indirect::new(s.clone())),
             MethodSettings::Dls(s) => Box::new(Dls {
+                settings: s.clone(),
+            }),
+            MethodSettings::Lm(s) => Box::new(Lm {
                 settings: s.clone(),
             }),
         }

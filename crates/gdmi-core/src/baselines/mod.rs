@@ -7,15 +7,21 @@
 //!   forward model learned from random samples carries goal-space errors back to the
 //!   inverse net, before and during each goal's run;
 //! - [`Dls`] — damped least squares on a finite-difference Jacobian, a classical
-//!   black-box solver that learns nothing between goals.
+//!   black-box solver that learns nothing between goals;
+//! - [`Lm`] — Levenberg–Marquardt as MINPACK implements it (SciPy's
+//!   `least_squares(method="lm")`), the strongest of the kind.
 
 mod direct;
 mod dls;
 mod indirect;
+mod lm;
+#[cfg(test)]
+mod lm_tests;
 
 pub use direct::{Direct, DirectSettings};
 pub use dls::{Dls, DlsSettings};
 pub use indirect::{Indirect, IndirectSettings};
+pub use lm::{Lm, LmSettings};
 
 use crate::learner::InverseModel;
 use crate::method::{TrainContext, TrainingReport};

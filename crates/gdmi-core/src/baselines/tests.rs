@@ -18,13 +18,13 @@ use std::sync::Arc;
 /// outcome = (a², b) (two answers per goal, ±a: the averaging trap of direct inverse
 /// modeling). `fail_every` makes every k-th call fail.
 #[derive(Clone, Copy)]
-enum Shape {
+pub(super) enum Shape {
     Linear,
     Square,
 }
 
 #[derive(Clone)]
-struct Small {
+pub(super) struct Small {
     shape: Shape,
     fail_every: Option<usize>,
     calls: usize,
@@ -67,7 +67,7 @@ impl PlantFactory for Small {
     }
 }
 
-fn small(shape: Shape) -> Small {
+pub(super) fn small(shape: Shape) -> Small {
     Small {
         shape,
         fail_every: None,
@@ -75,7 +75,7 @@ fn small(shape: Shape) -> Small {
     }
 }
 
-fn problem(plant: Small, tolerance: f64) -> Problem {
+pub(super) fn problem(plant: Small, tolerance: f64) -> Problem {
     let actions = vec![
         Component::linear("a", "", -1.0, 1.0),
         Component::linear("b", "", -1.0, 1.0),
@@ -152,7 +152,7 @@ fn run_all(
 }
 
 /// [`run_all`] for one goal.
-fn run(
+pub(super) fn run(
     problem: &Problem,
     method: &mut dyn Method,
     budget: Option<usize>,
@@ -164,7 +164,7 @@ fn run(
     (report, result, trace)
 }
 
-const GOALS: [[f64; 2]; 4] = [[0.5, 0.4], [-0.3, 0.6], [0.7, -0.5], [0.2, 0.1]];
+pub(super) const GOALS: [[f64; 2]; 4] = [[0.5, 0.4], [-0.3, 0.6], [0.7, -0.5], [0.2, 0.1]];
 const SQUARE_GOALS: [[f64; 2]; 4] = [[0.64, 0.3], [0.36, -0.5], [0.81, 0.0], [0.49, 0.7]];
 
 #[test]
