@@ -249,6 +249,17 @@ impl<'a> Run<'a> {
         &self.outcome
     }
 
+    /// The last outcome's residual from the goal in tolerances, component by component
+    /// (within ±1 on every component when the goal is reached).
+    pub fn scaled_residual(&self) -> Vec<f64> {
+        self.outcome
+            .iter()
+            .zip(&self.goal)
+            .zip(&self.problem.goal)
+            .map(|((&o, &g), c)| c.scaled_residual(g, o))
+            .collect()
+    }
+
     /// Ends the run before the cap: the solver has nothing more to try.
     pub fn give_up(&mut self) -> Ended {
         self.ended.get_or_insert(GoalOutcome::Exhausted);

@@ -272,15 +272,7 @@ impl DlsRun<'_> {
         if run.is_over() {
             return Err(Ended);
         }
-        let goal = run.goal();
-        let r = DVector::from_iterator(
-            goal.len(),
-            run.outcome()
-                .iter()
-                .zip(goal)
-                .zip(&run.problem.goal)
-                .map(|((&o, &g), c)| c.scaled_residual(g, o)),
-        );
+        let r = DVector::from_vec(run.scaled_residual());
         Ok((feasible, r))
     }
 }
