@@ -31,9 +31,39 @@ fn fmu_info_shows_the_model_and_its_variables() {
         .find(|l| l.trim_start().starts_with("U "))
         .unwrap();
     let cells: Vec<&str> = row.split_whitespace().collect();
+    // The voltage's declared bounds are shown beside its start value.
     assert_eq!(
         cells,
-        ["U", "1", "input", "continuous", "Float64", "24.0", "V"]
+        [
+            "U",
+            "1",
+            "input",
+            "continuous",
+            "Float64",
+            "24.0",
+            "-100",
+            "100",
+            "V"
+        ]
+    );
+    let header = s
+        .lines()
+        .find(|l| l.trim_start().starts_with("Name "))
+        .unwrap();
+    let columns: Vec<&str> = header.split_whitespace().collect();
+    assert_eq!(
+        columns,
+        [
+            "Name",
+            "VR",
+            "Causality",
+            "Variability",
+            "Type",
+            "Start",
+            "Min",
+            "Max",
+            "Unit"
+        ]
     );
     let out = gdmi(&["fmu", "info", "no/such.fmu"]);
     assert_eq!(out.status.code(), Some(2));

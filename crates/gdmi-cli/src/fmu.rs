@@ -135,7 +135,7 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
         say!("\nwarning: modelDescription.xml {w}");
     }
     say!("\nVariables\n");
-    let rows: Vec<[String; 7]> = d
+    let rows: Vec<[String; 9]> = d
         .variables
         .iter()
         .map(|v| {
@@ -146,6 +146,8 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
                 v.variability.clone(),
                 v.type_name.clone(),
                 v.start.clone().unwrap_or_default(),
+                v.min.map_or_else(String::new, |m| m.to_string()),
+                v.max.map_or_else(String::new, |m| m.to_string()),
                 v.unit.clone().unwrap_or_default(),
             ]
         })
@@ -157,6 +159,8 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
         "Variability",
         "Type",
         "Start",
+        "Min",
+        "Max",
         "Unit",
     ];
     let mut width: Vec<usize> = header.iter().map(|h| h.len()).collect();
