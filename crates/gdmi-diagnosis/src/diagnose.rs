@@ -21,7 +21,8 @@ pub struct Candidate {
     /// Posterior weight among the candidates; the weights sum to 1.
     pub weight: f64,
     /// χ² of the candidate's simulated symptoms against the observed ones, in noise units
-    /// (about the number of symptoms for a right candidate); NaN when not simulated.
+    /// (about the number of symptoms for a right candidate); for a `predicted` candidate
+    /// the χ² its linearised fit predicts; NaN when not refined.
     pub residual: f64,
     /// Plant calls spent refining this candidate.
     pub plant_calls: usize,

@@ -19,7 +19,7 @@
 //!
 //! The residual is the goal's, in tolerances (`(G′ − G) / tolerance`). When there are
 //! fewer residuals than variables (an arm reaching a point with three joints), the
-//! Gauss–Newton step is the least-squares step of least `‖D p‖`.
+//! Gauss–Newton step is MINPACK's basic solution ([`gauss_newton`]).
 
 use crate::method::{Extras, Method};
 use crate::methods::{at_least_one, positive, SettingsError, Validate};
@@ -258,27 +258,18 @@ pub(super) fn lmpar(
     if dxnorm <= 1.1 * delta {
         return (gauss_newton, 0.0);
     }
-    let step = |par: f64| -> Option<DVector<f64>> {
+    // The step p(par), φ(par) = ‖D p‖ − delta and φ′(par) = −‖D p‖ wᵀ A⁻¹ w, with
+    // A = JᵀJ + par·D² and w = D² p / ‖D p‖; `None` when A is not positive definite.
+    let step = |par: f64| -> Option<(DVector<f64>, f64, f64)> {
         let mut a = jtj.clone();
         for j in 0..n {
             a[(j, j)] += par * d2[j];
         }
-        a.cholesky().map(|c| -c.solve(&jtr))
-    };
-    // φ(par) = ‖D p(par)‖ − delta and its derivative.
-    let phi_and_slope = |par: f64, p: &DVector<f64>| -> (f64, f64) {
-        let dp = diag.component_mul(p);
-        let norm = dp.norm();
-        let mut a = jtj.clone();
-        for j in 0..n {
-            a[(j, j)] += par * d2[j];
-        }
-        let w = diag.component_mul(&dp) / norm.max(1e-300);
-        let slope = match a.cholesky() {
-            Some(c) => -w.dot(&c.solve(&w)) * norm,
-            None => -norm,
-        };
-        (norm - delta, slope / norm.max(1e-300) * norm)
+        let chol = a.cholesky()?;
+        let p = -chol.solve(&jtr);
+        let norm = diag.component_mul(&p).norm();
+        let w = d2.component_mul(&p) / norm.max(1e-300);
+        Some((p, norm - delta, -norm * w.dot(&chol.solve(&w))))
     };
     // Bounds: below, 0 (J may be rank deficient); above, ‖(J D⁻¹)ᵀ r‖ / delta.
     let gnorm = DVector::from_fn(n, |j, _| jtr[j] / diag[j]).norm();
@@ -296,11 +287,10 @@ pub(super) fn lmpar(
         if par == 0.0 {
             par = (0.001 * paru).max(f64::MIN_POSITIVE);
         }
-        let Some(p) = step(par) else {
+        let Some((p, phi, slope)) = step(par) else {
             par = (0.5 * (parl + paru)).max(2.0 * par);
             continue;
         };
-        let (phi, slope) = phi_and_slope(par, &p);
         best = (p, par);
         if phi.abs() <= 0.1 * delta {
             break;

@@ -29,8 +29,8 @@ const FIT_MARGIN: f64 = 2.0;
 /// budget, each other one started (one call and an iteration), then the calls left go,
 /// one iteration at a time, to the unconverged hypothesis with the best score; one whose
 /// linear model cannot bring it within [`PRUNE`] of the best score is left where it is.
-/// Returns each simulated hypothesis's log score and candidate (weights still to
-/// normalise), and the plant calls spent (failed ones included).
+/// Returns each hypothesis's log score and candidate (weights still to normalise) — the
+/// healthy machine's among them — and the plant calls spent (failed ones included).
 ///
 /// When all have converged and the best still misfits (χ² beyond its 0.99 quantile),
 /// its neighbouring fault sets are screened ([`screen`](super::screen::screen): one probe per cause it does not
@@ -38,6 +38,12 @@ const FIT_MARGIN: f64 = 2.0;
 /// first, each from its predicted magnitudes; the screening moves on to whichever fit
 /// becomes the best misfit. A budget too short to screen tries the neighbours with the
 /// causes in `suspects` (most suspected first) added or swapped in.
+///
+/// When all have converged and the best fits (the healthy machine included), its
+/// neighbours are screened once too: those predicted within [`FIT_MARGIN`] of it are
+/// fitted from the screened Jacobian, those within [`PRUNE`] returned at their
+/// predictions (`predicted`, no call of their own), so that its weight is shared with
+/// every fault set the symptoms cannot rule out.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn refine(
     sim: &mut Simulator<'_>,
@@ -127,17 +133,17 @@ pub(crate) fn refine(
             let open = |s: &Vec<usize>| {
                 !rescued.contains(s) && !fits.iter().any(|f| f.faulty == *s && f.chi2() <= misfit)
             };
-            let predicted = ranked.as_mut().and_then(|ranked| {
+            let rescue = ranked.as_mut().and_then(|ranked| {
                 let k = ranked.iter().position(|nb| open(&nb.faulty))?;
                 Some(ranked.remove(k))
             });
-            if let Some(nb) = &predicted {
+            if let Some(nb) = &rescue {
                 rescued.push(nb.faulty.clone());
             }
-            let predicted = predicted.map(|nb| (nb.faulty, nb.x, Some(nb.jac)));
+            let rescue = rescue.map(|nb| (nb.faulty, nb.x, Some(nb.jac)));
             // No screening (the budget is short of it) or none left: the neighbours in
             // order of suspicion, from the misfit's magnitudes.
-            let next = predicted.or_else(|| {
+            let next = rescue.or_else(|| {
                 let top = &fits[t];
                 let faulty = neighbours(&top.faulty, n, suspects)
                     .into_iter()
@@ -161,9 +167,8 @@ pub(crate) fn refine(
             }
         }
         // The best explanation fits and every fit has converged: its neighbours are
-        // screened too (once per fault set), and each one its linearised fit predicts
-        // within PRUNE of it is fitted, so that the weights are shared by every fault
-        // set the symptoms cannot tell from it, not only by those the net proposed.
+        // screened too (once per fault set), those predicted close fitted and the rest
+        // within PRUNE kept at their predictions.
         let settled =
             top.filter(|&t| fits.iter().all(|f| f.done) && !screened.contains(&fits[t].faulty));
         if let Some(t) = settled {

@@ -3,7 +3,7 @@
 //! active set at the bounds, Broyden's update along accepted steps, and the hypothesis's
 //! score (Laplace's approximation of its log evidence).
 
-use super::prior::log_uniform_ratio;
+use super::prior::mixed_prior_ratio;
 use super::residuals::{fault_bounds, values, Residuals};
 use crate::train::log_prior;
 use gdmi_core::encoding::Component;
@@ -104,14 +104,11 @@ impl Fit {
     }
 
     /// Laplace's approximation of the hypothesis's log evidence: its prior, the fit, and
-    /// an Occam factor per fitted magnitude (the posterior's spread over the prior's:
-    /// [`occam`] against a uniform prior, turned into the mixed magnitude prior of
-    /// [`super::prior`]), so that a cause that only fits the noise does not win. Before
-    /// its first Jacobian a fit has no Occam factor.
+    /// an Occam factor per fitted magnitude ([`occam`]), so that a cause that only fits
+    /// the noise does not win. Before its first Jacobian a fit has no Occam factor.
     pub(super) fn score(&self, n: usize) -> f64 {
         let occam = self.jac.as_ref().map_or(0.0, |j| {
-            occam(j, self.least)
-                + log_uniform_ratio(j, &self.x, &self.bounds, self.least, self.detection)
+            occam(j, &self.x, &self.bounds, self.least, self.detection)
         });
         log_prior(self.faulty.len(), n) + occam - 0.5 * self.chi2()
     }
@@ -223,20 +220,30 @@ impl Fit {
     }
 }
 
-/// The log Occam factor of a fit whose noise-scaled residual has the Jacobian `j`
-/// (in range fractions): per eigendirection of JᵀJ, the posterior's spread over the
-/// prior's, uniform over the magnitudes a fit may take (`least` to 1), at most 1.
-pub(super) fn occam(j: &DMatrix<f64>, least: f64) -> f64 {
+/// The log Occam factor of a fit at the magnitudes `x` (within `bounds`) whose
+/// noise-scaled residual has the Jacobian `j` (in range fractions), under the magnitude
+/// prior of [`super::prior`]: per eigendirection of JᵀJ the posterior's spread over a
+/// uniform prior's (over the magnitudes a fit may take, `least` to 1; at most 1), turned
+/// into the mixed prior cause by cause ([`mixed_prior_ratio`]; `lambda` is the detection
+/// test's λ*).
+pub(super) fn occam(
+    j: &DMatrix<f64>,
+    x: &[f64],
+    bounds: &[(f64, f64)],
+    least: f64,
+    lambda: f64,
+) -> f64 {
     if j.ncols() == 0 {
         return 0.0;
     }
-    nalgebra::SymmetricEigen::new(j.transpose() * j)
+    let uniform: f64 = nalgebra::SymmetricEigen::new(j.transpose() * j)
         .eigenvalues
         .iter()
         .map(|&l| {
             (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - least).ln()).min(0.0)
         })
-        .sum()
+        .sum();
+    uniform + mixed_prior_ratio(j, x, bounds, least, lambda)
 }
 
 fn dx_nonzero(dx: &[f64]) -> bool {

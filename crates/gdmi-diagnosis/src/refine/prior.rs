@@ -1,12 +1,12 @@
-//! The magnitude prior of a hypothesis's evidence: each faulty cause's size log-uniform
-//! from its detection limit to the end of its range (as likely per decade from the
-//! smallest fault the detection test sees up; a cause below its limit counts as
-//! healthy), the prior of `evaluate --prior threshold` and of a machine whose faults
-//! start small and grow.
+//! The magnitude prior of a hypothesis's evidence: each faulty cause's size an even
+//! mixture ([`EARLY`]) of uniform over its range and log-uniform from its detection limit
+//! to the range's end — as likely per decade from the smallest fault the detection test
+//! sees up, the prior of `evaluate --prior threshold` and of a machine whose faults start
+//! small and grow.
 //!
-//! [`super::fit::occam`] measures the posterior's spread against a uniform prior; the
-//! ratio here turns that into the log-uniform one, cause by cause, by integrating the
-//! Gaussian posterior of the cause's magnitude against both priors.
+//! [`super::fit::occam`] measures the posterior's spread against the uniform prior; the
+//! ratio here turns that into the mixture, cause by cause, by integrating the Gaussian
+//! posterior of the cause's magnitude against both.
 
 use nalgebra::DMatrix;
 
@@ -20,13 +20,13 @@ const INTERVALS: usize = 64;
 /// How far from its fitted magnitude a posterior is integrated, in its spreads.
 const REACH: f64 = 8.0;
 
-/// The log ratio, summed over a fit's causes, of its evidence under the log-uniform
-/// magnitude prior to that under the uniform one of [`super::fit::occam`] (density
-/// 1 / (1 − `least`) over the fit's bounds). `j` is the noise-scaled residual's Jacobian
+/// The log ratio, summed over a fit's causes, of its evidence under the mixed magnitude
+/// prior to that under the uniform one of [`super::fit::occam`] (density 1 / (1 − `least`)
+/// over the fit's bounds). `j` is the noise-scaled residual's Jacobian
 /// in range fractions at the fit's magnitudes `x` (bounds `bounds`); a cause's
 /// detection limit is the size whose signature has the χ² `lambda` (the detection
 /// test's λ*), and its posterior spread the marginal of (JᵀJ)⁻¹.
-pub(super) fn log_uniform_ratio(
+pub(super) fn mixed_prior_ratio(
     j: &DMatrix<f64>,
     x: &[f64],
     bounds: &[(f64, f64)],
@@ -52,7 +52,7 @@ pub(super) fn log_uniform_ratio(
         .sum()
 }
 
-/// [`log_uniform_ratio`] for one cause: fitted at `x`, posterior spread `sigma`, within
+/// [`mixed_prior_ratio`] for one cause: fitted at `x`, posterior spread `sigma`, within
 /// `(lo, hi)`, detection limit `limit` (a fraction of the way to the range's end).
 fn one(x: f64, sigma: f64, (lo, hi): (f64, f64), limit: f64, least: f64) -> f64 {
     let g = |f: f64| (-0.5 * ((f - x) / sigma).powi(2)).exp();
@@ -140,8 +140,8 @@ mod tests {
         // limit is 0.05 and its spread 0.01; fitted at 0.02 (three spreads below the
         // limit) it is mostly unexplained by the early part.
         let j = DMatrix::from_column_slice(2, 1, &[60.0, 80.0]);
-        let got = log_uniform_ratio(&j, &[0.02], &[(LEAST, 1.0)], LEAST, 25.0);
-        let at_limit = log_uniform_ratio(&j, &[0.06], &[(LEAST, 1.0)], LEAST, 25.0);
+        let got = mixed_prior_ratio(&j, &[0.02], &[(LEAST, 1.0)], LEAST, 25.0);
+        let at_limit = mixed_prior_ratio(&j, &[0.06], &[(LEAST, 1.0)], LEAST, 25.0);
         assert!(got < at_limit, "{got} vs {at_limit}");
         assert!(got > (1.0 - EARLY).ln() - 1e-9, "{got}");
         assert!(at_limit > 1.0, "{at_limit}");

@@ -3,7 +3,6 @@
 //! cause it does not hold and the linearised residual.
 
 use super::fit::{occam, Fit};
-use super::prior::log_uniform_ratio;
 use super::residuals::{fault_bounds, Residuals};
 use crate::scenario::fraction;
 use crate::train::log_prior;
@@ -98,8 +97,7 @@ pub(super) fn screen(
         .filter_map(|set| {
             let (x, chi2, j) = predict(causes, &cols, &base, r0, &top.faulty, &set, res.least)?;
             let bounds = fault_bounds(causes, &set, res.least);
-            let occam =
-                occam(&j, res.least) + log_uniform_ratio(&j, &x, &bounds, res.least, res.lambda);
+            let occam = occam(&j, &x, &bounds, res.least, res.lambda);
             let score = log_prior(set.len(), n) + occam - 0.5 * chi2;
             Some(Neighbour {
                 faulty: set,
