@@ -58,6 +58,13 @@ pub enum Command {
     /// whatever --jobs is. Exit 0 when the comparison ran (whatever the success rates),
     /// 2 on bad input.
     Compare(CompareArgs),
+    /// Merge the results files of a sharded `evaluate` or `compare` (--shard I/N
+    /// --results FILE) into the whole run's report, the same as the unsharded run's
+    /// but for wall times (summed over the shards).
+    ///
+    /// A missing, duplicated or unfinished shard, or one of another run (spec, seed,
+    /// method, gdmi version), is refused by name. Exit 0, 2 on bad input.
+    Merge(MergeArgs),
     /// The seed's experiments (section 4): A→B→A, a joint frozen mid-run, hidden units.
     ///
     /// Each trial runs on its own stream of the seed: results are identical whatever
@@ -96,6 +103,26 @@ pub struct RunFlags {
     pub seed: Option<u64>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+}
+
+/// How a run of many goals is cut into shards and where its results go as they finish
+/// (docs/cluster.md).
+#[derive(Debug, Args)]
+pub struct ShardFlags {
+    /// Do shard I of N only: the goals i with i mod N = I, each exactly as the whole run
+    /// does it. `auto/N` takes I from GDMI_SHARD_INDEX, SLURM_ARRAY_TASK_ID (less
+    /// SLURM_ARRAY_TASK_MIN) or JOB_COMPLETION_INDEX (a Kubernetes Indexed Job). Needs
+    /// --results; `gdmi merge` reports the whole run from the shards' files.
+    #[arg(long, value_name = "I/N", value_parser = crate::shard::parse_shard, requires = "results")]
+    pub shard: Option<crate::shard::ShardArg>,
+    /// Append one JSON line per finished goal to this file, flushed as each finishes, so
+    /// a killed job keeps what it did. An existing file is refused unless --resume.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub results: Option<PathBuf>,
+    /// Go on with the --results file of an earlier run of the same command, spec, seed
+    /// and shard (anything else is refused): its goals are not run again.
+    #[arg(long, requires = "results")]
+    pub resume: bool,
 }
 
 /// The plant-call cap of the commands that solve goals.
@@ -187,6 +214,8 @@ pub struct EvaluateArgs {
     pub cap: CapFlags,
     #[command(flatten)]
     pub start: StartFlags,
+    #[command(flatten)]
+    pub shards: ShardFlags,
     /// Diagnosis specs: diagnose this many sampled fault scenarios (10 % healthy, 50 %
     /// single, 30 % double, 10 % triple faults) under the spec's measurement noise.
     /// With --model, the diagnosis model (default: train one first). The goals' flags
@@ -195,7 +224,7 @@ pub struct EvaluateArgs {
         long,
         group = "diagnosis_source",
         value_parser = count(1, limits::MAX_SCENARIOS, "scenarios"),
-        conflicts_with_all = ["goals", "method", "sets", "max_calls"]
+        conflicts_with_all = ["goals", "method", "sets", "max_calls", "shard", "results"]
     )]
     pub scenarios: Option<usize>,
     /// Diagnosis specs: diagnose the measured traces in DIR (its `.csv` files but
@@ -207,7 +236,7 @@ pub struct EvaluateArgs {
         long,
         value_name = "DIR",
         group = "diagnosis_source",
-        conflicts_with_all = ["goals", "method", "sets", "max_calls"]
+        conflicts_with_all = ["goals", "method", "sets", "max_calls", "shard", "results"]
     )]
     pub traces: Option<PathBuf>,
     /// With --scenarios or --traces: plant calls each diagnosis may spend refining
@@ -308,6 +337,27 @@ pub struct CompareArgs {
     /// Write one CSV row per goal and method.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub shards: ShardFlags,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shards' --results files (one per shard, each finished).
+    #[arg(required = true, value_name = "FILE.jsonl")]
+    pub files: Vec<PathBuf>,
+    /// The spec, where it is not at the path the shards were given (it must be the
+    /// same spec: its hash is checked).
+    #[arg(long, value_name = "SPEC")]
+    pub spec: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Write one CSV row per goal and method, as the run's --csv.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    /// compare's runs: draw the cumulative success plot, as compare --plot (SVG).
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
 }
 
 /// A count flag from `min` to `max` (`what` names it in the message), refused by clap

@@ -4,11 +4,14 @@
 use crate::cli::{CompareArgs, Format};
 use crate::output::{csv_field, csv_number, fixed, write_atomic};
 use crate::resolve::{Overrides, RunArgs};
+use crate::shard::{Header, Shard, Sink};
 use crate::solve::number;
 use anyhow::{bail, Context};
-use gdmi_core::{train_and_solve, Distribution, GoalResult, Method};
+use gdmi_core::compare::train_method;
+use gdmi_core::{evaluate_items, Distribution, GoalResult, Method};
 use gdmi_spec::Spec;
 use serde_json::{json, Value};
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -59,59 +62,134 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     }
     // The same goals as `gdmi evaluate` with this seed, for every method.
     let (pool, goals) = crate::evaluate::pool_and_goals(&run)?;
-    let bar = crate::progress::bar(n * methods.len(), "goal runs");
+    let sink = Sink::open(&args.shards, |shard| {
+        Header::new(
+            "compare",
+            &args.spec,
+            spec,
+            args.methods.clone(),
+            json!({
+                "goals": n,
+                "seed": seed,
+                "max_calls": max_calls,
+                "training_calls": args.training_calls,
+            }),
+            shard,
+        )
+    })?;
+    let todo = sink.shard.items(n).len();
+    let bar = crate::progress::bar(todo * methods.len(), "goal runs");
     let mut rows = Vec::with_capacity(methods.len());
     for (method, name) in methods.iter_mut().zip(&args.methods) {
         let start = Instant::now();
-        let run = pool
-            .install(|| {
-                train_and_solve(
+        let (training, trained) = pool
+            .install(|| train_method(&spec.problem, method.as_mut(), seed, args.training_calls))
+            .with_context(|| format!("{name}: cannot build the plant"))?;
+        sink.training(name, training)?;
+        let method = method.as_ref();
+        let results = sink.goals(name, n, |items, done| {
+            bar.inc((todo - items.len()) as u64);
+            pool.install(|| {
+                evaluate_items(
                     &spec.problem,
-                    method.as_mut(),
+                    method,
                     &goals,
+                    items,
                     seed,
-                    args.training_calls,
                     max_calls,
-                    &|| bar.inc(1),
+                    trained.as_deref(),
+                    &|i, r| {
+                        done(i, r);
+                        bar.inc(1)
+                    },
                 )
             })
-            .with_context(|| format!("{name}: cannot build the plant"))?;
+        })?;
         rows.push(Row {
             // As the user named it, overrides included (`gdmi[replay_steps=0]`).
             method: name.clone(),
-            training_calls: run.training_calls(),
-            training: run.training,
-            results: run.results,
+            training_calls: training.map_or(0, |t| t.plant_calls),
+            training,
+            results,
             wall_seconds: start.elapsed().as_secs_f64(),
         });
     }
     bar.finish_and_clear();
+    sink.finish()?;
+    let shard = (!sink.shard.is_all()).then_some(sink.shard);
+    report(
+        spec,
+        &Head {
+            goals: todo,
+            seed,
+            max_calls,
+            shard,
+        },
+        &rows,
+        run.format,
+        args.csv.as_deref(),
+        args.plot.as_deref(),
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
 
-    if let Some(path) = &args.csv {
+/// What a comparison's report says besides its rows.
+pub(crate) struct Head {
+    /// The goals of the run (of the shard, for a shard's report).
+    pub goals: usize,
+    pub seed: u64,
+    pub max_calls: usize,
+    /// A shard's report: which shard.
+    pub shard: Option<Shard>,
+}
+
+/// Prints a comparison's report and writes its `--csv` and `--plot`: `gdmi compare`'s,
+/// and `gdmi merge`'s of a sharded one.
+pub(crate) fn report(
+    spec: &Spec,
+    head: &Head,
+    rows: &[Row],
+    format: Format,
+    csv: Option<&Path>,
+    plot: Option<&Path>,
+) -> anyhow::Result<()> {
+    let (n, seed, max_calls) = (head.goals, head.seed, head.max_calls);
+    if let Some(path) = csv {
         let by_method: Vec<(&str, &[GoalResult])> = rows
             .iter()
             .map(|r| (r.method.as_str(), r.results.as_slice()))
             .collect();
         write_atomic(path, goals_csv(spec, &by_method).as_bytes())?;
     }
-    if let Some(path) = &args.plot {
+    if let Some(path) = plot {
         let title = format!("{} — {n} goals, seed {seed}", spec.name);
-        let svg = crate::success_plot::cumulative_success(&title, &rows, max_calls);
+        let svg = crate::success_plot::cumulative_success(&title, rows, max_calls);
         write_atomic(path, svg.as_bytes())?;
     }
-    match run.format {
+    match format {
         Format::Json => {
-            let out = json!({
+            let mut out = json!({
                 "goals": n,
                 "seed": seed,
                 "max_calls": max_calls,
                 "methods": rows.iter().map(row_json).collect::<Vec<_>>(),
             });
+            if let Some(shard) = head.shard {
+                out["shard"] = json!({"index": shard.index, "count": shard.count});
+            }
             println!("{}", serde_json::to_string_pretty(&out)?);
         }
-        Format::Text => print_table(spec, n, seed, max_calls, &rows),
+        Format::Text => {
+            print_table(spec, n, seed, max_calls, rows);
+            if let Some(shard) = head.shard {
+                println!(
+                    "(shard {shard}: the goals i with i mod {} = {}; gdmi merge reports the whole run)",
+                    shard.count, shard.index
+                );
+            }
+        }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 fn row_json(row: &Row) -> Value {

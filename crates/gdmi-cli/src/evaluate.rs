@@ -3,8 +3,9 @@
 use crate::cli::{EvaluateArgs, Format};
 use crate::output::fixed;
 use crate::resolve::{Overrides, RunArgs};
+use crate::shard::{Header, Shard, Sink};
 use crate::solve::number;
-use gdmi_core::{evaluate, rng, EvaluationSummary};
+use gdmi_core::{evaluate_items, rng, EvaluationSummary};
 use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -62,36 +63,105 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     )?;
     let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
     let (pool, goals) = pool_and_goals(&run)?;
-    let bar = crate::progress::bar(n, "goals");
-    let start = Instant::now();
-    let results = pool.install(|| {
-        evaluate(
-            &spec.problem,
-            method,
-            &goals,
-            seed,
-            max_calls,
-            chosen.start.as_deref(),
-            &|| bar.inc(1),
+    let sink = Sink::open(&args.shards, |shard| {
+        let model = match &args.start.model {
+            Some(m) => json!(crate::shard::file_hash(m)?),
+            None => serde_json::Value::Null,
+        };
+        Header::new(
+            "evaluate",
+            &args.spec,
+            spec,
+            vec![method_name.clone()],
+            json!({
+                "goals": n,
+                "seed": seed,
+                "max_calls": max_calls,
+                "training_calls": args.start.training_calls,
+                "sets": args.sets,
+                "model": model,
+            }),
+            shard,
         )
-    });
-    let wall = start.elapsed().as_secs_f64();
-    bar.finish_and_clear();
-    if let Some(path) = &args.csv {
-        let rows = [(method_name.as_str(), results.as_slice())];
+    })?;
+    sink.training(&method_name, chosen.training)?;
+    let start = Instant::now();
+    let results = sink.goals(&method_name, n, |items, done| {
+        let bar = crate::progress::bar(items.len(), "goals");
+        let results = pool.install(|| {
+            evaluate_items(
+                &spec.problem,
+                method,
+                &goals,
+                items,
+                seed,
+                max_calls,
+                chosen.start.as_deref(),
+                &|i, r| {
+                    done(i, r);
+                    bar.inc(1)
+                },
+            )
+        });
+        bar.finish_and_clear();
+        results
+    })?;
+    sink.finish()?;
+    let head = Head {
+        method: &method_name,
+        seed,
+        max_calls,
+        training: chosen.training,
+        shard: (!sink.shard.is_all()).then_some((sink.shard, n)),
+    };
+    report(
+        spec,
+        &head,
+        &results,
+        start.elapsed().as_secs_f64(),
+        run.format,
+        args.csv.as_deref(),
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// What an evaluation's report says besides its results.
+pub(crate) struct Head<'a> {
+    pub method: &'a str,
+    pub seed: u64,
+    pub max_calls: usize,
+    pub training: Option<gdmi_core::TrainingReport>,
+    /// A shard's report: the shard, and the whole run's number of goals.
+    pub shard: Option<(Shard, usize)>,
+}
+
+/// Prints an evaluation's report (and writes its `--csv`): `gdmi evaluate`'s, and
+/// `gdmi merge`'s of a sharded one.
+pub(crate) fn report(
+    spec: &gdmi_spec::Spec,
+    head: &Head,
+    results: &[gdmi_core::GoalResult],
+    wall: f64,
+    format: Format,
+    csv: Option<&std::path::Path>,
+) -> anyhow::Result<()> {
+    let (method_name, seed, max_calls) = (head.method, head.seed, head.max_calls);
+    let training_calls = head.training.map_or(0, |t| t.plant_calls);
+    if let Some(path) = csv {
+        let rows = [(method_name, results)];
         crate::output::write_atomic(path, crate::compare::goals_csv(spec, &rows).as_bytes())?;
     }
-    let s = EvaluationSummary::of(&results);
-    let sides = arm_sides(spec, &results);
-    match run.format {
+    let s = EvaluationSummary::of(results);
+    let sides = arm_sides(spec, results);
+    match format {
         Format::Json => {
             let mut out = json!({
                 "method": method_name,
                 "goals": s.goals,
                 "seed": seed,
                 "max_calls": max_calls,
-                "training_calls": chosen.training_calls(),
-                "training": chosen.training,
+                "training_calls": training_calls,
+                "training": head.training,
                 "success_rate": s.success_rate,
                 "plant_calls": {
                     "median": number(s.plant_calls.median),
@@ -102,10 +172,13 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "error": {"median": number(s.error.median), "p90": number(s.error.p90)},
                 "extras": s.extras_mean.iter().map(|(k, v)| (k.to_string(), json!({"mean": v}))).collect::<serde_json::Map<_, _>>(),
                 "plant_failures": s.plant_failures,
-                "reached_within": within(&results),
+                "reached_within": within(results),
                 "wall_seconds": wall,
                 "results": results.iter().map(|r| crate::solve::result_json(spec, r)).collect::<Vec<_>>(),
             });
+            if let Some((shard, of)) = head.shard {
+                out["shard"] = json!({"index": shard.index, "count": shard.count, "of_goals": of});
+            }
             if let Some(sides) = &sides {
                 let side = |r: &EvaluationSummary| {
                     json!({
@@ -123,6 +196,13 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                 "{} — method {method_name}, {} goals, seed {seed}, cap {max_calls} calls",
                 spec.name, s.goals
             );
+            if let Some((shard, of)) = head.shard {
+                println!(
+                    "shard           {shard}: the goals i of {of} with i mod {} = {} \
+                     (gdmi merge reports the whole run)",
+                    shard.count, shard.index
+                );
+            }
             println!("success rate    {:.1} %", 100.0 * s.success_rate);
             println!(
                 "plant calls     median {}, p90 {}, max {}, mean {}",
@@ -154,11 +234,8 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                     );
                 }
             }
-            if chosen.training_calls() > 0 {
-                println!(
-                    "training        {} plant calls, before the goals",
-                    chosen.training_calls()
-                );
+            if training_calls > 0 {
+                println!("training        {training_calls} plant calls, before the goals");
             }
             if s.plant_failures > 0 {
                 let goals = if s.plant_failures == 1 {
@@ -167,14 +244,14 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
                     "goals"
                 };
                 println!("plant failures  {} {goals}", s.plant_failures);
-                for (reason, n) in failure_reasons(&results).iter().take(5) {
+                for (reason, n) in failure_reasons(results).iter().take(5) {
                     println!("  {n} × {reason}");
                 }
             }
             println!("wall time       {wall:.2} s");
         }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 /// For an arm reaching x, y: the goals in front of the base (x at or right of it) and

@@ -22,11 +22,13 @@ mod experiment;
 mod fmu;
 mod fmu_isolated;
 mod library_probe;
+mod merge;
 mod output;
 mod paths;
 mod plot;
 mod progress;
 mod resolve;
+mod shard;
 mod signals;
 mod solve;
 mod success_plot;
@@ -236,6 +238,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Evaluate(args) => evaluate::run(args),
         cli::Command::Train(args) => train::run(args),
         cli::Command::Compare(args) => compare::run(args),
+        cli::Command::Merge(args) => merge::run(args),
         cli::Command::Experiment(command) => experiment::run(command),
         cli::Command::Diagnose(args) => diagnose::run(args),
         cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),

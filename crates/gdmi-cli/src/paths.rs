@@ -37,6 +37,7 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
             inputs.extend(a.start.model.as_deref().map(|m| named("--model", m)));
             out(&mut outputs, "--csv", &a.csv);
             out(&mut outputs, "--scenario-csv", &a.scenario_csv);
+            out(&mut outputs, "--results", &a.shards.results);
         }
         Command::Train(a) => {
             inputs.push(named("SPEC", &a.spec));
@@ -47,6 +48,13 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
             inputs.push(named("SPEC", &a.spec));
             out(&mut outputs, "--plot", &a.plot);
             out(&mut outputs, "--csv", &a.csv);
+            out(&mut outputs, "--results", &a.shards.results);
+        }
+        Command::Merge(a) => {
+            inputs.extend(a.files.iter().map(|f| named("FILE", f)));
+            inputs.extend(a.spec.as_deref().map(|s| named("--spec", s)));
+            out(&mut outputs, "--csv", &a.csv);
+            out(&mut outputs, "--plot", &a.plot);
         }
         Command::Diagnose(a) => {
             inputs.push(named("SPEC", &a.spec));

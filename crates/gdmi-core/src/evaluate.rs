@@ -87,12 +87,40 @@ pub fn evaluate(
     start: Option<&[f64]>,
     done: &(dyn Fn() + Sync),
 ) -> Vec<GoalResult> {
-    goals
+    let items: Vec<usize> = (0..goals.len()).collect();
+    evaluate_items(
+        problem,
+        method,
+        goals,
+        &items,
+        seed,
+        max_calls,
+        start,
+        &|_, _| done(),
+    )
+}
+
+/// [`evaluate`] on the goals `items` (indices into `goals`) only, each exactly as the
+/// whole run solves it (goal `i` draws from its own stream of `seed`): one result per
+/// item, in the order of `items`. `done` is called with each finished goal's index and
+/// result, on the thread that solved it.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_items(
+    problem: &Problem,
+    method: &dyn Method,
+    goals: &[Vec<f64>],
+    items: &[usize],
+    seed: u64,
+    max_calls: usize,
+    start: Option<&[f64]>,
+    done: &(dyn Fn(usize, &GoalResult) + Sync),
+) -> Vec<GoalResult> {
+    items
         .par_iter()
-        .enumerate()
         .map_init(
             || (problem.plant.build(), problem.projector.clone()),
-            |(plant, projector), (i, goal)| {
+            |(plant, projector), &i| {
+                let goal = &goals[i];
                 let result = match plant {
                     Ok(plant) => solve_one(
                         problem,
@@ -107,7 +135,7 @@ pub fn evaluate(
                     ),
                     Err(e) => unbuilt(goal, &e.to_string()),
                 };
-                done();
+                done(i, &result);
                 result
             },
         )

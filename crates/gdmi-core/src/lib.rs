@@ -37,9 +37,9 @@ pub use gdmi_plant::{features, plant, script, script_plant, status};
 
 pub use baselines::{Direct, DirectSettings, Dls, DlsSettings, Indirect, IndirectSettings};
 pub use codec::Codec;
-pub use compare::{train_and_solve, MethodRun};
+pub use compare::{train_and_solve, train_method, MethodRun};
 pub use encoding::{Component, Encoding};
-pub use evaluate::{evaluate, EvaluationSummary};
+pub use evaluate::{evaluate, evaluate_items, EvaluationSummary};
 pub use gdmi::{Gdmi, GdmiSettings};
 pub use gdmi_paper::{GdmiPaper, PaperSettings, StuckThreshold};
 pub use learner::InverseModel;

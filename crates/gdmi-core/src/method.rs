@@ -9,10 +9,10 @@ use crate::projector::Projector;
 use crate::rng::Rng;
 use crate::run::{CountedPlant, Run, Solver};
 use crate::trace::Observer;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a goal's run ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "status", rename_all = "snake_case")]
 pub enum GoalOutcome {
     /// An outcome within tolerance of the goal in every component.
@@ -143,7 +143,7 @@ impl<'a> TrainContext<'a> {
 }
 
 /// What a training phase cost, counted apart from any goal's calls.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TrainingReport {
     /// Plant calls made (every call, failed ones included).
     pub plant_calls: usize,

@@ -1,0 +1,419 @@
+//! End-to-end: sharded runs (`--shard I/N --results FILE`), resumed runs and `gdmi merge`
+//! give the whole run's report, bit for bit but for wall times.
+
+mod common;
+
+use common::{gdmi, gdmi_with_fmus, json_ok, stderr, text};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+/// A report without its wall times (`wall_seconds`, at the top or per method), which
+/// differ run to run.
+fn timeless(mut v: Value) -> Value {
+    if let Some(o) = v.as_object_mut() {
+        o.remove("wall_seconds");
+    }
+    if let Some(methods) = v["methods"].as_array_mut() {
+        for m in methods {
+            m.as_object_mut().unwrap().remove("wall_seconds");
+        }
+    }
+    v
+}
+
+/// The text report without its wall-time line or column.
+fn timeless_text(out: &Output) -> String {
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(out));
+    text(&out.stdout)
+        .lines()
+        .filter(|l| !l.starts_with("wall time"))
+        .map(|l| {
+            // compare's table ends each row with its wall seconds.
+            let cells: Vec<&str> = l.split_whitespace().collect();
+            match cells.last() {
+                Some(c) if c.parse::<f64>().is_ok() && l.contains('%') => {
+                    cells[..cells.len() - 1].join(" ")
+                }
+                _ => cells.join(" "),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn with<S: AsRef<str>>(base: &[S], more: &[&str]) -> Vec<String> {
+    base.iter()
+        .map(|s| s.as_ref())
+        .chain(more.iter().copied())
+        .map(str::to_string)
+        .collect()
+}
+
+fn run(args: &[String], fmus: bool) -> Output {
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    if fmus {
+        gdmi_with_fmus(&args)
+    } else {
+        gdmi(&args)
+    }
+}
+
+/// Runs `base` whole and as `n` shards, merges the shards' files and checks the merged
+/// report (JSON and text, and the --csv) against the whole run's; returns the files.
+fn shards_merge_to_the_whole(base: &[&str], n: usize, fmus: bool, dir: &Path) -> Vec<PathBuf> {
+    let whole_csv = dir.join("whole.csv");
+    let whole = run(
+        &with(
+            base,
+            &["--format", "json", "--csv", whole_csv.to_str().unwrap()],
+        ),
+        fmus,
+    );
+    let whole_text = timeless_text(&run(&with(base, &[]), fmus));
+    let files: Vec<PathBuf> = (0..n)
+        .map(|i| dir.join(format!("part-{i}.jsonl")))
+        .collect();
+    // The shards in an order of their own, on other --jobs: neither may matter.
+    for i in (0..n).rev() {
+        let shard = format!("{i}/{n}");
+        let jobs = (1 + i % 2).to_string();
+        let out = run(
+            &with(
+                base,
+                &[
+                    "--shard",
+                    &shard,
+                    "--results",
+                    files[i].to_str().unwrap(),
+                    "--jobs",
+                    &jobs,
+                    "--format",
+                    "json",
+                ],
+            ),
+            fmus,
+        );
+        let v = json_ok(&out);
+        assert_eq!(v["shard"]["index"], i, "{v}");
+    }
+    let names: Vec<&str> = files.iter().map(|f| f.to_str().unwrap()).collect();
+    let merged_csv = dir.join("merged.csv");
+    let mut merge = vec!["merge", "--format", "json"];
+    merge.extend(["--csv", merged_csv.to_str().unwrap()]);
+    merge.extend(&names);
+    let merged = json_ok(&gdmi(&merge));
+    assert_eq!(timeless(merged), timeless(json_ok(&whole)));
+    let mut merge_text = vec!["merge"];
+    merge_text.extend(&names);
+    assert_eq!(timeless_text(&gdmi(&merge_text)), whole_text);
+    assert_eq!(
+        std::fs::read(&merged_csv).unwrap(),
+        std::fs::read(&whole_csv).unwrap()
+    );
+    files
+}
+
+#[test]
+fn four_shards_of_evaluate_merge_to_the_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "evaluate",
+        "specs/arm3.yaml",
+        "--goals",
+        "23",
+        "--seed",
+        "5",
+    ];
+    let files = shards_merge_to_the_whole(&base, 4, false, dir.path());
+    // Shard i holds exactly the goals i mod 4 = i, once each.
+    for (i, f) in files.iter().enumerate() {
+        let items: Vec<u64> = std::fs::read_to_string(f)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str::<Value>(l).unwrap())
+            .filter(|l| l["line"] == "goal")
+            .map(|l| l["item"].as_u64().unwrap())
+            .collect();
+        let expected: Vec<u64> = (i as u64..23).step_by(4).collect();
+        let mut sorted = items.clone();
+        sorted.sort();
+        assert_eq!(sorted, expected, "{}", f.display());
+    }
+}
+
+#[test]
+fn shards_of_compare_with_a_trained_method_merge_to_the_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "compare",
+        "specs/arm3.yaml",
+        "--goals",
+        "13",
+        "--methods",
+        "gdmi,direct,lm",
+        "--training-calls",
+        "300",
+        "--max-calls",
+        "200",
+    ];
+    shards_merge_to_the_whole(&base, 3, false, dir.path());
+}
+
+#[test]
+fn shards_of_an_fmu_evaluation_merge_to_the_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "evaluate",
+        "specs/three_tank_levels.yaml",
+        "--goals",
+        "8",
+        "--max-calls",
+        "60",
+    ];
+    shards_merge_to_the_whole(&base, 4, true, dir.path());
+}
+
+/// A command plant that takes 3 ms per call, so that a run lasts long enough to be
+/// killed halfway, and counts its calls in `dir/events` (a fault that never fires).
+fn slow_spec(dir: &Path) -> PathBuf {
+    common::fault_plant_spec(
+        dir,
+        &["--busy", "3000", "--fault", "error", "--from", "1000000"],
+    )
+}
+
+/// The goals a results file holds.
+fn items(path: &Path) -> Vec<usize> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+        .filter(|l| l["line"] == "goal")
+        .map(|l| l["item"].as_u64().unwrap() as usize)
+        .collect()
+}
+
+#[test]
+fn a_run_killed_halfway_and_resumed_does_no_goal_twice_and_gives_the_same_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = slow_spec(dir.path());
+    let spec = spec.to_str().unwrap();
+    let base = ["evaluate", spec, "--goals", "30", "--jobs", "1"];
+    let whole = json_ok(&run(&with(&base, &["--format", "json"]), false));
+    let results = dir.path().join("results.jsonl");
+    let r = results.to_str().unwrap();
+    let args = with(&base, &["--results", r, "--format", "json"]);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gdmi"))
+        .args(&args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let goal_lines = || {
+        std::fs::read_to_string(&results)
+            .map(|t| t.matches("\"line\":\"goal\"").count())
+            .unwrap_or(0)
+    };
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while goal_lines() < 8 && std::time::Instant::now() < end {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let before = goal_lines();
+    assert!(
+        (8..30).contains(&before),
+        "killed after {before} of 30 goals: the test needs a run cut halfway"
+    );
+    // Without --resume the file is refused, and kept.
+    let refused = run(&with(&base, &["--results", r]), false);
+    assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
+    assert!(
+        stderr(&refused).contains("--resume"),
+        "{}",
+        stderr(&refused)
+    );
+    // Resumed: the plant is called only for the goals the file lacks.
+    let events = dir.path().join("events");
+    let calls_before = std::fs::metadata(&events).unwrap().len();
+    let done: Vec<usize> = items(&results);
+    let resumed = json_ok(&run(&with(&args, &["--resume"]), false));
+    assert_eq!(timeless(resumed), timeless(whole.clone()));
+    let calls = |i: usize| whole["results"][i]["plant_calls"].as_u64().unwrap();
+    let missing: u64 = (0..30).filter(|i| !done.contains(i)).map(calls).sum();
+    let calls_after = std::fs::metadata(&events).unwrap().len();
+    let resumed_calls = calls_after - calls_before;
+    assert_eq!(
+        resumed_calls, missing,
+        "the resumed run called the plant for the missing goals only"
+    );
+    let mut all = items(&results);
+    all.sort();
+    assert_eq!(
+        all,
+        (0..30).collect::<Vec<_>>(),
+        "each goal once in the file"
+    );
+    // Resumed once more: nothing left to do, the same report.
+    let again = json_ok(&run(&with(&args, &["--resume"]), false));
+    assert_eq!(std::fs::metadata(&events).unwrap().len(), calls_after);
+    assert_eq!(timeless(again), timeless(whole));
+}
+
+fn merge_fails(files: &[&Path]) -> String {
+    let mut args = vec!["merge"];
+    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    let out = gdmi(&args);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stdout));
+    stderr(&out)
+}
+
+#[test]
+fn merge_refuses_missing_duplicated_unfinished_and_foreign_shards_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let shard = |i: usize, seed: &str, name: &str| {
+        let f = d.join(name);
+        let out = gdmi(&[
+            "evaluate",
+            "specs/arm3.yaml",
+            "--goals",
+            "9",
+            "--seed",
+            seed,
+            "--shard",
+            &format!("{i}/3"),
+            "--results",
+            f.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        f
+    };
+    let (a, b, c) = (shard(0, "4", "a"), shard(1, "4", "b"), shard(2, "4", "c"));
+    let foreign = shard(2, "5", "other-seed");
+    let e = merge_fails(&[&a, &b]);
+    assert!(e.contains("shard 2/3") && e.contains("missing"), "{e}");
+    let e = merge_fails(&[&a, &b, &b, &c]);
+    assert!(e.contains("shard 1/3 twice") && e.contains("/b"), "{e}");
+    let e = merge_fails(&[&a, &b, &foreign]);
+    assert!(
+        e.contains("other-seed") && e.contains("seed `5` against `4`"),
+        "{e}"
+    );
+    // A shard killed before its end: its missing goals are named.
+    let text = std::fs::read_to_string(&c).unwrap();
+    let cut = d.join("cut");
+    let lines: Vec<&str> = text.lines().collect();
+    std::fs::write(
+        &cut,
+        lines[..lines.len() - 2].join("\n") + "\n{\"line\":\"go",
+    )
+    .unwrap();
+    let e = merge_fails(&[&a, &b, &cut]);
+    assert!(
+        e.contains("/cut") && e.contains("not finished") && e.contains("goal 8"),
+        "{e}"
+    );
+    // A line that is not one of a results file, in the middle: named by line.
+    std::fs::write(
+        &cut,
+        text.replacen("\"line\":\"goal\"", "\"line\":\"gaol\"", 1),
+    )
+    .unwrap();
+    let e = merge_fails(&[&a, &b, &cut]);
+    assert!(e.contains("/cut:3:"), "{e}");
+    // A spec that changed since the shards ran.
+    let copy = d.join("arm3.yaml");
+    std::fs::copy("specs/arm3.yaml", &copy).unwrap();
+    let out = gdmi(&[
+        "merge",
+        "--spec",
+        copy.to_str().unwrap(),
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        c.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "the same spec elsewhere is fine"
+    );
+    let edited = std::fs::read_to_string(&copy).unwrap() + "\n# edited\n";
+    std::fs::write(&copy, edited).unwrap();
+    let out = gdmi(&[
+        "merge",
+        "--spec",
+        copy.to_str().unwrap(),
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        c.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("not the spec the shards ran"));
+}
+
+fn shard_from_env(vars: &[(&str, &str)]) -> Output {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gdmi"));
+    for v in [
+        "GDMI_SHARD_INDEX",
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_MIN",
+        "JOB_COMPLETION_INDEX",
+    ] {
+        cmd.env_remove(v);
+    }
+    cmd.envs(vars.iter().copied())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args([
+            "evaluate",
+            "specs/arm3.yaml",
+            "--goals",
+            "8",
+            "--format",
+            "json",
+        ])
+        .args(["--shard", "auto/4", "--results"])
+        .arg(dir.path().join("r.jsonl"))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn auto_shards_come_from_slurm_kubernetes_or_gdmi_and_are_checked() {
+    let index = |vars: &[(&str, &str)]| json_ok(&shard_from_env(vars))["shard"]["index"].clone();
+    assert_eq!(index(&[("SLURM_ARRAY_TASK_ID", "2")]), 2);
+    // --array=1-4: task 1 is shard 0.
+    assert_eq!(
+        index(&[("SLURM_ARRAY_TASK_ID", "4"), ("SLURM_ARRAY_TASK_MIN", "1")]),
+        3
+    );
+    assert_eq!(index(&[("JOB_COMPLETION_INDEX", "1")]), 1);
+    assert_eq!(
+        index(&[("GDMI_SHARD_INDEX", "0"), ("SLURM_ARRAY_TASK_ID", "3")]),
+        0
+    );
+    for (vars, says) in [
+        (vec![], "none of GDMI_SHARD_INDEX"),
+        (vec![("SLURM_ARRAY_TASK_ID", "4")], "not a shard of 4"),
+        (vec![("JOB_COMPLETION_INDEX", "x")], "not a whole number"),
+    ] {
+        let out = shard_from_env(&vars);
+        assert_eq!(out.status.code(), Some(2), "{vars:?}");
+        assert!(stderr(&out).contains(says), "{vars:?}: {}", stderr(&out));
+    }
+    for bad in ["4/4", "1", "a/3", "0/0"] {
+        let out = gdmi(&[
+            "evaluate",
+            "specs/arm3.yaml",
+            "--shard",
+            bad,
+            "--results",
+            "/tmp/x",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        assert!(stderr(&out).contains("--shard"), "{bad}: {}", stderr(&out));
+    }
+}
