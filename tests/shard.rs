@@ -313,7 +313,7 @@ fn merge_refuses_missing_duplicated_unfinished_and_foreign_shards_by_name() {
     .unwrap();
     let e = merge_fails(&[&a, &b, &cut]);
     assert!(
-        e.contains("/cut") && e.contains("not finished") && e.contains("goal 8"),
+        e.contains("/cut") && e.contains("not finished") && e.contains("item 8 of gdmi"),
         "{e}"
     );
     // A line that is not one of a results file, in the middle: named by line.
@@ -415,5 +415,141 @@ fn auto_shards_come_from_slurm_kubernetes_or_gdmi_and_are_checked() {
         ]);
         assert_eq!(out.status.code(), Some(2), "{bad}");
         assert!(stderr(&out).contains("--shard"), "{bad}: {}", stderr(&out));
+    }
+}
+
+/// The report without what a diagnosis evaluation measures in wall time.
+fn timeless_diagnosis(mut v: Value) -> Value {
+    let o = v.as_object_mut().unwrap();
+    o.remove("wall_seconds");
+    o.remove("latency_ms");
+    v
+}
+
+/// The rows of a --scenario-csv without its latency column.
+fn without_latency(path: &Path) -> Vec<Vec<String>> {
+    let rows = common::csv_rows(&std::fs::read_to_string(path).unwrap());
+    let at = rows[0].iter().position(|c| c == "latency_ms").unwrap();
+    rows.into_iter()
+        .map(|mut r| {
+            r.remove(at);
+            r
+        })
+        .collect()
+}
+
+#[test]
+fn a_diagnoser_trained_on_simulated_shards_is_the_one_training_makes_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // The shipped three-tank diagnosis with a small diagnoser (400 scenarios).
+    let spec = common::diagnosis::small_tank_spec(d);
+    let spec = spec.to_str().unwrap();
+    let train = |more: &[&str], out: &Path| {
+        let mut args = vec!["train", spec, "--seed", "2", "--out"];
+        args.push(out.to_str().unwrap());
+        args.extend(more);
+        let run = gdmi(&args);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    };
+    let whole = d.join("whole.json");
+    train(&[], &whole);
+    let model: Value = serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
+    let scenarios = model["diagnosis"]["settings"]["scenarios"].clone();
+    assert_eq!(scenarios, 400);
+    let parts: Vec<PathBuf> = (0..4).map(|i| d.join(format!("sim-{i}.jsonl"))).collect();
+    for (i, part) in parts.iter().enumerate() {
+        let shard = format!("{i}/4");
+        let args = ["simulate", spec, "--seed", "2", "--shard", &shard, "--out"];
+        let mut args = args.to_vec();
+        args.push(part.to_str().unwrap());
+        let v = json_ok(&gdmi(&[&args[..], &["--format", "json"]].concat()));
+        assert_eq!(v["of_scenarios"], scenarios, "{v}");
+    }
+    let sharded = d.join("sharded.json");
+    let mut dataset = vec!["--dataset"];
+    dataset.extend(parts.iter().map(|p| p.to_str().unwrap()));
+    train(&dataset, &sharded);
+    assert_eq!(
+        std::fs::read(&sharded).unwrap(),
+        std::fs::read(&whole).unwrap(),
+        "the same model file"
+    );
+    // Another seed, or a shard left out, is refused.
+    let refused = |args: &[&str], says: &str| {
+        let never = d.join("never.json");
+        let mut all = vec!["train", spec, "--out", never.to_str().unwrap()];
+        all.extend(args);
+        let run = gdmi(&all);
+        assert_eq!(run.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&run).contains(says), "{}", stderr(&run));
+        assert!(!never.exists());
+    };
+    let mut other_seed = vec!["--seed", "3"];
+    other_seed.extend(&dataset);
+    refused(&other_seed, "give gdmi train the seed and --calls");
+    refused(
+        &[
+            "--seed",
+            "2",
+            "--dataset",
+            dataset[1],
+            dataset[2],
+            dataset[3],
+        ],
+        "shard 3/4",
+    );
+
+    // The model's scenarios, evaluated in shards, merge to the whole evaluation.
+    for prior in ["mix", "threshold"] {
+        let base = [
+            "evaluate",
+            spec,
+            "--scenarios",
+            "30",
+            "--model",
+            whole.to_str().unwrap(),
+            "--prior",
+            prior,
+            "--refine-calls",
+            "20",
+        ];
+        let csv = d.join(format!("whole-{prior}.csv"));
+        let all = json_ok(&run(
+            &with(
+                &base,
+                &["--format", "json", "--scenario-csv", csv.to_str().unwrap()],
+            ),
+            false,
+        ));
+        let files: Vec<PathBuf> = (0..3)
+            .map(|i| d.join(format!("ev-{prior}-{i}.jsonl")))
+            .collect();
+        for (i, f) in files.iter().enumerate() {
+            let shard = format!("{i}/3");
+            let out = run(
+                &with(
+                    &base,
+                    &["--shard", &shard, "--results", f.to_str().unwrap()],
+                ),
+                false,
+            );
+            assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        }
+        let merged_csv = d.join(format!("merged-{prior}.csv"));
+        let mut merge = vec!["merge", "--format", "json", "--scenario-csv"];
+        merge.push(merged_csv.to_str().unwrap());
+        merge.extend(files.iter().map(|f| f.to_str().unwrap()));
+        let merged = json_ok(&gdmi(&merge));
+        assert_eq!(
+            timeless_diagnosis(merged),
+            timeless_diagnosis(all),
+            "{prior}"
+        );
+        assert_eq!(
+            without_latency(&merged_csv),
+            without_latency(&csv),
+            "{prior}"
+        );
     }
 }

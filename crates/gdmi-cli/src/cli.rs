@@ -58,9 +58,15 @@ pub enum Command {
     /// whatever --jobs is. Exit 0 when the comparison ran (whatever the success rates),
     /// 2 on bad input.
     Compare(CompareArgs),
-    /// Merge the results files of a sharded `evaluate` or `compare` (--shard I/N
-    /// --results FILE) into the whole run's report, the same as the unsharded run's
-    /// but for wall times (summed over the shards).
+    /// Simulate a diagnosis spec's training scenarios, the plant-bound part of `gdmi
+    /// train`, in shards if need be; `gdmi train --dataset` trains on them.
+    ///
+    /// The model trained on the shards' files is the one `gdmi train` makes with the
+    /// same seed and --calls, bit for bit. Exit 0, 2 on bad input.
+    Simulate(SimulateArgs),
+    /// Merge the results files of a sharded `evaluate` (goals or --scenarios) or
+    /// `compare` (--shard I/N --results FILE) into the whole run's report, the same as
+    /// the unsharded run's but for wall times (summed over the shards) and latencies.
     ///
     /// A missing, duplicated or unfinished shard, or one of another run (spec, seed,
     /// method, gdmi version), is refused by name. Exit 0, 2 on bad input.
@@ -224,7 +230,7 @@ pub struct EvaluateArgs {
         long,
         group = "diagnosis_source",
         value_parser = count(1, limits::MAX_SCENARIOS, "scenarios"),
-        conflicts_with_all = ["goals", "method", "sets", "max_calls", "shard", "results"]
+        conflicts_with_all = ["goals", "method", "sets", "max_calls"]
     )]
     pub scenarios: Option<usize>,
     /// Diagnosis specs: diagnose the measured traces in DIR (its `.csv` files but
@@ -302,6 +308,10 @@ pub struct TrainArgs {
     /// Where to write the model (JSON; written atomically).
     #[arg(long, value_name = "MODEL")]
     pub out: PathBuf,
+    /// Diagnosis specs: train on the training scenarios `gdmi simulate` wrote (every
+    /// shard's file, of the same spec, seed and --calls) instead of simulating them.
+    #[arg(long, value_name = "FILE.jsonl", num_args = 1..)]
+    pub dataset: Vec<PathBuf>,
     /// Draw the learning curve (median one-call error against training calls) as SVG.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
@@ -358,6 +368,40 @@ pub struct MergeArgs {
     /// compare's runs: draw the cumulative success plot, as compare --plot (SVG).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// evaluate --scenarios runs: write one CSV row per scenario, as its --scenario-csv.
+    #[arg(long, value_name = "FILE.csv")]
+    pub scenario_csv: Option<PathBuf>,
+    /// evaluate --scenarios runs: the diagnosis model, where it is not at the path the
+    /// shards were given (it must be the same file: its hash is checked).
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The spec file (YAML), a diagnosis spec.
+    pub spec: PathBuf,
+    /// Training budget in plant calls, as `gdmi train --calls`: the scenarios it pays
+    /// for are simulated (the healthy machine and the sensitivity probes are left to
+    /// `gdmi train --dataset`).
+    #[arg(long, default_value_t = 10_000, value_parser = count(1, limits::MAX_TRAINING_CALLS, "training calls"))]
+    pub calls: usize,
+    #[command(flatten)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    pub jobs: JobsFlags,
+    /// Simulate shard I of N only: the scenarios i with i mod N = I (`auto/N` as for
+    /// evaluate --shard).
+    #[arg(long, value_name = "I/N", value_parser = crate::shard::parse_shard)]
+    pub shard: Option<crate::shard::ShardArg>,
+    /// Where the scenarios go: one JSON line per scenario, flushed as it is simulated.
+    /// An existing file is refused unless --resume.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub out: PathBuf,
+    /// Go on with the --out file of an earlier run of the same spec, seed, calls and
+    /// shard: its scenarios are not simulated again.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 /// A count flag from `min` to `max` (`what` names it in the message), refused by clap

@@ -65,7 +65,6 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let sink = Sink::open(&args.shards, |shard| {
         Header::new(
             "compare",
-            &args.spec,
             spec,
             args.methods.clone(),
             json!({
@@ -87,7 +86,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("{name}: cannot build the plant"))?;
         sink.training(name, training)?;
         let method = method.as_ref();
-        let results = sink.goals(name, n, |items, done| {
+        let results = sink.items(name, n, |items, done| {
             bar.inc((todo - items.len()) as u64);
             pool.install(|| {
                 evaluate_items(

@@ -1,15 +1,16 @@
 //! `gdmi diagnose` and `gdmi train` on a diagnosis spec: symptoms in, ranked fault
 //! candidates out.
 
-use crate::cli::{DiagnoseArgs, Format, TrainArgs};
+use crate::cli::{DiagnoseArgs, Format, SimulateArgs, TrainArgs};
 use crate::output::{emit, write_atomic};
 use crate::resolve::{diagnosis_part, AsIs, Overrides, RunArgs};
+use crate::shard::{Header, Item, Sink};
 use crate::solve::number;
 use anyhow::{bail, Context};
 use gdmi_diagnosis::train::DEFAULT_TRAINING_CALLS;
 use gdmi_diagnosis::{
-    simulate::Simulator, train_diagnoser_showing, Diagnoser, Diagnosis, DiagnosisModel, TrainError,
-    TrainProgress,
+    simulate::Simulator, simulate_training, train_diagnoser_showing, train_on_simulated, Diagnoser,
+    Diagnosis, DiagnosisModel, SimulatedScenario, TrainError, TrainProgress,
 };
 use gdmi_spec::{Model, Spec};
 use serde_json::{json, Map, Value};
@@ -22,11 +23,33 @@ use std::time::Instant;
 /// failure ([`crate::NothingLearned`], exit 3): no diagnoser is returned. Scenarios that
 /// failed short of that are warned of (the diagnoser does not know their faults).
 pub(crate) fn train_model(spec: &Spec, calls: usize, seed: u64) -> anyhow::Result<DiagnosisModel> {
+    train_model_on(spec, calls, seed, None)
+}
+
+/// [`train_model`], on the training scenarios `dataset` when given (every shard's file
+/// of a `gdmi simulate` of this spec, seed and budget) instead of simulating them.
+pub(crate) fn train_model_on(
+    spec: &Spec,
+    calls: usize,
+    seed: u64,
+    dataset: Option<&[std::path::PathBuf]>,
+) -> anyhow::Result<DiagnosisModel> {
     let d = diagnosis_part(spec)?;
     let settings = d.settings.within_budget(calls, spec.problem.action_dim())?;
+    let simulated = match dataset {
+        Some(files) => Some(read_dataset(spec, files, calls, seed, settings.scenarios)?),
+        None => None,
+    };
     // Two bars on a terminal (nothing when piped): the scenarios simulated, then the
     // epochs of fitting.
-    let simulating = crate::progress::bar(settings.scenarios, "training scenarios simulated");
+    let simulating = crate::progress::bar(
+        if simulated.is_some() {
+            0
+        } else {
+            settings.scenarios
+        },
+        "training scenarios simulated",
+    );
     let fitting = std::sync::OnceLock::new();
     let progress = |p: TrainProgress| match p {
         TrainProgress::Simulated => simulating.inc(1),
@@ -38,7 +61,10 @@ pub(crate) fn train_model(spec: &Spec, calls: usize, seed: u64) -> anyhow::Resul
             bar.set_position(e as u64);
         }
     };
-    let trained = train_diagnoser_showing(&spec.problem, &d.noise, &settings, seed, &progress);
+    let trained = match simulated {
+        Some(data) => train_on_simulated(&spec.problem, &d.noise, &settings, seed, data, &progress),
+        None => train_diagnoser_showing(&spec.problem, &d.noise, &settings, seed, &progress),
+    };
     simulating.finish_and_clear();
     if let Some(bar) = fitting.get() {
         bar.finish_and_clear();
@@ -103,7 +129,8 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     }
     let (spec, seed) = (&run.spec, run.seed);
     let start = Instant::now();
-    let model = train_model(spec, args.calls, seed).with_context(|| {
+    let dataset = (!args.dataset.is_empty()).then_some(args.dataset.as_slice());
+    let model = train_model_on(spec, args.calls, seed, dataset).with_context(|| {
         format!(
             "no diagnoser was trained, so {} was not written",
             args.out.display()
@@ -153,6 +180,134 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The command a training-scenario file names.
+const SIMULATE: &str = "simulate";
+
+/// What identifies a `gdmi simulate` run (besides its spec and shard).
+fn simulate_run(scenarios: usize, seed: u64, calls: usize) -> Value {
+    json!({"scenarios": scenarios, "seed": seed, "calls": calls})
+}
+
+/// `gdmi simulate SPEC --out FILE.jsonl`: the training scenarios of `gdmi train` with
+/// the same seed and --calls (of one shard), one line each as it is simulated.
+pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
+    let overrides = Overrides {
+        jobs: args.jobs.jobs,
+        ..Overrides::default()
+    };
+    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
+    let (spec, seed) = (&run.spec, run.seed);
+    let d = run.diagnosis()?;
+    let settings = d
+        .settings
+        .within_budget(args.calls, spec.problem.action_dim())?;
+    let n = settings.scenarios;
+    let flags = crate::cli::ShardFlags {
+        shard: args.shard,
+        results: Some(args.out.clone()),
+        resume: args.resume,
+    };
+    let sink = Sink::open(&flags, |shard| {
+        Header::new(
+            SIMULATE,
+            spec,
+            vec![],
+            simulate_run(n, seed, args.calls),
+            shard,
+        )
+    })?;
+    let pool = run.pool(sink.shard.items(n).len())?;
+    let start = Instant::now();
+    let simulated = sink.items("", n, |items, done| {
+        let bar = crate::progress::bar(items.len(), "training scenarios simulated");
+        let s = pool.install(|| {
+            simulate_training(&spec.problem, seed, items, &|i, s| {
+                done(i, s);
+                bar.inc(1)
+            })
+        });
+        bar.finish_and_clear();
+        s
+    })?;
+    sink.finish()?;
+    let wall = start.elapsed().as_secs_f64();
+    let calls: usize = simulated.iter().map(|s| s.calls).sum();
+    let failed = simulated.iter().filter(|s| s.simulated.is_none()).count();
+    match run.format {
+        Format::Json => {
+            let out = json!({
+                "spec": spec.name,
+                "seed": seed,
+                "scenarios": simulated.len(),
+                "of_scenarios": n,
+                "shard": {"index": sink.shard.index, "count": sink.shard.count},
+                "plant_calls": calls,
+                "plant_failures": failed,
+                "out": args.out.display().to_string(),
+                "wall_seconds": wall,
+            });
+            emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
+        }
+        Format::Text => {
+            let mut t = format!(
+                "{} — simulated {} of the {n} training scenarios (shard {}) in {calls} plant calls (seed {seed})\n",
+                spec.name,
+                simulated.len(),
+                sink.shard
+            );
+            if failed > 0 {
+                t += &format!("plant failures    {failed} scenarios (not learned from)\n");
+            }
+            t += &format!("scenarios         {}\n", args.out.display());
+            t += &format!("wall time         {wall:.2} s\n");
+            emit(&t)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The training scenarios of `files` (every shard's of one `gdmi simulate`), checked to
+/// be those `gdmi train` with this spec, seed and budget would simulate.
+fn read_dataset(
+    spec: &Spec,
+    files: &[std::path::PathBuf],
+    calls: usize,
+    seed: u64,
+    scenarios: usize,
+) -> anyhow::Result<Vec<SimulatedScenario>> {
+    let merged = crate::shard::merge(files)?;
+    let h = &merged.header;
+    let first = files[0].display();
+    if h.command != SIMULATE {
+        bail!(
+            "{first}: --dataset reads the files of gdmi simulate, not of `{}`",
+            h.command
+        );
+    }
+    if crate::shard::spec_hash_of(spec)? != h.spec_hash {
+        bail!(
+            "{first}: simulated from another spec than {} (or the spec changed since)",
+            spec.path.display()
+        );
+    }
+    let want = simulate_run(scenarios, seed, calls);
+    if h.run != want {
+        bail!(
+            "{first}: simulated with {}, this training is {}: give gdmi train the seed and --calls the scenarios were simulated with",
+            h.run,
+            want
+        );
+    }
+    let (_, items) = merged.items.into_iter().next().expect("one key");
+    Ok(items
+        .into_iter()
+        .map(|i| match i {
+            Item::Simulated(s) => s,
+            _ => unreachable!("a simulate file holds simulated scenarios"),
+        })
+        .collect())
 }
 
 /// `gdmi diagnose SPEC --symptoms FILE` (or `--trace FILE...`).

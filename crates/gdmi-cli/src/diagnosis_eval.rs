@@ -5,20 +5,20 @@
 use crate::cli::{EvaluateArgs, Format, ScenarioPrior};
 use crate::output::{csv_field, emit, write_atomic};
 use crate::resolve::RunArgs;
+use crate::shard::{Header, Sink};
 use crate::solve::number;
 use crate::traces::Source;
-use anyhow::Context;
+use anyhow::{bail, Context};
 use gdmi_diagnosis::threshold::DetectionLimits;
 use gdmi_diagnosis::{
-    by_band, run_observed, run_scenarios, scenario_records, summarise, BandMetrics, Prior,
+    by_band, run_observed, run_scenario_items, scenario_records, summarise, BandMetrics, Prior,
 };
 use serde_json::{json, Map};
 use std::process::ExitCode;
 use std::time::Instant;
 
 pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result<ExitCode> {
-    let (spec, d) = (&run.spec, run.diagnosis()?);
-    let (seed, refine) = (run.seed, run.refine_calls);
+    let (spec, seed, refine) = (&run.spec, run.seed, run.refine_calls);
     // The traces are read, and checked, before any training.
     let cases = match source {
         Source::Sampled(_) => None,
@@ -29,6 +29,14 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
         (_, Some(c)) => c.len(),
         _ => 0,
     };
+    let recorded = args.shards.results.is_some();
+    if recorded && args.start.model.is_none() {
+        bail!(
+            "--results with --scenarios needs the diagnoser it evaluates as --model, for the \
+             shards and gdmi merge to share it: train it once (gdmi train, or gdmi simulate in \
+             shards and gdmi train --dataset)"
+        );
+    }
     if cases.is_some() && refine > 0 {
         // A trace's diagnosis refines on the plant: one that cannot be built is an error
         // of the run, not a failed sample of each trace.
@@ -39,43 +47,146 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
     let start = Instant::now();
     let (diagnoser, trained_here) =
         pool.install(|| crate::diagnose::diagnoser(spec, args.start.model.as_deref(), seed))?;
+    let prior_name = match (&source, args.prior) {
+        (Source::Traces(_), _) => "traces",
+        (_, ScenarioPrior::Mix) => "mix",
+        (_, ScenarioPrior::Threshold) => "threshold",
+    };
+    let sink = Sink::open(&args.shards, |shard| {
+        let model = args.start.model.as_deref().expect("checked");
+        Header::new(
+            SCENARIOS,
+            spec,
+            vec![],
+            json!({
+                "scenarios": n,
+                "seed": seed,
+                "refine_calls": refine,
+                "prior": prior_name,
+                "model": model.display().to_string(),
+                "model_hash": crate::shard::file_hash(model)?,
+            }),
+            shard,
+        )
+    })?;
     let causes = spec.problem.actions.components();
-    let limits = match args.prior {
-        ScenarioPrior::Mix => None,
-        ScenarioPrior::Threshold => {
+    let limits = match (args.prior, sink.held_limits()) {
+        (ScenarioPrior::Mix, _) => None,
+        (ScenarioPrior::Threshold, Some(held)) => Some(held.clone()),
+        (ScenarioPrior::Threshold, None) => {
             let mut sim = gdmi_diagnosis::simulate::Simulator::new(&spec.problem)
                 .context("cannot build the plant")?;
             let limits = DetectionLimits::measure(&mut sim, causes, diagnoser.model())
                 .context("the plant failed while the detection limits were measured")?;
+            sink.limits(&limits)?;
             Some(limits)
         }
     };
     let prior = limits.as_ref().map_or(Prior::Mix, Prior::Threshold);
-    let bar = crate::progress::bar(
-        n,
-        if cases.is_some() {
-            "traces"
-        } else {
-            "scenarios"
-        },
-    );
-    let runs = pool.install(|| match &cases {
-        Some(cases) => run_observed(&spec.problem, &diagnoser, cases, refine, &|| bar.inc(1)),
-        None => run_scenarios(&spec.problem, &diagnoser, n, seed, refine, prior, &|| {
-            bar.inc(1)
-        }),
-    });
-    bar.finish_and_clear();
-    let m = summarise(&spec.problem, &diagnoser, &runs);
-    let bands = limits
-        .as_ref()
-        .map(|l| by_band(&spec.problem, &diagnoser, &runs, l));
-    if let Some(path) = &args.scenario_csv {
-        let records = scenario_records(spec.problem.actions.components(), &runs);
+    let what = if cases.is_some() {
+        "traces"
+    } else {
+        "scenarios"
+    };
+    let runs = match &cases {
+        Some(cases) => {
+            let bar = crate::progress::bar(n, what);
+            let runs = pool
+                .install(|| run_observed(&spec.problem, &diagnoser, cases, refine, &|| bar.inc(1)));
+            bar.finish_and_clear();
+            runs
+        }
+        None => sink.items("", n, |items, done| {
+            let bar = crate::progress::bar(items.len(), what);
+            let runs = pool.install(|| {
+                run_scenario_items(
+                    &spec.problem,
+                    &diagnoser,
+                    items,
+                    seed,
+                    refine,
+                    prior,
+                    &|i, r| {
+                        done(i, r);
+                        bar.inc(1)
+                    },
+                )
+            });
+            bar.finish_and_clear();
+            runs
+        })?,
+    };
+    sink.finish()?;
+    let head = Head {
+        source: &source,
+        seed,
+        refine,
+        prior: prior_name,
+        trained_here,
+        shard: (!sink.shard.is_all()).then_some((sink.shard, n)),
+    };
+    let outputs = Outputs {
+        format: run.format,
+        csv: args.csv.as_deref(),
+        scenario_csv: args.scenario_csv.as_deref(),
+    };
+    report(
+        spec,
+        &diagnoser,
+        &head,
+        &runs,
+        limits.as_ref(),
+        start.elapsed().as_secs_f64(),
+        &outputs,
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The command a results file of sampled scenarios names.
+pub(crate) const SCENARIOS: &str = "evaluate --scenarios";
+
+/// What a diagnosis evaluation's report says besides its figures.
+pub(crate) struct Head<'a> {
+    pub source: &'a Source<'a>,
+    pub seed: u64,
+    pub refine: usize,
+    /// `mix`, `threshold` or `traces`.
+    pub prior: &'a str,
+    /// Plant calls spent training the diagnoser here (0: a model's).
+    pub trained_here: usize,
+    /// A shard's report: the shard, and the whole run's number of scenarios.
+    pub shard: Option<(crate::shard::Shard, usize)>,
+}
+
+/// Where a report goes.
+pub(crate) struct Outputs<'a> {
+    pub format: Format,
+    pub csv: Option<&'a std::path::Path>,
+    pub scenario_csv: Option<&'a std::path::Path>,
+}
+
+/// Prints a diagnosis evaluation's report and writes its CSV files: `gdmi evaluate
+/// --scenarios`'s (or `--traces`'), and `gdmi merge`'s of a sharded one.
+pub(crate) fn report(
+    spec: &gdmi_spec::Spec,
+    diagnoser: &gdmi_diagnosis::Diagnoser,
+    head: &Head,
+    runs: &[gdmi_diagnosis::ScenarioRun],
+    limits: Option<&DetectionLimits>,
+    wall: f64,
+    outputs: &Outputs,
+) -> anyhow::Result<()> {
+    let d = crate::resolve::diagnosis_part(spec)?;
+    let (source, seed, refine, trained_here) =
+        (head.source, head.seed, head.refine, head.trained_here);
+    let causes = spec.problem.actions.components();
+    let m = summarise(&spec.problem, diagnoser, runs);
+    let bands = limits.map(|l| by_band(&spec.problem, diagnoser, runs, l));
+    if let Some(path) = outputs.scenario_csv {
+        let records = scenario_records(causes, runs);
         write_atomic(path, crate::csv::to_csv(&records)?.as_bytes())?;
     }
-    let wall = start.elapsed().as_secs_f64();
-    if let Some(path) = &args.csv {
+    if let Some(path) = outputs.csv {
         let c = &m.confusion;
         let mut csv = String::from("true\\top");
         for l in &c.labels {
@@ -91,7 +202,7 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
         }
         write_atomic(path, csv.as_bytes())?;
     }
-    match run.format {
+    match outputs.format {
         Format::Json => {
             let mut rmse = Map::new();
             for (name, v) in &m.rmse_pct {
@@ -105,11 +216,7 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
                 .collect();
             let mut out = json!({
                 "spec": spec.name,
-                "prior": match (&source, args.prior) {
-                    (Source::Traces(_), _) => "traces",
-                    (_, ScenarioPrior::Mix) => "mix",
-                    (_, ScenarioPrior::Threshold) => "threshold",
-                },
+                "prior": head.prior,
                 "scenarios": m.scenarios,
                 "seed": seed,
                 "by_fault_count": m.by_fault_count,
@@ -144,7 +251,11 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
             if let Source::Traces(dir) = &source {
                 out["traces"] = json!(dir.display().to_string());
             }
-            if let (Some(l), Some(b)) = (&limits, &bands) {
+            if let Some((shard, of)) = head.shard {
+                out["shard"] =
+                    json!({"index": shard.index, "count": shard.count, "of_scenarios": of});
+            }
+            if let (Some(l), Some(b)) = (limits, &bands) {
                 let mut sides = Map::new();
                 for (c, [down, up]) in causes.iter().zip(&l.sides) {
                     sides.insert(c.name.clone(), json!({"down": down, "up": up}));
@@ -170,6 +281,12 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
                 "{} — {what} (healthy/single/double/triple {}/{}/{}/{}), seed {seed}, refinement {refine} calls\n",
                 spec.name, m.by_fault_count[0], m.by_fault_count[1], m.by_fault_count[2], m.by_fault_count[3]
             );
+            if let Some((shard, of)) = head.shard {
+                t += &format!(
+                    "shard                 {shard}: the scenarios i of {of} with i mod {} = {} (gdmi merge reports the whole run)\n",
+                    shard.count, shard.index
+                );
+            }
             t += &format!("detection rate        {}\n", pct(m.detection_rate));
             t += &format!("false-alarm rate      {}\n", pct(m.false_alarm_rate));
             t += &format!(
@@ -231,14 +348,14 @@ pub fn run(run: &RunArgs, args: &EvaluateArgs, source: Source) -> anyhow::Result
             if m.plant_failures > 0 {
                 t += &format!("plant failures        {}\n", m.plant_failures);
             }
-            if let (Some(l), Some(b)) = (&limits, &bands) {
+            if let (Some(l), Some(b)) = (limits, &bands) {
                 t += &threshold_text(causes, l, b);
             }
             t += &format!("wall time             {wall:.2} s\n");
             emit(&t)?;
         }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 /// The detection limits and the figures by band, as text.

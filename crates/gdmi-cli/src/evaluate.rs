@@ -70,7 +70,6 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         };
         Header::new(
             "evaluate",
-            &args.spec,
             spec,
             vec![method_name.clone()],
             json!({
@@ -86,7 +85,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     })?;
     sink.training(&method_name, chosen.training)?;
     let start = Instant::now();
-    let results = sink.goals(&method_name, n, |items, done| {
+    let results = sink.items(&method_name, n, |items, done| {
         let bar = crate::progress::bar(items.len(), "goals");
         let results = pool.install(|| {
             evaluate_items(

@@ -239,6 +239,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         cli::Command::Train(args) => train::run(args),
         cli::Command::Compare(args) => compare::run(args),
         cli::Command::Merge(args) => merge::run(args),
+        cli::Command::Simulate(args) => diagnose::simulate(args),
         cli::Command::Experiment(command) => experiment::run(command),
         cli::Command::Diagnose(args) => diagnose::run(args),
         cli::Command::Fmu(cli::FmuCommand::Info(args)) => fmu::info(args),

@@ -1,73 +1,76 @@
-//! `gdmi merge`: the shards' results files of one `evaluate` or `compare` run, checked
-//! whole (crate::shard::merge), reported as the unsharded run reports itself.
+//! `gdmi merge`: the shards' results files of one `evaluate` (goals or `--scenarios`) or
+//! `compare` run, checked whole (crate::shard::merge), reported as the unsharded run
+//! reports itself.
 
 use crate::cli::MergeArgs;
+use crate::shard::{Item, Merged};
 use anyhow::{bail, Context};
+use gdmi_core::GoalResult;
+use gdmi_spec::Spec;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 pub fn run(args: MergeArgs) -> anyhow::Result<ExitCode> {
     let merged = crate::shard::merge(&args.files)?;
     let h = &merged.header;
+    let first = args.files[0].display();
     let path = args.spec.clone().unwrap_or_else(|| PathBuf::from(&h.spec));
     let spec = gdmi_spec::load(&path).map_err(|e| crate::resolve::AsIs(e.to_string()))?;
-    let again = crate::shard::Header::new(
-        &h.command,
-        &path,
-        &spec,
-        h.methods.clone(),
-        h.run.clone(),
-        h.shard,
-    )?;
-    if again.spec_hash != h.spec_hash {
+    if crate::shard::spec_hash_of(&spec)? != h.spec_hash {
         bail!(
             "{} is not the spec the shards ran (its text or problem differs); give that one with --spec",
             path.display()
         );
     }
-    let (seed, max_calls) = (h.run["seed"].as_u64(), h.run["max_calls"].as_u64());
-    let (Some(seed), Some(max_calls)) = (seed, max_calls) else {
-        bail!(
-            "{}: the header has no seed or max_calls",
-            args.files[0].display()
-        );
+    let number = |key: &str| {
+        h.run[key]
+            .as_u64()
+            .with_context(|| format!("{first}: the header's run has no `{key}`"))
     };
-    let max_calls = max_calls as usize;
-    let wall = |m: &str| merged.wall_seconds.get(m).copied().unwrap_or(0.0);
-    let training = |m: &str| merged.training.get(m).copied().flatten();
+    let seed = number("seed")?;
+    let only = |what: &str, given: bool| -> anyhow::Result<()> {
+        if given {
+            bail!(
+                "{what} goes with the merge of other runs than `{}`",
+                h.command
+            );
+        }
+        Ok(())
+    };
     match h.command.as_str() {
         "evaluate" => {
-            let (method, results) = &merged.results[0];
+            only("--plot", args.plot.is_some())?;
+            only("--scenario-csv or --model", args.scenario_csv.is_some() || args.model.is_some())?;
+            let max_calls = number("max_calls")? as usize;
+            let (method, results) = goals(&merged).into_iter().next().expect("one method");
             let head = crate::evaluate::Head {
-                method,
+                method: &method,
                 seed,
                 max_calls,
-                training: training(method),
+                training: merged.training.get(&method).copied().flatten(),
                 shard: None,
             };
-            crate::evaluate::report(
-                &spec,
-                &head,
-                results,
-                wall(method),
-                args.format,
-                args.csv.as_deref(),
-            )?;
+            let wall = merged.wall_seconds.get(&method).copied().unwrap_or(0.0);
+            crate::evaluate::report(&spec, &head, &results, wall, args.format, args.csv.as_deref())?;
         }
         "compare" => {
-            let rows: Vec<crate::compare::Row> = merged
-                .results
+            only("--scenario-csv or --model", args.scenario_csv.is_some() || args.model.is_some())?;
+            let max_calls = number("max_calls")? as usize;
+            let rows: Vec<crate::compare::Row> = goals(&merged)
                 .into_iter()
-                .map(|(method, results)| crate::compare::Row {
-                    training_calls: training(&method).map_or(0, |t| t.plant_calls),
-                    training: training(&method),
-                    wall_seconds: wall(&method),
-                    method,
-                    results,
+                .map(|(method, results)| {
+                    let training = merged.training.get(&method).copied().flatten();
+                    crate::compare::Row {
+                        training_calls: training.map_or(0, |t| t.plant_calls),
+                        training,
+                        wall_seconds: merged.wall_seconds.get(&method).copied().unwrap_or(0.0),
+                        method,
+                        results,
+                    }
                 })
                 .collect();
             let head = crate::compare::Head {
-                goals: h.goals(),
+                goals: h.items(),
                 seed,
                 max_calls,
                 shard: None,
@@ -81,10 +84,86 @@ pub fn run(args: MergeArgs) -> anyhow::Result<ExitCode> {
                 args.plot.as_deref(),
             )?;
         }
-        other => {
-            return Err(anyhow::anyhow!("`{other}` runs cannot be merged"))
-                .with_context(|| format!("{}", args.files[0].display()))
-        }
+        crate::diagnosis_eval::SCENARIOS => scenarios(&args, &merged, &spec, seed)?,
+        "simulate" => bail!(
+            "{first} holds simulated training scenarios: train on the shards' files with gdmi train --dataset"
+        ),
+        other => bail!("{first}: `{other}` runs cannot be merged"),
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Each method's goal results, in the header's order.
+fn goals(merged: &Merged) -> Vec<(String, Vec<GoalResult>)> {
+    merged
+        .items
+        .iter()
+        .map(|(method, items)| {
+            let results = items
+                .iter()
+                .map(|i| match i {
+                    Item::Goal(r) => r.clone(),
+                    _ => unreachable!("a goal run's file holds goals"),
+                })
+                .collect();
+            (method.clone(), results)
+        })
+        .collect()
+}
+
+/// The report of a sharded `evaluate --scenarios`, with the diagnoser the shards
+/// evaluated (its file's hash checked).
+fn scenarios(args: &MergeArgs, merged: &Merged, spec: &Spec, seed: u64) -> anyhow::Result<()> {
+    if args.plot.is_some() {
+        bail!("--plot goes with the merge of compare runs");
+    }
+    let h = &merged.header;
+    let first = args.files[0].display();
+    let model = match &args.model {
+        Some(m) => m.clone(),
+        None => PathBuf::from(h.run["model"].as_str().unwrap_or_default()),
+    };
+    if h.run["model_hash"].as_str() != Some(crate::shard::file_hash(&model)?.as_str()) {
+        bail!(
+            "{} is not the model the shards evaluated (its contents differ); give that one with --model",
+            model.display()
+        );
+    }
+    let (diagnoser, _) = crate::diagnose::diagnoser(spec, Some(&model), seed)?;
+    let refine = h.run["refine_calls"]
+        .as_u64()
+        .with_context(|| format!("{first}: the header's run has no `refine_calls`"))?;
+    let prior = h.run["prior"].as_str().unwrap_or("mix");
+    let runs: Vec<gdmi_diagnosis::ScenarioRun> = merged.items[0]
+        .1
+        .iter()
+        .map(|i| match i {
+            Item::Scenario(r) => r.clone(),
+            _ => unreachable!("a scenario run's file holds scenarios"),
+        })
+        .collect();
+    let source = crate::traces::Source::Sampled(runs.len());
+    let head = crate::diagnosis_eval::Head {
+        source: &source,
+        seed,
+        refine: refine as usize,
+        prior,
+        trained_here: 0,
+        shard: None,
+    };
+    let outputs = crate::diagnosis_eval::Outputs {
+        format: args.format,
+        csv: args.csv.as_deref(),
+        scenario_csv: args.scenario_csv.as_deref(),
+    };
+    let wall = merged.wall_seconds.values().sum();
+    crate::diagnosis_eval::report(
+        spec,
+        &diagnoser,
+        &head,
+        &runs,
+        merged.limits.as_ref(),
+        wall,
+        &outputs,
+    )
 }

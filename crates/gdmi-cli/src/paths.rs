@@ -41,6 +41,7 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
         }
         Command::Train(a) => {
             inputs.push(named("SPEC", &a.spec));
+            inputs.extend(a.dataset.iter().map(|f| named("--dataset", f)));
             outputs.push(named("--out", &a.out));
             out(&mut outputs, "--plot", &a.plot);
         }
@@ -53,8 +54,14 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
         Command::Merge(a) => {
             inputs.extend(a.files.iter().map(|f| named("FILE", f)));
             inputs.extend(a.spec.as_deref().map(|s| named("--spec", s)));
+            inputs.extend(a.model.as_deref().map(|m| named("--model", m)));
             out(&mut outputs, "--csv", &a.csv);
             out(&mut outputs, "--plot", &a.plot);
+            out(&mut outputs, "--scenario-csv", &a.scenario_csv);
+        }
+        Command::Simulate(a) => {
+            inputs.push(named("SPEC", &a.spec));
+            outputs.push(named("--out", &a.out));
         }
         Command::Diagnose(a) => {
             inputs.push(named("SPEC", &a.spec));

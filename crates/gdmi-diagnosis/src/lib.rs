@@ -44,13 +44,13 @@ pub const DEFAULT_REFINE_CALLS: usize = 100;
 /// "Small faults").
 pub const SMALLEST_FAULT: f64 = 1e-4;
 pub use metrics::{
-    by_band, evaluate_scenarios, run_observed, run_scenarios, summarise, BandMetrics, Prior,
-    ScenarioMetrics, ScenarioRun,
+    by_band, evaluate_scenarios, run_observed, run_scenario_items, run_scenarios, summarise,
+    BandMetrics, Prior, ScenarioMetrics, ScenarioRun,
 };
 pub use metrics::{scenario_records, CauseValues, ScenarioRecord};
 pub use noise::NoiseModel;
 pub use scenario::Scenario;
 pub use train::{
-    train_diagnoser, train_diagnoser_showing, DiagnosisModel, DiagnosisSettings, InvalidField,
-    TrainError, TrainProgress,
+    simulate_training, train_diagnoser, train_diagnoser_showing, train_on_simulated,
+    DiagnosisModel, DiagnosisSettings, InvalidField, SimulatedScenario, TrainError, TrainProgress,
 };

@@ -39,7 +39,7 @@ const SMALLEST: f64 = 1e-6;
 /// Each cause's detection limit on each side of healthy (`[toward lo, toward hi]`), as a
 /// fraction of the way from healthy to that end; `None` where the range does not extend
 /// that way, or no fault within it is detectable.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DetectionLimits {
     pub sides: Vec<[Option<f64>; 2]>,
     /// λ*: the noise-free χ² a fault at its limit shows.

@@ -8,7 +8,9 @@ mod scores;
 
 pub use bands::{by_band, BandMetrics};
 pub use records::{scenario_records, CauseValues, ScenarioRecord};
-pub use run::{evaluate_scenarios, run_observed, run_scenarios, Prior, ScenarioRun};
+pub use run::{
+    evaluate_scenarios, run_observed, run_scenario_items, run_scenarios, Prior, ScenarioRun,
+};
 pub use scores::{observable_error, top_error, true_set_weight};
 
 use super::diagnose::Diagnoser;

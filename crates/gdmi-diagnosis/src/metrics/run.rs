@@ -96,50 +96,77 @@ pub fn run_scenarios(
     prior: Prior<'_>,
     done: &(dyn Fn() + Sync),
 ) -> Vec<ScenarioRun> {
+    let items: Vec<usize> = (0..n).collect();
+    let done = |_: usize, _: &ScenarioRun| done();
+    run_scenario_items(problem, diagnoser, &items, seed, refine_calls, prior, &done)
+}
+
+/// [`run_scenarios`] of the scenarios `items` only (scenario `i` of the seed each, as the
+/// whole run draws and diagnoses it), in the order of `items`; `done` is called with
+/// each finished scenario's index and run.
+pub fn run_scenario_items(
+    problem: &Problem,
+    diagnoser: &Diagnoser,
+    items: &[usize],
+    seed: u64,
+    refine_calls: usize,
+    prior: Prior<'_>,
+    done: &(dyn Fn(usize, &ScenarioRun) + Sync),
+) -> Vec<ScenarioRun> {
     let causes = problem.actions.components();
-    (0..n)
-        .into_par_iter()
+    items
+        .par_iter()
         .map_init(
             || {
                 let diag = diagnoser.clone().constrained(problem.projector.clone());
                 (Simulator::new(problem).ok(), diag)
             },
-            |(sim, diag), i| {
-                let mut rng = stream(seed, i as u64);
-                let Some(sim) = sim.as_mut() else {
-                    return (Scenario::sample(causes, &mut rng), None);
-                };
-                // A scenario that cannot be drawn feasible is a failed sample.
-                let drawn = match prior {
-                    Prior::Mix => Scenario::sample_feasible(causes, sim.projector(), &mut rng),
-                    Prior::Threshold(limits) => {
-                        Scenario::feasible_by(causes, sim.projector(), &mut rng, &|c, k, r| {
-                            limits.with_count(c, k, r)
-                        })
-                    }
-                };
-                let s = match drawn {
-                    Ok(s) => s,
-                    Err(_) => {
-                        done();
-                        let healthy = scenario::nominal(causes);
-                        let s = Scenario {
-                            causes: healthy,
-                            faulty: vec![],
-                        };
-                        return (s, None);
-                    }
-                };
-                let mut calls = 0;
-                let Ok(mut y) = sim.run(&s.causes, &mut calls) else {
-                    done();
-                    return (s, None);
-                };
-                diag.model().noise.perturb(&mut y, &mut rng);
-                let run = diagnose_timed(diag, &y, Some(sim), refine_calls);
-                done();
-                (s, run)
+            |(sim, diag), &i| {
+                let run = scenario_run(causes, sim, diag, i, seed, refine_calls, prior);
+                done(i, &run);
+                run
             },
         )
         .collect()
+}
+
+/// Scenario `i` of `seed`, drawn from `prior` and diagnosed (`sim`: the worker's plant,
+/// `None` when it could not be built).
+fn scenario_run(
+    causes: &[gdmi_core::Component],
+    sim: &mut Option<Simulator>,
+    diag: &mut Diagnoser,
+    i: usize,
+    seed: u64,
+    refine_calls: usize,
+    prior: Prior<'_>,
+) -> ScenarioRun {
+    let mut rng = stream(seed, i as u64);
+    let Some(sim) = sim.as_mut() else {
+        return (Scenario::sample(causes, &mut rng), None);
+    };
+    // A scenario that cannot be drawn feasible is a failed sample.
+    let drawn = match prior {
+        Prior::Mix => Scenario::sample_feasible(causes, sim.projector(), &mut rng),
+        Prior::Threshold(limits) => {
+            Scenario::feasible_by(causes, sim.projector(), &mut rng, &|c, k, r| {
+                limits.with_count(c, k, r)
+            })
+        }
+    };
+    let Ok(s) = drawn else {
+        let healthy = scenario::nominal(causes);
+        let s = Scenario {
+            causes: healthy,
+            faulty: vec![],
+        };
+        return (s, None);
+    };
+    let mut calls = 0;
+    let Ok(mut y) = sim.run(&s.causes, &mut calls) else {
+        return (s, None);
+    };
+    diag.model().noise.perturb(&mut y, &mut rng);
+    let run = diagnose_timed(diag, &y, Some(sim), refine_calls);
+    (s, run)
 }

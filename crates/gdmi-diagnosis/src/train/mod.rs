@@ -140,16 +140,98 @@ pub fn train_diagnoser_showing(
     seed: u64,
     progress: &(dyn Fn(TrainProgress) + Sync),
 ) -> Result<DiagnosisModel, TrainError> {
+    let base = baseline(problem, noise, settings)?;
+    let items: Vec<usize> = (0..settings.scenarios).collect();
+    let simulated = simulate_training(problem, seed, &items, &|_, _| {
+        progress(TrainProgress::Simulated)
+    });
+    Ok(fit_on(
+        problem, noise, settings, seed, base, simulated, progress,
+    ))
+}
+
+/// [`train_diagnoser_showing`] on training scenarios simulated before
+/// ([`simulate_training`], perhaps in shards on other machines): `simulated[i]` is
+/// scenario `i` of `seed`, all `settings.scenarios` of them. The healthy machine and the
+/// sensitivity probes are simulated here. The model is the one training would make
+/// from scratch, bit for bit.
+pub fn train_on_simulated(
+    problem: &Problem,
+    noise: &NoiseModel,
+    settings: &DiagnosisSettings,
+    seed: u64,
+    simulated: Vec<SimulatedScenario>,
+    progress: &(dyn Fn(TrainProgress) + Sync),
+) -> Result<DiagnosisModel, TrainError> {
+    assert_eq!(
+        simulated.len(),
+        settings.scenarios,
+        "every training scenario"
+    );
+    let base = baseline(problem, noise, settings)?;
+    Ok(fit_on(
+        problem, noise, settings, seed, base, simulated, progress,
+    ))
+}
+
+/// One training scenario as simulated: its plant calls, and the scenario with its
+/// noise-free symptoms (`None` when it could not be drawn feasible or simulated).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulatedScenario {
+    pub calls: usize,
+    pub simulated: Option<(Scenario, Vec<f64>)>,
+}
+
+/// Simulates the training scenarios `items` of `seed` in parallel on the current rayon
+/// pool (scenario `i` from its own stream, so the data set does not depend on the
+/// number of threads or on which are simulated together), in the order of `items`;
+/// `done` is called with each finished one.
+pub fn simulate_training(
+    problem: &Problem,
+    seed: u64,
+    items: &[usize],
+    done: &(dyn Fn(usize, &SimulatedScenario) + Sync),
+) -> Vec<SimulatedScenario> {
     let causes = problem.actions.components();
-    let n = causes.len();
-    let d = problem.goal_dim();
+    items
+        .par_iter()
+        .map_init(
+            || Simulator::new(problem).ok(),
+            |sim, &i| {
+                let mut rng = stream(seed ^ TRAINING_SALT, i as u64);
+                let mut calls = 0;
+                let simulated = sim.as_mut().and_then(|sim| {
+                    let s = Scenario::sample_feasible(causes, sim.projector(), &mut rng).ok()?;
+                    let y = sim.run(&s.causes, &mut calls).ok()?;
+                    Some((s, y))
+                });
+                let s = SimulatedScenario { calls, simulated };
+                done(i, &s);
+                s
+            },
+        )
+        .collect()
+}
+
+/// What training simulates besides its scenarios: the healthy machine, and each cause
+/// alone at a quarter, half and all of its range (for the ambiguity groups).
+struct Baseline {
+    calls: usize,
+    nominal: Vec<f64>,
+    groups: Vec<Vec<usize>>,
+}
+
+fn baseline(
+    problem: &Problem,
+    noise: &NoiseModel,
+    settings: &DiagnosisSettings,
+) -> Result<Baseline, TrainError> {
+    let causes = problem.actions.components();
     let mut sim = Simulator::new(problem).map_err(TrainError::Build)?;
     let mut calls = 0;
     let healthy = scenario::nominal(causes);
     let nominal = sim.run(&healthy, &mut calls).map_err(TrainError::Healthy)?;
-
-    // Sensitivities: each cause alone at a quarter, half and all of its range.
-    let mut probes = vec![vec![None; 3]; n];
+    let mut probes = vec![vec![None; 3]; causes.len()];
     for (i, c) in causes.iter().enumerate() {
         let h = healthy[i];
         let end = if c.hi > h { c.hi } else { c.lo };
@@ -160,30 +242,29 @@ pub fn train_diagnoser_showing(
         }
     }
     let groups = ambiguity_groups(&nominal, &probes, noise, settings.ambiguity);
+    Ok(Baseline {
+        calls,
+        nominal,
+        groups,
+    })
+}
 
-    // The scenarios, simulated in parallel; scenario i from its own stream, so the data
-    // set does not depend on the number of threads.
-    let simulated: Vec<(usize, Option<Simulated>)> = (0..settings.scenarios)
-        .into_par_iter()
-        .map_init(
-            || Simulator::new(problem).ok(),
-            |sim, i| {
-                let mut rng = stream(seed ^ TRAINING_SALT, i as u64);
-                let mut c = 0;
-                let sim = sim.as_mut();
-                let y = sim.and_then(|sim| {
-                    let s = Scenario::sample_feasible(causes, sim.projector(), &mut rng).ok()?;
-                    let y = sim.run(&s.causes, &mut c).ok()?;
-                    Some((s, y))
-                });
-                progress(TrainProgress::Simulated);
-                (c, y)
-            },
-        )
-        .collect();
-    calls += simulated.iter().map(|(c, _)| c).sum::<usize>();
-    let plant_failures = simulated.iter().filter(|(_, s)| s.is_none()).count();
-    let data: Vec<Simulated> = simulated.into_iter().filter_map(|(_, s)| s).collect();
+/// Fits the diagnoser's net to the simulated scenarios.
+fn fit_on(
+    problem: &Problem,
+    noise: &NoiseModel,
+    settings: &DiagnosisSettings,
+    seed: u64,
+    base: Baseline,
+    simulated: Vec<SimulatedScenario>,
+    progress: &(dyn Fn(TrainProgress) + Sync),
+) -> DiagnosisModel {
+    let causes = problem.actions.components();
+    let n = causes.len();
+    let d = problem.goal_dim();
+    let calls = base.calls + simulated.iter().map(|s| s.calls).sum::<usize>();
+    let plant_failures = simulated.iter().filter(|s| s.simulated.is_none()).count();
+    let data: Vec<Simulated> = simulated.into_iter().filter_map(|s| s.simulated).collect();
 
     // Inputs standardised over the noisy training symptoms.
     let mut mean = vec![0.0; d];
@@ -223,21 +304,21 @@ pub fn train_diagnoser_showing(
         &mut rng,
         &|e| progress(TrainProgress::Epochs(e)),
     );
-    Ok(DiagnosisModel {
+    DiagnosisModel {
         net: config,
         params: net.params(),
         input_mean: mean,
         input_scale: scale,
-        nominal,
+        nominal: base.nominal,
         noise: noise.clone(),
         max_faults,
         threshold: NoiseModel::threshold(d, settings.false_alarm),
-        groups,
+        groups: base.groups,
         settings: settings.clone(),
         training_calls: calls,
         plant_failures,
         seed,
-    })
+    }
 }
 
 /// What the net learns for a scenario: each cause's signed fraction of its range
