@@ -199,7 +199,7 @@ fn a_run_killed_halfway_and_resumed_does_no_goal_twice_and_gives_the_same_result
     let dir = tempfile::tempdir().unwrap();
     let spec = slow_spec(dir.path());
     let spec = spec.to_str().unwrap();
-    let base = ["evaluate", spec, "--goals", "30", "--jobs", "1"];
+    let base = ["evaluate", spec, "--goals", "60", "--jobs", "1"];
     let whole = json_ok(&run(&with(&base, &["--format", "json"]), false));
     let results = dir.path().join("results.jsonl");
     let r = results.to_str().unwrap();
@@ -220,12 +220,20 @@ fn a_run_killed_halfway_and_resumed_does_no_goal_twice_and_gives_the_same_result
     while goal_lines() < 8 && std::time::Instant::now() < end {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
+    // While it runs, its file is its own: a second gdmi on it is refused.
+    let second = run(&with(&args, &["--resume"]), false);
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert!(
+        stderr(&second).contains("another gdmi is writing"),
+        "{}",
+        stderr(&second)
+    );
     child.kill().unwrap();
     child.wait().unwrap();
     let before = goal_lines();
     assert!(
-        (8..30).contains(&before),
-        "killed after {before} of 30 goals: the test needs a run cut halfway"
+        (8..60).contains(&before),
+        "killed after {before} of 60 goals: the test needs a run cut halfway"
     );
     // Without --resume the file is refused, and kept.
     let refused = run(&with(&base, &["--results", r]), false);
@@ -242,7 +250,7 @@ fn a_run_killed_halfway_and_resumed_does_no_goal_twice_and_gives_the_same_result
     let resumed = json_ok(&run(&with(&args, &["--resume"]), false));
     assert_eq!(timeless(resumed), timeless(whole.clone()));
     let calls = |i: usize| whole["results"][i]["plant_calls"].as_u64().unwrap();
-    let missing: u64 = (0..30).filter(|i| !done.contains(i)).map(calls).sum();
+    let missing: u64 = (0..60).filter(|i| !done.contains(i)).map(calls).sum();
     let calls_after = std::fs::metadata(&events).unwrap().len();
     let resumed_calls = calls_after - calls_before;
     assert_eq!(
@@ -253,7 +261,7 @@ fn a_run_killed_halfway_and_resumed_does_no_goal_twice_and_gives_the_same_result
     all.sort();
     assert_eq!(
         all,
-        (0..30).collect::<Vec<_>>(),
+        (0..60).collect::<Vec<_>>(),
         "each goal once in the file"
     );
     // Resumed once more: nothing left to do, the same report.
@@ -552,4 +560,37 @@ fn a_diagnoser_trained_on_simulated_shards_is_the_one_training_makes_bit_for_bit
             "{prior}"
         );
     }
+}
+
+#[test]
+fn plant_failures_in_shards_exit_3_on_merge_as_in_the_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    // A plant that fails on every call: every goal is plant_failed, in any shard.
+    let spec = common::fault_plant_spec(dir.path(), &["--fault", "error", "--from", "1"]);
+    let base = ["evaluate", spec.to_str().unwrap(), "--goals", "6"];
+    let whole = run(&with(&base, &["--format", "json"]), false);
+    assert_eq!(whole.status.code(), Some(3), "{}", stderr(&whole));
+    let files: Vec<PathBuf> = (0..2)
+        .map(|i| dir.path().join(format!("p{i}.jsonl")))
+        .collect();
+    for (i, f) in files.iter().enumerate() {
+        let shard = format!("{i}/2");
+        let out = run(
+            &with(
+                &base,
+                &["--shard", &shard, "--results", f.to_str().unwrap()],
+            ),
+            false,
+        );
+        assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    }
+    let mut merge = vec!["merge", "--format", "json"];
+    merge.extend(files.iter().map(|f| f.to_str().unwrap()));
+    let merged = gdmi(&merge);
+    assert_eq!(merged.status.code(), Some(3), "{}", stderr(&merged));
+    assert_eq!(
+        timeless(common::json(&merged)),
+        timeless(common::json(&whole))
+    );
+    assert_eq!(common::json(&merged)["plant_failures"], 6);
 }

@@ -340,8 +340,18 @@ pub fn open(path: &Path, header: &Header, resume: bool) -> anyhow::Result<Opened
             path.display()
         );
     }
-    let (mut done, mut limits) = (BTreeMap::new(), None);
     let file = if exists {
+        OpenOptions::new().append(true).open(path)
+    } else {
+        OpenOptions::new().append(true).create_new(true).open(path)
+    }
+    .with_context(|| format!("cannot write {}", path.display()))?;
+    // Held before the file is read: no other gdmi reads, cuts or writes it meanwhile.
+    lock(&file, path)?;
+    let (mut done, mut limits) = (BTreeMap::new(), None);
+    // A file a killed gdmi created but had not written its header to is begun anew.
+    let begun = exists && file.metadata().is_ok_and(|m| m.len() > 0);
+    if begun {
         let old = ShardFile::read(path)?;
         let d = old.header.differences(header, true);
         if !d.is_empty() {
@@ -353,29 +363,14 @@ pub fn open(path: &Path, header: &Header, resume: bool) -> anyhow::Result<Opened
         }
         done = old.items;
         limits = old.limits;
-        let f = OpenOptions::new()
-            .write(true)
-            .open(path)
+        file.set_len(old.whole)
             .with_context(|| format!("cannot write {}", path.display()))?;
-        f.set_len(old.whole)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        drop(f);
-        OpenOptions::new()
-            .append(true)
-            .open(path)
-            .with_context(|| format!("cannot write {}", path.display()))?
-    } else {
-        OpenOptions::new()
-            .append(true)
-            .create_new(true)
-            .open(path)
-            .with_context(|| format!("cannot create {}", path.display()))?
-    };
+    }
     let writer = Writer {
         file: Mutex::new(file),
         path: path.to_path_buf(),
     };
-    if !exists {
+    if !begun {
         writer.line(&Line::Header(header.clone()))?;
     }
     Ok(Opened {
@@ -383,6 +378,25 @@ pub fn open(path: &Path, header: &Header, resume: bool) -> anyhow::Result<Opened
         done,
         limits,
     })
+}
+
+/// Holds `file` for this process alone (an advisory lock, released when it closes): a
+/// second gdmi given the same results file — two shards named alike, a task requeued
+/// while the first still runs — is refused instead of interleaving its lines.
+fn lock(file: &File, path: &Path) -> anyhow::Result<()> {
+    use std::os::fd::AsRawFd;
+    // SAFETY: flock on a descriptor this function's caller owns.
+    if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } != 0 {
+        let e = std::io::Error::last_os_error();
+        if e.kind() == std::io::ErrorKind::WouldBlock {
+            bail!(
+                "{}: another gdmi is writing this results file",
+                path.display()
+            );
+        }
+        // A file system without locks: go on, as without the check.
+    }
+    Ok(())
 }
 
 /// The shards of one run, checked whole: every shard once, each complete, all of the
@@ -499,6 +513,21 @@ pub fn merge(paths: &[PathBuf]) -> anyhow::Result<Merged> {
         for (m, w) in &f.wall_seconds {
             *walls.entry(m.clone()).or_insert(0.0) += w;
         }
+    }
+    // The plant failures the shards met count for the exit code, as in the whole run.
+    let failures = items
+        .iter()
+        .flat_map(|(_, l)| l)
+        .filter(|i: &&Item| i.plant_failed())
+        .count()
+        + first
+            .training
+            .values()
+            .flatten()
+            .map(|t| t.plant_failures)
+            .sum::<usize>();
+    for _ in 0..failures {
+        gdmi_core::status::note_failed_call();
     }
     Ok(Merged {
         header,

@@ -248,7 +248,12 @@ impl Sink {
         Ok(items
             .iter()
             .map(|i| match held(i) {
-                Some(r) => r.clone(),
+                Some(r) => {
+                    if r.plant_failed() {
+                        gdmi_core::status::note_failed_call();
+                    }
+                    r.clone()
+                }
                 None => fresh.remove(i).expect("solved"),
             })
             .collect())

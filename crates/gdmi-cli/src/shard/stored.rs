@@ -243,6 +243,20 @@ pub trait Record: Clone + Send + Sync + Sized {
     /// must not be recorded (a goal cut short by Ctrl-C).
     fn line(&self, key: &str, item: usize) -> Option<Line>;
     fn of_item(item: &Item) -> Option<&Self>;
+    /// Whether the plant failed on the item (its goal `plant_failed`, its scenario not
+    /// simulated): an item read back from a file counts for the exit code as it did in
+    /// the run that made it.
+    fn plant_failed(&self) -> bool;
+}
+
+impl Item {
+    pub fn plant_failed(&self) -> bool {
+        match self {
+            Item::Goal(r) => r.plant_failed(),
+            Item::Scenario(r) => r.plant_failed(),
+            Item::Simulated(r) => r.plant_failed(),
+        }
+    }
 }
 
 impl Record for GoalResult {
@@ -259,6 +273,10 @@ impl Record for GoalResult {
             Item::Goal(r) => Some(r),
             _ => None,
         }
+    }
+
+    fn plant_failed(&self) -> bool {
+        matches!(self.outcome, GoalOutcome::PlantFailed { .. })
     }
 }
 
@@ -277,6 +295,10 @@ impl Record for ScenarioRun {
             _ => None,
         }
     }
+
+    fn plant_failed(&self) -> bool {
+        self.1.is_none()
+    }
 }
 
 impl Record for SimulatedScenario {
@@ -294,6 +316,10 @@ impl Record for SimulatedScenario {
             Item::Simulated(r) => Some(r),
             _ => None,
         }
+    }
+
+    fn plant_failed(&self) -> bool {
+        self.simulated.is_none() && self.calls > 0
     }
 }
 
