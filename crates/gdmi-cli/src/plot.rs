@@ -143,6 +143,12 @@ pub fn arm_sequence(spec: &Spec, traces: &[Trace]) -> anyhow::Result<String> {
             p + 1,
             trace.rows.len()
         );
+        let _ = writeln!(
+            svg,
+            r##"<text x="{}" y="{}" font-size="10" fill="#555"><tspan fill="#999">grey: every arm tried</tspan>; dark line: the hand's path; <tspan fill="#d22">red: the goal ± tolerance</tspan></text>"##,
+            p as f64 * size + 8.0,
+            h - 8.0
+        );
     }
     svg.push_str("</svg>\n");
     Ok(svg)
@@ -203,8 +209,7 @@ pub fn line_chart(
         w - left - right,
         h - top - bottom
     );
-    for k in 0..=4 {
-        let x = x0 + (x1 - x0) * k as f64 / 4.0;
+    for x in nice_ticks(x0, x1) {
         let _ = writeln!(
             svg,
             r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#,
@@ -214,20 +219,21 @@ pub fn line_chart(
         );
     }
     if log_y {
-        for d in y0 as i64..=y1 as i64 {
-            let y = 10f64.powi(d as i32);
+        for (y, major) in log_ticks(y0 as i32, y1 as i32) {
+            let grid = if major { "#ddd" } else { "#f2f2f2" };
             let _ = writeln!(
                 svg,
-                r##"<line x1="{left}" x2="{}" y1="{:.1}" y2="{:.1}" stroke="#eee"/>"##,
+                r##"<line x1="{left}" x2="{}" y1="{:.1}" y2="{:.1}" stroke="{grid}"/>"##,
                 w - right,
                 py(y),
                 py(y)
             );
             let _ = writeln!(
                 svg,
-                r#"<text x="{}" y="{:.1}" text-anchor="end">1e{d}</text>"#,
+                r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
                 left - 6.0,
-                py(y) + 4.0
+                py(y) + 4.0,
+                decimal(y)
             );
         }
     } else {
@@ -283,6 +289,49 @@ pub fn line_chart(
     svg
 }
 
+/// Ticks at multiples of 1, 2 or 5 times a power of ten, three to seven of them, from `x0`
+/// to `x1` (both ends included when they are such multiples).
+fn nice_ticks(x0: f64, x1: f64) -> Vec<f64> {
+    let span = x1 - x0;
+    if !(span.is_finite() && span > 0.0) {
+        return vec![x0];
+    }
+    let p = 10f64.powf((span / 4.0).log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * p)
+        .find(|s| span / s <= 6.0)
+        .unwrap_or(10.0 * p);
+    let first = (x0 / step - 1e-9).ceil() as i64;
+    let last = (x1 / step + 1e-9).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// The labels of a log axis from 10^`d0` to 10^`d1`: every decade (major), and 2 and 5
+/// times it too when the axis spans three decades or fewer.
+fn log_ticks(d0: i32, d1: i32) -> Vec<(f64, bool)> {
+    let minor = d1 - d0 <= 3;
+    let mut ticks = vec![];
+    for d in d0..=d1 {
+        let p = 10f64.powi(d);
+        ticks.push((p, true));
+        if minor && d < d1 {
+            ticks.extend([(2.0 * p, false), (5.0 * p, false)]);
+        }
+    }
+    ticks
+}
+
+/// A tick's value as a decimal (`0.02`, `500`), in powers of ten beyond a thousandth or
+/// a million.
+fn decimal(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+        return format!("{v:e}");
+    }
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 fn tick(v: f64) -> String {
     if v.abs() >= 1000.0 || v == v.round() {
         format!("{v:.0}")
@@ -323,7 +372,22 @@ pub(crate) fn xml(s: &str) -> String {
 
 #[cfg(test)]
 mod tests {
+    use super::{decimal, log_ticks, nice_ticks};
     use gdmi_core::trace::{CallKind, Trace, TraceRow};
+
+    #[test]
+    fn axis_ticks_are_round_and_a_short_log_axis_is_labelled_within_its_decades() {
+        assert_eq!(
+            nice_ticks(0.0, 10000.0),
+            [0.0, 2000.0, 4000.0, 6000.0, 8000.0, 10000.0]
+        );
+        assert_eq!(nice_ticks(100.0, 9034.0).first(), Some(&2000.0));
+        assert!(nice_ticks(0.0, 7.0).iter().all(|t| t.fract() == 0.0));
+        let labels: Vec<String> = log_ticks(-1, 0).iter().map(|t| decimal(t.0)).collect();
+        assert_eq!(labels, ["0.1", "0.2", "0.5", "1"]);
+        assert_eq!(log_ticks(-6, 0).len(), 7, "decades only on a long axis");
+        assert_eq!(decimal(1e-6), "1e-6");
+    }
 
     #[test]
     fn a_failed_call_leaves_no_nan_in_the_arm_plot() {

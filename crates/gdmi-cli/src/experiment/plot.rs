@@ -8,12 +8,18 @@ use std::fmt::Write;
 const COLOURS: [&str; 6] = ["#1f6fd1", "#e07b00", "#1a9e3a", "#d22", "#7b3fb5", "#555"];
 
 /// One bar: its height, the half-length of its whisker, and a note written above it
-/// (cut-off runs, say).
+/// (cut-off runs, say). A bar of `few` runs (under half its trials reached the goal) is
+/// drawn pale and dashed: its mean is over the few that did, so a short bar there does
+/// not mean fast.
 pub struct Bar {
     pub mean: f64,
     pub std: f64,
     pub note: Option<String>,
+    pub few: bool,
 }
+
+/// Under this share of its trials reaching the goal a bar is [`Bar::few`].
+pub const FEW: f64 = 0.5;
 
 /// The y label of the bars [`Bar::calls`] makes.
 pub const CALLS_LABEL: &str = "plant calls to reach the goal (mean ± std)";
@@ -25,6 +31,7 @@ impl Bar {
             mean: s.mean_calls,
             std: s.std_calls,
             note,
+            few: s.success_rate < FEW,
         }
     }
 }
@@ -92,9 +99,16 @@ pub fn grouped_bars(
             }
             let c = COLOURS[s % COLOURS.len()];
             let y = ty(bar.mean);
+            let style = if bar.few {
+                format!(
+                    r#"fill="{c}" data-few="1" fill-opacity="0.25" stroke="{c}" stroke-dasharray="3 2""#
+                )
+            } else {
+                format!(r#"fill="{c}""#)
+            };
             let _ = writeln!(
                 svg,
-                r#"<rect class="bar" x="{:.1}" y="{y:.1}" width="{:.1}" height="{:.1}" fill="{c}"><title>{}: {} ± {}</title></rect>"#,
+                r#"<rect class="bar" x="{:.1}" y="{y:.1}" width="{:.1}" height="{:.1}" {style}><title>{}: {} ± {}</title></rect>"#,
                 x + 1.0,
                 (bw - 2.0).max(1.0),
                 top + ph - y,
@@ -155,6 +169,17 @@ pub fn grouped_bars(
         top + ph + 70.0,
         xml(caption)
     );
+    if bars.iter().flatten().any(|b| b.few && b.mean.is_finite()) {
+        let _ = writeln!(
+            svg,
+            r##"<text x="{left}" y="{:.1}" font-size="11" fill="#444">{}</text>"##,
+            top + ph + 86.0,
+            xml(&format!(
+                "pale dashed bars: under {:.0} % of the trials reached the goal; the mean is of those that did",
+                100.0 * FEW
+            ))
+        );
+    }
     svg.push_str("</svg>\n");
     svg
 }
@@ -190,6 +215,7 @@ mod tests {
             mean,
             std,
             note: None,
+            few: false,
         };
         let svg = grouped_bars(
             "t <1>",
@@ -206,6 +232,28 @@ mod tests {
         assert_eq!(svg.matches(r#"class="std""#).count(), 4);
         assert!(svg.contains("n/a") && svg.contains("t &lt;1&gt;"));
         assert!(svg.trim_end().ends_with("</svg>"));
+        assert!(!svg.contains("pale dashed"), "no bar of few runs");
+    }
+
+    #[test]
+    fn a_bar_of_few_successful_runs_is_pale_and_said_to_be() {
+        let bar = |mean, few| Bar {
+            mean,
+            std: 1.0,
+            note: None,
+            few,
+        };
+        let svg = grouped_bars(
+            "t",
+            "calls",
+            &["5".into()],
+            &["fixed".into(), "scaled".into()],
+            &[vec![bar(3.0, true), bar(40.0, false)]],
+            "caption",
+        );
+        assert_eq!(svg.matches(r#"<rect class="bar""#).count(), 2);
+        assert_eq!(svg.matches(r#"data-few="1""#).count(), 1);
+        assert!(svg.contains("pale dashed bars: under 50 % of the trials reached the goal"));
     }
 
     #[test]
