@@ -59,6 +59,27 @@ fn run(args: &[String], fmus: bool) -> Output {
     }
 }
 
+/// Runs `base` as shard i of `files.len()` into `files[i]`, for every i, expecting each
+/// to exit `code`.
+fn run_shards(base: &[&str], files: &[PathBuf], code: i32, more: &[&str]) {
+    let n = files.len();
+    for (i, f) in files.iter().enumerate() {
+        let shard = format!("{i}/{n}");
+        let mut flags = vec!["--shard", &shard, "--results", f.to_str().unwrap()];
+        flags.extend(more);
+        let out = run(&with(base, &flags), false);
+        assert_eq!(out.status.code(), Some(code), "{}", stderr(&out));
+    }
+}
+
+/// `gdmi merge` of `files`, with `flags` first.
+fn merge(files: &[PathBuf], flags: &[&str]) -> Output {
+    let mut args = vec!["merge"];
+    args.extend(flags);
+    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    gdmi(&args)
+}
+
 /// Runs `base` whole and as `n` shards, merges the shards' files and checks the merged
 /// report (JSON and text, and the --csv) against the whole run's; returns the files.
 fn shards_merge_to_the_whole(base: &[&str], n: usize, fmus: bool, dir: &Path) -> Vec<PathBuf> {
@@ -533,22 +554,17 @@ fn a_diagnoser_trained_on_simulated_shards_is_the_one_training_makes_bit_for_bit
         let files: Vec<PathBuf> = (0..3)
             .map(|i| d.join(format!("ev-{prior}-{i}.jsonl")))
             .collect();
-        for (i, f) in files.iter().enumerate() {
-            let shard = format!("{i}/3");
-            let out = run(
-                &with(
-                    &base,
-                    &["--shard", &shard, "--results", f.to_str().unwrap()],
-                ),
-                false,
-            );
-            assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-        }
+        run_shards(&base, &files, 0, &[]);
         let merged_csv = d.join(format!("merged-{prior}.csv"));
-        let mut merge = vec!["merge", "--format", "json", "--scenario-csv"];
-        merge.push(merged_csv.to_str().unwrap());
-        merge.extend(files.iter().map(|f| f.to_str().unwrap()));
-        let merged = json_ok(&gdmi(&merge));
+        let merged = json_ok(&merge(
+            &files,
+            &[
+                "--format",
+                "json",
+                "--scenario-csv",
+                merged_csv.to_str().unwrap(),
+            ],
+        ));
         assert_eq!(
             timeless_diagnosis(merged),
             timeless_diagnosis(all),
@@ -573,20 +589,8 @@ fn plant_failures_in_shards_exit_3_on_merge_as_in_the_whole_run() {
     let files: Vec<PathBuf> = (0..2)
         .map(|i| dir.path().join(format!("p{i}.jsonl")))
         .collect();
-    for (i, f) in files.iter().enumerate() {
-        let shard = format!("{i}/2");
-        let out = run(
-            &with(
-                &base,
-                &["--shard", &shard, "--results", f.to_str().unwrap()],
-            ),
-            false,
-        );
-        assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
-    }
-    let mut merge = vec!["merge", "--format", "json"];
-    merge.extend(files.iter().map(|f| f.to_str().unwrap()));
-    let merged = gdmi(&merge);
+    run_shards(&base, &files, 3, &[]);
+    let merged = merge(&files, &["--format", "json"]);
     assert_eq!(merged.status.code(), Some(3), "{}", stderr(&merged));
     assert_eq!(
         timeless(common::json(&merged)),

@@ -122,6 +122,28 @@ done
 [[ $state == idle* ]] || fail "the node did not come up (state '${state:-none}')"
 echo "slurm-e2e: cluster up ($(( $(date +%s) - started )) s): node $host, $cpus CPUs"
 
+# Waits until the jobs (comma-separated ids) have left the queue, $timeout s at most.
+wait_for() {
+    local end=$(( $(date +%s) + timeout ))
+    while [[ -n $(squeue -h -j "$1" 2>/dev/null) ]]; do
+        (( $(date +%s) < end )) || fail "the jobs $1 did not finish within $timeout s"
+        sleep 0.5
+    done
+}
+
+# Submits, in folder DIR, an array of 4 tasks running SHARDS and a job running THEN
+# once all of them succeeded (its output in DIR/OUT), and waits for both.
+#   array_then DIR NAME SHARDS OUT THEN
+array_then() {
+    local dir=$1 name=$2 shards=$3 out=$4 then=$5 array after
+    array=$(sbatch --parsable --array=0-3 --cpus-per-task=1 --output="$dir/%a.log" \
+        --error="$dir/%a.err" --chdir="$dir" --wrap="$shards")
+    after=$(sbatch --parsable --dependency=afterok:"$array" --output="$dir/$out" \
+        --error="$dir/${out%.*}.err" --chdir="$dir" --wrap="$then")
+    echo "slurm-e2e: $name: array job $array (4 shards), job $after after it"
+    wait_for "$array,$after"
+}
+
 # The run, as docs/cluster.md gives it: an array of shards, then the merge.
 spec=$root/specs/arm3.yaml
 runs=(
@@ -134,18 +156,9 @@ for i in "${!runs[@]}"; do
     dir=$work/out/run$i
     mkdir -p "$dir"
     "$gdmi" $run --format json >"$dir/whole.json"
-    array=$(sbatch --parsable --array=0-3 --cpus-per-task=1 --output="$dir/%a.log" \
-        --error="$dir/%a.err" --chdir="$dir" \
-        --wrap="'$gdmi' $run --shard auto/4 --results part-\$SLURM_ARRAY_TASK_ID.jsonl --jobs 1")
-    merge=$(sbatch --parsable --dependency=afterok:"$array" --output="$dir/merged.json" \
-        --error="$dir/merge.err" --chdir="$dir" \
-        --wrap="'$gdmi' merge --format json part-0.jsonl part-1.jsonl part-2.jsonl part-3.jsonl")
-    echo "slurm-e2e: ${run%% *}: array job $array (4 shards), merge job $merge after it"
-    end=$(( $(date +%s) + timeout ))
-    while [[ -n $(squeue -h -j "$array,$merge" 2>/dev/null) ]]; do
-        (( $(date +%s) < end )) || fail "the jobs did not finish within $timeout s"
-        sleep 0.5
-    done
+    array_then "$dir" "${run%% *}" \
+        "'$gdmi' $run --shard auto/4 --results part-\$SLURM_ARRAY_TASK_ID.jsonl --jobs 1" \
+        merged.json "'$gdmi' merge --format json part-0.jsonl part-1.jsonl part-2.jsonl part-3.jsonl"
     files=("$dir"/part-*.jsonl)
     [[ ${#files[@]} -eq 4 ]] || { echo "slurm-e2e: ${#files[@]} shard files, not 4" >&2; status=1; continue; }
     python3 - "$dir/whole.json" "$dir/merged.json" <<'PY' || status=1
@@ -171,18 +184,9 @@ sed 's/^  scenarios: 9000.*/  scenarios: 400\n  epochs: 15\n  hidden: [32]/' \
     "$root/specs/three_tank_diagnosis.yaml" >"$dir/tank.yaml"
 grep -q '^  epochs: 15' "$dir/tank.yaml" || fail "could not write the small diagnosis spec"
 "$gdmi" train "$dir/tank.yaml" --seed 2 --out "$dir/whole.model.json" >/dev/null
-array=$(sbatch --parsable --array=0-3 --cpus-per-task=1 --output="$dir/%a.log" \
-    --error="$dir/%a.err" --chdir="$dir" \
-    --wrap="'$gdmi' simulate tank.yaml --seed 2 --shard auto/4 --out sim-\$SLURM_ARRAY_TASK_ID.jsonl --jobs 1")
-train=$(sbatch --parsable --dependency=afterok:"$array" --output="$dir/train.log" \
-    --error="$dir/train.err" --chdir="$dir" \
-    --wrap="'$gdmi' train tank.yaml --seed 2 --dataset sim-0.jsonl sim-1.jsonl sim-2.jsonl sim-3.jsonl --out sharded.model.json")
-echo "slurm-e2e: simulate: array job $array (4 shards), train job $train after it"
-end=$(( $(date +%s) + timeout ))
-while [[ -n $(squeue -h -j "$array,$train" 2>/dev/null) ]]; do
-    (( $(date +%s) < end )) || fail "the jobs did not finish within $timeout s"
-    sleep 0.5
-done
+array_then "$dir" simulate \
+    "'$gdmi' simulate tank.yaml --seed 2 --shard auto/4 --out sim-\$SLURM_ARRAY_TASK_ID.jsonl --jobs 1" \
+    train.log "'$gdmi' train tank.yaml --seed 2 --dataset sim-0.jsonl sim-1.jsonl sim-2.jsonl sim-3.jsonl --out sharded.model.json"
 if cmp -s "$dir/whole.model.json" "$dir/sharded.model.json"; then
     echo "slurm-e2e: the model trained on the shards = gdmi train's ($(wc -c <"$dir/whole.model.json") bytes)"
 else
