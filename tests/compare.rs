@@ -241,3 +241,32 @@ fn bad_methods_exit_2() {
         assert!(err.contains(says), "{methods}: {err}");
     }
 }
+
+/// Many joints (issue 19): from a fresh net's random curled posture gdmi struggles on
+/// arm20; from the home posture (specs/arm20.yaml sets `home: 0.05`) it reaches nearly
+/// every goal in a fraction of the calls.
+#[test]
+fn on_twenty_joints_the_home_posture_start_beats_the_fresh_net_proposal() {
+    let v = json(&gdmi(&[
+        "compare",
+        "specs/arm20.yaml",
+        "--goals",
+        "24",
+        "--seed",
+        "7",
+        "--methods",
+        "gdmi[home=null],gdmi",
+        "--format",
+        "json",
+    ]));
+    let proposal = method(&v, "gdmi[home=null]");
+    let home = method(&v, "gdmi");
+    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
+    let median = |m: &Value| m["plant_calls"]["median"].as_f64().unwrap();
+    assert!(rate(home) >= 0.95, "{home}");
+    assert!(rate(home) >= rate(proposal), "{home} against {proposal}");
+    assert!(
+        2.0 * median(home) < median(proposal),
+        "home {home} against the proposal {proposal}"
+    );
+}

@@ -50,8 +50,16 @@ pub struct GdmiSettings {
     /// substantial improvement.
     pub patience: usize,
     /// Restart from the learner's proposal plus noise of this size (network units)
-    /// rather than from a uniformly random action; `None` restarts at random.
+    /// rather than from a uniformly random action; `None` restarts at random (or near
+    /// home, with `home`).
     pub restart_noise: Option<f64>,
+    /// Start from the home posture — the centre of every action's range — plus noise of
+    /// this size (network units) instead of the learner's proposal, and restart there
+    /// with twice the noise (unless `restart_noise` is set). For a fresh learner on a
+    /// redundant plant (an arm of many joints) a gently bent home posture is a far better
+    /// start than a fresh net's random one; a trained learner's proposal is better still,
+    /// so `None` (the default) starts from the proposal.
+    pub home: Option<f64>,
     /// An improvement is substantial (it resets the patience) when it cuts the
     /// attempt's error to this fraction of the last substantial one.
     pub progress: f64,
@@ -78,6 +86,7 @@ impl Default for GdmiSettings {
             damping: 1e-3,
             patience: 10,
             restart_noise: None,
+            home: None,
             progress: 0.7,
             learned_cut: 0.7,
             max_trust: 2.0,
@@ -97,6 +106,9 @@ impl Validate for GdmiSettings {
         positive("damping", self.damping)?;
         if let Some(noise) = self.restart_noise {
             non_negative("restart_noise", noise)?;
+        }
+        if let Some(noise) = self.home {
+            non_negative("home", noise)?;
         }
         fraction("progress", self.progress)?;
         fraction("learned_cut", self.learned_cut)?;

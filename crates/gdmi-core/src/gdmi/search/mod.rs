@@ -54,14 +54,20 @@ struct Attempt {
 }
 
 impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
-    /// The run of `run`'s goal; its first step executes the learner's proposal.
+    /// The run of `run`'s goal; its first step executes the learner's proposal (or,
+    /// with `home`, the home posture jittered).
     pub fn new(settings: &'s GdmiSettings, run: &mut Run<'_>, memory: M) -> Self {
         let problem = run.problem;
         let goal_code = problem.aim_code(run.goal());
-        let mut net_out = vec![0.0; problem.actions.width()];
-        run.net
-            .predict(&run.learner_input(&goal_code), &mut net_out);
-        let proposal = search_of_code(problem, &net_out);
+        let proposal = match settings.home {
+            Some(noise) => steps::near_home(run, noise),
+            None => {
+                let mut net_out = vec![0.0; problem.actions.width()];
+                run.net
+                    .predict(&run.learner_input(&goal_code), &mut net_out);
+                search_of_code(problem, &net_out)
+            }
+        };
         GdmiRun {
             settings,
             memory,

@@ -102,10 +102,14 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
         Ok(step)
     }
 
-    /// Where a restart begins: a random action, or the learner's proposal jittered.
+    /// Where a restart begins: a random action, the learner's proposal jittered, or
+    /// (with `home`) the home posture jittered twice as much as the first start.
     pub(super) fn restart_code(&self, run: &mut Run<'_>) -> Vec<f64> {
         let problem = run.problem;
         match self.settings.restart_noise {
+            None if self.settings.home.is_some() => {
+                near_home(run, 2.0 * self.settings.home.unwrap_or_default())
+            }
             None => {
                 let action: Vec<f64> = problem
                     .actions
@@ -131,6 +135,18 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
             }
         }
     }
+}
+
+/// The home posture — every action at the centre of its range, search coordinates 0 —
+/// plus Gaussian noise of standard deviation `noise` in each coordinate.
+pub(super) fn near_home(run: &mut Run<'_>, noise: f64) -> Vec<f64> {
+    (0..run.problem.action_dim())
+        .map(|_| {
+            let n: f64 =
+                rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut *run.rng);
+            noise * n
+        })
+        .collect()
 }
 
 /// ∂(search coordinates of net(g ‖ state)) / ∂g at the goal code `g`, by central
