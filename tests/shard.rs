@@ -598,3 +598,56 @@ fn plant_failures_in_shards_exit_3_on_merge_as_in_the_whole_run() {
     );
     assert_eq!(common::json(&merged)["plant_failures"], 6);
 }
+
+#[test]
+fn shards_of_each_experiment_merge_to_the_whole_experiment() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (name, more) in [
+        ("aba", vec!["--hidden", "5,15"]),
+        ("hidden", vec!["--hidden", "5,15"]),
+        ("frozen", vec!["--joint", "q2"]),
+    ] {
+        let mut base = vec!["experiment", name, "specs/arm3.yaml", "--trials", "10"];
+        base.extend(more);
+        let plot = d.join(format!("{name}-whole.svg"));
+        let whole = run(
+            &with(
+                &base,
+                &["--format", "json", "--plot", plot.to_str().unwrap()],
+            ),
+            false,
+        );
+        let whole = json_ok(&whole);
+        let files: Vec<PathBuf> = (0..3)
+            .map(|i| d.join(format!("{name}-{i}.jsonl")))
+            .collect();
+        run_shards(&base, &files, 0, &[]);
+        // A shard resumed once it is done runs nothing again and keeps its file.
+        let before = std::fs::read(&files[1]).unwrap();
+        run_shards(&base, &files, 0, &["--resume"]);
+        let after = std::fs::read(&files[1]).unwrap();
+        assert!(
+            after.starts_with(&before),
+            "{name}: the file was appended to, not cut"
+        );
+        assert_eq!(
+            text(&after[before.len()..])
+                .matches("\"line\":\"job\"")
+                .count(),
+            0,
+            "{name}: no job twice"
+        );
+        let merged_plot = d.join(format!("{name}-merged.svg"));
+        let merged = json_ok(&merge(
+            &files,
+            &["--format", "json", "--plot", merged_plot.to_str().unwrap()],
+        ));
+        assert_eq!(merged, whole, "{name}");
+        assert_eq!(
+            std::fs::read(&merged_plot).unwrap(),
+            std::fs::read(&plot).unwrap(),
+            "{name}: the same figure"
+        );
+    }
+}

@@ -115,13 +115,13 @@ pub struct RunFlags {
 /// (docs/cluster.md).
 #[derive(Debug, Args)]
 pub struct ShardFlags {
-    /// Do shard I of N only: the goals i with i mod N = I, each exactly as the whole run
-    /// does it. `auto/N` takes I from GDMI_SHARD_INDEX, SLURM_ARRAY_TASK_ID (less
+    /// Do shard I of N only: the work items (goals, scenarios, an experiment's trials) i
+    /// with i mod N = I, each exactly as the whole run does it. `auto/N` takes I from GDMI_SHARD_INDEX, SLURM_ARRAY_TASK_ID (less
     /// SLURM_ARRAY_TASK_MIN) or JOB_COMPLETION_INDEX (a Kubernetes Indexed Job). Needs
     /// --results; `gdmi merge` reports the whole run from the shards' files.
     #[arg(long, value_name = "I/N", value_parser = crate::shard::parse_shard, requires = "results")]
     pub shard: Option<crate::shard::ShardArg>,
-    /// Append one JSON line per finished goal to this file, flushed as each finishes, so
+    /// Append one JSON line per finished item to this file, flushed as each finishes, so
     /// a killed job keeps what it did. An existing file is refused unless --resume.
     #[arg(long, value_name = "FILE.jsonl")]
     pub results: Option<PathBuf>,

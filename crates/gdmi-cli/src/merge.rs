@@ -27,7 +27,7 @@ pub fn run(args: MergeArgs) -> anyhow::Result<ExitCode> {
             .as_u64()
             .with_context(|| format!("{first}: the header's run has no `{key}`"))
     };
-    let seed = number("seed")?;
+    let seed = number("seed").unwrap_or_default();
     let only = |what: &str, given: bool| -> anyhow::Result<()> {
         if given {
             bail!(
@@ -85,6 +85,7 @@ pub fn run(args: MergeArgs) -> anyhow::Result<ExitCode> {
             )?;
         }
         crate::diagnosis_eval::SCENARIOS => scenarios(&args, &merged, &spec, seed)?,
+        crate::experiment::EXPERIMENT => return experiment(&args, &merged, path),
         "simulate" => bail!(
             "{first} holds simulated training scenarios: train on the shards' files with gdmi train --dataset"
         ),
@@ -166,4 +167,49 @@ fn scenarios(args: &MergeArgs, merged: &Merged, spec: &Spec, seed: u64) -> anyho
         wall,
         &outputs,
     )
+}
+
+/// The report of a sharded experiment: the experiment's command run again (with the
+/// merge's spec, format and figure), every job's record read from the shards' files
+/// instead of run.
+fn experiment(args: &MergeArgs, merged: &Merged, spec: PathBuf) -> anyhow::Result<ExitCode> {
+    use clap::Parser;
+    let first = args.files[0].display();
+    if args.csv.is_some() || args.scenario_csv.is_some() || args.model.is_some() {
+        bail!("--csv, --scenario-csv and --model go with the merge of other runs than experiments");
+    }
+    let argv = merged
+        .header
+        .argv
+        .clone()
+        .with_context(|| format!("{first}: the header has no command line"))?;
+    let cli = crate::cli::Cli::try_parse_from(std::iter::once("gdmi".to_string()).chain(argv))
+        .map_err(|e| anyhow::anyhow!("{first}: the shards' command line does not parse: {e}"))?;
+    let crate::cli::Command::Experiment(mut command) = cli.command else {
+        bail!("{first}: the shards' command line is not an experiment's");
+    };
+    let common = match &mut command {
+        crate::cli::ExperimentCommand::Aba(a) => &mut a.common,
+        crate::cli::ExperimentCommand::Frozen(a) => &mut a.common,
+        crate::cli::ExperimentCommand::Hidden(a) => &mut a.common,
+    };
+    let records = merged.items[0]
+        .1
+        .iter()
+        .map(|i| match i {
+            Item::Job(v) => v.clone(),
+            _ => unreachable!("an experiment's file holds jobs"),
+        })
+        .enumerate()
+        .collect();
+    common.spec = spec;
+    common.plot = args.plot.clone();
+    common.run.format = args.format;
+    common.shards = crate::cli::ShardFlags {
+        shard: None,
+        results: None,
+        resume: false,
+    };
+    common.merged = crate::experiment::MergeSlot::new(crate::experiment::MergedJobs::new(records));
+    crate::experiment::run(command)
 }

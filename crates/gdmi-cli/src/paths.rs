@@ -76,6 +76,7 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
             };
             inputs.push(named("SPEC", &a.spec));
             out(&mut outputs, "--plot", &a.plot);
+            out(&mut outputs, "--results", &a.shards.results);
         }
         Command::Fmu(FmuCommand::Info(a)) => inputs.push(named("FMU", &a.fmu)),
         Command::Fmu(FmuCommand::Simulate(a)) => {

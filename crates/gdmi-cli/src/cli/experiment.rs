@@ -46,6 +46,11 @@ pub struct ExperimentArgs {
     /// Draw the experiment's figure (SVG, written atomically).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub shards: super::ShardFlags,
+    /// The shards' records when `gdmi merge` runs the experiment.
+    #[arg(skip)]
+    pub merged: crate::experiment::MergeSlot,
 }
 
 #[derive(Debug, Args)]

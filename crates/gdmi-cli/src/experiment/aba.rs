@@ -2,7 +2,8 @@
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
 use super::{
-    cut_note, goal_json, goal_text, print_json, summary_row, write_plot, Setup, SUMMARY_HEADER,
+    cut_note, goal_json, goal_text, print_json, summary_row, write_plot, Jobs, Setup,
+    SUMMARY_HEADER,
 };
 use crate::cli::{AbaArgs, Format};
 use crate::output::emit;
@@ -38,7 +39,9 @@ pub fn run(
             b: spec.goals[1].clone(),
         }
     };
-    let bar = crate::progress::bar(args.hidden.len() * settings.trials, "trials");
+    let total = args.hidden.len() * settings.trials;
+    let jobs = Jobs::open(c, &spec, "aba", total)?;
+    let bar = crate::progress::bar(total, "trials");
     let report = pool.install(|| {
         aba(
             &spec.problem,
@@ -47,9 +50,12 @@ pub fn run(
             &goals,
             &settings,
             &|| bar.inc(1),
+            &jobs,
         )
     });
     bar.finish_and_clear();
+    jobs.finish(total)?;
+    jobs.note();
     let goals_json = match &goals {
         AbaGoals::Fixed { a, b } => {
             json!({"kind": "fixed", "A": goal_json(&spec, a), "B": goal_json(&spec, b)})

@@ -1,7 +1,9 @@
 //! `gdmi experiment hidden`: success and plant calls against hidden units.
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{learning_settings, print_report, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use super::{
+    learning_settings, print_report, summary_row, write_plot, Jobs, Setup, SUMMARY_HEADER,
+};
 use crate::cli::{Format, HiddenArgs};
 use crate::output::emit;
 use anyhow::Context;
@@ -44,10 +46,22 @@ pub fn run(
         .sampler
         .sample(&spec.problem, settings.trials, &mut settings.goal_rng())
         .context("the plant failed while sampling goals")?;
-    let bar = crate::progress::bar(cells.len() * settings.trials, "trials");
-    let report =
-        pool.install(|| hidden_sweep(&spec.problem, &cells, &goals, &settings, &|| bar.inc(1)));
+    let total = cells.len() * settings.trials;
+    let jobs = Jobs::open(c, &spec, "hidden", total)?;
+    let bar = crate::progress::bar(total, "trials");
+    let report = pool.install(|| {
+        hidden_sweep(
+            &spec.problem,
+            &cells,
+            &goals,
+            &settings,
+            &|| bar.inc(1),
+            &jobs,
+        )
+    });
     bar.finish_and_clear();
+    jobs.finish(total)?;
+    jobs.note();
     write_plot(c, || {
         let groups: Vec<String> = args.hidden.iter().map(|h| format!("{h} hidden")).collect();
         let series = vec![

@@ -9,8 +9,9 @@ mod plot;
 use crate::cli::{ExperimentArgs, ExperimentCommand};
 use crate::output::{emit, write_atomic};
 use crate::resolve::{Overrides, RunArgs};
+use crate::shard::{Header, Item, Line, Sink};
 use anyhow::bail;
-use gdmi_core::experiment::{ExperimentSettings, LegSummary};
+use gdmi_core::experiment::{ExperimentSettings, JobStore, LegSummary};
 use gdmi_core::{Method, MethodSettings};
 use gdmi_spec::Spec;
 use serde_json::{json, Value};
@@ -57,6 +58,156 @@ fn with_setup<A>(
 ) -> anyhow::Result<ExitCode> {
     let s = setup(common(&args))?;
     run(args, s)
+}
+
+/// The command a results file of experiment jobs names.
+pub(crate) const EXPERIMENT: &str = "experiment";
+
+/// Where an experiment's jobs run: all here; a shard's here, each written to its
+/// `--results` file as it finishes (those the file holds from before not run again); or,
+/// for `gdmi merge`, none, every record read from the shards' files.
+pub(crate) enum Jobs {
+    Here(Sink),
+    Merged(MergedJobs),
+}
+
+/// The records of every shard of an experiment, for `gdmi merge`.
+#[derive(Debug, Default)]
+pub struct MergedJobs {
+    pub records: std::collections::BTreeMap<usize, Value>,
+    /// How many records the experiment read (each is read once): all, or the merge
+    /// reports which could not be read.
+    served: std::sync::atomic::AtomicUsize,
+}
+
+impl MergedJobs {
+    pub fn new(records: std::collections::BTreeMap<usize, Value>) -> Self {
+        MergedJobs {
+            records,
+            served: Default::default(),
+        }
+    }
+}
+
+impl JobStore for Jobs {
+    fn runs(&self, job: usize) -> bool {
+        match self {
+            Jobs::Here(sink) => job % sink.shard.count == sink.shard.index,
+            Jobs::Merged(_) => false,
+        }
+    }
+
+    fn held(&self, job: usize) -> Option<Value> {
+        match self {
+            Jobs::Here(sink) => match sink.held("", job) {
+                Some(Item::Job(v)) => Some(v.clone()),
+                _ => None,
+            },
+            Jobs::Merged(m) => {
+                let v = m.records.get(&job).cloned();
+                if v.is_some() {
+                    m.served.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                }
+                v
+            }
+        }
+    }
+
+    fn record(&self, job: usize, record: Value) {
+        if let Jobs::Here(sink) = self {
+            sink.write(&Line::Job { item: job, record });
+        }
+    }
+}
+
+impl Jobs {
+    /// The store of experiment `name` of `total` jobs run with `c`: the merge's when
+    /// `gdmi merge` runs it, else this process's shard (all of it without `--shard`)
+    /// with its `--results` file opened.
+    fn open(c: &ExperimentArgs, spec: &Spec, name: &str, total: usize) -> anyhow::Result<Jobs> {
+        if let Some(merged) = c.merged.take_merged() {
+            return Ok(Jobs::Merged(merged));
+        }
+        let argv: Vec<String> = std::env::args().skip(1).collect();
+        let sink = Sink::open(&c.shards, |shard| {
+            let mut h = Header::new(
+                EXPERIMENT,
+                spec,
+                vec![],
+                json!({"experiment": name, "jobs": total, "command": identity(&argv)}),
+                shard,
+            )?;
+            h.argv = Some(argv.clone());
+            Ok(h)
+        })?;
+        Ok(Jobs::Here(sink))
+    }
+
+    /// After the experiment: the results file ended, or (a merge) every record read.
+    fn finish(&self, total: usize) -> anyhow::Result<()> {
+        match self {
+            Jobs::Here(sink) => sink.finish(),
+            Jobs::Merged(m) => {
+                let served = m.served.load(std::sync::atomic::Ordering::Relaxed);
+                if served != total {
+                    bail!(
+                        "{} of the {total} jobs' records could not be read back",
+                        total - served
+                    );
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// A shard's report sums up its own trials: said on stderr, the report unchanged.
+    fn note(&self) {
+        if let Jobs::Here(sink) = self {
+            if !sink.shard.is_all() {
+                eprintln!(
+                    "note: shard {}: the report sums up this shard's trials (the jobs i with i mod {} = {}); gdmi merge reports the whole experiment",
+                    sink.shard, sink.shard.count, sink.shard.index
+                );
+            }
+        }
+    }
+}
+
+/// What identifies an experiment's run for resuming and merging: its command line but
+/// the flags that do not change a trial (the shard and its file, threads, the output's
+/// form and figure).
+fn identity(argv: &[String]) -> Vec<String> {
+    const WITH_VALUE: [&str; 5] = ["--shard", "--results", "--jobs", "--format", "--plot"];
+    let mut kept = vec![];
+    let mut args = argv.iter();
+    while let Some(a) = args.next() {
+        let flag = a.split('=').next().unwrap_or(a);
+        if a == "--resume" {
+            continue;
+        }
+        if WITH_VALUE.contains(&flag) {
+            if !a.contains('=') {
+                args.next();
+            }
+            continue;
+        }
+        kept.push(a.clone());
+    }
+    kept
+}
+
+/// Where `gdmi merge` hands an experiment the shards' records (not a flag).
+#[derive(Debug, Default)]
+pub struct MergeSlot(std::sync::Mutex<Option<MergedJobs>>);
+
+impl MergeSlot {
+    pub fn new(merged: MergedJobs) -> Self {
+        MergeSlot(std::sync::Mutex::new(Some(merged)))
+    }
+
+    fn take_merged(&self) -> Option<MergedJobs> {
+        self.0.lock().unwrap_or_else(|e| e.into_inner()).take()
+    }
 }
 
 /// What every experiment has once its flags are checked.

@@ -32,6 +32,11 @@ pub struct Header {
     /// Everything else the results depend on: seed, goals, caps, settings, a model.
     pub run: serde_json::Value,
     pub shard: Shard,
+    /// An experiment's command line as this shard was given it (for `gdmi merge` to run
+    /// the experiment again on the records); not part of the run's identity, which is
+    /// `run.command`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub argv: Option<Vec<String>>,
 }
 
 impl Header {
@@ -51,13 +56,18 @@ impl Header {
             methods,
             run,
             shard,
+            argv: None,
         })
     }
 
     /// The number of items of the whole run: its goals, or its scenarios.
     pub fn items(&self) -> usize {
         let n = &self.run;
-        n["goals"].as_u64().or(n["scenarios"].as_u64()).unwrap_or(0) as usize
+        n["goals"]
+            .as_u64()
+            .or(n["scenarios"].as_u64())
+            .or(n["jobs"].as_u64())
+            .unwrap_or(0) as usize
     }
 
     /// The keys the run's items are under: its methods for goals, one empty key else.
@@ -172,6 +182,11 @@ pub enum Line {
         calls: usize,
         scenario: Option<StoredScenario>,
         symptoms: Option<Vec<Num>>,
+    },
+    /// A job of an experiment (a trial, or a cell's trial): its record.
+    Job {
+        item: usize,
+        record: serde_json::Value,
     },
     End {
         wall_seconds: BTreeMap<String, f64>,

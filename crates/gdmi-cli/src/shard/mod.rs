@@ -145,6 +145,8 @@ pub struct Sink {
     pub shard: Shard,
     opened: Option<file::Opened>,
     walls: Mutex<BTreeMap<String, f64>>,
+    /// The first line that could not be written (the run was then stopped).
+    failed: Mutex<Option<anyhow::Error>>,
 }
 
 impl Sink {
@@ -166,6 +168,7 @@ impl Sink {
             shard,
             opened,
             walls: Mutex::new(BTreeMap::new()),
+            failed: Mutex::new(None),
         })
     }
 
@@ -211,31 +214,19 @@ impl Sink {
     ) -> anyhow::Result<Vec<T>> {
         let start = std::time::Instant::now();
         let items = self.shard.items(n);
-        let done = self.opened.as_ref().map(|o| &o.done);
-        let held = |i: &usize| {
-            done.and_then(|d| d.get(&(key.to_string(), *i)))
-                .and_then(T::of_item)
-        };
+        let held = |i: &usize| self.held(key, *i).and_then(T::of_item);
         let todo: Vec<usize> = items
             .iter()
             .copied()
             .filter(|i| held(i).is_none())
             .collect();
-        let failed: Mutex<Option<anyhow::Error>> = Mutex::new(None);
         let record = |i: usize, r: &T| {
-            let Some(o) = &self.opened else { return };
-            if gdmi_core::status::interrupted() {
-                return;
-            }
-            let Some(line) = r.line(key, i) else { return };
-            if let Err(e) = o.writer.line(&line) {
-                let mut f = failed.lock().unwrap_or_else(|e| e.into_inner());
-                f.get_or_insert(e);
-                gdmi_core::status::interrupt();
+            if let Some(line) = r.line(key, i) {
+                self.write(&line);
             }
         };
         let fresh = solve(&todo, &record);
-        if let Some(e) = failed.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        if let Some(e) = self.failed.lock().unwrap_or_else(|e| e.into_inner()).take() {
             return Err(e);
         }
         let mut fresh = todo.iter().copied().zip(fresh).collect::<BTreeMap<_, _>>();
@@ -259,9 +250,33 @@ impl Sink {
             .collect())
     }
 
+    /// The item a results file held from before under `key`, index `i`.
+    pub fn held(&self, key: &str, i: usize) -> Option<&Item> {
+        self.opened
+            .as_ref()
+            .and_then(|o| o.done.get(&(key.to_string(), i)))
+    }
+
+    /// Writes `line` (nothing without a results file, or once the run was stopped);
+    /// a line that cannot be written stops the run, and [`Self::finish`] reports it.
+    pub fn write(&self, line: &Line) {
+        let Some(o) = &self.opened else { return };
+        if gdmi_core::status::interrupted() {
+            return;
+        }
+        if let Err(e) = o.writer.line(line) {
+            let mut f = self.failed.lock().unwrap_or_else(|e| e.into_inner());
+            f.get_or_insert(e);
+            gdmi_core::status::interrupt();
+        }
+    }
+
     /// Ends the results file (when the run was not interrupted): its end line with the
     /// wall seconds spent per method in this session.
     pub fn finish(&self) -> anyhow::Result<()> {
+        if let Some(e) = self.failed.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            return Err(e);
+        }
         match &self.opened {
             Some(o) if !gdmi_core::status::interrupted() => {
                 let walls = self.walls.lock().unwrap_or_else(|e| e.into_inner()).clone();

@@ -235,6 +235,8 @@ pub enum Item {
     Goal(GoalResult),
     Scenario(ScenarioRun),
     Simulated(SimulatedScenario),
+    /// An experiment's job, its record as the experiment wrote it.
+    Job(serde_json::Value),
 }
 
 /// An item a run records as it finishes: its line, and itself read back from a file.
@@ -255,6 +257,8 @@ impl Item {
             Item::Goal(r) => r.plant_failed(),
             Item::Scenario(r) => r.plant_failed(),
             Item::Simulated(r) => r.plant_failed(),
+            // A failed leg is in the record; the experiment's report counts it.
+            Item::Job(_) => false,
         }
     }
 }
@@ -360,6 +364,7 @@ pub(super) fn item_of(line: Line) -> Option<(String, usize, Item)> {
                 Item::Simulated(SimulatedScenario { calls, simulated }),
             ))
         }
+        Line::Job { item, record } => Some((String::new(), item, Item::Job(record))),
         _ => None,
     }
 }

@@ -3,7 +3,7 @@
 
 use super::leg::{LegRecord, LegSummary, Watch};
 use super::trial::Trial;
-use super::{par_grid, with_hidden, ExperimentSettings};
+use super::{par_grid, with_hidden, ExperimentSettings, JobStore};
 use crate::method::Method;
 use crate::problem::Problem;
 use crate::sampler::{GoalSampler, SampleError};
@@ -67,7 +67,9 @@ pub struct AbaReport {
 /// Runs `settings.trials` A→B→A trials for each hidden size. Trial `i` draws the
 /// learner's initial weights and every random choice from `stream(seed, i)` — the same
 /// stream for every hidden size. A leg that is cut off hands its learner on as it is: the
-/// next leg starts from the weights it left.
+/// next leg starts from the weights it left. Job `cell · trials + trial` is trial `trial`
+/// of hidden size `hidden[cell]`; `store` says which run here (a shard's report sums
+/// up the trials it has).
 pub fn aba(
     problem: &Problem,
     method: &dyn Method,
@@ -75,6 +77,7 @@ pub fn aba(
     goals: &AbaGoals,
     settings: &ExperimentSettings,
     done: &(dyn Fn() + Sync),
+    store: &dyn JobStore,
 ) -> AbaReport {
     let problems: Vec<Problem> = hidden.iter().map(|&h| with_hidden(problem, h)).collect();
     let trials = settings.trials;
@@ -100,6 +103,7 @@ pub fn aba(
         &run,
         &failed,
         done,
+        store,
     );
     let hidden = hidden
         .iter()
@@ -109,7 +113,7 @@ pub fn aba(
                 .iter()
                 .enumerate()
                 .map(|(leg, &name)| {
-                    let legs: Vec<&LegRecord> = rows.iter().map(|r| &r[leg]).collect();
+                    let legs: Vec<&LegRecord> = rows.iter().flatten().map(|r| &r[leg]).collect();
                     AbaLeg {
                         leg: name,
                         summary: LegSummary::of(&legs, window),

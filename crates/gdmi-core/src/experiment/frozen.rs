@@ -15,13 +15,13 @@
 use super::fault::Jammed;
 use super::leg::{LegRecord, LegSummary, Watch};
 use super::trial::Trial;
-use super::{par_jobs, ExperimentSettings};
+use super::{par_jobs, ExperimentSettings, JobStore};
 use crate::method::Method;
 use crate::plant::{check_finite, Plant, PlantError};
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::stats::mean_std;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// When the joint jams.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -63,11 +63,12 @@ pub struct Fault<'a> {
 }
 
 /// One trial.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrozenTrial {
     pub goal: Vec<f64>,
     /// The value the component jammed at (NaN when it was to jam where it was and the run
     /// ended first), and after how many calls.
+    #[serde(deserialize_with = "super::leg::nan_when_null")]
     pub jam_value: f64,
     pub jam_after: usize,
     /// Whether the goal was reachable with the component at `jam_value`.
@@ -109,12 +110,15 @@ pub struct FrozenReport {
 
 /// Runs the experiment. Fails only when the goals cannot be drawn (the plant fails on
 /// nearly every draw, or the bounds are almost never met), or the plant cannot be built.
+/// Job `trial` is a trial; `store` says which run here (a shard's report sums up the
+/// trials it has).
 pub fn frozen(
     problem: &Problem,
     method: &dyn Method,
     fault: &Fault<'_>,
     settings: &ExperimentSettings,
     done: &(dyn Fn() + Sync),
+    store: &dyn JobStore,
 ) -> Result<FrozenReport, PlantError> {
     let draws = draw(problem, settings.trials, &mut settings.goal_rng())?;
     let window = settings.stall_window;
@@ -164,11 +168,18 @@ pub fn frozen(
         })
     };
     let failed = |_: usize, _: &PlantError| None;
-    let runs: Vec<FrozenTrial> =
-        par_jobs(problem.plant.as_ref(), settings.trials, &run, &failed, done)
-            .into_iter()
-            .collect::<Option<_>>()
-            .ok_or_else(|| PlantError::Failed("could not build the plant".into()))?;
+    let runs: Vec<FrozenTrial> = par_jobs(
+        problem.plant.as_ref(),
+        settings.trials,
+        &run,
+        &failed,
+        done,
+        store,
+    )
+    .into_iter()
+    .flatten()
+    .collect::<Option<_>>()
+    .ok_or_else(|| PlantError::Failed("could not build the plant".into()))?;
 
     let counted = |t: &&FrozenTrial| t.reachable;
     let summary = |pick: &dyn Fn(&FrozenTrial) -> Option<&LegRecord>| {

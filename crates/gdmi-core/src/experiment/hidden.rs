@@ -4,7 +4,7 @@
 
 use super::leg::{LegRecord, LegSummary, Watch};
 use super::trial::Trial;
-use super::{par_grid, with_hidden, ExperimentSettings};
+use super::{par_grid, with_hidden, ExperimentSettings, JobStore};
 use crate::method::Method;
 use crate::plant::{Plant, PlantError};
 use crate::problem::Problem;
@@ -64,6 +64,7 @@ pub fn hidden_sweep(
     goals: &[Vec<f64>],
     settings: &ExperimentSettings,
     done: &(dyn Fn() + Sync),
+    store: &dyn JobStore,
 ) -> SweepReport {
     let trials = goals.len();
     let window = settings.stall_window;
@@ -91,12 +92,13 @@ pub fn hidden_sweep(
         &run,
         &failed,
         done,
+        store,
     );
     let cells = cells
         .iter()
         .zip(&records)
         .map(|(c, rows)| {
-            let legs: Vec<&LegRecord> = rows.iter().collect();
+            let legs: Vec<&LegRecord> = rows.iter().flatten().collect();
             SweepRow {
                 hidden: c.hidden,
                 rate: c.rule,

@@ -4,10 +4,10 @@
 use crate::method::{GoalOutcome, GoalResult};
 use crate::stats::{mean_std, Distribution};
 use crate::trace::{CallRecord, Observer};
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// Why a leg was cut off before reaching its goal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CutOff {
     /// The call cap was spent and no call of the last `stall_window` found a better
@@ -62,7 +62,7 @@ impl Observer for Watch {
 }
 
 /// What one leg did.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LegRecord {
     pub reached: bool,
     pub plant_calls: usize,
@@ -73,9 +73,15 @@ pub struct LegRecord {
     /// The longest stretch of calls without a better error.
     pub longest_stall: usize,
     /// How far the leg's first call landed from its goal (NaN when it failed): on a
-    /// return to A, what the learner forgot on the way.
+    /// return to A, what the learner forgot on the way. (JSON writes NaN as `null`.)
+    #[serde(deserialize_with = "nan_when_null")]
     pub first_error: f64,
     pub cut_off: Option<CutOff>,
+}
+
+/// A number JSON wrote as `null` (a NaN) read back as NaN.
+pub(super) fn nan_when_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 impl LegRecord {

@@ -24,6 +24,8 @@ use crate::plant::{Plant, PlantError, PlantFactory};
 use crate::problem::Problem;
 use crate::rng::{stream, Rng};
 use rayon::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 
 /// What every experiment takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,51 +57,94 @@ pub fn with_hidden(problem: &Problem, hidden: usize) -> Problem {
     p
 }
 
+/// Which of an experiment's jobs (trials, or cells × trials) this process runs, and the
+/// records of those done before: a shard runs its own and a merge none, and a resumed
+/// shard takes the records it already has. Records are JSON, as a results file keeps
+/// them.
+pub trait JobStore: Sync {
+    /// Whether job `job` runs here (false: another shard's).
+    fn runs(&self, job: usize) -> bool;
+    /// The record of a job done before, if there is one.
+    fn held(&self, job: usize) -> Option<serde_json::Value>;
+    /// Called with each job's record as it finishes here.
+    fn record(&self, job: usize, record: serde_json::Value);
+}
+
+/// Every job runs here, none held: the whole experiment in one process.
+pub struct AllJobs;
+
+impl JobStore for AllJobs {
+    fn runs(&self, _job: usize) -> bool {
+        true
+    }
+
+    fn held(&self, _job: usize) -> Option<serde_json::Value> {
+        None
+    }
+
+    fn record(&self, _job: usize, _record: serde_json::Value) {}
+}
+
 /// Runs `jobs` jobs in parallel on the current rayon pool, each on a plant of `factory`
-/// (one per worker, reset before every job); `failed` stands in for a job whose plant
-/// could not be built. Results come back in job order.
-fn par_jobs<R: Send>(
+/// (one per worker, built when it first runs a job, reset before every job); `failed`
+/// stands in for a job whose plant could not be built. Results come back in job order:
+/// `None` for a job `store` neither runs nor holds.
+fn par_jobs<R: Send + Serialize + DeserializeOwned>(
     factory: &dyn PlantFactory,
     jobs: usize,
     run: &(dyn Fn(usize, &mut dyn Plant) -> R + Sync),
     failed: &(dyn Fn(usize, &PlantError) -> R + Sync),
     done: &(dyn Fn() + Sync),
-) -> Vec<R> {
+    store: &dyn JobStore,
+) -> Vec<Option<R>> {
     (0..jobs)
         .into_par_iter()
         .map_init(
-            || factory.build(),
-            |plant, job| {
-                let r = match plant {
+            || None,
+            |plant: &mut Option<Result<Box<dyn Plant>, PlantError>>, job| {
+                if let Some(r) = store.held(job).and_then(|v| serde_json::from_value(v).ok()) {
+                    return Some(r);
+                }
+                if !store.runs(job) {
+                    return None;
+                }
+                let r = match plant.get_or_insert_with(|| factory.build()) {
                     Ok(plant) => {
                         plant.reset();
                         run(job, plant.as_mut())
                     }
                     Err(e) => failed(job, e),
                 };
+                if !crate::status::interrupted() {
+                    if let Ok(v) = serde_json::to_value(&r) {
+                        store.record(job, v);
+                    }
+                }
                 done();
-                r
+                Some(r)
             },
         )
         .collect()
 }
 
-/// [`par_jobs`] over a grid of `cells` × `trials` jobs: `run(cell, trial, plant)`, the
-/// results back as one row of `trials` per cell.
-fn par_grid<R: Send>(
+/// [`par_jobs`] over a grid of `cells` × `trials` jobs (job `cell · trials + trial`):
+/// `run(cell, trial, plant)`, the results back as one row of `trials` per cell.
+fn par_grid<R: Send + Serialize + DeserializeOwned>(
     factory: &dyn PlantFactory,
     cells: usize,
     trials: usize,
     run: &(dyn Fn(usize, usize, &mut dyn Plant) -> R + Sync),
     failed: &(dyn Fn(&PlantError) -> R + Sync),
     done: &(dyn Fn() + Sync),
-) -> Vec<Vec<R>> {
+    store: &dyn JobStore,
+) -> Vec<Vec<Option<R>>> {
     let records = par_jobs(
         factory,
         cells * trials,
         &|job, plant| run(job / trials, job % trials, plant),
         &|_, e| failed(e),
         done,
+        store,
     );
     let mut records = records.into_iter();
     (0..cells)

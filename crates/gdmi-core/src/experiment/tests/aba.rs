@@ -20,6 +20,7 @@ fn aba_walks_three_legs_per_hidden_size_and_ignores_the_pool_size() {
                 &goals,
                 &settings(24),
                 &|| {},
+                &AllJobs,
             )
         })
     };
@@ -67,6 +68,7 @@ fn gdmi_carrying_its_weights_returns_to_a_cheaper_than_it_first_reached_it() {
         &goals,
         &settings(60),
         &|| {},
+        &AllJobs,
     );
     let legs = &r.hidden[0].legs;
     assert!(

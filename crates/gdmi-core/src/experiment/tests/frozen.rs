@@ -18,10 +18,10 @@ fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals()
     let halfway = fault(FreezeAt::Halfway, JamAngle::Reaching);
     let m = GdmiPaper::default();
     let r = pool(2)
-        .install(|| frozen(&p, &m, &halfway, &s, &|| {}))
+        .install(|| frozen(&p, &m, &halfway, &s, &|| {}, &AllJobs))
         .unwrap();
     let again = pool(1)
-        .install(|| frozen(&p, &m, &halfway, &s, &|| {}))
+        .install(|| frozen(&p, &m, &halfway, &s, &|| {}, &AllJobs))
         .unwrap();
     assert_eq!(r, again);
     assert_eq!(r.runs.len(), 30);
@@ -40,6 +40,7 @@ fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals()
         &fault(FreezeAt::Call(10_000), JamAngle::Reaching),
         &s,
         &|| {},
+        &AllJobs,
     )
     .unwrap();
     assert_eq!(late.affected, 0);
@@ -49,7 +50,7 @@ fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals()
     // control, replayed here with a plant that records its actions), and goals the test
     // calls unreachable are left out.
     let here = fault(FreezeAt::Call(3), JamAngle::WhereItIs);
-    let w = frozen(&p, &m, &here, &s, &|| {}).unwrap();
+    let w = frozen(&p, &m, &here, &s, &|| {}, &AllJobs).unwrap();
     assert_eq!(w.unreachable, 0);
     let mut checked = 0;
     for (i, t) in w.runs.iter().enumerate().filter(|(_, t)| t.affected()) {
@@ -71,7 +72,7 @@ fn frozen_runs_match_the_control_until_the_jam_and_still_reach_reachable_goals()
         reachable: Some(none),
         ..here
     };
-    let w = frozen(&p, &m, &out, &s, &|| {}).unwrap();
+    let w = frozen(&p, &m, &out, &s, &|| {}, &AllJobs).unwrap();
     assert_eq!(
         w.unreachable,
         w.runs.iter().filter(|t| t.affected()).count()
@@ -142,6 +143,7 @@ fn frozen_goals_are_redrawn_when_the_plant_fails_on_them() {
         &halfway_reaching(),
         &settings(40),
         &|| {},
+        &AllJobs,
     )
     .expect("a failing draw is drawn again, not the end of the experiment");
     assert_eq!(r.runs.len(), 40);
@@ -186,6 +188,7 @@ fn a_control_that_reaches_at_once_is_not_affected_by_a_halfway_jam() {
         &halfway_reaching(),
         &settings(20),
         &|| {},
+        &AllJobs,
     )
     .unwrap();
     assert!(r.runs.iter().all(|t| t.control.plant_calls == 1));

@@ -30,10 +30,10 @@ fn the_sweep_solves_the_same_goals_in_every_cell() {
         cell(16, RateRule::Scaled, 0.05),
     ];
     let s = settings(goals.len());
-    let r = pool(2).install(|| hidden_sweep(&p, &cells, &goals, &s, &|| {}));
+    let r = pool(2).install(|| hidden_sweep(&p, &cells, &goals, &s, &|| {}, &AllJobs));
     assert_eq!(
         r,
-        pool(1).install(|| hidden_sweep(&p, &cells, &goals, &s, &|| {}))
+        pool(1).install(|| hidden_sweep(&p, &cells, &goals, &s, &|| {}, &AllJobs))
     );
     assert_eq!(r.cells.len(), 3);
     assert_eq!(r.cells[2].rate, RateRule::Scaled);
