@@ -178,7 +178,7 @@ fn shards_of_compare_with_a_trained_method_merge_to_the_whole_run() {
         "--max-calls",
         "200",
     ];
-    shards_merge_to_the_whole(&base, 3, false, dir.path());
+    shards_merge_to_the_whole(&base, 4, false, dir.path());
 }
 
 #[test]
@@ -551,7 +551,7 @@ fn a_diagnoser_trained_on_simulated_shards_is_the_one_training_makes_bit_for_bit
             ),
             false,
         ));
-        let files: Vec<PathBuf> = (0..3)
+        let files: Vec<PathBuf> = (0..4)
             .map(|i| d.join(format!("ev-{prior}-{i}.jsonl")))
             .collect();
         run_shards(&base, &files, 0, &[]);
