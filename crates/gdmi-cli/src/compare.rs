@@ -8,7 +8,7 @@ use crate::shard::{Header, Shard, Sink};
 use crate::solve::number;
 use anyhow::{bail, Context};
 use gdmi_core::compare::train_method;
-use gdmi_core::{evaluate_items, Distribution, GoalResult, Method};
+use gdmi_core::{Distribution, GoalResult, Method};
 use gdmi_spec::Spec;
 use serde_json::{json, Value};
 use std::path::Path;
@@ -85,24 +85,17 @@ pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
             .install(|| train_method(&spec.problem, method.as_mut(), seed, args.training_calls))
             .with_context(|| format!("{name}: cannot build the plant"))?;
         sink.training(name, training)?;
-        let method = method.as_ref();
+        let run = crate::evaluate::Goals {
+            spec,
+            method: method.as_ref(),
+            goals: &goals,
+            seed,
+            max_calls,
+            start: trained.as_deref(),
+        };
         let results = sink.items(name, n, |items, done| {
             bar.inc((todo - items.len()) as u64);
-            pool.install(|| {
-                evaluate_items(
-                    &spec.problem,
-                    method,
-                    &goals,
-                    items,
-                    seed,
-                    max_calls,
-                    trained.as_deref(),
-                    &|i, r| {
-                        done(i, r);
-                        bar.inc(1)
-                    },
-                )
-            })
+            run.solve(&pool, items, done, &bar)
         })?;
         rows.push(Row {
             // As the user named it, overrides included (`gdmi[replay_steps=0]`).

@@ -85,23 +85,17 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     })?;
     sink.training(&method_name, chosen.training)?;
     let start = Instant::now();
+    let solving = Goals {
+        spec,
+        method,
+        goals: &goals,
+        seed,
+        max_calls,
+        start: chosen.start.as_deref(),
+    };
     let results = sink.items(&method_name, n, |items, done| {
         let bar = crate::progress::bar(items.len(), "goals");
-        let results = pool.install(|| {
-            evaluate_items(
-                &spec.problem,
-                method,
-                &goals,
-                items,
-                seed,
-                max_calls,
-                chosen.start.as_deref(),
-                &|i, r| {
-                    done(i, r);
-                    bar.inc(1)
-                },
-            )
-        });
+        let results = solving.solve(&pool, items, done, &bar);
         bar.finish_and_clear();
         results
     })?;
@@ -122,6 +116,45 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         args.csv.as_deref(),
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// One method's goals of a run, as `evaluate` and `compare` solve them.
+pub(crate) struct Goals<'a> {
+    pub spec: &'a gdmi_spec::Spec,
+    pub method: &'a dyn gdmi_core::Method,
+    pub goals: &'a [Vec<f64>],
+    pub seed: u64,
+    pub max_calls: usize,
+    /// The learner every goal starts from (a model's or a training's), else fresh.
+    pub start: Option<&'a [f64]>,
+}
+
+impl Goals<'_> {
+    /// The goals `items` solved in parallel on `pool`, each told to `done` and counted
+    /// on `bar` as it finishes.
+    pub fn solve(
+        &self,
+        pool: &rayon::ThreadPool,
+        items: &[usize],
+        done: &(dyn Fn(usize, &gdmi_core::GoalResult) + Sync),
+        bar: &indicatif::ProgressBar,
+    ) -> Vec<gdmi_core::GoalResult> {
+        pool.install(|| {
+            evaluate_items(
+                &self.spec.problem,
+                self.method,
+                self.goals,
+                items,
+                self.seed,
+                self.max_calls,
+                self.start,
+                &|i, r| {
+                    done(i, r);
+                    bar.inc(1)
+                },
+            )
+        })
+    }
 }
 
 /// What an evaluation's report says besides its results.
