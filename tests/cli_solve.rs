@@ -165,12 +165,14 @@ fn the_trace_has_one_row_per_plant_call_and_matches_the_arm() {
     }
     let svg = std::fs::read_to_string(&plot).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    // One faint polyline per tried configuration, and a panel title per goal.
+    // One faint polyline per tried configuration, and a panel title and a legend of
+    // its lines per goal.
     assert_eq!(
         svg.matches(r#"stroke-opacity="0.15""#).count() as u64,
         calls
     );
-    assert_eq!(svg.matches("<text").count(), 2);
+    assert_eq!(svg.matches("<text").count(), 4);
+    assert_eq!(svg.matches("grey: every arm tried").count(), 2);
 }
 #[test]
 fn a_linear_plant_is_checked_and_its_goals_are_solved() {
