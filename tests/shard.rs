@@ -335,14 +335,18 @@ fn merge_refuses_missing_duplicated_unfinished_and_foreign_shards_by_name() {
     let text = std::fs::read_to_string(&c).unwrap();
     let cut = d.join("cut");
     let lines: Vec<&str> = text.lines().collect();
+    // The end line and the last goal line go (goals finish in any order on two threads).
+    let last: Value = serde_json::from_str(lines[lines.len() - 2]).unwrap();
+    assert_eq!(last["line"], "goal");
     std::fs::write(
         &cut,
         lines[..lines.len() - 2].join("\n") + "\n{\"line\":\"go",
     )
     .unwrap();
     let e = merge_fails(&[&a, &b, &cut]);
+    let missing = format!("1 item is missing, item {} of gdmi", last["item"]);
     assert!(
-        e.contains("/cut") && e.contains("not finished") && e.contains("item 8 of gdmi"),
+        e.contains("/cut") && e.contains("not finished") && e.contains(&missing),
         "{e}"
     );
     // A line that is not one of a results file, in the middle: named by line.

@@ -483,12 +483,14 @@ pub fn merge(paths: &[PathBuf]) -> anyhow::Result<Merged> {
             } else {
                 format!(" of {m}")
             };
+            let which = match missing.len() {
+                1 => format!("1 item is missing, item {i}{of}"),
+                n => format!("{n} items are missing, the first item {i}{of}"),
+            };
             bail!(
-                "{} (shard {}) is not finished: {} items are missing, the first item {i}{of}; \
-                 run the shard again with --resume",
+                "{} (shard {}) is not finished: {which}; run the shard again with --resume",
                 f.path.display(),
                 f.header.shard,
-                missing.len()
             );
         }
         if !f.finished {
