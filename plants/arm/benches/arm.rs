@@ -1,5 +1,6 @@
 //! One arm execution, and one iteration of `gdmi-paper` and of `gdmi` on arm3 (joints
-//! coded sin/cos, 30 hidden units).
+//! coded sin/cos, 30 hidden units); `gdmi`'s on arm50 too (fifty links of 0.048, as
+//! specs/arm50.yaml, from the home posture), whose cost per call must stay ≤ 20 µs.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gdmi_arm::{Arm, ArmConfig, ArmFactory};
@@ -14,8 +15,14 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 fn arm3_problem() -> Problem {
-    let config = ArmConfig::planar(vec![1.0, 0.8, 0.6]);
-    let actions = (1..=3)
+    arm_problem(vec![1.0, 0.8, 0.6])
+}
+
+/// A planar arm of `links` reaching for x, y, its joints coded sin/cos, 30 hidden units.
+fn arm_problem(links: Vec<f64>) -> Problem {
+    let n = links.len();
+    let config = ArmConfig::planar(links);
+    let actions = (1..=n)
         .map(|i| Component {
             encoding: Encoding::Sincos, // as specs/arm3.yaml codes its joints
             healthy: None,
@@ -97,13 +104,32 @@ fn paper_iteration(c: &mut Criterion) {
 /// The `gdmi` method's cost per plant call (its whole loop — replay training, secant
 /// algebra, projections — divided by the calls it made), from fresh nets on random goals.
 fn gdmi_iteration(c: &mut Criterion) {
-    let problem = arm3_problem();
-    let method = gdmi_core::Gdmi::default();
+    gdmi_per_call(
+        c,
+        "gdmi_iteration_arm3_h30",
+        arm3_problem(),
+        gdmi_core::Gdmi::default(),
+    );
+    let home = gdmi_core::Gdmi {
+        settings: gdmi_core::GdmiSettings {
+            home: Some(0.05),
+            ..Default::default()
+        },
+    };
+    gdmi_per_call(
+        c,
+        "gdmi_iteration_arm50_h30",
+        arm_problem(vec![0.048; 50]),
+        home,
+    );
+}
+
+fn gdmi_per_call(c: &mut Criterion, name: &str, problem: Problem, method: gdmi_core::Gdmi) {
     let mut plant = problem.plant.build().expect("arm");
     let mut projector = problem.projector.clone();
     let mut rng = gdmi_core::rng::stream(3, 0);
     let mut goal_rng = gdmi_core::rng::stream(4, 0);
-    c.bench_function("gdmi_iteration_arm3_h30", |b| {
+    c.bench_function(name, |b| {
         b.iter_custom(|iters| {
             let mut elapsed = Duration::ZERO;
             let mut done = 0;
