@@ -64,9 +64,10 @@ pub enum Command {
     /// The model trained on the shards' files is the one `gdmi train` makes with the
     /// same seed and --calls, bit for bit. Exit 0, 2 on bad input.
     Simulate(SimulateArgs),
-    /// Merge the results files of a sharded `evaluate` (goals or --scenarios) or
-    /// `compare` (--shard I/N --results FILE) into the whole run's report, the same as
-    /// the unsharded run's but for wall times (summed over the shards) and latencies.
+    /// Merge the results files of a sharded `evaluate` (goals or --scenarios),
+    /// `compare` or `experiment` (--shard I/N --results FILE) into the whole run's
+    /// report, the same as the unsharded run's but for wall times (summed over the
+    /// shards) and latencies.
     ///
     /// A missing, duplicated or unfinished shard, or one of another run (spec, seed,
     /// method, gdmi version), is refused by name. Exit 0, 2 on bad input.
