@@ -648,10 +648,37 @@ fn shards_of_each_experiment_merge_to_the_whole_experiment() {
             &["--format", "json", "--plot", merged_plot.to_str().unwrap()],
         ));
         assert_eq!(merged, whole, "{name}");
+        // A record that does not read back would leave its trial out: the merge fails.
+        let text = std::fs::read_to_string(&files[0]).unwrap();
+        let spoilt = with_a_spoilt_record(&text);
+        let bad = d.join(format!("{name}-bad.jsonl"));
+        std::fs::write(&bad, spoilt).unwrap();
+        let out = merge(&[bad, files[1].clone(), files[2].clone()], &[]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        assert!(
+            stderr(&out).contains("does not read back"),
+            "{}",
+            stderr(&out)
+        );
         assert_eq!(
             std::fs::read(&merged_plot).unwrap(),
             std::fs::read(&plot).unwrap(),
             "{name}: the same figure"
         );
     }
+}
+
+/// `text` (a results file) with its first job's record replaced by one of another shape.
+fn with_a_spoilt_record(text: &str) -> String {
+    let mut done = false;
+    text.lines()
+        .map(|l| {
+            let mut v: Value = serde_json::from_str(l).unwrap();
+            if !done && v["line"] == "job" {
+                v["record"] = serde_json::json!({"not": "a trial"});
+                done = true;
+            }
+            serde_json::to_string(&v).unwrap() + "\n"
+        })
+        .collect()
 }

@@ -100,3 +100,26 @@ fn a_corrupt_model_is_an_error_not_a_panic() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a gdmi model file"));
 }
+
+#[test]
+fn a_dataset_of_simulated_scenarios_is_refused_for_a_spec_without_diagnosis() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("never.json");
+    let dataset = dir.path().join("part.jsonl");
+    std::fs::write(&dataset, "").unwrap();
+    let out = gdmi(&[
+        "train",
+        "specs/arm2.yaml",
+        "--out",
+        model.to_str().unwrap(),
+        "--dataset",
+        dataset.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("has no `diagnosis:` block"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!model.exists(), "no model was trained");
+}

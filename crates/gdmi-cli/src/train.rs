@@ -19,6 +19,12 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
     if resolved.spec.diagnosis.is_some() {
         return crate::diagnose::train(&resolved, &args);
     }
+    if !args.dataset.is_empty() {
+        anyhow::bail!(
+            "--dataset trains a diagnoser on simulated scenarios; {} has no `diagnosis:` block",
+            args.spec.display()
+        );
+    }
     let (spec, seed, format) = (&resolved.spec, resolved.seed, resolved.format);
     crate::resolve::training_budget(spec, args.calls, "--calls")?;
     let gdmi = Gdmi::default();

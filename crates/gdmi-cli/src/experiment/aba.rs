@@ -54,7 +54,7 @@ pub fn run(
         )
     });
     bar.finish_and_clear();
-    jobs.finish(total)?;
+    jobs.finish()?;
     jobs.note();
     let goals_json = match &goals {
         AbaGoals::Fixed { a, b } => {

@@ -120,7 +120,7 @@ pub fn run(
         })
         .context("the plant failed while drawing the goals")?;
     bar.finish_and_clear();
-    jobs.finish(settings.trials)?;
+    jobs.finish()?;
     jobs.note();
     let at_text = match at {
         FreezeAt::Call(c) => format!("after call {c}"),

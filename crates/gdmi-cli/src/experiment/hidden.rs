@@ -60,7 +60,7 @@ pub fn run(
         )
     });
     bar.finish_and_clear();
-    jobs.finish(total)?;
+    jobs.finish()?;
     jobs.note();
     write_plot(c, || {
         let groups: Vec<String> = args.hidden.iter().map(|h| format!("{h} hidden")).collect();

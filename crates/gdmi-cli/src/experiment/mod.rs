@@ -75,16 +75,16 @@ pub(crate) enum Jobs {
 #[derive(Debug, Default)]
 pub struct MergedJobs {
     pub records: std::collections::BTreeMap<usize, Value>,
-    /// How many records the experiment read (each is read once): all, or the merge
-    /// reports which could not be read.
-    served: std::sync::atomic::AtomicUsize,
+    /// The first record that did not read back as the experiment's (its job would be
+    /// missing from the report: the merge fails instead).
+    unreadable: std::sync::Mutex<Option<(usize, String)>>,
 }
 
 impl MergedJobs {
     pub fn new(records: std::collections::BTreeMap<usize, Value>) -> Self {
         MergedJobs {
             records,
-            served: Default::default(),
+            unreadable: Default::default(),
         }
     }
 }
@@ -103,19 +103,21 @@ impl JobStore for Jobs {
                 Some(Item::Job(v)) => Some(v.clone()),
                 _ => None,
             },
-            Jobs::Merged(m) => {
-                let v = m.records.get(&job).cloned();
-                if v.is_some() {
-                    m.served.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                }
-                v
-            }
+            Jobs::Merged(m) => m.records.get(&job).cloned(),
         }
     }
 
     fn record(&self, job: usize, record: Value) {
         if let Jobs::Here(sink) = self {
             sink.write(&Line::Job { item: job, record });
+        }
+    }
+
+    fn unreadable(&self, job: usize, error: String) {
+        // A resumed shard runs the job again; a merge cannot, and says so at the end.
+        if let Jobs::Merged(m) = self {
+            let mut first = m.unreadable.lock().unwrap_or_else(|e| e.into_inner());
+            first.get_or_insert((job, error));
         }
     }
 }
@@ -144,19 +146,20 @@ impl Jobs {
     }
 
     /// After the experiment: the results file ended, or (a merge) every record read.
-    fn finish(&self, total: usize) -> anyhow::Result<()> {
+    fn finish(&self) -> anyhow::Result<()> {
         match self {
             Jobs::Here(sink) => sink.finish(),
-            Jobs::Merged(m) => {
-                let served = m.served.load(std::sync::atomic::Ordering::Relaxed);
-                if served != total {
-                    bail!(
-                        "{} of the {total} jobs' records could not be read back",
-                        total - served
-                    );
+            Jobs::Merged(m) => match m
+                .unreadable
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .take()
+            {
+                Some((job, error)) => {
+                    bail!("the record of job {job} does not read back as the experiment's: {error}")
                 }
-                Ok(())
-            }
+                None => Ok(()),
+            },
         }
     }
 

@@ -116,7 +116,7 @@ impl ShardArg {
                 format!("--shard auto/{count}: {var}=`{value}` is not a whole number")
             })?;
             let min = match var {
-                "SLURM_ARRAY_TASK_MIN" | "SLURM_ARRAY_TASK_ID" => env("SLURM_ARRAY_TASK_MIN")
+                "SLURM_ARRAY_TASK_ID" => env("SLURM_ARRAY_TASK_MIN")
                     .and_then(|m| m.trim().parse::<usize>().ok())
                     .unwrap_or(0),
                 _ => 0,

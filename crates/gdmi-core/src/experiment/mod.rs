@@ -68,6 +68,9 @@ pub trait JobStore: Sync {
     fn held(&self, job: usize) -> Option<serde_json::Value>;
     /// Called with each job's record as it finishes here.
     fn record(&self, job: usize, record: serde_json::Value);
+    /// Called for a held record that does not read back as the experiment's: the job is
+    /// then treated as not held (run if it runs here, else absent).
+    fn unreadable(&self, job: usize, error: String);
 }
 
 /// Every job runs here, none held: the whole experiment in one process.
@@ -83,6 +86,8 @@ impl JobStore for AllJobs {
     }
 
     fn record(&self, _job: usize, _record: serde_json::Value) {}
+
+    fn unreadable(&self, _job: usize, _error: String) {}
 }
 
 /// Runs `jobs` jobs in parallel on the current rayon pool, each on a plant of `factory`
@@ -102,8 +107,11 @@ fn par_jobs<R: Send + Serialize + DeserializeOwned>(
         .map_init(
             || None,
             |plant: &mut Option<Result<Box<dyn Plant>, PlantError>>, job| {
-                if let Some(r) = store.held(job).and_then(|v| serde_json::from_value(v).ok()) {
-                    return Some(r);
+                if let Some(v) = store.held(job) {
+                    match serde_json::from_value(v) {
+                        Ok(r) => return Some(r),
+                        Err(e) => store.unreadable(job, e.to_string()),
+                    }
                 }
                 if !store.runs(job) {
                     return None;

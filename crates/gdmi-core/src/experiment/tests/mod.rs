@@ -78,6 +78,10 @@ impl JobStore for Shards {
     fn record(&self, job: usize, record: serde_json::Value) {
         self.kept.lock().unwrap().insert(job, record);
     }
+
+    fn unreadable(&self, job: usize, error: String) {
+        panic!("job {job}'s record does not read back: {error}");
+    }
 }
 
 /// Runs `experiment` as 3 shards and merges their records: the merged report is the

@@ -60,7 +60,7 @@ impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
         let problem = run.problem;
         let goal_code = problem.aim_code(run.goal());
         let proposal = match settings.home {
-            Some(noise) => steps::near_home(run, noise),
+            Some(noise) => steps::jittered(run, vec![0.0; problem.action_dim()], noise),
             None => {
                 let mut net_out = vec![0.0; problem.actions.width()];
                 run.net

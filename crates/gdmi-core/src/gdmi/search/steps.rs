@@ -108,7 +108,8 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
         let problem = run.problem;
         match self.settings.restart_noise {
             None if self.settings.home.is_some() => {
-                near_home(run, 2.0 * self.settings.home.unwrap_or_default())
+                let at = vec![0.0; problem.action_dim()];
+                jittered(run, at, 2.0 * self.settings.home.unwrap_or_default())
             }
             None => {
                 let action: Vec<f64> = problem
@@ -123,30 +124,21 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
                 let mut code = vec![0.0; problem.actions.width()];
                 let input = run.learner_input(&self.goal_code);
                 run.net.predict(&input, &mut code);
-                let mut at = search_of_code(problem, &code);
-                for c in &mut at {
-                    let n: f64 = rand_distr::Distribution::sample(
-                        &rand_distr::StandardNormal,
-                        &mut *run.rng,
-                    );
-                    *c += size * n;
-                }
-                at
+                jittered(run, search_of_code(problem, &code), size)
             }
         }
     }
 }
 
-/// The home posture — every action at the centre of its range, search coordinates 0 —
-/// plus Gaussian noise of standard deviation `noise` in each coordinate.
-pub(super) fn near_home(run: &mut Run<'_>, noise: f64) -> Vec<f64> {
-    (0..run.problem.action_dim())
-        .map(|_| {
-            let n: f64 =
-                rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut *run.rng);
-            noise * n
-        })
-        .collect()
+/// `at` (search coordinates) plus Gaussian noise of standard deviation `noise` in each
+/// coordinate; from `at` all 0, the home posture (every action at the centre of its
+/// range) jittered.
+pub(super) fn jittered(run: &mut Run<'_>, mut at: Vec<f64>, noise: f64) -> Vec<f64> {
+    for c in &mut at {
+        let n: f64 = rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut *run.rng);
+        *c += noise * n;
+    }
+    at
 }
 
 /// ∂(search coordinates of net(g ‖ state)) / ∂g at the goal code `g`, by central
