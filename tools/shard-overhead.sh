@@ -25,7 +25,7 @@ whole=$(cpu "$gdmi" evaluate "$spec" --goals "$goals" "$@")
 sum=0
 for i in $(seq 0 $((shards - 1))); do
     c=$(cpu "$gdmi" evaluate "$spec" --goals "$goals" "$@" --shard "$i/$shards" --results "$dir/p$i.jsonl")
-    sum=$(echo "$sum + $c" | bc -l)
+    sum=$(awk -v a="$sum" -v b="$c" 'BEGIN {print a + b}')
 done
 # One shard of one goal: what every shard pays before its work (and its one goal).
 start=$(cpu "$gdmi" evaluate "$spec" --goals "$goals" "$@" --shard "0/$goals" --results "$dir/start.jsonl")
