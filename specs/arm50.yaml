@@ -70,9 +70,10 @@ learner:
 solver:
   method: gdmi
   # A fresh net's first proposal is a random curled posture, from which local searches
-  # collapse at this many joints: start near the straight arm instead (docs/method.md,
-  # "Many joints").
-  settings: {home: 0.05}
+  # collapse at this many joints: start near the straight arm instead; and measure the
+  # secant model along 3 directions per step rather than in all 50 components, with
+  # shorter steps (docs/method.md, "Many joints").
+  settings: {home: 0.05, directions: 3, max_trust: 0.5}
   max_calls: 2000
   seed: 1
 

@@ -270,3 +270,28 @@ fn on_twenty_joints_the_home_posture_start_beats_the_fresh_net_proposal() {
         "home {home} against the proposal {proposal}"
     );
 }
+
+/// Fifty joints (issue 19): measuring the secant model along 3 directions per step
+/// (specs/arm50.yaml) instead of in all 50 components reaches more goals in fewer calls.
+#[test]
+fn on_fifty_joints_a_model_measured_along_few_directions_beats_full_differences() {
+    let v = json(&gdmi(&[
+        "compare",
+        "specs/arm50.yaml",
+        "--goals",
+        "40",
+        "--seed",
+        "7",
+        "--methods",
+        "gdmi[directions=0;max_trust=2],gdmi",
+        "--format",
+        "json",
+    ]));
+    let full = method(&v, "gdmi[directions=0;max_trust=2]");
+    let few = method(&v, "gdmi");
+    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
+    let median = |m: &Value| m["plant_calls"]["median"].as_f64().unwrap();
+    assert!(rate(few) >= 0.9, "{few}");
+    assert!(rate(few) >= rate(full) + 0.1, "{few} against {full}");
+    assert!(2.0 * median(few) < median(full), "{few} against {full}");
+}

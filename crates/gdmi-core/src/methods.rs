@@ -334,7 +334,15 @@ pub fn split_settings(text: &str) -> Result<(&str, Sets<'_>), SettingsError> {
         .map(|kv| {
             split_setting(kv).map_err(|e| SettingsError::new("", format!("method `{text}`: {e}")))
         })
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<Sets<'_>, _>>()?;
+    for (i, (key, _)) in sets.iter().enumerate() {
+        if sets[..i].iter().any(|(k, _)| k == key) {
+            return Err(SettingsError::new(
+                key,
+                format!("method `{text}`: setting `{key}` is given twice"),
+            ));
+        }
+    }
     Ok((name.trim(), sets))
 }
 

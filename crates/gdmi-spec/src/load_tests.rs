@@ -105,6 +105,19 @@ fn methods_take_setting_overrides_for_ablations() {
     assert!(err("gdmi-amortized[train.calls=1]").contains("--training-calls"));
     assert!(err("gdmi-amortized[train.window=0]").contains("at least 1"));
     assert!(err("gdmi[learning_rate=0]").contains("greater than 0"));
+    assert!(err("gdmi[trust=0.1;trust=0.2]").contains("setting `trust` is given twice"));
+    assert!(err("gdmi[directions=1000001]").contains("more than the limit"));
+    let twice = spec
+        .method(Some("gdmi[trust=0.1]"), &["trust=0.2".to_string()])
+        .unwrap_err()
+        .to_string();
+    assert!(twice.contains("`trust` is given twice"), "{twice}");
+    assert!(spec
+        .method(
+            Some("gdmi"),
+            &["trust=0.2".to_string(), "trust=0.3".to_string()]
+        )
+        .is_err());
 }
 
 #[test]

@@ -111,10 +111,12 @@ pub fn choose(
     choice: Option<&str>,
     sets: &[String],
 ) -> Result<MethodSettings, SettingsError> {
+    let mut given: Vec<&str> = vec![];
     let mut method = match choice {
         None => spec_method.clone(),
         Some(text) => {
             let (name, inline) = gdmi_core::methods::split_settings(text)?;
+            given.extend(inline.iter().map(|(k, _)| *k));
             let mut method = if name == spec_method.name() {
                 spec_method.clone()
             } else {
@@ -128,6 +130,13 @@ pub fn choose(
     };
     for kv in sets {
         let (key, value) = split_setting(kv)?;
+        if given.contains(&key) {
+            return Err(SettingsError::new(
+                key,
+                format!("setting `{key}` is given twice (`--set {kv}`)"),
+            ));
+        }
+        given.push(key);
         method.set(key, value)?;
     }
     Ok(method)

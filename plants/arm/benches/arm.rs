@@ -1,6 +1,7 @@
 //! One arm execution, and one iteration of `gdmi-paper` and of `gdmi` on arm3 (joints
 //! coded sin/cos, 30 hidden units); `gdmi`'s on arm50 too (fifty links of 0.048, as
-//! specs/arm50.yaml, from the home posture), whose cost per call must stay ≤ 20 µs.
+//! specs/arm50.yaml, with its settings: from the home posture, the secant model measured
+//! along 3 directions), whose cost per call must stay ≤ 20 µs.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gdmi_arm::{Arm, ArmConfig, ArmFactory};
@@ -113,6 +114,8 @@ fn gdmi_iteration(c: &mut Criterion) {
     let home = gdmi_core::Gdmi {
         settings: gdmi_core::GdmiSettings {
             home: Some(0.05),
+            directions: 3,
+            max_trust: 0.5,
             ..Default::default()
         },
     };

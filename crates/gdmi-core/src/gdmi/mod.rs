@@ -44,6 +44,14 @@ pub struct GdmiSettings {
     pub trust: f64,
     /// Finite-difference step of the secant model's first Jacobian, network units.
     pub probe: f64,
+    /// How the secant model is measured. 0: by finite differences in every action
+    /// component (one call each), then updated by Broyden's rule from each step and
+    /// measured afresh when it grows old. `k > 0`: before each secant step, along `k`
+    /// directions only — the step's own and `k − 1` random ones, orthonormal — so a
+    /// plant with many more action components than goal components (an arm of 50
+    /// joints) pays `k` calls per step instead of one per component, and no direction
+    /// of the model grows stale.
+    pub directions: usize,
     /// Levenberg–Marquardt damping of the secant step.
     pub damping: f64,
     /// Restart after this many calls (plus one per action component) without a
@@ -83,6 +91,7 @@ impl Default for GdmiSettings {
             learned_steps: true,
             trust: 0.5,
             probe: 0.02,
+            directions: 0,
             damping: 1e-3,
             patience: 10,
             restart_noise: None,
@@ -100,6 +109,7 @@ impl Validate for GdmiSettings {
     fn validate(&self) -> Result<(), SettingsError> {
         at_most("replay_steps", self.replay_steps, MAX_STEPS)?;
         at_most("memory", self.memory, MAX_MEMORY_PAIRS)?;
+        at_most("directions", self.directions, MAX_STEPS)?;
         positive("learning_rate", self.learning_rate)?;
         positive("trust", self.trust)?;
         positive("probe", self.probe)?;

@@ -137,6 +137,24 @@ impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
                 .collect()
         } else if learned {
             self.correction(run, &base_code, &base_outcome)
+        } else if s.directions > 0 {
+            // The model along the step's own direction and random ones, measured at
+            // the best point before each step: k calls instead of one per component.
+            if self.attempt.jacobian.is_none() {
+                self.attempt.jacobian = Some(DMatrix::zeros(measured.len(), wa));
+            }
+            let towards = self.secant(run, &base_code, &residual, &active)?;
+            for direction in steps::directions(run, &towards, s.directions) {
+                let probe: Vec<f64> = base_code
+                    .iter()
+                    .zip(&direction)
+                    .map(|(c, d)| c + s.probe * d)
+                    .collect();
+                let (code, outcome_code) = self.call(run, &probe, CallKind::Probe)?;
+                let j = self.attempt.jacobian.as_mut().expect("set above");
+                broyden(j, &base_code, &measured, &code, &outcome_code);
+            }
+            self.secant(run, &base_code, &residual, &active)?
         } else {
             if self.attempt.jacobian.is_none() {
                 self.attempt.jacobian = Some(self.differences(run, &base_code, &measured)?);
@@ -188,7 +206,7 @@ impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
             a.trust = s.trust;
         } else if self.attempt_error < before {
             a.trust = (a.trust * 2.0).min(s.max_trust);
-        } else if a.age > wa {
+        } else if s.directions == 0 && a.age > wa {
             // An old secant model misleads: measure the Jacobian afresh.
             a.jacobian = None;
         } else {

@@ -141,6 +141,28 @@ pub(super) fn jittered(run: &mut Run<'_>, mut at: Vec<f64>, noise: f64) -> Vec<f
     at
 }
 
+/// `k` orthonormal directions (at most one per component): `towards`'s own, unless it
+/// is zero, then Gaussian random ones made orthogonal to those before (Gram–Schmidt).
+pub(super) fn directions(run: &mut Run<'_>, towards: &[f64], k: usize) -> Vec<Vec<f64>> {
+    let n = towards.len();
+    let mut out: Vec<Vec<f64>> = Vec::with_capacity(k.min(n));
+    let mut candidate = towards.to_vec();
+    while out.len() < k.min(n) {
+        for d in &out {
+            let dot: f64 = candidate.iter().zip(d).map(|(c, x)| c * x).sum();
+            for (c, x) in candidate.iter_mut().zip(d) {
+                *c -= dot * x;
+            }
+        }
+        let norm = candidate.iter().map(|c| c * c).sum::<f64>().sqrt();
+        if norm > 1e-9 {
+            out.push(candidate.iter().map(|c| c / norm).collect());
+        }
+        candidate = jittered(run, vec![0.0; n], 1.0);
+    }
+    out
+}
+
 /// ∂(search coordinates of net(g ‖ state)) / ∂g at the goal code `g`, by central
 /// differences of the learner (no plant calls); `near` unwraps angles.
 pub(super) fn net_inverse_jacobian(
