@@ -5,7 +5,7 @@ reports of `gdmi compare --format json` on arms of several lengths (docs/compari
 the cap, and every point is labelled with its success rate.
 
     python3 scripts/dof_plot.py target/dof/arm3.json target/dof/arm10.json ... \
-        --out docs/comparison-dof.svg
+        --out docs/comparison-dof.svg [--label 'METHOD:legend name' ...]
 
 Plain Python, no dependencies.
 """
@@ -14,13 +14,15 @@ import json
 import math
 from xml.sax.saxutils import escape
 
-COLOURS = ["#1f6fd1", "#e07b00", "#1a9e3a", "#d22", "#7b3fb5", "#555"]
+COLOURS = ["#1f6fd1", "#e07b00", "#1a9e3a", "#d22", "#7b3fb5", "#555", "#0aa", "#b5651d"]
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("reports", nargs="+", help="gdmi compare --format json outputs")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--label", action="append", default=[], metavar="METHOD:LABEL",
+                    help="the legend's name for a method (method names hold no colon)")
     args = ap.parse_args()
     runs = []
     for path in args.reports:
@@ -32,7 +34,8 @@ def main():
     dofs = [int("".join(c for c in p.rsplit("/", 1)[-1] if c.isdigit())) for p in args.reports]
     cap = max(v["max_calls"] for v in runs)
     methods = [m["method"] for m in runs[0]["methods"]]
-    w, h, left, right, top, bottom = 680.0, 420.0, 70.0, 190.0, 40.0, 50.0
+    labels = dict(pair.split(":", 1) for pair in args.label)
+    w, h, left, right, top, bottom = 760.0, 420.0, 70.0, 250.0, 40.0, 50.0
     x0, x1 = math.log10(min(dofs)) - 0.05, math.log10(max(dofs)) + 0.05
     y0, y1 = 1.0, math.log10(cap) + 0.1
 
@@ -77,7 +80,7 @@ def main():
                        f'font-size="9" fill="{c}">{100 * rate:.0f} %</text>')
         ly = top + 14 + 18 * i
         out.append(f'<line x1="{w - right + 12}" x2="{w - right + 32}" y1="{ly}" y2="{ly}" '
-                   f'stroke="{c}" stroke-width="2"/><text x="{w - right + 38}" y="{ly + 4}">{escape(name)}</text>')
+                   f'stroke="{c}" stroke-width="2"/><text x="{w - right + 38}" y="{ly + 4}">{escape(labels.get(name, name))}</text>')
     ly = top + 18 * len(methods) + 20
     out.append(f'<text x="{w - right + 12}" y="{ly}" font-size="10" fill="#444">labels: goals reached</text>')
     out.append(f'<text x="{w - right + 12}" y="{ly + 14}" font-size="10" fill="#444">hollow: under half reached</text>')

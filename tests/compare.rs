@@ -295,3 +295,33 @@ fn on_fifty_joints_a_model_measured_along_few_directions_beats_full_differences(
     assert!(rate(few) >= rate(full) + 0.1, "{few} against {full}");
     assert!(2.0 * median(few) < median(full), "{few} against {full}");
 }
+
+/// Amortized on twenty joints (issue 19): training goals started from the home posture
+/// (`train.home`) give the learner pairs from one branch of the inverse; with the
+/// secant model measured along 3 directions, goals then take a few calls each.
+#[test]
+fn on_twenty_joints_amortized_training_from_home_cuts_the_calls_per_goal() {
+    let tuned =
+        "gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05]";
+    let v = json(&gdmi(&[
+        "compare",
+        "specs/arm20.yaml",
+        "--goals",
+        "60",
+        "--seed",
+        "7",
+        "--training-calls",
+        "10000",
+        "--methods",
+        &format!("gdmi-amortized,{tuned}"),
+        "--format",
+        "json",
+    ]));
+    let plain = method(&v, "gdmi-amortized");
+    let home = method(&v, tuned);
+    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
+    let median = |m: &Value| m["plant_calls"]["median"].as_f64().unwrap();
+    assert!(rate(home) >= 0.95, "{home}");
+    assert!(median(home) <= 12.0, "{home}");
+    assert!(2.0 * median(home) < median(plain), "{home} against {plain}");
+}

@@ -55,6 +55,11 @@ pub struct TrainingSettings {
     pub restart_noise: f64,
     /// Calls without substantial progress before a training goal restarts.
     pub patience: usize,
+    /// Start every training goal from the home posture plus noise of this size (network
+    /// units), as `gdmi`'s `home` does, instead of the learner's proposal: on a
+    /// redundant plant the pairs then come from postures near home, one branch of the
+    /// inverse, which the learner can fit. Solving still starts from the proposal.
+    pub home: Option<f64>,
 }
 
 impl Default for TrainingSettings {
@@ -67,6 +72,7 @@ impl Default for TrainingSettings {
             learning_rate: 0.01,
             restart_noise: 0.2,
             patience: 30,
+            home: None,
         }
     }
 }
@@ -83,6 +89,9 @@ impl Validate for TrainingSettings {
         at_most("train.replay_steps", self.replay_steps, MAX_STEPS)?;
         at_least_one("train.window", self.window)?;
         positive("train.learning_rate", self.learning_rate)?;
+        if let Some(noise) = self.home {
+            non_negative("train.home", noise)?;
+        }
         non_negative("train.restart_noise", self.restart_noise)
     }
 }
@@ -126,6 +135,7 @@ pub fn train(
     trainer.settings.learning_rate = settings.learning_rate;
     trainer.settings.restart_noise = Some(settings.restart_noise);
     trainer.settings.patience = settings.patience;
+    trainer.settings.home = settings.home;
     let mut window: Vec<f64> = Vec::with_capacity(settings.window);
     // Rounds that made no plant call: bounded, so that training always ends.
     let mut idle = 0usize;
