@@ -309,3 +309,45 @@ fn experiments_refuse_methods_that_do_not_learn_and_unwritable_plots() {
     let out = gdmi(&["experiment", "aba", "specs/no-such.yaml"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A leg no trial reached has no mean, std or median of calls: the text tables of all
+/// three experiments show `—` there, never `NaN` (the JSON says `null`).
+#[test]
+fn text_tables_show_a_dash_for_means_of_no_reached_legs() {
+    for args in [
+        &["aba", "specs/arm3.yaml", "--hidden", "5", "--trials", "3"][..],
+        &[
+            "frozen",
+            "specs/arm3.yaml",
+            "--joint",
+            "q2",
+            "--trials",
+            "5",
+        ][..],
+        &[
+            "hidden",
+            "specs/arm3.yaml",
+            "--hidden",
+            "5",
+            "--trials",
+            "3",
+        ][..],
+    ] {
+        let mut all = vec!["experiment"];
+        all.extend_from_slice(args);
+        all.extend(["--max-calls", "20"]);
+        let out = gdmi(&all);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let text = common::text(&out.stdout);
+        let rows: Vec<&str> = text.lines().filter(|l| l.contains(" % ")).collect();
+        assert!(!rows.is_empty(), "{args:?}: no table rows in\n{text}");
+        for row in &rows {
+            assert!(
+                row.contains("0.0 %"),
+                "{args:?}: a leg was reached in 20 calls:\n{text}"
+            );
+            assert!(row.contains('—'), "{args:?}: no dash in `{row}`");
+        }
+        assert!(!text.contains("NaN"), "{args:?}:\n{text}");
+    }
+}

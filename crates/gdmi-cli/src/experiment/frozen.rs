@@ -3,7 +3,7 @@
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
 use super::{print_report, summary_row, write_plot, Jobs, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, FrozenArgs, JamAngleArg};
-use crate::output::emit;
+use crate::output::{emit, fixed};
 use anyhow::{bail, Context};
 use gdmi_core::experiment::{frozen, Fault, FreezeAt, JamAngle, LegSummary};
 use gdmi_spec::{PlantBinding, Spec};
@@ -200,8 +200,10 @@ pub fn run(
                 out += &format!("{label:<17} {}\n", summary_row(s));
             }
             out += &format!(
-                "the jam struck before the goal on {} of {counted} trials; extra calls it cost where both reached: {:.1} ± {:.1}\n",
-                report.affected, report.extra_calls_mean, report.extra_calls_std
+                "the jam struck before the goal on {} of {counted} trials; extra calls it cost where both reached: {} ± {}\n",
+                report.affected,
+                fixed(report.extra_calls_mean, 1),
+                fixed(report.extra_calls_std, 1)
             );
             emit(&out)?;
         }

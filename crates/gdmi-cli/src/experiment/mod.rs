@@ -7,7 +7,7 @@ mod hidden;
 mod plot;
 
 use crate::cli::{ExperimentArgs, ExperimentCommand};
-use crate::output::{emit, write_atomic};
+use crate::output::{emit, fixed, write_atomic};
 use crate::resolve::{Overrides, RunArgs};
 use crate::shard::{Header, Item, Line, Sink};
 use anyhow::bail;
@@ -315,25 +315,30 @@ fn goal_json(spec: &Spec, goal: &[f64]) -> Value {
     crate::solve::named(&names, goal)
 }
 
-/// One text row of a leg summary (the header is [`SUMMARY_HEADER`]).
+/// One text row of a leg summary (the header is [`SUMMARY_HEADER`]); a mean or median
+/// of no reached legs as `—`.
 fn summary_row(s: &LegSummary) -> String {
     format!(
-        "{:>6.1} % {:>8.1} {:>8.1} {:>7.0} {:>9.3}   {:>3} ({}/{}) {:>6} {:>6} {:>7}   {}",
+        "{:>6.1} % {:>8} {:>8} {:>7} {:>9}   {:>3} ({}/{}) {:>6} {:>6} {:>7}   {}",
         100.0 * s.success_rate,
-        s.mean_calls,
-        s.std_calls,
-        s.median_calls,
-        s.first_error.median,
+        fixed(s.mean_calls, 1),
+        fixed(s.std_calls, 1),
+        fixed(s.median_calls, 0),
+        fixed(s.first_error.median, 3),
         s.cut_off,
         s.limit_cycles,
         s.spirals,
         s.plant_failures,
         s.jolted,
         s.stalled,
-        if s.spiral_calls.median.is_nan() {
-            "-".to_string()
+        if s.spiral_calls.median.is_finite() {
+            format!(
+                "{}/{}",
+                fixed(s.spiral_calls.median, 0),
+                fixed(s.spiral_calls.max, 0)
+            )
         } else {
-            format!("{:.0}/{:.0}", s.spiral_calls.median, s.spiral_calls.max)
+            "—".to_string()
         }
     )
 }
