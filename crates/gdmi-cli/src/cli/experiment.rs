@@ -9,12 +9,15 @@ use std::path::PathBuf;
 pub enum ExperimentCommand {
     /// Goals A, B, then A again with one learner, per hidden-layer width (the seed's
     /// 4.2 and figure 7): success, mean and std of plant calls per leg, cut-off legs.
+    #[command(mut_arg("trials", |a| a.help("Trials per hidden-layer width, each one A→B→A run")))]
     Aba(AbaArgs),
     /// A joint jams mid-run (the seed's 4.3), on goals still reachable with it stuck,
     /// against a control run on the same goals from the same learners with no fault.
+    #[command(mut_arg("trials", |a| a.help("Trials: goals, each run jammed and as a control")))]
     Frozen(FrozenArgs),
     /// Success and plant calls against hidden units, at the method's learning rate and
     /// with the rate scaled by the spec's width over the layer's width.
+    #[command(mut_arg("trials", |a| a.help("Trials: random goals, the same at every width and rate")))]
     Hidden(HiddenArgs),
 }
 
@@ -23,7 +26,7 @@ pub enum ExperimentCommand {
 pub struct ExperimentArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
-    /// Trials: per hidden-layer width (aba, hidden), or in all (frozen).
+    /// Trials (each experiment says what one is).
     #[arg(long, default_value_t = 100, value_parser = count(1, limits::MAX_GOALS, "trials"))]
     pub trials: usize,
     #[command(flatten)]
