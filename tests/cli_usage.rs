@@ -40,6 +40,47 @@ fn bad_flags_and_goals_exit_2() {
     }
     let out = gdmi(&["solve", "specs/arm3.yaml", "--method", "newton"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("gdmi-paper"));
+    // A number flag says what it expected, in words, and quotes what was typed.
+    let worded: [(&[&str], &str); 6] = [
+        (
+            &["evaluate", "specs/arm3.yaml", "--seed", "abc"],
+            "expected a seed, a whole number from 0 to 18 446 744 073 709 551 615 (digits, or `1e6`), found `abc`",
+        ),
+        (
+            &["solve", "specs/arm3.yaml", "--seed", "1e30"],
+            "`1e30` is more than the largest seed",
+        ),
+        (
+            &["evaluate", "specs/arm3.yaml", "--goals", "1e30"],
+            "`1e30` goals: more than the limit of 1 000 000",
+        ),
+        (
+            &["fmu", "simulate", "target/fmus/three_tank.fmu", "--stop-time", "abc"],
+            "expected a time in seconds (a number: `10`, `1.5`, `2e3`), found `abc`",
+        ),
+        (
+            &["fmu", "simulate", "target/fmus/three_tank.fmu", "--start-time", "1s"],
+            "found `1s`",
+        ),
+        (
+            &["solve", "specs/arm3.yaml", "--method", "gdmi", "--set", "replay_steps=-1"],
+            "setting `replay_steps`: invalid value: integer `-1`, expected a whole number of at least 0",
+        ),
+    ];
+    for (args, says) in worded {
+        let out = gdmi(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        for rust in [
+            "invalid digit",
+            "invalid float literal",
+            "usize",
+            "18446744073709551615",
+        ] {
+            assert!(!err.contains(rust), "{args:?} speaks Rust: {err}");
+        }
+    }
 }
 
 #[test]

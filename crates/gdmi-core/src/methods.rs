@@ -374,7 +374,10 @@ fn set_field<T: Serialize + DeserializeOwned>(
 ) -> Result<(), SetError> {
     let key = format!("{prefix}{field}");
     let bad = |e: serde_json::Error| {
-        SetError::Bad(SettingsError::new(&key, format!("setting `{key}`: {e}")))
+        SetError::Bad(SettingsError::new(
+            &key,
+            format!("setting `{key}`: {}", in_words(&e.to_string())),
+        ))
     };
     let mut value = serde_json::to_value(&*settings).map_err(bad)?;
     match value.as_object_mut() {
@@ -385,6 +388,35 @@ fn set_field<T: Serialize + DeserializeOwned>(
     }
     *settings = serde_json::from_value(value).map_err(bad)?;
     Ok(())
+}
+
+/// serde's `message` with the Rust types it names (`expected usize`) in a user's words
+/// (`expected a whole number of at least 0`): for settings and for specs.
+pub fn in_words(message: &str) -> String {
+    let mut message = message.to_string();
+    for (rust, words) in [
+        (
+            "expected usize",
+            "expected a whole number of at least 0 (digits, like 2000)",
+        ),
+        (
+            "expected u64",
+            "expected a whole number of at least 0 (digits, like 7)",
+        ),
+        (
+            "expected u32",
+            "expected a whole number of at least 0 (digits, like 7)",
+        ),
+        ("expected f64", "expected a number"),
+    ] {
+        if let Some(at) = message.find(rust) {
+            let next = message[at + rust.len()..].chars().next();
+            if !matches!(next, Some(c) if c.is_alphanumeric()) {
+                message.replace_range(at..at + rust.len(), words);
+            }
+        }
+    }
+    message
 }
 
 #[cfg(test)]

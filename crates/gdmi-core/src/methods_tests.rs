@@ -27,6 +27,18 @@ fn settings_are_typed_per_method_and_checked() {
     let e = MethodSettings::parse("gdmi-paper[learning_rate=-1]").unwrap_err();
     assert!(e.message.contains("greater than 0"), "{e}");
     assert!(MethodSettings::parse("dls[fd_step=true]").is_err());
+    // A wrong type says what was expected in a user's words, not Rust's.
+    let mut m = MethodSettings::parse("gdmi").unwrap();
+    let e = m.set("replay_steps", "-1").unwrap_err();
+    assert!(
+        e.message.contains("expected a whole number of at least 0") && !e.message.contains("usize"),
+        "{e}"
+    );
+    let e = m.set("trust", "true").unwrap_err();
+    assert!(
+        e.message.contains("expected a number") && !e.message.contains("f64"),
+        "{e}"
+    );
     assert!(MethodSettings::parse("dls[damping_up=0.5]").is_err());
     assert!(MethodSettings::parse("direct[epochs=0]").is_err());
     assert!(MethodSettings::parse("indirect[inner_steps=0]").is_ok());

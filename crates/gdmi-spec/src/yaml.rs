@@ -280,30 +280,8 @@ fn from_serde(file: &Path, e: &serde_yaml::Error) -> SpecError {
             message.replace_range(at..at + suffix.len(), "");
         }
     }
-    let (field, mut message) = split_field(&message);
-    // serde names Rust's types; a user reads numbers.
-    for (rust, words) in [
-        (
-            "expected usize",
-            "expected a whole number of at least 0 (digits, like 2000)",
-        ),
-        (
-            "expected u64",
-            "expected a whole number of at least 0 (digits, like 7)",
-        ),
-        (
-            "expected u32",
-            "expected a whole number of at least 0 (digits, like 7)",
-        ),
-        ("expected f64", "expected a number"),
-    ] {
-        if let Some(at) = message.find(rust) {
-            let next = message[at + rust.len()..].chars().next();
-            if !matches!(next, Some(c) if c.is_alphanumeric()) {
-                message.replace_range(at..at + rust.len(), words);
-            }
-        }
-    }
+    let (field, message) = split_field(&message);
+    let message = gdmi_core::methods::in_words(&message);
     SpecError {
         file: file.to_path_buf(),
         position: e.location().map(|l| (l.line(), l.column())),

@@ -42,15 +42,15 @@ pub struct FmuSimulateArgs {
     #[arg(long = "start-values", value_name = "NAME=VALUE", num_args = 1..)]
     pub start_values: Vec<String>,
     /// Start time [s] (default: the FMU's default experiment, else 0).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::seconds)]
     pub start_time: Option<f64>,
     /// Stop time [s] (default: the FMU's default experiment, else start + 1).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::seconds)]
     pub stop_time: Option<f64>,
     /// Output interval = communication step [s] (default: as FMPy chooses it). A run
     /// of more than 10^7 steps, or that records more than 2.5·10^7 numbers, is refused
     /// (exit 2; docs/fmu.md, "Limits").
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::seconds)]
     pub output_interval: Option<f64>,
     /// Write the CSV here (default: standard output).
     #[arg(long, value_name = "FILE.csv")]
@@ -85,7 +85,7 @@ pub struct FmuSimulateArgs {
 fn positive_seconds(s: &str) -> Result<f64, String> {
     let x: f64 = s
         .parse()
-        .map_err(|_| format!("expected seconds, found `{s}`"))?;
+        .map_err(|_| format!("expected a positive number of seconds, found `{s}`"))?;
     if x.is_finite() && x > 0.0 && std::time::Duration::try_from_secs_f64(x).is_ok() {
         Ok(x)
     } else {
