@@ -94,3 +94,38 @@ fn text_output_names_the_components() {
     let out = gdmi(&["evaluate", &spec("arm2.yaml"), "--goals", "10"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("success rate"));
 }
+
+/// Each experiment's `--help` speaks of itself only: `frozen` has no hidden widths,
+/// `aba` and `hidden` no jammed joints, and each says what one of its trials is.
+#[test]
+fn each_experiment_help_speaks_of_itself() {
+    let help = |name: &str| {
+        let out = gdmi(&["experiment", name, "--help"]);
+        assert_eq!(out.status.code(), Some(0));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let trials = |text: &str| {
+        text.lines()
+            .find(|l| l.trim_start().starts_with("--trials"))
+            .unwrap_or_else(|| panic!("no --trials in\n{text}"))
+            .to_string()
+    };
+    let (aba, frozen, hidden) = (help("aba"), help("frozen"), help("hidden"));
+    for word in ["hidden", "width", "A→B→A"] {
+        assert!(
+            !frozen.contains(word),
+            "frozen --help speaks of `{word}`:\n{frozen}"
+        );
+    }
+    for (name, text) in [("aba", &aba), ("hidden", &hidden)] {
+        for word in ["frozen", "jam"] {
+            assert!(
+                !text.contains(word),
+                "{name} --help speaks of `{word}`:\n{text}"
+            );
+        }
+    }
+    assert!(trials(&aba).contains("per hidden-layer width"), "{aba}");
+    assert!(trials(&frozen).contains("goals"), "{frozen}");
+    assert!(trials(&hidden).contains("random goals"), "{hidden}");
+}
