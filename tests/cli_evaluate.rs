@@ -143,3 +143,75 @@ fn evaluate_writes_one_csv_row_per_goal() {
         assert_eq!(cells[5], r["plant_calls"].to_string(), "{line} vs {r}");
     }
 }
+
+/// The text reports say what `error` is: its unit, and that a goal is reached when every
+/// coordinate is within its own tolerance, so that a reached goal's error may be up to
+/// the tolerances' Euclidean norm (here 0.03 and 0.04: 0.05), above either tolerance;
+/// and what an arm's `front` and `behind` are.
+#[test]
+fn text_reports_say_what_error_is_and_how_it_relates_to_the_tolerances() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(spec("arm2.yaml")).unwrap();
+    let edited = text
+        .replacen(
+            "range: [-1.7, 1.7], tolerance: 0.017}",
+            "range: [-1.7, 1.7], tolerance: 0.03}",
+            1,
+        )
+        .replacen(
+            "range: [-1.7, 1.7], tolerance: 0.017}",
+            "range: [-1.7, 1.7], tolerance: 0.04}",
+            1,
+        );
+    assert_ne!(edited, text);
+    let path = dir.path().join("arm2.yaml");
+    std::fs::write(&path, edited).unwrap();
+    let path = path.to_str().unwrap();
+    let note = "(reached: every coordinate within its tolerance, x ±0.03 m, y ±0.04 m; \
+                so a reached goal's error can be up to 0.0500 m)";
+    let evaluate = ["evaluate", path, "--goals", "60", "--method", "gdmi"];
+    let out = gdmi(&evaluate);
+    let report = common::text(&out.stdout);
+    assert!(report.contains(note), "{report}");
+    assert!(
+        report.contains("(error: the Euclidean distance from goal to outcome, in m)"),
+        "{report}"
+    );
+    let line = report
+        .lines()
+        .find(|l| l.starts_with("error "))
+        .expect("an error line");
+    assert!(line.contains(" m, p90 ") && line.ends_with(" m"), "{line}");
+    assert!(
+        report.contains("(front: goals with x ≥ 0, at or right of the base; behind: x < 0"),
+        "{report}"
+    );
+    // What the note says holds: every reached goal's error is within the norm, and
+    // some are above the smaller tolerance.
+    let mut args = evaluate.to_vec();
+    args.extend(["--format", "json"]);
+    let v = json_ok(&gdmi(&args));
+    let errors: Vec<f64> = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["reached"] == true)
+        .map(|r| r["error"].as_f64().unwrap())
+        .collect();
+    assert!(errors.len() > 30, "{} reached", errors.len());
+    assert!(errors.iter().all(|&e| e <= 0.05 + 1e-12), "{errors:?}");
+    assert!(errors.iter().any(|&e| e > 0.03), "{errors:?}");
+    for command in [
+        vec!["compare", path, "--goals", "5", "--methods", "gdmi,dls"],
+        vec!["solve", path],
+    ] {
+        let report = common::text(&gdmi(&command).stdout);
+        assert!(report.contains(note), "{command:?}:\n{report}");
+        assert!(
+            report.contains("error p50 (m)")
+                || report.lines().any(|l| l.starts_with("  error ")
+                    && l.split(',').next().is_some_and(|e| e.ends_with(" m"))),
+            "{command:?}: no unit on the errors:\n{report}"
+        );
+    }
+}

@@ -206,6 +206,10 @@ fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row])
         "{} — {n} goals, seed {seed}, cap {max_calls} plant calls per goal",
         spec.name
     );
+    let error_head = match crate::solve::goal_unit(spec) {
+        Some(u) => format!("error p50 ({u})"),
+        None => "error p50".to_string(),
+    };
     let header = [
         "method",
         "training",
@@ -213,7 +217,7 @@ fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row])
         "calls p50",
         "p90",
         "max",
-        "error p50",
+        &error_head,
         "p90",
         "wall s",
     ];
@@ -257,6 +261,7 @@ fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row])
         println!("{}", cells.join("  ").trim_end());
     }
     println!("(plant calls are per goal; training calls are spent once per method)");
+    println!("{}", crate::solve::error_note(spec));
 }
 
 /// One row per goal and method: the goal, whether it was reached, its calls and error

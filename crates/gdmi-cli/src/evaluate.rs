@@ -243,8 +243,9 @@ pub(crate) fn report(
                 fixed(s.plant_calls.max, 0),
                 fixed(s.plant_calls.mean, 1)
             );
+            let unit = crate::solve::goal_unit(spec).map_or(String::new(), |u| format!(" {u}"));
             println!(
-                "error           median {}, p90 {}",
+                "error           median {}{unit}, p90 {}{unit}",
                 fixed(s.error.median, 5),
                 fixed(s.error.p90, 5)
             );
@@ -265,6 +266,12 @@ pub(crate) fn report(
                         fixed(r.plant_calls.median, 0)
                     );
                 }
+                if let Some(base) = base_x(spec) {
+                    println!(
+                        "                (front: goals with x ≥ {base}, at or right of the base; behind: x < {base}, \
+                         where the first joint's range wraps)"
+                    );
+                }
             }
             if training_calls > 0 {
                 println!("training        {training_calls} plant calls, before the goals");
@@ -281,9 +288,18 @@ pub(crate) fn report(
                 }
             }
             println!("wall time       {wall:.2} s");
+            println!("{}", crate::solve::error_note(spec));
         }
     }
     Ok(())
+}
+
+/// The x of an arm's base.
+fn base_x(spec: &gdmi_spec::Spec) -> Option<f64> {
+    match &spec.plant {
+        gdmi_spec::PlantBinding::Arm(arm) => Some(arm.base[0]),
+        _ => None,
+    }
 }
 
 /// For an arm reaching x, y: the goals in front of the base (x at or right of it) and
