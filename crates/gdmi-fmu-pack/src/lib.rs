@@ -100,16 +100,25 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_else(|_| Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
 }
 
+/// How cargo's build of the FMU crates shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Progress {
+    /// Quiet, its messages kept for the error (tests, a piped run).
+    Quiet,
+    /// cargo's own progress (its `Compiling` lines and bar) on this process's stderr,
+    /// for a terminal: the first optimised build takes minutes.
+    Shown,
+}
+
 /// Builds the shared libraries of `packages` with cargo into `target/fmu-build` and
 /// returns the folder they are in.
-fn build(packages: &[&str], release: bool) -> Result<PathBuf, PackError> {
+fn build(packages: &[&str], release: bool, progress: Progress) -> Result<PathBuf, PackError> {
     let root = workspace_root();
     let target = root.join("target").join("fmu-build");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(&root)
         .arg("build")
-        .arg("--quiet")
         .arg("--target-dir")
         .arg(&target);
     for p in packages {
@@ -118,13 +127,24 @@ fn build(packages: &[&str], release: bool) -> Result<PathBuf, PackError> {
     if release {
         cmd.arg("--release");
     }
-    let output = cmd.output().map_err(PackError::Cargo)?;
-    if !output.status.success() {
-        return Err(PackError::Build(
-            String::from_utf8_lossy(&output.stderr).into_owned(),
-        ));
+    let failed = match progress {
+        Progress::Quiet => {
+            let output = cmd.arg("--quiet").output().map_err(PackError::Cargo)?;
+            (!output.status.success()).then(|| String::from_utf8_lossy(&output.stderr).into_owned())
+        }
+        Progress::Shown => {
+            // cargo writes its progress and errors to stderr, which it shares.
+            let status = cmd
+                .stdout(std::process::Stdio::null())
+                .status()
+                .map_err(PackError::Cargo)?;
+            (!status.success()).then(|| "(cargo's messages are above)".to_string())
+        }
+    };
+    match failed {
+        Some(messages) => Err(PackError::Build(messages)),
+        None => Ok(target.join(if release { "release" } else { "debug" })),
     }
-    Ok(target.join(if release { "release" } else { "debug" }))
 }
 
 /// The shared library cargo builds for `package` in `dir`.
@@ -144,10 +164,20 @@ fn create_dir(dir: &Path) -> Result<(), PackError> {
     })
 }
 
-/// Builds every FMU crate and writes `<out>/<model_identifier>.fmu` for each.
+/// Builds every FMU crate and writes `<out>/<model_identifier>.fmu` for each; cargo
+/// builds quietly.
 pub fn pack_all(out: &Path, release: bool) -> Result<Vec<PathBuf>, PackError> {
+    pack_all_showing(out, release, Progress::Quiet)
+}
+
+/// [`pack_all`], with cargo's build shown as `progress` says.
+pub fn pack_all_showing(
+    out: &Path,
+    release: bool,
+    progress: Progress,
+) -> Result<Vec<PathBuf>, PackError> {
     let packages: Vec<&str> = FMUS.iter().map(|f| f.package).collect();
-    let dir = build(&packages, release)?;
+    let dir = build(&packages, release, progress)?;
     create_dir(out)?;
     FMUS.iter()
         .map(|f| {

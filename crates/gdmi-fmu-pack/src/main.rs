@@ -1,6 +1,7 @@
 //! `cargo run --release -p gdmi-fmu-pack -- [--out DIR] [--debug]`: builds the project's
 //! FMUs, optimised unless `--debug` (an FMU is a plant: its speed is the run's).
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -24,13 +25,19 @@ fn main() -> ExitCode {
             other => return usage(&format!("unknown argument `{other}`")),
         }
     }
-    // cargo's build is quiet here: say what takes the time (minutes on a first build).
+    // Say what takes the time (minutes on a first build); on a terminal, cargo's own
+    // progress follows, and a piped run stays quiet.
     eprintln!(
         "gdmi-fmu-pack: building the FMU crates ({}; a few minutes the first time), then packing into {}",
         if release { "optimised" } else { "debug" },
         out.display()
     );
-    match gdmi_fmu_pack::pack_all(&out, release) {
+    let progress = if std::io::stderr().is_terminal() {
+        gdmi_fmu_pack::Progress::Shown
+    } else {
+        gdmi_fmu_pack::Progress::Quiet
+    };
+    match gdmi_fmu_pack::pack_all_showing(&out, release, progress) {
         Ok(paths) => {
             for p in paths {
                 println!("{}", p.display());

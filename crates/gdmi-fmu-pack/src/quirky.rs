@@ -38,7 +38,10 @@ const QUIRKY_PACKAGE: &str = "gdmi-quirky-fmu";
 /// (`clean.fmu`, `lying_reset.fmu`, ...).
 pub fn pack_quirky(out: &Path, release: bool) -> Result<QuirkyFmus, PackError> {
     use gdmi_quirky::{self as q, Quirks};
-    let library = library(&build(&[QUIRKY_PACKAGE], release)?, QUIRKY_PACKAGE);
+    let library = library(
+        &build(&[QUIRKY_PACKAGE], release, crate::Progress::Quiet)?,
+        QUIRKY_PACKAGE,
+    );
     let binary = std::fs::read(&library).map_err(|source| PackError::Io {
         path: library.clone(),
         source,
