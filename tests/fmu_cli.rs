@@ -172,3 +172,40 @@ fn evaluate_on_an_fmu_spec_does_not_depend_on_the_jobs() {
     assert_eq!(one["plant_failures"], 0);
     assert_eq!(one, run("3"));
 }
+
+/// In a folder where the project's FMUs were not built, `fmu info` and `fmu simulate`
+/// say how to build them, as `gdmi check` does for a spec; another missing FMU is only
+/// missing.
+#[test]
+fn a_missing_project_fmu_says_how_to_build_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gdmi"))
+            .current_dir(dir.path())
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let hint =
+        "it is one of this project's FMUs: build it with `cargo run --release -p gdmi-fmu-pack`";
+    for args in [
+        &["fmu", "info", MOTOR][..],
+        &["fmu", "info", TANK][..],
+        &["fmu", "simulate", TANK][..],
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = text(&out.stderr);
+        assert!(
+            err.contains("cannot open") && err.contains(hint),
+            "{args:?}: {err}"
+        );
+    }
+    let out = run(&["fmu", "info", "target/fmus/vendor.fmu"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("cannot open") && !err.contains("gdmi-fmu-pack"),
+        "{err}"
+    );
+}

@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 fn open(path: &std::path::Path) -> Result<Fmu, ExitCode> {
     Fmu::open(path).map_err(|e| {
-        eprintln!("error: {e}");
+        eprintln!("error: {e}{}", gdmi_spec::missing_fmu_hint(path));
         ExitCode::from(2)
     })
 }
@@ -22,7 +22,7 @@ pub fn info(args: FmuInfoArgs) -> anyhow::Result<ExitCode> {
     let unpacked = match gdmi_fmu::Unpacked::new(&args.fmu) {
         Ok(u) => u,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {e}{}", gdmi_spec::missing_fmu_hint(&args.fmu));
             return Ok(ExitCode::from(2));
         }
     };

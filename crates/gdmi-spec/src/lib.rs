@@ -34,8 +34,8 @@ pub use load::{load, load_str, PlantStartError, Spec};
 pub use model::{Model, TrainingInfo};
 pub use named_files::files_named_by;
 pub use plants::{
-    host_plants_in_process, CommandPlantInfo, DiagnosisPlantInfo, FmuPlantInfo, LinearPlant,
-    PlantBinding, PlantWorker, TraceReading,
+    host_plants_in_process, missing_fmu_hint, CommandPlantInfo, DiagnosisPlantInfo, FmuPlantInfo,
+    LinearPlant, PlantBinding, PlantWorker, TraceReading,
 };
 pub use symptoms::read_symptoms;
 pub use trace::{read_trace, GRID_JITTER};

@@ -120,6 +120,20 @@ pub(crate) fn run(e: &Experiment) -> Run {
     }
 }
 
+/// What to add to the error of an FMU that cannot be opened: when it is one of the
+/// project's own FMUs (`target/fmus/three_tank.fmu`, `dc_motor.fmu`), which are built,
+/// never committed, and it is missing, how to build it; else nothing.
+pub fn missing_fmu_hint(path: &std::path::Path) -> &'static str {
+    let ours = ["three_tank.fmu", "dc_motor.fmu"]
+        .iter()
+        .any(|f| path.ends_with(std::path::Path::new("target/fmus").join(f)));
+    if ours && !path.exists() {
+        "; it is one of this project's FMUs: build it with `cargo run --release -p gdmi-fmu-pack`"
+    } else {
+        ""
+    }
+}
+
 impl Checker<'_> {
     fn fmu(&self, plant: &RawFmu, parts: &Components) -> R<Bound> {
         let at = FieldPath::root().key("plant");
@@ -134,18 +148,8 @@ impl Checker<'_> {
             .parent()
             .unwrap_or_else(|| std::path::Path::new("."))
             .join(rel);
-        let fmu = Fmu::open(&path).map_err(|e| {
-            // The project's own FMUs are built, never committed: say how.
-            let ours = ["three_tank.fmu", "dc_motor.fmu"]
-                .iter()
-                .any(|f| path.ends_with(std::path::Path::new("target/fmus").join(f)));
-            let hint = if ours && !path.exists() {
-                "; it is one of this project's FMUs: build it with `cargo run --release -p gdmi-fmu-pack`"
-            } else {
-                ""
-            };
-            self.err(&at.key("path"), format!("{e}{hint}"))
-        })?;
+        let fmu = Fmu::open(&path)
+            .map_err(|e| self.err(&at.key("path"), format!("{e}{}", missing_fmu_hint(&path))))?;
         let d = &fmu.description;
         let (experiment, time_limit) = self.fmu_experiment(plant, d)?;
         let fixed = self.fmu_fixed(plant, d)?;

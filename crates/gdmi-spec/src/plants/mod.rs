@@ -20,7 +20,7 @@ mod outcome;
 mod three_tank;
 
 pub use command::CommandPlantInfo;
-pub use fmu::{host_plants_in_process, FmuPlantInfo};
+pub use fmu::{host_plants_in_process, missing_fmu_hint, FmuPlantInfo};
 pub use linear::LinearPlant;
 pub use machine::DiagnosisPlantInfo;
 
