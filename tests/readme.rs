@@ -73,6 +73,23 @@ fn output_is_clean(value: &str) -> bool {
         || (v.starts_with("docs/") && v.ends_with(".svg"))
 }
 
+/// A word of `command` that is a path under a capitalised placeholder (`OLD/gdmi`,
+/// `DIR/out.csv`): capitals, digits or `_` up to a `/`. A shell variable (`$DIR/x`) is
+/// not one.
+fn placeholder_path(command: &str) -> Option<&str> {
+    command
+        .split(|c: char| c.is_whitespace() || c == '=')
+        .map(|w| w.trim_matches(|c| c == '"' || c == '\''))
+        .find(|w| {
+            w.split_once('/').is_some_and(|(head, _)| {
+                head.starts_with(|c: char| c.is_ascii_uppercase())
+                    && head
+                        .chars()
+                        .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == '_')
+            })
+        })
+}
+
 fn markdown_files() -> Vec<PathBuf> {
     let mut files = vec![root().join("README.md")];
     let mut docs: Vec<PathBuf> = std::fs::read_dir(root().join("docs"))
@@ -97,6 +114,9 @@ fn every_shell_block_of_the_readme_and_docs_pastes_as_it_is() {
                     !command.contains("[-") && !command.contains('…'),
                     "{at}: a placeholder, not a command"
                 );
+                if let Some(word) = placeholder_path(&command) {
+                    panic!("{at}: `{word}` is a placeholder path, not one that exists");
+                }
                 let words: Vec<&str> = command.split_whitespace().collect();
                 for pair in words.windows(2) {
                     if OUTPUT_FLAGS.contains(&pair[0]) {
@@ -115,6 +135,26 @@ fn every_shell_block_of_the_readme_and_docs_pastes_as_it_is() {
         checked > 50,
         "only {checked} commands found: the parser lost the blocks"
     );
+}
+
+/// The lint catches what it is for, and lets real paths and variables through.
+#[test]
+fn placeholder_paths_are_caught() {
+    for placeholder in [
+        "tools/per-call-instructions.sh --method gdmi OLD/gdmi NEW/gdmi",
+        "gdmi evaluate specs/arm3.yaml --csv=DIR/out.csv",
+        "gdmi train SPEC_DIR/arm3.yaml --out 'OUT/m.json'",
+    ] {
+        assert!(placeholder_path(placeholder).is_some(), "{placeholder}");
+    }
+    for real in [
+        "tools/per-call-instructions.sh target/gdmi-before target/release/gdmi",
+        "gdmi evaluate specs/arm3.yaml --csv \"$dir/out.csv\" --out /tmp/Out/m.json",
+        "OMP_NUM_THREADS=1 gdmi solve specs/arm3.yaml",
+        "cp README.md target/",
+    ] {
+        assert_eq!(placeholder_path(real), None, "{real}");
+    }
 }
 
 /// `gdmi` built as `cargo install --path .` builds it (the release profile, in this
