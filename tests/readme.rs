@@ -225,3 +225,71 @@ fn the_readme_gdmi_blocks_run_as_pasted_and_leave_the_clone_clean() {
         "the README's commands changed the clone"
     );
 }
+
+/// A set-up command with what does not change what it does left out: `sudo` (CI may run
+/// as root), `--quiet`, `--locked`, a noninteractive apt and the output thrown away.
+fn normalized(command: &str) -> String {
+    command
+        .split_whitespace()
+        .filter(|w| {
+            !["sudo", "$sudo", "--quiet", "--locked", ">/dev/null"].contains(w)
+                && *w != "DEBIAN_FRONTEND=noninteractive"
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `.ci/run` follows the README's set-up as written: its prerequisite line (the same
+/// packages), FMPy's venv, `cargo install --path .` and then a `gdmi` command from PATH,
+/// and the main job; so the README cannot drift from what CI proves.
+#[test]
+fn ci_runs_the_readme_set_up_as_written() {
+    let readme: Vec<String> = shell_blocks(&root().join("README.md"))
+        .iter()
+        .flat_map(|b| commands(b))
+        .collect();
+    let ci_text = std::fs::read_to_string(root().join(".ci/run")).unwrap();
+    let ci: Vec<String> = commands(&ci_text).iter().map(|c| normalized(c)).collect();
+    let find = |start: &str| {
+        readme
+            .iter()
+            .find(|c| c.starts_with(start))
+            .unwrap_or_else(|| panic!("the README has no `{start}…` command"))
+            .clone()
+    };
+    let steps = [
+        find("sudo apt-get update && sudo apt-get install -y "),
+        find("python3 -m venv "),
+        find("cargo install --path ."),
+        find("cargo run --release -- evaluate "),
+    ];
+    for step in &steps {
+        let want = normalized(step);
+        // As the whole command, or at its end (the apt line runs only when something
+        // is missing, after its `sudo` is chosen).
+        assert!(
+            ci.iter().any(|c| c.ends_with(&want)),
+            ".ci/run does not run the README's `{step}` (as `{want}`)"
+        );
+    }
+    let install = ci
+        .iter()
+        .position(|c| c == &normalized(&steps[2]))
+        .expect(".ci/run runs `cargo install --path .`");
+    assert!(
+        ci[install..].iter().any(|c| c.starts_with("gdmi ")),
+        ".ci/run runs no `gdmi` command from PATH after `cargo install --path .`"
+    );
+    // The packages are the README's, no more and no fewer.
+    let packages = |c: &str| -> Vec<String> {
+        c.split("install -y ")
+            .nth(1)
+            .map(|rest| rest.split_whitespace().map(String::from).collect())
+            .unwrap_or_default()
+    };
+    let ci_apt = ci
+        .iter()
+        .find(|c| c.contains("apt-get update && apt-get install -y "))
+        .expect(".ci/run installs the prerequisites");
+    assert_eq!(packages(ci_apt), packages(&normalized(&steps[0])));
+}
