@@ -282,3 +282,47 @@ fn a_drifted_table_is_caught() {
     assert_eq!(base, "a: {b: 1}\n@\nc: 2\n");
     assert_eq!(probe, format!("a: {{{EXTRA}: 1, b: 1}}\n@\nc: 2\n"));
 }
+
+/// The ```yaml blocks of `file` (relative to the repository), each with the line it
+/// starts on.
+fn yaml_blocks(file: &str) -> Vec<(usize, String)> {
+    let text = std::fs::read_to_string(root().join(file)).unwrap();
+    let mut blocks = vec![];
+    let mut current: Option<(usize, String)> = None;
+    for (n, line) in text.lines().enumerate() {
+        match &mut current {
+            None if line.trim_start() == "```yaml" => current = Some((n + 2, String::new())),
+            Some(_) if line.trim_start().starts_with("```") => blocks.extend(current.take()),
+            Some((_, block)) => {
+                block.push_str(line);
+                block.push('\n');
+            }
+            None => {}
+        }
+    }
+    blocks
+}
+
+/// The examples that are whole specs (a plant, actions and a goal) load as they are
+/// shown: the README's short one and docs/spec.md's; the others are parts of one, each
+/// under its block's table.
+#[test]
+fn the_whole_spec_examples_load() {
+    let mut whole = 0;
+    for file in ["README.md", "docs/spec.md"] {
+        let blocks = yaml_blocks(file);
+        assert!(!blocks.is_empty(), "{file} has no YAML examples");
+        for (line, block) in blocks {
+            let top = |key: &str| block.lines().any(|l| l.starts_with(&format!("{key}:")));
+            if !(top("plant") && top("actions") && top("goal")) {
+                continue;
+            }
+            whole += 1;
+            // As a spec in specs/, where the examples' relative paths point from.
+            gdmi_spec::load_str(&root().join("specs/example.yaml"), &block).unwrap_or_else(|e| {
+                panic!("{file}:{line}: the example does not load: {e}\n{block}")
+            });
+        }
+    }
+    assert!(whole >= 3, "only {whole} whole-spec examples found");
+}
