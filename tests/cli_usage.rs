@@ -40,6 +40,47 @@ fn bad_flags_and_goals_exit_2() {
     }
     let out = gdmi(&["solve", "specs/arm3.yaml", "--method", "newton"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("gdmi-paper"));
+    // A number flag says what it expected, in words, and quotes what was typed.
+    let worded: [(&[&str], &str); 6] = [
+        (
+            &["evaluate", "specs/arm3.yaml", "--seed", "abc"],
+            "expected a seed, a whole number from 0 to 18 446 744 073 709 551 615 (digits, or `1e6`), found `abc`",
+        ),
+        (
+            &["solve", "specs/arm3.yaml", "--seed", "1e30"],
+            "`1e30` is more than the largest seed",
+        ),
+        (
+            &["evaluate", "specs/arm3.yaml", "--goals", "1e30"],
+            "`1e30` goals: more than the limit of 1 000 000",
+        ),
+        (
+            &["fmu", "simulate", "target/fmus/three_tank.fmu", "--stop-time", "abc"],
+            "expected a time in seconds (a number: `10`, `1.5`, `2e3`), found `abc`",
+        ),
+        (
+            &["fmu", "simulate", "target/fmus/three_tank.fmu", "--start-time", "1s"],
+            "found `1s`",
+        ),
+        (
+            &["solve", "specs/arm3.yaml", "--method", "gdmi", "--set", "replay_steps=-1"],
+            "setting `replay_steps`: invalid value: integer `-1`, expected a whole number of at least 0",
+        ),
+    ];
+    for (args, says) in worded {
+        let out = gdmi(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        for rust in [
+            "invalid digit",
+            "invalid float literal",
+            "usize",
+            "18446744073709551615",
+        ] {
+            assert!(!err.contains(rust), "{args:?} speaks Rust: {err}");
+        }
+    }
 }
 
 #[test]
@@ -52,4 +93,39 @@ fn text_output_names_the_components() {
     );
     let out = gdmi(&["evaluate", &spec("arm2.yaml"), "--goals", "10"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("success rate"));
+}
+
+/// Each experiment's `--help` speaks of itself only: `frozen` has no hidden widths,
+/// `aba` and `hidden` no jammed joints, and each says what one of its trials is.
+#[test]
+fn each_experiment_help_speaks_of_itself() {
+    let help = |name: &str| {
+        let out = gdmi(&["experiment", name, "--help"]);
+        assert_eq!(out.status.code(), Some(0));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let trials = |text: &str| {
+        text.lines()
+            .find(|l| l.trim_start().starts_with("--trials"))
+            .unwrap_or_else(|| panic!("no --trials in\n{text}"))
+            .to_string()
+    };
+    let (aba, frozen, hidden) = (help("aba"), help("frozen"), help("hidden"));
+    for word in ["hidden", "width", "A→B→A"] {
+        assert!(
+            !frozen.contains(word),
+            "frozen --help speaks of `{word}`:\n{frozen}"
+        );
+    }
+    for (name, text) in [("aba", &aba), ("hidden", &hidden)] {
+        for word in ["frozen", "jam"] {
+            assert!(
+                !text.contains(word),
+                "{name} --help speaks of `{word}`:\n{text}"
+            );
+        }
+    }
+    assert!(trials(&aba).contains("per hidden-layer width"), "{aba}");
+    assert!(trials(&frozen).contains("goals"), "{frozen}");
+    assert!(trials(&hidden).contains("random goals"), "{hidden}");
 }

@@ -73,6 +73,23 @@ fn output_is_clean(value: &str) -> bool {
         || (v.starts_with("docs/") && v.ends_with(".svg"))
 }
 
+/// A word of `command` that is a path under a capitalised placeholder (`OLD/gdmi`,
+/// `DIR/out.csv`): capitals, digits or `_` up to a `/`. A shell variable (`$DIR/x`) is
+/// not one.
+fn placeholder_path(command: &str) -> Option<&str> {
+    command
+        .split(|c: char| c.is_whitespace() || c == '=')
+        .map(|w| w.trim_matches(|c| c == '"' || c == '\''))
+        .find(|w| {
+            w.split_once('/').is_some_and(|(head, _)| {
+                head.starts_with(|c: char| c.is_ascii_uppercase())
+                    && head
+                        .chars()
+                        .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == '_')
+            })
+        })
+}
+
 fn markdown_files() -> Vec<PathBuf> {
     let mut files = vec![root().join("README.md")];
     let mut docs: Vec<PathBuf> = std::fs::read_dir(root().join("docs"))
@@ -97,6 +114,9 @@ fn every_shell_block_of_the_readme_and_docs_pastes_as_it_is() {
                     !command.contains("[-") && !command.contains('…'),
                     "{at}: a placeholder, not a command"
                 );
+                if let Some(word) = placeholder_path(&command) {
+                    panic!("{at}: `{word}` is a placeholder path, not one that exists");
+                }
                 let words: Vec<&str> = command.split_whitespace().collect();
                 for pair in words.windows(2) {
                     if OUTPUT_FLAGS.contains(&pair[0]) {
@@ -115,6 +135,26 @@ fn every_shell_block_of_the_readme_and_docs_pastes_as_it_is() {
         checked > 50,
         "only {checked} commands found: the parser lost the blocks"
     );
+}
+
+/// The lint catches what it is for, and lets real paths and variables through.
+#[test]
+fn placeholder_paths_are_caught() {
+    for placeholder in [
+        "tools/per-call-instructions.sh --method gdmi OLD/gdmi NEW/gdmi",
+        "gdmi evaluate specs/arm3.yaml --csv=DIR/out.csv",
+        "gdmi train SPEC_DIR/arm3.yaml --out 'OUT/m.json'",
+    ] {
+        assert!(placeholder_path(placeholder).is_some(), "{placeholder}");
+    }
+    for real in [
+        "tools/per-call-instructions.sh target/gdmi-before target/release/gdmi",
+        "gdmi evaluate specs/arm3.yaml --csv \"$dir/out.csv\" --out /tmp/Out/m.json",
+        "OMP_NUM_THREADS=1 gdmi solve specs/arm3.yaml",
+        "cp README.md target/",
+    ] {
+        assert_eq!(placeholder_path(real), None, "{real}");
+    }
 }
 
 /// `gdmi` built as `cargo install --path .` builds it (the release profile, in this
@@ -184,4 +224,72 @@ fn the_readme_gdmi_blocks_run_as_pasted_and_leave_the_clone_clean() {
         before,
         "the README's commands changed the clone"
     );
+}
+
+/// A set-up command with what does not change what it does left out: `sudo` (CI may run
+/// as root), `--quiet`, `--locked`, a noninteractive apt and the output thrown away.
+fn normalized(command: &str) -> String {
+    command
+        .split_whitespace()
+        .filter(|w| {
+            !["sudo", "$sudo", "--quiet", "--locked", ">/dev/null"].contains(w)
+                && *w != "DEBIAN_FRONTEND=noninteractive"
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `.ci/run` follows the README's set-up as written: its prerequisite line (the same
+/// packages), FMPy's venv, `cargo install --path .` and then a `gdmi` command from PATH,
+/// and the main job; so the README cannot drift from what CI proves.
+#[test]
+fn ci_runs_the_readme_set_up_as_written() {
+    let readme: Vec<String> = shell_blocks(&root().join("README.md"))
+        .iter()
+        .flat_map(|b| commands(b))
+        .collect();
+    let ci_text = std::fs::read_to_string(root().join(".ci/run")).unwrap();
+    let ci: Vec<String> = commands(&ci_text).iter().map(|c| normalized(c)).collect();
+    let find = |start: &str| {
+        readme
+            .iter()
+            .find(|c| c.starts_with(start))
+            .unwrap_or_else(|| panic!("the README has no `{start}…` command"))
+            .clone()
+    };
+    let steps = [
+        find("sudo apt-get update && sudo apt-get install -y "),
+        find("python3 -m venv "),
+        find("cargo install --path ."),
+        find("cargo run --release -- evaluate "),
+    ];
+    for step in &steps {
+        let want = normalized(step);
+        // As the whole command, or at its end (the apt line runs only when something
+        // is missing, after its `sudo` is chosen).
+        assert!(
+            ci.iter().any(|c| c.ends_with(&want)),
+            ".ci/run does not run the README's `{step}` (as `{want}`)"
+        );
+    }
+    let install = ci
+        .iter()
+        .position(|c| c == &normalized(&steps[2]))
+        .expect(".ci/run runs `cargo install --path .`");
+    assert!(
+        ci[install..].iter().any(|c| c.starts_with("gdmi ")),
+        ".ci/run runs no `gdmi` command from PATH after `cargo install --path .`"
+    );
+    // The packages are the README's, no more and no fewer.
+    let packages = |c: &str| -> Vec<String> {
+        c.split("install -y ")
+            .nth(1)
+            .map(|rest| rest.split_whitespace().map(String::from).collect())
+            .unwrap_or_default()
+    };
+    let ci_apt = ci
+        .iter()
+        .find(|c| c.contains("apt-get update && apt-get install -y "))
+        .expect(".ci/run installs the prerequisites");
+    assert_eq!(packages(ci_apt), packages(&normalized(&steps[0])));
 }
