@@ -1,19 +1,28 @@
 //! `gdmi diagnose` and `gdmi train` on a diagnosis spec: symptoms in, ranked fault
 //! candidates out.
+//!
+//! Here: training a diagnoser and running one on symptoms; `simulate` holds
+//! `gdmi simulate` and the training-scenario files it writes, [`report`] the text and
+//! JSON of a diagnosis.
 
-use crate::cli::{DiagnoseArgs, Format, SimulateArgs, TrainArgs};
+mod report;
+mod simulate;
+
+pub use simulate::simulate;
+
+use crate::cli::{DiagnoseArgs, Format, TrainArgs};
 use crate::output::{emit, write_atomic};
 use crate::resolve::{diagnosis_part, AsIs, Overrides, RunArgs};
-use crate::shard::{Header, Item, Sink};
-use crate::solve::number;
 use anyhow::{bail, Context};
 use gdmi_diagnosis::train::DEFAULT_TRAINING_CALLS;
 use gdmi_diagnosis::{
-    simulate::Simulator, simulate_training, train_diagnoser_showing, train_on_simulated, Diagnoser,
-    Diagnosis, DiagnosisModel, SimulatedScenario, TrainError, TrainProgress,
+    simulate::Simulator, train_diagnoser_showing, train_on_simulated, Diagnoser, DiagnosisModel,
+    TrainError, TrainProgress,
 };
 use gdmi_spec::{Model, Spec};
+use report::{cause_names, diagnosis_json, diagnosis_text, render_groups};
 use serde_json::{json, Map, Value};
+use simulate::read_dataset;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -182,134 +191,6 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The command a training-scenario file names.
-const SIMULATE: &str = "simulate";
-
-/// What identifies a `gdmi simulate` run (besides its spec and shard).
-fn simulate_run(scenarios: usize, seed: u64, calls: usize) -> Value {
-    json!({"scenarios": scenarios, "seed": seed, "calls": calls})
-}
-
-/// `gdmi simulate SPEC --out FILE.jsonl`: the training scenarios of `gdmi train` with
-/// the same seed and --calls (of one shard), one line each as it is simulated.
-pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
-    let overrides = Overrides {
-        jobs: args.jobs.jobs,
-        ..Overrides::default()
-    };
-    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
-    let (spec, seed) = (&run.spec, run.seed);
-    let d = run.diagnosis()?;
-    let settings = d
-        .settings
-        .within_budget(args.calls, spec.problem.action_dim())?;
-    let n = settings.scenarios;
-    let flags = crate::cli::ShardFlags {
-        shard: args.shard,
-        results: Some(args.out.clone()),
-        resume: args.resume,
-    };
-    let sink = Sink::open(&flags, |shard| {
-        Header::new(
-            SIMULATE,
-            spec,
-            vec![],
-            simulate_run(n, seed, args.calls),
-            shard,
-        )
-    })?;
-    let pool = run.pool(sink.shard.items(n).len())?;
-    let start = Instant::now();
-    let simulated = sink.items("", n, |items, done| {
-        let bar = crate::progress::bar(items.len(), "training scenarios simulated");
-        let s = pool.install(|| {
-            simulate_training(&spec.problem, seed, items, &|i, s| {
-                done(i, s);
-                bar.inc(1)
-            })
-        });
-        bar.finish_and_clear();
-        s
-    })?;
-    sink.finish()?;
-    let wall = start.elapsed().as_secs_f64();
-    let calls: usize = simulated.iter().map(|s| s.calls).sum();
-    let failed = simulated.iter().filter(|s| s.simulated.is_none()).count();
-    match run.format {
-        Format::Json => {
-            let out = json!({
-                "spec": spec.name,
-                "seed": seed,
-                "scenarios": simulated.len(),
-                "of_scenarios": n,
-                "shard": {"index": sink.shard.index, "count": sink.shard.count},
-                "plant_calls": calls,
-                "plant_failures": failed,
-                "out": args.out.display().to_string(),
-                "wall_seconds": wall,
-            });
-            emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
-        }
-        Format::Text => {
-            let mut t = format!(
-                "{} — simulated {} of the {n} training scenarios (shard {}) in {calls} plant calls (seed {seed})\n",
-                spec.name,
-                simulated.len(),
-                sink.shard
-            );
-            if failed > 0 {
-                t += &format!("plant failures    {failed} scenarios (not learned from)\n");
-            }
-            t += &format!("scenarios         {}\n", args.out.display());
-            t += &format!("wall time         {wall:.2} s\n");
-            emit(&t)?;
-        }
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-/// The training scenarios of `files` (every shard's of one `gdmi simulate`), checked to
-/// be those `gdmi train` with this spec, seed and budget would simulate.
-fn read_dataset(
-    spec: &Spec,
-    files: &[std::path::PathBuf],
-    calls: usize,
-    seed: u64,
-    scenarios: usize,
-) -> anyhow::Result<Vec<SimulatedScenario>> {
-    let merged = crate::shard::merge(files)?;
-    let h = &merged.header;
-    let first = files[0].display();
-    if h.command != SIMULATE {
-        bail!(
-            "{first}: --dataset reads the files of gdmi simulate, not of `{}`",
-            h.command
-        );
-    }
-    if crate::shard::spec_hash_of(spec)? != h.spec_hash {
-        bail!(
-            "{first}: simulated from another spec than {} (or the spec changed since)",
-            spec.path.display()
-        );
-    }
-    let want = simulate_run(scenarios, seed, calls);
-    if h.run != want {
-        bail!(
-            "{first}: simulated with {}, this training is {}: give gdmi train the seed and --calls the scenarios were simulated with",
-            h.run,
-            want
-        );
-    }
-    let (_, items) = merged.items.into_iter().next().expect("one key");
-    Ok(items
-        .into_iter()
-        .map(|i| match i {
-            Item::Simulated(s) => s,
-            _ => unreachable!("a simulate file holds simulated scenarios"),
-        })
-        .collect())
-}
-
 /// `gdmi diagnose SPEC --symptoms FILE` (or `--trace FILE...`).
 pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
     let overrides = Overrides {
@@ -394,170 +275,4 @@ pub fn run(args: DiagnoseArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn cause_names(spec: &Spec) -> Vec<&str> {
-    spec.problem
-        .actions
-        .components()
-        .iter()
-        .map(|c| c.name.as_str())
-        .collect()
-}
-
-fn render_groups(groups: &[Vec<&str>]) -> String {
-    if groups.is_empty() {
-        return "none".into();
-    }
-    groups
-        .iter()
-        .map(|g| format!("{{{}}}", g.join(", ")))
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
-/// The JSON shape of a diagnosis (issue 6): causes by name, physical units.
-pub(crate) fn diagnosis_json(spec: &Spec, d: &Diagnosis) -> Value {
-    let names = cause_names(spec);
-    let components = spec.problem.actions.components();
-    let candidates: Vec<Value> = d
-        .candidates
-        .iter()
-        .map(|c| {
-            let mut causes = Map::new();
-            for &i in &c.faulty {
-                causes.insert(names[i].to_string(), json!(c.causes[i]));
-            }
-            json!({
-                "causes": causes,
-                "weight": c.weight,
-                "residual": number(c.residual),
-                "plant_calls": c.plant_calls,
-                "predicted": c.predicted,
-            })
-        })
-        .collect();
-    let mut health = Map::new();
-    let mut units = Map::new();
-    for (i, c) in components.iter().enumerate() {
-        health.insert(c.name.clone(), json!(d.health[i]));
-        units.insert(c.name.clone(), json!(c.unit));
-    }
-    let groups: Vec<Vec<&str>> = d
-        .ambiguity_groups
-        .iter()
-        .map(|g| g.iter().map(|&i| names[i]).collect())
-        .collect();
-    json!({
-        "detected": d.detected,
-        "statistic": d.statistic,
-        "threshold": d.threshold,
-        "fits": d.fits,
-        "fit_threshold": d.fit_threshold,
-        "candidates": candidates,
-        "ambiguity_groups": groups,
-        "health": health,
-        "units": units,
-        "plant_calls": d.plant_calls,
-    })
-}
-
-fn diagnosis_text(spec: &Spec, name: &str, d: &Diagnosis, ms: f64) -> String {
-    let names = cause_names(spec);
-    let components = spec.problem.actions.components();
-    let mut t = format!(
-        "{} — symptoms {name}: {} (χ² {:.1} against the healthy machine, threshold {:.1})\n",
-        spec.name,
-        if d.detected {
-            "fault detected"
-        } else {
-            "no fault detected"
-        },
-        d.statistic,
-        d.threshold
-    );
-    match (d.fits, d.fit_threshold, d.candidates.first()) {
-        (Some(false), Some(limit), Some(top)) => {
-            t += &format!(
-                "NO CANDIDATE FITS: the best has χ² {:.1}, beyond {limit:.1} (the {} quantile for {} symptoms): the machine behaves as no declared fault makes it (another fault, another operating point, a sensor outside its noise); the ranking below is of misfits\n",
-                top.residual,
-                gdmi_diagnosis::diagnose::FIT_QUANTILE,
-                spec.problem.goal.len(),
-            );
-        }
-        (None, _, _) if d.detected => {
-            t += "(not refined on the plant: whether a candidate fits is unknown; --refine-calls N checks it)\n";
-        }
-        _ => {}
-    }
-    t += "rank  weight  residual  calls  causes\n";
-    for (k, c) in d.candidates.iter().enumerate() {
-        let causes = if c.faulty.is_empty() {
-            "healthy".to_string()
-        } else {
-            c.faulty
-                .iter()
-                .map(|&i| {
-                    let unit = &components[i].unit;
-                    format!(
-                        "{} = {:.4}{}{}",
-                        names[i],
-                        c.causes[i],
-                        if unit.is_empty() { "" } else { " " },
-                        unit
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let residual = if c.residual.is_nan() {
-            "-".to_string()
-        } else if c.predicted {
-            format!("~{:.1}", c.residual)
-        } else {
-            format!("{:.1}", c.residual)
-        };
-        t += &format!(
-            "{:<5} {:<7.3} {:<9} {:<6} {causes}\n",
-            k + 1,
-            c.weight,
-            residual,
-            c.plant_calls
-        );
-    }
-    if d.candidates.iter().any(|c| c.predicted) {
-        t += "(~: not simulated; a neighbour of the best fit, its magnitudes and residual \
-              predicted from the screening's linearisation)\n";
-    }
-    let groups: Vec<Vec<&str>> = d
-        .ambiguity_groups
-        .iter()
-        .map(|g| g.iter().map(|&i| names[i]).collect())
-        .collect();
-    t += &format!("ambiguity groups  {}\n", render_groups(&groups));
-    let mut suspects: Vec<(usize, f64)> = d
-        .health
-        .iter()
-        .copied()
-        .enumerate()
-        .filter(|(_, p)| *p >= 0.01)
-        .collect();
-    suspects.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let suspects: Vec<String> = suspects
-        .iter()
-        .map(|(i, p)| format!("{} {:.3}", names[*i], p))
-        .collect();
-    t += &format!(
-        "fault probability {}\n",
-        if suspects.is_empty() {
-            "none above 0.01".to_string()
-        } else {
-            suspects.join(", ")
-        }
-    );
-    t += &format!(
-        "plant calls       {}\nlatency           {ms:.3} ms\n",
-        d.plant_calls
-    );
-    t
 }
