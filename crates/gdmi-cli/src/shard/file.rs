@@ -1,5 +1,6 @@
-//! The results file: JSON lines, a header first (docs/cluster.md); read back, resumed,
-//! and merged over the shards of one run.
+//! The results file: JSON lines, a header first (docs/cluster.md), and one file read
+//! back. [`super::append`] writes one (new, or resumed); [`super::merged`] checks and
+//! merges the files of a run's shards.
 
 use super::stored::{item_of, Item, Num, StoredDiagnosis, StoredResult, StoredScenario};
 use super::{Shard, FORMAT};
@@ -8,10 +9,9 @@ use gdmi_core::TrainingReport;
 use gdmi_diagnosis::threshold::DetectionLimits;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::fs::File;
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 /// What identifies a run: a shard of it may be resumed, or merged with the others, only
 /// when all of this but the shard's index agrees.
@@ -80,7 +80,7 @@ impl Header {
     }
 
     /// What differs from `other`, in words, the shard's index aside when `index` is false.
-    fn differences(&self, other: &Header, index: bool) -> Vec<String> {
+    pub(super) fn differences(&self, other: &Header, index: bool) -> Vec<String> {
         let mut d = vec![];
         let mut field = |name: &str, a: String, b: String| {
             if a != b {
@@ -205,7 +205,7 @@ pub struct ShardFile {
     pub wall_seconds: BTreeMap<String, f64>,
     pub finished: bool,
     /// Bytes up to the end of the last whole line (a killed writer may leave a part).
-    whole: u64,
+    pub(super) whole: u64,
 }
 
 impl ShardFile {
@@ -296,7 +296,7 @@ impl ShardFile {
     }
 
     /// The items of the shard that the file lacks, per key.
-    fn missing(&self) -> Vec<(String, usize)> {
+    pub(super) fn missing(&self) -> Vec<(String, usize)> {
         let items = self.header.shard.items(self.header.items());
         let mut missing = vec![];
         for m in &self.header.keys() {
@@ -308,249 +308,4 @@ impl ShardFile {
         }
         missing
     }
-}
-
-/// Where a run appends its lines, one write and a flush per line, from any thread.
-pub struct Writer {
-    file: Mutex<File>,
-    path: PathBuf,
-}
-
-impl Writer {
-    pub fn line(&self, line: &Line) -> anyhow::Result<()> {
-        let mut text = serde_json::to_string(line)?;
-        text.push('\n');
-        let mut f = self.file.lock().unwrap_or_else(|e| e.into_inner());
-        f.write_all(text.as_bytes())
-            .and_then(|()| f.flush())
-            .with_context(|| format!("cannot write {}", self.path.display()))
-    }
-
-    pub fn end(&self, wall_seconds: BTreeMap<String, f64>) -> anyhow::Result<()> {
-        self.line(&Line::End { wall_seconds })?;
-        let f = self.file.lock().unwrap_or_else(|e| e.into_inner());
-        f.sync_all()
-            .with_context(|| format!("cannot write {}", self.path.display()))
-    }
-}
-
-/// A run's results file, opened: new (its header written), or resumed (what it holds).
-pub struct Opened {
-    pub writer: Writer,
-    /// The items done before, by key and index (empty for a new file).
-    pub done: BTreeMap<(String, usize), Item>,
-    /// The detection limits the file holds.
-    pub limits: Option<DetectionLimits>,
-}
-
-/// Opens `path` for a run with `header`: a new file, or with `resume` an existing one
-/// whose header must be this run's (another spec, seed, method, shard or version is
-/// refused, naming what differs); a last line cut short is cut off. Without `resume` an
-/// existing file is refused: nothing in it is lost.
-pub fn open(path: &Path, header: &Header, resume: bool) -> anyhow::Result<Opened> {
-    let exists = path.exists();
-    if exists && !resume {
-        bail!(
-            "{} exists: give --resume to go on with it, or another --results file",
-            path.display()
-        );
-    }
-    let file = if exists {
-        OpenOptions::new().append(true).open(path)
-    } else {
-        OpenOptions::new().append(true).create_new(true).open(path)
-    }
-    .with_context(|| format!("cannot write {}", path.display()))?;
-    // Held before the file is read: no other gdmi reads, cuts or writes it meanwhile.
-    lock(&file, path)?;
-    let (mut done, mut limits) = (BTreeMap::new(), None);
-    // A file a killed gdmi created but had not written its header to is begun anew.
-    let begun = exists && file.metadata().is_ok_and(|m| m.len() > 0);
-    if begun {
-        let old = ShardFile::read(path)?;
-        let d = old.header.differences(header, true);
-        if !d.is_empty() {
-            bail!(
-                "{}: cannot resume another run's results: {}",
-                path.display(),
-                d.join("; ")
-            );
-        }
-        done = old.items;
-        limits = old.limits;
-        file.set_len(old.whole)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
-    let writer = Writer {
-        file: Mutex::new(file),
-        path: path.to_path_buf(),
-    };
-    if !begun {
-        writer.line(&Line::Header(header.clone()))?;
-    }
-    Ok(Opened {
-        writer,
-        done,
-        limits,
-    })
-}
-
-/// Holds `file` for this process alone (an advisory lock, released when it closes): a
-/// second gdmi given the same results file — two shards named alike, a task requeued
-/// while the first still runs — is refused instead of interleaving its lines.
-fn lock(file: &File, path: &Path) -> anyhow::Result<()> {
-    use std::os::fd::AsRawFd;
-    // SAFETY: flock on a descriptor this function's caller owns.
-    if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } != 0 {
-        let e = std::io::Error::last_os_error();
-        if e.kind() == std::io::ErrorKind::WouldBlock {
-            bail!(
-                "{}: another gdmi is writing this results file",
-                path.display()
-            );
-        }
-        // A file system without locks: go on, as without the check.
-    }
-    Ok(())
-}
-
-/// The shards of one run, checked whole: every shard once, each complete, all of the
-/// same run.
-pub struct Merged {
-    pub header: Header,
-    pub training: BTreeMap<String, Option<TrainingReport>>,
-    pub limits: Option<DetectionLimits>,
-    /// Per key (method), in the header's order: every item in order.
-    pub items: Vec<(String, Vec<Item>)>,
-    pub wall_seconds: BTreeMap<String, f64>,
-}
-
-/// Reads and checks the shards' files: refuses a missing, duplicated or unfinished
-/// shard and one of another run (another spec, seed, method or gdmi version), naming it.
-pub fn merge(paths: &[PathBuf]) -> anyhow::Result<Merged> {
-    let files = paths
-        .iter()
-        .map(|p| ShardFile::read(p))
-        .collect::<anyhow::Result<Vec<_>>>()?;
-    let Some(first) = files.first() else {
-        bail!("name the shards' results files");
-    };
-    let count = first.header.shard.count;
-    let mut by_index: Vec<Option<&ShardFile>> = vec![None; count];
-    for f in &files {
-        let d = f.header.differences(&first.header, false);
-        if !d.is_empty() {
-            bail!(
-                "{} is not a shard of the run of {}: {}",
-                f.path.display(),
-                first.path.display(),
-                d.join("; ")
-            );
-        }
-        let i = f.header.shard.index;
-        if let Some(other) = by_index[i] {
-            bail!(
-                "shard {} twice: {} and {}",
-                f.header.shard,
-                other.path.display(),
-                f.path.display()
-            );
-        }
-        by_index[i] = Some(f);
-    }
-    let absent: Vec<String> = (0..count)
-        .filter(|i| by_index[*i].is_none())
-        .map(|i| format!("{i}/{count}"))
-        .collect();
-    if !absent.is_empty() {
-        let (noun, verb) = if absent.len() == 1 {
-            ("shard", "is")
-        } else {
-            ("shards", "are")
-        };
-        bail!(
-            "{noun} {} of the run of {} {verb} missing (no results file of {} was named)",
-            absent.join(", "),
-            first.path.display(),
-            if absent.len() == 1 { "it" } else { "them" }
-        );
-    }
-    for f in &files {
-        let missing = f.missing();
-        if let Some((m, i)) = missing.first() {
-            let of = if m.is_empty() {
-                String::new()
-            } else {
-                format!(" of {m}")
-            };
-            let which = match missing.len() {
-                1 => format!("1 item is missing, item {i}{of}"),
-                n => format!("{n} items are missing, the first item {i}{of}"),
-            };
-            bail!(
-                "{} (shard {}) is not finished: {which}; run the shard again with --resume",
-                f.path.display(),
-                f.header.shard,
-            );
-        }
-        if !f.finished {
-            bail!(
-                "{} (shard {}) holds all its items but no end line; run the shard again with --resume",
-                f.path.display(),
-                f.header.shard
-            );
-        }
-        for (m, t) in &f.training {
-            if first.training.get(m) != Some(t) {
-                bail!(
-                    "{} and {} trained {m} differently (the runs are not the same)",
-                    f.path.display(),
-                    first.path.display()
-                );
-            }
-        }
-    }
-    if files.iter().any(|f| f.limits != first.limits) {
-        bail!("the shards measured other detection limits (the runs are not the same)");
-    }
-    let header = first.header.clone();
-    let n = header.items();
-    let mut items = vec![];
-    for m in header.keys() {
-        let list = (0..n)
-            .map(|i| {
-                let f = by_index[i % count].expect("every shard is there");
-                f.items[&(m.clone(), i)].clone()
-            })
-            .collect();
-        items.push((m, list));
-    }
-    let mut walls = BTreeMap::new();
-    for f in &files {
-        for (m, w) in &f.wall_seconds {
-            *walls.entry(m.clone()).or_insert(0.0) += w;
-        }
-    }
-    // The plant failures the shards met count for the exit code, as in the whole run.
-    let failures = items
-        .iter()
-        .flat_map(|(_, l)| l)
-        .filter(|i: &&Item| i.plant_failed())
-        .count()
-        + first
-            .training
-            .values()
-            .flatten()
-            .map(|t| t.plant_failures)
-            .sum::<usize>();
-    for _ in 0..failures {
-        gdmi_core::status::note_failed_call();
-    }
-    Ok(Merged {
-        header,
-        training: first.training.clone(),
-        limits: first.limits.clone(),
-        items,
-        wall_seconds: walls,
-    })
 }

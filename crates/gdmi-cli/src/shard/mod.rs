@@ -18,10 +18,13 @@
 //!   `{"line": "simulated", "item", "calls", "scenario", "symptoms"}`;
 //! - `{"line": "end", "wall_seconds": {method: seconds}}` when the shard finished.
 
+mod append;
 mod file;
+mod merged;
 mod stored;
 
-pub use file::{merge, spec_hash_of, Header, Line, Merged};
+pub use file::{spec_hash_of, Header, Line};
+pub use merged::{merge, Merged};
 pub use stored::{Item, Record};
 
 use anyhow::{bail, Context};
@@ -143,7 +146,7 @@ impl ShardArg {
 /// A command's shard and its `--results` file, once opened.
 pub struct Sink {
     pub shard: Shard,
-    opened: Option<file::Opened>,
+    opened: Option<append::Opened>,
     walls: Mutex<BTreeMap<String, f64>>,
     /// The first line that could not be written (the run was then stopped).
     failed: Mutex<Option<anyhow::Error>>,
@@ -161,7 +164,7 @@ impl Sink {
             None => Shard::ALL,
         };
         let opened = match &flags.results {
-            Some(path) => Some(file::open(path, &header(shard)?, flags.resume)?),
+            Some(path) => Some(append::open(path, &header(shard)?, flags.resume)?),
             None => None,
         };
         Ok(Sink {
