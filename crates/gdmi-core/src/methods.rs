@@ -5,6 +5,19 @@
 //! Settings are set by name, `key=value` with a JSON value (`gdmi-paper` with
 //! `learning_rate=0.1`; `gdmi-amortized` also takes `train.<field>`); a name may carry
 //! them, `gdmi[replay_steps=0;learned_steps=false]`, for ablations in one argument.
+//!
+//! Here: the enum of methods and what it does by arm; `validate` holds the settings'
+//! errors, checks and limits, `parse` the settings by name (`name[key=value;...]`, a
+//! field set from its JSON value).
+
+mod parse;
+mod validate;
+
+pub use parse::{in_words, split_setting, split_settings, Sets};
+pub use validate::{
+    at_least_one, at_most, non_negative, positive, SettingsError, Validate, MAX_EPOCHS,
+    MAX_MEMORY_PAIRS, MAX_STEPS, MAX_TRAINING_CALLS,
+};
 
 use crate::amortized::{GdmiAmortized, TrainingSettings};
 use crate::baselines::{
@@ -14,94 +27,7 @@ use crate::gdmi::{Gdmi, GdmiSettings};
 use crate::gdmi_paper::{GdmiPaper, PaperSettings};
 use crate::method::Method;
 use crate::sampler::GoalSampler;
-use serde::de::DeserializeOwned;
-use serde::Serialize;
-use thiserror::Error;
-
-/// A setting that is not one of the method's, or a value it cannot take.
-#[derive(Debug, Clone, PartialEq, Eq, Error)]
-#[error("{message}")]
-pub struct SettingsError {
-    /// The setting at fault (`learning_rate`, `train.window`), empty for the method name.
-    pub key: String,
-    /// The method has no setting `key` (else the value is what is wrong).
-    pub unknown: bool,
-    pub message: String,
-}
-
-impl SettingsError {
-    pub fn new(key: &str, message: impl Into<String>) -> Self {
-        SettingsError {
-            key: key.to_string(),
-            unknown: false,
-            message: message.into(),
-        }
-    }
-}
-
-/// Settings a method checks before any work: each value within what it can take.
-pub trait Validate {
-    fn validate(&self) -> Result<(), SettingsError>;
-}
-
-/// `key` must be a finite number greater than 0.
-pub fn positive(key: &str, v: f64) -> Result<(), SettingsError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(SettingsError::new(
-            key,
-            format!("setting `{key}`: expected a number greater than 0, found {v}"),
-        ))
-    }
-}
-
-/// `key` must be a finite number of at least 0.
-pub fn non_negative(key: &str, v: f64) -> Result<(), SettingsError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(SettingsError::new(
-            key,
-            format!("setting `{key}`: expected a number of at least 0, found {v}"),
-        ))
-    }
-}
-
-/// `key` must be at least 1.
-pub fn at_least_one(key: &str, v: usize) -> Result<(), SettingsError> {
-    if v >= 1 {
-        Ok(())
-    } else {
-        Err(SettingsError::new(
-            key,
-            format!("setting `{key}`: expected at least 1"),
-        ))
-    }
-}
-
-/// The most steps of work a setting may ask for per plant call or per training sample
-/// (`replay_steps`, `inner_steps`, ...): far above any default (20 at most), low enough
-/// that a call cannot be made to run for days.
-pub const MAX_STEPS: usize = 1_000_000;
-/// The most passes over a training set (`epochs`, `forward_epochs`, ...).
-pub const MAX_EPOCHS: usize = 100_000;
-/// The most pairs a learner keeps (`memory`): about 1 GiB of them.
-pub const MAX_MEMORY_PAIRS: usize = 10_000_000;
-/// The most plant calls of a training phase (`train.calls`).
-pub const MAX_TRAINING_CALLS: usize = 100_000_000;
-
-/// `key` must be at most `max` (the limit named in the message, see docs/limits.md).
-pub fn at_most(key: &str, v: usize, max: usize) -> Result<(), SettingsError> {
-    if v <= max {
-        Ok(())
-    } else {
-        Err(SettingsError::new(
-            key,
-            format!("setting `{key}`: {v} is more than the limit of {max} (docs/limits.md)"),
-        ))
-    }
-}
+use parse::{field_names, set_field, SetError};
 
 /// A method and its settings.
 #[derive(Debug, Clone, PartialEq)]
@@ -312,119 +238,6 @@ impl MethodSettings {
             }),
         }
     }
-}
-
-/// `key=value` pairs, as written.
-pub type Sets<'a> = Vec<(&'a str, &'a str)>;
-
-/// Splits `gdmi[a=1;b=true]` into `gdmi` and its `key=value` settings.
-pub fn split_settings(text: &str) -> Result<(&str, Sets<'_>), SettingsError> {
-    let Some((name, rest)) = text.split_once('[') else {
-        return Ok((text.trim(), vec![]));
-    };
-    let inner = rest.strip_suffix(']').ok_or_else(|| {
-        SettingsError::new(
-            "",
-            format!("method `{text}`: expected `name[key=value;...]`"),
-        )
-    })?;
-    let sets = inner
-        .split(';')
-        .filter(|kv| !kv.trim().is_empty())
-        .map(|kv| {
-            split_setting(kv).map_err(|e| SettingsError::new("", format!("method `{text}`: {e}")))
-        })
-        .collect::<Result<Sets<'_>, _>>()?;
-    for (i, (key, _)) in sets.iter().enumerate() {
-        if sets[..i].iter().any(|(k, _)| k == key) {
-            return Err(SettingsError::new(
-                key,
-                format!("method `{text}`: setting `{key}` is given twice"),
-            ));
-        }
-    }
-    Ok((name.trim(), sets))
-}
-
-/// Splits `key=value`.
-pub fn split_setting(kv: &str) -> Result<(&str, &str), SettingsError> {
-    match kv.split_once('=') {
-        Some((k, v)) => Ok((k.trim(), v.trim())),
-        None => Err(SettingsError::new(
-            kv.trim(),
-            format!("`{}` is not `key=value`", kv.trim()),
-        )),
-    }
-}
-
-/// The field names of `settings`, each after `prefix`.
-fn field_names<T: Serialize>(settings: &T, prefix: &str) -> Vec<String> {
-    match serde_json::to_value(settings) {
-        Ok(serde_json::Value::Object(m)) => m.keys().map(|k| format!("{prefix}{k}")).collect(),
-        _ => vec![],
-    }
-}
-
-/// Why a setting could not be set.
-enum SetError {
-    /// The settings have no such field; these are theirs.
-    Unknown(Vec<String>),
-    /// The value does not fit the field.
-    Bad(SettingsError),
-}
-
-/// Sets field `field` of `settings` to `v` (reported as `prefix` + `field`).
-fn set_field<T: Serialize + DeserializeOwned>(
-    settings: &mut T,
-    field: &str,
-    v: serde_json::Value,
-    prefix: &str,
-) -> Result<(), SetError> {
-    let key = format!("{prefix}{field}");
-    let bad = |e: serde_json::Error| {
-        SetError::Bad(SettingsError::new(
-            &key,
-            format!("setting `{key}`: {}", in_words(&e.to_string())),
-        ))
-    };
-    let mut value = serde_json::to_value(&*settings).map_err(bad)?;
-    match value.as_object_mut() {
-        Some(map) if map.contains_key(field) => {
-            map.insert(field.to_string(), v);
-        }
-        _ => return Err(SetError::Unknown(field_names(settings, prefix))),
-    }
-    *settings = serde_json::from_value(value).map_err(bad)?;
-    Ok(())
-}
-
-/// serde's `message` with the Rust types it names (`expected usize`) in a user's words
-/// (`expected a whole number of at least 0`): for settings and for specs.
-pub fn in_words(message: &str) -> String {
-    let mut message = message.to_string();
-    for (rust, words) in [
-        (
-            "expected usize",
-            "expected a whole number of at least 0 (digits, like 2000)",
-        ),
-        (
-            "expected u64",
-            "expected a whole number of at least 0 (digits, like 7)",
-        ),
-        (
-            "expected u32",
-            "expected a whole number of at least 0 (digits, like 7)",
-        ),
-        ("expected f64", "expected a number"),
-    ] {
-        if let Some(at) = message.find(rust) {
-            let next = message[at + rust.len()..].chars().next();
-            if !matches!(next, Some(c) if c.is_alphanumeric()) {
-                message.replace_range(at..at + rust.len(), words);
-            }
-        }
-    }
-    message
 }
 
 #[cfg(test)]
