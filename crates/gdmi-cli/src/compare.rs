@@ -206,7 +206,7 @@ fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row])
         "{} — {n} goals, seed {seed}, cap {max_calls} plant calls per goal",
         spec.name
     );
-    let error_head = match crate::solve::goal_unit(spec) {
+    let error_head = match crate::goal_error::unit(spec) {
         Some(u) => format!("error p50 ({u})"),
         None => "error p50".to_string(),
     };
@@ -261,7 +261,7 @@ fn print_table(spec: &Spec, n: usize, seed: u64, max_calls: usize, rows: &[Row])
         println!("{}", cells.join("  ").trim_end());
     }
     println!("(plant calls are per goal; training calls are spent once per method)");
-    println!("{}", crate::solve::error_note(spec));
+    println!("{}", crate::goal_error::note(spec));
 }
 
 /// One row per goal and method: the goal, whether it was reached, its calls and error

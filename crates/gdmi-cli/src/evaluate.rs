@@ -243,7 +243,7 @@ pub(crate) fn report(
                 fixed(s.plant_calls.max, 0),
                 fixed(s.plant_calls.mean, 1)
             );
-            let unit = crate::solve::goal_unit(spec).map_or(String::new(), |u| format!(" {u}"));
+            let unit = crate::goal_error::unit_suffix(spec);
             println!(
                 "error           median {}{unit}, p90 {}{unit}",
                 fixed(s.error.median, 5),
@@ -288,7 +288,7 @@ pub(crate) fn report(
                 }
             }
             println!("wall time       {wall:.2} s");
-            println!("{}", crate::solve::error_note(spec));
+            println!("{}", crate::goal_error::note(spec));
         }
     }
     Ok(())
@@ -308,19 +308,14 @@ fn arm_sides(
     spec: &gdmi_spec::Spec,
     results: &[gdmi_core::GoalResult],
 ) -> Option<(EvaluationSummary, EvaluationSummary)> {
-    let arm = match &spec.plant {
-        gdmi_spec::PlantBinding::Arm(arm) => arm,
-        _ => return None,
-    };
+    let base = base_x(spec)?;
     let ix = spec
         .problem
         .goal
         .iter()
         .position(|g| g.component.name == "x")?;
-    let (front, behind): (Vec<_>, Vec<_>) = results
-        .iter()
-        .cloned()
-        .partition(|r| r.goal[ix] >= arm.base[0]);
+    let (front, behind): (Vec<_>, Vec<_>) =
+        results.iter().cloned().partition(|r| r.goal[ix] >= base);
     Some((
         EvaluationSummary::of(&front),
         EvaluationSummary::of(&behind),

@@ -21,6 +21,7 @@ mod evaluate;
 mod experiment;
 mod fmu;
 mod fmu_isolated;
+mod goal_error;
 mod library_probe;
 mod merge;
 mod output;

@@ -2,6 +2,7 @@
 //! plant call and an optional plot of the arm's learning sequence.
 
 use crate::cli::{Format, SolveArgs};
+use crate::goal_error;
 use crate::output::{csv_field, csv_number, write_atomic};
 use crate::resolve::{Overrides, RunArgs};
 use anyhow::Context;
@@ -146,70 +147,6 @@ fn fmt_named(names: &[String], values: &[f64], units: &[String]) -> String {
         .join(", ")
 }
 
-/// The unit every goal component shares, if they share one (`m` for the arm's x, y).
-pub(crate) fn goal_unit(spec: &Spec) -> Option<&str> {
-    let mut units = spec.problem.goal.iter().map(|g| g.component.unit.as_str());
-    let first = units.next()?;
-    (!first.is_empty() && units.all(|u| u == first)).then_some(first)
-}
-
-/// `x` with three significant digits.
-fn significant(x: f64) -> String {
-    if x > 0.0 && x.is_finite() {
-        let decimals = (2.0 - x.log10().floor()).max(0.0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        format!("{x}")
-    }
-}
-
-/// What a text report's `error` is, as two footnote lines (no newline at the end): the distance it measures and
-/// in what unit, and how it relates to the per-coordinate tolerances that decide
-/// whether a goal is reached (a reached goal's error may exceed one tolerance).
-pub(crate) fn error_note(spec: &Spec) -> String {
-    let goal = &spec.problem.goal;
-    let unit = goal_unit(spec);
-    let with_unit = |x: String, u: &str| {
-        if u.is_empty() {
-            x
-        } else {
-            format!("{x} {u}")
-        }
-    };
-    let units = match unit {
-        Some(u) => format!("in {u}"),
-        None if goal.iter().all(|g| g.component.unit.is_empty()) => {
-            "in the goal's units".to_string()
-        }
-        None => "in each coordinate's own unit".to_string(),
-    };
-    let each: Vec<String> = goal
-        .iter()
-        .map(|g| {
-            let (name, u, t) = (&g.component.name, &g.component.unit, g.tolerance);
-            let slack = if t > 0.0 {
-                format!(" − {}", with_unit(t.to_string(), u))
-            } else {
-                String::new()
-            };
-            match g.kind {
-                gdmi_core::GoalKind::Target => format!("{name} ±{}", with_unit(t.to_string(), u)),
-                gdmi_core::GoalKind::Min(_) => format!("{name} ≥ its bound{slack}"),
-                gdmi_core::GoalKind::Max(_) => {
-                    format!("{name} ≤ its bound{}", slack.replace('−', "+"))
-                }
-            }
-        })
-        .collect();
-    let most = goal.iter().map(|g| g.tolerance.powi(2)).sum::<f64>().sqrt();
-    format!(
-        "(error: the Euclidean distance from goal to outcome, {units})\n\
-         (reached: every coordinate within its tolerance, {}; so a reached goal's error can be up to {})",
-        each.join(", "),
-        with_unit(significant(most), unit.unwrap_or(""))
-    )
-}
-
 fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
     let (goal_n, action_n) = (goal_names(spec), action_names(spec));
     let goal_u: Vec<String> = spec
@@ -225,7 +162,7 @@ fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
         .iter()
         .map(|c| c.unit.clone())
         .collect();
-    let unit = goal_unit(spec).map_or(String::new(), |u| format!(" {u}"));
+    let unit = goal_error::unit_suffix(spec);
     println!("{} — method {method}, seed {seed}", spec.name);
     for (i, r) in results.iter().enumerate() {
         let how = match &r.outcome {
@@ -267,7 +204,7 @@ fn print_text(spec: &Spec, method: &str, seed: u64, results: &[GoalResult]) {
     }
     let reached = results.iter().filter(|r| r.reached()).count();
     println!("{reached} of {} goals reached", results.len());
-    println!("{}", error_note(spec));
+    println!("{}", goal_error::note(spec));
 }
 
 /// One row per plant call: `call,kind,error`, then every goal, action and outcome

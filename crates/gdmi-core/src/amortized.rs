@@ -59,6 +59,7 @@ pub struct TrainingSettings {
     /// units), as `gdmi`'s `home` does, instead of the learner's proposal: on a
     /// redundant plant the pairs then come from postures near home, one branch of the
     /// inverse, which the learner can fit. Solving still starts from the proposal.
+    /// `None` leaves the training goals to the method's own `home`.
     pub home: Option<f64>,
 }
 
@@ -135,7 +136,9 @@ pub fn train(
     trainer.settings.learning_rate = settings.learning_rate;
     trainer.settings.restart_noise = Some(settings.restart_noise);
     trainer.settings.patience = settings.patience;
-    trainer.settings.home = settings.home;
+    if settings.home.is_some() {
+        trainer.settings.home = settings.home;
+    }
     let mut window: Vec<f64> = Vec::with_capacity(settings.window);
     // Rounds that made no plant call: bounded, so that training always ends.
     let mut idle = 0usize;

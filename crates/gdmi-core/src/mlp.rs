@@ -252,37 +252,16 @@ impl Mlp {
         for k in (0..last).rev() {
             let (lower, upper) = self.deltas.split_at_mut(k + 1);
             let (d, up) = (lower[k].as_mut_slice(), upper[0].as_slice());
-            // d = Wᵀ δ, times the activation's slope. Each d_j is the dot product of
-            // column j of the column-major W with δ, summed in row order; four columns
-            // at a time, so that four independent sums hide each other's latency
-            // instead of one chain of dependent additions (the same bits).
+            // d = Wᵀ δ (one dot product per column of W), times the activation's slope.
             let w = &self.layers[k + 1].w;
             let act = self.layers[k].activation;
-            let rows = w.nrows();
-            let mut columns = w.as_slice().chunks_exact(rows);
-            let mut out = d.chunks_exact_mut(4);
-            for four in out.by_ref() {
-                let (c0, c1, c2, c3) = (
-                    columns.next().unwrap_or_default(),
-                    columns.next().unwrap_or_default(),
-                    columns.next().unwrap_or_default(),
-                    columns.next().unwrap_or_default(),
-                );
-                let (c0, c1, c2, c3) = (&c0[..rows], &c1[..rows], &c2[..rows], &c3[..rows]);
-                let mut sums = [-0.0f64; 4];
-                for (i, &u) in up[..rows].iter().enumerate() {
-                    sums[0] += c0[i] * u;
-                    sums[1] += c1[i] * u;
-                    sums[2] += c2[i] * u;
-                    sums[3] += c3[i] * u;
-                }
-                four.copy_from_slice(&sums);
-            }
-            for (v, col) in out.into_remainder().iter_mut().zip(columns) {
-                *v = col.iter().zip(up).map(|(a, b)| a * b).sum();
-            }
-            for (v, &y) in d.iter_mut().zip(self.acts[k + 1].iter()) {
-                *v *= act.slope(y);
+            for ((v, col), &y) in d
+                .iter_mut()
+                .zip(w.as_slice().chunks_exact(w.nrows()))
+                .zip(self.acts[k + 1].iter())
+            {
+                let dot: f64 = col.iter().zip(up).map(|(a, b)| a * b).sum();
+                *v = dot * act.slope(y);
             }
         }
     }

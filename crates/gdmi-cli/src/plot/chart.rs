@@ -67,6 +67,14 @@ pub fn line_chart(
             tick(x)
         );
     }
+    let tick_label = |svg: &mut String, y: f64, text: String| {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{}" y="{:.1}" text-anchor="end">{text}</text>"#,
+            left - 6.0,
+            py(y) + 4.0,
+        );
+    };
     if log_y {
         for (y, major) in log_ticks(y0 as i32, y1 as i32) {
             let grid = if major { "#ddd" } else { "#f2f2f2" };
@@ -77,24 +85,12 @@ pub fn line_chart(
                 py(y),
                 py(y)
             );
-            let _ = writeln!(
-                svg,
-                r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
-                left - 6.0,
-                py(y) + 4.0,
-                decimal(y)
-            );
+            tick_label(&mut svg, y, decimal(y));
         }
     } else {
         for k in 0..=4 {
             let y = y0 + (y1 - y0) * k as f64 / 4.0;
-            let _ = writeln!(
-                svg,
-                r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
-                left - 6.0,
-                py(y) + 4.0,
-                tick(y)
-            );
+            tick_label(&mut svg, y, tick(y));
         }
     }
     let _ = writeln!(

@@ -42,7 +42,8 @@ pub struct GdmiSettings {
     pub learned_steps: bool,
     /// Initial trust radius of a step, network units.
     pub trust: f64,
-    /// Finite-difference step of the secant model's first Jacobian, network units.
+    /// Finite-difference step of the secant model's measurements, network units: of
+    /// each component for the first Jacobian, or along each of the `directions`.
     pub probe: f64,
     /// How the secant model is measured. 0: by finite differences in every action
     /// component (one call each), then updated by Broyden's rule from each step and

@@ -106,12 +106,9 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
     /// (with `home`) the home posture jittered twice as much as the first start.
     pub(super) fn restart_code(&self, run: &mut Run<'_>) -> Vec<f64> {
         let problem = run.problem;
-        match self.settings.restart_noise {
-            None if self.settings.home.is_some() => {
-                let at = vec![0.0; problem.action_dim()];
-                jittered(run, at, 2.0 * self.settings.home.unwrap_or_default())
-            }
-            None => {
+        match (self.settings.restart_noise, self.settings.home) {
+            (None, Some(noise)) => jittered(run, vec![0.0; problem.action_dim()], 2.0 * noise),
+            (None, None) => {
                 let action: Vec<f64> = problem
                     .actions
                     .components()
@@ -120,7 +117,7 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
                     .collect();
                 to_search(problem.actions.components(), &action, None)
             }
-            Some(size) => {
+            (Some(size), _) => {
                 let mut code = vec![0.0; problem.actions.width()];
                 let input = run.learner_input(&self.goal_code);
                 run.net.predict(&input, &mut code);
