@@ -58,7 +58,7 @@ pub fn main() -> ExitCode {
         gdmi_worker::set_host(exe);
     }
     gdmi_fmu::set_library_probe(|library| {
-        library_probe::run(library).map_err(gdmi_fmu::BinaryError)
+        library_probe::run(library).map_err(|e| gdmi_fmu::BinaryError(e.to_string()))
     });
     // What killed runs left in the temporary folder (unpacked FMUs, workers' folders)
     // goes now: only folders of gdmi's naming whose owner is gone (gdmi-temp).
@@ -232,7 +232,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             .iter()
             .map(|(field, path)| paths::Named { flag: field, path }),
     );
-    paths::check(&inputs, &outputs).map_err(anyhow::Error::msg)?;
+    paths::check(&inputs, &outputs)?;
     match cli.command {
         cli::Command::Check(args) => check(&args.spec),
         cli::Command::Solve(args) => solve::run(args),

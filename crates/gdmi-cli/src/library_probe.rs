@@ -14,9 +14,52 @@ pub const LOADED: &str = "gdmi: the library loaded";
 /// How long a library may take to load.
 pub const LOAD_LIMIT: Duration = Duration::from_secs(60);
 
+/// Why a library could not be tried, or how loading it went wrong in the child.
+#[derive(Debug)]
+pub enum ProbeError {
+    /// gdmi's own executable, which the child runs, cannot be found.
+    NoExecutable(std::io::Error),
+    /// The child cannot be started.
+    NoProcess(std::io::Error),
+    /// gdmi was interrupted while the child loaded the library.
+    Interrupted,
+    /// Loading did not end within [`LOAD_LIMIT`].
+    Hung,
+    /// The child ended (`how`) without loading the library; `said` is the end of what it
+    /// printed.
+    Failed { how: String, said: Vec<String> },
+}
+
+impl std::fmt::Display for ProbeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ProbeError::NoExecutable(e) => write!(f, "cannot find gdmi itself: {e}"),
+            ProbeError::NoProcess(e) => write!(f, "cannot start a process to load it in: {e}"),
+            ProbeError::Interrupted => write!(f, "interrupted while the library was tried"),
+            ProbeError::Hung => write!(
+                f,
+                "loading the library did not end within {} s (its initialisers hang); it was not loaded into gdmi",
+                LOAD_LIMIT.as_secs()
+            ),
+            ProbeError::Failed { how, said } => {
+                write!(
+                    f,
+                    "loading the library {how} in a process of its own, so it was not loaded into gdmi"
+                )?;
+                if !said.is_empty() {
+                    write!(f, "; it said: {}", said.join(" / "))?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl std::error::Error for ProbeError {}
+
 /// Loads `library` in a child gdmi; `Err` says how that went wrong.
-pub fn run(library: &Path) -> Result<(), String> {
-    let exe = std::env::current_exe().map_err(|e| format!("cannot find gdmi itself: {e}"))?;
+pub fn run(library: &Path) -> Result<(), ProbeError> {
+    let exe = std::env::current_exe().map_err(ProbeError::NoExecutable)?;
     let mut child = Command::new(exe)
         .args(["worker", "--probe-library"])
         .arg(library)
@@ -24,7 +67,7 @@ pub fn run(library: &Path) -> Result<(), String> {
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .map_err(|e| format!("cannot start a process to load it in: {e}"))?;
+        .map_err(ProbeError::NoProcess)?;
     let deadline = Instant::now() + LOAD_LIMIT;
     let status = loop {
         match child.try_wait() {
@@ -32,16 +75,13 @@ pub fn run(library: &Path) -> Result<(), String> {
             Ok(None) if gdmi_core::status::interrupted() => {
                 let _ = child.kill();
                 let _ = child.wait();
-                return Err("interrupted while the library was tried".into());
+                return Err(ProbeError::Interrupted);
             }
             Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(1)),
             Ok(None) | Err(_) => {
                 let _ = child.kill();
                 let _ = child.wait();
-                return Err(format!(
-                    "loading the library did not end within {} s (its initialisers hang); it was not loaded into gdmi",
-                    LOAD_LIMIT.as_secs()
-                ));
+                return Err(ProbeError::Hung);
             }
         }
     };
@@ -60,7 +100,7 @@ pub fn run(library: &Path) -> Result<(), String> {
         return Ok(());
     }
     let tail: Vec<&str> = said.lines().rev().take(5).collect();
-    let tail: Vec<&str> = tail.into_iter().rev().collect();
+    let said = tail.into_iter().rev().map(str::to_string).collect();
     let how = {
         use std::os::unix::process::ExitStatusExt;
         match (status.signal(), status.code()) {
@@ -70,14 +110,7 @@ pub fn run(library: &Path) -> Result<(), String> {
             _ => "ended".to_string(),
         }
     };
-    Err(format!(
-        "loading the library {how} in a process of its own, so it was not loaded into gdmi{}",
-        if tail.is_empty() {
-            String::new()
-        } else {
-            format!("; it said: {}", tail.join(" / "))
-        }
-    ))
+    Err(ProbeError::Failed { how, said })
 }
 
 fn signal_name(sig: i32) -> &'static str {

@@ -104,12 +104,98 @@ fn identity(p: &Path) -> Identity {
     }
 }
 
+/// Why an output cannot be written where the command line puts it (`flag` names it).
+#[derive(Debug)]
+pub enum OutputError {
+    /// The output is a file the command reads (`what` says which).
+    IsInput {
+        flag: &'static str,
+        path: PathBuf,
+        what: String,
+        input: PathBuf,
+    },
+    /// The output is also the output of `other`.
+    IsAnotherOutput {
+        flag: &'static str,
+        path: PathBuf,
+        other: &'static str,
+    },
+    IsFolder {
+        flag: &'static str,
+        path: PathBuf,
+    },
+    NoFolder {
+        flag: &'static str,
+        path: PathBuf,
+        folder: PathBuf,
+    },
+    NotAFileName {
+        flag: &'static str,
+        path: PathBuf,
+    },
+    /// `target` (the output, or its folder) cannot be written.
+    NotWritable {
+        flag: &'static str,
+        path: PathBuf,
+        target: PathBuf,
+        error: std::io::Error,
+    },
+}
+
+impl std::fmt::Display for OutputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            OutputError::IsInput {
+                flag,
+                path,
+                what,
+                input,
+            } => write!(
+                f,
+                "{flag} {}: is {what} (`{}`); writing it would destroy it",
+                path.display(),
+                input.display()
+            ),
+            OutputError::IsAnotherOutput { flag, path, other } => write!(
+                f,
+                "{flag} {}: is also the {other} file; give each output a file of its own",
+                path.display()
+            ),
+            OutputError::IsFolder { flag, path } => {
+                write!(f, "{flag} {}: is a folder; expected a file", path.display())
+            }
+            OutputError::NoFolder { flag, path, folder } => write!(
+                f,
+                "{flag} {}: the folder {} does not exist",
+                path.display(),
+                folder.display()
+            ),
+            OutputError::NotAFileName { flag, path } => {
+                write!(f, "{flag} {}: not a file name", path.display())
+            }
+            OutputError::NotWritable {
+                flag,
+                path,
+                target,
+                error,
+            } => write!(
+                f,
+                "{flag} {}: {} cannot be written ({error})",
+                path.display(),
+                target.display()
+            ),
+        }
+    }
+}
+
+impl std::error::Error for OutputError {}
+
 /// Checks every output: not an input, not another output, not a folder, in a folder
 /// that exists and can be written. A special file (a FIFO, `/dev/null`) is written in
 /// place, so it may be an output.
-pub fn check(inputs: &[Named], outputs: &[Named]) -> Result<(), String> {
+pub fn check(inputs: &[Named], outputs: &[Named]) -> Result<(), OutputError> {
     for (i, o) in outputs.iter().enumerate() {
-        let shown = o.path.display();
+        let (flag, path) = (o.flag, o.path.to_path_buf());
         let id = identity(o.path);
         if let Some(input) = inputs.iter().find(|n| identity(n.path) == id) {
             let what = match input.flag {
@@ -117,44 +203,48 @@ pub fn check(inputs: &[Named], outputs: &[Named]) -> Result<(), String> {
                 f if f.starts_with("plant.") => format!("the spec's `{f}`"),
                 _ => "the file this command reads".to_string(),
             };
-            return Err(format!(
-                "{} {shown}: is {what} (`{}`); writing it would destroy it",
-                o.flag,
-                input.path.display()
-            ));
+            return Err(OutputError::IsInput {
+                flag,
+                path,
+                what,
+                input: input.path.to_path_buf(),
+            });
         }
         if let Some(other) = outputs[..i].iter().find(|n| identity(n.path) == id) {
-            return Err(format!(
-                "{} {shown}: is also the {} file; give each output a file of its own",
-                o.flag, other.flag
-            ));
+            return Err(OutputError::IsAnotherOutput {
+                flag,
+                path,
+                other: other.flag,
+            });
         }
         if o.path.is_dir() {
-            return Err(format!("{} {shown}: is a folder; expected a file", o.flag));
+            return Err(OutputError::IsFolder { flag, path });
         }
         let folder = match o.path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),
         };
         if !folder.is_dir() {
-            return Err(format!(
-                "{} {shown}: the folder {} does not exist",
-                o.flag,
-                folder.display()
-            ));
+            return Err(OutputError::NoFolder {
+                flag,
+                path,
+                folder: folder.to_path_buf(),
+            });
         }
         let special = std::fs::metadata(o.path).is_ok_and(|m| !m.is_file());
         let target = if special { o.path } else { folder };
-        let c = std::ffi::CString::new(target.as_os_str().as_encoded_bytes())
-            .map_err(|_| format!("{} {shown}: not a file name", o.flag))?;
+        let Ok(c) = std::ffi::CString::new(target.as_os_str().as_encoded_bytes()) else {
+            return Err(OutputError::NotAFileName { flag, path });
+        };
         // SAFETY: access() only reads the path given.
         if unsafe { libc::access(c.as_ptr(), libc::W_OK) } != 0 {
-            return Err(format!(
-                "{} {shown}: {} cannot be written ({})",
-                o.flag,
-                target.display(),
-                std::io::Error::last_os_error()
-            ));
+            let error = std::io::Error::last_os_error();
+            return Err(OutputError::NotWritable {
+                flag,
+                path,
+                target: target.to_path_buf(),
+                error,
+            });
         }
     }
     Ok(())
