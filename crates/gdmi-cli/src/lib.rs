@@ -318,19 +318,20 @@ impl Chosen {
     }
 }
 
-/// Picks the method and readies its learner: with a model, the default method is `gdmi`
-/// and goals start from the model's learner; otherwise a method with a training phase
-/// (`direct`, `indirect`, `gdmi-amortized`) spends up to `training_calls` on it first.
+/// Picks the method and readies its learner: with a model (`--model`), the default
+/// method is `gdmi` and goals start from the model's learner; otherwise a method with a
+/// training phase (`direct`, `indirect`, `gdmi-amortized`) spends up to
+/// `--training-calls` on it first.
 pub(crate) fn choose_method(
     spec: &gdmi_spec::Spec,
     method: Option<&str>,
     sets: &[String],
-    model: Option<&std::path::Path>,
+    start: &cli::StartFlags,
     seed: u64,
-    training_calls: usize,
 ) -> anyhow::Result<Chosen> {
+    let training_calls = start.training_calls;
     resolve::training_budget(spec, training_calls, "--training-calls")?;
-    let model = match model {
+    let model = match start.model.as_deref() {
         Some(path) => Some(gdmi_spec::Model::load(path, spec).map_err(anyhow::Error::msg)?),
         None => None,
     };
