@@ -2,7 +2,7 @@
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
 use super::{
-    cut_note, goal_json, goal_text, print_json, summary_row, write_plot, Jobs, Setup,
+    cut_note, goal_json, goal_text, print_json, run_trials, summary_row, write_plot, Setup,
     SUMMARY_HEADER,
 };
 use crate::cli::{AbaArgs, Format};
@@ -40,22 +40,18 @@ pub fn run(
         }
     };
     let total = args.hidden.len() * settings.trials;
-    let jobs = Jobs::open(c, &spec, "aba", total)?;
-    let bar = crate::progress::bar(total, "trials");
-    let report = pool.install(|| {
-        aba(
-            &spec.problem,
-            method.as_ref(),
+    let report = run_trials(c, &spec, &pool, "aba", total, |done, jobs| {
+        let (problem, method) = (&spec.problem, method.as_ref());
+        Ok(aba(
+            problem,
+            method,
             &args.hidden,
             &goals,
             &settings,
-            &|| bar.inc(1),
-            &jobs,
-        )
-    });
-    bar.finish_and_clear();
-    jobs.finish()?;
-    jobs.note();
+            done,
+            jobs,
+        ))
+    })?;
     let goals_json = match &goals {
         AbaGoals::Fixed { a, b } => {
             json!({"kind": "fixed", "A": goal_json(&spec, a), "B": goal_json(&spec, b)})

@@ -1,7 +1,7 @@
 //! `gdmi experiment frozen`: a joint of an arm jams mid-run, beside a control run.
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{print_report, summary_row, write_plot, Jobs, Setup, SUMMARY_HEADER};
+use super::{print_report, run_trials, summary_row, write_plot, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, FrozenArgs, JamAngleArg};
 use crate::output::{emit, fixed};
 use anyhow::{bail, Context};
@@ -105,23 +105,17 @@ pub fn run(
         angle,
         reachable: Some(&reach),
     };
-    let jobs = Jobs::open(c, &spec, "frozen", settings.trials)?;
-    let bar = crate::progress::bar(settings.trials, "trials");
-    let report = pool
-        .install(|| {
-            frozen(
-                &spec.problem,
-                method.as_ref(),
-                &fault,
-                &settings,
-                &|| bar.inc(1),
-                &jobs,
-            )
-        })
-        .context("the plant failed while drawing the goals")?;
-    bar.finish_and_clear();
-    jobs.finish()?;
-    jobs.note();
+    let report = run_trials(c, &spec, &pool, "frozen", settings.trials, |done, jobs| {
+        frozen(
+            &spec.problem,
+            method.as_ref(),
+            &fault,
+            &settings,
+            done,
+            jobs,
+        )
+        .context("the plant failed while drawing the goals")
+    })?;
     let at_text = match at {
         FreezeAt::Call(c) => format!("after call {c}"),
         FreezeAt::Halfway => "halfway through each control run".to_string(),

@@ -2,7 +2,7 @@
 
 use super::plot::{grouped_bars, Bar, CALLS_LABEL};
 use super::{
-    learning_settings, print_report, summary_row, write_plot, Jobs, Setup, SUMMARY_HEADER,
+    learning_settings, print_report, run_trials, summary_row, write_plot, Setup, SUMMARY_HEADER,
 };
 use crate::cli::{Format, HiddenArgs};
 use crate::output::emit;
@@ -47,21 +47,16 @@ pub fn run(
         .sample(&spec.problem, settings.trials, &mut settings.goal_rng())
         .context("the plant failed while sampling goals")?;
     let total = cells.len() * settings.trials;
-    let jobs = Jobs::open(c, &spec, "hidden", total)?;
-    let bar = crate::progress::bar(total, "trials");
-    let report = pool.install(|| {
-        hidden_sweep(
+    let report = run_trials(c, &spec, &pool, "hidden", total, |done, jobs| {
+        Ok(hidden_sweep(
             &spec.problem,
             &cells,
             &goals,
             &settings,
-            &|| bar.inc(1),
-            &jobs,
-        )
-    });
-    bar.finish_and_clear();
-    jobs.finish()?;
-    jobs.note();
+            done,
+            jobs,
+        ))
+    })?;
     write_plot(c, || {
         let groups: Vec<String> = args.hidden.iter().map(|h| format!("{h} hidden")).collect();
         let series = vec![
