@@ -11,6 +11,16 @@ pub struct Window {
     pub to: Option<f64>,
 }
 
+impl Window {
+    /// The window from `from` to `to` [s].
+    pub fn between(from: f64, to: f64) -> Window {
+        Window {
+            from: Some(from),
+            to: Some(to),
+        }
+    }
+}
+
 /// Which way a crossing goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Direction {

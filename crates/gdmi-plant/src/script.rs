@@ -6,7 +6,7 @@
 //! times, schedule changes applied at the same points), so a built-in plant and the FMU
 //! of the same machine record the same traces and give the same symptoms.
 
-use crate::features::Feature;
+use crate::features::{Feature, Window};
 use crate::plant::PlantError;
 use thiserror::Error;
 
@@ -133,6 +133,57 @@ impl Script {
             }
         }
     }
+}
+
+/// A phase of an experiment on a machine with two inputs: its name, its start [s] and
+/// the two inputs' values from then on.
+pub type Phase = (&'static str, f64, f64, f64);
+
+impl Script {
+    /// The experiment of `phases`, one after the other, each `length` seconds long,
+    /// recorded every `step`: each input steps to its value of a phase at its start.
+    pub fn phased(phases: &[Phase], length: f64, step: f64) -> Script {
+        Script {
+            stop: phases.len() as f64 * length,
+            step,
+            inputs: vec![
+                phases.iter().map(|&(_, t, a, _)| (t, a)).collect(),
+                phases.iter().map(|&(_, t, _, b)| (t, b)).collect(),
+            ],
+        }
+    }
+}
+
+/// The symptoms of [`Script::phased`]'s experiment, for each of `sensors` (sensor `i` is
+/// signal `i`), named `<sensor>_<feature>`: the feature `first`, then per phase
+/// `<phase>` the mean over its last `end` seconds (its steady reading) and
+/// `<phase>_rise` the mean over its first `rise` seconds (the transient). Features
+/// outermost, sensors within.
+pub fn phase_symptoms(
+    sensors: &[&str],
+    first: (&str, Feature),
+    phases: &[Phase],
+    length: f64,
+    end: f64,
+    rise: f64,
+) -> Vec<Symptom> {
+    let mean = |from: f64, to: f64| Feature::Mean(Window::between(from, to));
+    let mut features = vec![(first.0.to_string(), first.1)];
+    for (phase, t, _, _) in phases {
+        features.push((phase.to_string(), mean(t + length - end, t + length)));
+        features.push((format!("{phase}_rise"), mean(*t, t + rise)));
+    }
+    let mut out = vec![];
+    for (suffix, feature) in features {
+        for (signal, s) in sensors.iter().enumerate() {
+            out.push(Symptom {
+                name: format!("{s}_{suffix}"),
+                signal,
+                feature,
+            });
+        }
+    }
+    out
 }
 
 /// The value a schedule gives at communication point `t`, if it has begun (as the FMU

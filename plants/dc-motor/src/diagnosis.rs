@@ -10,8 +10,8 @@
 //! at rest, sensor gains scale with the reading.
 
 use crate::{DcMotor, Faults, Params};
-use gdmi_plant::features::{Feature, Window};
-use gdmi_plant::script::{Recording, Script, Scripted, Symptom};
+use gdmi_plant::features::Feature;
+use gdmi_plant::script::{phase_symptoms, Phase, Recording, Script, Scripted, Symptom};
 use gdmi_plant::script_plant::{FaultMachine, ParameterError, ScriptedDiagnosis};
 
 /// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
@@ -74,7 +74,7 @@ pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
 /// The phases of the default experiment: name, start [s], voltage U [V], test load M_L
 /// [N·m]. Each lasts [`PHASE`] seconds. The test load starts at 0.5 s, where the FMU's
 /// load profile steps from 0 to 1, so that the FMU applies the same load.
-pub const PHASES: [(&str, f64, f64, f64); 4] = [
+pub const PHASES: [Phase; 4] = [
     ("start", 0.0, 24.0, 0.0),
     ("rev", 0.25, -24.0, 0.0),
     ("load", 0.5, 24.0, 1.0),
@@ -86,14 +86,7 @@ pub const PHASE: f64 = 0.25;
 
 /// The default experiment (1 s from rest, recorded every 1 ms; [`PHASES`]).
 pub fn default_script() -> Script {
-    Script {
-        stop: PHASES.len() as f64 * PHASE,
-        step: 1e-3,
-        inputs: vec![
-            PHASES.iter().map(|&(_, t, u, _)| (t, u)).collect(),
-            PHASES.iter().map(|&(_, t, _, m)| (t, m)).collect(),
-        ],
-    }
+    Script::phased(&PHASES, PHASE, 1e-3)
 }
 
 /// The default symptoms, each defined on the default experiment, by name (`<s>` is one of
@@ -102,28 +95,8 @@ pub fn default_script() -> Script {
 /// `<s>_<phase>` the steady reading at the end of a phase, the mean over its last 50 ms;
 /// `<s>_<phase>_rise` the mean over the first 50 ms of a phase (the transient).
 pub fn default_symptoms() -> Vec<Symptom> {
-    let mean = |from: f64, to: f64| {
-        Feature::Mean(Window {
-            from: Some(from),
-            to: Some(to),
-        })
-    };
-    let mut features = vec![("rest".to_string(), Feature::At(0.0))];
-    for (phase, t, _, _) in PHASES {
-        features.push((phase.to_string(), mean(t + PHASE - 0.05, t + PHASE)));
-        features.push((format!("{phase}_rise"), mean(t, t + 0.05)));
-    }
-    let mut out = vec![];
-    for (suffix, feature) in features {
-        for (signal, s) in SIGNALS.iter().take(2).enumerate() {
-            out.push(Symptom {
-                name: format!("{s}_{suffix}"),
-                signal,
-                feature,
-            });
-        }
-    }
-    out
+    let rest = ("rest", Feature::At(0.0));
+    phase_symptoms(&SIGNALS[..2], rest, &PHASES, PHASE, 0.05, 0.05)
 }
 
 /// The motor as a script drives it (a constant load profile: the script shapes the load).

@@ -9,7 +9,7 @@
 
 use crate::{Faults, Params, ThreeTank};
 use gdmi_plant::features::{Feature, Window};
-use gdmi_plant::script::{Recording, Script, Scripted, Symptom};
+use gdmi_plant::script::{phase_symptoms, Phase, Recording, Script, Scripted, Symptom};
 use gdmi_plant::script_plant::{FaultMachine, ParameterError, ScriptedDiagnosis};
 
 /// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
@@ -60,7 +60,7 @@ pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
 
 /// The phases of the default experiment: name, start [s], pump flows Q1, Q2 [cm³/s].
 /// Each lasts [`PHASE`] seconds.
-pub const PHASES: [(&str, f64, f64, f64); 4] = [
+pub const PHASES: [Phase; 4] = [
     ("q1", 0.0, 35.0, 0.0),
     ("q2", 800.0, 0.0, 35.0),
     ("both", 1600.0, 25.0, 25.0),
@@ -73,14 +73,7 @@ pub const PHASE: f64 = 800.0;
 /// The default experiment (3200 s from empty tanks, recorded every 10 s): pump 1 alone,
 /// pump 2 alone, both at the benchmark's operating point, both low ([`PHASES`]).
 pub fn default_script() -> Script {
-    Script {
-        stop: PHASES.len() as f64 * PHASE,
-        step: 10.0,
-        inputs: vec![
-            PHASES.iter().map(|&(_, t, q1, _)| (t, q1)).collect(),
-            PHASES.iter().map(|&(_, t, _, q2)| (t, q2)).collect(),
-        ],
-    }
+    Script::phased(&PHASES, PHASE, 10.0)
 }
 
 /// The default symptoms, each defined on the default experiment, by name (`<y>` is one of
@@ -89,28 +82,8 @@ pub fn default_script() -> Script {
 /// `<y>_<phase>` the level at the end of a phase, the mean over its last 100 s;
 /// `<y>_<phase>_rise` the mean over the first 200 s of a phase (how the level moves).
 pub fn default_symptoms() -> Vec<Symptom> {
-    let mean = |from: f64, to: f64| {
-        Feature::Mean(Window {
-            from: Some(from),
-            to: Some(to),
-        })
-    };
-    let mut features = vec![("empty".to_string(), mean(0.0, 10.0))];
-    for (phase, t, _, _) in PHASES {
-        features.push((phase.to_string(), mean(t + PHASE - 100.0, t + PHASE)));
-        features.push((format!("{phase}_rise"), mean(t, t + 200.0)));
-    }
-    let mut out = vec![];
-    for (suffix, feature) in features {
-        for (signal, y) in SIGNALS.iter().take(3).enumerate() {
-            out.push(Symptom {
-                name: format!("{y}_{suffix}"),
-                signal,
-                feature,
-            });
-        }
-    }
-    out
+    let empty = ("empty", Feature::Mean(Window::between(0.0, 10.0)));
+    phase_symptoms(&SIGNALS[..3], empty, &PHASES, PHASE, 100.0, 200.0)
 }
 
 /// The machine as a script drives it.
