@@ -185,7 +185,7 @@ mod tests {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources");
         let with_slash = format!("{}/", dir.display());
         let mut m = DcMotorFmu::new(Some(&with_slash)).unwrap();
-        let mut v: Vec<f64> = VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect();
+        let mut v = INFO.start_values();
         m.initialize(&mut v, 0.0).unwrap();
         assert_eq!(v[OUT + 2], 0.0, "no load before 0.5 s");
         m.step(&mut v, 0.0, 0.6).unwrap();
@@ -203,7 +203,7 @@ mod tests {
     fn the_load_fault_adds_its_torque_in_either_direction() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources");
         let mut m = DcMotorFmu::new(Some(&format!("{}/", dir.display()))).unwrap();
-        let mut v: Vec<f64> = VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect();
+        let mut v = INFO.start_values();
         v[FAULT_LOAD] = 0.5;
         v[U] = -24.0;
         m.initialize(&mut v, 0.0).unwrap();

@@ -200,6 +200,15 @@ impl ModelInfo {
     pub fn vr(&self, name: &str) -> Option<usize> {
         self.variables.iter().position(|v| v.name == name)
     }
+
+    /// Every variable's start value, by value reference (0 for those without one): the
+    /// values a fresh instance holds.
+    pub fn start_values(&self) -> Vec<f64> {
+        self.variables
+            .iter()
+            .map(|v| v.start.unwrap_or(0.0))
+            .collect()
+    }
 }
 
 fn fnv1a(text: &str, seed: u64) -> u64 {

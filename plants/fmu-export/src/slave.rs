@@ -53,7 +53,7 @@ impl<M: Model> Slave<M> {
         }
         Ok(Slave {
             model,
-            values: start_values::<M>(),
+            values: M::info().start_values(),
             mode: Mode::Instantiated,
             start_time: 0.0,
             stop_time: None,
@@ -102,7 +102,7 @@ impl<M: Model> Slave<M> {
             );
         }
         if self.quirks.discard_before_setup {
-            self.values = start_values::<M>();
+            self.values = M::info().start_values();
         }
         self.start_time = start_time;
         self.stop_time = stop_time;
@@ -238,7 +238,7 @@ impl<M: Model> Slave<M> {
             self.mode = Mode::Instantiated;
             return Status::Ok;
         }
-        self.values = start_values::<M>();
+        self.values = M::info().start_values();
         self.mode = Mode::Instantiated;
         self.start_time = 0.0;
         self.stop_time = None;
@@ -344,14 +344,6 @@ fn print_line(line: std::fmt::Arguments) {
     let mut out = std::io::stdout().lock();
     let _ = out.write_fmt(line).and_then(|()| out.write_all(b"\n"));
     let _ = out.flush();
-}
-
-fn start_values<M: Model>() -> Vec<f64> {
-    M::info()
-        .variables
-        .iter()
-        .map(|v| v.start.unwrap_or(0.0))
-        .collect()
 }
 
 #[cfg(test)]

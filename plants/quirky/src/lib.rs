@@ -193,10 +193,6 @@ pub fn fmi3_model_description() -> String {
 mod tests {
     use super::*;
 
-    fn start_values() -> Vec<f64> {
-        VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect()
-    }
-
     #[test]
     fn the_variable_indices_match_the_names() {
         for (i, name) in [(K, "k"), (X0, "x0"), (X, "x")] {
@@ -209,7 +205,7 @@ mod tests {
     fn the_model_decays_exactly_and_counts_its_steps() {
         let mut m = QuirkyFmu::new(None).unwrap();
         assert_eq!(m.quirks(), Quirks::default());
-        let mut v = start_values();
+        let mut v = INFO.start_values();
         v[K] = 0.5;
         v[X0] = 4.0;
         m.initialize(&mut v, 0.0).unwrap();

@@ -140,7 +140,7 @@ mod tests {
     #[test]
     fn the_model_steps_the_physics() {
         let mut m = ThreeTankFmu::new(None).unwrap();
-        let mut v: Vec<f64> = VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect();
+        let mut v = INFO.start_values();
         v[BIAS] = 1.0;
         m.initialize(&mut v, 0.0).unwrap();
         assert_eq!(&v[Y..Y + 3], &[5.0, 0.0, 0.0]);
