@@ -7,8 +7,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use gdmi_core::evaluate::fresh_net;
 use gdmi_core::rng::stream;
 use gdmi_core::{
-    Activation, Component, Direct, Dls, GdmiPaper, GoalComponent, GoalSampler, Indirect, Method,
-    MlpConfig, NoObserver, Plant, PlantError, PlantFactory, Problem, Setup, TrainContext,
+    Component, Direct, Dls, GdmiPaper, GoalComponent, GoalSampler, Indirect, Method, MlpConfig,
+    NoObserver, Plant, PlantError, PlantFactory, Problem, Setup, TrainContext,
 };
 use std::sync::Arc;
 
@@ -45,28 +45,22 @@ impl PlantFactory for Arm3 {
 }
 
 fn problem() -> Problem {
-    let pi = std::f64::consts::PI;
     let actions = ["q1", "q2", "q3"]
         .iter()
-        .map(|n| Component {
-            encoding: gdmi_core::Encoding::Sincos, // as specs/arm3.yaml codes its joints
-            healthy: None,
-            ..Component::linear(n, "rad", -pi, pi)
-        })
+        .map(|n| Component::joint(n, gdmi_core::Encoding::Sincos)) // as specs/arm3.yaml
         .collect();
     let goal = ["x", "y"]
         .iter()
         .map(|n| GoalComponent::target(Component::linear(n, "m", -2.4, 2.4), 0.024))
         .collect();
-    let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden: vec![30],
-        hidden_activation: Activation::Tanh,
-        output_activation: Activation::Linear,
-        init_scale: 1.0,
-    };
-    Problem::new(Arc::new(Arm3), actions, goal, learner, false, 0)
+    Problem::new(
+        Arc::new(Arm3),
+        actions,
+        goal,
+        MlpConfig::tanh(vec![30]),
+        false,
+        0,
+    )
 }
 
 fn per_goal(c: &mut Criterion) {

@@ -8,10 +8,8 @@ fn training_step(c: &mut Criterion) {
     let config = MlpConfig {
         inputs: 2,
         outputs: 3,
-        hidden: vec![30],
-        hidden_activation: Activation::Tanh,
         output_activation: Activation::Tanh,
-        init_scale: 1.0,
+        ..MlpConfig::tanh(vec![30])
     };
     let mut net = Mlp::new(&config, &mut gdmi_core::rng::Rng::seed_from_u64(1));
     let (x, t) = ([0.3, -0.4], [0.1, 0.2, -0.3]);

@@ -55,6 +55,15 @@ impl Component {
         }
     }
 
+    /// A joint angle in [−π, π] rad coded as `encoding`, for tests and benches.
+    pub fn joint(name: &str, encoding: Encoding) -> Self {
+        let pi = std::f64::consts::PI;
+        Component {
+            encoding,
+            ..Component::linear(name, "rad", -pi, pi)
+        }
+    }
+
     /// Writes the network code of the physical value `x` into `out` (`width()` units).
     pub fn encode(&self, x: f64, out: &mut [f64]) {
         match self.encoding {

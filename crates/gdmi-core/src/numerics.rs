@@ -238,14 +238,9 @@ mod tests {
 
     #[test]
     fn search_coordinates_round_trip_and_unwrap_angles() {
-        let pi = std::f64::consts::PI;
         let c = [
             Component::linear("x", "m", 0.0, 4.0),
-            Component {
-                encoding: crate::Encoding::Angle,
-                healthy: None,
-                ..Component::linear("q", "rad", -pi, pi)
-            },
+            Component::joint("q", crate::Encoding::Angle),
         ];
         let at = to_search(&c, &[1.0, 3.0], None);
         assert!((at[0] + 0.5).abs() < 1e-12);

@@ -46,14 +46,9 @@ impl PlantFactory for Arm3 {
 }
 
 fn problem(encoding: Encoding) -> Problem {
-    let pi = std::f64::consts::PI;
     let actions = ["q1", "q2", "q3"]
         .iter()
-        .map(|n| Component {
-            encoding,
-            healthy: None,
-            ..Component::linear(n, "rad", -pi, pi)
-        })
+        .map(|n| Component::joint(n, encoding))
         .collect();
     let mut goal: Vec<GoalComponent> = ["x", "y"]
         .iter()

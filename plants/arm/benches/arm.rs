@@ -8,7 +8,7 @@ use gdmi_arm::{Arm, ArmConfig, ArmFactory};
 use gdmi_core::gdmi_paper::PaperRun;
 use gdmi_core::{
     Activation, Component, Encoding, GoalComponent, MlpConfig, NoObserver, PaperSettings, Plant,
-    Problem, Run, Setup, Solver,
+    Problem, Projector, Run, Setup, Solver,
 };
 use rand::Rng;
 use std::f64::consts::PI;
@@ -24,23 +24,15 @@ fn arm_problem(links: Vec<f64>) -> Problem {
     let n = links.len();
     let config = ArmConfig::planar(links);
     let actions = (1..=n)
-        .map(|i| Component {
-            encoding: Encoding::Sincos, // as specs/arm3.yaml codes its joints
-            healthy: None,
-            ..Component::linear(&format!("q{i}"), "rad", -PI, PI)
-        })
+        .map(|i| Component::joint(&format!("q{i}"), Encoding::Sincos)) // as specs/arm3.yaml
         .collect();
     let goal = ["x", "y"]
         .iter()
         .map(|n| GoalComponent::target(Component::linear(n, "m", -2.4, 2.4), 0.024))
         .collect();
     let learner = MlpConfig {
-        inputs: 0,
-        outputs: 0,
-        hidden: vec![30],
-        hidden_activation: Activation::Tanh,
         output_activation: Activation::Tanh,
-        init_scale: 1.0,
+        ..MlpConfig::tanh(vec![30])
     };
     Problem::new(
         Arc::new(ArmFactory { config }),
@@ -61,43 +53,79 @@ fn arm_execute(c: &mut Criterion) {
     });
 }
 
+/// The arm's plant, projector and random streams, kept from run to run, for runs from
+/// fresh nets on random goals.
+struct FreshRuns {
+    plant: Box<dyn Plant>,
+    projector: Projector,
+    rng: gdmi_core::rng::Rng,
+    goal_rng: gdmi_core::rng::Rng,
+}
+
+impl FreshRuns {
+    /// The streams are `seeds` (the nets' and the goals').
+    fn new(problem: &Problem, (seed, goal_seed): (u64, u64)) -> Self {
+        FreshRuns {
+            plant: problem.plant.build().expect("arm"),
+            projector: problem.projector.clone(),
+            rng: gdmi_core::rng::stream(seed, 0),
+            goal_rng: gdmi_core::rng::stream(goal_seed, 0),
+        }
+    }
+
+    /// Times `iters` units of work (iterations or plant calls, as `run` counts them),
+    /// run after run from a fresh net on a random goal within the arm's reach: `run` is
+    /// given each run's setup (no cap on calls), its goal and the units still to do, and
+    /// returns the time it took and the units it did.
+    fn time(
+        &mut self,
+        problem: &Problem,
+        iters: u64,
+        mut run: impl FnMut(Setup, &[f64], u64) -> (Duration, u64),
+    ) -> Duration {
+        let mut elapsed = Duration::ZERO;
+        let mut done = 0;
+        while done < iters {
+            let r = self.goal_rng.gen_range(0.3..2.3);
+            let phi = self.goal_rng.gen_range(-PI..PI);
+            let goal = [r * phi.cos(), r * phi.sin()];
+            let mut net = gdmi_core::evaluate::fresh_net(problem, &mut self.rng);
+            let setup = Setup {
+                problem,
+                plant: self.plant.as_mut(),
+                net: net.as_mut(),
+                projector: &mut self.projector,
+                rng: &mut self.rng,
+                observer: &mut NoObserver,
+                max_calls: usize::MAX,
+            };
+            let (took, did) = run(setup, &goal, iters - done);
+            elapsed += took;
+            done += did;
+        }
+        elapsed
+    }
+}
+
 fn paper_iteration(c: &mut Criterion) {
     let problem = arm3_problem();
     let settings = PaperSettings::default();
-    let mut plant = problem.plant.build().expect("arm");
-    let mut projector = problem.projector.clone();
-    let mut rng = gdmi_core::rng::stream(1, 0);
-    let mut goal_rng = gdmi_core::rng::stream(2, 0);
+    let mut runs = FreshRuns::new(&problem, (1, 2));
     c.bench_function("gdmi_paper_iteration_arm3_h30", |b| {
         b.iter_custom(|iters| {
-            let mut elapsed = Duration::ZERO;
-            let mut done = 0;
-            while done < iters {
-                let r = goal_rng.gen_range(0.3..2.3);
-                let phi = goal_rng.gen_range(-PI..PI);
-                let goal = [r * phi.cos(), r * phi.sin()];
-                let mut net = gdmi_core::evaluate::fresh_net(&problem, &mut rng);
-                let setup = Setup {
-                    problem: &problem,
-                    plant: plant.as_mut(),
-                    net: net.as_mut(),
-                    projector: &mut projector,
-                    rng: &mut rng,
-                    observer: &mut NoObserver,
-                    max_calls: usize::MAX,
-                };
-                let mut run = Run::new(setup, &goal);
+            runs.time(&problem, iters, |setup, goal, left| {
+                let mut run = Run::new(setup, goal);
                 let mut paper = PaperRun::new(&settings, &mut run);
                 let start = Instant::now();
-                while done < iters {
-                    done += 1;
+                let mut did = 0;
+                while did < left {
+                    did += 1;
                     if paper.step(&mut run).is_err() || run.is_over() {
                         break;
                     }
                 }
-                elapsed += start.elapsed();
-            }
-            elapsed
+                (start.elapsed(), did)
+            })
         })
     });
 }
@@ -129,34 +157,18 @@ fn gdmi_iteration(c: &mut Criterion) {
 }
 
 fn gdmi_per_call(c: &mut Criterion, name: &str, problem: Problem, method: gdmi_core::Gdmi) {
-    let mut plant = problem.plant.build().expect("arm");
-    let mut projector = problem.projector.clone();
-    let mut rng = gdmi_core::rng::stream(3, 0);
-    let mut goal_rng = gdmi_core::rng::stream(4, 0);
+    let mut runs = FreshRuns::new(&problem, (3, 4));
     c.bench_function(name, |b| {
         b.iter_custom(|iters| {
-            let mut elapsed = Duration::ZERO;
-            let mut done = 0;
-            while done < iters {
-                let r = goal_rng.gen_range(0.3..2.3);
-                let phi = goal_rng.gen_range(-PI..PI);
-                let goal = [r * phi.cos(), r * phi.sin()];
-                let mut net = gdmi_core::evaluate::fresh_net(&problem, &mut rng);
+            runs.time(&problem, iters, |setup, goal, left| {
                 let setup = Setup {
-                    problem: &problem,
-                    plant: plant.as_mut(),
-                    net: net.as_mut(),
-                    projector: &mut projector,
-                    rng: &mut rng,
-                    observer: &mut NoObserver,
-                    max_calls: (iters - done) as usize,
+                    max_calls: left as usize,
+                    ..setup
                 };
                 let start = Instant::now();
-                let result = gdmi_core::run::solve(&method, setup, &goal);
-                elapsed += start.elapsed();
-                done += result.plant_calls as u64;
-            }
-            elapsed
+                let result = gdmi_core::run::solve(&method, setup, goal);
+                (start.elapsed(), result.plant_calls as u64)
+            })
         })
     });
 }

@@ -10,14 +10,9 @@ use crate::trace::Trace;
 use crate::GoalOutcome;
 
 fn problem(encoding: Encoding) -> Problem {
-    let pi = std::f64::consts::PI;
     let actions = ["q1", "q2"]
         .iter()
-        .map(|n| Component {
-            encoding,
-            healthy: None,
-            ..Component::linear(n, "rad", -pi, pi)
-        })
+        .map(|n| Component::joint(n, encoding))
         .collect();
     two_link_problem(actions, "m", 0.017, 20)
 }
