@@ -4,21 +4,18 @@
 
 mod common;
 
+use common::diagnosis::{diagnose, train};
 use common::{gdmi, json_ok, stderr, text, timeless};
 use std::path::{Path, PathBuf};
 
-fn train(dir: &Path) -> (PathBuf, PathBuf) {
+/// The measured symptoms of the three-tank machine with a leak in tank 2.
+const LEAK2: &str = "specs/symptoms/three_tank_leak2.yaml";
+
+/// The small three-tank diagnoser, trained in `dir`: its spec and model.
+fn trained(dir: &Path) -> (PathBuf, PathBuf) {
     let spec = common::diagnosis::small_tank_spec(dir);
     let model = dir.join("tank.model.json");
-    let out = gdmi(&[
-        "train",
-        spec.to_str().unwrap(),
-        "--out",
-        model.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
-    let v = json_ok(&out);
+    let v = json_ok(&train(&spec, &model, &["--format", "json"]));
     // 400 scenarios, the healthy machine, three probes for each of the 11 causes.
     assert_eq!(v["plant_calls"], 400 + 1 + 33);
     (spec, model)
@@ -27,19 +24,19 @@ fn train(dir: &Path) -> (PathBuf, PathBuf) {
 #[test]
 fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
     let dir = tempfile::tempdir().unwrap();
-    let (spec, model) = train(dir.path());
-    let out = gdmi(&[
-        "diagnose",
-        spec.to_str().unwrap(),
-        "--model",
-        model.to_str().unwrap(),
-        "--symptoms",
-        "specs/symptoms/three_tank_leak2.yaml",
-        "--refine-calls",
-        "30",
-        "--format",
-        "json",
-    ]);
+    let (spec, model) = trained(dir.path());
+    let out = diagnose(
+        &spec,
+        &model,
+        &[
+            "--symptoms",
+            LEAK2,
+            "--refine-calls",
+            "30",
+            "--format",
+            "json",
+        ],
+    );
     let v = json_ok(&out);
     assert_eq!(v["detected"], true);
     let candidates = v["candidates"].as_array().unwrap();
@@ -65,22 +62,13 @@ fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
     assert_eq!(v["fits"], true, "{v:#}");
     assert!(top["residual"].as_f64().unwrap() <= v["fit_threshold"].as_f64().unwrap());
 
-    let diagnose = |extra: &[&str]| {
-        let mut args = vec![
-            "diagnose",
-            spec.to_str().unwrap(),
-            "--model",
-            model.to_str().unwrap(),
-            "--symptoms",
-            "specs/symptoms/three_tank_leak2.yaml",
-        ];
-        args.extend_from_slice(extra);
-        let out = gdmi(&args);
+    let said_with = |extra: &[&str]| {
+        let out = diagnose(&spec, &model, &[&["--symptoms", LEAK2], extra].concat());
         assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
         text(&out.stdout)
     };
     // By default a diagnosis is refined on the plant.
-    let said = diagnose(&[]);
+    let said = said_with(&[]);
     assert!(said.contains("fault detected"), "{said}");
     assert!(!said.contains("plant calls       0\n"), "{said}");
     assert!(
@@ -89,7 +77,7 @@ fn a_leaking_tank_is_diagnosed_from_its_symptoms() {
     );
     // Without refinement: no plant call, still a ranked answer, and it says that
     // whether a candidate fits is unknown.
-    let said = diagnose(&["--refine-calls", "0"]);
+    let said = said_with(&["--refine-calls", "0"]);
     assert!(
         said.contains("fault detected") && said.contains("plant calls       0\n"),
         "{said}"
@@ -110,7 +98,7 @@ fn refused(args: &[&str], needles: &[&str]) {
 #[test]
 fn bad_symptom_files_and_wrong_models_are_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
-    let (spec, model) = train(dir.path());
+    let (spec, model) = trained(dir.path());
     let (spec, model) = (spec.to_str().unwrap(), model.to_str().unwrap());
     let diagnose = |spec: &str, symptoms: &str, needles: &[&str]| {
         refused(
@@ -147,7 +135,7 @@ fn bad_symptom_files_and_wrong_models_are_clear_errors() {
 #[test]
 fn scenario_evaluation_reports_the_figures_and_does_not_depend_on_jobs() {
     let dir = tempfile::tempdir().unwrap();
-    let (spec, model) = train(dir.path());
+    let (spec, model) = trained(dir.path());
     let run = |jobs: &str, csv: &Path| {
         let rows = csv.with_extension("rows.csv");
         let out = gdmi(&[
@@ -294,31 +282,18 @@ fn a_cold_motor_that_no_declared_fault_explains_is_said_not_to_fit() {
     let file = dir.path().join("cold.json");
     std::fs::write(&file, serde_json::to_string(&symptoms).unwrap()).unwrap();
     let model = dir.path().join("motor.model.json");
-    let out = gdmi(&[
-        "train",
-        spec.to_str().unwrap(),
-        "--out",
-        model.to_str().unwrap(),
-    ]);
+    let out = train(&spec, &model, &[]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let diagnose = |format: &str| {
-        gdmi(&[
-            "diagnose",
-            spec.to_str().unwrap(),
-            "--model",
-            model.to_str().unwrap(),
-            "--symptoms",
-            file.to_str().unwrap(),
-            "--format",
-            format,
-        ])
+    let diagnose_as = |format: &str| {
+        let symptoms = file.to_str().unwrap();
+        diagnose(&spec, &model, &["--symptoms", symptoms, "--format", format])
     };
-    let v = json_ok(&diagnose("json"));
+    let v = json_ok(&diagnose_as("json"));
     assert_eq!(v["detected"], true, "{v:#}");
     assert_eq!(v["fits"], false, "{v:#}");
     let best = v["candidates"][0]["residual"].as_f64().unwrap();
     assert!(best > v["fit_threshold"].as_f64().unwrap(), "{v:#}");
-    let out = diagnose("text");
+    let out = diagnose_as("text");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let said = text(&out.stdout);
     let second = said.lines().nth(1).unwrap_or_default();

@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::diagnosis::{diagnose, train};
 use common::{gdmi, json_ok, stderr};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -46,7 +47,7 @@ fn symptoms(dir: &Path, name: &str, x: [f64; 3]) -> PathBuf {
     path
 }
 
-fn diagnose(spec: &Path, symptoms: &Path) -> Value {
+fn diagnosis_of(spec: &Path, symptoms: &Path) -> Value {
     let out = gdmi(&[
         "diagnose",
         spec.to_str().unwrap(),
@@ -67,10 +68,10 @@ fn a_cause_that_is_healthy_at_the_top_of_its_range_is_diagnosed_below_it() {
     let worn = symptoms(dir.path(), "worn.yaml", [0.8, 0.0, 0.0]);
 
     // The machine at its healthy values raises no alarm.
-    let v = diagnose(&declared, &sound);
+    let v = diagnosis_of(&declared, &sound);
     assert_eq!(v["detected"], false, "{v:#}");
     // An efficiency of 0.8 is a fault of the efficiency alone, of its size.
-    let v = diagnose(&declared, &worn);
+    let v = diagnosis_of(&declared, &worn);
     assert_eq!(v["detected"], true, "{v:#}");
     let top = v["candidates"][0]["causes"].as_object().unwrap();
     assert_eq!(top.keys().collect::<Vec<_>>(), vec!["efficiency"], "{v:#}");
@@ -83,7 +84,7 @@ fn a_cause_that_is_healthy_at_the_top_of_its_range_is_diagnosed_below_it() {
     // Without `healthy:`, healthy is the range's end nearest 0 (0.5): the sound machine
     // is then a large efficiency "fault" — what a declared healthy value prevents.
     let undeclared = spec(dir.path(), "");
-    let v = diagnose(&undeclared, &sound);
+    let v = diagnosis_of(&undeclared, &sound);
     assert_eq!(v["detected"], true, "{v:#}");
     let top = v["candidates"][0]["causes"].as_object().unwrap();
     assert!(top.contains_key("efficiency"), "{v:#}");
@@ -135,23 +136,11 @@ fn a_diagnoser_is_refused_on_a_spec_that_moved_a_healthy_value() {
     let dir = tempfile::tempdir().unwrap();
     let declared = spec(dir.path(), ", healthy: 1");
     let model = dir.path().join("eff.model.json");
-    let out = gdmi(&[
-        "train",
-        declared.to_str().unwrap(),
-        "--out",
-        model.to_str().unwrap(),
-    ]);
+    let out = train(&declared, &model, &[]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let moved = spec(dir.path(), ", healthy: 0.9");
     let sound = symptoms(dir.path(), "sound.yaml", [1.0, 0.0, 0.0]);
-    let out = gdmi(&[
-        "diagnose",
-        moved.to_str().unwrap(),
-        "--model",
-        model.to_str().unwrap(),
-        "--symptoms",
-        sound.to_str().unwrap(),
-    ]);
+    let out = diagnose(&moved, &model, &["--symptoms", sound.to_str().unwrap()]);
     let e = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{e}");
     assert!(e.contains("healthy 1") && e.contains("healthy 0.9"), "{e}");
@@ -159,21 +148,9 @@ fn a_diagnoser_is_refused_on_a_spec_that_moved_a_healthy_value() {
     // a model trained without the declaration is taken.
     let plain = spec(dir.path(), "");
     let model = dir.path().join("plain.model.json");
-    let out = gdmi(&[
-        "train",
-        plain.to_str().unwrap(),
-        "--out",
-        model.to_str().unwrap(),
-    ]);
+    let out = train(&plain, &model, &[]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let same = spec(dir.path(), ", healthy: 0.5");
-    let out = gdmi(&[
-        "diagnose",
-        same.to_str().unwrap(),
-        "--model",
-        model.to_str().unwrap(),
-        "--symptoms",
-        sound.to_str().unwrap(),
-    ]);
+    let out = diagnose(&same, &model, &["--symptoms", sound.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::diagnosis::small_tank;
+use common::diagnosis::{diagnose, small_tank};
 use common::{gdmi, json_ok, stderr};
 use serde_json::Value;
 
@@ -117,16 +117,8 @@ fn the_smallest_fault_refinement_fits_is_a_setting() {
     let dir = tempfile::tempdir().unwrap();
     let (spec, model) = small_tank(dir.path());
     let diagnose = |spec: &std::path::Path| {
-        let out = gdmi(&[
-            "diagnose",
-            spec.to_str().unwrap(),
-            "--model",
-            model.to_str().unwrap(),
-            "--symptoms",
-            "specs/symptoms/three_tank_leak2.yaml",
-            "--format",
-            "json",
-        ]);
+        let symptoms = "specs/symptoms/three_tank_leak2.yaml";
+        let out = diagnose(spec, &model, &["--symptoms", symptoms, "--format", "json"]);
         assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
         json_ok(&out)
     };

@@ -5,6 +5,7 @@
 
 mod common;
 
+use common::diagnosis::diagnose;
 use common::{gdmi, gdmi_with_fmus, json_ok, stderr, text};
 use serde_json::Value;
 use std::path::Path;
@@ -79,18 +80,12 @@ fn a_measured_run_is_read_into_the_specs_symptoms_and_diagnosed() {
     gdmi_fmu_pack::packed_for_tests().unwrap();
     let fmu = plant_symptoms("specs/three_tank_diagnosis_fmu.yaml", &faults);
     {
-        let out = gdmi(&[
-            "diagnose",
-            spec.to_str().unwrap(),
-            "--model",
-            model.to_str().unwrap(),
-            "--trace",
-            leak.to_str().unwrap(),
-            "--refine-calls",
-            "30",
-            "--format",
-            "json",
-        ]);
+        let trace = leak.to_str().unwrap();
+        let out = diagnose(
+            &spec,
+            &model,
+            &["--trace", trace, "--refine-calls", "30", "--format", "json"],
+        );
         let v = json_ok(&out);
         let seen = observed(&v);
         for (i, ((a, b), c)) in seen.iter().zip(&built_in).zip(&fmu).enumerate() {
@@ -110,18 +105,12 @@ fn a_measured_run_is_read_into_the_specs_symptoms_and_diagnosed() {
     }
 
     // A folder: every trace in it, by name; the healthy machine is healthy.
-    let out = gdmi(&[
-        "diagnose",
-        spec.to_str().unwrap(),
-        "--model",
-        model.to_str().unwrap(),
-        "--trace",
-        traces.to_str().unwrap(),
-        "--refine-calls",
-        "0",
-        "--format",
-        "json",
-    ]);
+    let folder = traces.to_str().unwrap();
+    let out = diagnose(
+        &spec,
+        &model,
+        &["--trace", folder, "--refine-calls", "0", "--format", "json"],
+    );
     let v = json_ok(&out);
     let runs = v.as_array().expect("one diagnosis per trace");
     assert_eq!(runs.len(), 2, "{v:#}");

@@ -3,6 +3,7 @@
 
 use super::{gdmi, stderr};
 use std::path::{Path, PathBuf};
+use std::process::Output;
 
 /// A small diagnoser's training settings.
 pub const SMALL: &[&str] = &[
@@ -33,16 +34,35 @@ pub fn small_tank_spec(dir: &Path) -> PathBuf {
     path
 }
 
-/// [`small_tank_spec`] and the diagnoser trained on it (`tank.model.json` in `dir`).
-pub fn small_tank(dir: &Path) -> (PathBuf, PathBuf) {
-    let spec = small_tank_spec(dir);
-    let model = dir.join("tank.model.json");
-    let out = gdmi(&[
+/// `gdmi train SPEC --out MODEL` with `flags` after.
+pub fn train(spec: &Path, model: &Path, flags: &[&str]) -> Output {
+    let mut args = vec![
         "train",
         spec.to_str().unwrap(),
         "--out",
         model.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(flags);
+    gdmi(&args)
+}
+
+/// `gdmi diagnose SPEC --model MODEL` with `flags` after.
+pub fn diagnose(spec: &Path, model: &Path, flags: &[&str]) -> Output {
+    let mut args = vec![
+        "diagnose",
+        spec.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+    ];
+    args.extend_from_slice(flags);
+    gdmi(&args)
+}
+
+/// [`small_tank_spec`] and the diagnoser trained on it (`tank.model.json` in `dir`).
+pub fn small_tank(dir: &Path) -> (PathBuf, PathBuf) {
+    let spec = small_tank_spec(dir);
+    let model = dir.join("tank.model.json");
+    let out = train(&spec, &model, &[]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     (spec, model)
 }
