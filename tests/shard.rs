@@ -73,10 +73,10 @@ fn run_shards(base: &[&str], files: &[PathBuf], code: i32, more: &[&str]) {
 }
 
 /// `gdmi merge` of `files`, with `flags` first.
-fn merge(files: &[PathBuf], flags: &[&str]) -> Output {
+fn merge(files: &[impl AsRef<Path>], flags: &[&str]) -> Output {
     let mut args = vec!["merge"];
     args.extend(flags);
-    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    args.extend(files.iter().map(|f| f.as_ref().to_str().unwrap()));
     gdmi(&args)
 }
 
@@ -149,16 +149,9 @@ fn four_shards_of_evaluate_merge_to_the_whole_run() {
     let files = shards_merge_to_the_whole(&base, 4, false, dir.path());
     // Shard i holds exactly the goals i mod 4 = i, once each.
     for (i, f) in files.iter().enumerate() {
-        let items: Vec<u64> = std::fs::read_to_string(f)
-            .unwrap()
-            .lines()
-            .map(|l| serde_json::from_str::<Value>(l).unwrap())
-            .filter(|l| l["line"] == "goal")
-            .map(|l| l["item"].as_u64().unwrap())
-            .collect();
-        let expected: Vec<u64> = (i as u64..23).step_by(4).collect();
-        let mut sorted = items.clone();
+        let mut sorted = items(f);
         sorted.sort();
+        let expected: Vec<usize> = (i..23).step_by(4).collect();
         assert_eq!(sorted, expected, "{}", f.display());
     }
 }
@@ -292,9 +285,7 @@ fn a_run_killed_halfway_and_resumed_does_no_goal_twice_and_gives_the_same_result
 }
 
 fn merge_fails(files: &[&Path]) -> String {
-    let mut args = vec!["merge"];
-    args.extend(files.iter().map(|f| f.to_str().unwrap()));
-    let out = gdmi(&args);
+    let out = merge(files, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stdout));
     stderr(&out)
 }
@@ -360,14 +351,8 @@ fn merge_refuses_missing_duplicated_unfinished_and_foreign_shards_by_name() {
     // A spec that changed since the shards ran.
     let copy = d.join("arm3.yaml");
     std::fs::copy("specs/arm3.yaml", &copy).unwrap();
-    let out = gdmi(&[
-        "merge",
-        "--spec",
-        copy.to_str().unwrap(),
-        a.to_str().unwrap(),
-        b.to_str().unwrap(),
-        c.to_str().unwrap(),
-    ]);
+    let with_copy = || merge(&[&a, &b, &c], &["--spec", copy.to_str().unwrap()]);
+    let out = with_copy();
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -375,14 +360,7 @@ fn merge_refuses_missing_duplicated_unfinished_and_foreign_shards_by_name() {
     );
     let edited = std::fs::read_to_string(&copy).unwrap() + "\n# edited\n";
     std::fs::write(&copy, edited).unwrap();
-    let out = gdmi(&[
-        "merge",
-        "--spec",
-        copy.to_str().unwrap(),
-        a.to_str().unwrap(),
-        b.to_str().unwrap(),
-        c.to_str().unwrap(),
-    ]);
+    let out = with_copy();
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("not the spec the shards ran"));
 }

@@ -279,16 +279,13 @@ fn a_failing_plant_ends_the_goal_with_its_reason() {
     let p = problem(vec![3]);
     let mut rng = stream(1, 0);
     let mut net = crate::evaluate::fresh_net(&p, &mut rng);
+    let mut run = |pl: &mut LinearPlant| {
+        let settings = PaperSettings::default();
+        solve(&p, settings, pl, net.as_mut(), &[2.0, 2.0], 100)
+    };
     let mut pl = plant();
     pl.fail_at = Some((3, PlantError::Failed("valve stuck".into())));
-    let (r, trace) = solve(
-        &p,
-        PaperSettings::default(),
-        &mut pl,
-        net.as_mut(),
-        &[2.0, 2.0],
-        100,
-    );
+    let (r, trace) = run(&mut pl);
     assert_eq!(r.plant_calls, 3);
     match &r.outcome {
         GoalOutcome::PlantFailed { message } => assert!(message.contains("valve stuck")),
@@ -298,14 +295,7 @@ fn a_failing_plant_ends_the_goal_with_its_reason() {
 
     let mut pl = plant();
     pl.nan_at = Some(2);
-    let (r, _) = solve(
-        &p,
-        PaperSettings::default(),
-        &mut pl,
-        net.as_mut(),
-        &[2.0, 2.0],
-        100,
-    );
+    let (r, _) = run(&mut pl);
     assert_eq!(r.plant_calls, 2);
     assert!(
         matches!(&r.outcome, GoalOutcome::PlantFailed { message } if message.contains("non-finite"))

@@ -185,6 +185,14 @@ impl Description {
         self.variables.iter().find(|v| v.name == name)
     }
 
+    /// The three names closest to `name`, for an error's "did you mean".
+    pub fn suggestions(&self, name: &str) -> Vec<String> {
+        self.closest_names(name, 3)
+            .into_iter()
+            .map(str::to_string)
+            .collect()
+    }
+
     /// The names closest to `name` (by edit distance), at most `n`, for "did you mean".
     pub fn closest_names(&self, name: &str, n: usize) -> Vec<&str> {
         let mut scored: Vec<(usize, &str)> = self

@@ -46,11 +46,7 @@ pub enum BindError {
 fn find<'a>(d: &'a Description, name: &str) -> Result<&'a VariableInfo, BindError> {
     let v = d.variable(name).ok_or_else(|| BindError::Unknown {
         name: name.to_string(),
-        closest: d
-            .closest_names(name, 3)
-            .into_iter()
-            .map(str::to_string)
-            .collect(),
+        closest: d.suggestions(name),
     })?;
     if !v.is_numeric() {
         return Err(BindError::NotNumeric {

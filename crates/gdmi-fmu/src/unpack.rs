@@ -281,46 +281,7 @@ mod tests {
     #[test]
     fn links_and_names_outside_the_folder_are_refused_before_anything_is_written() {
         let tmp = tempfile::tempdir().unwrap();
-        let cases: [(&[File], &[Link], &str); 5] = [
-            (
-                &[("modelDescription.xml", b"x", 0o644)],
-                &[("resources/l", "/etc/passwd")],
-                "entry `resources/l` is a symbolic link",
-            ),
-            (
-                &[
-                    ("modelDescription.xml", b"x", 0o644),
-                    ("../up.txt", b"x", 0o644),
-                ],
-                &[],
-                "entry `../up.txt` would be written outside",
-            ),
-            (
-                &[
-                    ("modelDescription.xml", b"x", 0o644),
-                    ("/abs.txt", b"x", 0o644),
-                ],
-                &[],
-                "entry `/abs.txt` would be written outside",
-            ),
-            (
-                &[
-                    ("modelDescription.xml", b"x", 0o644),
-                    ("C:/x.txt", b"x", 0o644),
-                ],
-                &[],
-                "entry `C:/x.txt` would be written outside",
-            ),
-            (
-                &[
-                    ("modelDescription.xml", b"x", 0o644),
-                    ("a/../../x", b"x", 0o644),
-                ],
-                &[],
-                "entry `a/../../x` would be written outside",
-            ),
-        ];
-        for (files, links, want) in cases {
+        let refused = |files: &[File], links: &[Link], want: &str| {
             let fmu = archive(tmp.path(), files, links);
             let out = tmp.path().join("out");
             std::fs::create_dir(&out).unwrap();
@@ -328,6 +289,19 @@ mod tests {
             assert!(e.contains(want), "{e}");
             assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "{want}");
             std::fs::remove_dir(&out).unwrap();
+        };
+        let description: File = ("modelDescription.xml", b"x", 0o644);
+        refused(
+            &[description],
+            &[("resources/l", "/etc/passwd")],
+            "entry `resources/l` is a symbolic link",
+        );
+        for name in ["../up.txt", "/abs.txt", "C:/x.txt", "a/../../x"] {
+            refused(
+                &[description, (name, b"x", 0o644)],
+                &[],
+                &format!("entry `{name}` would be written outside"),
+            );
         }
     }
 

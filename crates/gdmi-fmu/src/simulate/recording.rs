@@ -110,11 +110,7 @@ impl Recording {
                     let Some(v) = d.variable(name) else {
                         return Err(RecordError::Unknown {
                             name: name.clone(),
-                            closest: d
-                                .closest_names(name, 3)
-                                .into_iter()
-                                .map(str::to_string)
-                                .collect(),
+                            closest: d.suggestions(name),
                         });
                     };
                     if v.kind.and_then(|k| k.record_order(fmi2)).is_none() && name != "time" {

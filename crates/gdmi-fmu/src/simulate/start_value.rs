@@ -20,11 +20,7 @@ impl StartValue {
         let Some(index) = d.index_of(name) else {
             return Err(StartValueError::Unknown {
                 name: name.to_string(),
-                closest: d
-                    .closest_names(name, 3)
-                    .into_iter()
-                    .map(str::to_string)
-                    .collect(),
+                closest: d.suggestions(name),
             });
         };
         let v = &d.variables[index];
