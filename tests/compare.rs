@@ -296,6 +296,38 @@ fn on_fifty_joints_a_model_measured_along_few_directions_beats_full_differences(
     assert!(2.0 * median(few) < median(full), "{few} against {full}");
 }
 
+/// The posture pull (issue 19): on arm10 from a fresh net, pulling each secant step 5 %
+/// of the way toward home within the model's null space keeps the spare joints from
+/// drifting into a curl, and the goals take far fewer calls.
+#[test]
+fn on_ten_joints_a_null_space_pull_toward_home_cuts_the_calls() {
+    let v = json(&gdmi(&[
+        "compare",
+        "specs/arm10.yaml",
+        "--goals",
+        "40",
+        "--seed",
+        "7",
+        "--methods",
+        "gdmi,gdmi[posture=0.05]",
+        "--format",
+        "json",
+    ]));
+    let plain = method(&v, "gdmi");
+    let pulled = method(&v, "gdmi[posture=0.05]");
+    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
+    let calls = |m: &Value, q: &str| m["plant_calls"][q].as_f64().unwrap();
+    assert_eq!(rate(pulled), 1.0, "{pulled}");
+    assert!(
+        calls(pulled, "median") < 0.8 * calls(plain, "median"),
+        "{pulled} against {plain}"
+    );
+    assert!(
+        calls(pulled, "p90") < 0.7 * calls(plain, "p90"),
+        "{pulled} against {plain}"
+    );
+}
+
 /// Amortized on twenty joints (issue 19): training goals started from the home posture
 /// (`train.home`) give the learner pairs from one branch of the inverse; with the
 /// secant model measured along 3 directions, goals then take a few calls each.

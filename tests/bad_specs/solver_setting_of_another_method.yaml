@@ -1,4 +1,4 @@
-# expect: 14:5 solver.settings.jolt: method `gdmi` has no setting `jolt`; its settings are learning_rate, replay_steps, learned_steps, trust, probe, directions, damping, patience, restart_noise, home, progress, learned_cut, max_trust, min_trust, memory
+# expect: 14:5 solver.settings.jolt: method `gdmi` has no setting `jolt`; its settings are learning_rate, replay_steps, learned_steps, trust, probe, directions, damping, patience, restart_noise, home, posture, progress, learned_cut, max_trust, min_trust, memory
 plant:
   kind: arm
   links: [1.0, 0.5]

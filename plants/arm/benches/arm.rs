@@ -1,7 +1,8 @@
 //! One arm execution, and one iteration of `gdmi-paper` and of `gdmi` on arm3 (joints
 //! coded sin/cos, 30 hidden units); `gdmi`'s on arm50 too (fifty links of 0.048, as
 //! specs/arm50.yaml, with its settings: from the home posture, the secant model measured
-//! along 3 directions, 2 replay steps per call), whose cost per call must stay ≤ 20 µs.
+//! along 3 directions, 2 replay steps per call, the posture pull), whose cost per call
+//! must stay ≤ 20 µs.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gdmi_arm::{Arm, ArmConfig, ArmFactory};
@@ -145,6 +146,7 @@ fn gdmi_iteration(c: &mut Criterion) {
             directions: 3,
             max_trust: 0.5,
             replay_steps: 2,
+            posture: 0.05,
             ..Default::default()
         },
     };

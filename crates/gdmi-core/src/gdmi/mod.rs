@@ -69,6 +69,12 @@ pub struct GdmiSettings {
     /// start than a fresh net's random one; a trained learner's proposal is better still,
     /// so `None` (the default) starts from the proposal.
     pub home: Option<f64>,
+    /// Pull each secant step toward the home posture by this fraction of the way, within
+    /// the secant model's null space (the action changes that leave the outcome as it
+    /// is): on a redundant plant the search then settles the spare joints near home
+    /// instead of letting them drift into a curl as the model's errors accumulate. 0
+    /// (the default) turns it off; specs/arm50.yaml sets 0.1.
+    pub posture: f64,
     /// An improvement is substantial (it resets the patience) when it cuts the
     /// attempt's error to this fraction of the last substantial one.
     pub progress: f64,
@@ -97,6 +103,7 @@ impl Default for GdmiSettings {
             patience: 10,
             restart_noise: None,
             home: None,
+            posture: 0.0,
             progress: 0.7,
             learned_cut: 0.7,
             max_trust: 2.0,
@@ -120,6 +127,15 @@ impl Validate for GdmiSettings {
         }
         if let Some(noise) = self.home {
             non_negative("home", noise)?;
+        }
+        if !(0.0..=1.0).contains(&self.posture) {
+            return Err(SettingsError::new(
+                "posture",
+                format!(
+                    "setting `posture`: expected a fraction within [0, 1], found {}",
+                    self.posture
+                ),
+            ));
         }
         fraction("progress", self.progress)?;
         fraction("learned_cut", self.learned_cut)?;

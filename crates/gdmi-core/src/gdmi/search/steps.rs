@@ -99,6 +99,21 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
             }
             step = secant_step(&j, residual, damping);
         }
+        if self.settings.posture > 0.0 {
+            // Home is the centre of every range (0 in search coordinates), for an angle
+            // its turn nearest the current one.
+            let components = run.problem.actions.components();
+            let centre = from_search(components, &vec![0.0; base_code.len()]);
+            let home = to_search(components, &centre, Some(base_code));
+            let pull: Vec<f64> = home
+                .iter()
+                .zip(base_code)
+                .map(|(h, c)| self.settings.posture * (h - c))
+                .collect();
+            for (s, p) in step.iter_mut().zip(null_space_part(&j, &pull, damping)) {
+                *s += p;
+            }
+        }
         Ok(step)
     }
 
@@ -208,19 +223,67 @@ pub(super) fn project_code(run: &mut Run<'_>, at: &[f64]) -> Result<Vec<f64>, En
     Ok(to_search(components, &action, Some(at)))
 }
 
-/// The damped least-squares step toward removing `residual` (goal − outcome, in search
-/// coordinates) under the linear model `j`, with Levenberg damping `damping` times the
-/// mean squared row norm of `j`; the plain gradient step `Jᵀ r` when the system is
-/// singular.
-fn secant_step(j: &DMatrix<f64>, residual: &[f64], damping: f64) -> Vec<f64> {
+/// The Levenberg damping of the secant model `j`'s steps: `damping` times the mean
+/// squared row norm of `j`.
+fn levenberg(j: &DMatrix<f64>, damping: f64) -> Damping {
     let m = j.nrows();
-    let mu = damping * ((j * j.transpose()).trace().abs().max(1e-12) / m as f64);
+    Damping::Levenberg(damping * ((j * j.transpose()).trace().abs().max(1e-12) / m as f64))
+}
+
+/// The part of `v` that the secant model `j` says leaves the outcome unchanged,
+/// `(I − Jᵀ(JJᵀ + μI)⁻¹J)·v`: `v` plus the damped step that undoes its modelled
+/// effect `J v` (with the secant step's own damping), so that a pull toward home moves
+/// the redundant joints and not the outcome (Liégeois' redundancy resolution). Zero
+/// where the damped system cannot be solved.
+fn null_space_part(j: &DMatrix<f64>, v: &[f64], damping: f64) -> Vec<f64> {
+    let effect = j * DVector::from_column_slice(v);
+    match damped_least_squares(j, effect.as_slice(), levenberg(j, damping), None) {
+        Some(undo) => v.iter().zip(undo.iter()).map(|(a, b)| a + b).collect(),
+        None => vec![0.0; v.len()],
+    }
+}
+
+/// The damped least-squares step toward removing `residual` (goal − outcome, in search
+/// coordinates) under the linear model `j`, with [`levenberg`] damping; the plain
+/// gradient step `Jᵀ r` when the system is singular.
+fn secant_step(j: &DMatrix<f64>, residual: &[f64], damping: f64) -> Vec<f64> {
     let r: Vec<f64> = residual.iter().map(|v| -v).collect();
-    match damped_least_squares(j, &r, Damping::Levenberg(mu), None) {
+    match damped_least_squares(j, &r, levenberg(j, damping), None) {
         Some(step) => step.iter().copied().collect(),
         None => (j.transpose() * DVector::from_column_slice(residual))
             .iter()
             .copied()
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::null_space_part;
+    use nalgebra::{DMatrix, DVector};
+
+    /// The pull toward home keeps only what the model says leaves the outcome as it is:
+    /// its modelled effect is (nearly) nothing, and a pull already in the null space
+    /// passes (nearly) unchanged.
+    #[test]
+    fn the_null_space_part_has_no_modelled_effect_and_keeps_a_null_direction() {
+        let j = DMatrix::from_row_slice(2, 4, &[1.0, 0.5, -0.3, 0.2, 0.0, 1.0, 0.4, -0.7]);
+        let v = [0.3, -0.2, 0.5, 0.1];
+        let p = null_space_part(&j, &v, 1e-6);
+        let effect = &j * DVector::from_column_slice(&p);
+        assert!(effect.norm() < 1e-5, "{effect}");
+        assert!(DVector::from_column_slice(&p).norm() > 0.1, "{p:?}");
+        // The exact null-space part of `v`, by the pseudo-inverse, passes unchanged.
+        let v = DVector::from_column_slice(&v);
+        let pinv = j.clone().pseudo_inverse(1e-12).unwrap();
+        let null = &v - &pinv * (&j * &v);
+        let kept = null_space_part(&j, null.as_slice(), 1e-6);
+        for (a, b) in kept.iter().zip(null.iter()) {
+            assert!((a - b).abs() < 1e-5, "{kept:?} against {null}");
+        }
+        // And `p` is that part.
+        for (a, b) in p.iter().zip(null.iter()) {
+            assert!((a - b).abs() < 1e-5, "{p:?} against {null}");
+        }
     }
 }
