@@ -5,7 +5,7 @@ reports of `gdmi compare --format json` on arms of several lengths (docs/compari
 the cap, and every point is labelled with its success rate.
 
     python3 scripts/dof_plot.py target/dof/arm3.json target/dof/arm10.json ... \
-        --out docs/comparison-dof.svg [--label 'METHOD:legend name' ...]
+        --out docs/comparison-dof.svg [--label 'METHOD:legend name' ...] [--only METHOD ...]
 
 Plain Python, no dependencies.
 """
@@ -23,6 +23,8 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--label", action="append", default=[], metavar="METHOD:LABEL",
                     help="the legend's name for a method (method names hold no colon)")
+    ap.add_argument("--only", action="append", default=[], metavar="METHOD",
+                    help="draw this method only (repeatable; default: every method)")
     args = ap.parse_args()
     runs = []
     for path in args.reports:
@@ -34,6 +36,11 @@ def main():
     dofs = [int("".join(c for c in p.rsplit("/", 1)[-1] if c.isdigit())) for p in args.reports]
     cap = max(v["max_calls"] for v in runs)
     methods = [m["method"] for m in runs[0]["methods"]]
+    missing = [m for m in args.only if m not in methods]
+    if missing:
+        ap.error(f"--only {missing[0]}: no such method in {args.reports[0]}")
+    if args.only:
+        methods = [m for m in methods if m in args.only]
     labels = dict(pair.split(":", 1) for pair in args.label)
     w, h, left, right, top, bottom = 760.0, 420.0, 70.0, 250.0, 40.0, 50.0
     x0, x1 = math.log10(min(dofs)) - 0.05, math.log10(max(dofs)) + 0.05

@@ -289,10 +289,11 @@ pub(crate) fn report(
 
 /// The x of an arm's base.
 fn base_x(spec: &gdmi_spec::Spec) -> Option<f64> {
-    match &spec.plant {
-        gdmi_spec::PlantBinding::Arm(arm) => Some(arm.base[0]),
-        _ => None,
-    }
+    // Only an arm has a base: a test of one kind, not a dispatch over kinds.
+    let gdmi_spec::PlantBinding::Arm(arm) = &spec.plant else {
+        return None;
+    };
+    Some(arm.base[0])
 }
 
 /// For an arm reaching x, y: the goals in front of the base (x at or right of it) and

@@ -42,13 +42,13 @@ pub fn run(
     }: Setup,
 ) -> anyhow::Result<ExitCode> {
     let c = &args.common;
-    let arm = match &spec.plant {
-        PlantBinding::Arm(arm) => arm,
-        _ => bail!(
+    // Only an arm has joints to freeze: a test of one kind, not a dispatch over kinds.
+    let PlantBinding::Arm(arm) = &spec.plant else {
+        bail!(
             "{}: `gdmi experiment frozen` freezes a joint of an arm; this spec's plant is {}",
             spec.path.display(),
             spec.problem.plant.describe()
-        ),
+        );
     };
     let k = joint_index(&spec, &args.joint)?;
     let name = spec.problem.actions.components()[k].name.clone();
