@@ -5,6 +5,34 @@ mod common;
 use common::{gdmi, json_ok as json, spec};
 use serde_json::Value;
 
+/// `gdmi compare SPEC --goals N --seed 7 --methods M [more] --format json`, parsed.
+fn compare(spec: &str, goals: &str, methods: &str, more: &[&str]) -> Value {
+    let mut args = vec![
+        "compare",
+        spec,
+        "--goals",
+        goals,
+        "--seed",
+        "7",
+        "--methods",
+        methods,
+        "--format",
+        "json",
+    ];
+    args.extend(more);
+    json(&gdmi(&args))
+}
+
+/// A method's fraction of goals reached.
+fn rate(m: &Value) -> f64 {
+    m["success_rate"].as_f64().unwrap()
+}
+
+/// A method's plant calls per goal at quantile `q` (`median`, `p90`).
+fn calls(m: &Value, q: &str) -> f64 {
+    m["plant_calls"][q].as_f64().unwrap()
+}
+
 fn method<'a>(v: &'a Value, name: &str) -> &'a Value {
     v["methods"]
         .as_array()
@@ -247,22 +275,10 @@ fn bad_methods_exit_2() {
 /// every goal in a fraction of the calls.
 #[test]
 fn on_twenty_joints_the_home_posture_start_beats_the_fresh_net_proposal() {
-    let v = json(&gdmi(&[
-        "compare",
-        "specs/arm20.yaml",
-        "--goals",
-        "24",
-        "--seed",
-        "7",
-        "--methods",
-        "gdmi[home=null],gdmi",
-        "--format",
-        "json",
-    ]));
+    let v = compare("specs/arm20.yaml", "24", "gdmi[home=null],gdmi", &[]);
     let proposal = method(&v, "gdmi[home=null]");
     let home = method(&v, "gdmi");
-    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
-    let median = |m: &Value| m["plant_calls"]["median"].as_f64().unwrap();
+    let median = |m: &Value| calls(m, "median");
     assert!(rate(home) >= 0.95, "{home}");
     assert!(rate(home) >= rate(proposal), "{home} against {proposal}");
     assert!(
@@ -275,22 +291,15 @@ fn on_twenty_joints_the_home_posture_start_beats_the_fresh_net_proposal() {
 /// (specs/arm50.yaml) instead of in all 50 components reaches more goals in fewer calls.
 #[test]
 fn on_fifty_joints_a_model_measured_along_few_directions_beats_full_differences() {
-    let v = json(&gdmi(&[
-        "compare",
+    let v = compare(
         "specs/arm50.yaml",
-        "--goals",
         "40",
-        "--seed",
-        "7",
-        "--methods",
         "gdmi[directions=0;max_trust=2],gdmi",
-        "--format",
-        "json",
-    ]));
+        &[],
+    );
     let full = method(&v, "gdmi[directions=0;max_trust=2]");
     let few = method(&v, "gdmi");
-    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
-    let median = |m: &Value| m["plant_calls"]["median"].as_f64().unwrap();
+    let median = |m: &Value| calls(m, "median");
     assert!(rate(few) >= 0.9, "{few}");
     assert!(rate(few) >= rate(full) + 0.1, "{few} against {full}");
     assert!(2.0 * median(few) < median(full), "{few} against {full}");
@@ -301,22 +310,9 @@ fn on_fifty_joints_a_model_measured_along_few_directions_beats_full_differences(
 /// drifting into a curl, and the goals take far fewer calls.
 #[test]
 fn on_ten_joints_a_null_space_pull_toward_home_cuts_the_calls() {
-    let v = json(&gdmi(&[
-        "compare",
-        "specs/arm10.yaml",
-        "--goals",
-        "40",
-        "--seed",
-        "7",
-        "--methods",
-        "gdmi,gdmi[posture=0.05]",
-        "--format",
-        "json",
-    ]));
+    let v = compare("specs/arm10.yaml", "40", "gdmi,gdmi[posture=0.05]", &[]);
     let plain = method(&v, "gdmi");
     let pulled = method(&v, "gdmi[posture=0.05]");
-    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
-    let calls = |m: &Value, q: &str| m["plant_calls"][q].as_f64().unwrap();
     assert_eq!(rate(pulled), 1.0, "{pulled}");
     assert!(
         calls(pulled, "median") < 0.8 * calls(plain, "median"),
@@ -335,24 +331,16 @@ fn on_ten_joints_a_null_space_pull_toward_home_cuts_the_calls() {
 fn on_twenty_joints_amortized_training_from_home_cuts_the_calls_per_goal() {
     let tuned =
         "gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05]";
-    let v = json(&gdmi(&[
-        "compare",
+    let methods = format!("gdmi-amortized,{tuned}");
+    let v = compare(
         "specs/arm20.yaml",
-        "--goals",
         "60",
-        "--seed",
-        "7",
-        "--training-calls",
-        "10000",
-        "--methods",
-        &format!("gdmi-amortized,{tuned}"),
-        "--format",
-        "json",
-    ]));
+        &methods,
+        &["--training-calls", "10000"],
+    );
     let plain = method(&v, "gdmi-amortized");
     let home = method(&v, tuned);
-    let rate = |m: &Value| m["success_rate"].as_f64().unwrap();
-    let median = |m: &Value| m["plant_calls"]["median"].as_f64().unwrap();
+    let median = |m: &Value| calls(m, "median");
     assert!(rate(home) >= 0.95, "{home}");
     assert!(median(home) <= 12.0, "{home}");
     assert!(2.0 * median(home) < median(plain), "{home} against {plain}");
