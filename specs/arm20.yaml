@@ -9,7 +9,7 @@ plant:
   links: [0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12]
 
 actions:
-  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos, posture_weight: 0}   # the base: free of the pull toward home
   - {name: q2, unit: rad, range: [-pi, pi], encoding: sincos}
   - {name: q3, unit: rad, range: [-pi, pi], encoding: sincos}
   - {name: q4, unit: rad, range: [-pi, pi], encoding: sincos}
@@ -43,7 +43,7 @@ solver:
   # collapse at this many joints: start near the straight arm instead, and pull each
   # secant step 5 % of the way back toward it within the model's null space, so that
   # the spare joints do not drift into a curl (docs/method.md, "Many joints").
-  settings: {home: 0.05, posture: 0.05}
+  settings: {home: 0.05, posture: 0.2}
   # For gdmi-amortized on this arm (training goals from home, docs/comparison.md):
   #   gdmi compare specs/arm20.yaml --methods 'gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05;posture=0.05]'
   max_calls: 2000

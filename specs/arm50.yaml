@@ -9,7 +9,7 @@ plant:
   links: [0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048, 0.048]
 
 actions:
-  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos}
+  - {name: q1, unit: rad, range: [-pi, pi], encoding: sincos, posture_weight: 0}   # the base: free of the pull toward home
   - {name: q2, unit: rad, range: [-pi, pi], encoding: sincos}
   - {name: q3, unit: rad, range: [-pi, pi], encoding: sincos}
   - {name: q4, unit: rad, range: [-pi, pi], encoding: sincos}
@@ -75,7 +75,7 @@ solver:
   # shorter steps; 2 replay steps per call (as good as 4 here, at 60 % of the cost);
   # and pull each step 5 % of the way back toward home within the model's null space
   # (docs/method.md, "Many joints").
-  settings: {home: 0.05, directions: 3, max_trust: 0.5, replay_steps: 2, posture: 0.05}
+  settings: {home: 0.05, directions: 3, max_trust: 0.5, replay_steps: 2, posture: 0.2}
   # For gdmi-amortized on this arm (training goals from home, docs/comparison.md):
   #   gdmi compare specs/arm50.yaml --methods 'gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05;posture=0.05]'
   max_calls: 2000

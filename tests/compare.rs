@@ -324,6 +324,25 @@ fn on_ten_joints_a_null_space_pull_toward_home_cuts_the_calls() {
     );
 }
 
+/// An action's `posture_weight` (issue 19): on arm50 the pull toward home that also
+/// pulls the base joint turns the arm's distal joints into a curl whenever a goal needs
+/// the base turned (the pull's null-space part trades base angle for bend); with the
+/// base free (`posture_weight: 0`, specs/arm50.yaml) every goal is reached.
+#[test]
+fn on_fifty_joints_a_free_base_joint_lets_the_pull_toward_home_reach_every_goal() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("specs/arm50.yaml").unwrap();
+    let free = ", posture_weight: 0}";
+    assert!(text.contains(free), "specs/arm50.yaml frees q1");
+    let pulled = dir.path().join("arm50.yaml");
+    std::fs::write(&pulled, text.replace(free, "}")).unwrap();
+    let free = compare("specs/arm50.yaml", "100", "gdmi", &[]);
+    let pulled = compare(pulled.to_str().unwrap(), "100", "gdmi", &[]);
+    let (free, pulled) = (method(&free, "gdmi"), method(&pulled, "gdmi"));
+    assert!(rate(free) >= 0.99, "{free}");
+    assert!(rate(free) >= rate(pulled) + 0.02, "{free} against {pulled}");
+}
+
 /// Amortized on twenty joints (issue 19): training goals started from the home posture
 /// (`train.home`) give the learner pairs from one branch of the inverse; with the
 /// secant model measured along 3 directions, goals then take a few calls each.

@@ -40,6 +40,19 @@ pub struct Component {
     /// without, 0 when the range holds it, else the range's end nearest 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub healthy: Option<f64>,
+    /// How much this action's distance from home counts in `gdmi`'s pull toward the home
+    /// posture (its `posture` setting): 1 by default; 0 leaves the action free, as an
+    /// arm's base joint, whose angle says where the arm points rather than how it bends.
+    #[serde(default = "unit_weight", skip_serializing_if = "is_unit_weight")]
+    pub posture_weight: f64,
+}
+
+fn unit_weight() -> f64 {
+    1.0
+}
+
+fn is_unit_weight(w: &f64) -> bool {
+    *w == 1.0
 }
 
 impl Component {
@@ -52,6 +65,7 @@ impl Component {
             hi,
             encoding: Encoding::Linear,
             healthy: None,
+            posture_weight: 1.0,
         }
     }
 
@@ -161,6 +175,7 @@ mod tests {
             hi,
             encoding,
             healthy: None,
+            posture_weight: 1.0,
         }
     }
 

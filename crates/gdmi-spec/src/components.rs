@@ -49,7 +49,42 @@ impl Checker<'_> {
             hi,
             encoding,
             healthy: None,
+            posture_weight: 1.0,
         })
+    }
+
+    /// An action's `posture_weight` is read by `gdmi`'s pull toward home only: a spec
+    /// whose method does not pull (`posture` 0, or another method) is told so.
+    pub(crate) fn posture_weights_read(
+        &self,
+        raw: &crate::raw::RawSpec,
+        method: &gdmi_core::MethodSettings,
+    ) -> R<()> {
+        let Some(i) = raw.actions.iter().position(|c| c.posture_weight.is_some()) else {
+            return Ok(());
+        };
+        let posture = match method {
+            gdmi_core::MethodSettings::Gdmi(s) => s.posture,
+            gdmi_core::MethodSettings::GdmiAmortized { gdmi, .. } => gdmi.posture,
+            gdmi_core::MethodSettings::GdmiPaper(_)
+            | gdmi_core::MethodSettings::Direct(_)
+            | gdmi_core::MethodSettings::Indirect(_)
+            | gdmi_core::MethodSettings::Dls(_)
+            | gdmi_core::MethodSettings::Lm(_) => 0.0,
+        };
+        if posture > 0.0 {
+            return Ok(());
+        }
+        Err(self.err_key(
+            &FieldPath::root()
+                .key("actions")
+                .index(i)
+                .key("posture_weight"),
+            format!(
+                "`posture_weight` weighs an action in `gdmi`'s pull toward home, which `solver: {{method: {}}}` does not make here: set `solver.settings.posture` above 0 (method gdmi or gdmi-amortized), or leave `posture_weight` out",
+                method.name()
+            ),
+        ))
     }
 
     /// A cause's `healthy:` value: read by diagnosis specs only, and within the range.

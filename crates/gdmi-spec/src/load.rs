@@ -177,6 +177,9 @@ impl Checker<'_> {
             .map(|(i, c)| {
                 let mut a = self.component(&at.index(i), &c.name, &c.unit, c.range, c.encoding)?;
                 a.healthy = self.healthy(&at.index(i), c, &a, raw.diagnosis.is_some())?;
+                if let Some(w) = c.posture_weight {
+                    a.posture_weight = self.non_negative(&at.index(i).key("posture_weight"), w)?;
+                }
                 Ok(a)
             })
             .collect::<R<Vec<_>>>()?;
@@ -242,6 +245,7 @@ impl Checker<'_> {
             max_calls,
             seed,
         } = self.solver(&raw.solver)?;
+        self.posture_weights_read(&raw, &method)?;
         let problem = Problem::new(
             factory,
             actions,

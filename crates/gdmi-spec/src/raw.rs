@@ -70,6 +70,8 @@ pub struct RawComponent {
     /// Diagnosis specs: the cause's healthy value (default 0, or the range's end
     /// nearest 0).
     pub healthy: Option<Num>,
+    /// The action's weight in `gdmi`'s pull toward home (`posture`); default 1.
+    pub posture_weight: Option<Num>,
 }
 
 #[derive(Debug, Deserialize)]

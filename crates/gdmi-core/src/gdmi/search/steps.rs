@@ -101,14 +101,15 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
         }
         if self.settings.posture > 0.0 {
             // Home is the centre of every range (0 in search coordinates), for an angle
-            // its turn nearest the current one.
+            // its turn nearest the current one; each action pulled by its weight.
             let components = run.problem.actions.components();
             let centre = from_search(components, &vec![0.0; base_code.len()]);
             let home = to_search(components, &centre, Some(base_code));
             let pull: Vec<f64> = home
                 .iter()
                 .zip(base_code)
-                .map(|(h, c)| self.settings.posture * (h - c))
+                .zip(components)
+                .map(|((h, c), a)| self.settings.posture * a.posture_weight * (h - c))
                 .collect();
             for (s, p) in step.iter_mut().zip(null_space_part(&j, &pull, damping)) {
                 *s += p;
