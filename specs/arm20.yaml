@@ -41,11 +41,12 @@ solver:
   method: gdmi
   # A fresh net's first proposal is a random curled posture, from which local searches
   # collapse at this many joints: start near the straight arm instead, and pull each
-  # secant step 5 % of the way back toward it within the model's null space, so that
-  # the spare joints do not drift into a curl (docs/method.md, "Many joints").
+  # secant step 20 % of the way back toward it within the model's null space, so that
+  # the spare joints do not drift into a curl; the base joint q1 is left free of that
+  # pull (`posture_weight: 0`) (docs/method.md, "Many joints").
   settings: {home: 0.05, posture: 0.2}
   # For gdmi-amortized on this arm (training goals from home, docs/comparison.md):
-  #   gdmi compare specs/arm20.yaml --methods 'gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05;posture=0.05]'
+  #   gdmi compare specs/arm20.yaml --methods 'gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05;posture=0.2]'
   max_calls: 2000
   seed: 1
 
