@@ -25,7 +25,12 @@ fn arm_problem(links: Vec<f64>) -> Problem {
     let n = links.len();
     let config = ArmConfig::planar(links);
     let actions = (1..=n)
-        .map(|i| Component::joint(&format!("q{i}"), Encoding::Sincos)) // as specs/arm3.yaml
+        .map(|i| Component {
+            // The base free of the pull toward home, as specs/arm50.yaml declares (only
+            // a run with `posture` reads it).
+            posture_weight: if i == 1 { 0.0 } else { 1.0 },
+            ..Component::joint(&format!("q{i}"), Encoding::Sincos) // as specs/arm3.yaml
+        })
         .collect();
     let goal = ["x", "y"]
         .iter()
@@ -146,7 +151,7 @@ fn gdmi_iteration(c: &mut Criterion) {
             directions: 3,
             max_trust: 0.5,
             replay_steps: 2,
-            posture: 0.05,
+            posture: 0.2,
             ..Default::default()
         },
     };
