@@ -52,18 +52,8 @@ fn fmu_info_shows_the_model_and_its_variables() {
         .unwrap();
     let columns: Vec<&str> = header.split_whitespace().collect();
     assert_eq!(
-        columns,
-        [
-            "Name",
-            "VR",
-            "Causality",
-            "Variability",
-            "Type",
-            "Start",
-            "Min",
-            "Max",
-            "Unit"
-        ]
+        columns.join(" "),
+        "Name VR Causality Variability Type Start Min Max Unit"
     );
     let out = gdmi(&["fmu", "info", "no/such.fmu"]);
     assert_eq!(out.status.code(), Some(2));

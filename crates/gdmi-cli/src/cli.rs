@@ -17,7 +17,7 @@ pub use experiment::*;
 pub use flags::{CapFlags, JobsFlags, RunFlags, ShardFlags, StartFlags};
 pub use fmu::*;
 use values::count;
-pub(crate) use values::seconds;
+pub(crate) use values::{seconds, FlagValueError};
 
 /// gdmi — learn the inverse of a black-box plant with Goal Directed Model Inversion.
 ///

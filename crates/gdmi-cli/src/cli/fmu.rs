@@ -82,15 +82,13 @@ pub struct FmuSimulateArgs {
 }
 
 /// A time limit in seconds: finite and positive.
-fn positive_seconds(s: &str) -> Result<f64, String> {
+fn positive_seconds(s: &str) -> Result<f64, super::values::FlagValueError> {
     let x: f64 = s
         .parse()
         .map_err(|_| format!("expected a positive number of seconds, found `{s}`"))?;
     if x.is_finite() && x > 0.0 && std::time::Duration::try_from_secs_f64(x).is_ok() {
         Ok(x)
     } else {
-        Err(format!(
-            "expected a positive number of seconds, found `{s}`"
-        ))
+        Err(format!("expected a positive number of seconds, found `{s}`").into())
     }
 }

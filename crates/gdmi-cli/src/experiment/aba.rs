@@ -12,15 +12,8 @@ use gdmi_core::experiment::{aba, AbaGoals, LEG_NAMES};
 use serde_json::json;
 use std::process::ExitCode;
 
-pub fn run(
-    args: AbaArgs,
-    Setup {
-        spec,
-        method,
-        settings,
-        pool,
-    }: Setup,
-) -> anyhow::Result<ExitCode> {
+pub fn run(args: AbaArgs, setup: Setup) -> anyhow::Result<ExitCode> {
+    let (spec, method, settings, pool) = setup.into_parts();
     let c = &args.common;
     let goals = if args.random_goals {
         AbaGoals::random(&spec.sampler, &spec.problem, &settings)

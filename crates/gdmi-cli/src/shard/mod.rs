@@ -76,7 +76,7 @@ pub enum ShardArg {
 pub const MAX_SHARDS: usize = 1_000_000;
 
 /// Parses `I/N` or `auto/N` (clap's value parser).
-pub fn parse_shard(s: &str) -> Result<ShardArg, String> {
+pub fn parse_shard(s: &str) -> Result<ShardArg, crate::cli::FlagValueError> {
     let usage = "expected I/N (this is shard I of N, I from 0 to N-1) or auto/N";
     let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: {usage}"))?;
     let n: usize = n
@@ -93,7 +93,8 @@ pub fn parse_shard(s: &str) -> Result<ShardArg, String> {
         return Err(format!(
             "`{s}`: shard {i} of {n} does not exist (shards are numbered 0 to {})",
             n - 1
-        ));
+        )
+        .into());
     }
     Ok(ShardArg::Fixed(Shard { index: i, count: n }))
 }
