@@ -291,14 +291,15 @@ fn on_twenty_joints_the_home_posture_start_beats_the_fresh_net_proposal() {
 /// (specs/arm50.yaml) instead of in all 50 components reaches more goals in fewer calls.
 #[test]
 fn on_fifty_joints_a_model_measured_along_few_directions_beats_full_differences() {
+    // Without the pull toward home, which helps both (it is tested on its own).
     let v = compare(
         "specs/arm50.yaml",
         "40",
-        "gdmi[directions=0;max_trust=2],gdmi",
+        "gdmi[directions=0;max_trust=2;posture=0],gdmi[posture=0]",
         &[],
     );
-    let full = method(&v, "gdmi[directions=0;max_trust=2]");
-    let few = method(&v, "gdmi");
+    let full = method(&v, "gdmi[directions=0;max_trust=2;posture=0]");
+    let few = method(&v, "gdmi[posture=0]");
     let median = |m: &Value| calls(m, "median");
     assert!(rate(few) >= 0.9, "{few}");
     assert!(rate(few) >= rate(full) + 0.1, "{few} against {full}");
