@@ -72,8 +72,9 @@ pub struct GdmiSettings {
     /// Pull each secant step toward the home posture by this fraction of the way, within
     /// the secant model's null space (the action changes that leave the outcome as it
     /// is): on a redundant plant the search then settles the spare joints near home
-    /// instead of letting them drift into a curl as the model's errors accumulate. 0
-    /// (the default) turns it off; specs/arm50.yaml sets 0.1.
+    /// instead of letting them drift into a curl as the model's errors accumulate. Each
+    /// action's part is weighed by its `posture_weight`. 0 (the default) turns it off;
+    /// specs/arm20.yaml and arm50.yaml set 0.2, with the base joint free.
     pub posture: f64,
     /// An improvement is substantial (it resets the patience) when it cuts the
     /// attempt's error to this fraction of the last substantial one.
