@@ -93,6 +93,21 @@ impl MethodSettings {
         Ok(settings)
     }
 
+    /// How strongly the method pulls its steps toward the home posture (`gdmi`'s
+    /// `posture`): 0 for a method that does not, which then reads no action's
+    /// `posture_weight`.
+    pub fn posture(&self) -> f64 {
+        match self {
+            MethodSettings::Gdmi(s) => s.posture,
+            MethodSettings::GdmiAmortized { gdmi, .. } => gdmi.posture,
+            MethodSettings::GdmiPaper(_)
+            | MethodSettings::Direct(_)
+            | MethodSettings::Indirect(_)
+            | MethodSettings::Dls(_)
+            | MethodSettings::Lm(_) => 0.0,
+        }
+    }
+
     /// The method's name.
     pub fn name(&self) -> &'static str {
         match self {

@@ -63,16 +63,7 @@ impl Checker<'_> {
         let Some(i) = raw.actions.iter().position(|c| c.posture_weight.is_some()) else {
             return Ok(());
         };
-        let posture = match method {
-            gdmi_core::MethodSettings::Gdmi(s) => s.posture,
-            gdmi_core::MethodSettings::GdmiAmortized { gdmi, .. } => gdmi.posture,
-            gdmi_core::MethodSettings::GdmiPaper(_)
-            | gdmi_core::MethodSettings::Direct(_)
-            | gdmi_core::MethodSettings::Indirect(_)
-            | gdmi_core::MethodSettings::Dls(_)
-            | gdmi_core::MethodSettings::Lm(_) => 0.0,
-        };
-        if posture > 0.0 {
+        if method.posture() > 0.0 {
             return Ok(());
         }
         Err(self.err_key(

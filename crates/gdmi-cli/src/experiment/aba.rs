@@ -12,8 +12,15 @@ use gdmi_core::experiment::{aba, AbaGoals, LEG_NAMES};
 use serde_json::json;
 use std::process::ExitCode;
 
-pub fn run(args: AbaArgs, setup: Setup) -> anyhow::Result<ExitCode> {
-    let (spec, method, settings, pool) = setup.into_parts();
+pub fn run(
+    args: AbaArgs,
+    Setup {
+        spec,
+        method,
+        settings,
+        pool,
+    }: Setup,
+) -> anyhow::Result<ExitCode> {
     let c = &args.common;
     let goals = if args.random_goals {
         AbaGoals::random(&spec.sampler, &spec.problem, &settings)
@@ -34,10 +41,9 @@ pub fn run(args: AbaArgs, setup: Setup) -> anyhow::Result<ExitCode> {
     };
     let total = args.hidden.len() * settings.trials;
     let report = run_trials(c, &spec, &pool, "aba", total, |done, jobs| {
-        let (problem, method) = (&spec.problem, method.as_ref());
         Ok(aba(
-            problem,
-            method,
+            &spec.problem,
+            method.as_ref(),
             &args.hidden,
             &goals,
             &settings,

@@ -32,8 +32,15 @@ fn joint_index(spec: &Spec, joint: &str) -> anyhow::Result<usize> {
     }
 }
 
-pub fn run(args: FrozenArgs, setup: Setup) -> anyhow::Result<ExitCode> {
-    let (spec, method, settings, pool) = setup.into_parts();
+pub fn run(
+    args: FrozenArgs,
+    Setup {
+        spec,
+        method,
+        settings,
+        pool,
+    }: Setup,
+) -> anyhow::Result<ExitCode> {
     let c = &args.common;
     // Only an arm has joints to freeze: a test of one kind, not a dispatch over kinds.
     let PlantBinding::Arm(arm) = &spec.plant else {

@@ -242,13 +242,6 @@ struct Setup {
     pool: rayon::ThreadPool,
 }
 
-impl Setup {
-    /// The spec, the method, the experiment's settings and the thread pool, apart.
-    fn into_parts(self) -> (Spec, Box<dyn Method>, ExperimentSettings, rayon::ThreadPool) {
-        (self.spec, self.method, self.settings, self.pool)
-    }
-}
-
 fn setup(c: &ExperimentArgs) -> anyhow::Result<Setup> {
     let overrides = Overrides {
         max_calls: c.cap.max_calls,
