@@ -43,8 +43,11 @@ solver:
   # collapse at this many joints: start near the straight arm instead, and pull each
   # secant step 20 % of the way back toward it within the model's null space, so that
   # the spare joints do not drift into a curl; the base joint q1 is left free of that
-  # pull (`posture_weight: 0`) (docs/method.md, "Many joints").
-  settings: {home: 0.05, posture: 0.2}
+  # pull (`posture_weight: 0`); and try the learner's correction steps even from a fresh
+  # net: its inverse Jacobian, corrected by Broyden's rule at every step, is a secant
+  # model that needs no first finite differences (20 calls here), median 41 against 66
+  # (docs/method.md, "Many joints").
+  settings: {home: 0.05, posture: 0.2, learned_steps: true}
   # For gdmi-amortized on this arm (training goals from home, docs/comparison.md):
   #   gdmi compare specs/arm20.yaml --methods 'gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05;posture=0.2]'
   max_calls: 2000

@@ -74,9 +74,11 @@ solver:
   # secant model along 3 directions per step rather than in all 50 components, with
   # shorter steps; 2 replay steps per call (as good as 4 here, at 60 % of the cost);
   # and pull each step 20 % of the way back toward home within the model's null space,
-  # the base joint q1 left free of that pull (`posture_weight: 0`) (docs/method.md,
-  # "Many joints").
-  settings: {home: 0.05, directions: 3, max_trust: 0.5, replay_steps: 2, posture: 0.2}
+  # the base joint q1 left free of that pull (`posture_weight: 0`); and try the
+  # learner's correction steps even from a fresh net, whose inverse Jacobian, corrected
+  # by Broyden's rule at every step, is a secant model with no first measurements
+  # (docs/method.md, "Many joints").
+  settings: {home: 0.05, directions: 3, max_trust: 0.5, replay_steps: 2, posture: 0.2, learned_steps: true}
   # For gdmi-amortized on this arm (training goals from home, docs/comparison.md):
   #   gdmi compare specs/arm50.yaml --methods 'gdmi-amortized[directions=3;restart_noise=0.02;learned_cut=1;max_trust=0.5;patience=200;train.home=0.05;posture=0.2]'
   max_calls: 2000

@@ -136,6 +136,8 @@ pub fn train(
     trainer.settings.learning_rate = settings.learning_rate;
     trainer.settings.restart_noise = Some(settings.restart_noise);
     trainer.settings.patience = settings.patience;
+    // Training tries learner steps from its first goal on, fresh learner or not.
+    trainer.settings.learned_steps.get_or_insert(true);
     if settings.home.is_some() {
         trainer.settings.home = settings.home;
     }

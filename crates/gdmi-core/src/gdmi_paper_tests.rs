@@ -103,6 +103,9 @@ impl InverseModel for Scripted {
         vec![]
     }
     fn set_params(&mut self, _: &[f64]) {}
+    fn trained(&self) -> bool {
+        true
+    }
     fn box_clone(&self) -> Box<dyn InverseModel> {
         unimplemented!()
     }

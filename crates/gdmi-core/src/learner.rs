@@ -28,6 +28,11 @@ pub trait InverseModel: Send {
     /// Replaces all trainable parameters; `params` has the length `params()` returns.
     fn set_params(&mut self, params: &[f64]);
 
+    /// Whether the learner knows anything yet: it has been trained since it was drawn,
+    /// or given parameters (a model file's, a trained copy's). A fresh draw's answers
+    /// are noise, and `gdmi` does not spend calls on steps it would propose.
+    fn trained(&self) -> bool;
+
     /// An independent copy (one per worker, or a snapshot to restart from).
     fn box_clone(&self) -> Box<dyn InverseModel>;
 }

@@ -16,7 +16,7 @@ fn every_name_parses_to_its_method_and_back() {
 fn settings_are_typed_per_method_and_checked() {
     let m = MethodSettings::parse("gdmi[replay_steps=0;learned_steps=false]").unwrap();
     match &m {
-        MethodSettings::Gdmi(s) => assert!(s.replay_steps == 0 && !s.learned_steps),
+        MethodSettings::Gdmi(s) => assert!(s.replay_steps == 0 && s.learned_steps == Some(false)),
         other => panic!("{other:?}"),
     }
     // A setting of another method is an error that lists this one's.

@@ -128,6 +128,8 @@ pub struct Mlp {
     acts: Vec<DVector<f64>>,
     /// Back-propagated errors, one per layer output.
     deltas: Vec<DVector<f64>>,
+    /// Trained since drawn, or given parameters ([`InverseModel::trained`]).
+    trained: bool,
 }
 
 impl Mlp {
@@ -159,6 +161,7 @@ impl Mlp {
             layers,
             acts,
             deltas,
+            trained: false,
         }
     }
 
@@ -302,6 +305,7 @@ impl InverseModel for Mlp {
                 *bi -= learning_rate * di;
             }
         }
+        self.trained = true;
         sq
     }
 
@@ -325,6 +329,11 @@ impl InverseModel for Mlp {
             layer.b.as_mut_slice().copy_from_slice(&params[at..at + n]);
             at += n;
         }
+        self.trained = true;
+    }
+
+    fn trained(&self) -> bool {
+        self.trained
     }
 
     fn box_clone(&self) -> Box<dyn InverseModel> {

@@ -38,8 +38,14 @@ pub struct GdmiSettings {
     pub learning_rate: f64,
     /// Training steps on replayed pairs after every plant call.
     pub replay_steps: usize,
-    /// Try learner-correction steps first (pays off once the learner has been trained).
-    pub learned_steps: bool,
+    /// Try learner-correction steps first: `Some(true)` always, `Some(false)` never,
+    /// `None` (the default) when the goal's learner comes trained (a model file, the
+    /// goals before with `--keep-weights`, amortized training). From a fresh net the
+    /// first correction usually fails and costs a call, which matters where finite
+    /// differences are cheap (arm3, arm10); on a plant of many action components its
+    /// inverse Jacobian, corrected by Broyden's rule at every step, is a secant model
+    /// with no first measurements, and specs/arm20.yaml and arm50.yaml set `true`.
+    pub learned_steps: Option<bool>,
     /// Initial trust radius of a step, network units.
     pub trust: f64,
     /// Finite-difference step of the secant model's measurements, network units: of
@@ -96,7 +102,7 @@ impl Default for GdmiSettings {
         GdmiSettings {
             learning_rate: 0.05,
             replay_steps: 4,
-            learned_steps: true,
+            learned_steps: None,
             trust: 0.5,
             probe: 0.02,
             directions: 0,

@@ -167,3 +167,52 @@ fn amortized_training_teaches_the_net_and_later_goals_get_cheap() {
         cold.plant_calls
     );
 }
+
+/// The kinds of a goal's first `n` calls, from `net` with `learned_steps`.
+fn first_kinds(
+    net: &mut dyn crate::learner::InverseModel,
+    learned_steps: Option<bool>,
+    n: usize,
+) -> Vec<crate::trace::CallKind> {
+    let p = problem(Encoding::Linear);
+    let mut gdmi = Gdmi::default();
+    gdmi.settings.learned_steps = learned_steps;
+    let (mut plant, mut trace) = (TwoLink::default(), Trace::default());
+    let mut projector = p.projector.clone();
+    let mut rng = stream(6, 0);
+    solve_with(
+        &gdmi,
+        Setup {
+            problem: &p,
+            plant: &mut plant,
+            net,
+            projector: &mut projector,
+            rng: &mut rng,
+            observer: &mut trace,
+            max_calls: n,
+        },
+        &[-1.2, 0.3],
+    );
+    trace.rows.iter().map(|r| r.kind).collect()
+}
+
+#[test]
+fn learner_steps_are_tried_first_only_when_the_learner_comes_trained() {
+    use crate::trace::CallKind::{Probe, Proposed};
+    let p = problem(Encoding::Linear);
+    let fresh = || crate::evaluate::fresh_net(&p, &mut stream(5, 0));
+    let mut net = fresh();
+    assert!(!net.trained());
+    // A fresh net: its proposal, then finite differences (one probe per joint).
+    assert_eq!(first_kinds(net.as_mut(), None, 3), [Proposed, Probe, Probe]);
+    assert!(net.trained(), "the goal's calls trained it");
+    // The same net, now trained: its correction steps come first.
+    assert_eq!(first_kinds(net.as_mut(), None, 2), [Proposed; 2]);
+    // Given parameters (a model file's) counts as trained.
+    let mut loaded = fresh();
+    loaded.set_params(&fresh().params());
+    assert_eq!(first_kinds(loaded.as_mut(), None, 2), [Proposed; 2]);
+    // Set explicitly, the setting holds whatever the learner knows.
+    assert_eq!(first_kinds(fresh().as_mut(), Some(true), 2), [Proposed; 2]);
+    assert_eq!(first_kinds(net.as_mut(), Some(false), 2), [Proposed, Probe]);
+}

@@ -33,6 +33,8 @@ pub struct GdmiRun<'s, M> {
     anchor: (f64, usize),
     secant_steps: usize,
     restarts: usize,
+    /// Whether the first attempt tries learner-correction steps.
+    learned_first: bool,
     /// The start of the next attempt, when one is due.
     pending: Option<(Vec<f64>, CallKind)>,
     attempt: Attempt,
@@ -78,6 +80,7 @@ impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
             anchor: (f64::INFINITY, 0),
             secant_steps: 0,
             restarts: 0,
+            learned_first: settings.learned_steps.unwrap_or(run.net.trained()),
             pending: Some((proposal, CallKind::Proposed)),
             attempt: Attempt::default(),
         }
@@ -93,7 +96,7 @@ impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
             trust: self.settings.trust,
             // Learner corrections only on the first attempt: on a restart the learner
             // would lead back to the basin that was just left.
-            learned: self.settings.learned_steps && self.restarts == 0,
+            learned: self.learned_first && self.restarts == 0,
             jacobian: None,
             inverse: None,
             age: 0,
