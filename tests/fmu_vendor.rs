@@ -171,17 +171,25 @@ fn integer_and_boolean_actions_are_rounded_before_they_are_set() {
         spec.display().to_string()
     };
     let spec = write("actions:\n  - {name: Int32_input, range: [-10, 10], encoding: integer}\n  - {name: Boolean_input, range: [0, 1], encoding: boolean}\n");
-    let out = gdmi(&[
-        "solve", &spec, "--goal", "7,1", "--format", "json", "--seed", "2",
-    ]);
-    let v = json_ok(&out);
-    let r = &v["results"][0];
-    assert_eq!(r["reached"], true, "{v}");
-    assert_eq!(r["outcome"]["Int32_output"], 7.0, "{v}");
-    assert_eq!(r["outcome"]["Boolean_output"], 1.0, "{v}");
-    let n = r["action"]["Int32_input"].as_f64().unwrap();
-    assert!((n - 7.0).abs() <= 0.5, "rounds to 7: {n}");
-    assert!(r["action"]["Boolean_input"].as_f64().unwrap() >= 0.5);
+    // Finite differences probe a rounded action by at least one whole step, so every
+    // method that measures the plant sees it move: a probe of a fraction of a step
+    // measured nothing, and a fresh start reached the goal only by luck.
+    for method in ["gdmi", "dls", "lm"] {
+        for seed in ["1", "2", "3", "4", "5"] {
+            let out = gdmi(&[
+                "solve", &spec, "--goal", "7,1", "--format", "json", "--seed", seed, "--method",
+                method,
+            ]);
+            let v = json_ok(&out);
+            let r = &v["results"][0];
+            assert_eq!(r["reached"], true, "{method}, seed {seed}: {v}");
+            assert_eq!(r["outcome"]["Int32_output"], 7.0, "{v}");
+            assert_eq!(r["outcome"]["Boolean_output"], 1.0, "{v}");
+            let n = r["action"]["Int32_input"].as_f64().unwrap();
+            assert!((n - 7.0).abs() <= 0.5, "rounds to 7: {n}");
+            assert!(r["action"]["Boolean_input"].as_f64().unwrap() >= 0.5);
+        }
+    }
     let spec = write("actions:\n  - {name: Int32_input, range: [-10, 10]}\n  - {name: Boolean_input, range: [0, 1], encoding: boolean}\n");
     let out = gdmi(&["check", &spec]);
     assert_eq!(out.status.code(), Some(2));

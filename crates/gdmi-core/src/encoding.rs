@@ -45,6 +45,12 @@ pub struct Component {
     /// arm's base joint, whose angle says where the arm points rather than how it bends.
     #[serde(default = "unit_weight", skip_serializing_if = "is_unit_weight")]
     pub posture_weight: f64,
+    /// The least change of this action that reaches the plant, in its unit: 1 for an
+    /// action the plant rounds to a whole number (an FMU's Integer or Boolean variable,
+    /// `encoding: integer` or `boolean`), `None` for a real number. A finite-difference
+    /// probe shorter than this would measure nothing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quantum: Option<f64>,
 }
 
 fn unit_weight() -> f64 {
@@ -66,6 +72,7 @@ impl Component {
             encoding: Encoding::Linear,
             healthy: None,
             posture_weight: 1.0,
+            quantum: None,
         }
     }
 
@@ -176,6 +183,7 @@ mod tests {
             encoding,
             healthy: None,
             posture_weight: 1.0,
+            quantum: None,
         }
     }
 

@@ -50,6 +50,7 @@ impl Checker<'_> {
             encoding,
             healthy: None,
             posture_weight: 1.0,
+            quantum: raw_encoding.is_rounded().then_some(1.0),
         })
     }
 

@@ -15,7 +15,7 @@
 use crate::encoding::Component;
 use crate::method::{Extras, Method};
 use crate::methods::{at_least_one, non_negative, positive, SettingsError, Validate};
-use crate::numerics::{damped_least_squares, difference_probe, Bounds, Damping};
+use crate::numerics::{damped_least_squares, difference_probe, probe_length, Bounds, Damping};
 use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use nalgebra::{DMatrix, DVector};
@@ -176,7 +176,8 @@ impl DlsRun<'_> {
             // The Jacobian, by forward differences (backward at the upper bound).
             let mut jac = DMatrix::zeros(m, self.n);
             for j in 0..self.n {
-                let probe = DVector::from_vec(difference_probe(self.x.as_slice(), j, s.fd_step));
+                let h = probe_length(&run.problem.actions.components()[j], s.fd_step);
+                let probe = DVector::from_vec(difference_probe(self.x.as_slice(), j, h));
                 let (probe, r) = self.evaluate(run, &probe, CallKind::Probe)?;
                 let h = probe[j] - self.x[j];
                 if h != 0.0 {

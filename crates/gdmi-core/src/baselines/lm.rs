@@ -7,7 +7,9 @@
 //!   its bounds (and the spec's constraints) when executed, and the solver moves on from
 //!   the projected point.
 //! - A forward-difference Jacobian, one call per component, each with its own step
-//!   `√ε · |x_j|` (`√ε` at 0), as `lmdif` with its default `epsfcn`.
+//!   `√ε · |x_j|` (`√ε` at 0), as `lmdif` with its default `epsfcn`; at least one
+//!   whole step for an action the plant rounds (`Component::quantum`), as a user of
+//!   `lmdif` would set `epsfcn` for an integer variable.
 //! - Column scaling `D = diag(max over the iterations of ‖J_j‖)` (`mode = 1`).
 //! - A trust region on `‖D p‖` of initial radius `factor · ‖D x₀‖`, and the
 //!   Levenberg–Marquardt parameter found for it by Moré's safeguarded Newton iteration
@@ -150,7 +152,14 @@ fn descend(s: &LmSettings, run: &mut Run<'_>, x: DVector<f64>, n: usize) -> Resu
                 SQRT_EPS * x[j].abs()
             };
             let mut probe = x.clone();
-            probe[j] += h;
+            let component = &run.problem.actions.components()[j];
+            match component.quantum {
+                // A rounded action moves the plant only by whole steps: probe by one,
+                // backward at the upper end of its range.
+                Some(q) if x[j] + h.max(q) > component.hi => probe[j] -= h.max(q),
+                Some(q) => probe[j] += h.max(q),
+                None => probe[j] += h,
+            }
             let (probe, rh) = evaluate(run, &probe, CallKind::Probe)?;
             evaluations += 1;
             let taken = probe[j] - x[j];

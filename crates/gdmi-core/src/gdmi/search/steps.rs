@@ -4,7 +4,9 @@
 
 use super::GdmiRun;
 use crate::gdmi::Memory;
-use crate::numerics::{damped_least_squares, difference_probe, from_search, to_search, Damping};
+use crate::numerics::{
+    damped_least_squares, difference_probe, from_search, probe_length, to_search, Damping,
+};
 use crate::problem::Problem;
 use crate::run::{Ended, Run};
 use crate::trace::CallKind;
@@ -51,7 +53,9 @@ impl<M: BorrowMut<Memory>> GdmiRun<'_, M> {
         let (wg, wa) = (measured.len(), base_code.len());
         let mut j = DMatrix::zeros(wg, wa);
         for k in 0..wa {
-            let probe = difference_probe(base_code, k, self.settings.probe);
+            let component = &run.problem.actions.components()[k];
+            let probe =
+                difference_probe(base_code, k, probe_length(component, self.settings.probe));
             let (code, outcome_code) = self.call(run, &probe, CallKind::Probe)?;
             let dk = code[k] - base_code[k];
             if dk.abs() > 1e-12 {
