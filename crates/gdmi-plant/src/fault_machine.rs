@@ -33,7 +33,7 @@ pub trait FaultMachine: 'static {
     /// The state at the start of an experiment (by default the machine's own).
     type Initial: Debug + Clone + PartialEq + Default + Send + Sync;
     /// The fault magnitudes (all 0 by default: the healthy machine).
-    type Faults: Default;
+    type Faults: Default + Clone + PartialEq + Send;
     /// The name in fingerprints ("dc-motor").
     const NAME: &'static str;
     /// The machine in descriptions ("DC motor").
@@ -64,4 +64,15 @@ pub trait FaultMachine: 'static {
         script: &Script,
         rec: &mut Recording,
     );
+    /// `faults` with every sensor fault cleared: what acts on the machine itself. Two
+    /// fault sets with the same dynamics record the same signals but for what
+    /// [`FaultMachine::sense`] adds, so a plant runs the machine again only when the
+    /// dynamics change. The default: no fault is a sensor's.
+    fn dynamics(faults: &Self::Faults) -> Self::Faults {
+        faults.clone()
+    }
+    /// Adds the sensor faults of `faults` to `rec`, recorded with
+    /// [`FaultMachine::dynamics`] of them: afterwards `rec` holds, to the bit, what
+    /// [`FaultMachine::record`] with `faults` records.
+    fn sense(_params: &Self::Params, _faults: &Self::Faults, _rec: &mut Recording) {}
 }

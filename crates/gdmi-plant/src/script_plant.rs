@@ -125,6 +125,22 @@ impl<M: FaultMachine> ScriptedDiagnosis<M> {
         M::record(&self.params, &self.initial, faults, &self.script, rec);
     }
 
+    /// Whether the machine's dynamics of `faults` with their sensor faults added
+    /// ([`FaultMachine::dynamics`], [`FaultMachine::sense`]) record, to the bit, what
+    /// `faults` record: what the plant's kept runs rely on. For a machine's tests.
+    pub fn senses_alike(&self, faults: &M::Faults) -> bool {
+        let mut direct = Recording::new(M::SIGNALS);
+        self.record(faults.clone(), &mut direct);
+        let mut sensed = Recording::new(M::SIGNALS);
+        self.record(M::dynamics(faults), &mut sensed);
+        M::sense(&self.params, faults, &mut sensed);
+        let bits = |r: &Recording| -> Vec<u64> {
+            let columns = r.columns.iter().flatten();
+            r.time.iter().chain(columns).map(|v| v.to_bits()).collect()
+        };
+        bits(&direct) == bits(&sensed)
+    }
+
     /// The faults of an action (magnitudes of the faults in `self.faults`).
     pub fn faults_of(&self, action: &[f64]) -> Result<M::Faults, PlantError> {
         let mut f = M::Faults::default();
@@ -135,10 +151,18 @@ impl<M: FaultMachine> ScriptedDiagnosis<M> {
     }
 }
 
+/// How many runs of the machine a worker's plant keeps, by their dynamics: a
+/// finite-difference probe or screen of a sensor fault then reads its base point's run
+/// again instead of simulating it (the last few points are what such probes start from).
+const KEPT_RUNS: usize = 8;
+
 /// One worker's diagnosis plant.
 pub struct DiagnosisPlant<M: FaultMachine> {
     diagnosis: ScriptedDiagnosis<M>,
     rec: Recording,
+    /// Recent runs, newest first: the dynamics ([`FaultMachine::dynamics`]) and what
+    /// the machine recorded with them.
+    runs: Vec<(M::Faults, Recording)>,
 }
 
 impl<M: FaultMachine> Plant for DiagnosisPlant<M> {
@@ -150,7 +174,21 @@ impl<M: FaultMachine> Plant for DiagnosisPlant<M> {
     }
     fn execute(&mut self, action: &[f64], outcome: &mut [f64]) -> Result<(), PlantError> {
         let faults = self.diagnosis.faults_of(action)?;
-        self.diagnosis.record(faults, &mut self.rec);
+        let dynamics = M::dynamics(&faults);
+        let run = match self.runs.iter().position(|(d, _)| *d == dynamics) {
+            Some(i) => self.runs.remove(i),
+            None => {
+                let mut rec = match self.runs.len() {
+                    KEPT_RUNS => self.runs.pop().expect("full").1,
+                    _ => Recording::new(M::SIGNALS),
+                };
+                self.diagnosis.record(dynamics.clone(), &mut rec);
+                (dynamics, rec)
+            }
+        };
+        self.rec.clone_from(&run.1);
+        self.runs.insert(0, run);
+        M::sense(&self.diagnosis.params, &faults, &mut self.rec);
         for (o, s) in outcome.iter_mut().zip(&self.diagnosis.symptoms) {
             *o = self.rec.symptom(s);
         }
@@ -182,6 +220,7 @@ impl<M: FaultMachine> PlantFactory for ScriptedDiagnosis<M> {
         Ok(Box::new(DiagnosisPlant {
             diagnosis: self.clone(),
             rec: Recording::new(M::SIGNALS),
+            runs: Vec::with_capacity(KEPT_RUNS),
         }))
     }
 }

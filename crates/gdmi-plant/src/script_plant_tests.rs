@@ -84,6 +84,12 @@ impl FaultMachine for Machine {
         };
         script.run(&mut m, &[0.0], rec);
     }
+    fn dynamics(f: &Faults) -> Faults {
+        Faults { bias: 0.0, ..*f }
+    }
+    fn sense(_: &(), f: &Faults, rec: &mut Recording) {
+        rec.columns[0].iter_mut().for_each(|x| *x += f.bias);
+    }
 }
 
 type Diagnosis = ScriptedDiagnosis<Machine>;
@@ -154,4 +160,26 @@ fn the_sensitivity_is_the_symptoms_change_per_fault_in_units_of_the_scale() {
     );
     // At the end a stronger leak lowers the level.
     assert!(j[1][0] < -0.1 && (j[1][1] - 2.0).abs() < 1e-6, "{j:?}");
+}
+
+#[test]
+fn a_run_kept_by_its_dynamics_gives_what_a_fresh_run_does_to_the_bit() {
+    let d = Diagnosis::every();
+    // Sensor-only changes (read off a kept run), repeats, and more dynamics than the
+    // plant keeps, in one plant; each against a fresh plant's run.
+    let mut actions = vec![[0.3, 0.0], [0.3, 0.7], [0.3, 0.2], [0.9, 0.2], [0.3, 0.1]];
+    actions.extend((0..KEPT_RUNS + 2).map(|k| [k as f64 / 20.0, 0.5]));
+    actions.extend([[0.0, 0.9], [0.3, 0.4], [0.3, 0.4]]);
+    let mut plant = d.build().unwrap();
+    let mut out = [0.0; 2];
+    for a in &actions {
+        assert!(d.senses_alike(&d.faults_of(a).unwrap()));
+        plant.execute(a, &mut out).unwrap();
+        let fresh = d.outcome(a).unwrap();
+        assert_eq!(
+            out.map(f64::to_bits).to_vec(),
+            fresh.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            "{a:?}"
+        );
+    }
 }

@@ -204,6 +204,27 @@ impl FaultMachine for Motor {
         let defaults = INPUTS.map(|(_, d, _)| d);
         script.run(&mut m, &defaults, rec);
     }
+
+    /// The faults without the current and speed sensors' offsets and gains.
+    fn dynamics(faults: &Faults) -> Faults {
+        Faults {
+            current_offset: 0.0,
+            current_gain: 0.0,
+            speed_offset: 0.0,
+            speed_gain: 0.0,
+            ..*faults
+        }
+    }
+
+    /// The sensors' gains and offsets on the current and speed columns, as
+    /// [`DcMotor::measured`] applies them to the state.
+    fn sense(params: &Params, faults: &Faults, rec: &mut Recording) {
+        let motor = DcMotor::new(params.clone(), *faults);
+        let (current, rest) = rec.columns.split_at_mut(1);
+        for (i, w) in current[0].iter_mut().zip(&mut rest[0]) {
+            (*i, *w) = motor.sense(*i, *w);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -170,13 +170,16 @@ impl DcMotor {
 
     /// What the current and speed sensors read: gain error, then offset.
     pub fn measured(&self) -> (f64, f64) {
+        self.sense(self.x[0], self.x[1])
+    }
+
+    /// What the current and speed sensors read at current `i` and speed `w`.
+    pub fn sense(&self, i: f64, w: f64) -> (f64, f64) {
         let p = &self.params;
         let f = &self.faults;
         (
-            self.x[0] * (1.0 + f.current_gain * p.gain_error_max)
-                + f.current_offset * p.current_offset_max,
-            self.x[1] * (1.0 + f.speed_gain * p.gain_error_max)
-                + f.speed_offset * p.speed_offset_max,
+            i * (1.0 + f.current_gain * p.gain_error_max) + f.current_offset * p.current_offset_max,
+            w * (1.0 + f.speed_gain * p.gain_error_max) + f.speed_offset * p.speed_offset_max,
         )
     }
 

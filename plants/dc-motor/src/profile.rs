@@ -81,6 +81,8 @@ impl LoadProfile {
     }
 
     /// The factor at time `t`. At a step (two rows at one time) the later row holds.
+    /// Inlined: the motor's right-hand side reads it four times per integrator step.
+    #[inline]
     pub fn at(&self, t: f64) -> f64 {
         let rows = &self.rows;
         let after = rows.partition_point(|&(time, _)| time <= t);

@@ -170,6 +170,27 @@ impl FaultMachine for Tank {
         let defaults = INPUTS.map(|(_, d, _)| d);
         script.run(&mut m, &defaults, rec);
     }
+
+    /// The faults without the level sensors' biases.
+    fn dynamics(faults: &Faults) -> Faults {
+        Faults {
+            bias: [0.0; 3],
+            ..*faults
+        }
+    }
+
+    /// The sensors' biases on the measured levels, from the true levels the run also
+    /// records (signals 3–5), as [`ThreeTank::measured`] reads them.
+    fn sense(params: &Params, faults: &Faults, rec: &mut Recording) {
+        let tank = ThreeTank::new(params.clone(), *faults);
+        let (measured, levels) = rec.columns.split_at_mut(3);
+        for t in 0..levels[0].len() {
+            let read = tank.sense([levels[0][t], levels[1][t], levels[2][t]]);
+            for (column, r) in measured.iter_mut().zip(read) {
+                column[t] = r;
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -124,8 +124,12 @@ impl ThreeTank {
 
     /// What the level sensors read [cm]: the level plus the sensor's bias.
     pub fn measured(&self) -> [f64; 3] {
+        self.sense(self.levels())
+    }
+
+    /// What the level sensors read at levels `h` [cm].
+    pub fn sense(&self, h: [f64; 3]) -> [f64; 3] {
         let b = self.params.bias_max;
-        let h = self.levels();
         [0, 1, 2].map(|i| h[i] + self.faults.bias[i] * b)
     }
 
@@ -205,6 +209,7 @@ fn clamp_levels(x: &mut [f64; N], height: f64) -> f64 {
 }
 
 /// `sgn(dh)·sqrt(2g|dh|)`, linear below `linear_below` (continuous there).
+#[inline(always)]
 fn torricelli(p: &Params, dh: f64) -> f64 {
     let d = p.linear_below;
     if dh.abs() >= d {
@@ -214,13 +219,18 @@ fn torricelli(p: &Params, dh: f64) -> f64 {
     }
 }
 
+// Inlined, and written out rather than with `array::map` (which the compiler left as a
+// call): the right-hand side runs four times per integrator step. The same operations
+// in the same order, so the same bits.
+#[inline(always)]
 fn flows(p: &Params, f: &Faults, h: &[f64; 3]) -> Flows {
-    let h = h.map(|v| v.max(0.0));
+    let h = [h[0].max(0.0), h[1].max(0.0), h[2].max(0.0)];
+    let leak = |i: usize| f.leak[i] * p.pipe * torricelli(p, h[i]);
     Flows {
         q13: (1.0 - f.clog13) * p.az13 * p.pipe * torricelli(p, h[0] - h[2]),
         q32: (1.0 - f.clog32) * p.az32 * p.pipe * torricelli(p, h[2] - h[1]),
         q20: (1.0 - f.clog20) * p.az20 * p.pipe * torricelli(p, h[1]),
-        leak: [0, 1, 2].map(|i| f.leak[i] * p.pipe * torricelli(p, h[i])),
+        leak: [leak(0), leak(1), leak(2)],
     }
 }
 
