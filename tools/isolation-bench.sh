@@ -8,13 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=5 seconds=10
-while [[ $# -gt 0 ]]; do
-    case $1 in
-        --rounds) rounds=$2; shift 2 ;;
-        --seconds) seconds=$2; shift 2 ;;
-        *) echo "usage: $0 [--rounds R] [--seconds S]" >&2; exit 2 ;;
-    esac
-done
+. tools/flags.sh
+take_flags rounds seconds -- "$@"
+[[ ${#rest[@]} -eq 0 ]] || { echo "usage: $0 [--rounds R] [--seconds S]" >&2; exit 2; }
 out=target/criterion/three_tank_fmu_rollout
 results=$(mktemp); trap 'rm -f "$results"' EXIT
 for r in $(seq "$rounds"); do

@@ -8,14 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=1 goals=300 rounds=3
-while [[ $# -gt 0 ]]; do
-    case $1 in
-        --jobs) jobs=$2; shift 2 ;;
-        --goals) goals=$2; shift 2 ;;
-        --rounds) rounds=$2; shift 2 ;;
-        *) echo "usage: $0 [--jobs J] [--goals N] [--rounds R]" >&2; exit 2 ;;
-    esac
-done
+. tools/flags.sh
+take_flags jobs goals rounds -- "$@"
+[[ ${#rest[@]} -eq 0 ]] || { echo "usage: $0 [--jobs J] [--goals N] [--rounds R]" >&2; exit 2; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cargo build --release --quiet
 cargo run --release --quiet -p gdmi-fmu-pack -- --out target/fmus-bench --release >/dev/null

@@ -9,14 +9,10 @@
 #   tools/per-call-instructions.sh [--spec S] [--goals N] [--method M] BINARY...
 set -euo pipefail
 spec=specs/arm3.yaml goals=160 method=gdmi-paper
-while [[ $# -gt 0 && $1 == --* ]]; do
-    case $1 in
-        --spec) spec=$2; shift 2 ;;
-        --goals) goals=$2; shift 2 ;;
-        --method) method=$2; shift 2 ;;
-        *) echo "unknown flag $1" >&2; exit 2 ;;
-    esac
-done
+. "$(dirname "$0")/flags.sh"
+take_flags spec goals method -- "$@"
+set -- "${rest[@]}"
+[[ ${1:-} != --* ]] || { echo "unknown flag $1" >&2; exit 2; }
 [[ $# -gt 0 ]] || { echo "usage: $0 [--spec S] [--goals N] [--method M] BINARY..." >&2; exit 2; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 printf '%-40s %12s %8s %10s\n' binary instructions calls per_call

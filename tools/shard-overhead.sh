@@ -7,13 +7,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 shards=4 gdmi=target/release/gdmi
-while [[ $# -gt 0 ]]; do
-    case $1 in
-        --shards) shards=$2; shift 2 ;;
-        --gdmi) gdmi=$2; shift 2 ;;
-        *) break ;;
-    esac
-done
+. tools/flags.sh
+take_flags shards gdmi -- "$@"
+set -- "${rest[@]}"
 [[ $# -ge 2 ]] || { echo "usage: $0 [--shards N] [--gdmi PATH] SPEC GOALS [FLAGS...]" >&2; exit 2; }
 spec=$1 goals=$2; shift 2
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT

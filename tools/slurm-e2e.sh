@@ -19,13 +19,9 @@ cd "$(dirname "$0")/.."
 root=$PWD
 gdmi=$(command -v gdmi || true)
 timeout=600
-while [[ $# -gt 0 ]]; do
-    case $1 in
-        --gdmi) gdmi=$2; shift 2 ;;
-        --timeout) timeout=$2; shift 2 ;;
-        *) echo "usage: $0 [--gdmi PATH] [--timeout SECONDS]" >&2; exit 2 ;;
-    esac
-done
+. tools/flags.sh
+take_flags gdmi timeout -- "$@"
+[[ ${#rest[@]} -eq 0 ]] || { echo "usage: $0 [--gdmi PATH] [--timeout SECONDS]" >&2; exit 2; }
 [[ -x $gdmi ]] || { echo "slurm-e2e: no gdmi on PATH (cargo install --path .) and no --gdmi" >&2; exit 2; }
 gdmi=$(realpath "$gdmi")
 for tool in munged slurmctld slurmd sbatch squeue sacct scontrol; do
