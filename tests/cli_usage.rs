@@ -3,37 +3,24 @@
 
 mod common;
 
-use common::{gdmi, spec};
+use common::{gdmi, spec, words};
 
 #[test]
 fn bad_flags_and_goals_exit_2() {
-    let cases: [&[&str]; 8] = [
-        &["solve", "specs/arm3.yaml", "--goal", "1,2,3"],
-        &["solve", "specs/arm3.yaml", "--method", "newton"],
-        &["evaluate", "specs/arm3.yaml", "--goals", "0"],
-        &["solve", "specs/arm3.yaml", "--trace", "/no/such/dir/t.csv"],
+    let cases = [
+        "solve specs/arm3.yaml --goal 1,2,3",
+        "solve specs/arm3.yaml --method newton",
+        "evaluate specs/arm3.yaml --goals 0",
+        "solve specs/arm3.yaml --trace /no/such/dir/t.csv",
         // Flags that do not go together, refused by clap before the spec is read.
-        &["evaluate", "specs/arm3.yaml", "--scenario-csv", "rows.csv"],
-        &["evaluate", "specs/arm3.yaml", "--refine-calls", "5"],
-        &[
-            "evaluate",
-            "specs/three_tank_diagnosis.yaml",
-            "--scenarios",
-            "5",
-            "--max-calls",
-            "9",
-        ],
+        "evaluate specs/arm3.yaml --scenario-csv rows.csv",
+        "evaluate specs/arm3.yaml --refine-calls 5",
+        "evaluate specs/three_tank_diagnosis.yaml --scenarios 5 --max-calls 9",
         // A method setting where no method runs would be silently unused.
-        &[
-            "evaluate",
-            "specs/three_tank_diagnosis.yaml",
-            "--scenarios",
-            "5",
-            "--set",
-            "trust=0.1",
-        ],
+        "evaluate specs/three_tank_diagnosis.yaml --scenarios 5 --set trust=0.1",
     ];
-    for args in cases {
+    for line in cases {
+        let args = &words(line);
         let out = gdmi(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(!out.stderr.is_empty(), "{args:?} says why");

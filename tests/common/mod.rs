@@ -19,6 +19,12 @@ pub fn gdmi(args: &[&str]) -> Output {
         .expect("gdmi runs")
 }
 
+/// A command line's words, as a shell splits one without quotes: `"solve specs/arm3.yaml
+/// --goals 3"` is four words.
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
 /// [`gdmi`], after building the project's FMUs (`target/fmus/`) that `args` may name.
 pub fn gdmi_with_fmus(args: &[&str]) -> Output {
     gdmi_fmu_pack::packed_for_tests().expect("the FMUs build");

@@ -5,24 +5,19 @@ use super::*;
 #[test]
 fn a_full_disk_or_a_closed_pipe_on_stdout_is_no_panic() {
     let mut cases = vec![];
-    let commands: [&[&str]; 8] = [
-        &["check", "arm2.yaml"],
-        &["solve", "arm2.yaml"],
-        &["solve", "arm2.yaml", "--format", "json"],
-        &["evaluate", "arm2.yaml", "--goals", "3"],
-        &[
-            "compare",
-            "arm2.yaml",
-            "--goals",
-            "2",
-            "--methods",
-            "gdmi,dls",
-        ],
-        &["train", "arm2.yaml", "--calls", "50", "--out", "m.json"],
-        &DIAGNOSE_TANK,
-        &["fmu", "--help"],
+    let diagnose = DIAGNOSE_TANK.join(" ");
+    let commands = [
+        "check arm2.yaml",
+        "solve arm2.yaml",
+        "solve arm2.yaml --format json",
+        "evaluate arm2.yaml --goals 3",
+        "compare arm2.yaml --goals 2 --methods gdmi,dls",
+        "train arm2.yaml --calls 50 --out m.json",
+        &diagnose,
+        "fmu --help",
     ];
-    for command in commands {
+    for line in commands {
+        let command = &common::words(line);
         let adds = if command.contains(&"train") {
             Some("m.json")
         } else {
