@@ -3,7 +3,7 @@
 //! active set at the bounds, Broyden's update along accepted steps, and the hypothesis's
 //! score (Laplace's approximation of its log evidence).
 
-use super::prior::mixed_prior_ratio;
+use super::prior::{mixed_prior_ratio, Magnitudes};
 use super::residuals::{fault_bounds, values, Residuals};
 use crate::train::log_prior;
 use gdmi_core::encoding::Component;
@@ -108,7 +108,13 @@ impl Fit {
     /// the noise does not win. Before its first Jacobian a fit has no Occam factor.
     pub(super) fn score(&self, n: usize) -> f64 {
         let occam = self.jac.as_ref().map_or(0.0, |j| {
-            occam(j, &self.x, &self.bounds, self.least, self.detection)
+            occam(&Magnitudes {
+                j,
+                x: &self.x,
+                bounds: &self.bounds,
+                least: self.least,
+                lambda: self.detection,
+            })
         });
         log_prior(self.faulty.len(), n) + occam - 0.5 * self.chi2()
     }
@@ -220,19 +226,12 @@ impl Fit {
     }
 }
 
-/// The log Occam factor of a fit at the magnitudes `x` (within `bounds`) whose
-/// noise-scaled residual has the Jacobian `j` (in range fractions), under the magnitude
-/// prior of [`super::prior`]: per eigendirection of JᵀJ the posterior's spread over a
-/// uniform prior's (over the magnitudes a fit may take, `least` to 1; at most 1), turned
-/// into the mixed prior cause by cause ([`mixed_prior_ratio`]; `lambda` is the detection
-/// test's λ*).
-pub(super) fn occam(
-    j: &DMatrix<f64>,
-    x: &[f64],
-    bounds: &[(f64, f64)],
-    least: f64,
-    lambda: f64,
-) -> f64 {
+/// The log Occam factor of a fit at its magnitudes, under the magnitude prior of
+/// [`super::prior`]: per eigendirection of JᵀJ the posterior's spread over a uniform
+/// prior's (over the magnitudes a fit may take, `least` to 1; at most 1), turned into the
+/// mixed prior cause by cause ([`mixed_prior_ratio`]).
+pub(super) fn occam(m: &Magnitudes) -> f64 {
+    let (j, least) = (m.j, m.least);
     if j.ncols() == 0 {
         return 0.0;
     }
@@ -243,7 +242,7 @@ pub(super) fn occam(
             (0.5 * (std::f64::consts::TAU / l.max(1e-300)).ln() - (1.0 - least).ln()).min(0.0)
         })
         .sum();
-    uniform + mixed_prior_ratio(j, x, bounds, least, lambda)
+    uniform + mixed_prior_ratio(m)
 }
 
 fn dx_nonzero(dx: &[f64]) -> bool {

@@ -20,19 +20,29 @@ const INTERVALS: usize = 64;
 /// How far from its fitted magnitude a posterior is integrated, in its spreads.
 const REACH: f64 = 8.0;
 
+/// A fit at its magnitudes, as its Occam factor and prior weigh it: the noise-scaled
+/// residual's Jacobian `j` in range fractions at the magnitudes `x` (within `bounds`),
+/// the least magnitude a fit may take and the detection test's λ* (`lambda`).
+pub(super) struct Magnitudes<'a> {
+    pub j: &'a DMatrix<f64>,
+    pub x: &'a [f64],
+    pub bounds: &'a [(f64, f64)],
+    pub least: f64,
+    pub lambda: f64,
+}
+
 /// The log ratio, summed over a fit's causes, of its evidence under the mixed magnitude
 /// prior to that under the uniform one of [`super::fit::occam`] (density 1 / (1 − `least`)
-/// over the fit's bounds). `j` is the noise-scaled residual's Jacobian
-/// in range fractions at the fit's magnitudes `x` (bounds `bounds`); a cause's
-/// detection limit is the size whose signature has the χ² `lambda` (the detection
-/// test's λ*), and its posterior spread the marginal of (JᵀJ)⁻¹.
-pub(super) fn mixed_prior_ratio(
-    j: &DMatrix<f64>,
-    x: &[f64],
-    bounds: &[(f64, f64)],
-    least: f64,
-    lambda: f64,
-) -> f64 {
+/// over the fit's bounds). A cause's detection limit is the size whose signature has the
+/// χ² `lambda`, and its posterior spread the marginal of (JᵀJ)⁻¹.
+pub(super) fn mixed_prior_ratio(m: &Magnitudes) -> f64 {
+    let Magnitudes {
+        j,
+        x,
+        bounds,
+        least,
+        lambda,
+    } = *m;
     let cov = (j.transpose() * j).try_inverse();
     (0..x.len())
         .map(|i| {
@@ -140,8 +150,16 @@ mod tests {
         // limit is 0.05 and its spread 0.01; fitted at 0.02 (three spreads below the
         // limit) it is mostly unexplained by the early part.
         let j = DMatrix::from_column_slice(2, 1, &[60.0, 80.0]);
-        let got = mixed_prior_ratio(&j, &[0.02], &[(LEAST, 1.0)], LEAST, 25.0);
-        let at_limit = mixed_prior_ratio(&j, &[0.06], &[(LEAST, 1.0)], LEAST, 25.0);
+        let at = |x: f64| {
+            mixed_prior_ratio(&Magnitudes {
+                j: &j,
+                x: &[x],
+                bounds: &[(LEAST, 1.0)],
+                least: LEAST,
+                lambda: 25.0,
+            })
+        };
+        let (got, at_limit) = (at(0.02), at(0.06));
         assert!(got < at_limit, "{got} vs {at_limit}");
         assert!(got > (1.0 - EARLY).ln() - 1e-9, "{got}");
         assert!(at_limit > 1.0, "{at_limit}");

@@ -3,6 +3,7 @@
 //! cause it does not hold and the linearised residual.
 
 use super::fit::{occam, Fit};
+use super::prior::Magnitudes;
 use super::residuals::{fault_bounds, Residuals};
 use crate::scenario::fraction;
 use crate::train::log_prior;
@@ -97,7 +98,13 @@ pub(super) fn screen(
         .filter_map(|set| {
             let (x, chi2, j) = predict(causes, &cols, &base, r0, &top.faulty, &set, res.least)?;
             let bounds = fault_bounds(causes, &set, res.least);
-            let occam = occam(&j, &x, &bounds, res.least, res.lambda);
+            let occam = occam(&Magnitudes {
+                j: &j,
+                x: &x,
+                bounds: &bounds,
+                least: res.least,
+                lambda: res.lambda,
+            });
             let score = log_prior(set.len(), n) + occam - 0.5 * chi2;
             Some(Neighbour {
                 faulty: set,
