@@ -29,6 +29,32 @@ pub fn start_net(problem: &Problem, rng: &mut Rng, start: Option<&[f64]>) -> Box
     net
 }
 
+/// Solves `goal` with `method` on `plant` from a fresh learner drawn from `rng`, with a
+/// projector of its own and `observer` seeing every call: one goal's run on a plant the
+/// caller holds (a test counting the plant's own calls, say).
+pub fn solve_fresh(
+    method: &dyn Method,
+    problem: &Problem,
+    plant: &mut dyn Plant,
+    rng: &mut Rng,
+    observer: &mut dyn Observer,
+    max_calls: usize,
+    goal: &[f64],
+) -> GoalResult {
+    let mut net = fresh_net(problem, rng);
+    let mut projector = problem.projector.clone();
+    let setup = Setup {
+        problem,
+        plant,
+        net: net.as_mut(),
+        projector: &mut projector,
+        rng,
+        observer,
+        max_calls,
+    };
+    solve(method, setup, goal)
+}
+
 /// Solves `goals` in order on one plant. With `keep_weights` one learner walks all the
 /// goals (the seed's A→B→A setting); otherwise each goal starts from a fresh learner.
 /// `observers[i]` sees the calls of goal `i` (one observer per goal). With `start`,

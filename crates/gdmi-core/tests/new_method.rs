@@ -5,9 +5,10 @@
 mod common;
 
 use common::tanh_learner;
+use gdmi_core::evaluate::solve_fresh;
 use gdmi_core::method::Extras;
 use gdmi_core::rng::stream;
-use gdmi_core::run::{solve, Ended, Run, Setup, Solver};
+use gdmi_core::run::{Ended, Run, Solver};
 use gdmi_core::trace::{CallKind, Trace};
 use gdmi_core::{
     Component, GoalComponent, GoalOutcome, Method, Plant, PlantError, PlantFactory, Problem,
@@ -101,22 +102,15 @@ fn problem(tolerance: f64) -> Problem {
 fn run_once(tolerance: f64, max_calls: usize, seed: u64) -> (gdmi_core::GoalResult, Trace, usize) {
     let p = problem(tolerance);
     let mut plant = Linear::default();
-    let mut rng = stream(seed, 0);
-    let mut net = gdmi_core::evaluate::fresh_net(&p, &mut rng);
-    let mut projector = p.projector.clone();
     let mut trace = Trace::default();
     let goal = [1.25, 0.0]; // M (0.5, 0.5)
-    let result = solve(
+    let result = solve_fresh(
         &RandomSearch,
-        Setup {
-            problem: &p,
-            plant: &mut plant,
-            net: net.as_mut(),
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut trace,
-            max_calls,
-        },
+        &p,
+        &mut plant,
+        &mut stream(seed, 0),
+        &mut trace,
+        max_calls,
         &goal,
     );
     (result, trace, plant.executed)

@@ -2,9 +2,9 @@
 
 use super::*;
 use crate::encoding::{Component, Encoding};
+use crate::evaluate::solve_fresh;
 use crate::problem::Problem;
 use crate::rng::stream;
-use crate::run::{solve as solve_with, Setup};
 use crate::test_support::{two_link_problem, TwoLink};
 use crate::trace::Trace;
 use crate::GoalOutcome;
@@ -53,21 +53,14 @@ fn every_call_is_observed_counted_and_feasible() {
     let p = problem(Encoding::Linear);
     let goal = [-1.2, 0.3];
     let mut plant = TwoLink::default();
-    let mut rng = stream(4, 0);
-    let mut net = crate::evaluate::fresh_net(&p, &mut rng);
     let mut trace = Trace::default();
-    let mut projector = p.projector.clone();
-    let r = solve_with(
+    let r = solve_fresh(
         &Gdmi::default(),
-        Setup {
-            problem: &p,
-            plant: &mut plant,
-            net: net.as_mut(),
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut trace,
-            max_calls: 300,
-        },
+        &p,
+        &mut plant,
+        &mut stream(4, 0),
+        &mut trace,
+        300,
         &goal,
     );
     assert!(r.reached());
