@@ -6,14 +6,15 @@ use crate::binary::accessor;
 use crate::description::FmiVersion;
 use crate::import::{Fmu, Import};
 use crate::logs;
-use crate::value::ValueKind;
-use fmi::fmi2::instance::{CoSimulation as _, Common as _};
-use fmi::fmi3::{CoSimulation as _, Fmi3Model as _, GetSet as _};
+use crate::value::{fmi3_ints, ValueKind};
+use fmi::fmi2::instance::{CoSimulation as _, Common as V2Common, InstanceCS as V2Instance};
+use fmi::fmi3::instance::InstanceCS as V3Instance;
+use fmi::fmi3::{CoSimulation as _, Common as V3Common, Fmi3Model as _, GetSet as _};
 use std::collections::BTreeSet;
 
 enum Inner {
-    V2(Box<fmi::fmi2::instance::InstanceCS>),
-    V3(Box<fmi::fmi3::instance::InstanceCS>),
+    V2(Box<V2Instance>),
+    V3(Box<V3Instance>),
 }
 
 /// An instance. Not shared between threads; one per worker.
@@ -156,14 +157,8 @@ impl Instance {
                     let v: Vec<bool> = ints.iter().map(|&x| x != 0).collect();
                     check(call, i.set_boolean(vrs, &v))
                 }
-                ValueKind::Int8 => v3!(i, set_int8, i8),
-                ValueKind::UInt8 => v3!(i, set_uint8, u8),
-                ValueKind::Int16 => v3!(i, set_int16, i16),
-                ValueKind::UInt16 => v3!(i, set_uint16, u16),
-                ValueKind::Int32 => v3!(i, set_int32, i32),
-                ValueKind::UInt32 => v3!(i, set_uint32, u32),
                 ValueKind::UInt64 => v3!(i, set_uint64, u64),
-                _ => v3!(i, set_int64, i64),
+                _ => fmi3_ints!(set kind, v3!(i), _ => v3!(i, set_int64, i64)),
             },
         }
     }
@@ -226,13 +221,7 @@ impl Instance {
                     }
                     return Ok(());
                 }
-                ValueKind::Int8 => ints!(i, get_int8, i8),
-                ValueKind::UInt8 => ints!(i, get_uint8, u8),
-                ValueKind::Int16 => ints!(i, get_int16, i16),
-                ValueKind::UInt16 => ints!(i, get_uint16, u16),
-                ValueKind::Int32 => ints!(i, get_int32, i32),
-                ValueKind::UInt32 => ints!(i, get_uint32, u32),
-                _ => ints!(i, get_int64, i64),
+                _ => fmi3_ints!(get kind, ints!(i), _ => ints!(i, get_int64, i64)),
             },
         }
         for (o, &x) in out.iter_mut().zip(&self.ints) {
@@ -285,28 +274,40 @@ impl Instance {
         start: f64,
         stop: Option<f64>,
     ) -> Result<(), CallError> {
-        match &mut self.inner {
-            Inner::V2(i) => check(
+        self.either(
+            (
                 "fmi2EnterInitializationMode",
-                fmi::fmi2::instance::Common::enter_initialization_mode(&mut **i),
+                V2Common::enter_initialization_mode,
             ),
-            Inner::V3(i) => check(
-                "fmi3EnterInitializationMode",
-                fmi::fmi3::Common::enter_initialization_mode(&mut **i, tolerance, start, stop),
-            ),
-        }
+            ("fmi3EnterInitializationMode", |i| {
+                V3Common::enter_initialization_mode(i, tolerance, start, stop)
+            }),
+        )
     }
 
     pub fn exit_initialization(&mut self) -> Result<(), CallError> {
-        match &mut self.inner {
-            Inner::V2(i) => check(
+        self.either(
+            (
                 "fmi2ExitInitializationMode",
-                fmi::fmi2::instance::Common::exit_initialization_mode(&mut **i),
+                V2Common::exit_initialization_mode,
             ),
-            Inner::V3(i) => check(
+            (
                 "fmi3ExitInitializationMode",
-                fmi::fmi3::Common::exit_initialization_mode(&mut **i),
+                V3Common::exit_initialization_mode,
             ),
+        )
+    }
+
+    /// A call both versions have: FMI 2.0's `v2` or FMI 3.0's `v3`, each with the name
+    /// of the FMI function it calls.
+    fn either<A, B, E2: std::fmt::Debug, E3: std::fmt::Debug>(
+        &mut self,
+        v2: (&str, impl FnOnce(&mut V2Instance) -> Result<A, E2>),
+        v3: (&str, impl FnOnce(&mut V3Instance) -> Result<B, E3>),
+    ) -> Result<(), CallError> {
+        match &mut self.inner {
+            Inner::V2(i) => check(v2.0, v2.1(i)),
+            Inner::V3(i) => check(v3.0, v3.1(i)),
         }
     }
 
@@ -364,13 +365,10 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Result<(), CallError> {
-        match &mut self.inner {
-            Inner::V2(i) => check(
-                "fmi2Terminate",
-                fmi::fmi2::instance::Common::terminate(&mut **i),
-            ),
-            Inner::V3(i) => check("fmi3Terminate", fmi::fmi3::Common::terminate(&mut **i)),
-        }
+        self.either(
+            ("fmi2Terminate", V2Common::terminate),
+            ("fmi3Terminate", V3Common::terminate),
+        )
     }
 
     /// Back to the state right after instantiation, as the FMU claims (see the reset
@@ -383,9 +381,6 @@ impl Instance {
         if self.missing.contains(name) {
             return Err(CallError(format!("the FMU's library has no {name}")));
         }
-        match &mut self.inner {
-            Inner::V2(i) => check(name, fmi::fmi2::instance::Common::reset(&mut **i)),
-            Inner::V3(i) => check(name, fmi::fmi3::Common::reset(&mut **i)),
-        }
+        self.either((name, V2Common::reset), (name, V3Common::reset))
     }
 }

@@ -270,6 +270,30 @@ pub fn format_g(x: f64, precision: usize) -> String {
     }
 }
 
+/// The arm of FMI 3.0 integer kind `$kind` if it is one of up to 32 bits: `$each!($i, f,
+/// type)` with that kind's setter (`set`) or getter (`get`) and Rust type; any other kind:
+/// `$other`. Where it is used, [`ValueKind`] is in scope.
+macro_rules! fmi3_ints {
+    ($dir:ident $kind:expr, $each:ident!($i:ident), _ => $other:expr) => {
+        match $kind {
+            ValueKind::Int8 => fmi3_ints!(@$dir $each $i set_int8 get_int8 i8),
+            ValueKind::UInt8 => fmi3_ints!(@$dir $each $i set_uint8 get_uint8 u8),
+            ValueKind::Int16 => fmi3_ints!(@$dir $each $i set_int16 get_int16 i16),
+            ValueKind::UInt16 => fmi3_ints!(@$dir $each $i set_uint16 get_uint16 u16),
+            ValueKind::Int32 => fmi3_ints!(@$dir $each $i set_int32 get_int32 i32),
+            ValueKind::UInt32 => fmi3_ints!(@$dir $each $i set_uint32 get_uint32 u32),
+            _ => $other,
+        }
+    };
+    (@set $each:ident $i:ident $set:ident $get:ident $t:ty) => {
+        $each!($i, $set, $t)
+    };
+    (@get $each:ident $i:ident $set:ident $get:ident $t:ty) => {
+        $each!($i, $get, $t)
+    };
+}
+pub(crate) use fmi3_ints;
+
 #[cfg(test)]
 mod tests {
     use super::*;
