@@ -139,3 +139,34 @@ macro_rules! no_variables_exports {
         )*
     };
 }
+
+/// Exports the functions of the standard that take only the instance and ask its slave
+/// one thing: `$name => method` calls `Slave::method` (`fmi2Terminate => terminate`).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! slave_exports {
+    ($($name:ident => $method:ident),* $(,)?) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(c: *mut c_void) -> c_int {
+                f::with::<M>(c, |s| s.$method())
+            }
+        )*
+    };
+}
+
+/// Exports the functions of the standard an FMU built with
+/// [`export_fmi2!`](crate::export_fmi2) or [`export_fmi3!`](crate::export_fmi3) does not
+/// offer.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! unsupported_exports {
+    ($($name:ident),* $(,)?) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(c: *mut c_void) -> c_int {
+                f::unsupported::<M>(c, stringify!($name))
+            }
+        )*
+    };
+}

@@ -1,8 +1,10 @@
 //! The FMI 3.0 co-simulation C API over a [`Slave`], and [`export_fmi3!`](crate::export_fmi3)
 //! that exports it from a model's `cdylib` under the standard's names.
 
-use crate::ffi::{c_string, into_raw, slice, slice_mut, text};
-pub use crate::ffi::{free_instance, instance, no_variables, unsupported, with, Instance};
+use crate::ffi::{c_string, into_raw, text};
+pub use crate::ffi::{
+    free_instance, instance, no_variables, slice, slice_mut, unsupported, with, Instance,
+};
 use crate::{Model, Slave, Status};
 use std::ffi::{c_char, c_int, c_void};
 
@@ -84,50 +86,6 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     with::<M>(c, |s| match s.setup(start, stop) {
         Status::Ok => s.enter_initialization(),
         other => other,
-    })
-}
-
-/// `fmi3GetFloat64`.
-///
-/// # Safety
-/// As [`instance`]; `vr` points at `nvr` and `value` at `n_values` elements.
-pub unsafe fn get_float64<M: Model>(
-    c: *mut c_void,
-    vr: *const u32,
-    nvr: usize,
-    value: *mut f64,
-    n_values: usize,
-) -> c_int {
-    with::<M>(c, |s| {
-        match (nvr == n_values, slice(vr, nvr), slice_mut(value, n_values)) {
-            (true, Some(vr), Some(value)) => s.get(vr, value),
-            _ => s.fail(
-                Status::Error,
-                "fmi3GetFloat64: null arrays or nValues != nValueReferences",
-            ),
-        }
-    })
-}
-
-/// `fmi3SetFloat64`.
-///
-/// # Safety
-/// As [`instance`]; `vr` points at `nvr` and `value` at `n_values` elements.
-pub unsafe fn set_float64<M: Model>(
-    c: *mut c_void,
-    vr: *const u32,
-    nvr: usize,
-    value: *const f64,
-    n_values: usize,
-) -> c_int {
-    with::<M>(c, |s| {
-        match (nvr == n_values, slice(vr, nvr), slice(value, n_values)) {
-            (true, Some(vr), Some(value)) => s.set(vr, value),
-            _ => s.fail(
-                Status::Error,
-                "fmi3SetFloat64: null arrays or nValues != nValueReferences",
-            ),
-        }
     })
 }
 
@@ -239,38 +197,15 @@ macro_rules! export_fmi3 {
             ) -> c_int {
                 f::enter_initialization_mode::<M>(c, start, stop_defined.then_some(stop))
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int {
-                f::with::<M>(c, |s| s.exit_initialization())
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(c: *mut c_void) -> c_int {
-                f::with::<M>(c, |s| s.terminate())
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(c: *mut c_void) -> c_int {
-                f::with::<M>(c, |s| s.reset())
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat64(
-                c: *mut c_void,
-                vr: *const u32,
-                nvr: usize,
-                value: *mut f64,
-                n_values: usize,
-            ) -> c_int {
-                f::get_float64::<M>(c, vr, nvr, value, n_values)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat64(
-                c: *mut c_void,
-                vr: *const u32,
-                nvr: usize,
-                value: *const f64,
-                n_values: usize,
-            ) -> c_int {
-                f::set_float64::<M>(c, vr, nvr, value, n_values)
-            }
+            $crate::slave_exports!(
+                fmi3ExitInitializationMode => exit_initialization,
+                fmi3Terminate => terminate,
+                fmi3Reset => reset,
+            );
+            $crate::fmi3_float64_exports!(
+                fmi3GetFloat64: *mut f64 => slice_mut, get;
+                fmi3SetFloat64: *const f64 => slice, set;
+            );
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(
                 c: *mut c_void,
@@ -320,7 +255,7 @@ macro_rules! export_fmi3 {
                 fmi3SetBinary,
                 fmi3SetClock
             );
-            $crate::fmi3_unsupported!(
+            $crate::unsupported_exports!(
                 fmi3EnterEventMode,
                 fmi3GetNumberOfVariableDependencies,
                 fmi3GetVariableDependencies,
@@ -362,16 +297,36 @@ macro_rules! export_fmi3 {
     };
 }
 
-/// Functions of the standard an FMU built with [`export_fmi3!`](crate::export_fmi3) does
-/// not offer.
+/// Exports `fmi3GetFloat64` and `fmi3SetFloat64`: `$name: pointer => view, method` reads
+/// the `n_values` values at `value` with `view` ([`slice`] or [`slice_mut`]) and hands them
+/// to the slave's `method` with the `nvr` value references at `vr`; null arrays or
+/// `nValues != nValueReferences` are an error. Safety: as [`instance`], the arrays valid
+/// for their counts.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! fmi3_unsupported {
-    ($($name:ident),* $(,)?) => {
+macro_rules! fmi3_float64_exports {
+    ($($name:ident: $p:ty => $view:ident, $method:ident);* $(;)?) => {
         $(
             #[no_mangle]
-            pub unsafe extern "C" fn $name(c: *mut c_void) -> c_int {
-                f::unsupported::<M>(c, stringify!($name))
+            pub unsafe extern "C" fn $name(
+                c: *mut c_void,
+                vr: *const u32,
+                nvr: usize,
+                value: $p,
+                n_values: usize,
+            ) -> c_int {
+                f::with::<M>(c, |s| {
+                    match (nvr == n_values, f::slice(vr, nvr), f::$view(value, n_values)) {
+                        (true, Some(vr), Some(value)) => s.$method(vr, value),
+                        _ => s.fail(
+                            $crate::Status::Error,
+                            concat!(
+                                stringify!($name),
+                                ": null arrays or nValues != nValueReferences"
+                            ),
+                        ),
+                    }
+                })
             }
         )*
     };

@@ -64,22 +64,12 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 f::setup_experiment::<M>(c, tolerance_defined, tolerance, start, stop_defined, stop)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int {
-                f::with::<M>(c, |s| s.enter_initialization())
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int {
-                f::with::<M>(c, |s| s.exit_initialization())
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> c_int {
-                f::with::<M>(c, |s| s.terminate())
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> c_int {
-                f::with::<M>(c, |s| s.reset())
-            }
+            $crate::slave_exports!(
+                fmi2EnterInitializationMode => enter_initialization,
+                fmi2ExitInitializationMode => exit_initialization,
+                fmi2Terminate => terminate,
+                fmi2Reset => reset,
+            );
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
                 c: *mut c_void,
@@ -127,14 +117,11 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2CancelStep(c: *mut c_void) -> c_int {
                 f::unsupported::<M>(c, "fmi2CancelStep (steps are synchronous)")
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: *mut c_void,
-                _kind: c_int,
-                _value: *mut c_int,
-            ) -> c_int {
-                f::with::<M>(c, |_| $crate::Status::Discard)
-            }
+            $crate::fmi2_discarded_status!(
+                fmi2GetStatus: c_int,
+                fmi2GetIntegerStatus: c_int,
+                fmi2GetStringStatus: *const c_char,
+            );
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
                 c: *mut c_void,
@@ -144,14 +131,6 @@ macro_rules! export_fmi2 {
                 f::get_real_status::<M>(c, kind, value)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: *mut c_void,
-                _kind: c_int,
-                _value: *mut c_int,
-            ) -> c_int {
-                f::with::<M>(c, |_| $crate::Status::Discard)
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
                 c: *mut c_void,
                 kind: c_int,
@@ -159,15 +138,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 f::get_boolean_status::<M>(c, kind, value)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: *mut c_void,
-                _kind: c_int,
-                _value: *mut *const c_char,
-            ) -> c_int {
-                f::with::<M>(c, |_| $crate::Status::Discard)
-            }
-            $crate::fmi2_unsupported!(
+            $crate::unsupported_exports!(
                 fmi2GetFMUstate,
                 fmi2SetFMUstate,
                 fmi2FreeFMUstate,
@@ -192,16 +163,16 @@ macro_rules! export_fmi2 {
     };
 }
 
-/// The functions of the standard an FMU built with [`export_fmi2!`](crate::export_fmi2)
-/// does not offer.
+/// The status getters of kinds (`fmi2GetStatus` and those of a type, `$name: type`) the
+/// slave has no status of: `fmi2Discard`, the value left as it was.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! fmi2_unsupported {
-    ($($name:ident),* $(,)?) => {
+macro_rules! fmi2_discarded_status {
+    ($($name:ident: $t:ty),* $(,)?) => {
         $(
             #[no_mangle]
-            pub unsafe extern "C" fn $name(c: *mut c_void) -> c_int {
-                f::unsupported::<M>(c, stringify!($name))
+            pub unsafe extern "C" fn $name(c: *mut c_void, _kind: c_int, _value: *mut $t) -> c_int {
+                f::with::<M>(c, |_| $crate::Status::Discard)
             }
         )*
     };
