@@ -1,10 +1,7 @@
 //! `gdmi experiment aba`: A, B, then A again, one network per trial.
 
-use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{
-    cut_note, goal_json, goal_text, print_json, run_trials, summary_row, write_plot, Setup,
-    SUMMARY_HEADER,
-};
+use super::plot::Bar;
+use super::{cut_note, goal_json, goal_text, print_json, summary_row, Setup, SUMMARY_HEADER};
 use crate::cli::{AbaArgs, Format};
 use crate::output::emit;
 use anyhow::{bail, Context};
@@ -12,18 +9,11 @@ use gdmi_core::experiment::{aba, AbaGoals, LEG_NAMES};
 use serde_json::json;
 use std::process::ExitCode;
 
-pub fn run(
-    args: AbaArgs,
-    Setup {
-        spec,
-        method,
-        settings,
-        pool,
-    }: Setup,
-) -> anyhow::Result<ExitCode> {
+pub fn run(args: AbaArgs, s: Setup) -> anyhow::Result<ExitCode> {
     let c = &args.common;
+    let (spec, settings) = (&s.spec, &s.settings);
     let goals = if args.random_goals {
-        AbaGoals::random(&spec.sampler, &spec.problem, &settings)
+        AbaGoals::random(&spec.sampler, &spec.problem, settings)
             .context("the plant failed while sampling goals")?
     } else {
         if spec.goals.len() < 2 {
@@ -40,57 +30,53 @@ pub fn run(
         }
     };
     let total = args.hidden.len() * settings.trials;
-    let report = run_trials(c, &spec, &pool, "aba", total, |done, jobs| {
+    let report = s.run_trials(c, "aba", total, |done, jobs| {
         Ok(aba(
             &spec.problem,
-            method.as_ref(),
+            s.method.as_ref(),
             &args.hidden,
             &goals,
-            &settings,
+            settings,
             done,
             jobs,
         ))
     })?;
     let goals_json = match &goals {
         AbaGoals::Fixed { a, b } => {
-            json!({"kind": "fixed", "A": goal_json(&spec, a), "B": goal_json(&spec, b)})
+            json!({"kind": "fixed", "A": goal_json(spec, a), "B": goal_json(spec, b)})
         }
         AbaGoals::PerTrial(_) => {
             json!({"kind": "random", "sample": serde_json::to_value(&spec.sampler)?})
         }
     };
-    write_plot(c, || {
-        let groups: Vec<String> = report
-            .hidden
-            .iter()
-            .map(|h| format!("{} hidden units", h.hidden))
-            .collect();
-        let series: Vec<String> = LEG_NAMES.iter().map(|s| s.to_string()).collect();
-        let bars: Vec<Vec<Bar>> = report
-            .hidden
-            .iter()
-            .map(|h| {
-                h.legs
-                    .iter()
-                    .map(|l| Bar::calls(&l.summary, cut_note(&l.summary)))
-                    .collect()
-            })
-            .collect();
-        grouped_bars(
-            &format!(
-                "{}: A, B, then A again — {} ({} trials per width)",
-                spec.name, c.method, settings.trials
-            ),
-            CALLS_LABEL,
-            &groups,
-            &series,
-            &bars,
-            &format!(
-                "Reached legs only; legs cut off at {} calls are counted above the bars. Seed {}.",
-                settings.max_calls, settings.seed
-            ),
-        )
-    })?;
+    let caption = format!(
+        "Reached legs only; legs cut off at {} calls are counted above the bars.",
+        settings.max_calls
+    );
+    s.plot_calls(
+        c,
+        ("A, B, then A again", "trials per width"),
+        &caption,
+        || {
+            let groups: Vec<String> = report
+                .hidden
+                .iter()
+                .map(|h| format!("{} hidden units", h.hidden))
+                .collect();
+            let series: Vec<String> = LEG_NAMES.iter().map(|s| s.to_string()).collect();
+            let bars: Vec<Vec<Bar>> = report
+                .hidden
+                .iter()
+                .map(|h| {
+                    h.legs
+                        .iter()
+                        .map(|l| Bar::calls(&l.summary, cut_note(&l.summary)))
+                        .collect()
+                })
+                .collect();
+            (groups, series, bars)
+        },
+    )?;
     match c.run.format {
         Format::Json => {
             let hidden = serde_json::to_value(&report.hidden)?;
@@ -114,8 +100,8 @@ pub fn run(
             if let AbaGoals::Fixed { a, b } = &goals {
                 out += &format!(
                     "A = ({}), B = ({})\n",
-                    goal_text(&spec, a),
-                    goal_text(&spec, b)
+                    goal_text(spec, a),
+                    goal_text(spec, b)
                 );
             } else {
                 out += "A and B drawn anew for every trial\n";

@@ -1,7 +1,7 @@
 //! `gdmi experiment frozen`: a joint of an arm jams mid-run, beside a control run.
 
-use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{print_report, run_trials, summary_row, write_plot, Setup, SUMMARY_HEADER};
+use super::plot::Bar;
+use super::{print_report, summary_row, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, FrozenArgs, JamAngleArg};
 use crate::output::{emit, fixed};
 use anyhow::{bail, Context};
@@ -32,16 +32,9 @@ fn joint_index(spec: &Spec, joint: &str) -> anyhow::Result<usize> {
     }
 }
 
-pub fn run(
-    args: FrozenArgs,
-    Setup {
-        spec,
-        method,
-        settings,
-        pool,
-    }: Setup,
-) -> anyhow::Result<ExitCode> {
+pub fn run(args: FrozenArgs, s: Setup) -> anyhow::Result<ExitCode> {
     let c = &args.common;
+    let (spec, settings) = (&s.spec, &s.settings);
     // Only an arm has joints to freeze: a test of one kind, not a dispatch over kinds.
     let PlantBinding::Arm(arm) = &spec.plant else {
         bail!(
@@ -50,7 +43,7 @@ pub fn run(
             spec.problem.plant.describe()
         );
     };
-    let k = joint_index(&spec, &args.joint)?;
+    let k = joint_index(spec, &args.joint)?;
     let name = spec.problem.actions.components()[k].name.clone();
     if arm.frozen[k].is_some() {
         bail!(
@@ -105,12 +98,12 @@ pub fn run(
         angle,
         reachable: Some(&reach),
     };
-    let report = run_trials(c, &spec, &pool, "frozen", settings.trials, |done, jobs| {
+    let report = s.run_trials(c, "frozen", settings.trials, |done, jobs| {
         frozen(
             &spec.problem,
-            method.as_ref(),
+            s.method.as_ref(),
             &fault,
-            &settings,
+            settings,
             done,
             jobs,
         )
@@ -124,7 +117,12 @@ pub fn run(
         JamAngle::Reaching => " at a reaching angle",
     };
     let counted = settings.trials - report.unreachable;
-    write_plot(c, || {
+    let caption = format!(
+        "{} of {} goals left out of reach by the jam; reached runs only, cap {} calls.",
+        report.unreachable, settings.trials, settings.max_calls
+    );
+    let what = format!("joint {name} jams {at_text}");
+    s.plot_calls(c, (&what, "goals"), &caption, || {
         let bar = |s: &LegSummary| {
             Bar::calls(s, Some(format!("{:.1} % reached", 100.0 * s.success_rate)))
         };
@@ -138,27 +136,15 @@ pub fn run(
                 bar(&report.affected_frozen),
             ]);
         }
-        grouped_bars(
-            &format!(
-                "{}: joint {name} jams {at_text} — {} ({} goals)",
-                spec.name, c.method, settings.trials
-            ),
-            CALLS_LABEL,
-            &groups,
-            &["control (no fault)".to_string(), format!("{name} jammed")],
-            &bars,
-            &format!(
-                "{} of {} goals left out of reach by the jam; reached runs only, cap {} calls. Seed {}.",
-                report.unreachable, settings.trials, settings.max_calls, settings.seed
-            ),
-        )
+        let series = vec!["control (no fault)".to_string(), format!("{name} jammed")];
+        (groups, series, bars)
     })?;
     match c.run.format {
         Format::Json => print_report(
             "frozen",
-            &spec,
+            spec,
             c,
-            &settings,
+            settings,
             json!({
                 "joint": name,
                 "at_call": match at { FreezeAt::Call(c) => json!(c), FreezeAt::Halfway => json!("halfway") },

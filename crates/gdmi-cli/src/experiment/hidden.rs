@@ -1,9 +1,7 @@
 //! `gdmi experiment hidden`: success and plant calls against hidden units.
 
-use super::plot::{grouped_bars, Bar, CALLS_LABEL};
-use super::{
-    learning_settings, print_report, run_trials, summary_row, write_plot, Setup, SUMMARY_HEADER,
-};
+use super::plot::Bar;
+use super::{learning_settings, print_report, summary_row, Setup, SUMMARY_HEADER};
 use crate::cli::{Format, HiddenArgs};
 use crate::output::emit;
 use anyhow::Context;
@@ -11,17 +9,10 @@ use gdmi_core::experiment::{hidden_sweep, RateRule, SweepCell};
 use serde_json::json;
 use std::process::ExitCode;
 
-pub fn run(
-    args: HiddenArgs,
-    Setup {
-        spec,
-        settings,
-        pool,
-        ..
-    }: Setup,
-) -> anyhow::Result<ExitCode> {
+pub fn run(args: HiddenArgs, s: Setup) -> anyhow::Result<ExitCode> {
     let c = &args.common;
-    let chosen = learning_settings(&spec, &c.method, &c.sets)?;
+    let (spec, settings) = (&s.spec, &s.settings);
+    let chosen = learning_settings(spec, &c.method, &c.sets)?;
     let rate = chosen.learning_rate().unwrap_or(f64::NAN);
     let variant = |lr: f64| -> anyhow::Result<Box<dyn gdmi_core::Method>> {
         let mut m = chosen.clone();
@@ -47,17 +38,22 @@ pub fn run(
         .sample(&spec.problem, settings.trials, &mut settings.goal_rng())
         .context("the plant failed while sampling goals")?;
     let total = cells.len() * settings.trials;
-    let report = run_trials(c, &spec, &pool, "hidden", total, |done, jobs| {
+    let report = s.run_trials(c, "hidden", total, |done, jobs| {
         Ok(hidden_sweep(
             &spec.problem,
             &cells,
             &goals,
-            &settings,
+            settings,
             done,
             jobs,
         ))
     })?;
-    write_plot(c, || {
+    let caption = format!(
+        "Reached goals only; the % above a bar is its success rate (cap {} calls).",
+        settings.max_calls
+    );
+    let what = ("plant calls against hidden units", "goals");
+    s.plot_calls(c, what, &caption, || {
         let groups: Vec<String> = args.hidden.iter().map(|h| format!("{h} hidden")).collect();
         let series = vec![
             format!("fixed rate {rate}"),
@@ -75,27 +71,14 @@ pub fn run(
                     .collect()
             })
             .collect();
-        grouped_bars(
-            &format!(
-                "{}: plant calls against hidden units — {} ({} goals)",
-                spec.name, c.method, settings.trials
-            ),
-            CALLS_LABEL,
-            &groups,
-            &series,
-            &bars,
-            &format!(
-                "Reached goals only; the % above a bar is its success rate (cap {} calls). Seed {}.",
-                settings.max_calls, settings.seed
-            ),
-        )
+        (groups, series, bars)
     })?;
     match c.run.format {
         Format::Json => print_report(
             "hidden",
-            &spec,
+            spec,
             c,
-            &settings,
+            settings,
             json!({
                 "learning_rate": rate,
                 "reference_hidden": reference,

@@ -176,25 +176,26 @@ impl Jobs {
     }
 }
 
-/// Runs experiment `name`'s `total` trials in `pool` with a progress bar: `trials` runs
+/// Runs experiment `name`'s `total` trials in the setup's pool with a progress bar: `trials` runs
 /// them, given what to call as each ends and the store of its jobs ([`Jobs::open`]).
 /// After them the store is finished and a shard says that its report sums up its own
 /// trials; trials that fail (`Err`) end the experiment there.
-fn run_trials<T: Send>(
-    c: &ExperimentArgs,
-    spec: &Spec,
-    pool: &rayon::ThreadPool,
-    name: &str,
-    total: usize,
-    trials: impl FnOnce(&(dyn Fn() + Sync), &Jobs) -> anyhow::Result<T> + Send,
-) -> anyhow::Result<T> {
-    let jobs = Jobs::open(c, spec, name, total)?;
-    let bar = crate::progress::bar(total, "trials");
-    let report = pool.install(|| trials(&|| bar.inc(1), &jobs))?;
-    bar.finish_and_clear();
-    jobs.finish()?;
-    jobs.note();
-    Ok(report)
+impl Setup {
+    fn run_trials<T: Send>(
+        &self,
+        c: &ExperimentArgs,
+        name: &str,
+        total: usize,
+        trials: impl FnOnce(&(dyn Fn() + Sync), &Jobs) -> anyhow::Result<T> + Send,
+    ) -> anyhow::Result<T> {
+        let jobs = Jobs::open(c, &self.spec, name, total)?;
+        let bar = crate::progress::bar(total, "trials");
+        let report = self.pool.install(|| trials(&|| bar.inc(1), &jobs))?;
+        bar.finish_and_clear();
+        jobs.finish()?;
+        jobs.note();
+        Ok(report)
+    }
 }
 
 /// What identifies an experiment's run for resuming and merging: its command line but

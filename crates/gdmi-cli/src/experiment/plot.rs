@@ -1,6 +1,8 @@
 //! The experiments' figure: grouped bars with standard-deviation whiskers (the seed's
 //! figure 7), as hand-written SVG.
 
+use super::{write_plot, Setup};
+use crate::cli::ExperimentArgs;
 use crate::plot::{svg_titled, xml};
 use gdmi_core::experiment::LegSummary;
 use std::fmt::Write;
@@ -33,6 +35,38 @@ impl Bar {
             note,
             few: s.success_rate < FEW,
         }
+    }
+}
+
+/// The groups' names, the series' names and the bars of a [`grouped_bars`] figure.
+pub type Groups = (Vec<String>, Vec<String>, Vec<Vec<Bar>>);
+
+impl Setup {
+    /// `--plot`: the plant calls of the [`Groups`] `groups` makes (only when the plot is
+    /// asked for), titled `<spec>: <what> — <method> (<trials> <per>)`, the caption
+    /// `caption` and then the seed.
+    pub(super) fn plot_calls(
+        &self,
+        c: &ExperimentArgs,
+        (what, per): (&str, &str),
+        caption: &str,
+        groups: impl FnOnce() -> Groups,
+    ) -> anyhow::Result<()> {
+        let (spec, settings) = (&self.spec, &self.settings);
+        write_plot(c, || {
+            let (groups, series, bars) = groups();
+            grouped_bars(
+                &format!(
+                    "{}: {what} — {} ({} {per})",
+                    spec.name, c.method, settings.trials
+                ),
+                CALLS_LABEL,
+                &groups,
+                &series,
+                &bars,
+                &format!("{caption} Seed {}.", settings.seed),
+            )
+        })
     }
 }
 
