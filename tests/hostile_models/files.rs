@@ -18,6 +18,181 @@ fn broken_foreign_and_malformed_files_are_refused_and_layout_is_no_change() {
         text[..end].trim().to_string()
     };
     let (ap, tp) = (first_param(arm), first_param(tank));
+    // Edits of the text of one model file: (case, what is replaced, by what, the refusal).
+    let other_format = format!("a file of format \"gdmi-modle\"{reads}");
+    let version_3 = format!("a `gdmi-model` file of version 3{reads}");
+    let (ap_text, deep) = (
+        format!("\"{ap}\""),
+        "[".repeat(100_000) + &"]".repeat(100_000),
+    );
+    let deep_key = format!("{{\"deep\": {deep},");
+    let unbalanced = format!("\"params\": [{}", "[".repeat(300));
+    let arm_edits: [(&str, &str, &str, &str); 20] = [
+        (
+            "another format",
+            "\"gdmi-model\"",
+            "\"gdmi-modle\"",
+            &other_format,
+        ),
+        ("version 3", "\"version\": 2", "\"version\": 3", &version_3),
+        (
+            "version as text",
+            "\"version\": 2",
+            "\"version\": \"2\"",
+            "of version \"2\"",
+        ),
+        (
+            "version -2",
+            "\"version\": 2",
+            "\"version\": -2",
+            "of version -2",
+        ),
+        (
+            "no version",
+            "\"version\": 2,",
+            "",
+            "without a `version` field",
+        ),
+        ("1e400 as a parameter", &ap, "1e400", "number out of range"),
+        (
+            "a seed of 31 digits",
+            "\"seed\": ",
+            "\"seed\": 1000000000000000000000000000000, \"x\": ",
+            not_a_model,
+        ),
+        (
+            "a negative count",
+            "\"plant_calls\": ",
+            "\"plant_calls\": -5, \"x\": ",
+            "invalid value: integer `-5`",
+        ),
+        ("a parameter as text", &ap, &ap_text, "invalid type: string"),
+        ("NaN as a parameter", &ap, "NaN", not_a_model),
+        (
+            "params twice",
+            "{",
+            "{\n  \"params\": [],",
+            "duplicate field `params`",
+        ),
+        (
+            "format twice",
+            "{",
+            "{\n  \"format\": \"gdmi-model\",",
+            "duplicate field `format`",
+        ),
+        (
+            "the fingerprint's hash twice",
+            "\"hash\": ",
+            "\"hash\": \"0\", \"hash\": ",
+            "duplicate field `hash`",
+        ),
+        (
+            "an unknown key",
+            "{",
+            "{\n  \"comment\": \"edited\",",
+            "unknown field `comment`",
+        ),
+        (
+            "an unknown key in the training",
+            "\"goals\": ",
+            "\"goal_list\": [], \"goals\": ",
+            "unknown field `goal_list`",
+        ),
+        (
+            "a checksum in capitals",
+            "\"sha256:",
+            "\"SHA256:",
+            "`checksum`: expected `sha256:` and 64 lowercase hexadecimal digits",
+        ),
+        (
+            "a checksum of null",
+            "\"checksum\": \"",
+            "\"checksum\": null, \"y\": \"",
+            "unknown field `y`",
+        ),
+        (
+            "a parameter nested 100 000 deep",
+            &ap,
+            &deep,
+            "invalid type: sequence, expected f64",
+        ),
+        (
+            "an unknown key nested 100 000 deep",
+            "{",
+            &deep_key,
+            "unknown field `deep`",
+        ),
+        (
+            "unbalanced nesting",
+            "\"params\": [",
+            &unbalanced,
+            not_a_model,
+        ),
+    ];
+    let own_sum = std::str::from_utf8(&tank[find(tank, "\"sha256:")..][..73]).unwrap();
+    let arm_sum = std::str::from_utf8(&arm[find(arm, "\"sha256:")..][..73]).unwrap();
+    let tank_edits: [(&str, &str, &str, &str); 10] = [
+        (
+            "a format that is a number",
+            "\"gdmi-model\"",
+            "7",
+            "a file of format 7",
+        ),
+        (
+            "version 2.0",
+            "\"version\": 2",
+            "\"version\": 2.0",
+            "of version 2.0",
+        ),
+        (
+            "-1e400 as a diagnoser's parameter",
+            &tp,
+            "-1e400",
+            "number out of range",
+        ),
+        (
+            "1e400 as the threshold",
+            "\"threshold\": ",
+            "\"threshold\": 1e400, \"x\": ",
+            "number out of range",
+        ),
+        (
+            "Infinity as a scale",
+            "\"input_scale\": [",
+            "\"input_scale\": [Infinity, ",
+            not_a_model,
+        ),
+        (
+            "a diagnoser's threshold twice",
+            "\"threshold\": ",
+            "\"threshold\": 1.0, \"threshold\": ",
+            "duplicate field `threshold`",
+        ),
+        (
+            "an unknown key in the net",
+            "\"inputs\": ",
+            "\"bias\": 0, \"inputs\": ",
+            "unknown field `bias`",
+        ),
+        (
+            "an unknown key in the noise",
+            "\"std\": ",
+            "\"mean\": [], \"std\": ",
+            "unknown field `mean`",
+        ),
+        (
+            "a checksum cut short",
+            "\"sha256:",
+            "\"sha256:0\", \"x\": \"",
+            "not a gdmi model file: unknown field `x`",
+        ),
+        (
+            "another model's checksum",
+            own_sum,
+            arm_sum,
+            "checksum mismatch",
+        ),
+    ];
     let mut cases = vec![
         refused("cut in half", g, half(arm), not_a_model),
         refused("a diagnoser cut in half", dk, half(tank), not_a_model),
@@ -69,18 +244,6 @@ fn broken_foreign_and_malformed_files_are_refused_and_layout_is_no_change() {
             &format!("a JSON file without a `format` field{reads}"),
         ),
         refused(
-            "another format",
-            g,
-            replaced(arm, "\"gdmi-model\"", "\"gdmi-modle\""),
-            &format!("a file of format \"gdmi-modle\"{reads}"),
-        ),
-        refused(
-            "a format that is a number",
-            dk,
-            replaced(tank, "\"gdmi-model\"", "7"),
-            "a file of format 7",
-        ),
-        refused(
             "version 1, as gdmi wrote it",
             g,
             replaced(&without_checksum(arm), "\"version\": 2", "\"version\": 1"),
@@ -91,206 +254,6 @@ fn broken_foreign_and_malformed_files_are_refused_and_layout_is_no_change() {
             dk,
             replaced(&without_checksum(tank), "\"version\": 2", "\"version\": 1"),
             "train the model again",
-        ),
-        refused(
-            "version 3",
-            g,
-            replaced(arm, "\"version\": 2", "\"version\": 3"),
-            &format!("a `gdmi-model` file of version 3{reads}"),
-        ),
-        refused(
-            "version as text",
-            g,
-            replaced(arm, "\"version\": 2", "\"version\": \"2\""),
-            "of version \"2\"",
-        ),
-        refused(
-            "version 2.0",
-            dk,
-            replaced(tank, "\"version\": 2", "\"version\": 2.0"),
-            "of version 2.0",
-        ),
-        refused(
-            "version -2",
-            g,
-            replaced(arm, "\"version\": 2", "\"version\": -2"),
-            "of version -2",
-        ),
-        refused(
-            "no version",
-            g,
-            replaced(arm, "\"version\": 2,", ""),
-            "without a `version` field",
-        ),
-        refused(
-            "1e400 as a parameter",
-            g,
-            replaced(arm, &ap, "1e400"),
-            "number out of range",
-        ),
-        refused(
-            "-1e400 as a diagnoser's parameter",
-            dk,
-            replaced(tank, &tp, "-1e400"),
-            "number out of range",
-        ),
-        refused(
-            "1e400 as the threshold",
-            dk,
-            replaced(tank, "\"threshold\": ", "\"threshold\": 1e400, \"x\": "),
-            "number out of range",
-        ),
-        refused(
-            "a seed of 31 digits",
-            g,
-            replaced(
-                arm,
-                "\"seed\": ",
-                "\"seed\": 1000000000000000000000000000000, \"x\": ",
-            ),
-            not_a_model,
-        ),
-        refused(
-            "a negative count",
-            g,
-            replaced(arm, "\"plant_calls\": ", "\"plant_calls\": -5, \"x\": "),
-            "invalid value: integer `-5`",
-        ),
-        refused(
-            "a parameter as text",
-            g,
-            replaced(arm, &ap, &format!("\"{ap}\"")),
-            "invalid type: string",
-        ),
-        refused(
-            "NaN as a parameter",
-            g,
-            replaced(arm, &ap, "NaN"),
-            not_a_model,
-        ),
-        refused(
-            "Infinity as a scale",
-            dk,
-            replaced(tank, "\"input_scale\": [", "\"input_scale\": [Infinity, "),
-            not_a_model,
-        ),
-        refused(
-            "params twice",
-            g,
-            replaced(arm, "{", "{\n  \"params\": [],"),
-            "duplicate field `params`",
-        ),
-        refused(
-            "format twice",
-            g,
-            replaced(arm, "{", "{\n  \"format\": \"gdmi-model\","),
-            "duplicate field `format`",
-        ),
-        refused(
-            "the fingerprint's hash twice",
-            g,
-            replaced(arm, "\"hash\": ", "\"hash\": \"0\", \"hash\": "),
-            "duplicate field `hash`",
-        ),
-        refused(
-            "a diagnoser's threshold twice",
-            dk,
-            replaced(
-                tank,
-                "\"threshold\": ",
-                "\"threshold\": 1.0, \"threshold\": ",
-            ),
-            "duplicate field `threshold`",
-        ),
-        refused(
-            "an unknown key",
-            g,
-            replaced(arm, "{", "{\n  \"comment\": \"edited\","),
-            "unknown field `comment`",
-        ),
-        refused(
-            "an unknown key in the net",
-            dk,
-            replaced(tank, "\"inputs\": ", "\"bias\": 0, \"inputs\": "),
-            "unknown field `bias`",
-        ),
-        refused(
-            "an unknown key in the noise",
-            dk,
-            replaced(tank, "\"std\": ", "\"mean\": [], \"std\": "),
-            "unknown field `mean`",
-        ),
-        refused(
-            "an unknown key in the training",
-            g,
-            replaced(arm, "\"goals\": ", "\"goal_list\": [], \"goals\": "),
-            "unknown field `goal_list`",
-        ),
-        refused(
-            "a checksum in capitals",
-            g,
-            replaced(arm, "\"sha256:", "\"SHA256:"),
-            "`checksum`: expected `sha256:` and 64 lowercase hexadecimal digits",
-        ),
-        refused(
-            "a checksum cut short",
-            dk,
-            replaced(tank, "\"sha256:", "\"sha256:0\", \"x\": \""),
-            "not a gdmi model file: unknown field `x`",
-        ),
-        refused(
-            "a checksum of null",
-            g,
-            replaced(arm, "\"checksum\": \"", "\"checksum\": null, \"y\": \""),
-            "unknown field `y`",
-        ),
-        refused(
-            "another model's checksum",
-            dk,
-            {
-                let sum = &arm[find(arm, "\"sha256:")..][..73];
-                let own = &tank[find(tank, "\"sha256:")..][..73];
-                replaced(
-                    tank,
-                    std::str::from_utf8(own).unwrap(),
-                    std::str::from_utf8(sum).unwrap(),
-                )
-            },
-            "checksum mismatch",
-        ),
-        refused(
-            "a parameter nested 100 000 deep",
-            g,
-            replaced(
-                arm,
-                &ap,
-                &format!("{}{}", "[".repeat(100_000), "]".repeat(100_000)),
-            ),
-            "invalid type: sequence, expected f64",
-        ),
-        refused(
-            "an unknown key nested 100 000 deep",
-            g,
-            replaced(
-                arm,
-                "{",
-                &format!(
-                    "{{\"deep\": {}{},",
-                    "[".repeat(100_000),
-                    "]".repeat(100_000)
-                ),
-            ),
-            "unknown field `deep`",
-        ),
-        refused(
-            "unbalanced nesting",
-            g,
-            replaced(
-                arm,
-                "\"params\": [",
-                &format!("\"params\": [{}", "[".repeat(300)),
-            ),
-            not_a_model,
         ),
         refused(
             "a byte that is not UTF-8",
@@ -338,6 +301,13 @@ fn broken_foreign_and_malformed_files_are_refused_and_layout_is_no_change() {
             "trailing characters",
         ),
     ];
+    for (kind, model, edits) in [(g, arm, &arm_edits[..]), (dk, tank, &tank_edits[..])] {
+        cases.extend(
+            edits.iter().map(|&(name, from, to, says)| {
+                refused(name, kind, replaced(model, from, to), says)
+            }),
+        );
+    }
     // Layout is no change of content.
     let bom = |b: &Vec<u8>| [b"\xEF\xBB\xBF".as_slice(), b].concat();
     cases.push(accepted("a byte order mark", g, bom(arm)));
