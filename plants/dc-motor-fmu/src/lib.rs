@@ -49,18 +49,16 @@ pub static VARIABLES: [Variable; 24] = [
     Variable::fault("f_M_L", "extra load torque (fraction of 0.5 N.m)"),
 ];
 
-pub static INFO: ModelInfo = ModelInfo {
-    model_name: "dc_motor",
-    model_identifier: "dc_motor",
-    description:
-        "Isermann's 550 W permanent-magnet DC motor with winding, bearing, flux and sensor faults",
-    experiment: Experiment {
+pub static INFO: ModelInfo = ModelInfo::new(
+    "dc_motor",
+    "Isermann's 550 W permanent-magnet DC motor with winding, bearing, flux and sensor faults",
+    Experiment {
         start: 0.0,
         stop: 1.0,
         step: 0.001,
     },
-    variables: &VARIABLES,
-};
+    &VARIABLES,
+);
 
 const U: usize = 1;
 const PARAMS: usize = 3;

@@ -184,14 +184,16 @@ mod tests {
 
     const INFO: ModelInfo = ModelInfo {
         model_name: "m",
-        model_identifier: "m_id",
-        description: "test & model",
-        experiment: Experiment {
-            start: 0.0,
-            stop: 2.0,
-            step: 0.5,
-        },
-        variables: &VARS,
+        ..ModelInfo::new(
+            "m_id",
+            "test & model",
+            Experiment {
+                start: 0.0,
+                stop: 2.0,
+                step: 0.5,
+            },
+            &VARS,
+        )
     };
 
     #[test]

@@ -172,6 +172,23 @@ pub struct ModelInfo {
 }
 
 impl ModelInfo {
+    /// The model `identifier` (its name too), described as `description`, with its
+    /// default experiment and its variables by value reference.
+    pub const fn new(
+        identifier: &'static str,
+        description: &'static str,
+        experiment: Experiment,
+        variables: &'static [Variable],
+    ) -> Self {
+        ModelInfo {
+            model_name: identifier,
+            model_identifier: identifier,
+            description,
+            experiment,
+            variables,
+        }
+    }
+
     /// The GUID (FMI 2.0) or instantiation token (FMI 3.0): a hash of everything the
     /// model description declares, in GUID form, so it changes whenever they do.
     pub fn token(&self) -> String {
@@ -311,17 +328,16 @@ mod tests {
     ];
 
     fn info() -> ModelInfo {
-        ModelInfo {
-            model_name: "m",
-            model_identifier: "m",
-            description: "",
-            experiment: Experiment {
+        ModelInfo::new(
+            "m",
+            "",
+            Experiment {
                 start: 0.0,
                 stop: 1.0,
                 step: 0.1,
             },
-            variables: &VARS,
-        }
+            &VARS,
+        )
     }
 
     #[test]

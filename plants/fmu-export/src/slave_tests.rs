@@ -8,17 +8,16 @@ static VARS: [Variable; 4] = [
     Variable::output("y", "", "p + u * elapsed time"),
 ];
 
-static INFO: ModelInfo = ModelInfo {
-    model_name: "ramp",
-    model_identifier: "ramp",
-    description: "",
-    experiment: Experiment {
+static INFO: ModelInfo = ModelInfo::new(
+    "ramp",
+    "",
+    Experiment {
         start: 0.0,
         stop: 1.0,
         step: 0.5,
     },
-    variables: &VARS,
-};
+    &VARS,
+);
 
 /// y = p + ∫u dt; its quirks are named by the `resources` argument.
 struct Ramp {

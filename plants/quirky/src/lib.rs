@@ -30,17 +30,16 @@ pub static VARIABLES: [Variable; 4] = [
     Variable::output("x", "", "the decaying state"),
 ];
 
-pub static INFO: ModelInfo = ModelInfo {
-    model_name: "quirky",
-    model_identifier: "quirky",
-    description: "first-order decay dx/dt = -k x, with the quirks of resources/quirks.txt",
-    experiment: Experiment {
+pub static INFO: ModelInfo = ModelInfo::new(
+    "quirky",
+    "first-order decay dx/dt = -k x, with the quirks of resources/quirks.txt",
+    Experiment {
         start: 0.0,
         stop: 2.0,
         step: 0.1,
     },
-    variables: &VARIABLES,
-};
+    &VARIABLES,
+);
 
 /// Value references of the real variables.
 pub const K: usize = 1;

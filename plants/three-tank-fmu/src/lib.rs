@@ -46,18 +46,16 @@ pub static VARIABLES: [Variable; 23] = [
     Variable::output("h3", "cm", "true level of tank 3"),
 ];
 
-pub static INFO: ModelInfo = ModelInfo {
-    model_name: "three_tank",
-    model_identifier: "three_tank",
-    description:
-        "Amira DTS200 three-tank system with leak, clogging, pump-loss and sensor-bias faults",
-    experiment: Experiment {
+pub static INFO: ModelInfo = ModelInfo::new(
+    "three_tank",
+    "Amira DTS200 three-tank system with leak, clogging, pump-loss and sensor-bias faults",
+    Experiment {
         start: 0.0,
         stop: 1500.0,
         step: 10.0,
     },
-    variables: &VARIABLES,
-};
+    &VARIABLES,
+);
 
 const Q1: usize = 1;
 const H0: usize = 3;
