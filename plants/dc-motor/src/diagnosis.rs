@@ -14,7 +14,8 @@ use gdmi_plant::features::Feature;
 use gdmi_plant::script::{phase_symptoms, Phase, Recording, Script, Scripted, Symptom};
 use gdmi_plant::script_plant::{FaultMachine, ParameterError, ScriptedDiagnosis};
 
-/// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
+/// The faults by name, in the order of [`Motor`]'s
+/// [`set_fault`](FaultMachine::set_fault); magnitudes in [0, 1].
 pub const FAULTS: [&str; 9] = [
     "resistance",
     "coulomb",
@@ -54,23 +55,6 @@ pub const SIGNALS: [&str; 3] = ["I", "w", "M_load"];
 /// and speed w_0 [rad/s].
 pub const PARAMETERS: [&str; 9] = ["R", "L", "Psi", "K_B", "J", "M_F1", "M_F0", "I_0", "w_0"];
 
-/// Sets fault `index` of [`FAULTS`] to `value`.
-pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
-    let field = match index {
-        0 => &mut f.resistance,
-        1 => &mut f.coulomb,
-        2 => &mut f.viscous,
-        3 => &mut f.flux_loss,
-        4 => &mut f.current_offset,
-        5 => &mut f.current_gain,
-        6 => &mut f.speed_offset,
-        7 => &mut f.speed_gain,
-        8 => &mut f.load,
-        _ => panic!("no fault {index}"),
-    };
-    *field = value;
-}
-
 /// The phases of the default experiment: name, start [s], voltage U [V], test load M_L
 /// [N·m]. Each lasts [`PHASE`] seconds. The test load starts at 0.5 s, where the FMU's
 /// load profile steps from 0 to 1, so that the FMU applies the same load.
@@ -83,21 +67,6 @@ pub const PHASES: [Phase; 4] = [
 
 /// Duration of a phase of the default experiment [s].
 pub const PHASE: f64 = 0.25;
-
-/// The default experiment (1 s from rest, recorded every 1 ms; [`PHASES`]).
-pub fn default_script() -> Script {
-    Script::phased(&PHASES, PHASE, 1e-3)
-}
-
-/// The default symptoms, each defined on the default experiment, by name (`<s>` is one of
-/// the sensors I, w):
-/// `<s>_rest` the reading at rest, at time 0;
-/// `<s>_<phase>` the steady reading at the end of a phase, the mean over its last 50 ms;
-/// `<s>_<phase>_rise` the mean over the first 50 ms of a phase (the transient).
-pub fn default_symptoms() -> Vec<Symptom> {
-    let rest = ("rest", Feature::At(0.0));
-    phase_symptoms(&SIGNALS[..2], rest, &PHASES, PHASE, 0.05, 0.05)
-}
 
 /// The motor as a script drives it (a constant load profile: the script shapes the load).
 struct Machine(DcMotor);
@@ -139,11 +108,19 @@ impl FaultMachine for Motor {
     const FAULTS: &'static [&'static str] = &FAULTS;
     const SIGNALS: usize = SIGNALS.len();
 
+    /// The default experiment (1 s from rest, recorded every 1 ms; [`PHASES`]).
     fn default_script() -> Script {
-        default_script()
+        Script::phased(&PHASES, PHASE, 1e-3)
     }
+
+    /// The default symptoms, each defined on the default experiment, by name (`<s>` is one of
+    /// the sensors I, w):
+    /// `<s>_rest` the reading at rest, at time 0;
+    /// `<s>_<phase>` the steady reading at the end of a phase, the mean over its last 50 ms;
+    /// `<s>_<phase>_rise` the mean over the first 50 ms of a phase (the transient).
     fn default_symptoms() -> Vec<Symptom> {
-        default_symptoms()
+        let rest = ("rest", Feature::At(0.0));
+        phase_symptoms(&SIGNALS[..2], rest, &PHASES, PHASE, 0.05, 0.05)
     }
 
     /// Sets a constant or the initial state by its name in [`PARAMETERS`].
@@ -188,8 +165,21 @@ impl FaultMachine for Motor {
         Ok(())
     }
 
-    fn set_fault(faults: &mut Faults, index: usize, value: f64) {
-        set_fault(faults, index, value);
+    /// Sets fault `index` of [`FAULTS`] to `value`.
+    fn set_fault(f: &mut Faults, index: usize, value: f64) {
+        let field = match index {
+            0 => &mut f.resistance,
+            1 => &mut f.coulomb,
+            2 => &mut f.viscous,
+            3 => &mut f.flux_loss,
+            4 => &mut f.current_offset,
+            5 => &mut f.current_gain,
+            6 => &mut f.speed_offset,
+            7 => &mut f.speed_gain,
+            8 => &mut f.load,
+            _ => panic!("no fault {index}"),
+        };
+        *field = value;
     }
 
     fn record(

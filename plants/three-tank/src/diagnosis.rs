@@ -12,7 +12,8 @@ use gdmi_plant::features::{Feature, Window};
 use gdmi_plant::script::{phase_symptoms, Phase, Recording, Script, Scripted, Symptom};
 use gdmi_plant::script_plant::{FaultMachine, ParameterError, ScriptedDiagnosis};
 
-/// The faults by name, in the order of [`set_fault`]; magnitudes in [0, 1].
+/// The faults by name, in the order of [`Tank`]'s
+/// [`set_fault`](FaultMachine::set_fault); magnitudes in [0, 1].
 pub const FAULTS: [&str; 11] = [
     "leak1",
     "leak2",
@@ -45,19 +46,6 @@ pub const SIGNALS: [&str; 6] = ["y1", "y2", "y3", "h1", "h2", "h3"];
 /// h2_0, h3_0 [cm] at the start of the experiment (default: empty tanks).
 pub const PARAMETERS: [&str; 3] = ["h1_0", "h2_0", "h3_0"];
 
-/// Sets fault `index` of [`FAULTS`] to `value`.
-pub fn set_fault(f: &mut Faults, index: usize, value: f64) {
-    match index {
-        0..=2 => f.leak[index] = value,
-        3 => f.clog13 = value,
-        4 => f.clog32 = value,
-        5 => f.clog20 = value,
-        6 | 7 => f.pump_loss[index - 6] = value,
-        8..=10 => f.bias[index - 8] = value,
-        _ => panic!("no fault {index}"),
-    }
-}
-
 /// The phases of the default experiment: name, start [s], pump flows Q1, Q2 [cm³/s].
 /// Each lasts [`PHASE`] seconds.
 pub const PHASES: [Phase; 4] = [
@@ -69,22 +57,6 @@ pub const PHASES: [Phase; 4] = [
 
 /// Duration of a phase of the default experiment [s].
 pub const PHASE: f64 = 800.0;
-
-/// The default experiment (3200 s from empty tanks, recorded every 10 s): pump 1 alone,
-/// pump 2 alone, both at the benchmark's operating point, both low ([`PHASES`]).
-pub fn default_script() -> Script {
-    Script::phased(&PHASES, PHASE, 10.0)
-}
-
-/// The default symptoms, each defined on the default experiment, by name (`<y>` is one of
-/// the sensors y1, y2, y3):
-/// `<y>_empty` the reading of the (nearly) empty tank, the mean over the first 10 s;
-/// `<y>_<phase>` the level at the end of a phase, the mean over its last 100 s;
-/// `<y>_<phase>_rise` the mean over the first 200 s of a phase (how the level moves).
-pub fn default_symptoms() -> Vec<Symptom> {
-    let empty = ("empty", Feature::Mean(Window::between(0.0, 10.0)));
-    phase_symptoms(&SIGNALS[..3], empty, &PHASES, PHASE, 100.0, 200.0)
-}
 
 /// The machine as a script drives it.
 struct Machine(ThreeTank);
@@ -121,11 +93,20 @@ impl FaultMachine for Tank {
     const FAULTS: &'static [&'static str] = &FAULTS;
     const SIGNALS: usize = SIGNALS.len();
 
+    /// The default experiment (3200 s from empty tanks, recorded every 10 s): pump 1 alone,
+    /// pump 2 alone, both at the benchmark's operating point, both low ([`PHASES`]).
     fn default_script() -> Script {
-        default_script()
+        Script::phased(&PHASES, PHASE, 10.0)
     }
+
+    /// The default symptoms, each defined on the default experiment, by name (`<y>` is one of
+    /// the sensors y1, y2, y3):
+    /// `<y>_empty` the reading of the (nearly) empty tank, the mean over the first 10 s;
+    /// `<y>_<phase>` the level at the end of a phase, the mean over its last 100 s;
+    /// `<y>_<phase>_rise` the mean over the first 200 s of a phase (how the level moves).
     fn default_symptoms() -> Vec<Symptom> {
-        default_symptoms()
+        let empty = ("empty", Feature::Mean(Window::between(0.0, 10.0)));
+        phase_symptoms(&SIGNALS[..3], empty, &PHASES, PHASE, 100.0, 200.0)
     }
 
     /// Sets an initial level by its name in [`PARAMETERS`].
@@ -154,8 +135,17 @@ impl FaultMachine for Tank {
         Ok(())
     }
 
-    fn set_fault(faults: &mut Faults, index: usize, value: f64) {
-        set_fault(faults, index, value);
+    /// Sets fault `index` of [`FAULTS`] to `value`.
+    fn set_fault(f: &mut Faults, index: usize, value: f64) {
+        match index {
+            0..=2 => f.leak[index] = value,
+            3 => f.clog13 = value,
+            4 => f.clog32 = value,
+            5 => f.clog20 = value,
+            6 | 7 => f.pump_loss[index - 6] = value,
+            8..=10 => f.bias[index - 8] = value,
+            _ => panic!("no fault {index}"),
+        }
     }
 
     fn record(

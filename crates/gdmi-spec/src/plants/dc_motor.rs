@@ -3,6 +3,7 @@
 use super::machine::{Machine, RawMachine};
 use super::{Bound, Components, Kind};
 use crate::load::{Checker, R};
+use gdmi_core::script_plant::FaultMachine as _;
 use gdmi_dc_motor::diagnosis as motor;
 use serde::Deserialize;
 
@@ -19,8 +20,8 @@ impl Kind for RawDcMotor {
             parameters: &motor::PARAMETERS,
             inputs: &motor::INPUTS,
             signals: &motor::SIGNALS,
-            script: motor::default_script(),
-            symptoms: motor::default_symptoms(),
+            script: motor::Motor::default_script(),
+            symptoms: motor::Motor::default_symptoms(),
         };
         c.machine::<motor::Motor>(&self.0, machine, parts)
     }

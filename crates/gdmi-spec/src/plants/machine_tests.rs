@@ -31,7 +31,10 @@ fn the_defaults_are_the_machines_experiment_and_symptoms() {
     let i = info(&spec);
     assert_eq!(i.kind, "three-tank");
     assert_eq!(i.faults, ["bias2", "leak1"]);
-    assert_eq!(i.script, tank::default_script());
+    assert_eq!(
+        i.script,
+        <tank::Tank as gdmi_core::script_plant::FaultMachine>::default_script()
+    );
     let names: Vec<&str> = i.symptoms.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, ["y2_empty", "y1_both"]);
     // The action's order is the spec's: bias2 first.

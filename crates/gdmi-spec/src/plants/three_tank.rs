@@ -3,6 +3,7 @@
 use super::machine::{Machine, RawMachine};
 use super::{Bound, Components, Kind};
 use crate::load::{Checker, R};
+use gdmi_core::script_plant::FaultMachine as _;
 use gdmi_three_tank::diagnosis as tank;
 use serde::Deserialize;
 
@@ -19,8 +20,8 @@ impl Kind for RawThreeTank {
             parameters: &tank::PARAMETERS,
             inputs: &tank::INPUTS,
             signals: &tank::SIGNALS,
-            script: tank::default_script(),
-            symptoms: tank::default_symptoms(),
+            script: tank::Tank::default_script(),
+            symptoms: tank::Tank::default_symptoms(),
         };
         c.machine::<tank::Tank>(&self.0, machine, parts)
     }
