@@ -14,7 +14,7 @@ mod fmu;
 mod values;
 
 pub use experiment::*;
-pub use flags::{CapFlags, JobsFlags, RunFlags, ShardFlags, StartFlags};
+pub use flags::{CapFlags, JobsFlags, MethodFlags, RunFlags, ShardFlags, StartFlags};
 pub use fmu::*;
 use values::count;
 pub(crate) use values::{seconds, FlagValueError};
@@ -123,13 +123,8 @@ pub struct SolveArgs {
     /// repeat for several. Replaces the spec's own goals.
     #[arg(long = "goal", value_name = "X,Y", allow_hyphen_values = true)]
     pub goals: Vec<String>,
-    /// The method (default: the spec's `solver.method`).
-    #[arg(long)]
-    pub method: Option<String>,
-    /// A setting of the method, `key=value` (JSON value); repeat for several. Settings
-    /// of another method are refused.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub method: MethodFlags,
     #[command(flatten)]
     pub run: RunFlags,
     #[command(flatten)]
@@ -159,13 +154,8 @@ pub struct EvaluateArgs {
     pub run: RunFlags,
     #[command(flatten)]
     pub jobs: JobsFlags,
-    /// The method (default: the spec's `solver.method`).
-    #[arg(long)]
-    pub method: Option<String>,
-    /// A setting of the method, `key=value` (JSON value); repeat for several. Settings
-    /// of another method are refused.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub method: MethodFlags,
     #[command(flatten)]
     pub cap: CapFlags,
     #[command(flatten)]

@@ -6,6 +6,18 @@ use clap::Args;
 use gdmi_spec::limits;
 use std::path::PathBuf;
 
+/// The method of `solve` and `evaluate` and its settings.
+#[derive(Debug, Args)]
+pub struct MethodFlags {
+    /// The method (default: the spec's `solver.method`).
+    #[arg(long)]
+    pub method: Option<String>,
+    /// A setting of the method, `key=value` (JSON value); repeat for several. Settings
+    /// of another method are refused.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+}
+
 /// Flags of every command that runs a spec.
 #[derive(Debug, Args)]
 pub struct RunFlags {
