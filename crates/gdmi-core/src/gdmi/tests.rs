@@ -161,51 +161,41 @@ fn amortized_training_teaches_the_net_and_later_goals_get_cheap() {
     );
 }
 
-/// The kinds of a goal's first `n` calls, from `net` with `learned_steps`.
+/// The kinds of the first calls (at most `n`) of each of `goals` runs of one goal, one
+/// learner across them with `keep`, from `start`'s parameters when given.
 fn first_kinds(
-    net: &mut dyn crate::learner::InverseModel,
     learned_steps: Option<bool>,
+    keep: bool,
+    start: Option<&[f64]>,
     n: usize,
-) -> Vec<crate::trace::CallKind> {
+    goals: usize,
+) -> Vec<Vec<crate::trace::CallKind>> {
     let p = problem(Encoding::Linear);
     let mut gdmi = Gdmi::default();
     gdmi.settings.learned_steps = learned_steps;
-    let (mut plant, mut trace) = (TwoLink::default(), Trace::default());
-    let mut projector = p.projector.clone();
-    let mut rng = stream(6, 0);
-    solve_with(
-        &gdmi,
-        Setup {
-            problem: &p,
-            plant: &mut plant,
-            net,
-            projector: &mut projector,
-            rng: &mut rng,
-            observer: &mut trace,
-            max_calls: n,
-        },
-        &[-1.2, 0.3],
-    );
-    trace.rows.iter().map(|r| r.kind).collect()
+    let goals = vec![vec![-1.2, 0.3]; goals];
+    let mut traces = vec![Trace::default(); goals.len()];
+    crate::evaluate::solve_sequence(&p, &gdmi, &goals, 6, n, keep, start, &mut traces);
+    let kinds = |t: &Trace| t.rows.iter().map(|r| r.kind).take(2).collect();
+    traces.iter().map(kinds).collect()
 }
 
 #[test]
 fn learner_steps_are_tried_first_only_when_the_learner_comes_trained() {
     use crate::trace::CallKind::{Probe, Proposed};
-    let p = problem(Encoding::Linear);
-    let fresh = || crate::evaluate::fresh_net(&p, &mut stream(5, 0));
-    let mut net = fresh();
-    assert!(!net.trained());
-    // A fresh net: its proposal, then finite differences (one probe per joint).
-    assert_eq!(first_kinds(net.as_mut(), None, 3), [Proposed, Probe, Probe]);
-    assert!(net.trained(), "the goal's calls trained it");
-    // The same net, now trained: its correction steps come first.
-    assert_eq!(first_kinds(net.as_mut(), None, 2), [Proposed; 2]);
+    // A fresh net: its proposal, then finite differences; the same net on the next
+    // goal, trained by the first: its correction steps come first.
+    let fresh = first_kinds(None, true, None, 3, 2);
+    assert_eq!(fresh, [[Proposed, Probe], [Proposed, Proposed]]);
     // Given parameters (a model file's) counts as trained.
-    let mut loaded = fresh();
-    loaded.set_params(&fresh().params());
-    assert_eq!(first_kinds(loaded.as_mut(), None, 2), [Proposed; 2]);
+    let p = problem(Encoding::Linear);
+    let params = crate::evaluate::fresh_net(&p, &mut stream(5, 0)).params();
+    assert_eq!(
+        first_kinds(None, false, Some(&params), 3, 1),
+        [[Proposed; 2]]
+    );
     // Set explicitly, the setting holds whatever the learner knows.
-    assert_eq!(first_kinds(fresh().as_mut(), Some(true), 2), [Proposed; 2]);
-    assert_eq!(first_kinds(net.as_mut(), Some(false), 2), [Proposed, Probe]);
+    assert_eq!(first_kinds(Some(true), false, None, 3, 1), [[Proposed; 2]]);
+    let never = first_kinds(Some(false), true, None, 3, 2);
+    assert_eq!(never, [[Proposed, Probe], [Proposed, Probe]]);
 }
