@@ -191,7 +191,11 @@ fn value_at(t: &[f64], x: &[f64], time: f64) -> f64 {
 /// ∫ x dt (or ∫ x² dt) over [a, b] of the piecewise-linear signal.
 fn integral(t: &[f64], x: &[f64], a: f64, b: f64, squared: bool) -> f64 {
     let mut sum = 0.0;
-    for i in 1..t.len() {
+    // Only the segments that can overlap [a, b] (times ascend): the others add nothing,
+    // so the sum is the same, term for term, as over every segment.
+    let first = t.partition_point(|&s| s <= a).max(1);
+    let last = (t.partition_point(|&s| s < b) + 1).min(t.len());
+    for i in first..last {
         let (s0, s1) = (t[i - 1].max(a), t[i].min(b));
         if s1 <= s0 {
             continue;

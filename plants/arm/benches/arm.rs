@@ -1,8 +1,8 @@
 //! One arm execution, and one iteration of `gdmi-paper` and of `gdmi` on arm3 (joints
 //! coded sin/cos, 30 hidden units); `gdmi`'s on arm50 too (fifty links of 0.048, as
 //! specs/arm50.yaml, with its settings: from the home posture, the secant model measured
-//! along 3 directions, 2 replay steps per call, the posture pull), whose cost per call
-//! must stay ≤ 20 µs.
+//! along 3 directions, 2 replay steps per call, the posture pull, the fresh net's
+//! correction steps tried first), whose cost per call must stay ≤ 20 µs.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gdmi_arm::{Arm, ArmConfig, ArmFactory};
@@ -152,6 +152,7 @@ fn gdmi_iteration(c: &mut Criterion) {
             max_trust: 0.5,
             replay_steps: 2,
             posture: 0.2,
+            learned_steps: Some(true),
             ..Default::default()
         },
     };
