@@ -53,13 +53,7 @@ pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
         return crate::diagnosis_eval::run(&run, &args, crate::traces::Source::Traces(dir));
     }
     let (spec, n, seed, max_calls) = (&run.spec, run.goals, run.seed, run.max_calls);
-    let chosen = crate::choose_method(
-        spec,
-        args.method.method.as_deref(),
-        &args.method.sets,
-        &args.start,
-        seed,
-    )?;
+    let chosen = crate::choose_method(spec, &args.method, &args.start, seed)?;
     let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
     let (pool, goals) = pool_and_goals(&run)?;
     let sink = Sink::open(&args.shards, |shard| {

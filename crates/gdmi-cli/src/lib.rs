@@ -324,11 +324,11 @@ impl Chosen {
 /// `--training-calls` on it first.
 pub(crate) fn choose_method(
     spec: &gdmi_spec::Spec,
-    method: Option<&str>,
-    sets: &[String],
+    flags: &cli::MethodFlags,
     start: &cli::StartFlags,
     seed: u64,
 ) -> anyhow::Result<Chosen> {
+    let (method, sets) = (flags.method.as_deref(), &flags.sets);
     let training_calls = start.training_calls;
     resolve::training_budget(spec, training_calls, "--training-calls")?;
     let model = match start.model.as_deref() {

@@ -20,13 +20,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
     let goals = run.solve_goals(&args.goals)?;
     let (spec, seed, max_calls) = (&run.spec, run.seed, run.max_calls);
-    let chosen = crate::choose_method(
-        spec,
-        args.method.method.as_deref(),
-        &args.method.sets,
-        &args.start,
-        seed,
-    )?;
+    let chosen = crate::choose_method(spec, &args.method, &args.start, seed)?;
     let (method_name, method) = (chosen.name.clone(), chosen.method.as_ref());
     let mut traces = vec![Trace::default(); goals.len()];
     let results = solve_sequence(
