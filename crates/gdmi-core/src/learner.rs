@@ -29,8 +29,8 @@ pub trait InverseModel: Send {
     fn set_params(&mut self, params: &[f64]);
 
     /// Whether the learner knows anything yet: it has been trained since it was drawn,
-    /// or given parameters (a model file's, a trained copy's). A fresh draw's answers
-    /// are noise, and `gdmi` does not spend calls on steps it would propose.
+    /// or given parameters (a model file's, a trained copy's). `gdmi`'s default tries
+    /// the learner's correction steps only then (its `learned_steps`).
     fn trained(&self) -> bool;
 
     /// An independent copy (one per worker, or a snapshot to restart from).

@@ -53,7 +53,7 @@ pub fn difference_probe(x: &[f64], k: usize, h: f64) -> Vec<f64> {
     if probe[k] + h <= 1.0 {
         probe[k] += h;
     } else if probe[k] - h >= -1.0 || h <= 1.0 {
-        probe[k] += -h;
+        probe[k] -= h;
     } else {
         probe[k] = if probe[k] >= 0.0 { -1.0 } else { 1.0 };
     }
