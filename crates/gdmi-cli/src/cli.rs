@@ -14,7 +14,7 @@ mod fmu;
 mod values;
 
 pub use experiment::*;
-pub use flags::{CapFlags, JobsFlags, MethodFlags, RunFlags, ShardFlags, StartFlags};
+pub use flags::{BatchFlags, CapFlags, JobsFlags, MethodFlags, RunFlags, ShardFlags, StartFlags};
 pub use fmu::*;
 use values::count;
 pub(crate) use values::{seconds, FlagValueError};
@@ -147,13 +147,8 @@ pub struct SolveArgs {
 pub struct EvaluateArgs {
     /// The spec file (YAML).
     pub spec: PathBuf,
-    /// Number of random goals (default: the spec's `evaluation.goals`).
-    #[arg(long, value_parser = count(1, limits::MAX_GOALS, "goals"))]
-    pub goals: Option<usize>,
     #[command(flatten)]
-    pub run: RunFlags,
-    #[command(flatten)]
-    pub jobs: JobsFlags,
+    pub batch: BatchFlags,
     #[command(flatten)]
     pub method: MethodFlags,
     #[command(flatten)]
@@ -236,15 +231,24 @@ pub struct DiagnoseArgs {
     pub run: RunFlags,
 }
 
+/// What `train` and `simulate` share: `simulate` writes the scenarios that `train` with
+/// the same spec, budget and run flags would simulate, so the two take them alike.
 #[derive(Debug, Args)]
-pub struct TrainArgs {
-    /// The spec file (YAML).
+pub struct TrainingJob {
+    /// The spec file (YAML); `simulate` takes a diagnosis spec.
     pub spec: PathBuf,
-    /// Training budget in plant calls.
+    /// Training budget in plant calls. `simulate` simulates the scenarios it pays for and
+    /// leaves the healthy machine and the sensitivity probes to `gdmi train --dataset`.
     #[arg(long, default_value_t = 10_000, value_parser = count(1, limits::MAX_TRAINING_CALLS, "training calls"))]
     pub calls: usize,
     #[command(flatten)]
     pub run: RunFlags,
+}
+
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    #[command(flatten)]
+    pub job: TrainingJob,
     /// Where to write the model (JSON; written atomically).
     #[arg(long, value_name = "MODEL")]
     pub out: PathBuf,
@@ -268,13 +272,8 @@ pub struct CompareArgs {
         default_value = "gdmi-paper,direct,indirect,dls,lm"
     )]
     pub methods: Vec<String>,
-    /// Number of random goals (default: the spec's `evaluation.goals`).
-    #[arg(long, value_parser = count(1, limits::MAX_GOALS, "goals"))]
-    pub goals: Option<usize>,
     #[command(flatten)]
-    pub run: RunFlags,
-    #[command(flatten)]
-    pub jobs: JobsFlags,
+    pub batch: BatchFlags,
     /// Plant calls each learned baseline may spend on training before any goal.
     #[arg(long, default_value_t = 2000, value_parser = count(0, limits::MAX_TRAINING_CALLS, "training calls"))]
     pub training_calls: usize,
@@ -319,15 +318,9 @@ pub struct MergeArgs {
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// The spec file (YAML), a diagnosis spec.
-    pub spec: PathBuf,
-    /// Training budget in plant calls, as `gdmi train --calls`: the scenarios it pays
-    /// for are simulated (the healthy machine and the sensitivity probes are left to
-    /// `gdmi train --dataset`).
-    #[arg(long, default_value_t = 10_000, value_parser = count(1, limits::MAX_TRAINING_CALLS, "training calls"))]
-    pub calls: usize,
+    /// The same spec, budget and seed as the `gdmi train --dataset` that reads the scenarios.
     #[command(flatten)]
-    pub run: RunFlags,
+    pub job: TrainingJob,
     #[command(flatten)]
     pub jobs: JobsFlags,
     /// Simulate shard I of N only: the scenarios i with i mod N = I (`auto/N` as for

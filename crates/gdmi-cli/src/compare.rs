@@ -43,11 +43,11 @@ impl Row {
 pub fn run(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let overrides = Overrides {
         max_calls: args.cap.max_calls,
-        goals: args.goals,
-        jobs: args.jobs.jobs,
+        goals: args.batch.goals,
+        jobs: args.batch.jobs.jobs,
         ..Overrides::default()
     };
-    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
+    let run = RunArgs::resolve(&args.spec, &args.batch.run, overrides)?;
     let (spec, n, seed, max_calls) = (&run.spec, run.goals, run.seed, run.max_calls);
     crate::resolve::training_budget(spec, args.training_calls, "--training-calls")?;
     let mut methods: Vec<Box<dyn Method>> = Vec::new();

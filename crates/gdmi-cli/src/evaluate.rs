@@ -41,11 +41,11 @@ pub(crate) fn pool_and_goals(run: &RunArgs) -> anyhow::Result<(rayon::ThreadPool
 pub fn run(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let overrides = Overrides {
         max_calls: args.cap.max_calls,
-        goals: args.goals,
+        goals: args.batch.goals,
         refine_calls: args.refine_calls,
-        jobs: args.jobs.jobs,
+        jobs: args.batch.jobs.jobs,
     };
-    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
+    let run = RunArgs::resolve(&args.spec, &args.batch.run, overrides)?;
     if let Some(n) = args.scenarios {
         return crate::diagnosis_eval::run(&run, &args, crate::traces::Source::Sampled(n));
     }

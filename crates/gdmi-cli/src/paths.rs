@@ -40,7 +40,7 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
             out(&mut outputs, "--results", &a.shards.results);
         }
         Command::Train(a) => {
-            inputs.push(named("SPEC", &a.spec));
+            inputs.push(named("SPEC", &a.job.spec));
             inputs.extend(a.dataset.iter().map(|f| named("--dataset", f)));
             outputs.push(named("--out", &a.out));
             out(&mut outputs, "--plot", &a.plot);
@@ -60,7 +60,7 @@ pub fn files(command: &Command) -> (Vec<Named<'_>>, Vec<Named<'_>>) {
             out(&mut outputs, "--scenario-csv", &a.scenario_csv);
         }
         Command::Simulate(a) => {
-            inputs.push(named("SPEC", &a.spec));
+            inputs.push(named("SPEC", &a.job.spec));
             outputs.push(named("--out", &a.out));
         }
         Command::Diagnose(a) => {

@@ -15,24 +15,24 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
-    let resolved = RunArgs::resolve(&args.spec, &args.run, Overrides::default())?;
+    let resolved = RunArgs::resolve(&args.job.spec, &args.job.run, Overrides::default())?;
     if resolved.spec.diagnosis.is_some() {
         return crate::diagnose::train(&resolved, &args);
     }
     if !args.dataset.is_empty() {
         anyhow::bail!(
             "--dataset trains a diagnoser on simulated scenarios; {} has no `diagnosis:` block",
-            args.spec.display()
+            args.job.spec.display()
         );
     }
     let (spec, seed, format) = (&resolved.spec, resolved.seed, resolved.format);
-    crate::resolve::training_budget(spec, args.calls, "--calls")?;
+    crate::resolve::training_budget(spec, args.job.calls, "--calls")?;
     let gdmi = Gdmi::default();
     let settings = TrainingSettings {
-        calls: args.calls,
+        calls: args.job.calls,
         ..TrainingSettings::default()
     };
-    let bar = crate::progress::bar(args.calls, "training calls");
+    let bar = crate::progress::bar(args.job.calls, "training calls");
     let start = Instant::now();
     let (run, params) = amortized::train_from_seed(
         &gdmi,
@@ -42,7 +42,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<ExitCode> {
         &settings,
         &mut |calls| bar.set_position(calls as u64),
     )
-    .with_context(|| format!("cannot build the plant of {}", args.spec.display()))?;
+    .with_context(|| format!("cannot build the plant of {}", args.job.spec.display()))?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let model = Model::new(

@@ -65,6 +65,19 @@ pub struct JobsFlags {
     pub jobs: Option<usize>,
 }
 
+/// A batch of random goals, as `evaluate` and `compare` run it: how many, the run's
+/// flags and the worker threads.
+#[derive(Debug, Args)]
+pub struct BatchFlags {
+    /// Number of random goals (default: the spec's `evaluation.goals`).
+    #[arg(long, value_parser = count(1, limits::MAX_GOALS, "goals"))]
+    pub goals: Option<usize>,
+    #[command(flatten)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    pub jobs: JobsFlags,
+}
+
 /// What the goals of `solve` and `evaluate` start from.
 #[derive(Debug, Args)]
 pub struct StartFlags {

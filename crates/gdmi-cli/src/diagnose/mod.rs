@@ -139,7 +139,7 @@ pub fn train(run: &RunArgs, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     let (spec, seed) = (&run.spec, run.seed);
     let start = Instant::now();
     let dataset = (!args.dataset.is_empty()).then_some(args.dataset.as_slice());
-    let model = train_model_on(spec, args.calls, seed, dataset).with_context(|| {
+    let model = train_model_on(spec, args.job.calls, seed, dataset).with_context(|| {
         format!(
             "no diagnoser was trained, so {} was not written",
             args.out.display()

@@ -27,12 +27,12 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
         jobs: args.jobs.jobs,
         ..Overrides::default()
     };
-    let run = RunArgs::resolve(&args.spec, &args.run, overrides)?;
+    let run = RunArgs::resolve(&args.job.spec, &args.job.run, overrides)?;
     let (spec, seed) = (&run.spec, run.seed);
     let d = run.diagnosis()?;
     let settings = d
         .settings
-        .within_budget(args.calls, spec.problem.action_dim())?;
+        .within_budget(args.job.calls, spec.problem.action_dim())?;
     let n = settings.scenarios;
     let flags = crate::cli::ShardFlags {
         shard: args.shard,
@@ -44,7 +44,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
             SIMULATE,
             spec,
             vec![],
-            simulate_run(n, seed, args.calls),
+            simulate_run(n, seed, args.job.calls),
             shard,
         )
     })?;
