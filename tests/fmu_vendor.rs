@@ -174,15 +174,24 @@ fn integer_and_boolean_actions_are_rounded_before_they_are_set() {
     // Finite differences probe a rounded action by at least one whole step, so every
     // method that measures the plant sees it move: a probe of a fraction of a step
     // measured nothing, and a fresh start reached the goal only by luck.
-    for method in ["gdmi", "dls", "lm"] {
+    // `gdmi` probing along random directions lengthens a rounded action's part of
+    // each probe likewise (it reached the goal from 5 and 3 of 20 seeds with 1 and 2
+    // directions before).
+    for method in [
+        &["gdmi"][..],
+        &["gdmi", "--set", "directions=1"],
+        &["gdmi", "--set", "directions=2"],
+        &["dls"],
+        &["lm"],
+    ] {
         for seed in ["1", "2", "3", "4", "5"] {
-            let out = gdmi(&[
+            let mut args = vec![
                 "solve", &spec, "--goal", "7,1", "--format", "json", "--seed", seed, "--method",
-                method,
-            ]);
-            let v = json_ok(&out);
+            ];
+            args.extend_from_slice(method);
+            let v = json_ok(&gdmi(&args));
             let r = &v["results"][0];
-            assert_eq!(r["reached"], true, "{method}, seed {seed}: {v}");
+            assert_eq!(r["reached"], true, "{method:?}, seed {seed}: {v}");
             assert_eq!(r["outcome"]["Int32_output"], 7.0, "{v}");
             assert_eq!(r["outcome"]["Boolean_output"], 1.0, "{v}");
             let n = r["action"]["Int32_input"].as_f64().unwrap();

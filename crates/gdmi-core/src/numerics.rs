@@ -70,6 +70,34 @@ pub fn probe_length(component: &Component, h: f64) -> f64 {
     }
 }
 
+/// The probe from `x` by `step` (search coordinates bounded by ±1, one entry per
+/// component of `components`), as a probe along a direction takes it: each component's
+/// part as it is, but a rounded action's nonzero part at least one whole step
+/// ([`probe_length`]; a shorter one changes nothing the plant sees), backward when
+/// forward would leave the box and to its far end when both would, as
+/// [`difference_probe`] does.
+pub fn direction_probe(x: &[f64], step: &[f64], components: &[Component]) -> Vec<f64> {
+    x.iter()
+        .zip(step)
+        .zip(components)
+        .map(|((&c, &d), component)| match component.quantum {
+            Some(_) if d != 0.0 => {
+                let h = d.signum() * probe_length(component, d.abs());
+                if (c + h).abs() <= 1.0 {
+                    c + h
+                } else if (c - h).abs() <= 1.0 {
+                    c - h
+                } else if c >= 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                }
+            }
+            _ => c + d,
+        })
+        .collect()
+}
+
 /// How a damped least-squares step is damped: the penalty `sᵀ D s` added to
 /// `‖r + J s‖²`.
 #[derive(Debug, Clone, Copy, PartialEq)]

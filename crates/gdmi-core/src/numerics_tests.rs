@@ -31,6 +31,32 @@ fn a_rounded_action_is_probed_by_a_whole_step_toward_the_room_it_has() {
 }
 
 #[test]
+fn a_direction_probe_moves_a_rounded_action_by_a_whole_step_and_others_as_asked() {
+    let x = Component::linear("x", "m", -10.0, 10.0);
+    let int = Component {
+        quantum: Some(1.0),
+        ..Component::linear("n", "1", -10.0, 10.0)
+    };
+    let boolean = Component {
+        quantum: Some(1.0),
+        ..Component::linear("b", "1", 0.0, 1.0)
+    };
+    let cs = [x, int.clone(), boolean];
+    // The real action moves by its part of the step, even out of the box; the integer's
+    // 0.01 becomes one whole step (0.1) with its sign; the Boolean goes to the end it
+    // is not at.
+    let got = direction_probe(&[0.995, 0.2, -1.0], &[0.01, -0.01, 0.001], &cs);
+    assert_eq!(got, [0.995 + 0.01, 0.2 - 0.1, 1.0]);
+    // A part of exactly 0 stays 0; a step that would leave the box goes backward.
+    let got = direction_probe(&[0.0, 0.95, 1.0], &[0.0, 0.02, 0.0], &cs);
+    assert_eq!(got, [0.0, 0.95 - 0.1, 1.0]);
+    // Parts longer than a step are kept.
+    let got = direction_probe(&[0.0, 0.0], &[0.3, -0.3], &cs[..2]);
+    assert_eq!(got, [0.3, -0.3]);
+    assert_eq!(direction_probe(&[0.5], &[0.25], &[int]), [0.75]);
+}
+
+#[test]
 fn the_floor_of_a_nearly_singular_pair_is_what_the_bounds_allow() {
     // Two causes that act almost alike (the second a hair stronger), their sum off by
     // 0.35: the undamped step runs far along the direction the symptoms hardly see,

@@ -10,7 +10,7 @@ mod steps;
 
 use super::{GdmiSettings, Memory};
 use crate::method::Extras;
-use crate::numerics::{broyden, from_search};
+use crate::numerics::{broyden, direction_probe, from_search};
 use crate::run::{Ended, Run, Solver};
 use crate::trace::CallKind;
 use nalgebra::{DMatrix, DVector};
@@ -148,11 +148,8 @@ impl<'s, M: BorrowMut<Memory>> GdmiRun<'s, M> {
             }
             let towards = self.secant(run, &base_code, &residual, &active)?;
             for direction in steps::directions(run, &towards, s.directions) {
-                let probe: Vec<f64> = base_code
-                    .iter()
-                    .zip(&direction)
-                    .map(|(c, d)| c + s.probe * d)
-                    .collect();
+                let step: Vec<f64> = direction.iter().map(|d| s.probe * d).collect();
+                let probe = direction_probe(&base_code, &step, run.problem.actions.components());
                 let (code, outcome_code) = self.call(run, &probe, CallKind::Probe)?;
                 let j = self.attempt.jacobian.as_mut().expect("set above");
                 broyden(j, &base_code, &measured, &code, &outcome_code);
