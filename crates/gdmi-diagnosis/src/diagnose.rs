@@ -26,7 +26,7 @@ pub struct Candidate {
     pub residual: f64,
     /// Plant calls spent refining this candidate.
     pub plant_calls: usize,
-    /// Not simulated: a neighbour of the best fit that refinement's screening predicts
+    /// Not simulated: a fault set that refinement screens from the best fit and predicts
     /// (its magnitudes and `residual` from the linearised residual, no call of its own),
     /// reported so that its weight is not given to the candidates fitted.
     pub predicted: bool,

@@ -135,7 +135,7 @@ pub(super) fn diagnosis_text(spec: &Spec, name: &str, d: &Diagnosis, ms: f64) ->
         );
     }
     if d.candidates.iter().any(|c| c.predicted) {
-        t += "(~: not simulated; a neighbour of the best fit, its magnitudes and residual \
+        t += "(~: not simulated; a fault set screened from the best fit, its magnitudes and residual \
               predicted from the screening's linearisation)\n";
     }
     let groups: Vec<Vec<&str>> = d

@@ -1,6 +1,7 @@
 //! How the call budget is spread over the hypotheses: the net's favourite fitted first,
 //! every other start begun, then the calls left to whichever currently explains the
-//! symptoms best; a misfit that has converged has its neighbours screened and tried.
+//! symptoms best; from a misfit that has converged every fault set is screened and the
+//! best predicted tried.
 
 use super::fit::Fit;
 use super::residuals::Residuals;
@@ -19,7 +20,7 @@ const MISFIT: f64 = 1e-2;
 /// ratio of e⁻⁸).
 const PRUNE: f64 = 8.0;
 
-/// A neighbour of a fitting best explanation is fitted on the plant when its linearised
+/// A fault set screened from a fitting best explanation is fitted on the plant when its linearised
 /// fit predicts a score within this of the best (a weight ratio of e⁻²); one further
 /// below is reported at its prediction.
 const FIT_MARGIN: f64 = 2.0;
@@ -33,17 +34,17 @@ const FIT_MARGIN: f64 = 2.0;
 /// healthy machine's among them — and the plant calls spent (failed ones included).
 ///
 /// When all have converged and the best still misfits (χ² beyond its 0.99 quantile),
-/// its neighbouring fault sets are screened ([`screen`](super::screen::screen): one probe per cause it does not
-/// hold, then a linear prediction of each neighbour's fit) and tried best predicted
-/// first, each from its predicted magnitudes; the screening moves on to whichever fit
-/// becomes the best misfit. A budget too short to screen tries the neighbours with the
-/// causes in `suspects` (most suspected first) added or swapped in.
+/// every fault set is screened from it ([`screen`](super::screen::screen): one probe per
+/// cause it does not hold, then a linear prediction of each set's fit) and tried best
+/// predicted first, each from its predicted magnitudes; the screening moves on to
+/// whichever fit becomes the best misfit. A budget too short to screen tries the
+/// neighbours with the causes in `suspects` (most suspected first) added or swapped in.
 ///
-/// When all have converged and the best fits (the healthy machine included), its
-/// neighbours are screened once too: those predicted within [`FIT_MARGIN`] of it are
+/// When all have converged and the best fits (the healthy machine included), every fault
+/// set is screened from it once too: those predicted within [`FIT_MARGIN`] of it are
 /// fitted from the screened Jacobian, those within [`PRUNE`] returned at their
 /// predictions (`predicted`, no call of their own), so that its weight is shared with
-/// every fault set the symptoms cannot rule out.
+/// every fault set the symptoms cannot rule out, however many changes away.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn refine(
     sim: &mut Simulator<'_>,
@@ -69,8 +70,8 @@ pub(crate) fn refine(
         lambda: crate::threshold::lambda_for_median(symptoms.len() as f64, threshold),
     };
     // The healthy machine is a hypothesis too, fitted without a call (its symptoms are
-    // the model's): when it explains the symptoms best, its neighbours — the single
-    // faults — are screened as any best fit's are.
+    // the model's): when it explains the symptoms best, every fault set is screened
+    // from it as from any best fit.
     let mut fits: Vec<Fit> = vec![Fit::healthy(
         causes,
         noise.whitened(healthy, symptoms),
@@ -99,7 +100,7 @@ pub(crate) fn refine(
     }
     let misfit = NoiseModel::threshold(symptoms.len(), MISFIT);
     let mut tried: Vec<Vec<usize>> = starts.to_vec();
-    // The neighbours of the last misfit screened, best predicted first.
+    // The fault sets screened from the last misfit, best predicted first.
     let mut ranked: Option<Vec<Neighbour>> = None;
     let mut rescued: Vec<Vec<usize>> = vec![];
     let mut screened: Vec<Vec<usize>> = vec![];
@@ -121,13 +122,19 @@ pub(crate) fn refine(
         }
         let stuck = top.filter(|&t| fits[t].chi2() > misfit && fits.iter().all(|f| f.done));
         if let Some(t) = stuck {
-            // The best explanation has converged and still misfits: screen its
-            // neighbours (once per fault set) and start the most promising one untried.
+            // The best explanation has converged and still misfits: screen every fault
+            // set from it (once per misfit) and start the most promising one untried.
             if !screened.contains(&fits[t].faulty) {
                 screened.push(fits[t].faulty.clone());
-                ranked = screen(&mut res, causes, &fits[t], &mut screen_calls);
+                ranked = screen(
+                    &mut res,
+                    causes,
+                    &fits[t],
+                    &mut screen_calls,
+                    f64::NEG_INFINITY,
+                );
             }
-            // A neighbour already fitted is tried again from the prediction when its fit
+            // A fault set already fitted is tried again from the prediction when its fit
             // misfits too (it may have started far off), but only once; the better of
             // the two fits is reported.
             let open = |s: &Vec<usize>| {
@@ -166,15 +173,16 @@ pub(crate) fn refine(
                 continue;
             }
         }
-        // The best explanation fits and every fit has converged: its neighbours are
-        // screened too (once per fault set), those predicted close fitted and the rest
-        // within PRUNE kept at their predictions.
+        // The best explanation fits and every fit has converged: every set is screened
+        // from it too (once per best), those predicted close fitted and the rest within
+        // PRUNE kept at their predictions.
         let settled =
             top.filter(|&t| fits.iter().all(|f| f.done) && !screened.contains(&fits[t].faulty));
         if let Some(t) = settled {
             screened.push(fits[t].faulty.clone());
             let best = fits[t].score(n);
-            let found = screen(&mut res, causes, &fits[t], &mut screen_calls).unwrap_or_default();
+            let found = screen(&mut res, causes, &fits[t], &mut screen_calls, best - PRUNE)
+                .unwrap_or_default();
             for Neighbour {
                 faulty,
                 x,

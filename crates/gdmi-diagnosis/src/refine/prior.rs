@@ -15,6 +15,12 @@ use nalgebra::DMatrix;
 /// both scenario priors of `evaluate` (mean log weight of the true set: docs/diagnosis.md).
 pub(super) const EARLY: f64 = 0.5;
 
+/// The most [`mixed_prior_ratio`] can add per cause: the log-uniform part's density over
+/// the uniform's is at most `1 / (f0 ln(end / f0))` with `f0 ≥ 1e-12` and `end ≥ 2 f0`,
+/// below 1.5e12, and e^28 is above that. A fit whose score cannot come within a margin
+/// of the best even with this gain needs no integral.
+pub(super) const MOST_GAIN_PER_CAUSE: f64 = 28.0;
+
 /// Simpson intervals per integral (even).
 const INTERVALS: usize = 64;
 /// How far from its fitted magnitude a posterior is integrated, in its spreads.
@@ -142,6 +148,22 @@ mod tests {
         let uniform = 1.0 / (1.0 - LEAST);
         let want = ((EARLY * log_uniform + (1.0 - EARLY) * uniform) / uniform).ln();
         assert!((narrow - want).abs() < 1e-3, "{narrow} vs {want}");
+    }
+
+    #[test]
+    fn no_cause_gains_more_than_the_bound_screening_prunes_by() {
+        // The largest gains: a narrow posterior at the smallest limit a cause may have,
+        // on one side and on two.
+        for limit in [1e-14, 1e-12, 1e-9, 1e-6, 1e-3] {
+            for x in [limit, 2.0 * limit, 1e-12, 1e-10] {
+                for sigma in [1e-15, 1e-13, 1e-11] {
+                    for bounds in [(0.0, 1.0), (-1.0, 1.0), (-1e-3, 1.0)] {
+                        let got = one(x, sigma, bounds, limit, 0.0);
+                        assert!(got <= MOST_GAIN_PER_CAUSE, "{got} at {x} {sigma} {limit}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

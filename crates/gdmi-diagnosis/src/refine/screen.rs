@@ -1,9 +1,9 @@
-//! Screening the neighbours of a converged misfit: which fault sets next to it (one cause
-//! added, removed or swapped) could explain the symptoms, predicted from one probe per
-//! cause it does not hold and the linearised residual.
+//! Screening from a converged fit: which fault sets of up to [`MOST_FAULTS`] causes could
+//! explain the symptoms, predicted from one probe per cause it does not hold and the
+//! linearised residual.
 
 use super::fit::{occam, Fit};
-use super::prior::Magnitudes;
+use super::prior::{Magnitudes, MOST_GAIN_PER_CAUSE};
 use super::residuals::{fault_bounds, Residuals};
 use crate::scenario::fraction;
 use crate::train::log_prior;
@@ -23,21 +23,27 @@ pub(super) struct Neighbour {
     pub(super) chi2: f64,
 }
 
+/// The most faulty causes a fault set screened or tried holds (as the scenarios' mix).
+const MOST_FAULTS: usize = 3;
+
 /// Probe of a cause a misfit does not hold, as a fraction of its range: a secant over
 /// the magnitudes faults take rather than a tangent at healthy.
 const SCREEN_STEP: f64 = 0.1;
 
-/// Screens the neighbours of a converged misfit `top`: one probe of each cause it does not
-/// hold gives the whole Jacobian at its point (its own columns are the fit's), and the
-/// linearised residual predicts, without a call, how well each neighbouring fault set —
-/// one cause added, removed or swapped for another — could explain the symptoms, and from
-/// which magnitudes to start it. Returns the neighbours best predicted first (by fit and
-/// prior), or `None` when the budget cannot pay for the probes.
+/// Screens from a converged fit `top`: one probe of each cause it does not hold gives the
+/// whole Jacobian at its point (its own columns are the fit's), and the linearised
+/// residual predicts, without a call, how well every other fault set of up to
+/// [`MOST_FAULTS`] causes — not only those one cause added, removed or swapped away, so
+/// that a fault set two or three changes off is weighed too — could explain the symptoms,
+/// and from which magnitudes to start it. A set whose score cannot reach `floor` is left
+/// out. Returns the sets best predicted first (by fit and prior), or `None` when the
+/// budget cannot pay for the probes.
 pub(super) fn screen(
     res: &mut Residuals<'_, '_>,
     causes: &[Component],
     top: &Fit,
     calls: &mut usize,
+    floor: f64,
 ) -> Option<Vec<Neighbour>> {
     let n = causes.len();
     let k = top.faulty.len();
@@ -88,15 +94,20 @@ pub(super) fn screen(
             cols[i] = Some(rest / h);
         }
     }
-    let mut ranked: Vec<Neighbour> = neighbours(&top.faulty, n, &(0..n).collect::<Vec<_>>())
+    let sets: Vec<Vec<usize>> = every_fault_set(n, MOST_FAULTS)
         .into_iter()
-        .chain((0..k).filter(|_| k > 1).map(|d| {
-            let mut s = top.faulty.clone();
-            s.remove(d);
-            s
-        }))
+        .filter(|s| *s != top.faulty)
+        .collect();
+    let mut ranked: Vec<Neighbour> = sets
+        .into_iter()
         .filter_map(|set| {
             let (x, chi2, j) = predict(causes, &cols, &base, r0, &top.faulty, &set, res.least)?;
+            // The Occam factor is at most 0 but for the mixed prior's gain: a set below
+            // `floor` even with that gain is left out without its integrals.
+            let bound = log_prior(set.len(), n) + MOST_GAIN_PER_CAUSE * set.len() as f64;
+            if bound - 0.5 * chi2 < floor {
+                return None;
+            }
             let bounds = fault_bounds(causes, &set, res.least);
             let occam = occam(&Magnitudes {
                 j: &j,
@@ -148,7 +159,28 @@ fn predict(
     Some((x, chi2, j))
 }
 
-/// Fault sets next to `set`: one of `suspects` added (up to three faults), then one of
+/// Every fault set of 1 to `most` of `n` causes, each sorted.
+fn every_fault_set(n: usize, most: usize) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = vec![];
+    let mut grow: Vec<Vec<usize>> = vec![vec![]];
+    for _ in 0..most.min(n) {
+        grow = grow
+            .iter()
+            .flat_map(|s| {
+                let from = s.last().map_or(0, |&l| l + 1);
+                (from..n).map(move |c| {
+                    let mut t = s.clone();
+                    t.push(c);
+                    t
+                })
+            })
+            .collect();
+        out.extend(grow.iter().cloned());
+    }
+    out
+}
+
+/// Fault sets next to `set`: one of `suspects` added (up to [`MOST_FAULTS`]), then one of
 /// the set's causes swapped for one of `suspects`.
 pub(super) fn neighbours(set: &[usize], n: usize, suspects: &[usize]) -> Vec<Vec<usize>> {
     let mut out = vec![];
@@ -156,7 +188,7 @@ pub(super) fn neighbours(set: &[usize], n: usize, suspects: &[usize]) -> Vec<Vec
         .iter()
         .copied()
         .filter(|c| !set.contains(c) && *c < n);
-    if set.len() < 3 {
+    if set.len() < MOST_FAULTS {
         for c in others.clone() {
             let mut s = set.to_vec();
             s.push(c);
@@ -182,6 +214,22 @@ mod tests {
 
     fn unit(name: &str) -> Component {
         Component::linear(name, "1", 0.0, 1.0)
+    }
+
+    #[test]
+    fn every_fault_set_of_up_to_three_causes_is_listed_once_and_sorted() {
+        let sets = every_fault_set(11, MOST_FAULTS);
+        assert_eq!(sets.len(), 11 + 55 + 165);
+        let mut unique = sets.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), sets.len());
+        assert!(sets.iter().all(|s| s.windows(2).all(|w| w[0] < w[1])));
+        assert!(sets.iter().all(|s| (1..=3).contains(&s.len())));
+        assert_eq!(
+            every_fault_set(2, MOST_FAULTS),
+            [vec![0], vec![1], vec![0, 1]]
+        );
     }
 
     #[test]
