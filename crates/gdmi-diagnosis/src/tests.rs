@@ -236,7 +236,7 @@ fn scenario_metrics_are_good_and_do_not_depend_on_the_thread_count() {
 fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
     // The machine has a leak and a raised resistance; refinement is started from the
     // bias alone, with the suspects in the worst order. The favourite converges to a
-    // misfit; screening predicts every fault set from it and reaches {leak, R}.
+    // misfit; screening its neighbours (and then theirs) reaches {leak, R}.
     let (p, calls) = problem();
     let causes = p.actions.components().to_vec();
     let mut sim = simulate::Simulator::new(&p).unwrap();
@@ -278,11 +278,11 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
     assert!(best.residual < 20.0, "{}", best.residual);
     // It stops once the pair explains the symptoms: not every call is spent.
     assert!(spent < 80, "{spent}");
-    // Screened, not searched: the favourite; the set the first screening predicted best,
-    // the pair with the bias; the pair, predicted close once that fits; and the two
-    // triples its screening predicted within FIT_MARGIN of it — five fault sets fitted,
-    // 28 calls (trying the neighbours in order of suspicion instead fits more than ten).
-    assert_eq!(sets, 5);
+    // Screened, not searched: the favourite, the neighbour the first screening predicted
+    // best, then the pair from the second — three fault sets fitted in all (trying the
+    // neighbours in order of suspicion instead fits more than ten); the pair's own
+    // neighbours, screened once it fits, are reported at their predictions.
+    assert_eq!(sets, 3);
 }
 
 #[test]

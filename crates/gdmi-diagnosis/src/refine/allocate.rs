@@ -1,7 +1,7 @@
 //! How the call budget is spread over the hypotheses: the net's favourite fitted first,
 //! every other start begun, then the calls left to whichever currently explains the
-//! symptoms best; from a misfit that has converged every fault set is screened and the
-//! best predicted tried.
+//! symptoms best; a misfit that has converged has its neighbours screened and tried,
+//! and a best explanation that fits has every fault set screened from it and weighed.
 
 use super::fit::Fit;
 use super::residuals::Residuals;
@@ -34,10 +34,10 @@ const FIT_MARGIN: f64 = 2.0;
 /// healthy machine's among them — and the plant calls spent (failed ones included).
 ///
 /// When all have converged and the best still misfits (χ² beyond its 0.99 quantile),
-/// every fault set is screened from it ([`screen`](super::screen::screen): one probe per
-/// cause it does not hold, then a linear prediction of each set's fit) and tried best
-/// predicted first, each from its predicted magnitudes; the screening moves on to
-/// whichever fit becomes the best misfit. A budget too short to screen tries the
+/// its neighbouring fault sets are screened ([`screen`](super::screen::screen): one probe
+/// per cause it does not hold, then a linear prediction of each neighbour's fit) and
+/// tried best predicted first, each from its predicted magnitudes; the screening moves on
+/// to whichever fit becomes the best misfit. A budget too short to screen tries the
 /// neighbours with the causes in `suspects` (most suspected first) added or swapped in.
 ///
 /// When all have converged and the best fits (the healthy machine included), every fault
@@ -70,8 +70,8 @@ pub(crate) fn refine(
         lambda: crate::threshold::lambda_for_median(symptoms.len() as f64, threshold),
     };
     // The healthy machine is a hypothesis too, fitted without a call (its symptoms are
-    // the model's): when it explains the symptoms best, every fault set is screened
-    // from it as from any best fit.
+    // the model's): when it explains the symptoms best, it is screened from as any best
+    // fit is (its neighbours are the single faults).
     let mut fits: Vec<Fit> = vec![Fit::healthy(
         causes,
         noise.whitened(healthy, symptoms),
@@ -100,7 +100,7 @@ pub(crate) fn refine(
     }
     let misfit = NoiseModel::threshold(symptoms.len(), MISFIT);
     let mut tried: Vec<Vec<usize>> = starts.to_vec();
-    // The fault sets screened from the last misfit, best predicted first.
+    // The neighbours of the last misfit screened, best predicted first.
     let mut ranked: Option<Vec<Neighbour>> = None;
     let mut rescued: Vec<Vec<usize>> = vec![];
     let mut screened: Vec<Vec<usize>> = vec![];
@@ -122,8 +122,8 @@ pub(crate) fn refine(
         }
         let stuck = top.filter(|&t| fits[t].chi2() > misfit && fits.iter().all(|f| f.done));
         if let Some(t) = stuck {
-            // The best explanation has converged and still misfits: screen every fault
-            // set from it (once per misfit) and start the most promising one untried.
+            // The best explanation has converged and still misfits: screen its
+            // neighbours (once per misfit) and start the most promising one untried.
             if !screened.contains(&fits[t].faulty) {
                 screened.push(fits[t].faulty.clone());
                 ranked = screen(
@@ -131,10 +131,11 @@ pub(crate) fn refine(
                     causes,
                     &fits[t],
                     &mut screen_calls,
+                    false,
                     f64::NEG_INFINITY,
                 );
             }
-            // A fault set already fitted is tried again from the prediction when its fit
+            // A neighbour already fitted is tried again from the prediction when its fit
             // misfits too (it may have started far off), but only once; the better of
             // the two fits is reported.
             let open = |s: &Vec<usize>| {
@@ -181,8 +182,15 @@ pub(crate) fn refine(
         if let Some(t) = settled {
             screened.push(fits[t].faulty.clone());
             let best = fits[t].score(n);
-            let found = screen(&mut res, causes, &fits[t], &mut screen_calls, best - PRUNE)
-                .unwrap_or_default();
+            let found = screen(
+                &mut res,
+                causes,
+                &fits[t],
+                &mut screen_calls,
+                true,
+                best - PRUNE,
+            )
+            .unwrap_or_default();
             for Neighbour {
                 faulty,
                 x,

@@ -15,12 +15,6 @@ use nalgebra::DMatrix;
 /// both scenario priors of `evaluate` (mean log weight of the true set: docs/diagnosis.md).
 pub(super) const EARLY: f64 = 0.5;
 
-/// The most [`mixed_prior_ratio`] can add per cause: the log-uniform part's density over
-/// the uniform's is at most `1 / (f0 ln(end / f0))` with `f0 ≥ 1e-12` and `end ≥ 2 f0`,
-/// below 1.5e12, and e^28 is above that. A fit whose score cannot come within a margin
-/// of the best even with this gain needs no integral.
-pub(super) const MOST_GAIN_PER_CAUSE: f64 = 28.0;
-
 /// Simpson intervals per integral (even).
 const INTERVALS: usize = 64;
 /// How far from its fitted magnitude a posterior is integrated, in its spreads.
@@ -58,14 +52,55 @@ pub(super) fn mixed_prior_ratio(m: &Magnitudes) -> f64 {
                 .map(|c| c[(i, i)])
                 .filter(|v| v.is_finite() && *v > 0.0)
                 .map_or(1e3, f64::sqrt);
-            let limit = if norm > 0.0 {
-                lambda.sqrt() / norm
-            } else {
-                f64::INFINITY
-            };
-            one(x[i], sigma, bounds[i], limit, least)
+            one(x[i], sigma, bounds[i], limit(norm, lambda), least)
         })
         .sum()
+}
+
+/// A cause's detection limit, a fraction of the way to its range's end: the size whose
+/// signature (`norm` per unit fraction) has the χ² `lambda`.
+fn limit(norm: f64, lambda: f64) -> f64 {
+    if norm > 0.0 {
+        lambda.sqrt() / norm
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The sides of healthy a range `(lo, hi)` extends to: each one's sign, end, nearest
+/// magnitude and share of the prior.
+fn sides(lo: f64, hi: f64) -> Vec<(f64, f64, f64, f64)> {
+    if lo >= 0.0 {
+        vec![(1.0, hi, lo, 1.0)]
+    } else if hi <= 0.0 {
+        vec![(-1.0, -lo, -hi, 1.0)]
+    } else {
+        vec![(1.0, hi, 0.0, 0.5), (-1.0, -lo, 0.0, 0.5)]
+    }
+}
+
+/// Where a side's log-uniform part starts: at the limit, but within the side (a cause
+/// with no limit within its range is drawn near its end).
+fn early_start(limit: f64, end: f64, inner: f64) -> f64 {
+    (limit * end).clamp(inner.max(1e-12), 0.5 * end)
+}
+
+/// The most [`mixed_prior_ratio`] can add for one cause whose signature has `norm` per
+/// unit fraction, within `(lo, hi)`, wherever it is fitted and however narrow its
+/// posterior: the log-uniform part's density over the uniform's is largest at the side's
+/// start `f0`, `share (1 − least) / (f0 ln(end / f0))`. One nat is added for the
+/// integrals' own error. A fault set that cannot come near the best with every cause's
+/// gain needs no integral.
+pub(super) fn most_gain(norm: f64, (lo, hi): (f64, f64), lambda: f64, least: f64) -> f64 {
+    let l = limit(norm, lambda);
+    let ratio = sides(lo, hi)
+        .into_iter()
+        .map(|(_, end, inner, share)| {
+            let f0 = early_start(l, end, inner);
+            share * (1.0 - least) / (f0 * (end / f0).ln())
+        })
+        .fold(0.0, f64::max);
+    (EARLY * ratio + (1.0 - EARLY)).ln() + 1.0
 }
 
 /// [`mixed_prior_ratio`] for one cause: fitted at `x`, posterior spread `sigma`, within
@@ -73,19 +108,9 @@ pub(super) fn mixed_prior_ratio(m: &Magnitudes) -> f64 {
 fn one(x: f64, sigma: f64, (lo, hi): (f64, f64), limit: f64, least: f64) -> f64 {
     let g = |f: f64| (-0.5 * ((f - x) / sigma).powi(2)).exp();
     let uniform = simpson(g, lo.max(x - REACH * sigma), hi.min(x + REACH * sigma)) / (1.0 - least);
-    // Each side of healthy the range extends to, its end, its nearest magnitude and its
-    // share of the prior.
-    let sides: Vec<(f64, f64, f64, f64)> = if lo >= 0.0 {
-        vec![(1.0, hi, lo, 1.0)]
-    } else if hi <= 0.0 {
-        vec![(-1.0, -lo, -hi, 1.0)]
-    } else {
-        vec![(1.0, hi, 0.0, 0.5), (-1.0, -lo, 0.0, 0.5)]
-    };
     let mut log_uniform = 0.0;
-    for (sign, end, inner, share) in sides {
-        // A cause with no limit within its range is drawn near its end.
-        let f0 = (limit * end).clamp(inner.max(1e-12), 0.5 * end);
+    for (sign, end, inner, share) in sides(lo, hi) {
+        let f0 = early_start(limit, end, inner);
         let near = sign * x;
         let (a, b) = (f0.max(near - REACH * sigma), end.min(near + REACH * sigma));
         if a >= b {
@@ -152,17 +177,29 @@ mod tests {
 
     #[test]
     fn no_cause_gains_more_than_the_bound_screening_prunes_by() {
-        // The largest gains: a narrow posterior at the smallest limit a cause may have,
-        // on one side and on two.
-        for limit in [1e-14, 1e-12, 1e-9, 1e-6, 1e-3] {
-            for x in [limit, 2.0 * limit, 1e-12, 1e-10] {
-                for sigma in [1e-15, 1e-13, 1e-11] {
-                    for bounds in [(0.0, 1.0), (-1.0, 1.0), (-1e-3, 1.0)] {
-                        let got = one(x, sigma, bounds, limit, 0.0);
-                        assert!(got <= MOST_GAIN_PER_CAUSE, "{got} at {x} {sigma} {limit}");
+        // Narrow and wide posteriors at, below and above the limit, one- and two-sided:
+        // the gain never passes the bound, and for a narrow posterior where the early
+        // part starts (the limit, or the least magnitude) it comes within a nat and a
+        // half of it.
+        let lambda = 25.0;
+        for norm in [1e2, 1e3, 1e4, 1e6] {
+            let l = limit(norm, lambda);
+            for bounds in [(LEAST, 1.0), (-1.0, 1.0), (-0.3, 1.0), (-1.0, -LEAST)] {
+                let bound = most_gain(norm, bounds, lambda, LEAST);
+                for x in [0.5 * l, l, 1.01 * l, 2.0 * l, 10.0 * l, 0.5, -l, -0.5] {
+                    for sigma in [1e-3 * l, 0.1 * l, l, 0.1] {
+                        let got = one(x, sigma, bounds, l, LEAST);
+                        assert!(
+                            got <= bound,
+                            "{got} > {bound}: {norm} {bounds:?} {x} {sigma}"
+                        );
                     }
                 }
             }
+            let f0 = early_start(l, 1.0, LEAST);
+            let tight = one(1.0001 * f0, 1e-4 * f0, (LEAST, 1.0), l, LEAST);
+            let bound = most_gain(norm, (LEAST, 1.0), lambda, LEAST);
+            assert!(tight > bound - 1.5, "{tight} vs {bound}");
         }
     }
 

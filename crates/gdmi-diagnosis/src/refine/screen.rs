@@ -1,9 +1,10 @@
-//! Screening from a converged fit: which fault sets of up to [`MOST_FAULTS`] causes could
-//! explain the symptoms, predicted from one probe per cause it does not hold and the
+//! Screening from a converged fit: which fault sets could explain the symptoms — its
+//! neighbours (one cause added, removed or swapped), or every set of up to
+//! [`MOST_FAULTS`] causes — predicted from one probe per cause it does not hold and the
 //! linearised residual.
 
 use super::fit::{occam, Fit};
-use super::prior::{Magnitudes, MOST_GAIN_PER_CAUSE};
+use super::prior::{most_gain, Magnitudes};
 use super::residuals::{fault_bounds, Residuals};
 use crate::scenario::fraction;
 use crate::train::log_prior;
@@ -32,17 +33,19 @@ const SCREEN_STEP: f64 = 0.1;
 
 /// Screens from a converged fit `top`: one probe of each cause it does not hold gives the
 /// whole Jacobian at its point (its own columns are the fit's), and the linearised
-/// residual predicts, without a call, how well every other fault set of up to
-/// [`MOST_FAULTS`] causes — not only those one cause added, removed or swapped away, so
-/// that a fault set two or three changes off is weighed too — could explain the symptoms,
-/// and from which magnitudes to start it. A set whose score cannot reach `floor` is left
-/// out. Returns the sets best predicted first (by fit and prior), or `None` when the
-/// budget cannot pay for the probes.
+/// residual predicts, without a call, how well each neighbouring fault set (one cause
+/// added, removed or swapped for another) or, with `every_set`, every other set of up to
+/// [`MOST_FAULTS`] causes (a set two or three changes off too) could explain the
+/// symptoms, and from which magnitudes to start it. A set whose score cannot reach
+/// `floor` even with its causes' largest prior gains ([`most_gain`]) is left out. Returns
+/// the sets best predicted first (by fit and prior), or `None` when the budget cannot pay
+/// for the probes.
 pub(super) fn screen(
     res: &mut Residuals<'_, '_>,
     causes: &[Component],
     top: &Fit,
     calls: &mut usize,
+    every_set: bool,
     floor: f64,
 ) -> Option<Vec<Neighbour>> {
     let n = causes.len();
@@ -94,17 +97,41 @@ pub(super) fn screen(
             cols[i] = Some(rest / h);
         }
     }
-    let sets: Vec<Vec<usize>> = every_fault_set(n, MOST_FAULTS)
-        .into_iter()
-        .filter(|s| *s != top.faulty)
+    let sets: Vec<Vec<usize>> = if every_set {
+        every_fault_set(n, MOST_FAULTS)
+            .into_iter()
+            .filter(|s| *s != top.faulty)
+            .collect()
+    } else {
+        neighbours(&top.faulty, n, &(0..n).collect::<Vec<_>>())
+            .into_iter()
+            .chain((0..k).filter(|_| k > 1).map(|d| {
+                let mut s = top.faulty.clone();
+                s.remove(d);
+                s
+            }))
+            .collect()
+    };
+    // The most each cause's magnitude prior can add to a set's score.
+    let gain: Vec<f64> = (0..n)
+        .map(|i| match &cols[i] {
+            Some(c) => most_gain(
+                c.norm(),
+                fault_bounds(causes, &[i], res.least)[0],
+                res.lambda,
+                res.least,
+            ),
+            None => f64::INFINITY,
+        })
         .collect();
     let mut ranked: Vec<Neighbour> = sets
         .into_iter()
         .filter_map(|set| {
             let (x, chi2, j) = predict(causes, &cols, &base, r0, &top.faulty, &set, res.least)?;
             // The Occam factor is at most 0 but for the mixed prior's gain: a set below
-            // `floor` even with that gain is left out without its integrals.
-            let bound = log_prior(set.len(), n) + MOST_GAIN_PER_CAUSE * set.len() as f64;
+            // `floor` even with its causes' largest gains is left out without its
+            // integrals.
+            let bound = log_prior(set.len(), n) + set.iter().map(|&i| gain[i]).sum::<f64>();
             if bound - 0.5 * chi2 < floor {
                 return None;
             }
