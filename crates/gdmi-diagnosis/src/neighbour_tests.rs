@@ -64,3 +64,63 @@ fn a_fitting_favourite_shares_its_weight_with_the_neighbour_it_cannot_rule_out()
     // The neighbours not worth a fit are reported at their predictions.
     assert!(predicted > 0);
 }
+
+#[test]
+fn a_fitting_favourite_shares_its_weight_with_sets_two_changes_away() {
+    // The leak alone, under noise: its best explanation is (mostly) the leak, and a set that adds
+    // two causes at next to nothing (clog and twin, which act alike, or the bias and R)
+    // explains the symptoms as well and pays only its prior and Occam factors. Such a set
+    // is no neighbour of the leak, so only the screening of every fault set weighs it.
+    let (p, _) = problem();
+    let causes = p.actions.components().to_vec();
+    let mut sim = simulate::Simulator::new(&p).unwrap();
+    let noise = noise();
+    let healthy = sim.run(&scenario::nominal(&causes), &mut 0).unwrap();
+    let truth = [0.5, 0.0, 1.0, 0.0, 0.0];
+    let threshold = NoiseModel::threshold(6, 1e-2);
+    let (mut listed, mut far_weight) = (0u64, 0.0);
+    let draws = 20;
+    for k in 0..draws {
+        let mut y = sim.run(&truth, &mut 0).unwrap();
+        noise.perturb(&mut y, &mut gdmi_core::rng::stream(22, k));
+        let (mut scored, _) = refine::refine(
+            &mut sim,
+            &causes,
+            &noise,
+            &y,
+            &[vec![0]],
+            &[0.5, 0.0, 0.0, 0.0, 0.0],
+            &[0, 3, 4, 2, 1],
+            60,
+            SMALLEST_FAULT,
+            threshold,
+            &healthy,
+        );
+        magnitudes::normalise(&mut scored);
+        let best = &scored
+            .iter()
+            .max_by(|a, b| a.1.weight.total_cmp(&b.1.weight))
+            .unwrap()
+            .1
+            .faulty;
+        // Sets two or more changes from the best: a cause added or removed counts one.
+        let far: Vec<&Candidate> = scored
+            .iter()
+            .map(|(_, c)| c)
+            .filter(|c| {
+                let changes = c.faulty.iter().filter(|i| !best.contains(i)).count()
+                    + best.iter().filter(|i| !c.faulty.contains(i)).count();
+                changes >= 2
+            })
+            .collect();
+        listed += u64::from(!far.is_empty());
+        far_weight += far.iter().map(|c| c.weight).sum::<f64>();
+    }
+    assert!(
+        listed >= draws * 9 / 10,
+        "sets two changes off listed in {listed} of {draws}"
+    );
+    // Weighed, not made likely: together they keep a small share.
+    let mean = far_weight / draws as f64;
+    assert!((1e-4..0.2).contains(&mean), "their mean weight {mean}");
+}
