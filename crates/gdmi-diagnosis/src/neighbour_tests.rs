@@ -5,39 +5,49 @@
 use super::tests::{noise, problem};
 use super::*;
 
-#[test]
-fn a_fitting_favourite_shares_its_weight_with_the_neighbour_it_cannot_rule_out() {
+/// Refinement of `draws` noisy runs of `truth` (noise stream `stream`), each from the
+/// net's favourite the leak alone with a 60-call budget: the candidates of each, their
+/// weights normalised.
+fn from_the_leak(truth: &[f64], stream: u64, draws: u64) -> Vec<Vec<(f64, Candidate)>> {
     let (p, _) = problem();
     let causes = p.actions.components().to_vec();
     let mut sim = simulate::Simulator::new(&p).unwrap();
     let noise = noise();
     let healthy = sim.run(&scenario::nominal(&causes), &mut 0).unwrap();
+    let threshold = NoiseModel::threshold(6, 1e-2);
+    (0..draws)
+        .map(|k| {
+            let mut y = sim.run(truth, &mut 0).unwrap();
+            noise.perturb(&mut y, &mut gdmi_core::rng::stream(stream, k));
+            let (mut scored, _) = refine::refine(
+                &mut sim,
+                &causes,
+                &noise,
+                &y,
+                &[vec![0]],
+                &[0.5, 0.0, 0.0, 0.0, 0.0],
+                &[0, 3, 4, 2, 1],
+                60,
+                SMALLEST_FAULT,
+                threshold,
+                &healthy,
+            );
+            magnitudes::normalise(&mut scored);
+            scored
+        })
+        .collect()
+}
+
+#[test]
+fn a_fitting_favourite_shares_its_weight_with_the_neighbour_it_cannot_rule_out() {
     // The bias's signature has a norm of about 105 noise units per unit of its range
     // fraction (1.5 and -0.5 per cm over 0.03, 2 cm to the range's end), so 0.04 cm of
     // bias shows a χ² of about 4: the leak alone still fits (the 0.99 quantile of six
-    // symptoms is 16.8), and so does the leak with the bias.
-    let truth = [0.5, 0.04, 1.0, 0.0, 0.0];
-    let threshold = NoiseModel::threshold(6, 1e-2);
-    let (mut pair_weight, mut pair_listed, mut predicted) = (0.0, 0, 0);
+    // symptoms is 16.8), and so does the leak with the bias. The net's favourite is the
+    // leak alone: the pair is never proposed.
     let draws = 40;
-    for k in 0..draws {
-        let mut y = sim.run(&truth, &mut 0).unwrap();
-        noise.perturb(&mut y, &mut gdmi_core::rng::stream(21, k));
-        // The net's favourite is the leak alone: the pair is never proposed.
-        let (mut scored, _) = refine::refine(
-            &mut sim,
-            &causes,
-            &noise,
-            &y,
-            &[vec![0]],
-            &[0.5, 0.0, 0.0, 0.0, 0.0],
-            &[0, 3, 4, 2, 1],
-            60,
-            SMALLEST_FAULT,
-            threshold,
-            &healthy,
-        );
-        magnitudes::normalise(&mut scored);
+    let (mut pair_weight, mut pair_listed, mut predicted) = (0.0, 0, 0);
+    for scored in from_the_leak(&[0.5, 0.04, 1.0, 0.0, 0.0], 21, draws) {
         let total: f64 = scored.iter().map(|(_, c)| c.weight).sum();
         assert!((total - 1.0).abs() < 1e-9, "{total}");
         for (_, c) in &scored {
@@ -67,36 +77,14 @@ fn a_fitting_favourite_shares_its_weight_with_the_neighbour_it_cannot_rule_out()
 
 #[test]
 fn a_fitting_favourite_shares_its_weight_with_sets_two_changes_away() {
-    // The leak alone, under noise: its best explanation is (mostly) the leak, and a set that adds
-    // two causes at next to nothing (clog and twin, which act alike, or the bias and R)
-    // explains the symptoms as well and pays only its prior and Occam factors. Such a set
-    // is no neighbour of the leak, so only the screening of every fault set weighs it.
-    let (p, _) = problem();
-    let causes = p.actions.components().to_vec();
-    let mut sim = simulate::Simulator::new(&p).unwrap();
-    let noise = noise();
-    let healthy = sim.run(&scenario::nominal(&causes), &mut 0).unwrap();
-    let truth = [0.5, 0.0, 1.0, 0.0, 0.0];
-    let threshold = NoiseModel::threshold(6, 1e-2);
-    let (mut listed, mut far_weight) = (0u64, 0.0);
+    // The leak alone, under noise: its best explanation is (mostly) the leak, and a set
+    // that adds two causes at next to nothing (clog and twin, which act alike, or the bias
+    // and R) explains the symptoms as well and pays only its prior and Occam factors. Such
+    // a set is no neighbour of the leak, so only the screening of every fault set weighs
+    // it.
     let draws = 20;
-    for k in 0..draws {
-        let mut y = sim.run(&truth, &mut 0).unwrap();
-        noise.perturb(&mut y, &mut gdmi_core::rng::stream(22, k));
-        let (mut scored, _) = refine::refine(
-            &mut sim,
-            &causes,
-            &noise,
-            &y,
-            &[vec![0]],
-            &[0.5, 0.0, 0.0, 0.0, 0.0],
-            &[0, 3, 4, 2, 1],
-            60,
-            SMALLEST_FAULT,
-            threshold,
-            &healthy,
-        );
-        magnitudes::normalise(&mut scored);
+    let (mut listed, mut far_weight) = (0u64, 0.0);
+    for scored in from_the_leak(&[0.5, 0.0, 1.0, 0.0, 0.0], 22, draws) {
         let best = &scored
             .iter()
             .max_by(|a, b| a.1.weight.total_cmp(&b.1.weight))
