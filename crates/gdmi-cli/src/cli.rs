@@ -69,8 +69,11 @@ pub enum Command {
     /// Simulate a diagnosis spec's training scenarios, the plant-bound part of `gdmi
     /// train`, in shards if need be; `gdmi train --dataset` trains on them.
     ///
-    /// The model trained on the shards' files is the one `gdmi train` makes with the
-    /// same seed and --calls, bit for bit. Exit 0, 2 on bad input.
+    /// The spec is a diagnosis spec; --calls is the training budget, as `gdmi train
+    /// --calls`: the scenarios it pays for are simulated, and the healthy machine and the
+    /// sensitivity probes are left to `gdmi train --dataset`. The model trained on the
+    /// shards' files is the one `gdmi train` makes with the same seed and --calls, bit for
+    /// bit. Exit 0, 2 on bad input.
     Simulate(SimulateArgs),
     /// Merge the results files of a sharded `evaluate` (goals or --scenarios),
     /// `compare` or `experiment` (--shard I/N --results FILE) into the whole run's
@@ -235,10 +238,9 @@ pub struct DiagnoseArgs {
 /// the same spec, budget and run flags would simulate, so the two take them alike.
 #[derive(Debug, Args)]
 pub struct TrainingJob {
-    /// The spec file (YAML); `simulate` takes a diagnosis spec.
+    /// The spec file (YAML).
     pub spec: PathBuf,
-    /// Training budget in plant calls. `simulate` simulates the scenarios it pays for and
-    /// leaves the healthy machine and the sensitivity probes to `gdmi train --dataset`.
+    /// Training budget in plant calls.
     #[arg(long, default_value_t = 10_000, value_parser = count(1, limits::MAX_TRAINING_CALLS, "training calls"))]
     pub calls: usize,
     #[command(flatten)]
@@ -318,7 +320,8 @@ pub struct MergeArgs {
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// The same spec, budget and seed as the `gdmi train --dataset` that reads the scenarios.
+    // The same spec, budget and seed as the `gdmi train --dataset` that reads the
+    // scenarios (a flattened field's doc comment does not reach --help).
     #[command(flatten)]
     pub job: TrainingJob,
     #[command(flatten)]

@@ -91,14 +91,15 @@ fn a_fitting_favourite_shares_its_weight_with_sets_two_changes_away() {
             .unwrap()
             .1
             .faulty;
-        // Sets two or more changes from the best: a cause added or removed counts one.
+        // Sets that are no neighbour of the best: more than one cause added or removed,
+        // and not one swapped for another.
         let far: Vec<&Candidate> = scored
             .iter()
             .map(|(_, c)| c)
             .filter(|c| {
-                let changes = c.faulty.iter().filter(|i| !best.contains(i)).count()
-                    + best.iter().filter(|i| !c.faulty.contains(i)).count();
-                changes >= 2
+                let added = c.faulty.iter().filter(|i| !best.contains(i)).count();
+                let removed = best.iter().filter(|i| !c.faulty.contains(i)).count();
+                added + removed >= 2 && !(added == 1 && removed == 1)
             })
             .collect();
         listed += u64::from(!far.is_empty());
@@ -106,7 +107,7 @@ fn a_fitting_favourite_shares_its_weight_with_sets_two_changes_away() {
     }
     assert!(
         listed >= draws * 9 / 10,
-        "sets two changes off listed in {listed} of {draws}"
+        "sets no neighbour of the best listed in {listed} of {draws}"
     );
     // Weighed, not made likely: together they keep a small share.
     let mean = far_weight / draws as f64;

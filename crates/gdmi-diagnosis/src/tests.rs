@@ -280,8 +280,8 @@ fn refinement_screens_its_way_from_a_wrong_favourite_to_the_true_pair() {
     assert!(spent < 80, "{spent}");
     // Screened, not searched: the favourite, the neighbour the first screening predicted
     // best, then the pair from the second — three fault sets fitted in all (trying the
-    // neighbours in order of suspicion instead fits more than ten); the pair's own
-    // neighbours, screened once it fits, are reported at their predictions.
+    // neighbours in order of suspicion instead fits more than ten); the fault sets
+    // screened from the pair once it fits are reported at their predictions.
     assert_eq!(sets, 3);
 }
 

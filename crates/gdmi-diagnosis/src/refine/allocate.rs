@@ -71,7 +71,8 @@ pub(crate) fn refine(
     };
     // The healthy machine is a hypothesis too, fitted without a call (its symptoms are
     // the model's): when it explains the symptoms best, it is screened from as any best
-    // fit is (its neighbours are the single faults).
+    // fit is — its neighbours, the single faults, when it misfits (a fault is detected),
+    // every fault set when it fits.
     let mut fits: Vec<Fit> = vec![Fit::healthy(
         causes,
         noise.whitened(healthy, symptoms),
@@ -105,8 +106,8 @@ pub(crate) fn refine(
     let mut rescued: Vec<Vec<usize>> = vec![];
     let mut screened: Vec<Vec<usize>> = vec![];
     let mut screen_calls = 0;
-    // Neighbours of a fitting best explanation predicted within PRUNE of it but not
-    // worth fitting (FIT_MARGIN): their predicted score and candidate.
+    // Fault sets screened from a fitting best explanation, predicted within PRUNE of it
+    // but not worth fitting (FIT_MARGIN): their predicted score and candidate.
     let mut predicted: Vec<(f64, Candidate)> = vec![];
     while res.left > 0 {
         let top = (0..fits.len()).max_by(|&a, &b| fits[a].score(n).total_cmp(&fits[b].score(n)));

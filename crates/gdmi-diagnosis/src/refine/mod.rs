@@ -9,7 +9,8 @@
 //! residual of a hypothesis's magnitudes, within the call budget); [`fit`] is the
 //! Levenberg–Marquardt fit of one hypothesis and [`centre`] its move along a direction
 //! the symptoms cannot see; [`screen`] predicts which neighbouring fault sets to try when
-//! the best fit still misfits; [`allocate`] spreads the call budget over the hypotheses.
+//! the best fit still misfits, and every fault set's fit once it fits; [`allocate`]
+//! spreads the call budget over the hypotheses.
 //! The numerics (the Marquardt step, bounded linear least squares, Broyden's update) are
 //! gdmi-core's [`gdmi_core::numerics`], shared with `gdmi` and `dls`.
 

@@ -35,7 +35,8 @@ const SCREEN_STEP: f64 = 0.1;
 /// whole Jacobian at its point (its own columns are the fit's), and the linearised
 /// residual predicts, without a call, how well each neighbouring fault set (one cause
 /// added, removed or swapped for another) or, with `every_set`, every other set of up to
-/// [`MOST_FAULTS`] causes (a set two or three changes off too) could explain the
+/// [`MOST_FAULTS`] causes (fewer where the sets would outnumber the model's classes: a
+/// set two or three changes off too) could explain the
 /// symptoms, and from which magnitudes to start it. A set whose score cannot reach
 /// `floor` even with its causes' largest prior gains ([`most_gain`]) is left out. Returns
 /// the sets best predicted first (by fit and prior), or `None` when the budget cannot pay
@@ -98,7 +99,9 @@ pub(super) fn screen(
         }
     }
     let sets: Vec<Vec<usize>> = if every_set {
-        every_fault_set(n, MOST_FAULTS)
+        // At most the model's own largest fault count, so that the sets stay within the
+        // classes a net of that many causes is trained on (2000).
+        every_fault_set(n, crate::train::max_faults(n).min(MOST_FAULTS))
             .into_iter()
             .filter(|s| *s != top.faulty)
             .collect()
