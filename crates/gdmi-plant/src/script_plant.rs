@@ -125,9 +125,25 @@ impl<M: FaultMachine> ScriptedDiagnosis<M> {
         M::record(&self.params, &self.initial, faults, &self.script, rec);
     }
 
+    /// The first of `draws` actions spread through the cube of the faults (a Weyl
+    /// sequence) whose faults [`ScriptedDiagnosis::senses_alike`] does not hold for (or
+    /// that has no faults), or `None`: what the plant's kept runs rely on, checked over
+    /// the machine's whole fault space. For a machine's tests.
+    pub fn first_sensed_unlike(&self, draws: usize) -> Option<Vec<f64>> {
+        (1..=draws).find_map(|k| {
+            let a: Vec<f64> = (0..self.faults.len())
+                .map(|i| (k as f64 * 0.618_034 + i as f64 * 0.414_214).fract())
+                .collect();
+            match self.faults_of(&a) {
+                Ok(faults) if self.senses_alike(&faults) => None,
+                _ => Some(a),
+            }
+        })
+    }
+
     /// Whether the machine's dynamics of `faults` with their sensor faults added
     /// ([`FaultMachine::dynamics`], [`FaultMachine::sense`]) record, to the bit, what
-    /// `faults` record: what the plant's kept runs rely on. For a machine's tests.
+    /// `faults` record.
     pub fn senses_alike(&self, faults: &M::Faults) -> bool {
         let mut direct = Recording::new(M::SIGNALS);
         self.record(faults.clone(), &mut direct);

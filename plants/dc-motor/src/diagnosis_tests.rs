@@ -153,10 +153,6 @@ fn actions_outside_the_fault_range_fail_the_call() {
 fn the_sensor_faults_added_to_a_run_of_the_dynamics_are_the_run_of_the_faults() {
     // What the plant's kept runs rely on, over fault sets spread through the cube.
     let d = Diagnosis::every();
-    for k in 1..=40 {
-        let a: Vec<f64> = (0..9)
-            .map(|i| (k as f64 * 0.618_034 + i as f64 * 0.414_214).fract())
-            .collect();
-        assert!(d.senses_alike(&d.faults_of(&a).unwrap()), "{a:?}");
-    }
+    assert_eq!(d.faults.len(), FAULTS.len());
+    assert_eq!(d.first_sensed_unlike(40), None);
 }

@@ -5,7 +5,7 @@
 
 use super::fit::Fit;
 use super::residuals::Residuals;
-use super::screen::{neighbours, screen, Neighbour};
+use super::screen::{neighbours, screen, Neighbour, Reach};
 use crate::diagnose::Candidate;
 use crate::magnitudes::start_fraction;
 use crate::noise::NoiseModel;
@@ -132,8 +132,7 @@ pub(crate) fn refine(
                     causes,
                     &fits[t],
                     &mut screen_calls,
-                    false,
-                    f64::NEG_INFINITY,
+                    Reach::Neighbours,
                 );
             }
             // A neighbour already fitted is tried again from the prediction when its fit
@@ -188,8 +187,9 @@ pub(crate) fn refine(
                 causes,
                 &fits[t],
                 &mut screen_calls,
-                true,
-                best - PRUNE,
+                Reach::EverySet {
+                    floor: best - PRUNE,
+                },
             )
             .unwrap_or_default();
             for Neighbour {

@@ -1,12 +1,12 @@
 //! Screening from a converged fit: which fault sets could explain the symptoms — its
-//! neighbours (one cause added, removed or swapped), or every set of up to
-//! [`MOST_FAULTS`] causes — predicted from one probe per cause it does not hold and the
+//! neighbours (one cause added, removed or swapped), or every set of the model's
+//! hypotheses — predicted from one probe per cause it does not hold and the
 //! linearised residual.
 
 use super::fit::{occam, Fit};
 use super::prior::{most_gain, Magnitudes};
 use super::residuals::{fault_bounds, Residuals};
-use crate::scenario::fraction;
+use crate::scenario::{self, fraction};
 use crate::train::log_prior;
 use gdmi_core::encoding::Component;
 use gdmi_core::numerics::bounded_least_squares;
@@ -24,8 +24,19 @@ pub(super) struct Neighbour {
     pub(super) chi2: f64,
 }
 
-/// The most faulty causes a fault set screened or tried holds (as the scenarios' mix).
+/// The most faulty causes a neighbour holds (as the scenarios' mix).
 const MOST_FAULTS: usize = 3;
+
+/// Which fault sets a screening predicts.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Reach {
+    /// The neighbours: one cause added (up to [`MOST_FAULTS`]), removed or swapped.
+    Neighbours,
+    /// Every other set of as many causes as the model's classes hold (at most three),
+    /// but those whose score cannot reach `floor` even with their causes' largest prior
+    /// gains ([`most_gain`]).
+    EverySet { floor: f64 },
+}
 
 /// Probe of a cause a misfit does not hold, as a fraction of its range: a secant over
 /// the magnitudes faults take rather than a tangent at healthy.
@@ -33,21 +44,16 @@ const SCREEN_STEP: f64 = 0.1;
 
 /// Screens from a converged fit `top`: one probe of each cause it does not hold gives the
 /// whole Jacobian at its point (its own columns are the fit's), and the linearised
-/// residual predicts, without a call, how well each neighbouring fault set (one cause
-/// added, removed or swapped for another) or, with `every_set`, every other set of up to
-/// [`MOST_FAULTS`] causes (fewer where the sets would outnumber the model's classes: a
-/// set two or three changes off too) could explain the
-/// symptoms, and from which magnitudes to start it. A set whose score cannot reach
-/// `floor` even with its causes' largest prior gains ([`most_gain`]) is left out. Returns
-/// the sets best predicted first (by fit and prior), or `None` when the budget cannot pay
-/// for the probes.
+/// residual predicts, without a call, how well each fault set of `reach` (the
+/// neighbours, or every set, two or three changes off too) could explain the symptoms,
+/// and from which magnitudes to start it. Returns the sets best predicted first (by fit
+/// and prior), or `None` when the budget cannot pay for the probes.
 pub(super) fn screen(
     res: &mut Residuals<'_, '_>,
     causes: &[Component],
     top: &Fit,
     calls: &mut usize,
-    every_set: bool,
-    floor: f64,
+    reach: Reach,
 ) -> Option<Vec<Neighbour>> {
     let n = causes.len();
     let k = top.faulty.len();
@@ -98,35 +104,42 @@ pub(super) fn screen(
             cols[i] = Some(rest / h);
         }
     }
-    let sets: Vec<Vec<usize>> = if every_set {
-        // At most the model's own largest fault count, so that the sets stay within the
-        // classes a net of that many causes is trained on (2000).
-        every_fault_set(n, crate::train::max_faults(n).min(MOST_FAULTS))
-            .into_iter()
-            .filter(|s| *s != top.faulty)
-            .collect()
-    } else {
-        neighbours(&top.faulty, n, &(0..n).collect::<Vec<_>>())
-            .into_iter()
-            .chain((0..k).filter(|_| k > 1).map(|d| {
-                let mut s = top.faulty.clone();
-                s.remove(d);
-                s
-            }))
-            .collect()
+    let (sets, floor): (Vec<Vec<usize>>, _) = match reach {
+        Reach::Neighbours => (
+            neighbours(&top.faulty, n, &(0..n).collect::<Vec<_>>())
+                .into_iter()
+                .chain((0..k).filter(|_| k > 1).map(|d| {
+                    let mut s = top.faulty.clone();
+                    s.remove(d);
+                    s
+                }))
+                .collect(),
+            None,
+        ),
+        // The model's own hypotheses but healthy (a fit of its own) and the best.
+        Reach::EverySet { floor } => (
+            scenario::hypotheses(n, crate::train::max_faults(n))
+                .into_iter()
+                .filter(|s| !s.is_empty() && *s != top.faulty)
+                .collect(),
+            Some(floor),
+        ),
     };
     // The most each cause's magnitude prior can add to a set's score.
-    let gain: Vec<f64> = (0..n)
-        .map(|i| match &cols[i] {
-            Some(c) => most_gain(
-                c.norm(),
-                fault_bounds(causes, &[i], res.least)[0],
-                res.lambda,
-                res.least,
-            ),
-            None => f64::INFINITY,
-        })
-        .collect();
+    let gain: Vec<f64> = match floor {
+        None => vec![],
+        Some(_) => (0..n)
+            .map(|i| match &cols[i] {
+                Some(c) => most_gain(
+                    c.norm(),
+                    fault_bounds(causes, &[i], res.least)[0],
+                    res.lambda,
+                    res.least,
+                ),
+                None => f64::INFINITY,
+            })
+            .collect(),
+    };
     let mut ranked: Vec<Neighbour> = sets
         .into_iter()
         .filter_map(|set| {
@@ -134,9 +147,11 @@ pub(super) fn screen(
             // The Occam factor is at most 0 but for the mixed prior's gain: a set below
             // `floor` even with its causes' largest gains is left out without its
             // integrals.
-            let bound = log_prior(set.len(), n) + set.iter().map(|&i| gain[i]).sum::<f64>();
-            if bound - 0.5 * chi2 < floor {
-                return None;
+            if let Some(floor) = floor {
+                let bound = log_prior(set.len(), n) + set.iter().map(|&i| gain[i]).sum::<f64>();
+                if bound - 0.5 * chi2 < floor {
+                    return None;
+                }
             }
             let bounds = fault_bounds(causes, &set, res.least);
             let occam = occam(&Magnitudes {
@@ -189,27 +204,6 @@ fn predict(
     Some((x, chi2, j))
 }
 
-/// Every fault set of 1 to `most` of `n` causes, each sorted.
-fn every_fault_set(n: usize, most: usize) -> Vec<Vec<usize>> {
-    let mut out: Vec<Vec<usize>> = vec![];
-    let mut grow: Vec<Vec<usize>> = vec![vec![]];
-    for _ in 0..most.min(n) {
-        grow = grow
-            .iter()
-            .flat_map(|s| {
-                let from = s.last().map_or(0, |&l| l + 1);
-                (from..n).map(move |c| {
-                    let mut t = s.clone();
-                    t.push(c);
-                    t
-                })
-            })
-            .collect();
-        out.extend(grow.iter().cloned());
-    }
-    out
-}
-
 /// Fault sets next to `set`: one of `suspects` added (up to [`MOST_FAULTS`]), then one of
 /// the set's causes swapped for one of `suspects`.
 pub(super) fn neighbours(set: &[usize], n: usize, suspects: &[usize]) -> Vec<Vec<usize>> {
@@ -244,22 +238,6 @@ mod tests {
 
     fn unit(name: &str) -> Component {
         Component::linear(name, "1", 0.0, 1.0)
-    }
-
-    #[test]
-    fn every_fault_set_of_up_to_three_causes_is_listed_once_and_sorted() {
-        let sets = every_fault_set(11, MOST_FAULTS);
-        assert_eq!(sets.len(), 11 + 55 + 165);
-        let mut unique = sets.clone();
-        unique.sort();
-        unique.dedup();
-        assert_eq!(unique.len(), sets.len());
-        assert!(sets.iter().all(|s| s.windows(2).all(|w| w[0] < w[1])));
-        assert!(sets.iter().all(|s| (1..=3).contains(&s.len())));
-        assert_eq!(
-            every_fault_set(2, MOST_FAULTS),
-            [vec![0], vec![1], vec![0, 1]]
-        );
     }
 
     #[test]
