@@ -6,7 +6,8 @@ report (the detection limits) and its `--scenario-csv`, and lists the scenarios 
 smallest fault is below `--band` times its limit and whose top candidate, another fault
 set than the true one, has a weight above 0.9 (the report's "confidently wrong"). For
 each it says whether the true set was weighed at all (a weight of exactly 0: neither
-fitted nor screened) or weighed and outweighed. Not run by CI.
+fitted nor screened) or weighed and outweighed. It also counts the confident diagnoses
+of the whole run (top weight above 0.9) and how many of them are wrong. Not run by CI.
 
     gdmi evaluate specs/three_tank_diagnosis.yaml --model M --scenarios 1000 --seed 7 \\
         --prior threshold --format json --scenario-csv target/s.csv > target/r.json
@@ -40,7 +41,13 @@ def main():
         return abs(v - healthy) / abs(end - healthy) / limits[name][side]
 
     band = wrong = unweighed = 0
+    confident = confident_wrong = 0
+    confident_weight = 0.0
     for r in csv.DictReader(open(a.scenarios)):
+        if float(r["top_weight"]) > 0.9:
+            confident += 1
+            confident_weight += float(r["top_weight"])
+            confident_wrong += r["top"] != r["faults"]
         faulty = [n for n in causes if float(r[n]) != causes[n][2]]
         if not faulty or min(size(n, float(r[n])) for n in faulty) >= a.band:
             continue
@@ -52,6 +59,10 @@ def main():
             sizes = ", ".join(f"{n} {size(n, float(r[n])):.2f}x" for n in faulty)
             print(f"scenario {r['scenario']}: {sizes}; top {r['top'] or 'healthy'} "
                   f"{float(r['top_weight']):.3f}, true set {weight:.4f}")
+    right = 100 * (1 - confident_wrong / max(confident, 1))
+    print(f"all {confident} diagnoses with a top weight above 0.9: {confident_wrong} wrong "
+          f"({right:.1f} % right at a mean weight of "
+          f"{confident_weight / max(confident, 1):.3f}), {wrong} of them in the band")
     print(f"{band} scenarios below {a.band}x; {wrong} confidently wrong "
           f"({100 * wrong / max(band, 1):.1f} %): {unweighed} with the true set unweighed, "
           f"{wrong - unweighed} outweighed")
